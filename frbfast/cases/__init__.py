@@ -1,0 +1,272 @@
+"""Cases: the bundled thesis parameter sets and user TOML files, validated into parameters.
+
+A case is a flat TOML table of SI values (see ``thesis.toml`` beside this file). ``load_case``
+takes a bundled name (``verification``, ``point_mass``, ``demonstrator``, ``sensitivity``), a
+path to a TOML file (one flat case, or ``path.toml:section``), and ``--set`` style overrides.
+A user file may start from a bundled case with ``base = "point_mass"``. Unknown keys are
+refused with the nearest allowed key, so a typo never passes silently.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import tomllib
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+from .. import params as P
+
+BUNDLED = "thesis.toml"
+THESIS_RUN_UP_RPM_PER_S = 25000.0     # thesis eq. 2.15 default
+
+# key -> description (the allowed keys of a point-mass case)
+POINT_MASS_KEYS = {
+    "description": "free text",
+    "base": "bundled case to start from",
+    "shaft_speed_hz": "constant speed, or [start, end] of a linear run-up (Hz)",
+    "shaft_speed_rpm": "constant speed, or [start, end] of a linear run-up (RPM)",
+    "run_up_rpm_per_s": "run-up rate (RPM/s), default 25000",
+    "speed_table": "user profile [[t_s, rpm], ...], piecewise linear",
+    "unbalance_kgm": "unbalance m r (kg m)",
+    "unbalance_tangential": "include the run-up term (m r) w_s' (bool)",
+    "m_shaft": "shaft mass at the bearing (kg)", "m_ring": "ring mass (kg)",
+    "I_ring": "ring polar moment of inertia (kg m^2)",
+    "L_inner": "inner film length (m)", "L_outer": "outer film length (m)",
+    "C_inner": "inner radial clearance (m)", "C_outer": "outer radial clearance (m)",
+    "R_shaft": "journal radius (m)", "R_ring_outer": "ring outer radius (m)",
+    "mu_inner": "inner oil viscosity (Pa s)", "mu_outer": "outer oil viscosity (Pa s)",
+    "t_end": "simulated time (s)", "rtol": "relative tolerance", "atol": "absolute tolerance (m)",
+    "output_dt": "output interval (s)",
+    "wedge": '"mean" or "thesis"', "shear": '"cavitated" or "full_film"',
+    "edge_pressure": "film edge pressure (Pa abs)", "cavitation_pressure": "cavitation pressure (Pa abs)",
+    "cavitation": '"margin" (default) or "literal_thesis" (dp_c = 0)',
+    "drag": "include the film drag forces (bool)", "gravity": "gravity (m/s^2)",
+    "film": '"table", "exact" or "rectangle"',
+}
+BEAM_KEYS = dict(POINT_MASS_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
+                 segments="[[length, radius], ...] (m)", element_groups="thesis element groups")
+SWEEP_KEYS = {"description": "free text", "reference": "base case", "outputs": "reported outputs",
+              "variants": "list of {name = ..., key = value, ...}"}
+
+
+@dataclass(frozen=True)
+class BeamCaseSpec:
+    """A finite-element shaft case (the demonstrator): the validated bearing and its raw rotor data.
+
+    The finite-element rotor model itself is built by the beam model; point-mass tools refuse it.
+    """
+
+    name: str
+    bearing: P.PointMassCase        # the FRB, ring, speed and options (m_shaft unused)
+    density: float
+    youngs_modulus: float
+    segments: tuple
+    element_groups: tuple
+    assumptions: tuple = ()
+
+
+@dataclass(frozen=True)
+class SensitivityStudy:
+    """A one-at-a-time study: a reference case and named variants of it."""
+
+    name: str
+    reference: P.PointMassCase
+    variants: tuple                 # ((name, PointMassCase), ...)
+    outputs: tuple = ()
+
+
+def bundled_names():
+    """Names of the bundled cases."""
+    return tuple(_bundled())
+
+
+def _bundled():
+    text = resources.files(__package__).joinpath(BUNDLED).read_text()
+    return tomllib.loads(text)
+
+
+def parse_override(item):
+    """'key=value' -> (key, value), the value read as TOML (numbers, bools, lists) or a bare string."""
+    if "=" not in item:
+        raise P.ParameterError(f"--set {item!r}: expected key=value")
+    key, text = (s.strip() for s in item.split("=", 1))
+    try:
+        value = tomllib.loads(f"v = {text}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = text
+    return key, value
+
+
+def load_case(name, overrides=None):
+    """Load a case by bundled name or TOML path, with optional overrides.
+
+    Parameters
+    ----------
+    name : str or Path
+        A bundled name, ``path.toml``, or ``path.toml:section``.
+    overrides : dict or list of "key=value", optional
+
+    Returns
+    -------
+    PointMassCase, BeamCaseSpec or SensitivityStudy
+    """
+    if isinstance(overrides, (list, tuple)):
+        overrides = dict(parse_override(o) for o in overrides)
+    overrides = dict(overrides or {})
+    raw, label = _raw(str(name))
+    raw = dict(raw)
+    raw.update(overrides)
+    return build(label, raw)
+
+
+def _raw(name):
+    bundled = _bundled()
+    if name in bundled:
+        return bundled[name], name
+    path, _, section = name.partition(":") if not Path(name).exists() else (name, "", "")
+    p = Path(path)
+    if not p.exists():
+        raise P.ParameterError(f"case {name!r}: neither a bundled case ({', '.join(bundled)}) nor a file")
+    try:
+        data = tomllib.loads(p.read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise P.ParameterError(f"case file {str(p)!r}: not valid TOML ({exc})") from None
+    if section:
+        if section not in data:
+            raise P.ParameterError(f"case file {str(p)!r}: no section [{section}]; has {', '.join(data)}")
+        data, label = data[section], f"{p.stem}:{section}"
+    else:
+        label = p.stem
+    if "base" in data:
+        base = data["base"]
+        if base not in bundled:
+            raise P.ParameterError(f"case {label!r}: base = {base!r}: allowed {', '.join(bundled)}")
+        merged = dict(bundled[base])
+        merged.update({k: v for k, v in data.items() if k != "base"})
+        data = merged
+    return data, label
+
+
+def _check_keys(label, raw, allowed):
+    for key in raw:
+        if key not in allowed:
+            near = difflib.get_close_matches(key, list(allowed), n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise P.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: "
+                                   f"{', '.join(sorted(allowed))}")
+
+
+def build(label, raw):
+    """Validated case object from a flat dict of case keys."""
+    if "variants" in raw or "reference" in raw:
+        return _sensitivity(label, raw)
+    if "segments" in raw or "element_groups" in raw:
+        return _beam(label, raw)
+    _check_keys(label, raw, POINT_MASS_KEYS)
+    return _point_mass(label, raw)
+
+
+def _need(label, raw, key):
+    if key not in raw:
+        raise P.ParameterError(f"case {label!r}: missing key {key!r} ({POINT_MASS_KEYS.get(key, '')})")
+    return raw[key]
+
+
+def _speed(label, raw):
+    has = [k for k in ("shaft_speed_hz", "shaft_speed_rpm", "speed_table") if k in raw]
+    if len(has) != 1:
+        raise P.ParameterError(f"case {label!r}: give exactly one of shaft_speed_hz, shaft_speed_rpm, "
+                               f"speed_table (got {has or 'none'})")
+    key = has[0]
+    v = raw[key]
+    if key == "speed_table":
+        try:
+            t, rpm = zip(*[(float(a), float(b)) for a, b in v])
+        except (TypeError, ValueError):
+            raise P.ParameterError(f"case {label!r}: speed_table = {v!r}: expected [[t_s, rpm], ...]") from None
+        return P.SpeedProfile.table(t, rpm)
+    to_rad = 2 * math.pi if key == "shaft_speed_hz" else P.RPM
+    if isinstance(v, (list, tuple)):
+        if len(v) != 2:
+            raise P.ParameterError(f"case {label!r}: {key} = {v!r}: expected a number or [start, end]")
+        rate = P.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S),
+                            unit="RPM/s", lo=0.0)
+        return P.SpeedProfile.linear(P.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
+                                     P.check_real(key, v[1], lo=0.0) * to_rad, rate * P.RPM)
+    return P.SpeedProfile.constant(P.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
+
+
+def _options(label, raw):
+    cav = raw.get("cavitation", "margin")
+    P.check_choice("cavitation", cav, ("margin", "literal_thesis"))
+    wedge = raw.get("wedge", "mean")
+    shear = raw.get("shear", "cavitated")
+    if cav == "literal_thesis":
+        if "cavitation_pressure" in raw:
+            raise P.ParameterError(f"case {label!r}: cavitation = 'literal_thesis' sets the cavitation "
+                                   "pressure to the edge pressure; do not give cavitation_pressure too")
+        pa = raw.get("edge_pressure", P.ATM)
+        return P.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_pressure=pa)
+    return P.FilmOptions(wedge=wedge, shear=shear, edge_pressure=raw.get("edge_pressure", P.ATM),
+                         cavitation_pressure=raw.get("cavitation_pressure", 0.0))
+
+
+def _bool(label, raw, key, default):
+    v = raw.get(key, default)
+    if not isinstance(v, bool):
+        raise P.ParameterError(f"case {label!r}: {key} = {v!r}: allowed true or false")
+    return v
+
+
+def _point_mass(label, raw, m_shaft=None):
+    geo = P.FRBGeometry(**{k: _need(label, raw, k) for k in
+                           ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer",
+                            "mu_inner", "mu_outer")})
+    ring = P.Ring(_need(label, raw, "m_ring"), _need(label, raw, "I_ring"))
+    shaft = P.PointMassShaft(m_shaft if m_shaft is not None else _need(label, raw, "m_shaft"),
+                             raw.get("unbalance_kgm", 0.0), _bool(label, raw, "unbalance_tangential", True))
+    return P.PointMassCase(
+        name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
+        options=_options(label, raw), drag=_bool(label, raw, "drag", True),
+        gravity=raw.get("gravity", P.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
+        atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5), film_method=raw.get("film", "table"))
+
+
+def _beam(label, raw):
+    _check_keys(label, raw, BEAM_KEYS)
+    segs = raw.get("segments")
+    if not segs:
+        raise P.ParameterError(f"case {label!r}: missing key 'segments' ([[length, radius], ...] in m)")
+    assumptions = []
+    raw = dict(raw)
+    if "R_shaft" not in raw:
+        raw["R_shaft"] = float(segs[-1][1])
+        assumptions.append(f"R_shaft = {raw['R_shaft']:g} m: the radius of the last segment, the journal "
+                           "the FRB rides on")
+    bearing = _point_mass(label, raw, m_shaft=raw.get("m_shaft", 1.0))
+    return BeamCaseSpec(name=label, bearing=bearing,
+                        density=P.positive("density", _need(label, raw, "density"), "kg/m^3"),
+                        youngs_modulus=P.positive("youngs_modulus", _need(label, raw, "youngs_modulus"), "Pa"),
+                        segments=tuple(tuple(s) for s in segs),
+                        element_groups=tuple(dict(g) for g in raw.get("element_groups", ())),
+                        assumptions=tuple(assumptions))
+
+
+def _sensitivity(label, raw):
+    _check_keys(label, raw, SWEEP_KEYS)
+    ref_name = raw.get("reference")
+    if ref_name is None:
+        raise P.ParameterError(f"case {label!r}: missing key 'reference'")
+    ref_raw, ref_label = _raw(ref_name)
+    reference = build(ref_label, dict(ref_raw))
+    variants = []
+    for i, v in enumerate(raw.get("variants", ())):
+        v = dict(v)
+        vname = v.pop("name", f"variant {i + 1}")
+        merged = dict(ref_raw)
+        merged.update(v)
+        variants.append((vname, build(f"{label}:{vname}", merged)))
+    return SensitivityStudy(name=label, reference=reference, variants=tuple(variants),
+                            outputs=tuple(raw.get("outputs", ())))

@@ -1,0 +1,238 @@
+"""Steady operating point of a point-mass FRB at constant shaft speed, solved directly.
+
+Unknowns: the shaft centre relative to the ring (eps_inner, attitude_inner), the ring centre
+(eps_outer, attitude_outer) and the ring speed ratio w_r / w_s. Equations (all velocities zero):
+
+    F_s + m_s g e_x = 0,     F_r + m_r g e_x = 0,     T_r = 0,
+
+with the FRB loads (pressure + drag when drag is on) of :mod:`frbfast.models.frb`. The
+eccentricities are mapped by eps = 1 / (1 + exp(-z)) so that every iterate is a physical
+state; scipy's hybrid Powell method solves, and Newton steps in the same variables polish to
+machine precision. A rotating unbalance has no steady state and is ignored here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, asdict
+
+import numpy as np
+from scipy import optimize
+
+from . import params as P
+from .film import kernel as fk
+from .models import frb, point_mass
+
+
+class EquilibriumError(RuntimeError):
+    """The steady operating point could not be found."""
+
+
+@dataclass
+class Equilibrium:
+    """Steady operating point (SI units; angles in degrees from +x, the gravity direction, towards +y).
+
+    Attributes match the keys of :meth:`as_dict` (the ``frbfast equilibrium --json`` output).
+    """
+
+    shaft_speed_rpm: float
+    eps_inner: float
+    eps_outer: float
+    attitude_inner_deg: float
+    attitude_outer_deg: float
+    ring_speed_rpm: float
+    ring_speed_ratio: float
+    force_inner_n: float
+    force_outer_n: float
+    peak_pressure_inner_pa: float
+    peak_pressure_outer_pa: float
+    torque_shaft_nm: float
+    torque_ring_inner_film_nm: float
+    torque_ring_outer_film_nm: float
+    power_loss_inner_w: float
+    power_loss_outer_w: float
+    power_loss_w: float
+    shaft_position_m: tuple
+    ring_position_m: tuple
+    residual: float
+    formulation: dict
+
+    def as_dict(self):
+        d = asdict(self)
+        d["shaft_position_m"] = list(self.shaft_position_m)
+        d["ring_position_m"] = list(self.ring_position_m)
+        return d
+
+    def state(self):
+        """The 9-state vector of :mod:`frbfast.models.point_mass` at this point."""
+        w_r = self.ring_speed_rpm * P.RPM
+        return np.array([*self.shaft_position_m, *self.ring_position_m, 0, 0, 0, 0, w_r], float)
+
+
+def _sigmoid(z):
+    return 1.0 / (1.0 + math.exp(-z)) if z > -700 else 0.0
+
+
+def _logit(e):
+    return math.log(e / (1.0 - e))
+
+
+def _unpack(x, Ci, Co):
+    ei, pi_, eo, po, rho = x
+    ei, eo = _sigmoid(ei), _sigmoid(eo)
+    xr, yr = eo * Co * math.cos(po), eo * Co * math.sin(po)
+    xs, ys = xr + ei * Ci * math.cos(pi_), yr + ei * Ci * math.sin(pi_)
+    return xs, ys, xr, yr, rho
+
+
+def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
+    Ci, Co = fi[fk.P_C], fo[fk.P_C]
+    g = case.gravity
+    fscale = max((case.shaft.m_shaft + case.ring.m_ring) * g, 1e-12)
+    geo = case.geometry
+    tscale = 2 * math.pi * geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner * w_s * geo.R_shaft / geo.C_inner
+    tscale = max(tscale, 1e-30)
+    ld = np.empty(frb.N_LOADS)
+    oi = np.empty(fk.N_OUT)
+    oo = np.empty(fk.N_OUT)
+    drag = bool(case.drag)
+
+    def loads(x):
+        xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
+        frb.frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, 0.0, 0.0, w_s, xr, yr, 0.0, 0.0, rho * w_s,
+                      ld, oi, oo)
+        return ld, oi, oo
+
+    def res(x):
+        ld, _, _ = loads(x)
+        return np.array([(ld[frb.L_FXS] + case.shaft.m_shaft * g) / fscale, ld[frb.L_FYS] / fscale,
+                         (ld[frb.L_FXR] + case.ring.m_ring * g) / fscale, ld[frb.L_FYR] / fscale,
+                         ld[frb.L_TR] / tscale])
+
+    return res, loads
+
+
+def _guess_film(fp, load, wbar_sign, w_in, w_out):
+    """Eccentricity and attitude of one film carrying ``load`` (N, along +x) alone."""
+    out = np.empty(fk.N_OUT)
+    C = fp[fk.P_C]
+
+    def force(eps, phi):
+        fk.film_outputs(fp, fk.NO_TABLE, fk.NO_TABLE, eps * C * math.cos(phi), eps * C * math.sin(phi),
+                        0.0, 0.0, w_in, w_out, out)
+        return out[fk.O_FX], out[fk.O_FY]
+
+    def mag(eps):
+        fx, fy = force(eps, 0.0)
+        return math.hypot(fx, fy) - load
+
+    lo, hi = 1e-4, 0.999
+    if mag(lo) > 0:
+        eps = lo
+    elif mag(hi) < 0:
+        eps = hi
+    else:
+        eps = optimize.brentq(mag, lo, hi, xtol=1e-12)
+    fx, fy = force(eps, 0.0)
+    phi = math.pi - math.atan2(fy, fx)     # rotate so the film force points to -x
+    return eps, phi
+
+
+def _initial_guess(case, w_s, fi, fo):
+    geo = case.geometry
+    ki = geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner / geo.C_inner
+    ko = geo.mu_outer * geo.R_ring_outer ** 3 * geo.L_outer / geo.C_outer
+    rho = ki * geo.R_shaft / (ki * geo.R_ring_inner + ko)
+    g = case.gravity
+    ei, pi_ = _guess_film(fi, case.shaft.m_shaft * g, 1, w_s, rho * w_s)
+    eo, po = _guess_film(fo, (case.shaft.m_shaft + case.ring.m_ring) * g, 1, rho * w_s, 0.0)
+    clip = lambda e: min(max(e, 1e-3), 0.995)
+    return np.array([_logit(clip(ei)), pi_, _logit(clip(eo)), po, rho])
+
+
+def _jacobian(res, x, h=1e-7):
+    f0 = res(x)
+    J = np.empty((f0.size, x.size))
+    for k in range(x.size):
+        dx = h * max(1.0, abs(x[k]))
+        xp = x.copy()
+        xp[k] += dx
+        xm = x.copy()
+        xm[k] -= dx
+        J[:, k] = (res(xp) - res(xm)) / (2 * dx)
+    return f0, J
+
+
+def solve(case, rpm, x0=None, tables=None):
+    """Steady operating point of ``case`` at ``rpm`` (see module docstring).
+
+    Parameters
+    ----------
+    case : PointMassCase
+    rpm : float             shaft speed (RPM)
+    x0 : array, optional    starting point (z_inner, attitude_inner, z_outer, attitude_outer, ratio)
+    tables : optional       packed (tmeta, tdata) when the case's film method is "table"
+
+    Returns
+    -------
+    Equilibrium
+    """
+    rpm = P.check_real("rpm", rpm, unit="RPM", lo=0.0)
+    if not isinstance(case, P.PointMassCase):
+        raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case")
+    w_s = rpm * P.RPM
+    mp, fi, fo, _ = point_mass.pack(case)
+    tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
+    if case.film_method == "table" and tables is None:
+        fi[fk.P_METHOD] = fo[fk.P_METHOD] = fk.METHOD_EXACT
+    res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
+    x = _initial_guess(case, w_s, fi, fo) if x0 is None else np.asarray(x0, float)
+    sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})
+    x = sol.x
+    if not np.all(np.isfinite(res(x))) or np.max(np.abs(res(x))) > 1e-6:
+        sol = optimize.root(res, x, method="lm", options={"xtol": 1e-14, "ftol": 1e-14, "maxiter": 4000})
+        x = sol.x
+    for _ in range(8):                      # Newton polish
+        f0, J = _jacobian(res, x)
+        if np.max(np.abs(f0)) < 1e-14:
+            break
+        try:
+            step = np.linalg.solve(J, -f0)
+        except np.linalg.LinAlgError:
+            break
+        xn = x + step
+        if np.max(np.abs(res(xn))) < np.max(np.abs(f0)):
+            x = xn
+        else:
+            break
+    r = float(np.max(np.abs(res(x))))
+    if not math.isfinite(r) or r > 1e-8:
+        raise EquilibriumError(f"no steady operating point found for case {case.name!r} at {rpm:g} RPM "
+                               f"(largest scaled residual {r:.3g}); the films may not carry the load "
+                               "at this speed")
+    return _report(case, rpm, w_s, x, loads, fi, fo, r)
+
+
+def _report(case, rpm, w_s, x, loads, fi, fo, r):
+    xs, ys, xr, yr, rho = _unpack(x, fi[fk.P_C], fo[fk.P_C])
+    ld, oi, oo = loads(x)
+    w_r = rho * w_s
+    t_shaft = oi[fk.O_TIN]
+    t_ri = oi[fk.O_TOUT]
+    t_ro = oo[fk.O_TIN]
+    p_in = -(t_shaft * w_s + t_ri * w_r)
+    p_out = -(t_ro * w_r)
+    fin = math.hypot(oi[fk.O_FX] + (oi[fk.O_DX] if case.drag else 0.0),
+                     oi[fk.O_FY] + (oi[fk.O_DY] if case.drag else 0.0))
+    fout = math.hypot(oo[fk.O_FX] + (oo[fk.O_DX] if case.drag else 0.0),
+                      oo[fk.O_FY] + (oo[fk.O_DY] if case.drag else 0.0))
+    return Equilibrium(
+        shaft_speed_rpm=rpm, eps_inner=float(oi[fk.O_EPS]), eps_outer=float(oo[fk.O_EPS]),
+        attitude_inner_deg=math.degrees(math.atan2(ys - yr, xs - xr)),
+        attitude_outer_deg=math.degrees(math.atan2(yr, xr)),
+        ring_speed_rpm=w_r / P.RPM, ring_speed_ratio=rho, force_inner_n=fin, force_outer_n=fout,
+        peak_pressure_inner_pa=float(oi[fk.O_PMAX]), peak_pressure_outer_pa=float(oo[fk.O_PMAX]),
+        torque_shaft_nm=float(t_shaft), torque_ring_inner_film_nm=float(t_ri),
+        torque_ring_outer_film_nm=float(t_ro), power_loss_inner_w=float(p_in),
+        power_loss_outer_w=float(p_out), power_loss_w=float(p_in + p_out),
+        shaft_position_m=(xs, ys), ring_position_m=(xr, yr), residual=r, formulation=case.describe())

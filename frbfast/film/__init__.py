@@ -1,0 +1,157 @@
+"""One short-bearing oil film, knowing nothing of rotors.
+
+``evaluate`` is the public entry point; ``exact`` (closed forms and adaptive quadrature in the
+Sommerfeld angle), ``quadrature`` (scipy truth from p(theta, z)), ``rectangle`` (the thesis's
+n-point rule) and ``tables`` (the shipped look-up tables) are the methods behind it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import params as _params
+
+ATM = 101325.0   # Pa, default edge pressure and cavitation margin
+from . import kernel as _k
+
+__all__ = ["FilmResult", "evaluate", "pressure_field"]
+
+
+@dataclass(frozen=True)
+class FilmResult:
+    """Outputs of one film (scalars, or arrays shaped like the broadcast state).
+
+    fx, fy : N, pressure force on the inner body (the outer body gets the opposite)
+    drag_x, drag_y : N, viscous traction force on the inner body
+    torque_inner, torque_outer : N m, shear torque (+z) on the inner and on the outer body
+    peak_pressure, min_pressure : Pa absolute
+    eps : eccentricity ratio e / C;  V : squeeze-wedge speed (1/s);  lam : dp_c / P0;
+    alpha : rad, angle of the squeeze-wedge velocity relative to the displacement
+    formulation : the options used (wedge, shear, cavitation rule, method)
+    """
+
+    fx: np.ndarray
+    fy: np.ndarray
+    drag_x: np.ndarray
+    drag_y: np.ndarray
+    torque_inner: np.ndarray
+    torque_outer: np.ndarray
+    peak_pressure: np.ndarray
+    min_pressure: np.ndarray
+    eps: np.ndarray
+    V: np.ndarray
+    lam: np.ndarray
+    alpha: np.ndarray
+    formulation: dict
+
+    @property
+    def force(self):
+        """Pressure-force magnitude (N)."""
+        return np.hypot(self.fx, self.fy)
+
+
+def _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge, shear,
+                 method, n_points):
+    pa = _params.check_real("edge_pressure", edge_pressure, unit="Pa", lo=0.0, lo_open=False)
+    dpc = _params.check_real("cavitation_margin", cavitation_margin, unit="Pa", lo=0.0, hi=pa,
+                             lo_open=False)
+    opts = _params.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_pressure=pa - dpc)
+    fp = _params.pack_film(clearance, length, radius, viscosity, opts, method, n_points)
+    return fp, opts
+
+
+def _state(clearance, dx, dy, vx, vy, w_inner, w_outer):
+    arrs = []
+    for name, v in (("dx", dx), ("dy", dy), ("vx", vx), ("vy", vy), ("w_inner", w_inner),
+                    ("w_outer", w_outer)):
+        a = np.asarray(v, dtype=float)
+        if not np.all(np.isfinite(a)):
+            raise _params.ParameterError(f"{name} = {v!r}: must be finite numbers")
+        arrs.append(a)
+    arrs = np.broadcast_arrays(*arrs)
+    eps = np.hypot(arrs[0], arrs[1]) / clearance
+    if np.any(eps >= 1.0):
+        raise _params.ParameterError(
+            f"eccentricity ratio eps = hypot(dx, dy) / clearance = {eps.max():.6g}: allowed < 1 "
+            "(the bodies would touch)")
+    return arrs
+
+
+def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0, w_outer=0.0,
+             cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", shear="cavitated",
+             method="exact", n_points=100, table=None):
+    """Evaluate one short-bearing film (spec sections 2-4).
+
+    Parameters
+    ----------
+    clearance, length, radius : float
+        Radial clearance C, axial length L and mean radius R of the film (m).
+    viscosity : float
+        Dynamic viscosity mu (Pa s).
+    dx, dy : float or array
+        Inner body's centre relative to the outer body's (m); h = C + dx cos(theta) + dy sin(theta).
+    vx, vy : float or array
+        Its velocity relative to the outer body (m/s).
+    w_inner, w_outer : float or array
+        Surface speeds of the inner and outer body (rad/s).
+    cavitation_margin : float
+        dp_c = edge pressure - cavitation pressure (Pa); 0 is the thesis's literal rule.
+    edge_pressure : float
+        Absolute pressure at the film edges (Pa).
+    wedge : {"mean", "thesis"}
+        Wedge speed (w_inner + w_outer)/2 (physical) or (w_inner - w_outer)/2 (thesis eq. 2.3).
+    shear : {"cavitated", "full_film"}
+        No shear in the cavitated zone, or Petroff shear over the whole film.
+    method : {"exact", "quadrature", "rectangle", "table"}
+        Closed form / Sommerfeld-angle quadrature, scipy truth from p(theta, z), the thesis's
+        n-point rule, or the shipped look-up tables.
+    n_points : int
+        Samples of the rectangle rule.
+    table : frbfast.film.tables.FilmTable, optional
+        Table to use with method="table" (default: the shipped table for the cavitation model).
+
+    Returns
+    -------
+    FilmResult
+    """
+    _params.check_choice("method", method, ("exact", "quadrature", "rectangle", "table"))
+    kmethod = "exact" if method == "quadrature" else method
+    fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,
+                            wedge, shear, kmethod, n_points)
+    state = _state(fp[_k.P_C], dx, dy, vx, vy, w_inner, w_outer)
+    shape = state[0].shape
+    flat = [np.ascontiguousarray(a.ravel()) for a in state]
+    if method == "quadrature":
+        from . import quadrature
+        res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
+        res = res.reshape(-1, _k.N_OUT)
+        res[:, _k.O_V:] = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)[:, _k.O_V:]
+    elif method == "table":
+        from . import tables
+        tab = table if table is not None else tables.load(opts)
+        res = _k.film_outputs_batch(fp, tab.meta, tab.data, *flat)
+    else:
+        res = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)
+    cols = [res[:, k].reshape(shape) for k in range(_k.N_OUT)]
+    if shape == ():
+        cols = [float(c) for c in cols]
+    form = opts.describe()
+    form["method"] = method
+    return FilmResult(fx=cols[_k.O_FX], fy=cols[_k.O_FY], drag_x=cols[_k.O_DX], drag_y=cols[_k.O_DY],
+                      torque_inner=cols[_k.O_TIN], torque_outer=cols[_k.O_TOUT],
+                      peak_pressure=cols[_k.O_PMAX], min_pressure=cols[_k.O_PMIN], eps=cols[_k.O_EPS],
+                      V=cols[_k.O_V], lam=cols[_k.O_LAM], alpha=cols[_k.O_ALPHA], formulation=form)
+
+
+def pressure_field(theta, z, *, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0,
+                   w_outer=0.0, cavitation_margin=ATM, edge_pressure=ATM, wedge="mean"):
+    """Absolute film pressure p(theta, z) (Pa) for plots; theta (rad) and z (m, |z| <= L/2) broadcast."""
+    fp, _ = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge,
+                         "cavitated", "exact", 100)
+    state = _state(fp[_k.P_C], dx, dy, vx, vy, w_inner, w_outer)
+    if any(np.ndim(a) for a in state):
+        raise _params.ParameterError("pressure_field takes one state (scalars dx, dy, vx, vy, w_inner, w_outer)")
+    from . import quadrature
+    return quadrature.pressure_field(fp, *[float(a) for a in state], theta, z)

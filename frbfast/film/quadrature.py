@@ -1,0 +1,128 @@
+"""Independent truth: adaptive quadrature straight from the pressure field p(theta, z) (scipy).
+
+Nothing here uses the Sommerfeld substitution or the closed forms of :mod:`.exact`: the
+pressure is the short-bearing solution [B.8] clipped at the cavitation pressure, integrated
+in the housing angle theta and the axial coordinate z with scipy's adaptive rules. It is slow
+(about a second per state) and exists for the tests and the benchmarks.
+"""
+
+import math
+
+import numpy as np
+from scipy import integrate, optimize
+
+from . import kernel as fk
+
+
+def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
+    C, L, R, mu = fp[fk.P_C], fp[fk.P_L], fp[fk.P_R], fp[fk.P_MU]
+    pa, pcav = fp[fk.P_PA], fp[fk.P_PCAV]
+    wbar = 0.5 * (w_inner - w_outer) if int(fp[fk.P_WEDGE]) == fk.WEDGE_THESIS else 0.5 * (w_inner + w_outer)
+
+    def h(th):
+        return C + dx * math.cos(th) + dy * math.sin(th)
+
+    def numer(th):
+        return (vx + dy * wbar) * math.cos(th) + (vy - dx * wbar) * math.sin(th)
+
+    def p(th, z):
+        """Absolute pressure [B.8] clipped at the cavitation pressure."""
+        q = 6.0 * mu * numer(th) / h(th) ** 3 * (z * z - 0.25 * L * L)
+        return max(pa + q, pcav)
+
+    return C, L, R, mu, pa, pcav, h, numer, p
+
+
+def pressure_field(fp, dx, dy, vx, vy, w_inner, w_outer, theta, z):
+    """Absolute pressure p(theta, z) (Pa) on a grid: theta (rad) and z (m) broadcast together."""
+    *_, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
+    th, zz = np.broadcast_arrays(np.asarray(theta, float), np.asarray(z, float))
+    return np.vectorize(p)(th, zz)
+
+
+def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
+    """Same outputs as :func:`frbfast.film.kernel.film_outputs`, by nested adaptive quadrature."""
+    C, L, R, mu, pa, pcav, h, numer, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
+    dpc = pa - pcav
+
+    def z_cav(th, side=0.0):
+        """Half-width of the cavitated band at theta (0 if none): where p(theta, z) = p_cav.
+
+        With dp_c = 0 the band is the whole width wherever the film sucks (numer > 0) and jumps
+        there; ``side`` (the sign of numer inside the current panel) keeps the panel's own branch
+        at its ends so that the adaptive rule never meets the jump inside a panel.
+        """
+        nu = numer(th)
+        if dpc <= 0.0:
+            sucks = side > 0.0 if side != 0.0 else nu > 0.0
+            return 0.5 * L if sucks else 0.0
+        if nu <= 0.0:
+            return 0.0
+        zz = 0.25 * L * L - dpc * h(th) ** 3 / (6.0 * mu * nu)
+        return math.sqrt(zz) if zz > 0.0 else 0.0
+
+    def width_pressure(th, side):
+        zc = z_cav(th, side)
+        f = lambda z: p(th, z) - pa
+        if zc <= 0.0:
+            if dpc <= 0.0:   # the uncavitated branch of the panel: the parabola in z, unclipped
+                return -6.0 * mu * numer(th) / h(th) ** 3 * L ** 3 / 6.0
+            return integrate.quad(f, -0.5 * L, 0.5 * L, epsabs=0.0, epsrel=1e-13)[0]
+        if zc >= 0.5 * L:
+            return (pcav - pa) * L
+        inner = integrate.quad(f, zc, 0.5 * L, epsabs=0.0, epsrel=1e-13)[0]
+        return 2.0 * inner + 2.0 * zc * (pcav - pa)
+
+    r_in = R - 0.5 * C
+    r_out = R + 0.5 * C
+    du = w_inner * r_in - w_outer * r_out
+    full_shear = int(fp[fk.P_SHEAR]) == fk.SHEAR_FULL
+
+    def integrand(th, side):
+        wp = width_pressure(th, side)
+        film_width = L if full_shear else L - 2.0 * z_cav(th, side)
+        tau = mu * du / h(th)          # shear stress on the outer surface, along +theta
+        return np.array([wp * R * math.cos(th), wp * R * math.sin(th),
+                         tau * film_width,
+                         -tau * film_width * R * math.sin(th), tau * film_width * R * math.cos(th)])
+
+    # break points: the cavitation boundary at z = 0 and the smallest gap
+    grid = np.linspace(0.0, 2.0 * math.pi, 2049)
+    pts = [math.atan2(-dy, -dx) % (2.0 * math.pi)]
+    zc = np.array([z_cav(t) for t in grid])
+    if dpc <= 0.0:
+        zc = np.array([numer(t) for t in grid])
+    cav = zc > 0.0
+    for i in np.nonzero(cav[1:] != cav[:-1])[0]:
+        a, b = grid[i], grid[i + 1]
+        g = lambda t: (numer(t) * 6.0 * mu * 0.25 * L * L / h(t) ** 3) - dpc
+        if dpc <= 0.0:
+            g = numer
+        try:
+            pts.append(optimize.brentq(g, a, b, xtol=1e-15))
+        except ValueError:
+            pts.append(0.5 * (a + b))
+    pts = sorted(set(pts))
+    edges = [0.0] + [t for t in pts if 0.0 < t < 2.0 * math.pi] + [2.0 * math.pi]
+    total = np.zeros(5)
+    for a, b in zip(edges[:-1], edges[1:]):
+        side = math.copysign(1.0, numer(0.5 * (a + b)))
+        total += integrate.quad_vec(lambda t: integrand(t, side), a, b, epsabs=0.0, epsrel=epsrel,
+                                    limit=2000)[0]
+    fx, fy, shear, dgx, dgy = total
+    out = np.full(fk.N_OUT, np.nan)
+    out[fk.O_FX], out[fk.O_FY] = fx, fy
+    out[fk.O_TOUT] = shear * r_out * r_out
+    out[fk.O_TIN] = -shear * r_in * r_in
+    out[fk.O_DX], out[fk.O_DY] = dgx, dgy
+    # peak and lowest pressure on the mid-plane z = 0
+    pmid = np.array([p(t, 0.0) for t in grid])
+    k_hi, k_lo = int(np.argmax(pmid)), int(np.argmin(pmid))
+    out[fk.O_PMAX] = -optimize.minimize_scalar(lambda t: -p(t, 0.0), bounds=(grid[max(k_hi - 1, 0)], grid[min(k_hi + 1, 2048)]),
+                                               method="bounded", options={"xatol": 1e-13}).fun
+    out[fk.O_PMIN] = optimize.minimize_scalar(lambda t: p(t, 0.0), bounds=(grid[max(k_lo - 1, 0)], grid[min(k_lo + 1, 2048)]),
+                                              method="bounded", options={"xatol": 1e-13}).fun
+    out[fk.O_PMAX] = max(out[fk.O_PMAX], pmid.max())
+    out[fk.O_PMIN] = min(out[fk.O_PMIN], pmid.min())
+    out[fk.O_EPS] = math.hypot(dx, dy) / C
+    return out

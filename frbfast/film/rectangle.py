@@ -1,0 +1,56 @@
+"""The thesis's n-point rectangle rule around the circumference [B.11].
+
+The circumference is sampled at the housing-fixed angles ``theta_k = 2 pi k / n``; the width
+integral at each sample is the closed form of :mod:`frbfast.film.exact` (so the only
+approximation is the rule in theta, as in the thesis). This is kept to reproduce and
+benchmark the thesis method: its kinks (the cavitation boundary falls between samples) make
+the right-hand side of the equations of motion rough, so never feed it to a high-order
+integrator for production runs.
+"""
+
+import math
+
+from numba import njit
+
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+
+
+@njit(cache=True)
+def integrals(eps, alpha, lam, phi, n, out):
+    """Rectangle-rule film integrals with n samples at theta_k = 2 pi k / n.
+
+    Parameters
+    ----------
+    eps, alpha, lam : float   eccentricity ratio, squeeze-wedge angle (rad), lambda = dp_c / P0
+    phi : float               attitude of the displacement (rad); psi_k = theta_k - phi
+    n : int                   number of samples
+    out : ndarray (5,)        G_n, G_t, J, K_n, K_t
+
+    Returns (max g, min g) over the samples.
+    """
+    for k in range(N_INTEGRALS):
+        out[k] = 0.0
+    dth = TWO_PI / n
+    gmax = -1e300
+    gmin = 1e300
+    for k in range(n):
+        psi = k * dth - phi
+        cp = math.cos(psi)
+        sp = math.sin(psi)
+        one = 1.0 + eps * cp
+        g = math.cos(psi - alpha) / one ** 3
+        gmax = max(gmax, g)
+        gmin = min(gmin, g)
+        if g > lam:
+            zc = math.sqrt(1.0 - lam / g) if lam > 0.0 else 1.0
+            w = -g * (1.0 - zc * zc * zc)      # (3/4) of the width integral
+            f = 1.0 - zc
+        else:
+            w = -g
+            f = 1.0
+        out[IDX_GN] += cp * w * dth
+        out[IDX_GT] += sp * w * dth
+        out[IDX_J] += f / one * dth
+        out[IDX_KN] += f * sp / one * dth
+        out[IDX_KT] -= f * cp / one * dth
+    return gmax, gmin

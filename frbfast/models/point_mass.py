@@ -1,0 +1,102 @@
+"""Point-mass shaft on one floating ring bearing (spec section 5, thesis [2.7]-[2.9], [2.20]).
+
+State (9): y = (x_s, y_s, x_r, y_r, vx_s, vy_s, vx_r, vy_r, w_r): shaft and ring centres (m,
+housing frame, x down), their velocities (m/s) and the ring speed (rad/s). The shaft speed
+w_s(t) is prescribed by the speed profile.
+
+    m_s a_s = F_s + m_s g e_x + U(t)
+    m_r a_r = F_r + m_r g e_x
+    I_r w_r' = T_r
+
+with the FRB loads of :mod:`frbfast.models.frb` and the unbalance force [2.4], [B.25]-[B.27]
+
+    U = (m r) w_s^2 (cos beta, sin beta) - k (m r) w_s' (-sin beta, cos beta),   beta = int w_s dt,
+
+k = 1 with the run-up (tangential) term, 0 without. (The sign follows from the shaft having
+to accelerate the unbalance mass along its circle: the tangential reaction opposes w_s'.)
+"""
+
+import math
+
+import numpy as np
+from numba import njit
+
+from ..film import kernel as fk
+from . import frb
+
+N_STATE = 9
+# packed model parameters
+M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
+N_MODEL_PARAMS = 7
+
+
+@njit(cache=True)
+def shaft_speed(prof, t):
+    """(w_s, w_s', beta) at time t from the packed piecewise-linear profile (3, n)."""
+    tk = prof[0]
+    n = tk.size
+    if t >= tk[n - 1]:
+        w = prof[1, n - 1]
+        return w, 0.0, prof[2, n - 1] + w * (t - tk[n - 1])
+    if t <= 0.0:
+        return prof[1, 0], 0.0, prof[1, 0] * t
+    i = np.searchsorted(tk, t, side="right") - 1
+    dt = t - tk[i]
+    a = (prof[1, i + 1] - prof[1, i]) / (tk[i + 1] - tk[i])
+    return prof[1, i] + a * dt, a, prof[2, i] + prof[1, i] * dt + 0.5 * a * dt * dt
+
+
+@njit(cache=True)
+def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
+    """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS."""
+    ws, dws, beta = shaft_speed(prof, t)
+    oi = work[0:fk.N_OUT]
+    oo = work[fk.N_OUT:2 * fk.N_OUT]
+    ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
+    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
+                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo)
+    ms = mp[M_MS]
+    mr = mp[M_MR]
+    g = mp[M_G]
+    mu = mp[M_UNB]
+    cb = math.cos(beta)
+    sb = math.sin(beta)
+    ux = mu * ws * ws * cb + mp[M_UNBT] * mu * dws * sb
+    uy = mu * ws * ws * sb - mp[M_UNBT] * mu * dws * cb
+    dydt[0] = y[4]
+    dydt[1] = y[5]
+    dydt[2] = y[6]
+    dydt[3] = y[7]
+    dydt[4] = (ld[frb.L_FXS] + ux) / ms + g
+    dydt[5] = (ld[frb.L_FYS] + uy) / ms
+    dydt[6] = ld[frb.L_FXR] / mr + g
+    dydt[7] = ld[frb.L_FYR] / mr
+    dydt[8] = ld[frb.L_TR] / mp[M_IR]
+
+
+N_WORK = 2 * fk.N_OUT + frb.N_LOADS
+
+
+def pack(case):
+    """Packed arrays (mp, fi, fo, prof) of a :class:`frbfast.params.PointMassCase`."""
+    mp = np.zeros(N_MODEL_PARAMS)
+    mp[M_MS] = case.shaft.m_shaft
+    mp[M_MR] = case.ring.m_ring
+    mp[M_IR] = case.ring.I_ring
+    mp[M_G] = case.gravity
+    mp[M_UNB] = case.shaft.unbalance_kgm
+    mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
+    mp[M_DRAG] = 1.0 if case.drag else 0.0
+    fi, fo = case.geometry.films(case.options, method=case.film_method if case.film_method != "table"
+                                 else "table")
+    return mp, fi, fo, case.speed.packed()
+
+
+@njit(cache=True)
+def outputs(t, y, mp, fi, fo, prof, tmeta, tdata, out_i, out_o):
+    """Film outputs of both films at (t, y) (for derived quantities and checks)."""
+    ws, dws, beta = shaft_speed(prof, t)
+    ld = np.empty(frb.N_LOADS)
+    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
+                  y[2], y[3], y[6], y[7], y[8], ld, out_i, out_o)
+    return ld

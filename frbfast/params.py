@@ -1,0 +1,314 @@
+"""Validated parameters (SI units) and their packing for the compiled kernels.
+
+This is the one place where bad input is refused: every check raises :class:`ParameterError`
+naming the parameter, the value and the allowed range, before any compiled code runs.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+
+import numpy as np
+
+from .film import kernel as fk
+
+RPM = 2.0 * math.pi / 60.0          # rad/s per RPM
+ATM = 101325.0                      # Pa
+G_THESIS = 9.81                     # m/s^2, the thesis's gravity (its check uses 0.2 * 9.81 N)
+
+WEDGES = {"mean": fk.WEDGE_MEAN, "thesis": fk.WEDGE_THESIS}
+SHEARS = {"cavitated": fk.SHEAR_CAVITATED, "full_film": fk.SHEAR_FULL}
+METHODS = {"exact": fk.METHOD_EXACT, "table": fk.METHOD_TABLE, "rectangle": fk.METHOD_RECTANGLE}
+
+
+class ParameterError(ValueError):
+    """A parameter outside its allowed range (the message names it, its value and the range)."""
+
+
+def check_real(name, value, *, unit="", lo=None, hi=None, lo_open=True, hi_open=False):
+    """Return float(value) or raise ParameterError if it is not a finite number in range."""
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise ParameterError(f"{name} = {value!r}: must be a number{_unit(unit)}") from None
+    rng = _range_text(lo, hi, lo_open, hi_open, unit)
+    if not math.isfinite(v):
+        raise ParameterError(f"{name} = {v!r}: must be a finite number{rng}")
+    if lo is not None and (v < lo or (lo_open and v == lo)):
+        raise ParameterError(f"{name} = {v!r}{_unit(unit)}: allowed{rng}")
+    if hi is not None and (v > hi or (hi_open and v == hi)):
+        raise ParameterError(f"{name} = {v!r}{_unit(unit)}: allowed{rng}")
+    return v
+
+
+def check_choice(name, value, choices):
+    if value not in choices:
+        raise ParameterError(f"{name} = {value!r}: allowed values are {', '.join(map(repr, choices))}")
+    return value
+
+
+def _unit(unit):
+    return f" {unit}" if unit else ""
+
+
+def _range_text(lo, hi, lo_open, hi_open, unit):
+    parts = []
+    if lo is not None:
+        parts.append(f"{'>' if lo_open else '>='} {lo:g}")
+    if hi is not None:
+        parts.append(f"{'<' if hi_open else '<='} {hi:g}")
+    return (" " + " and ".join(parts) + _unit(unit)) if parts else ""
+
+
+def positive(name, value, unit):
+    return check_real(name, value, unit=unit, lo=0.0)
+
+
+# ------------------------------------------------------------------------------------ films
+
+@dataclass(frozen=True)
+class FilmOptions:
+    """Formulation of both films.
+
+    wedge : "mean" (physical: wbar = (w_inner + w_outer)/2) or "thesis" ((w_inner - w_outer)/2, eq. 2.3)
+    shear : "cavitated" (no shear where cavitated) or "full_film" (Petroff over the whole film)
+    edge_pressure : Pa absolute, at the film edges z = +-L/2 (ambient or supply)
+    cavitation_pressure : Pa absolute; the margin dp_c = edge - cavitation (0 = the thesis's
+        literal "negative gauge pressure -> 0" rule, see :meth:`literal_thesis`)
+    """
+
+    wedge: str = "mean"
+    shear: str = "cavitated"
+    edge_pressure: float = ATM
+    cavitation_pressure: float = 0.0
+
+    def __post_init__(self):
+        check_choice("wedge", self.wedge, tuple(WEDGES))
+        check_choice("shear", self.shear, tuple(SHEARS))
+        pa = check_real("edge_pressure", self.edge_pressure, unit="Pa", lo=0.0, lo_open=False)
+        check_real("cavitation_pressure", self.cavitation_pressure, unit="Pa", lo=0.0, hi=pa,
+                   lo_open=False)
+
+    @classmethod
+    def literal_thesis(cls, wedge="thesis", shear="cavitated"):
+        """The thesis's text read literally: cavitation at the edge (gauge 0) pressure, dp_c = 0."""
+        return cls(wedge=wedge, shear=shear, edge_pressure=ATM, cavitation_pressure=ATM)
+
+    @property
+    def cavitation_margin(self):
+        """dp_c = edge_pressure - cavitation_pressure (Pa)."""
+        return self.edge_pressure - self.cavitation_pressure
+
+    def describe(self):
+        """The formulation as a plain dict (recorded with every output)."""
+        return {"wedge": self.wedge, "shear": self.shear, "edge_pressure_pa": self.edge_pressure,
+                "cavitation_pressure_pa": self.cavitation_pressure,
+                "cavitation_margin_pa": self.cavitation_margin,
+                "cavitation_rule": "literal_thesis" if self.cavitation_margin == 0 else "margin"}
+
+
+def pack_film(clearance, length, radius, viscosity, options: FilmOptions, method="exact",
+              n_points=100, name="film"):
+    """Validated packed parameter vector of one film (layout of :mod:`frbfast.film.kernel`).
+
+    radius is the mean radius of the film (m); the surfaces are at radius -+ clearance/2.
+    """
+    C = positive(f"{name}.clearance", clearance, "m")
+    L = positive(f"{name}.length", length, "m")
+    R = positive(f"{name}.radius", radius, "m")
+    mu = positive(f"{name}.viscosity", viscosity, "Pa s")
+    if C > 0.05 * R:
+        raise ParameterError(f"{name}.clearance = {C!r} m: the thin-film model needs a clearance much "
+                             f"smaller than the radius; allowed <= 0.05 * radius = {0.05 * R:g} m")
+    check_choice("method", method, tuple(METHODS))
+    n = int(check_real("n_points", n_points, lo=3, lo_open=False))
+    fp = np.zeros(fk.N_FILM_PARAMS)
+    fp[fk.P_C], fp[fk.P_L], fp[fk.P_R], fp[fk.P_MU] = C, L, R, mu
+    fp[fk.P_PA] = options.edge_pressure
+    fp[fk.P_PCAV] = options.cavitation_pressure
+    fp[fk.P_WEDGE] = WEDGES[options.wedge]
+    fp[fk.P_SHEAR] = SHEARS[options.shear]
+    fp[fk.P_METHOD] = METHODS[method]
+    fp[fk.P_NRECT] = n
+    return fp
+
+
+# ---------------------------------------------------------------------------- the bearing
+
+@dataclass(frozen=True)
+class FRBGeometry:
+    """A floating ring bearing: shaft journal, ring and housing (m) and the two oils (Pa s).
+
+    R_ring_inner = R_shaft + C_inner and R_bore = R_ring_outer + C_outer.
+    """
+
+    R_shaft: float
+    R_ring_outer: float
+    C_inner: float
+    C_outer: float
+    L_inner: float
+    L_outer: float
+    mu_inner: float
+    mu_outer: float
+
+    def __post_init__(self):
+        for f in fields(self):
+            unit = "Pa s" if f.name.startswith("mu") else "m"
+            positive(f.name, getattr(self, f.name), unit)
+        if self.R_ring_inner >= self.R_ring_outer:
+            raise ParameterError(
+                f"R_ring_outer = {self.R_ring_outer!r} m: the ring must be thicker than nothing; "
+                f"allowed > R_ring_inner = R_shaft + C_inner = {self.R_ring_inner:g} m")
+        for c, r in (("C_inner", self.R_shaft), ("C_outer", self.R_ring_outer)):
+            if getattr(self, c) > 0.05 * r:
+                raise ParameterError(f"{c} = {getattr(self, c)!r} m: must be much smaller than the radius "
+                                     f"it sits on; allowed <= {0.05 * r:g} m (5 %)")
+
+    @property
+    def R_ring_inner(self):
+        return self.R_shaft + self.C_inner
+
+    @property
+    def R_bore(self):
+        return self.R_ring_outer + self.C_outer
+
+    def films(self, options: FilmOptions, method="exact", n_points=100):
+        """Packed parameters of the inner film (shaft in ring) and outer film (ring in housing)."""
+        inner = pack_film(self.C_inner, self.L_inner, self.R_shaft + 0.5 * self.C_inner, self.mu_inner,
+                          options, method, n_points, name="inner")
+        outer = pack_film(self.C_outer, self.L_outer, self.R_ring_outer + 0.5 * self.C_outer,
+                          self.mu_outer, options, method, n_points, name="outer")
+        return inner, outer
+
+
+@dataclass(frozen=True)
+class Ring:
+    """The floating ring: mass (kg) and polar moment of inertia (kg m^2)."""
+
+    m_ring: float
+    I_ring: float
+
+    def __post_init__(self):
+        positive("m_ring", self.m_ring, "kg")
+        positive("I_ring", self.I_ring, "kg m^2")
+
+
+@dataclass(frozen=True)
+class PointMassShaft:
+    """The shaft as a point mass at the bearing (kg) with its unbalance m r (kg m).
+
+    unbalance_tangential adds the run-up term -(m r) w_s' (-sin beta, cos beta).
+    """
+
+    m_shaft: float
+    unbalance_kgm: float = 0.0
+    unbalance_tangential: bool = True
+
+    def __post_init__(self):
+        positive("m_shaft", self.m_shaft, "kg")
+        check_real("unbalance_kgm", self.unbalance_kgm, unit="kg m", lo=0.0, lo_open=False)
+
+
+# --------------------------------------------------------------------------- speed profile
+
+@dataclass(frozen=True)
+class SpeedProfile:
+    """Prescribed shaft speed: piecewise linear in time through (t_s, w_rad_s) knots.
+
+    Held constant after the last knot. ``angle(t)`` is beta = integral of w dt, beta(0) = 0.
+    Build with :meth:`constant`, :meth:`linear` or :meth:`table`.
+    """
+
+    t_s: tuple
+    w_rad_s: tuple
+
+    def __post_init__(self):
+        t = np.asarray(self.t_s, float)
+        w = np.asarray(self.w_rad_s, float)
+        if t.ndim != 1 or t.size < 1 or t.size != w.size:
+            raise ParameterError(f"speed profile: need equal-length time and speed lists, got {t.size} "
+                                 f"and {w.size}")
+        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(w))):
+            raise ParameterError("speed profile: times and speeds must be finite numbers")
+        if t[0] != 0.0:
+            raise ParameterError(f"speed profile: first time = {t[0]!r} s: must be 0")
+        if np.any(np.diff(t) <= 0):
+            raise ParameterError("speed profile: times must increase strictly")
+        if np.any(w < 0):
+            raise ParameterError(f"speed profile: speed = {w.min()!r} rad/s: allowed >= 0")
+
+    @classmethod
+    def constant(cls, w_rad_s):
+        return cls((0.0,), (check_real("shaft speed", w_rad_s, unit="rad/s", lo=0.0, lo_open=False),))
+
+    @classmethod
+    def linear(cls, w_start_rad_s, w_end_rad_s, accel_rad_s2):
+        """Run-up w = w_start + w' t until w_end [2.15]."""
+        w0 = check_real("start speed", w_start_rad_s, unit="rad/s", lo=0.0, lo_open=False)
+        w1 = check_real("end speed", w_end_rad_s, unit="rad/s", lo=w0)
+        a = check_real("run_up_rpm_per_s", accel_rad_s2, unit="rad/s^2", lo=0.0)
+        return cls((0.0, (w1 - w0) / a), (w0, w1))
+
+    @classmethod
+    def table(cls, t_s, rpm):
+        """User table of (t in s, shaft speed in RPM)."""
+        return cls(tuple(float(x) for x in t_s), tuple(float(x) * RPM for x in rpm))
+
+    @property
+    def t_end(self):
+        """Time of the last knot (s)."""
+        return float(self.t_s[-1])
+
+    def packed(self):
+        """(3, n) array: knot times, speeds, and the angle beta at each knot."""
+        t = np.asarray(self.t_s, float)
+        w = np.asarray(self.w_rad_s, float)
+        beta = np.zeros_like(t)
+        beta[1:] = np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))
+        return np.vstack([t, w, beta])
+
+
+# -------------------------------------------------------------------------------- the case
+
+@dataclass(frozen=True)
+class PointMassCase:
+    """A point-mass FRB simulation case (spec section 5)."""
+
+    name: str
+    geometry: FRBGeometry
+    ring: Ring
+    shaft: PointMassShaft
+    speed: SpeedProfile
+    options: FilmOptions = field(default_factory=FilmOptions)
+    drag: bool = True
+    gravity: float = G_THESIS
+    t_end: float | None = None
+    rtol: float = 1e-3
+    atol: float = 1e-10
+    output_dt: float = 1e-5
+    film_method: str = "table"
+
+    def __post_init__(self):
+        check_real("gravity", self.gravity, unit="m/s^2", lo=0.0, lo_open=False)
+        if self.t_end is not None:
+            positive("t_end", self.t_end, "s")
+        check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
+        positive("atol", self.atol, "m")
+        positive("output_dt", self.output_dt, "s")
+        check_choice("film", self.film_method, tuple(METHODS))
+
+    @property
+    def duration(self):
+        """Simulated time (s): t_end if given, else the end of the speed profile."""
+        return self.t_end if self.t_end is not None else self.speed.t_end
+
+    def with_options(self, **changes):
+        return replace(self, **changes)
+
+    def describe(self):
+        """The formulation recorded with every output."""
+        d = self.options.describe()
+        d.update(case=self.name, drag=self.drag, gravity_m_s2=self.gravity,
+                 unbalance_tangential=self.shaft.unbalance_tangential, film=self.film_method)
+        return d

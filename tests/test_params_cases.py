@@ -1,0 +1,94 @@
+"""Cases load by name, overrides apply, bad input names the parameter and the allowed range."""
+
+import math
+
+import pytest
+
+from frbfast import film
+from frbfast.cases import BeamCaseSpec, SensitivityStudy, load_case, parse_override
+from frbfast.params import FRBGeometry, ParameterError, PointMassCase, SpeedProfile
+
+GEO = dict(R_shaft=3e-3, R_ring_outer=5.5e-3, C_inner=15e-6, C_outer=36e-6, L_inner=4e-3, L_outer=7e-3,
+           mu_inner=12e-3, mu_outer=12e-3)
+FILM = dict(clearance=15e-6, length=4e-3, radius=3e-3, viscosity=12e-3, dx=1e-6, dy=0.0)
+
+
+def test_bundled_cases_load():
+    pm = load_case("point_mass")
+    assert isinstance(pm, PointMassCase)
+    assert pm.options.wedge == "thesis" and pm.options.cavitation_margin == 101325.0
+    assert math.isclose(pm.speed.t_end, 9.0)                       # 0..225,000 RPM at 25,000 RPM/s
+    assert math.isclose(pm.speed.w_rad_s[-1], 3750 * 2 * math.pi)
+    v = load_case("verification")
+    assert v.speed.w_rad_s == (4 * math.pi,) and v.duration == 4.0
+    assert isinstance(load_case("demonstrator"), BeamCaseSpec)
+    s = load_case("sensitivity")
+    assert isinstance(s, SensitivityStudy) and len(s.variants) == 8
+    names = dict(s.variants)
+    assert names["larger L_inner"].geometry.L_inner == 7e-3
+    assert names["lower mu"].geometry.mu_outer == 3.8e-3
+
+
+def test_overrides_and_literal_mode():
+    c = load_case("point_mass", ["C_inner=20e-6", "cavitation=\"literal_thesis\"", "drag=false"])
+    assert c.geometry.C_inner == 20e-6 and c.options.cavitation_margin == 0.0 and c.drag is False
+    assert parse_override("wedge=mean") == ("wedge", "mean")
+
+
+def test_user_file_with_base(tmp_path):
+    p = tmp_path / "mine.toml"
+    p.write_text('base = "point_mass"\nC_outer = 40e-6\nwedge = "mean"\n')
+    c = load_case(str(p))
+    assert c.geometry.C_outer == 40e-6 and c.options.wedge == "mean" and c.shaft.m_shaft == 35e-3
+
+
+@pytest.mark.parametrize("key,value,words", [
+    ("C_iner", 1e-5, ["unknown key 'C_iner'", "did you mean 'C_inner'"]),
+    ("C_inner", -1e-5, ["C_inner = -1e-05", "> 0"]),
+    ("C_inner", 0.0, ["C_inner = 0.0", "> 0"]),
+    ("L_outer", float("nan"), ["L_outer = nan", "finite"]),
+    ("C_inner", 1e-3, ["C_inner = 0.001", "much smaller than the radius"]),
+    ("R_ring_outer", 3.01e-3, ["R_ring_outer", "R_ring_inner"]),
+    ("wedge", "average", ["wedge = 'average'", "'mean'", "'thesis'"]),
+    ("m_ring", "heavy", ["m_ring = 'heavy'", "number"]),
+])
+def test_bad_case_values_name_the_parameter(key, value, words):
+    with pytest.raises(ParameterError) as exc:
+        load_case("point_mass", {key: value})
+    for w in words:
+        assert w in str(exc.value)
+
+
+def test_bad_film_input():
+    with pytest.raises(ParameterError, match=r"eccentricity ratio .* allowed < 1"):
+        film.evaluate(**dict(FILM, dx=15e-6))
+    with pytest.raises(ParameterError, match="dy = nan"):
+        film.evaluate(**dict(FILM, dy=float("nan")))
+    with pytest.raises(ParameterError, match="clearance = -1e-05 m: allowed > 0"):
+        film.evaluate(**dict(FILM, clearance=-1e-5))
+    with pytest.raises(ParameterError, match="cavitation_margin = -1.0 Pa"):
+        film.evaluate(**FILM, cavitation_margin=-1.0)
+    with pytest.raises(ParameterError, match="method = 'fast'"):
+        film.evaluate(**FILM, method="fast")
+
+
+def test_geometry_and_profile_checks():
+    with pytest.raises(ParameterError, match="R_ring_outer"):
+        FRBGeometry(**dict(GEO, R_ring_outer=3.0e-3))        # ring inner radius 3.015 mm > outer
+    with pytest.raises(ParameterError, match="times must increase"):
+        SpeedProfile.table([0.0, 1.0, 1.0], [0, 100, 200])
+    with pytest.raises(ParameterError, match="first time"):
+        SpeedProfile.table([0.5, 1.0], [0, 100])
+
+
+def test_speed_profile_angle_is_the_integral_of_speed():
+    import numpy as np
+    from frbfast.models.point_mass import shaft_speed
+    prof = SpeedProfile.table([0.0, 1.0, 3.0], [0.0, 6000.0, 3000.0])
+    packed = prof.packed()
+    ts = np.linspace(0, 4.0, 4001)
+    w = np.array([shaft_speed(packed, t)[0] for t in ts])
+    beta = np.array([shaft_speed(packed, t)[2] for t in ts])
+    trap = np.concatenate([[0], np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(ts))])
+    assert np.allclose(beta, trap, rtol=1e-9, atol=1e-9)
+    assert shaft_speed(packed, 0.5)[1] == pytest.approx(6000 * 2 * math.pi / 60)
