@@ -35,6 +35,29 @@ def _cmd_equilibrium(args):
     return 0
 
 
+def _cmd_build_tables(args):
+    from .builders import film_tables as fb
+    from .film import tables
+    if args.check:
+        path = None if args.out is None else f"{args.out}/{fb.DEFAULT_NAME}"
+        t = tables.load(path)
+        print(f"checking {t.path} against the exact solver ({args.samples} random states per band)")
+        report = tables.check(t, n=args.samples, seed=args.seed)
+        print(tables.format_report(report))
+        if args.json:
+            with open(args.json, "w") as f:
+                json.dump(report, f, indent=2)
+        return 0
+    try:
+        grid = fb.Grid.parse(args.grid) if args.grid else fb.Grid()
+    except ValueError as exc:
+        raise P.ParameterError(str(exc)) from None
+    out = args.out or str(tables.default_path().parent)
+    path = fb.build(out, grid, workers=args.workers, progress=not args.quiet)
+    print(f"wrote {path}")
+    return 0
+
+
 def _cmd_cases(args):
     from .cases import bundled_names, load_case
     for name in bundled_names():
@@ -53,6 +76,18 @@ def build_parser():
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
     p.set_defaults(func=_cmd_equilibrium)
+
+    p = sub.add_parser("build-tables", help="build (or --check) the film look-up tables")
+    p.add_argument("--out", help="directory of the store (default: the package's shipped tables)")
+    p.add_argument("--grid", help="grid, e.g. n_theta=96,n_a=128,n_t=112,eps_top=0.998,u_min=1e-14,"
+                                  "kappa=5,theta0=0.2,flag_tol=8e-6 (any subset)")
+    p.add_argument("--check", action="store_true", help="verify the tables against the exact solver")
+    p.add_argument("--samples", type=int, default=100_000, help="random states for --check")
+    p.add_argument("--seed", type=int, default=0, help="random seed for --check")
+    p.add_argument("--json", help="with --check: also write the report to this JSON file")
+    p.add_argument("--workers", type=int, default=None, help="worker processes (default: 2)")
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+    p.set_defaults(func=_cmd_build_tables)
 
     p = sub.add_parser("cases", help="list the bundled cases")
     p.set_defaults(func=_cmd_cases)

@@ -171,7 +171,8 @@ def solve(case, rpm, x0=None, tables=None):
     case : PointMassCase
     rpm : float             shaft speed (RPM)
     x0 : array, optional    starting point (z_inner, attitude_inner, z_outer, attitude_outer, ratio)
-    tables : optional       packed (tmeta, tdata) when the case's film method is "table"
+    tables : optional       packed (tmeta, tdata); default: the shipped table when the case's film
+                            method is "table"
 
     Returns
     -------
@@ -182,9 +183,11 @@ def solve(case, rpm, x0=None, tables=None):
         raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case")
     w_s = rpm * P.RPM
     mp, fi, fo, _ = point_mass.pack(case)
+    if tables is None and case.film_method == "table":
+        from .film import tables as film_tables
+        t = film_tables.load()
+        tables = (t.meta, t.data)
     tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
-    if case.film_method == "table" and tables is None:
-        fi[fk.P_METHOD] = fo[fk.P_METHOD] = fk.METHOD_EXACT
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo) if x0 is None else np.asarray(x0, float)
     sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})

@@ -130,7 +130,7 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
         res[:, _k.O_V:] = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)[:, _k.O_V:]
     elif method == "table":
         from . import tables
-        tab = table if table is not None else tables.load(opts)
+        tab = table if table is not None else tables.load()
         res = _k.film_outputs_batch(fp, tab.meta, tab.data, *flat)
     else:
         res = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)

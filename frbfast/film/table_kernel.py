@@ -1,11 +1,388 @@
-"""Compiled interpolation of the packed film tables (filled in by the tables issue)."""
+"""Compiled interpolation of the film tables (uniform cubic B-splines, C2, with derivatives).
 
+Axes (see :mod:`frbfast.builders.film_tables`, which builds them):
+
+    theta = arccos(eps)    log(theta + theta0) uniform, theta in [arccos(eps_top), pi/2]: the gamma-form
+                           integrals are analytic in theta at eps -> 1, with features of width
+                           ~theta there, hence the denser nodes
+    a = |alpha|            uniform on [0, pi]; alpha < 0 by the symmetry g(-psi; alpha) = g(psi; -alpha)
+    w = log(u) + kappa u   uniform on [w(u_min), w(1)], u = lambda / lambda*, lambda* = max g the onset
+
+The lambda axis is logarithmic at small u (run-up states sit at u ~ 1e-6 .. 1e-2, and near
+eps -> 1 the integrals change by tens of percent between u = 1e-9 and 1e-6 because g spans many
+decades around the film) and nearly uniform near the onset u = 1. Below u_min the integrals
+follow their small-lambda asymptote Q0 + u (A log(1/u) + B) (boundary layers at the ends of
+the cavitated arc), with Q0 the closed form at lambda = 0 and A, B matched to the table's
+value and slope at u_min (C1).
+
+Tables hold the bounded gamma-form integrals T = (-s^5 G_n, -s^4 G_t, s J, K_n, -s K_t),
+s = sqrt(1 - eps^2), and (2-D) the angle gamma_max(theta, a) of max H. The onset is then exact
+to second order: lambda* = H(gamma_max) / s^6 (H is stationary there), and its derivatives
+follow from the envelope theorem, d lambda*/d eps = (dH/d eps)(gamma_max) / s^6 + 6 eps lambda* / s^2.
+The peak-pressure factor uses the same table: gamma_min(alpha) = gamma_max(alpha + pi), so
+min g at a is H(-gamma_max(pi - a)) / s^6.
+
+Outside the tabulated range (eps > eps_top) the exact solver is used (documented fallback);
+lambda = 0 (thesis rule) and lambda >= lambda* (no cavitation) use the closed forms. One more
+fallback: where a second local maximum of g makes a second cavitation bubble appear at
+u2 < 1 (squeeze-dominated states, |alpha| small, eps > 0.5), the shear integral has a kink at
+u = u2 that no smooth interpolant resolves. The builder measures the table against the exact
+solver cell by cell and stores, per (theta, a, w) cell, whether the table misses its tolerance
+there; in such cells the exact solver is used ("validity map").
+
+Packed layout: ``tmeta`` = [version, n_theta, n_a, n_w, theta_min, theta_max, u_min, kappa,
+eps_top, offset_aux, offset_main, theta0, offset_flag]; ``tdata`` = B-spline coefficients, aux
+(n_theta+2, n_a+2) then main (n_theta+2, n_a+2, n_w+2, 5), then the validity map
+(n_theta-1, n_a-1, n_w-1) of 0 (table) / 1 (exact), C order.
+"""
+
+import math
+
+import numpy as np
 from numba import njit
 
 from . import exact
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+
+(M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN,
+ M_TH0, M_OFFFLAG) = range(13)
+N_META = 13
+LAYOUT_VERSION = 3.0
+
+
+@njit(cache=True, inline="always")
+def w_of_u(u, kappa):
+    """The lambda-axis coordinate w = log(u) + kappa u and dw/du."""
+    return math.log(u) + kappa * u, 1.0 / u + kappa
+
+
+@njit(cache=True, inline="always")
+def theta_coord(tmeta, th):
+    """Computational theta coordinate x in [0, n_theta - 1] and dx/dtheta."""
+    nth = int(tmeta[M_NTH])
+    th0 = tmeta[M_TH0]
+    x0 = math.log(tmeta[M_THMIN] + th0)
+    h = (math.log(tmeta[M_THMAX] + th0) - x0) / (nth - 1)
+    return (math.log(th + th0) - x0) / h, 1.0 / ((th + th0) * h)
+
+
+@njit(cache=True, inline="always")
+def a_coord(tmeta, a):
+    """Computational |alpha| coordinate in [0, n_a - 1] and its derivative."""
+    h = math.pi / (tmeta[M_NA] - 1)
+    return a / h, 1.0 / h
+
+
+@njit(cache=True, inline="always")
+def w_coord(tmeta, w):
+    """Computational w coordinate in [0, n_w - 1] and its derivative."""
+    kappa = tmeta[M_KAPPA]
+    wmin = math.log(tmeta[M_UMIN]) + kappa * tmeta[M_UMIN]
+    h = (kappa - wmin) / (tmeta[M_NT] - 1)
+    return (w - wmin) / h, 1.0 / h
+
+
+@njit(cache=True)
+def flagged(tmeta, tdata, th, a, u):
+    """True where the validity map sends (theta, a, u) to the exact solver."""
+    uu = max(u, tmeta[M_UMIN])
+    return _flag_at(tmeta, tdata, theta_coord(tmeta, th)[0], a_coord(tmeta, a)[0],
+                    w_coord(tmeta, w_of_u(uu, tmeta[M_KAPPA])[0])[0])
+
+
+@njit(cache=True, inline="always")
+def _basis(x, n):
+    """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1]."""
+    i = int(math.floor(x))
+    if i < 0:
+        i = 0
+    elif i > n - 2:
+        i = n - 2
+    t = x - i
+    u = 1.0 - t
+    t2 = t * t
+    w0 = u * u * u / 6.0
+    w1 = (3.0 * t2 * t - 6.0 * t2 + 4.0) / 6.0
+    w2 = (-3.0 * t2 * t + 3.0 * t2 + 3.0 * t + 1.0) / 6.0
+    w3 = t2 * t / 6.0
+    d0 = -0.5 * u * u
+    d1 = 1.5 * t2 - 2.0 * t
+    d2 = -1.5 * t2 + t + 0.5
+    d3 = 0.5 * t2
+    return i, w0, w1, w2, w3, d0, d1, d2, d3
+
+
+@njit(cache=True)
+def _gamma_max(tmeta, tdata, th, a):
+    """Bicubic gamma_max(theta, a) (rad)."""
+    nth = int(tmeta[M_NTH])
+    na = int(tmeta[M_NA])
+    i, a0, a1, a2, a3, _, _, _, _ = _basis(theta_coord(tmeta, th)[0], nth)
+    j, b0, b1, b2, b3, _, _, _, _ = _basis(a_coord(tmeta, a)[0], na)
+    off = int(tmeta[M_OFFAUX])
+    stride = na + 2
+    wa = (a0, a1, a2, a3)
+    wb = (b0, b1, b2, b3)
+    v = 0.0
+    for p in range(4):
+        base = off + (i + p) * stride + j
+        v += wa[p] * (wb[0] * tdata[base] + wb[1] * tdata[base + 1] + wb[2] * tdata[base + 2]
+                      + wb[3] * tdata[base + 3])
+    return v
+
+
+@njit(cache=True)
+def _H_and_partials(gam, eps, s, a):
+    """H(gamma) = N D^2 and its partial derivatives in eps and in alpha (at fixed gamma)."""
+    c = math.cos(gam)
+    sn = math.sin(gam)
+    ca = math.cos(a)
+    sa = math.sin(a)
+    N = ca * (c - eps) + s * sa * sn
+    D = 1.0 - eps * c
+    dN_de = -ca - (eps / s) * sa * sn
+    dN_da = -sa * (c - eps) + s * ca * sn
+    H = N * D * D
+    dH_de = dN_de * D * D - 2.0 * N * D * c
+    dH_da = dN_da * D * D
+    return H, dH_de, dH_da
+
+
+@njit(cache=True)
+def _tricubic(tmeta, tdata, xth, xa, xw, want_grad):
+    """Main table at computational coordinates (xth, xa, xw).
+
+    Returns a 20-tuple: the 5 values, then (if want_grad, else zeros) their derivatives in xth,
+    in xa and in xw (5 each). Accumulates in registers: no stores, no allocation."""
+    nth = int(tmeta[M_NTH])
+    na = int(tmeta[M_NA])
+    nt = int(tmeta[M_NT])
+    i, x0, x1, x2, x3, dx0, dx1, dx2, dx3 = _basis(xth, nth)
+    j, y0, y1, y2, y3, dy0, dy1, dy2, dy3 = _basis(xa, na)
+    k, z0, z1, z2, z3, dz0, dz1, dz2, dz3 = _basis(xw, nt)
+    wx = (x0, x1, x2, x3)
+    wy = (y0, y1, y2, y3)
+    wz = (z0, z1, z2, z3)
+    dwx = (dx0, dx1, dx2, dx3)
+    dwy = (dy0, dy1, dy2, dy3)
+    dwz = (dz0, dz1, dz2, dz3)
+    off = int(tmeta[M_OFFMAIN])
+    sa = (nt + 2) * N_INTEGRALS
+    sth = (na + 2) * sa
+    v0 = v1 = v2 = v3 = v4 = 0.0
+    p0 = p1 = p2 = p3 = p4 = 0.0
+    q0 = q1 = q2 = q3 = q4 = 0.0
+    r0 = r1 = r2 = r3 = r4 = 0.0
+    for p in range(4):
+        for r in range(4):
+            base = off + (i + p) * sth + (j + r) * sa + k * N_INTEGRALS
+            # contract the w axis first: 4 coefficients per quantity
+            c0 = c1 = c2 = c3 = c4 = 0.0
+            e0 = e1 = e2 = e3 = e4 = 0.0
+            for m in range(4):
+                b = base + m * N_INTEGRALS
+                zm = wz[m]
+                c0 += zm * tdata[b]
+                c1 += zm * tdata[b + 1]
+                c2 += zm * tdata[b + 2]
+                c3 += zm * tdata[b + 3]
+                c4 += zm * tdata[b + 4]
+                if want_grad:
+                    dm = dwz[m]
+                    e0 += dm * tdata[b]
+                    e1 += dm * tdata[b + 1]
+                    e2 += dm * tdata[b + 2]
+                    e3 += dm * tdata[b + 3]
+                    e4 += dm * tdata[b + 4]
+            wxy = wx[p] * wy[r]
+            v0 += wxy * c0
+            v1 += wxy * c1
+            v2 += wxy * c2
+            v3 += wxy * c3
+            v4 += wxy * c4
+            if want_grad:
+                dxy = dwx[p] * wy[r]
+                xdy = wx[p] * dwy[r]
+                p0 += dxy * c0
+                p1 += dxy * c1
+                p2 += dxy * c2
+                p3 += dxy * c3
+                p4 += dxy * c4
+                q0 += xdy * c0
+                q1 += xdy * c1
+                q2 += xdy * c2
+                q3 += xdy * c3
+                q4 += xdy * c4
+                r0 += wxy * e0
+                r1 += wxy * e1
+                r2 += wxy * e2
+                r3 += wxy * e3
+                r4 += wxy * e4
+    return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
+
+
+@njit(cache=True)
+def _flag_at(tmeta, tdata, xth, xa, xw):
+    """Validity-map entry of the cell holding computational coordinates (xth, xa, xw)."""
+    na = int(tmeta[M_NA])
+    nw = int(tmeta[M_NT])
+    i = min(max(int(xth), 0), int(tmeta[M_NTH]) - 2)
+    j = min(max(int(xa), 0), na - 2)
+    k = min(max(int(xw), 0), nw - 2)
+    return tdata[int(tmeta[M_OFFFLAG]) + (i * (na - 1) + j) * (nw - 1) + k] != 0.0
+
+
+@njit(cache=True)
+def _full_film_grad(eps, alpha, s, dout):
+    """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0)."""
+    s2 = s * s
+    ca = math.cos(alpha)
+    sa = math.sin(alpha)
+    f = 1.0 + 2.0 * eps * eps
+    dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
+    dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
+    dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s ** 5
+    dout[IDX_GT, 1] = -math.pi * ca / s ** 3
+    dout[IDX_J, 0] = TWO_PI * eps / (s2 * s)
+    dout[IDX_J, 1] = 0.0
+    dout[IDX_KN, 0] = 0.0
+    dout[IDX_KN, 1] = 0.0
+    den = s + s2
+    dout[IDX_KT, 0] = TWO_PI * (den + eps * eps * (1.0 + 2.0 * s) / s) / (den * den)
+    dout[IDX_KT, 1] = 0.0
+    for q in range(N_INTEGRALS):
+        dout[q, 2] = 0.0
+
+
+@njit(cache=True)
+def _exact_grad(eps, alpha, lam, dout):
+    """Central differences of the exact solver (the fallbacks' derivatives)."""
+    hp = np.empty(N_INTEGRALS)
+    hm = np.empty(N_INTEGRALS)
+    he = 1e-6 * min(1.0, 1.0 - eps)
+    steps = (he, 1e-6, 1e-6 * lam)
+    for d in range(3):
+        h = steps[d]
+        if h == 0.0:
+            for q in range(N_INTEGRALS):
+                dout[q, d] = 0.0
+            continue
+        e1, a1, l1 = eps, alpha, lam
+        e2, a2, l2 = eps, alpha, lam
+        if d == 0:
+            e1 += h
+            e2 -= h
+        elif d == 1:
+            a1 += h
+            a2 -= h
+        else:
+            l1 += h
+            l2 -= h
+        exact.integrals(e1, a1, l1, hp)
+        exact.integrals(e2, a2, l2, hm)
+        for q in range(N_INTEGRALS):
+            dout[q, d] = (hp[q] - hm[q]) / (2.0 * h)
+
+
+@njit(cache=True)
+def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad):
+    """Table evaluation of the five integrals (and, if want_grad, d/d(eps, alpha, lambda) into
+    dout (5, 3)). Returns (max g, min g). Same contract as :func:`frbfast.film.exact.integrals`."""
+    if eps > tmeta[M_EPSTOP]:
+        gmax, gmin = exact.integrals(eps, alpha, lam, out)
+        if want_grad:
+            _exact_grad(eps, alpha, lam, dout)
+        return gmax, gmin
+    sgn = 1.0
+    a = alpha
+    if a < 0.0:
+        a = -a
+        sgn = -1.0
+    s = math.sqrt((1.0 - eps) * (1.0 + eps))
+    th = math.acos(eps)
+    s6 = s ** 6
+    gm = _gamma_max(tmeta, tdata, th, a)
+    hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, a)
+    gmx = -_gamma_max(tmeta, tdata, th, math.pi - a)
+    hmin = _H_and_partials(gmx, eps, s, a)[0]
+    lam_star = hmax / s6
+    gmin = hmin / s6
+    if lam >= lam_star:
+        exact.full_film(eps, alpha, out)
+        if want_grad:
+            _full_film_grad(eps, alpha, s, dout)
+        return lam_star, gmin
+    if lam <= 0.0 and not want_grad:
+        exact.half_film(eps, alpha, out)
+        return lam_star, gmin
+    u = lam / lam_star if lam > 0.0 else 0.0
+    umin = tmeta[M_UMIN]
+    kappa = tmeta[M_KAPPA]
+    w, dw_du = w_of_u(max(u, umin), kappa)
+    xth, dxth = theta_coord(tmeta, th)
+    xa, dxa = a_coord(tmeta, a)
+    xw, dxw = w_coord(tmeta, w)
+    if _flag_at(tmeta, tdata, xth, xa, xw):
+        exact.integrals(eps, alpha, lam, out)
+        if want_grad:
+            _exact_grad(eps, alpha, lam, dout)
+        return lam_star, gmin
+    small = u < umin
+    r = _tricubic(tmeta, tdata, xth, xa, xw, want_grad or small)
+    scale = (-1.0 / s ** 5, -sgn / s ** 4, 1.0 / s, sgn, -1.0 / s)
+    if not small and not want_grad:
+        for q in range(N_INTEGRALS):
+            out[q] = scale[q] * r[q]
+        return lam_star, gmin
+    val = np.empty(N_INTEGRALS)
+    grad = np.empty((N_INTEGRALS, 3))
+    for q in range(N_INTEGRALS):
+        val[q] = r[q]
+        grad[q, 0] = r[5 + q] * dxth
+        grad[q, 1] = r[10 + q] * dxa
+        grad[q, 2] = r[15 + q] * dxw * dw_du        # d/du
+    if not small:
+        for q in range(N_INTEGRALS):
+            out[q] = scale[q] * val[q]
+    else:
+        # small-lambda asymptote Q0 + u (A log(1/u) + B), matched at u_min (value and slope)
+        exact.half_film(eps, alpha, out)
+        big_l = -math.log(umin)
+        for q in range(N_INTEGRALS):
+            q0 = out[q] / scale[q]
+            dq = val[q] - q0
+            slope = grad[q, 2]
+            A = dq / umin - slope
+            B = dq / umin - A * big_l
+            if u > 0.0:
+                lu = -math.log(u)
+                val[q] = q0 + u * (A * lu + B)
+                grad[q, 2] = A * lu + B - A
+                out[q] = scale[q] * val[q]
+            else:
+                val[q] = q0
+                grad[q, 2] = 0.0       # d/d lambda is log-infinite at lambda = 0; unused there
+    if want_grad:
+        # chain rule: theta(eps), u(eps, alpha, lambda) via lambda*(eps, alpha)
+        dlam_de = dh_de / s6 + 6.0 * eps * lam_star / (s * s)
+        dlam_da = dh_da / s6
+        du_dl = 1.0 / lam_star
+        du_de = -u * dlam_de / lam_star
+        du_da = -u * dlam_da / lam_star
+        dth_de = -1.0 / s
+        dscale = (-5.0 * eps / s ** 7, -4.0 * sgn * eps / s ** 6, eps / s ** 3, 0.0, -eps / s ** 3)
+        for q in range(N_INTEGRALS):
+            T_e = grad[q, 0] * dth_de + grad[q, 2] * du_de
+            T_a = grad[q, 1] + grad[q, 2] * du_da
+            T_l = grad[q, 2] * du_dl
+            dout[q, 0] = scale[q] * T_e + dscale[q] * val[q]
+            # d/d alpha = sgn * d/da (odd quantities carry another sgn in their scale)
+            dout[q, 1] = scale[q] * T_a * sgn
+            dout[q, 2] = scale[q] * T_l
+    return lam_star, gmin
 
 
 @njit(cache=True)
 def integrals(tmeta, tdata, eps, alpha, lam, out):
     """Table interpolation of the five integrals; returns (max g, min g)."""
-    return exact.integrals(eps, alpha, lam, out)
+    return integrals_grad(tmeta, tdata, eps, alpha, lam, out, out.reshape((N_INTEGRALS, 1)), False)

@@ -1,0 +1,1 @@
+"""Offline table builders (installed as ``frbfast.builders``; ``frbfast build-tables`` runs them)."""

@@ -1,0 +1,192 @@
+"""Loading, checking and packing the shipped film look-up tables.
+
+The tables (built by :mod:`frbfast.builders.film_tables`, shipped in ``tables/`` and installed
+as ``frbfast.tables``) are read once per process and checked: kind, layout version, array
+shapes against the recorded grid, and the SHA-256 content checksum. A missing, corrupted or
+mismatched table raises :class:`TableError`, which names the command that rebuilds it.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from . import table_kernel as tk
+
+REBUILD = "frbfast build-tables"
+_CACHE = {}
+
+
+class TableError(RuntimeError):
+    """A film table is missing, corrupted or does not match this version of frbfast."""
+
+
+@dataclass(frozen=True)
+class FilmTable:
+    """A loaded table: packed arrays for the compiled kernels and the store's metadata."""
+
+    path: str
+    meta: np.ndarray
+    data: np.ndarray
+    attrs: dict
+
+    @property
+    def eps_top(self):
+        return float(self.meta[tk.M_EPSTOP])
+
+    @property
+    def nbytes(self):
+        return int(self.data.nbytes)
+
+
+def default_path():
+    """Path of the shipped table store."""
+    from ..builders import film_tables as fb
+    try:
+        return Path(str(resources.files("frbfast.tables").joinpath(fb.DEFAULT_NAME)))
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parents[2] / "tables" / fb.DEFAULT_NAME
+
+
+def load(path=None):
+    """Load (once per process) and check a table store; the shipped one by default."""
+    p = Path(path) if path is not None else default_path()
+    key = str(p.resolve())
+    if key not in _CACHE:
+        _CACHE[key] = _load(p)
+    return _CACHE[key]
+
+
+def _fail(p, why):
+    raise TableError(f"film table {str(p)!r}: {why}; rebuild it with `{REBUILD}`"
+                     + ("" if p == default_path() else f" --out {p.parent}"))
+
+
+def _load(p):
+    from ..builders import film_tables as fb
+    if not (p / "zarr.json").exists():
+        _fail(p, "not found")
+    import zarr
+    try:
+        g = zarr.open_group(str(p), mode="r")
+        attrs = dict(g.attrs)
+        arrays = {name: np.asarray(g[name][...]) for name in fb.STORE_DTYPE}
+    except Exception as exc:  # noqa: BLE001 - any read failure is a corrupted store
+        _fail(p, f"unreadable ({type(exc).__name__}: {exc})")
+    if attrs.get("kind") != "frbfast film tables":
+        _fail(p, "not a frbfast film table store")
+    if attrs.get("layout_version") != tk.LAYOUT_VERSION or attrs.get("builder_version") != fb.BUILDER_VERSION:
+        _fail(p, f"built by layout {attrs.get('layout_version')} / builder {attrs.get('builder_version')}, "
+                 f"this frbfast needs {tk.LAYOUT_VERSION} / {fb.BUILDER_VERSION}")
+    grid = fb.Grid(**attrs["grid"])
+    n1, n2, n3 = grid.n_theta, grid.n_a, grid.n_t
+    want = {"gamma_max_coef": (n1 + 2, n2 + 2), "main_coef": (n1 + 2, n2 + 2, n3 + 2, 5),
+            "validity": (n1 - 1, n2 - 1, n3 - 1)}
+    for name, shape in want.items():
+        if arrays[name].shape != shape:
+            _fail(p, f"array {name} has shape {arrays[name].shape}, the grid says {shape}")
+    if fb.checksum(arrays) != attrs.get("checksum_sha256"):
+        _fail(p, "content checksum does not match (corrupted)")
+    return pack(p, grid, arrays, attrs)
+
+
+def pack(p, grid, arrays, attrs):
+    meta = np.zeros(tk.N_META)
+    meta[tk.M_VERSION] = tk.LAYOUT_VERSION
+    meta[tk.M_NTH], meta[tk.M_NA], meta[tk.M_NT] = grid.n_theta, grid.n_a, grid.n_t
+    meta[tk.M_THMIN] = math.acos(grid.eps_top)
+    meta[tk.M_THMAX] = 0.5 * math.pi
+    meta[tk.M_UMIN] = grid.u_min
+    meta[tk.M_KAPPA] = grid.kappa
+    meta[tk.M_TH0] = grid.theta0
+    meta[tk.M_EPSTOP] = grid.eps_top
+    aux = np.asarray(arrays["gamma_max_coef"], float).ravel()
+    main = np.asarray(arrays["main_coef"], float).ravel()
+    flag = np.asarray(arrays["validity"], float).ravel()
+    meta[tk.M_OFFAUX] = 0
+    meta[tk.M_OFFMAIN] = aux.size
+    meta[tk.M_OFFFLAG] = aux.size + main.size
+    data = np.ascontiguousarray(np.concatenate([aux, main, flag]))
+    return FilmTable(path=str(p), meta=meta, data=data, attrs=attrs)
+
+
+def sample_states(n, seed=0, eps_max=0.99, eps_min=0.0):
+    """Random (eps, alpha, u = lambda / lambda*) for accuracy checks: alpha uniform, eps uniform,
+    u half log-uniform on [1e-6, 1] and half uniform on [0, 1]."""
+    rng = np.random.default_rng(seed)
+    eps = rng.uniform(eps_min, eps_max, n)
+    alpha = rng.uniform(-math.pi, math.pi, n)
+    u = np.where(rng.random(n) < 0.5, 10.0 ** rng.uniform(-6, 0, n), rng.uniform(0, 1, n))
+    return eps, alpha, u
+
+
+def errors(table, eps, alpha, u):
+    """Relative errors of the force vector (G_n, G_t) and of J, table against exact, at
+    lambda = u lambda* (u = 0: the thesis rule)."""
+    from . import exact
+    res_e, gmax, _ = exact.integrals_batch(eps, alpha, np.zeros_like(eps))
+    lam = u * gmax
+    ex, _, _ = exact.integrals_batch(eps, alpha, lam)
+    tb = batch(table, eps, alpha, lam)
+    ef = np.hypot(tb[:, 0] - ex[:, 0], tb[:, 1] - ex[:, 1]) / np.hypot(ex[:, 0], ex[:, 1])
+    ej = np.abs(tb[:, 2] - ex[:, 2]) / ex[:, 2]
+    return ef, ej
+
+
+def batch(table, eps, alpha, lam):
+    """Table integrals at arrays of (eps, alpha, lambda): (n, 5)."""
+    return _batch(table.meta, table.data, np.ascontiguousarray(eps, float),
+                  np.ascontiguousarray(alpha, float), np.ascontiguousarray(lam, float))
+
+
+def check(table=None, n=100_000, seed=0):
+    """Error report of a table against the exact solver over random states (see sample_states).
+
+    Returns a dict of error statistics (max, 99.9th and 99th percentiles) for lambda = 0 and
+    lambda > 0 with eps <= 0.99, and for 0.99 < eps <= eps_top, with the worst point's location.
+    """
+    table = table or load()
+    report = {}
+    for label, lo, hi in (("eps<=0.99", 0.0, 0.99), ("0.99<eps<=top", 0.99, table.eps_top)):
+        m = n if lo == 0.0 else max(n // 10, 1000)
+        eps, alpha, u = sample_states(m, seed=seed, eps_min=lo, eps_max=hi)
+        for lam_label, uu in (("lambda=0", np.zeros_like(u)), ("lambda>0", u)):
+            ef, ej = errors(table, eps, alpha, uu)
+            worst = int(np.argmax(np.maximum(ef, ej)))
+            report[f"{label} {lam_label}"] = {
+                "n": m,
+                "force_max": float(ef.max()), "force_p999": float(np.quantile(ef, 0.999)),
+                "force_p99": float(np.quantile(ef, 0.99)),
+                "J_max": float(ej.max()), "J_p999": float(np.quantile(ej, 0.999)),
+                "J_p99": float(np.quantile(ej, 0.99)),
+                "worst_at": {"eps": float(eps[worst]), "alpha": float(alpha[worst]), "u": float(uu[worst])},
+            }
+    return report
+
+
+def format_report(report):
+    """The --check report as a text table."""
+    lines = [f"{'band':<28s} {'n':>7s} {'force max':>10s} {'p99.9':>9s} {'p99':>9s} {'J max':>9s} "
+             f"{'p99.9':>9s} {'p99':>9s}  worst at (eps, alpha, u)"]
+    for k, v in report.items():
+        w = v["worst_at"]
+        lines.append(f"{k:<28s} {v['n']:>7d} {v['force_max']:>10.2e} {v['force_p999']:>9.2e} "
+                     f"{v['force_p99']:>9.2e} {v['J_max']:>9.2e} {v['J_p999']:>9.2e} {v['J_p99']:>9.2e}  "
+                     f"({w['eps']:.4f}, {w['alpha']:+.4f}, {w['u']:.2e})")
+    return "\n".join(lines)
+
+
+from numba import njit  # noqa: E402
+
+
+@njit(cache=True)
+def _batch(meta, data, eps, alpha, lam):
+    n = eps.size
+    res = np.empty((n, 5))
+    for i in range(n):
+        tk.integrals(meta, data, eps[i], alpha[i], lam[i], res[i])
+    return res

@@ -1,0 +1,1 @@
+"""The shipped look-up tables (installed as ``frbfast.tables``); see frbfast.film.tables."""
