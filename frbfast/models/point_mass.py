@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
+from ..integrate.common import MONITOR_SIG, RHS_SIG
 from . import frb
 
 N_STATE = 9
@@ -100,3 +101,75 @@ def outputs(t, y, mp, fi, fo, prof, tmeta, tdata, out_i, out_o):
     frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
                   y[2], y[3], y[6], y[7], y[8], ld, out_i, out_o)
     return ld
+
+
+# ------------------------------------------------------------- integrator-facing functions
+# p = [model (7) | inner film (10) | outer film (10) | n_knots | profile t, w, beta (3 n_knots)]
+P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + fk.N_FILM_PARAMS, \
+    N_MODEL_PARAMS + 2 * fk.N_FILM_PARAMS, N_MODEL_PARAMS + 2 * fk.N_FILM_PARAMS + 1
+N_MARGIN = 2           # 1 - eps_inner, 1 - eps_outer
+
+
+def pack_params(case, film=None):
+    """One flat parameter vector for :func:`rhs_packed` (film: override the case's film method)."""
+    if film is not None:
+        case = case.with_options(film_method=film)
+    mp, fi, fo, prof = pack(case)
+    return np.concatenate([mp, fi, fo, [prof.shape[1]], prof.ravel()])
+
+
+def pack_tables(table):
+    """tab = [tmeta | tdata] of a loaded table, or a placeholder for the exact/rectangle methods."""
+    from ..film import table_kernel as tk
+    if table is None:
+        return np.zeros(tk.N_META + 1)
+    return np.ascontiguousarray(np.concatenate([table.meta, table.data]))
+
+
+@njit(cache=True, inline="always")
+def _unpack(p, tab):
+    from_meta = 13      # table_kernel.N_META (checked in tests)
+    nk = int(p[P_NK])
+    prof = p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
+    return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], prof, tab[:from_meta], tab[from_meta:])
+
+
+@njit(RHS_SIG, cache=True)
+def rhs_packed(t, y, p, tab, work, dydt):
+    """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
+    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+    rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work)
+
+
+@njit(MONITOR_SIG, cache=True)
+def monitor_packed(t, y, p, tab, work, out):
+    """Margins 1 - eps of both films; then, if out has room, the direction of each film's
+    squeeze-wedge velocity u (its reversal is where the literal-thesis shear jumps)."""
+    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+    ws = shaft_speed(prof, t)[0]
+    out[0] = 1.0 - math.hypot(y[0] - y[2], y[1] - y[3]) / fi[fk.P_C]
+    out[1] = 1.0 - math.hypot(y[2], y[3]) / fo[fk.P_C]
+    if out.size >= N_MARGIN + 4:
+        wb = fk.wedge_speed(ws, y[8], int(fi[fk.P_WEDGE]))
+        out[2] = (y[4] - y[6]) + (y[1] - y[3]) * wb
+        out[3] = (y[5] - y[7]) - (y[0] - y[2]) * wb
+        wb = fk.wedge_speed(y[8], 0.0, int(fo[fk.P_WEDGE]))
+        out[4] = y[6] + y[3] * wb
+        out[5] = y[7] - y[2] * wb
+
+
+@njit(cache=True)
+def derived_batch(t, y, p, tab):
+    """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)."""
+    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+    n = t.size
+    res = np.empty((n, 2, fk.N_OUT))
+    ws = np.empty(n)
+    ld = np.empty(frb.N_LOADS)
+    for i in range(n):
+        w = shaft_speed(prof, t[i])[0]
+        ws[i] = w
+        yi = y[i]
+        frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, yi[0], yi[1], yi[4], yi[5], w,
+                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1])
+    return res, ws

@@ -1,0 +1,1 @@
+"""frbfast benchmarks: ``python -m benchmarks [--quick] [SECTION ...]`` writes RESULTS.md and results.json."""

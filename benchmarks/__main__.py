@@ -1,0 +1,65 @@
+"""Benchmark runner: ``python -m benchmarks [--quick] [--out DIR] [SECTION ...]``.
+
+Runs the sections in one process and writes RESULTS.md and results.json (machine, versions,
+date, command, figures) into ``--out`` (default: this directory).
+"""
+
+import argparse
+import datetime
+import json
+import os
+import platform
+import sys
+
+from . import film_eval
+
+SECTIONS = {"film": film_eval}
+
+
+def environment():
+    import numba
+    import numpy
+    import scipy
+    import frbfast  # noqa: F401
+    cpu = ""
+    try:
+        with open("/proc/cpuinfo") as f:
+            cpu = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+            "command": "python -m benchmarks " + " ".join(sys.argv[1:]),
+            "machine": f"{platform.machine()}, {os.cpu_count()} cores, {cpu}",
+            "python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
+            "numba": numba.__version__}
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(prog="python -m benchmarks")
+    ap.add_argument("sections", nargs="*", default=list(SECTIONS), help=f"any of {', '.join(SECTIONS)}")
+    ap.add_argument("--quick", action="store_true", help="small sizes (well under a minute)")
+    ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
+    args = ap.parse_args(argv)
+    env = environment()
+    results = {"environment": env, "quick": args.quick}
+    parts = []
+    for name in args.sections:
+        res = SECTIONS[name].run(quick=args.quick)
+        results[name] = res
+        parts.append(SECTIONS[name].markdown(res))
+    os.makedirs(args.out, exist_ok=True)
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump(results, f, indent=2)
+    head = ["# Benchmark results", "",
+            f"- command: `{env['command']}`", f"- date: {env['date']}", f"- machine: {env['machine']}",
+            f"- python {env['python']}, numpy {env['numpy']}, scipy {env['scipy']}, numba {env['numba']}",
+            "- timings are medians of repetitions in one process; these machines are shared and noisy, "
+            "so compare ratios within one run", ""]
+    with open(os.path.join(args.out, "RESULTS.md"), "w") as f:
+        f.write("\n".join(head + parts) + "\n")
+    print("\n".join(head + parts))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

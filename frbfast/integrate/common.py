@@ -1,0 +1,95 @@
+"""Shared pieces of the compiled integrators: function types, norms, small dense LU solvers.
+
+A model hands the integrator two compiled functions of these exact signatures (numba
+first-class function types, so the integrator compiles and caches once for every model):
+
+    rhs(t, y, p, tab, work, dydt)        dy/dt into dydt
+    monitor(t, y, p, tab, work, out)     out[:n_margin] margins that must stay > 0 (e.g. 1 - eps
+                                         of each film); out[n_margin:] pairs (x, y) of direction
+                                         indicators whose reversal marks a discontinuity of the
+                                         right-hand side (e.g. the film's squeeze-wedge velocity)
+
+with t a float, y, p, tab, work, dydt and out contiguous float64 arrays (p: packed model
+parameters; tab: packed look-up tables or a placeholder; work: scratch space).
+"""
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+f64 = types.float64
+arr = types.float64[::1]
+RHS_SIG = types.void(f64, arr, arr, arr, arr, arr)
+RHS_TYPE = types.FunctionType(RHS_SIG)
+MONITOR_SIG = RHS_SIG
+MONITOR_TYPE = types.FunctionType(MONITOR_SIG)
+
+# integrator statistics (int64 array)
+(S_STEPS, S_ACCEPTED, S_REJECTED, S_FEV, S_JEV, S_LU, S_NEWTON_FAIL, S_JUMPS, S_STATUS,
+ S_MARGIN_INDEX) = range(10)
+N_STATS = 10
+# status codes
+ST_DONE, ST_BUFFER_FULL, ST_MAX_STEPS, ST_STEP_UNDERFLOW, ST_MARGIN, ST_NONFINITE = 0, 1, 2, -1, -2, -3
+
+
+@njit(cache=True)
+def rms_norm(x, scale):
+    """sqrt(mean((x / scale)^2))."""
+    s = 0.0
+    for i in range(x.size):
+        v = x[i] / scale[i]
+        s += v * v
+    return math.sqrt(s / x.size)
+
+
+@njit(cache=True)
+def lu_factor(a, piv):
+    """In-place LU with partial pivoting of a square matrix (real or complex); False if singular."""
+    n = a.shape[0]
+    for k in range(n):
+        p = k
+        best = abs(a[k, k])
+        for i in range(k + 1, n):
+            v = abs(a[i, k])
+            if v > best:
+                best = v
+                p = i
+        piv[k] = p
+        if best == 0.0:
+            return False
+        if p != k:
+            for j in range(n):
+                tmp = a[k, j]
+                a[k, j] = a[p, j]
+                a[p, j] = tmp
+        inv = 1.0 / a[k, k]
+        for i in range(k + 1, n):
+            a[i, k] *= inv
+            f = a[i, k]
+            if f != 0.0:
+                for j in range(k + 1, n):
+                    a[i, j] -= f * a[k, j]
+    return True
+
+
+@njit(cache=True)
+def lu_solve(a, piv, b):
+    """Solve in place with the factors of :func:`lu_factor`."""
+    n = a.shape[0]
+    for k in range(n):
+        p = piv[k]
+        if p != k:
+            tmp = b[k]
+            b[k] = b[p]
+            b[p] = tmp
+    for i in range(n):
+        s = b[i]
+        for j in range(i):
+            s -= a[i, j] * b[j]
+        b[i] = s
+    for i in range(n - 1, -1, -1):
+        s = b[i]
+        for j in range(i + 1, n):
+            s -= a[i, j] * b[j]
+        b[i] = s / a[i, i]

@@ -1,0 +1,427 @@
+"""Radau IIA of order 5 (three-stage collocation), compiled, for stiff ODEs y' = f(t, y).
+
+Why this method: the FRB equations are stiff (film stiffness against small masses) and their
+solutions are lightly damped limit cycles (whirl) that a run-up follows for ~10^5 periods.
+Radau IIA 5 is L-stable and of order 5, so it keeps the whirl amplitude without numerical
+damping at the thesis's tolerance rtol = 1e-3 with few steps per revolution; a variable-order
+BDF (Matlab's ode15s, scipy's BDF) is not A-stable above order 2 and loses accuracy on weakly
+damped oscillations. The measured step counts are in benchmarks/RESULTS.md.
+
+The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
+ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
+one real and one complex n x n system, factored once and reused while Newton converges; the
+Jacobian is a compiled forward-difference Jacobian of the model's right-hand side, reused
+across steps while convergence stays fast. Error estimate: the embedded order-3 formula with
+the (mu_real/h - J)^-1 filter. Step size: Gustafsson's predictive controller. Dense output: the
+collocation polynomial, from which results are written at a constant interval dt whatever
+the internal steps. All method constants are computed here from the Butcher tableau.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, types
+
+from .common import (MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMPS, S_LU,
+                     S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
+                     ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
+                     lu_solve, rms_norm)
+
+ORDER = 5
+NEWTON_MAXITER = 6
+SAFETY = 0.9
+MIN_FACTOR = 0.2
+MAX_FACTOR = 10.0
+DEBUG = False
+JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
+
+
+def _method_constants():
+    s6 = math.sqrt(6.0)
+    A = np.array([[(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225],
+                  [(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225],
+                  [(16 - s6) / 36, (16 + s6) / 36, 1 / 9]])
+    c = A.sum(axis=1)
+    b = A[2].copy()
+    Ai = np.linalg.inv(A)
+    ev, V = np.linalg.eig(Ai)
+    kr = int(np.argmin(np.abs(ev.imag)))
+    kc = int(np.argmax(ev.imag))
+    mu_r = ev[kr].real
+    mu_c = ev[kc]
+    T = np.column_stack([V[:, kr].real, V[:, kc].real, V[:, kc].imag])
+    TI = np.linalg.inv(T)
+    # embedded order-3 solution with weight gamma0 = 1/mu_r on f(t0, y0)
+    g0 = 1.0 / mu_r
+    M = np.vstack([np.ones(3), c, c ** 2])
+    b_hat = np.linalg.solve(M, [1 - g0, 0.5, 1 / 3])
+    E = mu_r * (b_hat - b) @ Ai
+    # collocation polynomial u(theta) = y0 + sum_k Q_k theta^(k+1), Q = VINV Z
+    VINV = np.linalg.inv(np.column_stack([c, c ** 2, c ** 3]))
+    return c, E, mu_r, mu_c, T, TI, VINV, Ai
+
+
+C, E, MU_REAL, MU_COMPLEX, T, TI, VINV, A_INV = _method_constants()
+# complex block of TI A^-1 T is [[a, b], [-b, a]] with mu_c = a + ib: solved as (a - ib)/h - J
+MU_C_SHIFT = complex(MU_COMPLEX.real, -MU_COMPLEX.imag)
+
+CHUNK_SIG = types.int64(RHS_TYPE, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
+                        arr, f64, types.int64, types.float64[:, ::1], arr, types.int64[::1], f64, f64,
+                        types.int64)
+
+
+@njit(cache=True)
+def _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
+    """Forward-difference Jacobian, step sqrt(eps) * max(|y_j|, scale_j)."""
+    n = y.size
+    for j in range(n):
+        ytmp[j] = y[j]
+    for j in range(n):
+        h = 1.49e-8 * max(abs(y[j]), scale[j])
+        ytmp[j] = y[j] + h
+        h = ytmp[j] - y[j]
+        fun(t, ytmp, p, tab, work, ftmp)
+        for i in range(n):
+            J[i, j] = (ftmp[i] - f0[i]) / h
+        ytmp[j] = y[j]
+
+
+@njit(cache=True)
+def _factor(J, h, LUr, piv_r, LUc, piv_c):
+    n = J.shape[0]
+    fr = MU_REAL / h
+    fc = MU_C_SHIFT / h
+    for i in range(n):
+        for j in range(n):
+            LUr[i, j] = -J[i, j]
+            LUc[i, j] = -J[i, j]
+        LUr[i, i] += fr
+        LUc[i, i] += fc
+    return lu_factor(LUr, piv_r) and lu_factor(LUc, piv_c)
+
+
+@njit(cache=True)
+def _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, have_old):
+    """(margin index violated or -1, number of direction reversals) at an accepted state."""
+    monitor(t, y, p, tab, work, mon)
+    bad = -1
+    for k in range(n_margin):
+        if not mon[k] > 0.0:
+            bad = k
+            break
+    jumps = 0
+    if have_old:
+        for q in range(n_pairs):
+            i = n_margin + 2 * q
+            if mon[i] * mon_old[i] + mon[i + 1] * mon_old[i + 1] < 0.0:
+                jumps += 1
+    for k in range(mon.size):
+        mon_old[k] = mon[k]
+    return bad, jumps
+
+
+@njit(CHUNK_SIG, cache=True)
+def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
+                out_y, out_t, stats, h_min, h_max, max_steps):
+    """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
+
+    Parameters
+    ----------
+    fun, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
+    n_margin, n_pairs : layout of the monitor output
+    state : float64[4]   (t, h, h_old, err_old) in and out; h = 0 picks a first step
+    y : float64[n]       state vector, updated in place
+    t_stop : float       end of the integration
+    p, tab, work : model arrays passed through to fun and monitor
+    rtol : float, atol : float64[n]
+    dt_out : float, k_out : int   output times k dt_out from index k_out on
+    out_y : float64[m, n], out_t : float64[m]   output buffer (this chunk)
+    stats : int64[N_STATS]        counters, accumulated; stats[S_STATUS] gets the status
+    h_min, h_max : float          smallest step allowed (step-size underflow below), largest step
+    max_steps : int               step budget of this call
+
+    Returns
+    -------
+    int : number of outputs written to the buffer.
+    Stops after the step that reaches t_stop, before a step whose outputs would not fit the
+    buffer, on a violated monitor margin (status ST_MARGIN, index in stats[S_MARGIN_INDEX]),
+    on step-size underflow or on a non-finite right-hand side.
+    """
+    n = y.size
+    t = state[0]
+    h = state[1]
+    h_old = state[2]
+    err_old = state[3]
+    m_out = out_y.shape[0]
+    n_written = 0
+    f0 = np.empty(n)
+    ytmp = np.empty(n)
+    ftmp = np.empty(n)
+    scale = np.empty(n)
+    J = np.empty((n, n))
+    LUr = np.empty((n, n))
+    LUc = np.empty((n, n), dtype=np.complex128)
+    piv_r = np.empty(n, dtype=np.int64)
+    piv_c = np.empty(n, dtype=np.int64)
+    Z = np.zeros((3, n))
+    W = np.zeros((3, n))
+    F = np.empty((3, n))
+    Q = np.zeros((3, n))
+    Q_prev = np.zeros((3, n))
+    dW = np.empty(n)
+    dWc = np.empty(n, dtype=np.complex128)
+    err = np.empty(n)
+    y_new = np.empty(n)
+    mon = np.empty(n_margin + 2 * n_pairs)
+    mon_old = np.empty(n_margin + 2 * n_pairs)
+    newton_tol = max(10.0 * 2.2e-16 / rtol, min(0.03, math.sqrt(rtol)))
+
+    fun(t, y, p, tab, work, f0)
+    stats[S_FEV] += 1
+    for i in range(n):
+        if not math.isfinite(f0[i]):
+            stats[S_STATUS] = ST_NONFINITE
+            return 0
+        scale[i] = atol[i] + rtol * abs(y[i])
+    bad, _ = _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, False)
+    if bad >= 0:
+        stats[S_STATUS] = ST_MARGIN
+        stats[S_MARGIN_INDEX] = bad
+        return 0
+    if h <= 0.0:
+        # first step from the size of f (Hairer's heuristic, order 5)
+        d0 = rms_norm(y, scale)
+        d1 = rms_norm(f0, scale)
+        h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+        h = min(h, abs(t_stop - t), h_max)
+    _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
+    stats[S_FEV] += n
+    stats[S_JEV] += 1
+    jac_fresh = True
+    h_lu = -1.0
+    have_prev = False
+    rejected = False
+    first = True
+    steps = 0
+    status = ST_DONE
+    while t < t_stop:
+        if steps >= max_steps:
+            status = ST_MAX_STEPS
+            break
+        # room for this step's outputs?
+        t_next_out = k_out * dt_out
+        h = min(h, t_stop - t, h_max)
+        if t_stop - (t + h) < 1e-12 * max(1.0, abs(t_stop)):
+            h = t_stop - t
+        n_pending = 0
+        t_reach = t + h + 1e-12 * max(1.0, abs(t + h))     # k dt_out may round just past t + h
+        if dt_out > 0.0 and t_reach >= t_next_out:
+            n_pending = int(math.floor((t_reach - t_next_out) / dt_out)) + 1
+        if n_written + n_pending > m_out:
+            if n_written == 0:
+                h = (m_out - 0.5) * dt_out + (t_next_out - t)
+                continue
+            status = ST_BUFFER_FULL
+            break
+        if h < h_min:
+            status = ST_STEP_UNDERFLOW
+            break
+        if h != h_lu:
+            if not _factor(J, h, LUr, piv_r, LUc, piv_c):
+                h *= 0.5
+                continue
+            h_lu = h
+            stats[S_LU] += 1
+        # Newton starting guess: extrapolated collocation polynomial of the previous step
+        if have_prev:
+            r = h / h_old
+            for k in range(3):
+                th = 1.0 + C[k] * r
+                for i in range(n):
+                    Z[k, i] = (Q_prev[0, i] * (th - 1.0) + Q_prev[1, i] * (th * th - 1.0)
+                               + Q_prev[2, i] * (th * th * th - 1.0))
+        else:
+            for k in range(3):
+                for i in range(n):
+                    Z[k, i] = 0.0
+        for k in range(3):
+            for i in range(n):
+                W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
+        converged = False
+        dw_old = 0.0
+        rate = 1.0
+        n_iter = 0
+        finite = True
+        for it in range(NEWTON_MAXITER):
+            n_iter = it + 1
+            for k in range(3):
+                for i in range(n):
+                    ytmp[i] = y[i] + Z[k, i]
+                fun(t + C[k] * h, ytmp, p, tab, work, ftmp)
+                for i in range(n):
+                    F[k, i] = ftmp[i]
+            stats[S_FEV] += 3
+            for i in range(n):
+                if not (math.isfinite(F[0, i]) and math.isfinite(F[1, i]) and math.isfinite(F[2, i])):
+                    finite = False
+            if not finite:
+                break
+            a_c = MU_COMPLEX.real / h
+            b_c = MU_COMPLEX.imag / h
+            for i in range(n):
+                g0 = TI[0, 0] * F[0, i] + TI[0, 1] * F[1, i] + TI[0, 2] * F[2, i]
+                g1 = TI[1, 0] * F[0, i] + TI[1, 1] * F[1, i] + TI[1, 2] * F[2, i]
+                g2 = TI[2, 0] * F[0, i] + TI[2, 1] * F[1, i] + TI[2, 2] * F[2, i]
+                dW[i] = g0 - MU_REAL / h * W[0, i]
+                r1 = g1 - (a_c * W[1, i] + b_c * W[2, i])
+                r2 = g2 - (-b_c * W[1, i] + a_c * W[2, i])
+                dWc[i] = complex(r1, r2)
+            lu_solve(LUr, piv_r, dW)
+            lu_solve(LUc, piv_c, dWc)
+            s = 0.0
+            for i in range(n):
+                v0 = dW[i] / scale[i]
+                v1 = dWc[i].real / scale[i]
+                v2 = dWc[i].imag / scale[i]
+                s += v0 * v0 + v1 * v1 + v2 * v2
+                W[0, i] += dW[i]
+                W[1, i] += dWc[i].real
+                W[2, i] += dWc[i].imag
+            dw_norm = math.sqrt(s / (3 * n))
+            for k in range(3):
+                for i in range(n):
+                    Z[k, i] = T[k, 0] * W[0, i] + T[k, 1] * W[1, i] + T[k, 2] * W[2, i]
+            if it > 0:
+                rate = dw_norm / dw_old if dw_old > 0.0 else 0.0
+                if DEBUG:
+                    print("newton", it, dw_old, dw_norm, rate, newton_tol, h, t)
+                if dw_norm < 1e-3 * newton_tol or (rate < 1.0 and rate / (1.0 - rate) * dw_norm < newton_tol):
+                    converged = True
+                    break
+                if rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * dw_norm > newton_tol:
+                    break                  # diverging, or would not converge within the budget
+            elif dw_norm == 0.0:
+                converged = True
+                break
+            dw_old = dw_norm
+        steps += 1
+        stats[S_STEPS] += 1
+        if not converged:
+            stats[S_NEWTON_FAIL] += 1
+            if not jac_fresh:
+                fun(t, y, p, tab, work, f0)
+                _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
+                stats[S_FEV] += n + 1
+                stats[S_JEV] += 1
+                jac_fresh = True
+                h_lu = -1.0
+            else:
+                h *= 0.5
+            have_prev = False
+            rejected = True
+            continue
+        # error estimate
+        for i in range(n):
+            y_new[i] = y[i] + Z[2, i]
+            scale[i] = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))
+            ze = (E[0] * Z[0, i] + E[1] * Z[1, i] + E[2] * Z[2, i]) / h
+            err[i] = f0[i] + ze
+        lu_solve(LUr, piv_r, err)
+        err_norm = rms_norm(err, scale)
+        if err_norm > 1.0 and (first or rejected):
+            for i in range(n):
+                ytmp[i] = y[i] + err[i]
+            fun(t, ytmp, p, tab, work, ftmp)
+            stats[S_FEV] += 1
+            for i in range(n):
+                err[i] = ftmp[i] + (E[0] * Z[0, i] + E[1] * Z[1, i] + E[2] * Z[2, i]) / h
+            lu_solve(LUr, piv_r, err)
+            err_norm = rms_norm(err, scale)
+        fac = min(SAFETY, SAFETY * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter))
+        if not math.isfinite(err_norm) or err_norm > 1.0:
+            stats[S_REJECTED] += 1
+            factor = MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm ** -0.25)
+            h *= factor
+            rejected = True
+            have_prev = False
+            continue
+        # accepted
+        stats[S_ACCEPTED] += 1
+        for k in range(3):
+            for i in range(n):
+                Q[k, i] = VINV[k, 0] * Z[0, i] + VINV[k, 1] * Z[1, i] + VINV[k, 2] * Z[2, i]
+        t_new = t + h
+        if n_pending > 0:
+            for q in range(n_pending):
+                tk = (k_out + q) * dt_out
+                th = min((tk - t) / h, 1.0)
+                for i in range(n):
+                    out_y[n_written + q, i] = y[i] + th * (Q[0, i] + th * (Q[1, i] + th * Q[2, i]))
+                out_t[n_written + q] = tk
+            n_written += n_pending
+            k_out += n_pending
+        for i in range(n):
+            y[i] = y_new[i]
+        t = t_new
+        bad, jumps = _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, not first)
+        if bad >= 0:
+            stats[S_MARGIN_INDEX] = bad
+            status = ST_MARGIN
+            break
+        # step size for the next step (Gustafsson's predictive controller)
+        factor = fac * err_norm ** -0.25 if err_norm > 0.0 else MAX_FACTOR
+        if (not first) and (not rejected) and h_old > 0.0 and err_old > 0.0 and err_norm > 0.0:
+            factor = min(factor, fac * err_norm ** -0.25 * (h / h_old) * (err_old / err_norm) ** 0.25)
+        factor = min(MAX_FACTOR, max(MIN_FACTOR, factor))
+        if jumps > 0:
+            # the right-hand side jumped inside this step: restart the controller there
+            stats[S_JUMPS] += jumps
+            factor = min(factor, 1.0)
+            err_old = 0.0
+        else:
+            err_old = err_norm
+        for k in range(3):
+            for i in range(n):
+                Q_prev[k, i] = Q[k, i]
+        have_prev = True
+        h_old = h
+        first = False
+        rejected = False
+        if 1.0 <= factor <= 1.2 and jac_fresh is False:
+            factor = 1.0            # keep h and the factorisations
+        h_next = h * factor
+        fun(t, y, p, tab, work, f0)
+        stats[S_FEV] += 1
+        finite_f = True
+        for i in range(n):
+            if not math.isfinite(f0[i]):
+                finite_f = False
+        if not finite_f:
+            status = ST_NONFINITE
+            break
+        for i in range(n):
+            scale[i] = atol[i] + rtol * abs(y[i])
+        if rate > JAC_REUSE_RATE or jumps > 0:
+            _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
+            stats[S_FEV] += n
+            stats[S_JEV] += 1
+            jac_fresh = True
+            h_lu = -1.0
+        else:
+            jac_fresh = False
+        h = h_next
+    state[0] = t
+    state[1] = h
+    state[2] = h_old
+    state[3] = err_old
+    stats[S_STATUS] = status
+    return n_written
+
+
+def new_state(t0=0.0, h0=0.0):
+    """Integrator state (t, h, h_old, err_old) to start at t0 (h0 = 0: automatic first step)."""
+    return np.array([t0, h0, 0.0, 0.0])
+
+
+def new_stats():
+    return np.zeros(N_STATS, dtype=np.int64)

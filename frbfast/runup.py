@@ -1,0 +1,296 @@
+"""Run-ups: chunked compiled integration of a case into a result store, with progress and resume.
+
+``runup(case)`` integrates the point-mass FRB model (spec section 5) over the case's speed
+profile with the compiled Radau IIA integrator, writing the state every ``dt`` seconds (dense
+output, independent of the internal steps) and appending each chunk of outputs to a zarr store
+on disk, so memory stays constant however long the run. After every chunk the store records
+where the run stands; on Ctrl-C or an error it holds everything up to the last chunk and says
+where and why it stopped, and ``runup(case, out=store, resume=True)`` continues from there and
+ends bit-identical to an uninterrupted run.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import tempfile
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from . import params as P
+from .film import kernel as fk
+from .integrate import common as ic
+from .integrate import radau
+from .models import point_mass as pm
+from .store import RunStore, StoreError
+
+STATE_NAMES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
+FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
+DEFAULT_CHUNK = 8192
+
+
+class RunupError(RuntimeError):
+    """A run-up stopped early; the message names the time, the shaft speed and the films' state.
+
+    Attributes: t (s), rpm, film (name or None), eps (inner, outer), store (path of the partial
+    results, readable with :func:`load`).
+    """
+
+    def __init__(self, message, *, t, rpm, film, eps, store):
+        super().__init__(message)
+        self.t, self.rpm, self.film, self.eps, self.store = t, rpm, film, eps, store
+
+
+@dataclass
+class RunupResult:
+    """Outputs of a run-up (SI units; derived quantities of spec section 6 computed on demand).
+
+    t : s;  y : (n, 9) states (see STATE_NAMES);  shaft_speed : rad/s;  stats : integrator counters
+    """
+
+    case: P.PointMassCase
+    store: str
+    t: np.ndarray
+    y: np.ndarray
+    meta: dict
+    _p: np.ndarray = field(repr=False, default=None)
+    _tab: np.ndarray = field(repr=False, default=None)
+    _films: tuple = field(repr=False, default=None)
+
+    @property
+    def status(self):
+        return self.meta["status"]
+
+    @property
+    def stats(self):
+        return dict(zip(STAT_NAMES, self.meta["stats"]))
+
+    def _film_outputs(self):
+        if self._films is None:
+            res, ws = pm.derived_batch(self.t, np.ascontiguousarray(self.y), self._p, self._tab)
+            self._films = (res, ws)
+        return self._films
+
+    @property
+    def shaft_speed(self):
+        """Shaft speed w_s (rad/s) at the output times."""
+        return self._film_outputs()[1]
+
+    @property
+    def shaft_speed_rpm(self):
+        return self.shaft_speed / P.RPM
+
+    @property
+    def ring_speed(self):
+        """Ring speed w_r (rad/s)."""
+        return self.y[:, 8]
+
+    @property
+    def ring_speed_ratio(self):
+        """FRSR = w_r / w_s [4.6] (NaN while the shaft stands still)."""
+        ws = self.shaft_speed
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return np.where(ws > 0, self.ring_speed / ws, np.nan)
+
+    @property
+    def eps_s(self):
+        """|e_s| / (C_i + C_o) [4.3]."""
+        g = self.case.geometry
+        return np.hypot(self.y[:, 0], self.y[:, 1]) / (g.C_inner + g.C_outer)
+
+    @property
+    def eps_r(self):
+        """|e_r| / C_o [4.4]."""
+        return np.hypot(self.y[:, 2], self.y[:, 3]) / self.case.geometry.C_outer
+
+    @property
+    def eps_s_star(self):
+        """|e_s - e_r| / C_i [4.5] (the shaft in the ring)."""
+        return np.hypot(self.y[:, 0] - self.y[:, 2], self.y[:, 1] - self.y[:, 3]) / self.case.geometry.C_inner
+
+    def radial_tangential_velocity(self, body="shaft"):
+        """(radial, tangential) velocity (m/s) of 'shaft' or 'ring' about the housing centre."""
+        i = 0 if body == "shaft" else 2
+        x, yy, vx, vy = self.y[:, i], self.y[:, i + 1], self.y[:, i + 4], self.y[:, i + 5]
+        r = np.hypot(x, yy)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            return (x * vx + yy * vy) / r, (x * vy - yy * vx) / r
+
+    def film(self, which, quantity):
+        """A film output along the run: which = "inner" or "outer"; quantity one of force_n,
+        peak_pressure_pa, min_pressure_pa, torque_on_ring_nm, eps, lam."""
+        res = self._film_outputs()[0][:, 0 if which == "inner" else 1]
+        if quantity == "force_n":
+            return np.hypot(res[:, fk.O_FX], res[:, fk.O_FY])
+        cols = {"peak_pressure_pa": fk.O_PMAX, "min_pressure_pa": fk.O_PMIN, "eps": fk.O_EPS, "lam": fk.O_LAM,
+                "torque_on_ring_nm": fk.O_TOUT if which == "inner" else fk.O_TIN}
+        return res[:, cols[quantity]]
+
+
+STAT_NAMES = ("steps", "accepted", "rejected", "rhs_evaluations", "jacobians", "factorisations",
+              "newton_failures", "rhs_jumps", "status", "margin_index")
+
+
+def _fingerprint(p, settings):
+    h = hashlib.sha256(np.ascontiguousarray(p).tobytes())
+    h.update(repr(sorted(settings.items())).encode())
+    return h.hexdigest()
+
+
+def _load_table(method):
+    if method != "table":
+        return pm.pack_tables(None)
+    from .film import tables
+    return pm.pack_tables(tables.load())
+
+
+def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
+          h_max=None, h_min=1e-14):
+    """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
+
+    Parameters
+    ----------
+    case : PointMassCase
+    film : {"table", "exact", "rectangle"}, optional   film method (default: the case's)
+    out : path, optional      result store directory (default: a new temporary directory)
+    dt : float, optional      output interval (s), default the case's output_dt
+    t_end : float, optional   simulated time (s), default the case's duration
+    progress : bool           progress bar with the current shaft speed
+    resume : bool             continue the run stored at ``out``
+    chunk : int               outputs per chunk written to disk
+    h_max : float, optional   largest internal step (s)
+    h_min : float             smallest internal step (s); below it the run stops (step size underflow)
+
+    Raises
+    ------
+    RunupError    the integration stopped early (partial results stay in the store)
+    KeyboardInterrupt   after marking the store "interrupted" (resume with resume=True)
+    """
+    if not isinstance(case, P.PointMassCase):
+        raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: runup needs a point-mass case "
+                               "(the finite-element rotor is not supported by runup yet)")
+    method = P.check_choice("film", film or case.film_method, tuple(P.METHODS))
+    dt = P.positive("dt", dt if dt is not None else case.output_dt, "s")
+    t_end = P.positive("t_end", t_end if t_end is not None else case.duration, "s")
+    chunk = int(P.check_real("chunk", chunk, lo=1, lo_open=False))
+    h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
+    h_min = P.positive("h_min", h_min, "s")
+    p = pm.pack_params(case, method)
+    tab = _load_table(method)
+    literal = case.options.cavitation_margin == 0.0
+    n_pairs = 2 if literal else 0
+    atol = np.full(pm.N_STATE, case.atol)
+    settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
+                    h_min=h_min)
+    fp = _fingerprint(p, settings)
+    if resume:
+        if out is None:
+            raise P.ParameterError("resume=True needs out= (the store of the run to continue)")
+        store = RunStore.open(out, mode="r+")
+        meta = store.meta
+        if meta.get("fingerprint") != fp:
+            raise StoreError(f"store {str(out)!r} holds a different run (case, film or settings differ)")
+        rs = meta["resume"]
+        state = np.array(rs["state"], float)
+        y = np.array(rs["y"], float)
+        k_out = int(rs["k_out"])
+        stats = np.array(meta["stats"], dtype=np.int64)
+        store.truncate(k_out)
+    else:
+        out = out or tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-")
+        state = radau.new_state()
+        y = np.zeros(pm.N_STATE)
+        k_out = 0
+        stats = radau.new_stats()
+        store = RunStore.create(out, pm.N_STATE, dict(
+            kind="runup", case=case.name, formulation=case.describe(), settings=settings, fingerprint=fp,
+            state_names=STATE_NAMES, status="running", message="", t_reached=0.0,
+            resume=dict(state=state, y=y, k_out=0), stats=stats), chunk)
+    work = np.empty(pm.N_WORK)
+    buf_y = np.empty((chunk, pm.N_STATE))
+    buf_t = np.empty(chunk)
+    bar = _progress(progress, t_end, case.name, state[0])
+    wall0 = time.perf_counter()
+    try:
+        while state[0] < t_end:
+            stats[ic.S_STATUS] = ic.ST_DONE
+            nw = radau.radau_chunk(pm.rhs_packed, pm.monitor_packed, pm.N_MARGIN, n_pairs, state, y, t_end, p, tab,
+                                   work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, 10 ** 9)
+            store.append(buf_t[:nw], buf_y[:nw])
+            k_out += nw
+            store.update(t_reached=float(state[0]), resume=dict(state=state, y=y, k_out=k_out), stats=stats)
+            if bar is not None:
+                bar.update(float(state[0]) - bar.n)
+                bar.set_postfix_str(f"{_rpm(p, state[0]):,.0f} RPM")
+            st = int(stats[ic.S_STATUS])
+            if st not in (ic.ST_DONE, ic.ST_BUFFER_FULL):
+                raise _failure(st, state, y, p, case, store, stats)
+    except KeyboardInterrupt:
+        store.update(status="interrupted",
+                     message=f"interrupted at t = {state[0]:.6g} s ({_rpm(p, state[0]):,.0f} RPM); "
+                             "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
+        raise
+    except RunupError as exc:
+        store.update(status="failed", message=str(exc))
+        raise
+    finally:
+        if bar is not None:
+            bar.close()
+    store.update(status="complete", message="", wall_time_s=time.perf_counter() - wall0)
+    return load(store.path, case, _p=p, _tab=tab)
+
+
+def load(path, case=None, _p=None, _tab=None):
+    """Read a run's store (complete or partial) into a :class:`RunupResult`.
+
+    ``case`` defaults to the bundled or file case named in the store (with the store's film).
+    """
+    store = RunStore.open(path)
+    meta = store.meta
+    if case is None:
+        from .cases import load_case
+        case = load_case(meta["case"])
+    if _p is None:
+        method = meta["settings"]["film"]
+        _p = pm.pack_params(case, method)
+        _tab = _load_table(method)
+    t, y = store.read()
+    return RunupResult(case=case, store=str(store.path), t=t, y=y, meta=meta, _p=_p, _tab=_tab)
+
+
+def _rpm(p, t):
+    nk = int(p[pm.P_NK])
+    prof = p[pm.P_PROF:pm.P_PROF + 3 * nk].reshape((3, nk))
+    return pm.shaft_speed(prof, float(t))[0] / P.RPM
+
+
+def _failure(st, state, y, p, case, store, stats):
+    g = case.geometry
+    eps = (math.hypot(y[0] - y[2], y[1] - y[3]) / g.C_inner, math.hypot(y[2], y[3]) / g.C_outer)
+    t = float(state[0])
+    rpm = _rpm(p, t)
+    if st == ic.ST_MARGIN:
+        k = int(stats[ic.S_MARGIN_INDEX])
+        film, why = FILMS[k], f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"
+    else:
+        k = int(np.argmax(eps))
+        film = FILMS[k]
+        why = {ic.ST_STEP_UNDERFLOW: "step size underflow",
+               ic.ST_NONFINITE: "non-finite right-hand side",
+               ic.ST_MAX_STEPS: "step budget exhausted"}.get(st, f"integrator status {st}")
+    msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
+           f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
+           f"partial results in {str(store.path)!r}")
+    return RunupError(msg, t=t, rpm=rpm, film=film, eps=eps, store=str(store.path))
+
+
+def _progress(progress, total, name, start):
+    if not progress:
+        return None
+    from tqdm import tqdm
+    bar = tqdm(total=total, unit="s", desc=f"run-up {name}", initial=start,
+               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}, {postfix}]")
+    return bar

@@ -1,0 +1,33 @@
+"""Standard stiff test problems in the integrator's function signature (test helpers)."""
+
+import numpy as np
+from numba import njit
+
+from frbfast.integrate.common import MONITOR_SIG, RHS_SIG
+
+
+@njit(RHS_SIG, cache=True)
+def van_der_pol(t, y, p, tab, work, dydt):
+    """y'' - mu (1 - y^2) y' + y = 0 with mu = p[0]."""
+    dydt[0] = y[1]
+    dydt[1] = p[0] * (1.0 - y[0] * y[0]) * y[1] - y[0]
+
+
+@njit(RHS_SIG, cache=True)
+def robertson(t, y, p, tab, work, dydt):
+    """Robertson's chemical kinetics (stiff, conserves y0 + y1 + y2)."""
+    dydt[0] = -0.04 * y[0] + 1e4 * y[1] * y[2]
+    dydt[1] = 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] * y[1]
+    dydt[2] = 3e7 * y[1] * y[1]
+
+
+@njit(RHS_SIG, cache=True)
+def linear_oscillator(t, y, p, tab, work, dydt):
+    """Lightly damped oscillator y'' + 2 zeta w y' + w^2 y = 0, w = p[0], zeta = p[1]."""
+    dydt[0] = y[1]
+    dydt[1] = -2.0 * p[1] * p[0] * y[1] - p[0] * p[0] * y[0]
+
+
+@njit(MONITOR_SIG, cache=True)
+def no_monitor(t, y, p, tab, work, out):
+    pass

@@ -1,0 +1,88 @@
+"""The compiled Radau IIA integrator on standard stiff problems, against scipy and theory."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from frbfast.integrate import common as ic
+from frbfast.integrate import radau as R
+from stiff_problems import linear_oscillator, no_monitor, robertson, van_der_pol
+
+
+def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300):
+    y = np.array(y0, float)
+    st = R.new_state(0.0, h0)
+    stats = R.new_stats()
+    m = int(round(t_end / dt_out)) + 2 if dt_out > 0 else 1
+    oy, ot = np.empty((m, y.size)), np.empty(m)
+    nw = R.radau_chunk(fun, no_monitor, 0, 0, st, y, t_end, np.array(p, float), np.zeros(1), np.zeros(1), rtol,
+                       np.full(y.size, atol), dt_out, 0, oy, ot, stats, 1e-14, h_max, 10 ** 7)
+    assert stats[ic.S_STATUS] == ic.ST_DONE
+    return y, stats, ot[:nw], oy[:nw]
+
+
+def test_method_constants():
+    """TI A^-1 T is block diagonal: the real eigenvalue and the complex pair of A^-1."""
+    L = R.TI @ R.A_INV @ R.T
+    assert np.allclose(L, [[R.MU_REAL, 0, 0], [0, R.MU_COMPLEX.real, R.MU_COMPLEX.imag],
+                           [0, -R.MU_COMPLEX.imag, R.MU_COMPLEX.real]], atol=1e-12)
+    assert np.allclose(R.C, [(4 - math.sqrt(6)) / 10, (4 + math.sqrt(6)) / 10, 1.0])
+    # the embedded error weights: E (times z) annihilates the stage values of polynomials of degree <= 2
+    assert np.allclose(R.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
+
+
+@pytest.mark.parametrize("rtol", [1e-5, 1e-7])
+def test_van_der_pol_mu_1000_against_scipy(rtol):
+    mu = 1000.0
+    f = lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]
+    ref = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=1e-12, atol=1e-12, dense_output=True)
+    y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0)
+    yr = ref.sol(ot).T
+    err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
+    assert err.max() < 2.0             # global error within what the tolerances promise
+    ours = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=rtol, atol=rtol)
+    assert stats[ic.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
+
+
+@pytest.mark.parametrize("rtol", [1e-4, 1e-7])
+def test_robertson_against_scipy(rtol):
+    f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
+                      3e7 * y[1] ** 2]
+    ref = solve_ivp(f, (0, 1e5), [1, 0, 0], method="Radau", rtol=1e-12, atol=1e-16, dense_output=True)
+    atol = 1e-6 * rtol
+    y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3)
+    yr = ref.sol(ot).T
+    assert (np.abs(oy - yr) / (atol + rtol * np.abs(yr))).max() < 2.0
+    assert abs(y.sum() - 1.0) < 1e-12          # conservation of y0 + y1 + y2
+
+
+def test_convergence_order_is_five():
+    w, z = 2 * math.pi, 0.01
+    wd = w * math.sqrt(1 - z * z)
+    exact = math.exp(-z * w * 2.0) * (math.cos(wd * 2.0) + z * w / wd * math.sin(wd * 2.0))
+    errs = []
+    for h in (0.1, 0.05, 0.025, 0.0125):           # fixed steps: loose tolerance, step capped at h
+        y, *_ = _run(linear_oscillator, [1.0, 0.0], 2.0, [w, z], 1e3, 1e3, 0.0, h0=h, h_max=h)
+        errs.append(abs(y[0] - exact))
+    orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
+    assert np.all(np.abs(orders - 5.0) < 0.15), orders
+
+
+def test_dense_output_at_constant_interval():
+    w, z = 2 * math.pi, 0.05
+    y, stats, ot, oy = _run(linear_oscillator, [1.0, 0.0], 3.0, [w, z], 1e-8, 1e-10, 1e-3)
+    assert np.allclose(ot, np.arange(len(ot)) * 1e-3, rtol=0, atol=1e-15) and len(ot) == 3001
+    wd = w * math.sqrt(1 - z * z)
+    ex = np.exp(-z * w * ot) * (np.cos(wd * ot) + z * w / wd * np.sin(wd * ot))
+    assert np.abs(oy[:, 0] - ex).max() < 1e-6
+    assert stats[ic.S_ACCEPTED] < len(ot) / 3      # far fewer steps than outputs
+
+
+def test_lightly_damped_oscillation_keeps_its_amplitude():
+    """Over 200 periods of an undamped oscillator the energy stays within the tolerance."""
+    w = 2 * math.pi
+    y, *_ = _run(linear_oscillator, [1.0, 0.0], 200.0, [w, 0.0], 1e-6, 1e-9, 0.0)
+    energy = y[0] ** 2 + (y[1] / w) ** 2
+    assert abs(energy - 1.0) < 1e-3

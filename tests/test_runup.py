@@ -1,0 +1,97 @@
+"""The run-up: store, resume, determinism, failures, and the model against exact films."""
+
+import math
+
+import numpy as np
+import pytest
+
+import frbfast.runup as ru
+from frbfast import equilibrium
+from frbfast.cases import load_case
+from frbfast.store import RunStore
+
+
+@pytest.fixture(scope="module")
+def point_mass():
+    return load_case("point_mass")
+
+
+def test_store_holds_the_run_and_derived_outputs(point_mass, tmp_path):
+    r = ru.runup(point_mass, t_end=0.2, out=tmp_path / "a", progress=False, chunk=5000)
+    assert r.status == "complete" and len(r.t) == 20001          # 0 .. 0.2 s inclusive
+    assert np.allclose(r.t, np.arange(20001) * 1e-5, atol=1e-15)
+    assert np.allclose(r.shaft_speed, 2618.0 * r.t, rtol=1e-3)       # 25,000 RPM/s
+    assert np.nanmax(r.ring_speed_ratio) < 0.5 and np.all(r.eps_s_star < 1)
+    back = ru.load(tmp_path / "a")
+    assert np.array_equal(back.y, r.y) and back.meta["formulation"]["wedge"] == "thesis"
+    assert r.stats["accepted"] > 0 and r.stats["rhs_evaluations"] > r.stats["accepted"]
+
+
+def test_identical_input_gives_identical_output(point_mass, tmp_path):
+    a = ru.runup(point_mass, t_end=0.1, out=tmp_path / "a", progress=False)
+    b = ru.runup(point_mass, t_end=0.1, out=tmp_path / "b", progress=False)
+    assert np.array_equal(a.y, b.y)
+
+
+def test_interrupted_run_resumes_to_the_same_end(point_mass, tmp_path, monkeypatch):
+    full = ru.runup(point_mass, t_end=0.15, out=tmp_path / "full", progress=False, chunk=3000)
+    calls = {"n": 0}
+    real = RunStore.append
+
+    def interrupt_after_two(self, t, y):
+        real(self, t, y)
+        calls["n"] += 1
+        if calls["n"] == 2:
+            raise KeyboardInterrupt
+
+    monkeypatch.setattr(RunStore, "append", interrupt_after_two)
+    with pytest.raises(KeyboardInterrupt):
+        ru.runup(point_mass, t_end=0.15, out=tmp_path / "cut", progress=False, chunk=3000)
+    monkeypatch.setattr(RunStore, "append", real)
+    partial = ru.load(tmp_path / "cut")
+    assert partial.status == "interrupted" and "resume" in partial.meta["message"]
+    # the chunk in flight may be on disk beyond the recorded resume point; resume truncates it
+    assert 0 < partial.meta["resume"]["k_out"] <= len(partial.t) < len(full.t)
+    assert np.array_equal(partial.y, full.y[:len(partial.t)])
+    resumed = ru.runup(point_mass, t_end=0.15, out=tmp_path / "cut", progress=False, chunk=3000, resume=True)
+    assert np.array_equal(resumed.y, full.y) and np.array_equal(resumed.t, full.t)
+
+
+def test_failure_stops_with_a_specific_error(point_mass, tmp_path):
+    """A step size below h_min stops the run with an error naming time, speed, film and eps."""
+    case = point_mass
+    with pytest.raises(ru.RunupError) as exc:
+        ru.runup(case, t_end=0.05, out=tmp_path / "c", progress=False, h_min=1e-3)
+    msg = str(exc.value)
+    assert "stopped at t =" in msg and "RPM" in msg and "step size underflow" in msg
+    assert "eps_inner =" in msg and "eps_outer =" in msg
+    assert exc.value.store == str(tmp_path / "c")
+    partial = ru.load(tmp_path / "c", case)
+    assert partial.status == "failed" and partial.meta["message"] == msg
+
+
+def test_table_and_exact_films_give_the_same_trajectory(point_mass, tmp_path):
+    a = ru.runup(point_mass, film="table", t_end=0.05, out=tmp_path / "t", progress=False)
+    b = ru.runup(point_mass, film="exact", t_end=0.05, out=tmp_path / "e", progress=False)
+    scale = np.abs(b.y[:, :4]).max()
+    assert np.abs(a.y[:, :4] - b.y[:, :4]).max() < 1e-3 * scale
+    assert np.allclose(a.ring_speed[1:], b.ring_speed[1:], rtol=1e-3)
+
+
+def test_verification_case_settles_to_the_equilibrium(tmp_path):
+    case = load_case("verification", {"film": "exact"})
+    eq = equilibrium.solve(case, 120.0)
+    r = ru.runup(case, t_end=12.0, dt=1e-2, out=tmp_path / "v", progress=False)
+    y = r.y[-1]
+    assert np.max(np.abs(y[:4] - eq.state()[:4])) < 1e-4 * 36e-6
+    assert math.isclose(y[8], eq.state()[8], rel_tol=1e-4)
+
+
+def test_bad_runup_input(point_mass):
+    from frbfast.params import ParameterError
+    with pytest.raises(ParameterError, match="dt = -1"):
+        ru.runup(point_mass, dt=-1.0, progress=False)
+    with pytest.raises(ParameterError, match="film = 'fast'"):
+        ru.runup(point_mass, film="fast", progress=False)
+    with pytest.raises(ParameterError, match="point-mass case"):
+        ru.runup(load_case("demonstrator"), progress=False)
