@@ -11,9 +11,9 @@ import os
 import platform
 import sys
 
-from . import film_eval
+from . import film_eval, runup_bench
 
-SECTIONS = {"film": film_eval}
+SECTIONS = {"film": film_eval, "runup": runup_bench}
 
 
 def environment():

@@ -6,6 +6,8 @@ import argparse
 import json
 import sys
 
+import numpy as np
+
 from . import params as P
 
 
@@ -58,6 +60,30 @@ def _cmd_build_tables(args):
     return 0
 
 
+def _cmd_runup(args):
+    from . import runup as ru
+    from .cases import load_case
+    case = load_case(args.case, args.set)
+    try:
+        r = ru.runup(case, film=args.film, out=args.out, dt=args.dt, t_end=args.t_end,
+                     progress=not args.quiet, resume=args.resume)
+    except KeyboardInterrupt:
+        print(f"frbfast: interrupted; partial results in {args.out or 'the run directory'}; "
+              "continue with --resume", file=sys.stderr)
+        return 130
+    st = r.stats
+    rpm = r.shaft_speed_rpm
+    frsr = r.ring_speed_ratio
+    print(f"run-up of {case.name!r}: {r.t[-1]:.4g} s simulated, {rpm[-1]:,.0f} RPM reached, store {r.store}")
+    print(f"  steps {st['accepted']:,} accepted, {st['rejected']:,} rejected, {st['rhs_evaluations']:,} RHS "
+          f"evaluations, {st['rhs_jumps']:,} RHS jumps, wall {r.meta.get('wall_time_s', float('nan')):.2f} s")
+    print(f"  ring speed ratio {np.nanmin(frsr):.4f} .. {np.nanmax(frsr):.4f}; max eps_s* {r.eps_s_star.max():.4f}, "
+          f"max eps_r {r.eps_r.max():.4f}")
+    print(f"  peak pressure inner / outer {r.film('inner', 'peak_pressure_pa').max():.4g} / "
+          f"{r.film('outer', 'peak_pressure_pa').max():.4g} Pa")
+    return 0
+
+
 def _cmd_cases(args):
     from .cases import bundled_names, load_case
     for name in bundled_names():
@@ -76,6 +102,17 @@ def build_parser():
     p.add_argument("--json", action="store_true", help="print the result as JSON")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
     p.set_defaults(func=_cmd_equilibrium)
+
+    p = sub.add_parser("runup", help="run-up simulation into a result store")
+    p.add_argument("case", help="bundled case name or TOML file (path.toml[:section])")
+    p.add_argument("--film", choices=["table", "exact", "rectangle"], help="film method (default: the case's)")
+    p.add_argument("--out", help="result store directory (default: a new temporary directory)")
+    p.add_argument("--dt", type=float, help="output interval (s)")
+    p.add_argument("--t-end", type=float, help="simulated time (s), default: the whole speed profile")
+    p.add_argument("--resume", action="store_true", help="continue the run stored in --out")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
+    p.set_defaults(func=_cmd_runup)
 
     p = sub.add_parser("build-tables", help="build (or --check) the film look-up tables")
     p.add_argument("--out", help="directory of the store (default: the package's shipped tables)")

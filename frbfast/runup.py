@@ -239,7 +239,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     finally:
         if bar is not None:
             bar.close()
-    store.update(status="complete", message="", wall_time_s=time.perf_counter() - wall0)
+    store.update(status="complete", message="",
+                 wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
     return load(store.path, case, _p=p, _tab=tab)
 
 

@@ -20,6 +20,7 @@ from .. import params as P
 
 BUNDLED = "thesis.toml"
 THESIS_RUN_UP_RPM_PER_S = 25000.0     # thesis eq. 2.15 default
+SPEED_KEYS = ("shaft_speed_hz", "shaft_speed_rpm", "speed_table")
 
 # key -> description (the allowed keys of a point-mass case)
 POINT_MASS_KEYS = {
@@ -117,6 +118,9 @@ def load_case(name, overrides=None):
     overrides = dict(overrides or {})
     raw, label = _raw(str(name))
     raw = dict(raw)
+    if any(k in SPEED_KEYS for k in overrides):        # a new speed replaces the case's own
+        for k in SPEED_KEYS:
+            raw.pop(k, None)
     raw.update(overrides)
     return build(label, raw)
 

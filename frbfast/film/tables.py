@@ -30,9 +30,16 @@ class FilmTable:
     """A loaded table: packed arrays for the compiled kernels and the store's metadata."""
 
     path: str
-    meta: np.ndarray
-    data: np.ndarray
+    packed: np.ndarray          # [meta | data], what the models pass to compiled code as ``tab``
     attrs: dict
+
+    @property
+    def meta(self):
+        return self.packed[:tk.N_META]
+
+    @property
+    def data(self):
+        return self.packed[tk.N_META:]
 
     @property
     def eps_top(self):
@@ -110,8 +117,8 @@ def pack(p, grid, arrays, attrs):
     meta[tk.M_OFFAUX] = 0
     meta[tk.M_OFFMAIN] = aux.size
     meta[tk.M_OFFFLAG] = aux.size + main.size
-    data = np.ascontiguousarray(np.concatenate([aux, main, flag]))
-    return FilmTable(path=str(p), meta=meta, data=data, attrs=attrs)
+    packed = np.concatenate([meta, aux, main, flag])
+    return FilmTable(path=str(p), packed=packed, attrs=attrs)
 
 
 def sample_states(n, seed=0, eps_max=0.99, eps_min=0.0):

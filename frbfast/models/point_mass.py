@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
+from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import MONITOR_SIG, RHS_SIG
 from . import frb
 
@@ -123,12 +124,12 @@ def pack_tables(table):
     from ..film import table_kernel as tk
     if table is None:
         return np.zeros(tk.N_META + 1)
-    return np.ascontiguousarray(np.concatenate([table.meta, table.data]))
+    return table.packed
 
 
 @njit(cache=True, inline="always")
 def _unpack(p, tab):
-    from_meta = 13      # table_kernel.N_META (checked in tests)
+    from_meta = tk_n_meta
     nk = int(p[P_NK])
     prof = p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
     return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], prof, tab[:from_meta], tab[from_meta:])
