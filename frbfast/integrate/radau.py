@@ -328,7 +328,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
             err[i] = f0[i] + ze
         lu_solve(LUr, piv_r, err)
         err_norm = rms_norm(err, scale)
-        if err_norm > 1.0 and (first or rejected):
+        if err_norm > 1.0 and rejected:
             for i in range(n):
                 ytmp[i] = y[i] + err[i]
             fun(t, ytmp, p, tab, work, ftmp)
@@ -337,6 +337,9 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
                 err[i] = ftmp[i] + (E[0] * Z[0, i] + E[1] * Z[1, i] + E[2] * Z[2, i]) / h
             lu_solve(LUr, piv_r, err)
             err_norm = rms_norm(err, scale)
+        if DEBUG:
+            print("step", t, h, "newton iters", n_iter, "err_norm", err_norm, "rate", rate)
+            print("Z", Z[0, 0], Z[0, 1], Z[1, 0], Z[1, 1], Z[2, 0], Z[2, 1], "f0", f0[0], f0[1], "err", err[0], err[1])
         fac = min(SAFETY, SAFETY * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter))
         if not math.isfinite(err_norm) or err_norm > 1.0:
             stats[S_REJECTED] += 1
