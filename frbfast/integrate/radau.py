@@ -232,7 +232,9 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
                 continue
             h_lu = h
             stats[S_LU] += 1
-        # Newton starting guess: extrapolated collocation polynomial of the previous step
+        # Newton starting guess: the collocation polynomial of the last accepted step, extrapolated
+        # (also after a rejection or a Newton failure: a zero start makes the first correction so
+        # large that the contraction-rate estimate looks fast and an unconverged solution passes)
         if have_prev:
             r = h / h_old
             for k in range(3):
@@ -317,7 +319,6 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
                 h_lu = -1.0
             else:
                 h *= 0.5
-            have_prev = False
             rejected = True
             continue
         # error estimate
@@ -346,7 +347,6 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
             factor = MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm ** -0.25)
             h *= factor
             rejected = True
-            have_prev = False
             continue
         # accepted
         stats[S_ACCEPTED] += 1
