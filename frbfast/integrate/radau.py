@@ -1,11 +1,16 @@
 """Radau IIA of order 5 (three-stage collocation), compiled, for stiff ODEs y' = f(t, y).
 
-Why this method: the FRB equations are stiff (film stiffness against small masses) and their
-solutions are lightly damped limit cycles (whirl) that a run-up follows for ~10^5 periods.
-Radau IIA 5 is L-stable and of order 5, so it keeps the whirl amplitude without numerical
-damping at the thesis's tolerance rtol = 1e-3 with few steps per revolution; a variable-order
-BDF (Matlab's ode15s, scipy's BDF) is not A-stable above order 2 and loses accuracy on weakly
-damped oscillations. The measured step counts are in benchmarks/RESULTS.md.
+Why this method, and what the measurements say so far: the FRB equations are stiff (film
+damping against small masses, eigenvalues to ~-1e8 1/s) and their solutions are lightly damped
+limit cycles (whirl) followed for ~10^5 periods. Radau IIA 5 is L-stable and of order 5, so it
+does not damp the whirl numerically; BDF above order 2 is not A-stable. Measured on a 0.02 s
+segment of the thesis run-up at 57,000 RPM (benchmarks/RESULTS.md), at the thesis tolerance
+rtol 1e-3: this Radau and scipy's Radau reach the same accuracy (ring speed ratio error 4e-4 and
+3e-4 against a tight reference) and this one is 1.9x faster; scipy's BDF and LSODA are 10-20x
+cheaper still but 7-15x less accurate. The cost here is Newton: the film force is homogeneous in
+the squeeze-wedge velocity u and its Jacobian varies like 1/|u|, so the frozen-Jacobian Newton
+iteration fails often near half-speed whirl. Whether a compiled BDF/NDF at a tighter tolerance
+beats this at equal accuracy is the next measurement (issue 4).
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
