@@ -112,7 +112,7 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     return res, loads
 
 
-def _guess_film(fp, load, wbar_sign, w_in, w_out):
+def _guess_film(fp, load, w_in, w_out):
     """Eccentricity and attitude of one film carrying ``load`` (N, along +x) alone."""
     out = np.empty(fk.N_OUT)
     C = fp[fk.P_C]
@@ -144,8 +144,8 @@ def _initial_guess(case, w_s, fi, fo):
     ko = geo.mu_outer * geo.R_ring_outer ** 3 * geo.L_outer / geo.C_outer
     rho = ki * geo.R_shaft / (ki * geo.R_ring_inner + ko)
     g = case.gravity
-    ei, pi_ = _guess_film(fi, case.shaft.m_shaft * g, 1, w_s, rho * w_s)
-    eo, po = _guess_film(fo, (case.shaft.m_shaft + case.ring.m_ring) * g, 1, rho * w_s, 0.0)
+    ei, pi_ = _guess_film(fi, case.shaft.m_shaft * g, w_s, rho * w_s)
+    eo, po = _guess_film(fo, (case.shaft.m_shaft + case.ring.m_ring) * g, rho * w_s, 0.0)
     clip = lambda e: min(max(e, 1e-3), 0.995)
     return np.array([_logit(clip(ei)), pi_, _logit(clip(eo)), po, rho])
 

@@ -135,7 +135,7 @@ def errors(table, eps, alpha, u):
     """Relative errors of the force vector (G_n, G_t) and of J, table against exact, at
     lambda = u lambda* (u = 0: the thesis rule)."""
     from . import exact
-    res_e, gmax, _ = exact.integrals_batch(eps, alpha, np.zeros_like(eps))
+    _, gmax, _ = exact.integrals_batch(eps, alpha, np.zeros_like(eps))
     lam = u * gmax
     ex, _, _ = exact.integrals_batch(eps, alpha, lam)
     tb = batch(table, eps, alpha, lam)

@@ -89,8 +89,7 @@ def pack(case):
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
-    fi, fo = case.geometry.films(case.options, method=case.film_method if case.film_method != "table"
-                                 else "table")
+    fi, fo = case.geometry.films(case.options, method=case.film_method)
     return mp, fi, fo, case.speed.packed()
 
 
