@@ -112,13 +112,13 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     return res, loads
 
 
-def _guess_film(fp, load, w_in, w_out):
+def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
     """Eccentricity and attitude of one film carrying ``load`` (N, along +x) alone."""
     out = np.empty(fk.N_OUT)
     C = fp[fk.P_C]
 
     def force(eps, phi):
-        fk.film_outputs(fp, fk.NO_TABLE, fk.NO_TABLE, eps * C * math.cos(phi), eps * C * math.sin(phi),
+        fk.film_outputs(fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi),
                         0.0, 0.0, w_in, w_out, out)
         return out[fk.O_FX], out[fk.O_FY]
 
@@ -138,14 +138,14 @@ def _guess_film(fp, load, w_in, w_out):
     return eps, phi
 
 
-def _initial_guess(case, w_s, fi, fo):
+def _initial_guess(case, w_s, fi, fo, tmeta, tdata):
     geo = case.geometry
     ki = geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner / geo.C_inner
     ko = geo.mu_outer * geo.R_ring_outer ** 3 * geo.L_outer / geo.C_outer
     rho = ki * geo.R_shaft / (ki * geo.R_ring_inner + ko)
     g = case.gravity
-    ei, pi_ = _guess_film(fi, case.shaft.m_shaft * g, w_s, rho * w_s)
-    eo, po = _guess_film(fo, (case.shaft.m_shaft + case.ring.m_ring) * g, rho * w_s, 0.0)
+    ei, pi_ = _guess_film(fi, tmeta, tdata, case.shaft.m_shaft * g, w_s, rho * w_s)
+    eo, po = _guess_film(fo, tmeta, tdata, (case.shaft.m_shaft + case.ring.m_ring) * g, rho * w_s, 0.0)
     clip = lambda e: min(max(e, 1e-3), 0.995)
     return np.array([_logit(clip(ei)), pi_, _logit(clip(eo)), po, rho])
 
@@ -189,7 +189,7 @@ def solve(case, rpm, x0=None, tables=None):
         tables = (t.meta, t.data)
     tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
-    x = _initial_guess(case, w_s, fi, fo) if x0 is None else np.asarray(x0, float)
+    x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)
     sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})
     x = sol.x
     if not np.all(np.isfinite(res(x))) or np.max(np.abs(res(x))) > 1e-6:
