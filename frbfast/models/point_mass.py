@@ -93,16 +93,6 @@ def pack(case):
     return mp, fi, fo, case.speed.packed()
 
 
-@njit(cache=True)
-def outputs(t, y, mp, fi, fo, prof, tmeta, tdata, out_i, out_o):
-    """Film outputs of both films at (t, y) (for derived quantities and checks)."""
-    ws, dws, beta = shaft_speed(prof, t)
-    ld = np.empty(frb.N_LOADS)
-    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
-                  y[2], y[3], y[6], y[7], y[8], ld, out_i, out_o)
-    return ld
-
-
 # ------------------------------------------------------------- integrator-facing functions
 # p = [model (7) | inner film (10) | outer film (10) | n_knots | profile t, w, beta (3 n_knots)]
 P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + fk.N_FILM_PARAMS, \
