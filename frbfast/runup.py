@@ -263,9 +263,7 @@ def load(path, case=None, _p=None, _tab=None):
 
 
 def _rpm(p, t):
-    nk = int(p[pm.P_NK])
-    prof = p[pm.P_PROF:pm.P_PROF + 3 * nk].reshape((3, nk))
-    return pm.shaft_speed(prof, float(t))[0] / P.RPM
+    return pm.shaft_speed(pm.profile_of(p), float(t))[0] / P.RPM
 
 
 def _failure(st, state, y, p, case, store, stats):

@@ -117,11 +117,15 @@ def pack_tables(table):
 
 
 @njit(cache=True, inline="always")
-def _unpack(p, tab):
-    from_meta = tk_n_meta
+def profile_of(p):
+    """The packed speed profile (3, n_knots) inside a flat parameter vector."""
     nk = int(p[P_NK])
-    prof = p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
-    return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], prof, tab[:from_meta], tab[from_meta:])
+    return p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
+
+
+@njit(cache=True, inline="always")
+def _unpack(p, tab):
+    return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], profile_of(p), tab[:tk_n_meta], tab[tk_n_meta:])
 
 
 @njit(RHS_SIG, cache=True)
