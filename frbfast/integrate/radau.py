@@ -39,6 +39,8 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 DEBUG = False
 JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
+CAP_AFTER_FAIL = 0.6
+CAP_GROWTH = 1.2
 
 
 def _method_constants():
@@ -208,6 +210,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
     rejected = False
     first = True
     steps = 0
+    h_cap = h_max
     status = ST_DONE
     while t < t_stop:
         if steps >= max_steps:
@@ -323,6 +326,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
                 jac_fresh = True
                 h_lu = -1.0
             else:
+                h_cap = CAP_AFTER_FAIL * h
                 h *= 0.5
             rejected = True
             continue
@@ -397,7 +401,8 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
         rejected = False
         if 1.0 <= factor <= 1.2 and jac_fresh is False:
             factor = 1.0            # keep h and the factorisations
-        h_next = h * factor
+        h_next = min(h * factor, h_cap)
+        h_cap = min(h_max, h_cap * CAP_GROWTH)
         fun(t, y, p, tab, work, f0)
         stats[S_FEV] += 1
         finite_f = True
