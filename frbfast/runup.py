@@ -30,6 +30,7 @@ from .store import RunStore, StoreError
 STATE_NAMES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
 FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
 DEFAULT_CHUNK = 8192
+DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
 
 
 class RunupError(RuntimeError):
@@ -131,7 +132,7 @@ class RunupResult:
 
 
 STAT_NAMES = ("steps", "accepted", "rejected", "rhs_evaluations", "jacobians", "factorisations",
-              "newton_failures", "rhs_jumps", "status", "margin_index")
+              "newton_failures", "rhs_jumps", "status", "margin_index", "jump_steps")
 
 
 def _fingerprint(p, settings):
@@ -148,7 +149,7 @@ def _load_table(method):
 
 
 def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
-          h_max=None, h_min=1e-14):
+          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP):
     """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
 
     Parameters
@@ -163,6 +164,10 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     chunk : int               outputs per chunk written to disk
     h_max : float, optional   largest internal step (s)
     h_min : float             smallest internal step (s); below it the run stops (step size underflow)
+    h_jump : float            literal-thesis mode (cavitation margin 0) only: a step of at most h_jump (s)
+                              in which a film's squeeze-wedge velocity reverses (its shear jumps) is
+                              accepted and the controller restarts after it, instead of creeping; the
+                              local error this admits is O(h_jump * jump of the ring's acceleration)
 
     Raises
     ------
@@ -178,13 +183,14 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     chunk = int(P.check_real("chunk", chunk, lo=1, lo_open=False))
     h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
     h_min = P.positive("h_min", h_min, "s")
+    h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
     p = pm.pack_params(case, method)
     tab = _load_table(method)
     literal = case.options.cavitation_margin == 0.0
     n_pairs = 2 if literal else 0
     atol = np.full(pm.N_STATE, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
-                    h_min=h_min)
+                    h_min=h_min, h_jump=h_jump)
     fp = _fingerprint(p, settings)
     if resume:
         if out is None:
@@ -218,7 +224,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         while state[0] < t_end:
             stats[ic.S_STATUS] = ic.ST_DONE
             nw = radau.radau_chunk(pm.rhs_packed, pm.monitor_packed, pm.N_MARGIN, n_pairs, state, y, t_end, p, tab,
-                                   work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, 10 ** 9)
+                                   work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
+                                   10 ** 9)
             store.append(buf_t[:nw], buf_y[:nw])
             k_out += nw
             store.update(t_reached=float(state[0]), resume=dict(state=state, y=y, k_out=k_out), stats=stats)

@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit, types
 
-from .common import (MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMPS, S_LU,
+from .common import (MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
                      S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
@@ -73,7 +73,7 @@ C, E, MU_REAL, MU_COMPLEX, T, TI, VINV, A_INV = _method_constants()
 MU_C_SHIFT = complex(MU_COMPLEX.real, -MU_COMPLEX.imag)
 
 CHUNK_SIG = types.int64(RHS_TYPE, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
-                        arr, f64, types.int64, types.float64[:, ::1], arr, types.int64[::1], f64, f64,
+                        arr, f64, types.int64, types.float64[:, ::1], arr, types.int64[::1], f64, f64, f64,
                         types.int64)
 
 
@@ -127,9 +127,23 @@ def _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs,
     return bad, jumps
 
 
+@njit(cache=True)
+def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin, n_pairs):
+    """True if a direction pair of the monitor reversed between the step's start (mon_old) and
+    the trial end state y + z (a discontinuity of the right-hand side lies inside the step)."""
+    for i in range(y.size):
+        ytmp[i] = y[i] + z[i]
+    monitor(t, ytmp, p, tab, work, mon)
+    for q in range(n_pairs):
+        i = n_margin + 2 * q
+        if mon[i] * mon_old[i] + mon[i + 1] * mon_old[i + 1] < 0.0:
+            return True
+    return False
+
+
 @njit(CHUNK_SIG, cache=True)
 def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
-                out_y, out_t, stats, h_min, h_max, max_steps):
+                out_y, out_t, stats, h_min, h_max, h_jump, max_steps):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
 
     Parameters
@@ -145,6 +159,10 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
     out_y : float64[m, n], out_t : float64[m]   output buffer (this chunk)
     stats : int64[N_STATS]        counters, accumulated; stats[S_STATUS] gets the status
     h_min, h_max : float          smallest step allowed (step-size underflow below), largest step
+    h_jump : float                a step of at most h_jump over which a monitor pair reverses
+                                  (a jump of the right-hand side inside the step) is accepted
+                                  whatever its error estimate, and the controller restarts
+                                  after it; its local error is O(h_jump * jump of f). 0: never.
     max_steps : int               step budget of this call
 
     Returns
@@ -316,7 +334,12 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
             dw_old = dw_norm
         steps += 1
         stats[S_STEPS] += 1
-        if not converged:
+        # a jump of the right-hand side inside a step already as short as h_jump: step over it
+        over_jump = False
+        if n_pairs > 0 and h <= h_jump and finite:
+            over_jump = _trial_reversed(monitor, t + h, y, Z[2], p, tab, work, ytmp, mon, mon_old,
+                                        n_margin, n_pairs)
+        if not converged and not over_jump:
             stats[S_NEWTON_FAIL] += 1
             if not jac_fresh:
                 fun(t, y, p, tab, work, f0)
@@ -351,6 +374,9 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
             print("step", t, h, "newton iters", n_iter, "err_norm", err_norm, "rate", rate)
             print("Z", Z[0, 0], Z[0, 1], Z[1, 0], Z[1, 1], Z[2, 0], Z[2, 1], "f0", f0[0], f0[1], "err", err[0], err[1])
         fac = min(SAFETY, SAFETY * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter))
+        if over_jump:
+            stats[S_JUMP_STEPS] += 1
+            err_norm = min(err_norm, 1.0) if math.isfinite(err_norm) else 1.0
         if not math.isfinite(err_norm) or err_norm > 1.0:
             stats[S_REJECTED] += 1
             factor = MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm ** -0.25)
@@ -388,7 +414,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
         if jumps > 0:
             # the right-hand side jumped inside this step: restart the controller there
             stats[S_JUMPS] += jumps
-            factor = min(factor, 1.0)
+            factor = 1.0 if over_jump else min(factor, 1.0)
             err_old = 0.0
         else:
             err_old = err_norm
