@@ -95,3 +95,13 @@ def test_bad_runup_input(point_mass):
         ru.runup(point_mass, film="fast", progress=False)
     with pytest.raises(ParameterError, match="point-mass case"):
         ru.runup(load_case("demonstrator"), progress=False)
+
+
+def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, tmp_path):
+    """Over a longer span (0 to 25,000 RPM) the ring speed ratio curves agree within what rtol 1e-3
+    allows on a ratio of ~0.3 (measured: 4e-5)."""
+    a = ru.runup(point_mass, film="table", t_end=1.0, dt=1e-3, out=tmp_path / "t", progress=False)
+    b = ru.runup(point_mass, film="exact", t_end=1.0, dt=1e-3, out=tmp_path / "e", progress=False)
+    sl = slice(50, None)                                 # from 1,250 RPM on (the ratio is 0/0 at rest)
+    diff = np.abs(a.ring_speed_ratio[sl] - b.ring_speed_ratio[sl])
+    assert diff.max() < 3e-4
