@@ -22,6 +22,7 @@ from frbfast.models import point_mass as pm
 
 SEGMENT_START_S = 2.28          # ~57,000 RPM, where the scipy step counts were measured
 SEGMENT_LENGTH_S = 0.02
+USE_JAC = 1
 
 
 def _full(quick):
@@ -96,7 +97,7 @@ def _frbfast_segment(case, y0, T, d, tag):
     st, stats = R.new_state(), R.new_stats()
     oy, ot = np.empty((1, 9)), np.empty(1)
     t0 = time.perf_counter()
-    R.radau_chunk(pm.rhs_packed, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, case.rtol,
+    R.radau_chunk(pm.rhs_packed, pm.jac_packed, USE_JAC, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, case.rtol,
                   np.full(9, case.atol), 0.0, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 8)
     wall = time.perf_counter() - t0
     return {"y_end": y, "row": dict(wall_s=wall, steps=int(stats[1]), rhs=int(stats[3]), status=int(stats[8]))}

@@ -223,7 +223,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     try:
         while state[0] < t_end:
             stats[ic.S_STATUS] = ic.ST_DONE
-            nw = radau.radau_chunk(pm.rhs_packed, pm.monitor_packed, pm.N_MARGIN, n_pairs, state, y, t_end, p, tab,
+            nw = radau.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, pm.monitor_packed, pm.N_MARGIN, n_pairs, state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)
             store.append(buf_t[:nw], buf_y[:nw])

@@ -3,7 +3,7 @@
 import numpy as np
 from numba import njit
 
-from frbfast.integrate.common import MONITOR_SIG, RHS_SIG
+from frbfast.integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 
 
 @njit(RHS_SIG, cache=True)
@@ -11,6 +11,20 @@ def van_der_pol(t, y, p, tab, work, dydt):
     """y'' - mu (1 - y^2) y' + y = 0 with mu = p[0]."""
     dydt[0] = y[1]
     dydt[1] = p[0] * (1.0 - y[0] * y[0]) * y[1] - y[0]
+
+
+@njit(JAC_SIG, cache=True)
+def van_der_pol_jac(t, y, f0, steps, p, tab, work, J):
+    """Analytic Jacobian of :func:`van_der_pol`."""
+    J[0, 0] = 0.0
+    J[0, 1] = 1.0
+    J[1, 0] = -2.0 * p[0] * y[0] * y[1] - 1.0
+    J[1, 1] = p[0] * (1.0 - y[0] * y[0])
+
+
+@njit(JAC_SIG, cache=True)
+def no_jac(t, y, f0, steps, p, tab, work, J):
+    pass
 
 
 @njit(RHS_SIG, cache=True)

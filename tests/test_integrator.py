@@ -8,16 +8,16 @@ from scipy.integrate import solve_ivp
 
 from frbfast.integrate import common as ic
 from frbfast.integrate import radau as R
-from stiff_problems import linear_oscillator, no_monitor, robertson, van_der_pol
+from stiff_problems import linear_oscillator, no_jac, no_monitor, robertson, van_der_pol, van_der_pol_jac
 
 
-def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300):
+def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None):
     y = np.array(y0, float)
     st = R.new_state(0.0, h0)
     stats = R.new_stats()
     m = int(round(t_end / dt_out)) + 2 if dt_out > 0 else 1
     oy, ot = np.empty((m, y.size)), np.empty(m)
-    nw = R.radau_chunk(fun, no_monitor, 0, 0, st, y, t_end, np.array(p, float), np.zeros(1), np.zeros(1), rtol,
+    nw = R.radau_chunk(fun, jac or no_jac, 0 if jac is None else 1, no_monitor, 0, 0, st, y, t_end, np.array(p, float), np.zeros(1), np.zeros(1), rtol,
                        np.full(y.size, atol), dt_out, 0, oy, ot, stats, 1e-14, h_max, 0.0, 10 ** 7)
     assert stats[ic.S_STATUS] == ic.ST_DONE
     return y, stats, ot[:nw], oy[:nw]
@@ -86,3 +86,13 @@ def test_lightly_damped_oscillation_keeps_its_amplitude():
     y, *_ = _run(linear_oscillator, [1.0, 0.0], 200.0, [w, 0.0], 1e-6, 1e-9, 0.0)
     energy = y[0] ** 2 + (y[1] / w) ** 2
     assert abs(energy - 1.0) < 1e-3
+
+
+def test_model_jacobian_is_used_and_agrees_with_differences():
+    """Van der Pol with its analytic Jacobian: no right-hand-side calls for Jacobians, and the
+    same solution as with forward differences, to the tolerance."""
+    rtol = 1e-6
+    ya, sa, ota, oya = _run(van_der_pol, [2.0, 0.0], 3000.0, [1000.0], rtol, rtol, 30.0, jac=van_der_pol_jac)
+    yd, sd, otd, oyd = _run(van_der_pol, [2.0, 0.0], 3000.0, [1000.0], rtol, rtol, 30.0)
+    assert sa[ic.S_JEV] > 0 and sa[ic.S_FEV] < sd[ic.S_FEV]
+    assert np.abs(oya - oyd).max() < 50 * rtol * np.abs(oyd).max()

@@ -105,3 +105,33 @@ def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, 
     sl = slice(50, None)                                 # from 1,250 RPM on (the ratio is 0/0 at rest)
     diff = np.abs(a.ring_speed_ratio[sl] - b.ring_speed_ratio[sl])
     assert diff.max() < 3e-4
+
+
+def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, tmp_path):
+    """jac_packed (film-by-film forward differences, exact kinematic rows and chain rule) against
+    central differences of the whole right-hand side, on states along a run-up."""
+    from frbfast.models import point_mass as pm
+    r = ru.runup(point_mass, t_end=0.3, dt=1e-3, out=tmp_path / "j", progress=False)
+    p = pm.pack_params(point_mass)
+    tab = ru._load_table("table")
+    work = np.empty(pm.N_WORK)
+    for k in (50, 150, 299):
+        t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
+        f0 = np.empty(9)
+        pm.rhs_packed(t, y, p, tab, work, f0)
+        steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
+        J = np.empty((9, 9))
+        pm.jac_packed(t, y, f0, steps, p, tab, work, J)
+        Jc = np.empty((9, 9))
+        for j in range(9):
+            h = 1e-5 * max(abs(y[j]), 1e-9)
+            fp, fm = np.empty(9), np.empty(9)
+            yp, ym = y.copy(), y.copy()
+            yp[j] += h
+            ym[j] -= h
+            pm.rhs_packed(t, yp, p, tab, work, fp)
+            pm.rhs_packed(t, ym, p, tab, work, fm)
+            Jc[:, j] = (fp - fm) / (2 * h)
+        for i in range(4, 9):                       # each row to 1e-4 of its largest entry
+            assert np.abs(J[i] - Jc[i]).max() < 1e-4 * np.abs(Jc[i]).max(), (k, i)
+        assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))

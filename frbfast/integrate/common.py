@@ -4,6 +4,10 @@ A model hands the integrator two compiled functions of these exact signatures (n
 first-class function types, so the integrator compiles and caches once for every model):
 
     rhs(t, y, p, tab, work, dydt)        dy/dt into dydt
+    jac(t, y, f0, steps, p, tab, work, J) d(dydt)/dy into J (n x n); f0 = rhs at (t, y) and
+                                         steps the suggested difference steps of y (a model
+                                         without its own Jacobian passes any function of this
+                                         type and use_jac = 0: the integrator differences rhs)
     monitor(t, y, p, tab, work, out)     out[:n_margin] margins that must stay > 0 (e.g. 1 - eps
                                          of each film); out[n_margin:] pairs (x, y) of direction
                                          indicators whose reversal marks a discontinuity of the
@@ -24,6 +28,8 @@ RHS_SIG = types.void(f64, arr, arr, arr, arr, arr)
 RHS_TYPE = types.FunctionType(RHS_SIG)
 MONITOR_SIG = RHS_SIG
 MONITOR_TYPE = types.FunctionType(MONITOR_SIG)
+JAC_SIG = types.void(f64, arr, arr, arr, arr, arr, arr, types.float64[:, ::1])
+JAC_TYPE = types.FunctionType(JAC_SIG)
 
 # integrator statistics (int64 array)
 (S_STEPS, S_ACCEPTED, S_REJECTED, S_FEV, S_JEV, S_LU, S_NEWTON_FAIL, S_JUMPS, S_STATUS,

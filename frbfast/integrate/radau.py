@@ -27,7 +27,7 @@ import math
 import numpy as np
 from numba import njit, types
 
-from .common import (MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
+from .common import (JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
                      S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
@@ -72,15 +72,21 @@ C, E, MU_REAL, MU_COMPLEX, T, TI, VINV, A_INV = _method_constants()
 # complex block of TI A^-1 T is [[a, b], [-b, a]] with mu_c = a + ib: solved as (a - ib)/h - J
 MU_C_SHIFT = complex(MU_COMPLEX.real, -MU_COMPLEX.imag)
 
-CHUNK_SIG = types.int64(RHS_TYPE, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
+CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, types.int64, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
                         arr, f64, types.int64, types.float64[:, ::1], arr, types.int64[::1], f64, f64, f64,
                         types.int64)
 
 
 @njit(cache=True)
-def _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
-    """Forward-difference Jacobian, step sqrt(eps) * max(|y_j|, scale_j)."""
+def _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
+    """The model's Jacobian (use_jac) or a forward-difference one, step sqrt(eps) * max(|y_j|, scale_j).
+    Returns the number of right-hand-side calls made here."""
     n = y.size
+    if use_jac:
+        for j in range(n):
+            ytmp[j] = 1.49e-8 * max(abs(y[j]), scale[j])
+        jac(t, y, f0, ytmp, p, tab, work, J)
+        return 0
     for j in range(n):
         ytmp[j] = y[j]
     for j in range(n):
@@ -91,6 +97,7 @@ def _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
         for i in range(n):
             J[i, j] = (ftmp[i] - f0[i]) / h
         ytmp[j] = y[j]
+    return n
 
 
 @njit(cache=True)
@@ -142,13 +149,14 @@ def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin
 
 
 @njit(CHUNK_SIG, cache=True)
-def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
+def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
                 out_y, out_t, stats, h_min, h_max, h_jump, max_steps):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
 
     Parameters
     ----------
-    fun, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
+    fun, jac, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
+    use_jac : int   1: jac gives the Jacobian; 0: forward differences of fun
     n_margin, n_pairs : layout of the monitor output
     state : float64[4]   (t, h, h_old, err_old) in and out; h = 0 picks a first step
     y : float64[n]       state vector, updated in place
@@ -219,8 +227,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
         d1 = rms_norm(f0, scale)
         h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
         h = min(h, abs(t_stop - t), h_max)
-    _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-    stats[S_FEV] += n
+    stats[S_FEV] += _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
     stats[S_JEV] += 1
     jac_fresh = True
     h_lu = -1.0
@@ -343,8 +350,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
             stats[S_NEWTON_FAIL] += 1
             if not jac_fresh:
                 fun(t, y, p, tab, work, f0)
-                _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-                stats[S_FEV] += n + 1
+                stats[S_FEV] += 1 + _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
                 stats[S_JEV] += 1
                 jac_fresh = True
                 h_lu = -1.0
@@ -441,8 +447,7 @@ def radau_chunk(fun, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work,
         for i in range(n):
             scale[i] = atol[i] + rtol * abs(y[i])
         if rate > JAC_REUSE_RATE or jumps > 0:
-            _jacobian(fun, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-            stats[S_FEV] += n
+            stats[S_FEV] += _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
             stats[S_JEV] += 1
             jac_fresh = True
             h_lu = -1.0

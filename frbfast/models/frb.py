@@ -11,6 +11,7 @@ The inner film lies between the shaft (inner body) and the ring; the outer film 
 ring (inner body) and the fixed housing. Gravity and unbalance belong to the rotor model.
 """
 
+import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
@@ -43,3 +44,90 @@ def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr
     loads[L_FXR] = fxr - fxs
     loads[L_FYR] = fyr - fys
     loads[L_TR] = oi[fk.O_TOUT] + oo[fk.O_TIN]
+
+
+# inputs of frb_loads that the loads depend on, in argument order (ws is prescribed by the rotor)
+(I_XS, I_YS, I_VXS, I_VYS, I_XR, I_YR, I_VXR, I_VYR, I_WR) = range(9)
+N_INPUTS = 9
+
+
+@njit(cache=True)
+def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
+    """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
+    dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
+    pert = np.empty(fk.N_OUT)
+    qq = q.copy()
+    for j in range(6):
+        h = steps[j]
+        if h <= 0.0:
+            continue
+        qq[j] = q[j] + h
+        h = qq[j] - q[j]
+        fk.film_outputs(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
+        for k in range(fk.N_OUT):
+            dout[k, j] = (pert[k] - base[k]) / h
+        qq[j] = q[j]
+
+
+@njit(cache=True)
+def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL):
+    """d loads / d inputs (N_LOADS, N_INPUTS) by forward differences film by film.
+
+    Each film is differenced in its own five varying inputs (relative position and velocity,
+    ring speed): 10 film evaluations, against 18 for differencing the loads in the 9 inputs.
+    ``steps`` (N_INPUTS) are the difference steps of the inputs; a relative input (shaft minus
+    ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
+    (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
+    """
+    oi = np.empty(fk.N_OUT)
+    oo = np.empty(fk.N_OUT)
+    qi = np.array([xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr])
+    qo = np.array([xr, yr, vxr, vyr, wr, 0.0])
+    fk.film_outputs(fi, tmeta, tdata, qi[0], qi[1], qi[2], qi[3], qi[4], qi[5], oi)
+    fk.film_outputs(fo, tmeta, tdata, qo[0], qo[1], qo[2], qo[3], qo[4], qo[5], oo)
+    hi = np.array([max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR]),
+                   max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR]), 0.0, steps[I_WR]])
+    ho = np.array([steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0])
+    di = np.zeros((fk.N_OUT, 6))
+    do = np.zeros((fk.N_OUT, 6))
+    _film_columns(fi, tmeta, tdata, qi, hi, oi, di)
+    _film_columns(fo, tmeta, tdata, qo, ho, oo, do)
+    # shaft load Fs = F_inner (+ D_inner), functions of qi
+    fsx = np.empty(6)
+    fsy = np.empty(6)
+    frx = np.empty(5)
+    fry = np.empty(5)
+    for j in range(6):
+        fsx[j] = di[fk.O_FX, j] + (di[fk.O_DX, j] if drag else 0.0)
+        fsy[j] = di[fk.O_FY, j] + (di[fk.O_DY, j] if drag else 0.0)
+    for j in range(5):
+        frx[j] = do[fk.O_FX, j] + (do[fk.O_DX, j] if drag else 0.0)
+        fry[j] = do[fk.O_FY, j] + (do[fk.O_DY, j] if drag else 0.0)
+    for r in range(N_LOADS):
+        for c in range(N_INPUTS):
+            dL[r, c] = 0.0
+    # inner-film inputs: j = 0..3 relative position/velocity (+ for shaft, - for ring), j = 5 ring speed
+    shaft_cols = (I_XS, I_YS, I_VXS, I_VYS)
+    ring_cols = (I_XR, I_YR, I_VXR, I_VYR)
+    for j in range(4):
+        cs = shaft_cols[j]
+        cr = ring_cols[j]
+        dL[L_FXS, cs] += fsx[j]
+        dL[L_FYS, cs] += fsy[j]
+        dL[L_FXS, cr] -= fsx[j]
+        dL[L_FYS, cr] -= fsy[j]
+        dL[L_TR, cs] += di[fk.O_TOUT, j]
+        dL[L_TR, cr] -= di[fk.O_TOUT, j]
+        # outer film: inputs are the ring's own
+        dL[L_FXR, cr] += frx[j]
+        dL[L_FYR, cr] += fry[j]
+        dL[L_TR, cr] += do[fk.O_TIN, j]
+    dL[L_FXS, I_WR] += fsx[5]
+    dL[L_FYS, I_WR] += fsy[5]
+    dL[L_TR, I_WR] += di[fk.O_TOUT, 5] + do[fk.O_TIN, 4]
+    dL[L_FXR, I_WR] += frx[4]
+    dL[L_FYR, I_WR] += fry[4]
+    # ring load F_r = -(F_inner + D_inner) + F_outer + D_outer
+    for c in range(N_INPUTS):
+        dL[L_FXR, c] -= dL[L_FXS, c]
+        dL[L_FYR, c] -= dL[L_FYS, c]

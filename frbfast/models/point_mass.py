@@ -23,7 +23,7 @@ from numba import njit
 
 from ..film import kernel as fk
 from ..film.table_kernel import N_META as tk_n_meta
-from ..integrate.common import MONITOR_SIG, RHS_SIG
+from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import frb
 
 N_STATE = 9
@@ -133,6 +133,34 @@ def rhs_packed(t, y, p, tab, work, dydt):
     """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work)
+
+
+# state index of each frb_loads input (x_s, y_s, vx_s, vy_s, x_r, y_r, vx_r, vy_r, w_r)
+_FRB_INPUT_STATE = (0, 1, 4, 5, 2, 3, 6, 7, 8)
+
+
+@njit(JAC_SIG, cache=True)
+def jac_packed(t, y, f0, steps, p, tab, work, J):
+    """d(dy/dt)/dy of :func:`rhs`: kinematic rows exact, load rows from
+    :func:`frbfast.models.frb.frb_load_jacobian` (forward differences film by film)."""
+    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+    ws = shaft_speed(prof, t)[0]
+    st = np.empty(frb.N_INPUTS)
+    for k in range(frb.N_INPUTS):
+        st[k] = steps[_FRB_INPUT_STATE[k]]
+    dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
+                          y[2], y[3], y[6], y[7], y[8], st, dL)
+    for i in range(N_STATE):
+        for j in range(N_STATE):
+            J[i, j] = 0.0
+    for i in range(4):
+        J[i, i + 4] = 1.0
+    inv = (1.0 / mp[M_MS], 1.0 / mp[M_MS], 1.0 / mp[M_MR], 1.0 / mp[M_MR], 1.0 / mp[M_IR])
+    rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
+    for r in range(5):
+        for k in range(frb.N_INPUTS):
+            J[4 + r, _FRB_INPUT_STATE[k]] = dL[rows[r], k] * inv[r]
 
 
 @njit(MONITOR_SIG, cache=True)
