@@ -231,7 +231,8 @@ def checksum(arrays):
     h = hashlib.sha256()
     for name in sorted(arrays):
         h.update(name.encode())
-        h.update(np.ascontiguousarray(arrays[name], dtype=np.dtype(STORE_DTYPE[name]).newbyteorder("<")).tobytes())
+        a = np.ascontiguousarray(arrays[name], dtype=np.dtype(STORE_DTYPE[name]).newbyteorder("<"))
+        h.update(memoryview(a).cast("B"))          # no bytes copy of the array
     return h.hexdigest()
 
 

@@ -111,13 +111,18 @@ def pack(p, grid, arrays, attrs):
     meta[tk.M_KAPPA] = grid.kappa
     meta[tk.M_TH0] = grid.theta0
     meta[tk.M_EPSTOP] = grid.eps_top
-    aux = np.asarray(arrays["gamma_max_coef"], float).ravel()
-    main = np.asarray(arrays["main_coef"], float).ravel()
-    flag = np.asarray(arrays["validity"], float).ravel()
+    parts = [arrays["gamma_max_coef"], arrays["main_coef"], arrays["validity"]]
+    sizes = [a.size for a in parts]
     meta[tk.M_OFFAUX] = 0
-    meta[tk.M_OFFMAIN] = aux.size
-    meta[tk.M_OFFFLAG] = aux.size + main.size
-    packed = np.concatenate([meta, aux, main, flag])
+    meta[tk.M_OFFMAIN] = sizes[0]
+    meta[tk.M_OFFFLAG] = sizes[0] + sizes[1]
+    # filled in place (float64), without a temporary copy of each part
+    packed = np.empty(tk.N_META + sum(sizes))
+    packed[:tk.N_META] = meta
+    o = tk.N_META
+    for a, n in zip(parts, sizes):
+        packed[o:o + n] = np.asarray(a).reshape(-1)
+        o += n
     return FilmTable(path=str(p), packed=packed, attrs=attrs)
 
 
