@@ -61,26 +61,66 @@ def _cmd_build_tables(args):
 
 
 def _cmd_runup(args):
+    import tempfile
+    from pathlib import Path
+
     from . import runup as ru
     from .cases import load_case
     case = load_case(args.case, args.set)
+    _analysis_args(args)
+    out = Path(args.out or tempfile.mkdtemp(prefix=f"frbfast-{case.name}-"))
+    if args.resume and not (out / STORE_NAME).exists():
+        raise P.ParameterError(f"--resume: no run store {str(out / STORE_NAME)!r} to continue")
+    out.mkdir(parents=True, exist_ok=True)
     try:
-        r = ru.runup(case, film=args.film, out=args.out, dt=args.dt, t_end=args.t_end,
+        r = ru.runup(case, film=args.film, out=out / STORE_NAME, dt=args.dt, t_end=args.t_end,
                      progress=not args.quiet, resume=args.resume)
     except KeyboardInterrupt:
-        print(f"frbfast: interrupted; partial results in {args.out or 'the run directory'}; "
-              "continue with --resume", file=sys.stderr)
+        print(f"frbfast: interrupted; partial results in {out / STORE_NAME}; continue with --resume --out {out}",
+              file=sys.stderr)
         return 130
     st = r.stats
-    rpm = r.shaft_speed_rpm
-    frsr = r.ring_speed_ratio
-    print(f"run-up of {case.name!r}: {r.t[-1]:.4g} s simulated, {rpm[-1]:,.0f} RPM reached, store {r.store}")
+    print(f"run-up of {case.name!r}: {r.t[-1]:.4g} s simulated, {r.shaft_speed_rpm[-1]:,.0f} RPM reached, "
+          f"store {r.store}")
     print(f"  steps {st['accepted']:,} accepted, {st['rejected']:,} rejected, {st['rhs_evaluations']:,} RHS "
           f"evaluations, {st['rhs_jumps']:,} RHS jumps, wall {r.meta.get('wall_time_s', float('nan')):.2f} s")
-    print(f"  ring speed ratio {np.nanmin(frsr):.4f} .. {np.nanmax(frsr):.4f}; max eps_s* {r.eps_s_star.max():.4f}, "
-          f"max eps_r {r.eps_r.max():.4f}")
-    print(f"  peak pressure inner / outer {r.film('inner', 'peak_pressure_pa').max():.4g} / "
-          f"{r.film('outer', 'peak_pressure_pa').max():.4g} Pa")
+    _analyse_and_write(r, out, args)
+    return 0
+
+
+STORE_NAME = "run.zarr"
+
+
+def _analysis_args(args):
+    P.positive("--t-block", args.t_block, "s")
+    P.positive("--d-rpm", args.d_rpm, "RPM")
+    for hz in args.whirl_hz:
+        P.positive("--whirl-hz", hz, "Hz")
+
+
+def _analyse_and_write(r, out, args):
+    from . import plots
+    from .analysis import summary as S
+    a = S.analyse(r, t_block=args.t_block, d_rpm=args.d_rpm, whirl_hz=tuple(args.whirl_hz))
+    S.write_summary(a, out / "summary.json")
+    paths = [] if args.no_plots else plots.write_all(r, a, out, snapshot_rpm=args.snapshot_rpm or None)
+    print(S.format_summary(a.summary))
+    print(f"  wrote {out / 'summary.json'} and {len(paths)} plots in {out}")
+
+
+def _cmd_waterfall(args):
+    from pathlib import Path
+
+    from .analysis import measured
+    _analysis_args(args)
+    out = Path(args.out or ".")
+    out.mkdir(parents=True, exist_ok=True)
+    res = measured.analyse_csv(args.file, args.signal, time_col=args.time, speed_col=args.speed,
+                               rpm_range=args.rpm_range, t_block=args.t_block, d_rpm=args.d_rpm,
+                               whirl_hz=tuple(args.whirl_hz), speed_unit=args.speed_unit)
+    measured.write(res, out, plots=not args.no_plots)
+    print(measured.format_summary(res["summary"]))
+    print(f"  wrote {out / 'waterfall_summary.json'} in {out}")
     return 0
 
 
@@ -90,6 +130,14 @@ def _cmd_cases(args):
         c = load_case(name)
         print(f"{name:<14s} {type(c).__name__}")
     return 0
+
+
+def _add_analysis_options(p):
+    p.add_argument("--t-block", type=float, default=0.05, help="FFT block length (s), default 0.05")
+    p.add_argument("--d-rpm", type=float, default=1000.0, help="speed step of the waterfall (RPM), default 1000")
+    p.add_argument("--whirl-hz", type=float, action="append", default=None,
+                   help="shaft speed (Hz) at which to report whirl ratios (repeatable; default 1000)")
+    p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")
 
 
 def build_parser():
@@ -103,16 +151,32 @@ def build_parser():
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
     p.set_defaults(func=_cmd_equilibrium)
 
-    p = sub.add_parser("runup", help="run-up simulation into a result store")
+    p = sub.add_parser("runup", help="run-up simulation: result store, summary.json and plots")
     p.add_argument("case", help="bundled case name or TOML file (path.toml[:section])")
     p.add_argument("--film", choices=["table", "exact", "rectangle"], help="film method (default: the case's)")
-    p.add_argument("--out", help="result store directory (default: a new temporary directory)")
+    p.add_argument("--out", help="output directory: run.zarr, summary.json, *.png (default: a new temporary one)")
     p.add_argument("--dt", type=float, help="output interval (s)")
     p.add_argument("--t-end", type=float, help="simulated time (s), default: the whole speed profile")
     p.add_argument("--resume", action="store_true", help="continue the run stored in --out")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
+    p.add_argument("--snapshot-rpm", type=float, action="append", default=[],
+                   help="speed (RPM) of an orbit / pressure snapshot (repeatable; default 1 kHz and 90%% of top)")
+    _add_analysis_options(p)
     p.set_defaults(func=_cmd_runup)
+
+    p = sub.add_parser("waterfall", help="waterfall, order analysis and whirl tracking of a measured signal (CSV)")
+    p.add_argument("file", help="CSV file with a header row")
+    p.add_argument("--signal", required=True, help="column of the signal (e.g. a displacement)")
+    p.add_argument("--time", default="t", help="column of the time (s), default 't'")
+    g = p.add_mutually_exclusive_group(required=True)
+    g.add_argument("--speed", help="column of the shaft speed (see --speed-unit)")
+    g.add_argument("--rpm-range", type=float, nargs=2, metavar=("A", "B"),
+                   help="shaft speed rises linearly from A to B RPM over the signal")
+    p.add_argument("--speed-unit", choices=["rpm", "hz", "rad/s"], default="rpm", help="unit of --speed")
+    p.add_argument("--out", help="output directory (default: the current one)")
+    _add_analysis_options(p)
+    p.set_defaults(func=_cmd_waterfall)
 
     p = sub.add_parser("build-tables", help="build (or --check) the film look-up tables")
     p.add_argument("--out", help="directory of the store (default: the package's shipped tables)")
@@ -133,6 +197,8 @@ def build_parser():
 
 def main(argv=None):
     args = build_parser().parse_args(argv)
+    if getattr(args, "whirl_hz", 0) is None:
+        args.whirl_hz = [1000.0]
     try:
         return args.func(args)
     except P.ParameterError as exc:

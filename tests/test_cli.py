@@ -19,10 +19,35 @@ def test_equilibrium_bad_key(capsys):
     assert "did you mean 'C_inner'" in capsys.readouterr().err
 
 
-def test_runup_command(tmp_path, capsys):
-    assert main(["runup", "point_mass", "--t-end", "0.05", "--out", str(tmp_path / "r"), "--quiet"]) == 0
+EXPECTED_PLOTS = ["waterfall_shaft", "waterfall_ring", "waterfall_relative", "waterfall3d_shaft", "waterfall3d_ring",
+                  "waterfall3d_relative", "orders_shaft", "orders_ring", "eccentricity", "ring_speed_ratio",
+                  "velocities", "peak_pressure", "film_force", "orbits", "pressure_profiles"]
+
+
+def test_runup_command_writes_store_summary_and_plots(tmp_path, capsys):
+    import matplotlib.image as mpimg
+    out_dir = tmp_path / "r"
+    assert main(["runup", "point_mass", "--t-end", "1.0", "--out", str(out_dir), "--quiet",
+                 "--whirl-hz", "300", "--snapshot-rpm", "10000", "--snapshot-rpm", "20000"]) == 0
     out = capsys.readouterr().out
-    assert "1,250 RPM reached" in out and "ring speed ratio" in out and (tmp_path / "r" / "zarr.json").exists()
+    assert "25,000 RPM reached" in out and "ring speed ratio" in out and "jump speeds" in out
+    assert (out_dir / "run.zarr" / "zarr.json").exists()
+    s = json.loads((out_dir / "summary.json").read_text())
+    for key in ("case", "film", "rpm_range", "waterfall", "lines", "jumps", "jump_speeds_rpm", "whirl_ratios",
+                "ring_speed_ratio", "maxima", "stats"):
+        assert key in s
+    assert s["whirl_ratios"][0]["shaft_hz"] == 300.0 and 24000.0 <= s["rpm_range"][1] <= 25000.0
+    assert 0.0 < s["ring_speed_ratio"]["min"] <= s["ring_speed_ratio"]["max"] < 0.5
+    assert any(ln["kind"] == "subsynchronous" and ln["body"] for ln in s["lines"])
+    for name in EXPECTED_PLOTS:
+        img = mpimg.imread(out_dir / f"{name}.png")
+        assert img.shape[0] >= 380 and img.shape[1] >= 780, (name, img.shape)   # 8 x 5 in (or wider) at 100 dpi
+        assert img[..., :3].std() > 0.02, name                                 # not a blank canvas
+
+
+def test_runup_bad_analysis_option(tmp_path, capsys):
+    assert main(["runup", "point_mass", "--t-end", "0.01", "--out", str(tmp_path), "--t-block", "-1"]) == 2
+    assert "--t-block = -1" in capsys.readouterr().err
 
 
 def test_build_tables_check(capsys):

@@ -1,0 +1,148 @@
+"""The analysis of a run-up result: waterfalls of the three motions, whirl lines, jumps, whirl
+ratios at requested speeds, ranges and maxima; and the ``summary.json`` written from it.
+
+Signals: the x displacement (vertical, the direction of gravity) in micrometres of the shaft
+centre, of the ring centre, and of the shaft relative to the ring. The whirl lines are tracked on
+the shaft's signal, which carries both whirls (shaft = ring + relative motion), and each
+subsynchronous line is labelled by comparing the ring's and the relative signal's amplitudes
+(:mod:`frbfast.analysis.tracking`).
+
+summary.json keys (SI units unless the name says otherwise):
+
+    case, film, status                  the run
+    rpm_range                           [first, last] shaft speed of the waterfall blocks (RPM)
+    waterfall                           t_block_s, d_rpm, resolution_hz, smear_rpm, signal, amplitude
+    lines                               tracked lines: kind (synchronous, harmonic, subsynchronous),
+                                        body (ring in housing = whirl 1, shaft in ring = whirl 2),
+                                        rpm_start, rpm_end, n_blocks, whirl_ratio_min/max/median,
+                                        amplitude_max (um)
+    jumps                               [{rpm, events}]: where a whirl appears, vanishes or the
+                                        dominant whirl changes body
+    jump_speeds_rpm                     the jump speeds alone
+    whirl_ratios                        [{shaft_hz, rpm, ring_in_housing, shaft_in_ring}] at the
+                                        requested speeds (null: no such whirl there)
+    ring_speed_ratio                    min, max and the speeds (RPM) where, over rpm_range
+    maxima                              eps_s, eps_r, eps_s_star, peak_pressure_inner_pa,
+                                        peak_pressure_outer_pa, force_inner_n, force_outer_n:
+                                        {value, rpm} over rpm_range
+    stats, wall_time_s                  integrator counters and wall time of the run
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import spectra, tracking
+
+UM = 1e6
+DEFAULT_WHIRL_HZ = (1000.0,)
+BODIES = {"shaft": "shaft centre", "ring": "ring centre", "relative": "shaft relative to ring"}
+
+
+@dataclass
+class RunupAnalysis:
+    """Waterfalls (dict body -> Waterfall), tracked lines, jumps, whirl ratios and the summary."""
+
+    waterfalls: dict
+    lines: list
+    jumps: list
+    whirl_ratios: list
+    summary: dict
+
+
+def signals(result):
+    """x displacements (um) of the shaft, the ring and the shaft relative to the ring."""
+    y = result.y
+    return {"shaft": y[:, 0] * UM, "ring": y[:, 2] * UM, "relative": (y[:, 0] - y[:, 2]) * UM}
+
+
+def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_RPM, whirl_hz=DEFAULT_WHIRL_HZ):
+    """Analyse a :class:`frbfast.runup.RunupResult` (module doc)."""
+    rpm = result.shaft_speed_rpm
+    # from the speed at which the shaft frequency spans 4 frequency resolutions (below it a
+    # whirl ratio cannot be resolved)
+    lo = max(4.0 * 60.0 / t_block, float(rpm[0]))
+    wfs = {k: spectra.waterfall(result.t, s, rpm, t_block=t_block, d_rpm=d_rpm, unit="um", label=BODIES[k],
+                                rpm_range=(lo, float(rpm[-1]))) for k, s in signals(result).items()}
+    wf = wfs["shaft"]
+    lines = tracking.label_bodies(tracking.track(wf), wfs["ring"], wfs["relative"])
+    jl = tracking.jumps(lines, wf)
+    ratios = []
+    for hz in whirl_hz:
+        r = tracking.whirl_ratios_at(lines, 60.0 * hz)
+        ratios.append({"shaft_hz": float(hz), "rpm": 60.0 * hz, "ring_in_housing": r[tracking.RING_IN_HOUSING],
+                       "shaft_in_ring": r[tracking.SHAFT_IN_RING]})
+    lo, hi = float(wf.rpm[0]), float(wf.rpm[-1])
+    sel = (rpm >= lo) & (rpm <= hi)
+    summary = {
+        "case": result.case.name, "film": result.meta["settings"]["film"], "status": result.status,
+        "rpm_range": [lo, hi],
+        "waterfall": {"t_block_s": wf.t_block, "d_rpm": d_rpm, "resolution_hz": wf.resolution_hz,
+                      "smear_rpm": _smear_rpm(result, wf.t_block),
+                      "signal": "x displacement (vertical) of shaft, ring and shaft relative to ring",
+                      "amplitude": "single-sided peak amplitude, um, Hann window, mean removed"},
+        "lines": [ln.as_dict() for ln in lines],
+        "jumps": jl,
+        "jump_speeds_rpm": [j["rpm"] for j in jl],
+        "whirl_ratios": ratios,
+        "ring_speed_ratio": _range(result.ring_speed_ratio, rpm, sel),
+        "maxima": {
+            "eps_s": _peak(result.eps_s, rpm, sel), "eps_r": _peak(result.eps_r, rpm, sel),
+            "eps_s_star": _peak(result.eps_s_star, rpm, sel),
+            "peak_pressure_inner_pa": _peak(result.film("inner", "peak_pressure_pa"), rpm, sel),
+            "peak_pressure_outer_pa": _peak(result.film("outer", "peak_pressure_pa"), rpm, sel),
+            "force_inner_n": _peak(result.film("inner", "force_n"), rpm, sel),
+            "force_outer_n": _peak(result.film("outer", "force_n"), rpm, sel)},
+        "stats": result.stats, "wall_time_s": result.meta.get("wall_time_s"),
+    }
+    return RunupAnalysis(waterfalls=wfs, lines=lines, jumps=jl, whirl_ratios=ratios, summary=summary)
+
+
+def _smear_rpm(result, t_block):
+    rpm = result.shaft_speed_rpm
+    rate = (rpm[-1] - rpm[0]) / (result.t[-1] - result.t[0]) if result.t[-1] > result.t[0] else 0.0
+    return float(rate * t_block)
+
+
+def _range(v, rpm, sel):
+    vv = np.where(sel, v, np.nan)
+    i, j = int(np.nanargmin(vv)), int(np.nanargmax(vv))
+    return {"min": float(vv[i]), "max": float(vv[j]), "rpm_of_min": float(rpm[i]), "rpm_of_max": float(rpm[j])}
+
+
+def _peak(v, rpm, sel):
+    vv = np.where(sel, v, -np.inf)
+    i = int(np.argmax(vv))
+    return {"value": float(vv[i]), "rpm": float(rpm[i])}
+
+
+def write_summary(analysis, path):
+    with open(path, "w") as f:
+        json.dump(analysis.summary, f, indent=2)
+    return path
+
+
+def format_summary(s):
+    """A short table for the terminal."""
+    out = [f"run-up of {s['case']!r} ({s['film']} films), {s['rpm_range'][0]:,.0f} .. {s['rpm_range'][1]:,.0f} RPM"]
+    js = ", ".join(f"{r:,.0f}" for r in s["jump_speeds_rpm"]) or "none"
+    out.append(f"  jump speeds (RPM)            {js}")
+    for w in s["whirl_ratios"]:
+        f = lambda v: "-" if v is None else f"{v:.3f}"
+        out.append(f"  whirl ratio at {w['shaft_hz']:g} Hz         ring in housing {f(w['ring_in_housing'])}, "
+                   f"shaft in ring {f(w['shaft_in_ring'])}")
+    r = s["ring_speed_ratio"]
+    out.append(f"  ring speed ratio             {r['min']:.3f} .. {r['max']:.3f}")
+    m = s["maxima"]
+    out.append(f"  max eps_s / eps_r / eps_s*   {m['eps_s']['value']:.3f} / {m['eps_r']['value']:.3f} / "
+               f"{m['eps_s_star']['value']:.3f}")
+    out.append(f"  max peak pressure in / out   {m['peak_pressure_inner_pa']['value'] / 1e6:.3f} / "
+               f"{m['peak_pressure_outer_pa']['value'] / 1e6:.3f} MPa")
+    sub = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous"]
+    for ln in sub:
+        out.append(f"  whirl line {ln['body'] or '?':<16s} {ln['rpm_start']:>9,.0f} .. {ln['rpm_end']:>9,.0f} RPM, "
+                   f"WR {ln['whirl_ratio_min']:.3f} .. {ln['whirl_ratio_max']:.3f}, max {ln['amplitude_max']:.3g} um")
+    return "\n".join(out)

@@ -1,0 +1,218 @@
+"""Figures of a run-up and its analysis (matplotlib, Agg backend; every function writes one PNG).
+
+All axes carry units; speeds are shown in RPM (SI inside). ``write_all`` writes the standard set
+that ``frbfast runup`` produces.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+FIGSIZE = (8.0, 5.0)
+DPI = 100
+COLOURS = {"ring in housing": "tab:orange", "shaft in ring": "tab:blue", "synchronous": "k", "harmonic": "0.4"}
+
+
+def _plt():
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt
+
+
+def _save(fig, path):
+    fig.tight_layout()
+    fig.savefig(path, dpi=DPI)
+    _plt().close(fig)
+    return str(path)
+
+
+def _krpm(rpm):
+    return np.asarray(rpm) / 1000.0
+
+
+def waterfall_map(wf, lines, path, f_max_orders=1.25, title=None):
+    """2-D colour map (speed x frequency, dB re 1 um) with the 0.5x and 1x order lines and the tracked lines."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    fmax = f_max_orders * wf.shaft_hz.max()
+    k = wf.freq_hz <= fmax
+    amp = 20 * np.log10(np.maximum(wf.amplitude[:, k], 1e-6))
+    m = ax.pcolormesh(_krpm(wf.rpm), wf.freq_hz[k], amp.T, shading="nearest", cmap="viridis",
+                      vmin=amp.max() - 60, vmax=amp.max())
+    fig.colorbar(m, ax=ax, label=f"amplitude (dB re 1 {wf.unit})")
+    for order, ls in ((0.5, "--"), (1.0, "-")):
+        ax.plot(_krpm(wf.rpm), order * wf.shaft_hz, "w", ls=ls, lw=0.8, label=f"{order:g}x")
+    for ln in lines or []:
+        if ln.kind == "subsynchronous":
+            ax.plot(_krpm(ln.rpm), ln.freq_hz, ".", ms=3, color=COLOURS.get(ln.body, "r"), label=ln.body or "whirl")
+    h, lab = ax.get_legend_handles_labels()
+    uniq = dict(zip(lab, h))
+    ax.legend(uniq.values(), uniq.keys(), loc="upper left", fontsize=8)
+    ax.set_xlabel("shaft speed (1000 RPM)")
+    ax.set_ylabel("frequency (Hz)")
+    ax.set_ylim(0, fmax)
+    ax.set_title(title or f"waterfall: {wf.label}")
+    return _save(fig, path)
+
+
+def waterfall_3d(wf, path, f_max_orders=1.25, every=None, title=None):
+    """3-D waterfall like the thesis's: one spectrum line per speed, amplitude up."""
+    plt = _plt()
+    fig = plt.figure(figsize=FIGSIZE)
+    ax = fig.add_subplot(projection="3d")
+    fmax = f_max_orders * wf.shaft_hz.max()
+    k = wf.freq_hz <= fmax
+    step = every or max(1, len(wf.rpm) // 60)
+    for i in range(0, len(wf.rpm), step):
+        ax.plot(wf.freq_hz[k], np.full(k.sum(), wf.rpm[i] / 1000.0), wf.amplitude[i, k], lw=0.6, color="tab:blue")
+    ax.set_xlabel("frequency (Hz)")
+    ax.set_ylabel("shaft speed (1000 RPM)")
+    ax.set_zlabel(f"amplitude ({wf.unit})")
+    ax.view_init(elev=35, azim=-60)
+    ax.set_title(title or f"waterfall: {wf.label}")
+    return _save(fig, path)
+
+
+def order_map(wf, path, reference_hz=None, reference="shaft", max_order=1.25):
+    """The waterfall against orders of the shaft (or ring) speed."""
+    from .analysis.spectra import order_spectra
+    plt = _plt()
+    orders, amp = order_spectra(wf, reference_hz, max_order=max_order)
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    a = 20 * np.log10(np.maximum(amp, 1e-6))
+    m = ax.pcolormesh(_krpm(wf.rpm), orders, a.T, shading="nearest", cmap="viridis", vmin=a.max() - 60, vmax=a.max())
+    fig.colorbar(m, ax=ax, label=f"amplitude (dB re 1 {wf.unit})")
+    ax.set_xlabel("shaft speed (1000 RPM)")
+    ax.set_ylabel(f"order of the {reference} speed (-)")
+    ax.set_title(f"order analysis ({reference} speed): {wf.label}")
+    return _save(fig, path)
+
+
+def _vs_rpm(path, rpm, series, ylabel, title):
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    for label, v in series:
+        ax.plot(_krpm(rpm), v, lw=0.6, label=label)
+    ax.set_xlabel("shaft speed (1000 RPM)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title)
+    ax.grid(alpha=0.3)
+    if len(series) > 1:
+        ax.legend(fontsize=8)
+    return _save(fig, path)
+
+
+def _thin(n, m=200_000):
+    return slice(None, None, max(1, n // m))
+
+
+def write_all(result, analysis, out_dir, snapshot_rpm=None):
+    """The standard figures of a run-up into ``out_dir``; returns their paths."""
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    r = result
+    s = _thin(len(r.t))
+    rpm = r.shaft_speed_rpm[s]
+    paths = []
+    for body, wf in analysis.waterfalls.items():
+        paths.append(waterfall_map(wf, analysis.lines if body == "shaft" else None, out / f"waterfall_{body}.png"))
+        paths.append(waterfall_3d(wf, out / f"waterfall3d_{body}.png"))
+    wf = analysis.waterfalls["shaft"]
+    ring_hz = np.interp(wf.t_centre, r.t, r.ring_speed) / (2 * np.pi)
+    paths.append(order_map(wf, out / "orders_shaft.png"))
+    paths.append(order_map(wf, out / "orders_ring.png", reference_hz=ring_hz, reference="ring", max_order=4.0))
+    paths.append(_vs_rpm(out / "eccentricity.png", rpm, [("eps_s (shaft in housing)", r.eps_s[s]),
+                                                          ("eps_r (ring in housing)", r.eps_r[s]),
+                                                          ("eps_s* (shaft in ring)", r.eps_s_star[s])],
+                         "eccentricity ratio (-)", "eccentricities"))
+    paths.append(_vs_rpm(out / "ring_speed_ratio.png", rpm, [("FRSR", r.ring_speed_ratio[s])],
+                         "ring speed ratio w_r / w_s (-)", "floating ring speed ratio"))
+    vr, vt = r.radial_tangential_velocity("shaft")
+    wr, wt = r.radial_tangential_velocity("ring")
+    paths.append(_vs_rpm(out / "velocities.png", rpm, [("shaft radial", vr[s]), ("shaft tangential", vt[s]),
+                                                        ("ring radial", wr[s]), ("ring tangential", wt[s])],
+                         "velocity (m/s)", "radial and tangential velocities about the housing centre"))
+    paths.append(_vs_rpm(out / "peak_pressure.png", rpm,
+                         [("inner film", r.film("inner", "peak_pressure_pa")[s] / 1e6),
+                          ("outer film", r.film("outer", "peak_pressure_pa")[s] / 1e6)],
+                         "peak pressure (MPa abs)", "peak film pressures"))
+    paths.append(_vs_rpm(out / "film_force.png", rpm, [("inner film", r.film("inner", "force_n")[s]),
+                                                        ("outer film", r.film("outer", "force_n")[s])],
+                         "film force magnitude (N)", "film forces"))
+    snaps = snapshot_rpm or _default_snapshots(analysis)
+    paths.append(orbits(r, snaps, out / "orbits.png"))
+    paths.append(pressure_profiles(r, snaps, out / "pressure_profiles.png"))
+    return paths
+
+
+def _default_snapshots(analysis):
+    """The speeds of the reported whirl ratios (1 kHz by default) and 90 % of the top speed."""
+    lo, hi = analysis.summary["rpm_range"]
+    pts = [w["rpm"] for w in analysis.summary["whirl_ratios"] if lo <= w["rpm"] <= hi]
+    pts.append(0.9 * hi)
+    return [float(round(p, -3)) for p in pts]
+
+
+def _window(r, rpm, revs=10):
+    """Indices of ~revs shaft revolutions around the time ``rpm`` is reached."""
+    w = r.shaft_speed_rpm
+    i = int(np.searchsorted(w, rpm))
+    i = min(max(i, 1), len(w) - 1)
+    dt = r.t[1] - r.t[0]
+    n = int(revs * 60.0 / max(w[i], 1.0) / dt)
+    return slice(max(0, i - n), i), i
+
+
+def orbits(r, rpms, path):
+    """Orbits of the shaft and ring centres (um) over ~10 revolutions before each speed, with the
+    clearance circles and the unbalance direction at the last instant."""
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(rpms), figsize=(4.2 * len(rpms), 4.4), squeeze=False)
+    g = r.case.geometry
+    for ax, rpm in zip(axes[0], rpms):
+        sl, i = _window(r, rpm)
+        ax.plot(r.y[sl, 1] * 1e6, r.y[sl, 0] * 1e6, lw=0.6, label="shaft")
+        ax.plot(r.y[sl, 3] * 1e6, r.y[sl, 2] * 1e6, lw=0.6, label="ring")
+        th = np.linspace(0, 2 * np.pi, 200)
+        for c, ls in ((g.C_outer, "--"), (g.C_inner + g.C_outer, ":")):
+            ax.plot(c * 1e6 * np.sin(th), c * 1e6 * np.cos(th), "k", ls=ls, lw=0.5)
+        from .models.point_mass import profile_of, shaft_speed
+        beta = shaft_speed(profile_of(r._p), float(r.t[i]))[2]
+        R0 = 0.8 * (g.C_inner + g.C_outer) * 1e6
+        ax.annotate("", xy=(R0 * np.sin(beta), R0 * np.cos(beta)), xytext=(0, 0),
+                    arrowprops=dict(arrowstyle="->", color="r"))
+        ax.text(R0 * np.sin(beta), R0 * np.cos(beta), "unbalance", color="r", fontsize=7)
+        ax.set_aspect("equal")
+        ax.invert_yaxis()
+        ax.set_xlabel("y (um)")
+        ax.set_ylabel("x, down (um)")
+        ax.set_title(f"{r.shaft_speed_rpm[i]:,.0f} RPM")
+        ax.legend(fontsize=7, loc="upper right")
+    return _save(fig, path)
+
+
+def pressure_profiles(r, rpms, path):
+    """Mid-plane pressure (MPa abs) around each film at the snapshot instants."""
+    from .film import quadrature
+    plt = _plt()
+    fig, axes = plt.subplots(1, len(rpms), figsize=(4.2 * len(rpms), 4.0), squeeze=False)
+    g = r.case.geometry
+    fi, fo = g.films(r.case.options)
+    for ax, rpm in zip(axes[0], rpms):
+        _, i = _window(r, rpm)
+        y = r.y[i]
+        ws = r.shaft_speed[i]
+        for name, fp, st in (("inner", fi, (y[0] - y[2], y[1] - y[3], y[4] - y[6], y[5] - y[7], ws, y[8])),
+                             ("outer", fo, (y[2], y[3], y[6], y[7], y[8], 0.0))):
+            th = np.linspace(0.0, 2 * np.pi, 361)
+            p = quadrature.pressure_field(fp, *[float(v) for v in st], th, 0.0)
+            ax.plot(np.degrees(th), p / 1e6, label=f"{name} film")
+        ax.set_xlabel("angle from x (deg)")
+        ax.set_ylabel("pressure at mid-plane (MPa abs)")
+        ax.set_title(f"{r.shaft_speed_rpm[i]:,.0f} RPM")
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    return _save(fig, path)
