@@ -124,6 +124,34 @@ def _cmd_waterfall(args):
     return 0
 
 
+def _cmd_sweep(args):
+    import tempfile
+    from pathlib import Path
+
+    from . import sweep as sw
+    spec = sw.load_spec(args.spec)
+    out = Path(args.out or tempfile.mkdtemp(prefix=f"frbfast-sweep-{spec.name}-"))
+    print(f"sweep {spec.name!r}: {len(spec.runs)} runs of {spec.base!r} ({spec.kind}), out {out}")
+    res = sw.sweep(spec, out, scheduler=args.scheduler, n_workers=args.workers, progress=not args.quiet)
+    print(sw.format_table(res))
+    if "one_at_a_time" in spec.kind:
+        print(f"  tornado plot {sw.tornado(res, out / 'tornado.png')}")
+    fits = args.fit or ([] if spec.kind == "one_at_a_time" else list(sw.OUTPUTS))
+    report = []
+    for o in fits:
+        try:
+            rs = sw.response_surface(res.rows, spec.parameters, o, kind=args.fit_kind)
+        except P.ParameterError as exc:
+            print(f"  response surface of {o}: {exc}")
+            continue
+        report.append(rs.as_dict())
+        print(f"  response surface of {o}: cross-validated RMSE {rs.cv_rmse:.4g}, R^2 {rs.cv_r2:.3f} ({rs.n} runs)")
+    if report:
+        (out / "response.json").write_text(json.dumps(report, indent=2))
+    print(f"  wrote {out / 'sweep.csv'}, {out / 'sweep.zarr'} ({res.executed} runs executed now)")
+    return 0
+
+
 def _cmd_cases(args):
     from .cases import bundled_names, load_case
     for name in bundled_names():
@@ -189,6 +217,17 @@ def build_parser():
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: 2)")
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     p.set_defaults(func=_cmd_build_tables)
+
+    p = sub.add_parser("sweep", help="design sweep / sensitivity study on Dask")
+    p.add_argument("spec", help="sweep spec (TOML) or the bundled study 'sensitivity'")
+    p.add_argument("--scheduler", help="address of a running Dask scheduler (tcp://host:port); "
+                                      "default: a local cluster of worker processes")
+    p.add_argument("--workers", type=int, default=2, help="worker processes of the local cluster (default 2)")
+    p.add_argument("--out", help="output directory (default: a new temporary one)")
+    p.add_argument("--fit", action="append", help="fit a response surface to this output (repeatable)")
+    p.add_argument("--fit-kind", choices=["gp", "poly"], default="gp", help="response surface model")
+    p.add_argument("--quiet", action="store_true", help="no per-run progress lines")
+    p.set_defaults(func=_cmd_sweep)
 
     p = sub.add_parser("cases", help="list the bundled cases")
     p.set_defaults(func=_cmd_cases)

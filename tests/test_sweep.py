@@ -1,0 +1,90 @@
+"""Sweeps: specs, a real two-worker LocalCluster against the same runs one by one, failures,
+restarts, Latin hypercube samples and the response surface."""
+
+import math
+
+import numpy as np
+import pytest
+
+from frbfast import sweep as sw
+from frbfast.params import ParameterError
+
+SPEC = {"sweep": {"name": "small", "base": "point_mass", "t_end": 0.5, "dt": 2e-5, "whirl_hz": [150.0]},
+        "variants": [{"name": "larger L_inner", "L_inner": 5e-3},
+                     {"name": "step floor too high", "h_min": 1e-3}]}
+VOLATILE = ("wall_time_s", "error")          # wall time, and the error's store path (differs by out dir)
+
+
+def _same(a, b):
+    for k in a:
+        if k in VOLATILE:
+            continue
+        va, vb = a[k], b[k]
+        if isinstance(va, float) and math.isnan(va):
+            assert isinstance(vb, float) and math.isnan(vb), k
+        else:
+            assert va == vb, (k, va, vb)
+
+
+def test_sweep_on_a_local_cluster_matches_runs_one_by_one(tmp_path):
+    spec = sw.build_spec(SPEC)
+    assert [r.name for r in spec.runs] == ["reference", "larger L_inner", "step floor too high"]
+    res = sw.sweep(spec, tmp_path / "s", n_workers=2, progress=False)
+    assert res.executed == 3
+    by_one = [sw.run_one(r, tmp_path / "one", spec.whirl_hz, spec.parameters, spec.base_values) for r in spec.runs]
+    for a, b in zip(res.rows, by_one):
+        _same(a, b)
+    ok, longer, failed = res.rows
+    assert ok["status"] == "complete" and longer["status"] == "complete" and ok["L_inner"] == 4e-3
+    assert longer["L_inner"] == 5e-3 and ok["frsr_min"] != longer["frsr_min"]
+    assert failed["status"] == "failed" and "step size underflow" in failed["error"]
+    assert failed["error"].split(";")[0] == by_one[2]["error"].split(";")[0]
+    table = sw.read_table(tmp_path / "s")
+    assert list(table["name"]) == [r["name"] for r in res.rows] and np.isnan(table["frsr_min"][2])
+    assert (tmp_path / "s" / "sweep.csv").read_text().count("\n") == 4
+    again = sw.sweep(spec, tmp_path / "s", n_workers=2, progress=False)       # restart: nothing left to run
+    assert again.executed == 0
+    for a, b in zip(again.rows, res.rows):
+        _same(a, b)
+
+
+def test_bad_specs_are_refused_before_anything_runs():
+    with pytest.raises(ParameterError, match="unknown key 'C_iner'"):
+        sw.build_spec({"sweep": {"base": "point_mass"}, "variants": [{"C_iner": 1e-5}]})
+    with pytest.raises(ParameterError, match="needs base"):
+        sw.build_spec({"variants": [{"L_inner": 1e-3}]})
+    with pytest.raises(ParameterError, match="no runs"):
+        sw.build_spec({"sweep": {"base": "point_mass"}})
+    with pytest.raises(ParameterError, match=r"sample C_inner = \[2e-05, 1e-05\]"):
+        sw.build_spec({"sweep": {"base": "point_mass"}, "sample": {"n": 4, "C_inner": [2e-5, 1e-5]}})
+
+
+def test_grid_and_latin_hypercube_runs():
+    spec = sw.build_spec({"sweep": {"base": "point_mass"}, "grid": {"L_inner": [3e-3, 4e-3], "C_inner": [1e-5, 2e-5]},
+                          "sample": {"method": "lhs", "n": 10, "seed": 3, "mu_inner": [0.01, 0.02]}})
+    assert len(spec.runs) == 4 + 10 and spec.kind == "grid+lhs"
+    mu = np.array([dict(r.overrides)["mu_inner"] for r in spec.runs[4:]])
+    strata = np.floor((mu - 0.01) / 0.001).astype(int)           # one sample in each tenth of the range
+    assert sorted(strata) == list(range(10))
+    assert len({r.run_id for r in spec.runs}) == len(spec.runs)
+
+
+def test_bundled_sensitivity_study_has_nine_runs():
+    spec = sw.load_spec("sensitivity")
+    assert len(spec.runs) == 9 and spec.runs[0].name == "reference"
+    assert set(spec.parameters) == {"L_inner", "L_outer", "C_inner", "C_outer", "mu_inner", "mu_outer"}
+
+
+def test_response_surface_recovers_a_known_function():
+    rng = np.random.default_rng(0)
+    x = rng.uniform([10e-6, 0.01], [20e-6, 0.03], (40, 2))
+    y = 150000.0 + 4e9 * (x[:, 0] - 15e-6) - 2e6 * (x[:, 1] - 0.02)       # a smooth "jump speed"
+    rows = [{"status": "complete", "C_inner": a, "mu_inner": b, "jump_speed_rpm": v} for (a, b), v in zip(x, y)]
+    for kind in ("gp", "poly"):
+        rs = sw.response_surface(rows, ["C_inner", "mu_inner"], "jump_speed_rpm", kind=kind)
+        assert rs.cv_rmse < 0.01 * np.std(y) and rs.cv_r2 > 0.999
+        # jump above 150,000 RPM at mid viscosity (0.02): C_inner > 15 um
+        (lo, hi), = rs.where("C_inner", above=150000.0, fixed={"mu_inner": 0.02})
+        assert abs(lo - 15e-6) < 0.1e-6 and hi == pytest.approx(x[:, 0].max())
+    with pytest.raises(ParameterError, match="need at least"):
+        sw.response_surface(rows[:2], ["C_inner"], "jump_speed_rpm")
