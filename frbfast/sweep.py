@@ -36,8 +36,8 @@ the sweep. A restarted sweep skips the runs whose row exists. Workers that die a
 and their task retried by Dask (``retries``).
 
 Row columns: index, name, run_id, the varied parameters, status, error, analysis_error,
-jump_speed_rpm (where the ring-in-housing whirl vanishes; else the first change of the dominant
-whirl; else the first jump), jump_speeds_rpm (all, ";"-separated), wr1_at_<hz>hz and
+jump_speed_rpm (where the ring-in-housing whirl vanishes; else the last change of the dominant
+whirl's body; NaN if neither), jump_speeds_rpm (all, ";"-separated), wr1_at_<hz>hz and
 wr2_at_<hz>hz (whirl ratios of whirl 1 = ring in housing and whirl 2 = shaft in ring),
 frsr_min, frsr_max, eps_s_max, eps_r_max, eps_s_star_max, peak_pressure_inner_pa,
 peak_pressure_outer_pa, wall_time_s, t_reached_s.
@@ -283,13 +283,16 @@ def _outputs(result, whirl_hz, row):
 
 
 def primary_jump(jumps):
-    """The jump speed of a run (RPM): where the ring-in-housing whirl vanishes; else where the
-    dominant whirl changes body; else the first jump; NaN without jumps."""
-    for pattern in ("ring in housing whirl vanishes", "dominant whirl changes"):
-        for j in jumps:
-            if any(pattern in e for e in j["events"]):
-                return j["rpm"]
-    return jumps[0]["rpm"] if jumps else math.nan
+    """The jump speed of a run (RPM): where the ring-in-housing whirl (whirl 1) vanishes; else
+    the last change of the dominant whirl's body; NaN if neither happens in the run (the onset
+    of a whirl at low speed is a jump event in the summary, but not the run's jump)."""
+    for j in reversed(jumps):
+        if any("ring in housing whirl vanishes" in e for e in j["events"]):
+            return j["rpm"]
+    for j in reversed(jumps):
+        if any("dominant whirl changes" in e for e in j["events"]):
+            return j["rpm"]
+    return math.nan
 
 
 # ------------------------------------------------------------------------------ the sweep

@@ -42,6 +42,9 @@ def test_sweep_on_a_local_cluster_matches_runs_one_by_one(tmp_path):
     table = sw.read_table(tmp_path / "s")
     assert list(table["name"]) == [r["name"] for r in res.rows] and np.isnan(table["frsr_min"][2])
     assert (tmp_path / "s" / "sweep.csv").read_text().count("\n") == 4
+    import matplotlib.image as mpimg
+    img = mpimg.imread(sw.tornado(res, tmp_path / "s" / "tornado.png"))
+    assert img.shape[1] >= 1000 and img[..., :3].std() > 0.02
     again = sw.sweep(spec, tmp_path / "s", n_workers=2, progress=False)       # restart: nothing left to run
     assert again.executed == 0
     for a, b in zip(again.rows, res.rows):
@@ -88,3 +91,12 @@ def test_response_surface_recovers_a_known_function():
         assert abs(lo - 15e-6) < 0.1e-6 and hi == pytest.approx(x[:, 0].max())
     with pytest.raises(ParameterError, match="need at least"):
         sw.response_surface(rows[:2], ["C_inner"], "jump_speed_rpm")
+
+
+def test_primary_jump_is_where_whirl_1_vanishes():
+    onset = {"rpm": 6500.0, "events": ["shaft in ring whirl appears (WR 0.45)"]}
+    change = {"rpm": 122500.0, "events": ["dominant whirl changes from ring in housing to shaft in ring"]}
+    vanish = {"rpm": 138500.0, "events": ["ring in housing whirl vanishes (WR 0.15)"]}
+    assert sw.primary_jump([onset, change, vanish]) == 138500.0
+    assert sw.primary_jump([onset, change]) == 122500.0
+    assert math.isnan(sw.primary_jump([onset])) and math.isnan(sw.primary_jump([]))
