@@ -152,6 +152,38 @@ def _cmd_sweep(args):
     return 0
 
 
+def _cmd_campbell(args):
+    from pathlib import Path
+
+    from . import plots
+    from .cases import load_case
+    from .models import rotor_frb as rf
+    spec = load_case(args.case, args.set)
+    from .cases import BeamCaseSpec
+    if not isinstance(spec, BeamCaseSpec):
+        raise P.ParameterError(f"case {args.case!r}: the Campbell diagram needs a finite-element rotor case "
+                               "(e.g. demonstrator)")
+    case = rf.from_spec(spec, n_modes=args.n_modes)
+    P.positive("--rpm-max", args.rpm_max, "RPM")
+    n = int(P.check_real("--points", args.points, lo=2, lo_open=False))
+    rpms = np.linspace(args.rpm_max / n, args.rpm_max, n)
+    cb = rf.campbell(case, rpms, n_modes=args.modes)
+    out = Path(args.out or ".")
+    out.mkdir(parents=True, exist_ok=True)
+    plots.campbell(cb, out / "campbell.png")
+    lin, eq = rf.linearised(case, rpms[-1])
+    f, z, d, v = lin.modes(rpms[-1] * P.RPM, n_modes=args.modes)
+    plots.mode_shapes(lin, f, d, v, out / "mode_shapes.png")
+    data = {"rpm": cb["rpm"].tolist(), "freq_hz": np.where(np.isnan(cb["freq_hz"]), None, cb["freq_hz"]).tolist(),
+            "zeta": np.where(np.isnan(cb["zeta"]), None, cb["zeta"]).tolist(), "direction": cb["direction"],
+            "rotor": case.rotor.description, "notes": list(case.notes)}
+    (out / "campbell.json").write_text(json.dumps(data, indent=2))
+    print(f"Campbell diagram of {case.name!r} ({case.rotor.description}), {n} speeds to {args.rpm_max:,.0f} RPM")
+    print(f"  at {rpms[-1]:,.0f} RPM: " + ", ".join(f"{a:.1f} Hz {b[:3]} (zeta {c:+.3f})" for a, b, c in zip(f, d, z)))
+    print(f"  wrote {out / 'campbell.png'}, {out / 'mode_shapes.png'}, {out / 'campbell.json'}")
+    return 0
+
+
 def _cmd_cases(args):
     from .cases import bundled_names, load_case
     for name in bundled_names():
@@ -228,6 +260,16 @@ def build_parser():
     p.add_argument("--fit-kind", choices=["gp", "poly"], default="gp", help="response surface model")
     p.add_argument("--quiet", action="store_true", help="no per-run progress lines")
     p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser("campbell", help="natural frequencies of a rotor on its linearised FRB against speed")
+    p.add_argument("case", help="finite-element rotor case (e.g. demonstrator)")
+    p.add_argument("--rpm-max", type=float, default=40000.0, help="top speed (RPM)")
+    p.add_argument("--points", type=int, default=20, help="number of speeds")
+    p.add_argument("--modes", type=int, default=6, help="modes per speed")
+    p.add_argument("--n-modes", type=int, default=None, help="Craig-Bampton modes of the shaft (0: full model)")
+    p.add_argument("--out", help="output directory (default: the current one)")
+    p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
+    p.set_defaults(func=_cmd_campbell)
 
     p = sub.add_parser("cases", help="list the bundled cases")
     p.set_defaults(func=_cmd_cases)

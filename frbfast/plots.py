@@ -174,13 +174,12 @@ def orbits(r, rpms, path):
     g = r.case.geometry
     for ax, rpm in zip(axes[0], rpms):
         sl, i = _window(r, rpm)
-        ax.plot(r.y[sl, 1] * 1e6, r.y[sl, 0] * 1e6, lw=0.6, label="shaft")
-        ax.plot(r.y[sl, 3] * 1e6, r.y[sl, 2] * 1e6, lw=0.6, label="ring")
+        ax.plot(r.state("y_s")[sl] * 1e6, r.state("x_s")[sl] * 1e6, lw=0.6, label="shaft")
+        ax.plot(r.state("y_r")[sl] * 1e6, r.state("x_r")[sl] * 1e6, lw=0.6, label="ring")
         th = np.linspace(0, 2 * np.pi, 200)
         for c, ls in ((g.C_outer, "--"), (g.C_inner + g.C_outer, ":")):
             ax.plot(c * 1e6 * np.sin(th), c * 1e6 * np.cos(th), "k", ls=ls, lw=0.5)
-        from .models.point_mass import profile_of, shaft_speed
-        beta = shaft_speed(profile_of(r._p), float(r.t[i]))[2]
+        beta = r.unbalance_angle(r.t[i])
         R0 = 0.8 * (g.C_inner + g.C_outer) * 1e6
         ax.annotate("", xy=(R0 * np.sin(beta), R0 * np.cos(beta)), xytext=(0, 0),
                     arrowprops=dict(arrowstyle="->", color="r"))
@@ -203,7 +202,7 @@ def pressure_profiles(r, rpms, path):
     fi, fo = g.films(r.case.options)
     for ax, rpm in zip(axes[0], rpms):
         _, i = _window(r, rpm)
-        y = r.y[i]
+        y = [r.state(k)[i] for k in ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")]
         ws = r.shaft_speed[i]
         for name, fp, st in (("inner", fi, (y[0] - y[2], y[1] - y[3], y[4] - y[6], y[5] - y[7], ws, y[8])),
                              ("outer", fo, (y[2], y[3], y[6], y[7], y[8], 0.0))):
@@ -215,4 +214,54 @@ def pressure_profiles(r, rpms, path):
         ax.set_title(f"{r.shaft_speed_rpm[i]:,.0f} RPM")
         ax.legend(fontsize=7)
         ax.grid(alpha=0.3)
+    return _save(fig, path)
+
+
+def campbell(cb, path, orders=(0.5, 1.0)):
+    """Campbell diagram: natural frequencies (Hz) against shaft speed, forward (solid markers) and
+    backward (open) whirl, unstable modes (negative damping) in red, with order lines."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    rpm = cb["rpm"]
+    F, Z, W = cb["freq_hz"], cb["zeta"], cb["direction"]
+    for j in range(F.shape[1]):
+        for i in range(len(rpm)):
+            d = W[i][j]
+            unstable = Z[i, j] < 0
+            ax.plot(rpm[i] / 1000, F[i, j], "o" if d == "forward" else "s", ms=4,
+                    mfc=("tab:red" if unstable else "tab:blue") if d == "forward" else "none",
+                    mec="tab:red" if unstable else "tab:blue")
+    for o in orders:
+        ax.plot(rpm / 1000, o * rpm / 60, "k--" if o != 1 else "k-", lw=0.7)
+        ax.text(rpm[-1] / 1000, o * rpm[-1] / 60, f" {o:g}x", fontsize=8, va="center")
+    from matplotlib.lines import Line2D
+    ax.legend([Line2D([], [], marker="o", ls="", color="tab:blue"), Line2D([], [], marker="s", ls="", mfc="none",
+                                                                             color="tab:blue"),
+               Line2D([], [], marker="o", ls="", color="tab:red")], ["forward", "backward", "unstable (zeta < 0)"],
+              fontsize=8, loc="upper left")
+    ax.set_xlabel("shaft speed (1000 RPM)")
+    ax.set_ylabel("natural frequency (Hz)")
+    ax.set_yscale("log")
+    ax.set_title("Campbell diagram, FRB linearised at each speed")
+    ax.grid(alpha=0.3, which="both")
+    return _save(fig, path)
+
+
+def mode_shapes(rotor, freq, dirs, vec, path, n=4):
+    """Mode shapes: x displacement along the shaft (node positions) of the lowest n modes."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=FIGSIZE)
+    idx = [(i, int(d.split(".")[0][1:])) for i, d in enumerate(rotor.dof) if d.endswith(".x") and d.startswith("n")]
+    for k in range(min(n, vec.shape[1])):
+        v = vec[:, k]
+        z = [rotor.z[node] * 1000 for _, node in idx]
+        a = np.array([v[i] for i, _ in idx])
+        a = a * np.exp(-1j * np.angle(a[np.argmax(np.abs(a))]))
+        a = a.real / max(np.abs(a).max(), 1e-300)
+        ax.plot(z, a, "o-", ms=3, label=f"{freq[k]:.1f} Hz {dirs[k]}")
+    ax.set_xlabel("axial position (mm)")
+    ax.set_ylabel("x displacement (normalised)")
+    ax.set_title("mode shapes")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
     return _save(fig, path)

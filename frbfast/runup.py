@@ -25,9 +25,11 @@ from .film import kernel as fk
 from .integrate import common as ic
 from .integrate import radau
 from .models import point_mass as pm
+from .models import rotor_frb as rf
 from .store import RunStore, StoreError
 
 STATE_NAMES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
+PM_LAYOUT = tuple(range(9))
 FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
 DEFAULT_CHUNK = 8192
 DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
@@ -49,10 +51,12 @@ class RunupError(RuntimeError):
 class RunupResult:
     """Outputs of a run-up (SI units; derived quantities of spec section 6 computed on demand).
 
-    t : s;  y : (n, 9) states (see STATE_NAMES);  shaft_speed : rad/s;  stats : integrator counters
+    t : s;  y : (n, n_state) states (point mass: STATE_NAMES; rotor: meta["state_names"]);
+    shaft_speed : rad/s;  stats : integrator counters. ``state(name)`` gives one of STATE_NAMES
+    for either model (for a rotor, the journal at the FRB).
     """
 
-    case: P.PointMassCase
+    case: object
     store: str
     t: np.ndarray
     y: np.ndarray
@@ -60,6 +64,16 @@ class RunupResult:
     _p: np.ndarray = field(repr=False, default=None)
     _tab: np.ndarray = field(repr=False, default=None)
     _films: tuple = field(repr=False, default=None)
+    layout: tuple = PM_LAYOUT
+    model: object = field(repr=False, default=pm)
+
+    def state(self, name):
+        """One of STATE_NAMES along the run (m, m/s, rad/s)."""
+        return self.y[:, self.layout[STATE_NAMES.index(name)]]
+
+    def unbalance_angle(self, t):
+        """Angle beta (rad) of the unbalance at time t."""
+        return float(pm.shaft_speed(self.model.speed_profile(self._p), float(t))[2])
 
     @property
     def status(self):
@@ -71,7 +85,7 @@ class RunupResult:
 
     def _film_outputs(self):
         if self._films is None:
-            res, ws = pm.derived_batch(self.t, np.ascontiguousarray(self.y), self._p, self._tab)
+            res, ws = self.model.derived_batch(self.t, np.ascontiguousarray(self.y), self._p, self._tab)
             self._films = (res, ws)
         return self._films
 
@@ -87,7 +101,7 @@ class RunupResult:
     @property
     def ring_speed(self):
         """Ring speed w_r (rad/s)."""
-        return self.y[:, 8]
+        return self.state("w_r")
 
     @property
     def ring_speed_ratio(self):
@@ -100,22 +114,23 @@ class RunupResult:
     def eps_s(self):
         """|e_s| / (C_i + C_o) [4.3]."""
         g = self.case.geometry
-        return np.hypot(self.y[:, 0], self.y[:, 1]) / (g.C_inner + g.C_outer)
+        return np.hypot(self.state("x_s"), self.state("y_s")) / (g.C_inner + g.C_outer)
 
     @property
     def eps_r(self):
         """|e_r| / C_o [4.4]."""
-        return np.hypot(self.y[:, 2], self.y[:, 3]) / self.case.geometry.C_outer
+        return np.hypot(self.state("x_r"), self.state("y_r")) / self.case.geometry.C_outer
 
     @property
     def eps_s_star(self):
         """|e_s - e_r| / C_i [4.5] (the shaft in the ring)."""
-        return np.hypot(self.y[:, 0] - self.y[:, 2], self.y[:, 1] - self.y[:, 3]) / self.case.geometry.C_inner
+        return np.hypot(self.state("x_s") - self.state("x_r"),
+                        self.state("y_s") - self.state("y_r")) / self.case.geometry.C_inner
 
     def radial_tangential_velocity(self, body="shaft"):
         """(radial, tangential) velocity (m/s) of 'shaft' or 'ring' about the housing centre."""
-        i = 0 if body == "shaft" else 2
-        x, yy, vx, vy = self.y[:, i], self.y[:, i + 1], self.y[:, i + 4], self.y[:, i + 5]
+        b = "s" if body == "shaft" else "r"
+        x, yy, vx, vy = (self.state(f"{q}_{b}") for q in ("x", "y", "vx", "vy"))
         r = np.hypot(x, yy)
         with np.errstate(invalid="ignore", divide="ignore"):
             return (x * vx + yy * vy) / r, (x * vy - yy * vx) / r
@@ -174,9 +189,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     RunupError    the integration stopped early (partial results stay in the store)
     KeyboardInterrupt   after marking the store "interrupted" (resume with resume=True)
     """
-    if not isinstance(case, P.PointMassCase):
-        raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: runup needs a point-mass case "
-                               "(the finite-element rotor is not supported by runup yet)")
+    case, model, layout, names = _model(case)
     method = P.check_choice("film", film or case.film_method, tuple(P.METHODS))
     dt = P.positive("dt", dt if dt is not None else case.output_dt, "s")
     t_end = P.positive("t_end", t_end if t_end is not None else case.duration, "s")
@@ -184,11 +197,12 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
     h_min = P.positive("h_min", h_min, "s")
     h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
-    p = pm.pack_params(case, method)
+    p = model.pack_params(case, method)
+    n_state = len(names)
     tab = _load_table(method)
     literal = case.options.cavitation_margin == 0.0
     n_pairs = 2 if literal else 0
-    atol = np.full(pm.N_STATE, case.atol)
+    atol = np.full(n_state, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
                     h_min=h_min, h_jump=h_jump)
     fp = _fingerprint(p, settings)
@@ -208,22 +222,23 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     else:
         out = out or tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-")
         state = radau.new_state()
-        y = np.zeros(pm.N_STATE)
+        y = np.zeros(n_state)
         k_out = 0
         stats = radau.new_stats()
-        store = RunStore.create(out, pm.N_STATE, dict(
+        store = RunStore.create(out, n_state, dict(
             kind="runup", case=case.name, formulation=case.describe(), settings=settings, fingerprint=fp,
-            state_names=STATE_NAMES, status="running", message="", t_reached=0.0,
+            state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
             resume=dict(state=state, y=y, k_out=0), stats=stats), chunk)
-    work = np.empty(pm.N_WORK)
-    buf_y = np.empty((chunk, pm.N_STATE))
+    work = np.empty(model.N_WORK)
+    buf_y = np.empty((chunk, n_state))
     buf_t = np.empty(chunk)
     bar = _progress(progress, t_end, case.name, state[0])
     wall0 = time.perf_counter()
     try:
         while state[0] < t_end:
             stats[ic.S_STATUS] = ic.ST_DONE
-            nw = radau.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, pm.monitor_packed, pm.N_MARGIN, n_pairs, state, y, t_end, p, tab,
+            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, model.monitor_packed, model.N_MARGIN, n_pairs,
+                                   state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)
             store.append(buf_t[:nw], buf_y[:nw])
@@ -231,13 +246,13 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             store.update(t_reached=float(state[0]), resume=dict(state=state, y=y, k_out=k_out), stats=stats)
             if bar is not None:
                 bar.update(float(state[0]) - bar.n)
-                bar.set_postfix_str(f"{_rpm(p, state[0]):,.0f} RPM")
+                bar.set_postfix_str(f"{_rpm(model, p, state[0]):,.0f} RPM")
             st = int(stats[ic.S_STATUS])
             if st not in (ic.ST_DONE, ic.ST_BUFFER_FULL):
-                raise _failure(st, state, y, p, case, store, stats)
+                raise _failure(st, state, y, p, case, store, stats, model, layout)
     except KeyboardInterrupt:
         store.update(status="interrupted",
-                     message=f"interrupted at t = {state[0]:.6g} s ({_rpm(p, state[0]):,.0f} RPM); "
+                     message=f"interrupted at t = {state[0]:.6g} s ({_rpm(model, p, state[0]):,.0f} RPM); "
                              "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
         raise
     except RunupError as exc:
@@ -251,33 +266,53 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     return load(store.path, case, _p=p, _tab=tab)
 
 
+def _model(case):
+    """(case, model module, state layout, state names) of a point-mass or rotor case."""
+    from .cases import BeamCaseSpec
+    if isinstance(case, BeamCaseSpec):
+        case = rf.from_spec(case)
+    if isinstance(case, P.PointMassCase):
+        return case, pm, PM_LAYOUT, STATE_NAMES
+    if isinstance(case, rf.RotorCase):
+        return case, rf, case.layout, case.state_names()
+    raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: runup needs a point-mass or rotor case, "
+                           f"got {type(case).__name__}")
+
+
 def load(path, case=None, _p=None, _tab=None):
     """Read a run's store (complete or partial) into a :class:`RunupResult`.
 
-    ``case`` defaults to the bundled or file case named in the store (with the store's film).
+    ``case`` defaults to the bundled or file case named in the store (with the store's film);
+    a rotor run made with a non-default rotor needs its case given.
     """
     store = RunStore.open(path)
     meta = store.meta
     if case is None:
         from .cases import load_case
         case = load_case(meta["case"])
+    case, model, layout, names = _model(case)
     if _p is None:
         method = meta["settings"]["film"]
-        _p = pm.pack_params(case, method)
+        _p = model.pack_params(case, method)
         _tab = _load_table(method)
     t, y = store.read()
-    return RunupResult(case=case, store=str(store.path), t=t, y=y, meta=meta, _p=_p, _tab=_tab)
+    if y.shape[1] != len(names):
+        raise StoreError(f"store {str(path)!r} has {y.shape[1]} states, case {case.name!r} has {len(names)}: "
+                         "pass the case the run was made with (load(path, case))")
+    return RunupResult(case=case, store=str(store.path), t=t, y=y, meta=meta, _p=_p, _tab=_tab, layout=layout,
+                       model=model)
 
 
-def _rpm(p, t):
-    return pm.shaft_speed(pm.profile_of(p), float(t))[0] / P.RPM
+def _rpm(model, p, t):
+    return pm.shaft_speed(model.speed_profile(p), float(t))[0] / P.RPM
 
 
-def _failure(st, state, y, p, case, store, stats):
+def _failure(st, state, y, p, case, store, stats, model=pm, layout=PM_LAYOUT):
     g = case.geometry
-    eps = (math.hypot(y[0] - y[2], y[1] - y[3]) / g.C_inner, math.hypot(y[2], y[3]) / g.C_outer)
+    xs, ys, xr, yr = (y[layout[k]] for k in range(4))
+    eps = (math.hypot(xs - xr, ys - yr) / g.C_inner, math.hypot(xr, yr) / g.C_outer)
     t = float(state[0])
-    rpm = _rpm(p, t)
+    rpm = _rpm(model, p, t)
     if st == ic.ST_MARGIN:
         k = int(stats[ic.S_MARGIN_INDEX])
         film, why = FILMS[k], f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"

@@ -93,8 +93,8 @@ def test_bad_runup_input(point_mass):
         ru.runup(point_mass, dt=-1.0, progress=False)
     with pytest.raises(ParameterError, match="film = 'fast'"):
         ru.runup(point_mass, film="fast", progress=False)
-    with pytest.raises(ParameterError, match="point-mass case"):
-        ru.runup(load_case("demonstrator"), progress=False)
+    with pytest.raises(ParameterError, match="needs a point-mass or rotor case, got SensitivityStudy"):
+        ru.runup(load_case("sensitivity"), progress=False)
 
 
 def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, tmp_path):

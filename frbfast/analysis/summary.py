@@ -55,8 +55,8 @@ class RunupAnalysis:
 
 def signals(result):
     """x displacements (um) of the shaft, the ring and the shaft relative to the ring."""
-    y = result.y
-    return {"shaft": y[:, 0] * UM, "ring": y[:, 2] * UM, "relative": (y[:, 0] - y[:, 2]) * UM}
+    xs, xr = result.state("x_s"), result.state("x_r")
+    return {"shaft": xs * UM, "ring": xr * UM, "relative": (xs - xr) * UM}
 
 
 def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_RPM, whirl_hz=DEFAULT_WHIRL_HZ):

@@ -47,7 +47,9 @@ POINT_MASS_KEYS = {
     "film": '"table", "exact" or "rectangle"',
 }
 BEAM_KEYS = dict(POINT_MASS_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
-                 segments="[[length, radius], ...] (m)", element_groups="thesis element groups")
+                 segments="[[length, radius], ...] (m)", element_groups="thesis element groups",
+                 n_modes="Craig-Bampton modes of the shaft (0: full model)", timoshenko="shear deformation (bool)",
+                 bearing_node="node of the FRB journal")
 SWEEP_KEYS = {"description": "free text", "reference": "base case", "outputs": "reported outputs",
               "variants": "list of {name = ..., key = value, ...}"}
 
@@ -66,6 +68,9 @@ class BeamCaseSpec:
     segments: tuple
     element_groups: tuple
     assumptions: tuple = ()
+    n_modes: int = 8
+    timoshenko: bool = False
+    bearing_node: int | None = None
 
 
 @dataclass(frozen=True)
@@ -255,7 +260,10 @@ def _beam(label, raw):
                         youngs_modulus=P.positive("youngs_modulus", _need(label, raw, "youngs_modulus"), "Pa"),
                         segments=tuple(tuple(s) for s in segs),
                         element_groups=tuple(dict(g) for g in raw.get("element_groups", ())),
-                        assumptions=tuple(assumptions))
+                        assumptions=tuple(assumptions),
+                        n_modes=int(P.check_real("n_modes", raw.get("n_modes", 8), lo=0, lo_open=False)),
+                        timoshenko=bool(raw.get("timoshenko", False)),
+                        bearing_node=raw.get("bearing_node"))
 
 
 def _sensitivity(label, raw):

@@ -195,3 +195,9 @@ def derived_batch(t, y, p, tab):
         frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, yi[0], yi[1], yi[4], yi[5], w,
                       yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1])
     return res, ws
+
+
+def speed_profile(p):
+    """The packed speed profile (3, n_knots) of a parameter vector (Python side)."""
+    nk = int(p[P_NK])
+    return p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))

@@ -1,0 +1,104 @@
+"""A matrix rotor on one FRB: against the point-mass model, reduced against full, its Jacobian,
+the linearised bearing and the demonstrator case."""
+
+import json
+
+import numpy as np
+import pytest
+
+import frbfast.runup as ru
+from frbfast.cases import load_case
+from frbfast.models import beam as B
+from frbfast.models import rotor_frb as rf
+
+
+def _jeffcott_as_matrices(pm_case):
+    """The point-mass shaft written as a 2-DOF matrix rotor (mass only, journal = the mass)."""
+    m = pm_case.shaft.m_shaft
+    rot = B.from_matrices(np.diag([m, m]), np.zeros((2, 2)), bearing_dof=[("x", "y")], dof=["x", "y"],
+                          gravity=[m, 0.0], unbalance_x=[1.0, 0.0], unbalance_y=[0.0, 1.0])
+    return rf.RotorCase(name=pm_case.name, rotor=rot, frb=pm_case, unbalance_scale=pm_case.shaft.unbalance_kgm)
+
+
+def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
+    pm_case = load_case("point_mass")
+    a = ru.runup(pm_case, t_end=0.3, dt=1e-4, out=tmp_path / "pm", progress=False)
+    b = ru.runup(_jeffcott_as_matrices(pm_case), t_end=0.3, dt=1e-4, out=tmp_path / "rot", progress=False)
+    assert b.y.shape[1] == 9 and b.meta["state_names"][:2] == ["x", "y"]
+    for name in ru.STATE_NAMES:
+        u, v = a.state(name), b.state(name)
+        assert np.abs(u - v).max() <= 1e-6 * np.abs(u).max() + 1e-15, name
+    assert np.allclose(a.film("inner", "force_n"), b.film("inner", "force_n"), rtol=1e-6, atol=1e-9)
+
+
+def test_rotor_jacobian_matches_central_differences(tmp_path):
+    case = rf.from_spec(load_case("demonstrator"), n_modes=4)
+    r = ru.runup(case, t_end=0.2, dt=1e-3, out=tmp_path / "j", progress=False)
+    p = rf.pack_params(case)
+    tab = ru._load_table("table")
+    work = np.empty(rf.N_WORK)
+    N = case.n_state
+    for k in (60, 199):
+        t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
+        f0 = np.empty(N)
+        rf.rhs_packed(t, y, p, tab, work, f0)
+        steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
+        J = np.empty((N, N))
+        rf.jac_packed(t, y, f0, steps, p, tab, work, J)
+        Jc = np.empty((N, N))
+        for j in range(N):
+            h = 1e-5 * max(abs(y[j]), 1e-9)
+            yp, ym = y.copy(), y.copy()
+            yp[j] += h
+            ym[j] -= h
+            fp, fm = np.empty(N), np.empty(N)
+            rf.rhs_packed(t, yp, p, tab, work, fp)
+            rf.rhs_packed(t, ym, p, tab, work, fm)
+            Jc[:, j] = (fp - fm) / (2 * h)
+        for i in range(N):
+            assert np.abs(J[i] - Jc[i]).max() <= 1e-4 * np.abs(Jc[i]).max() + 1e-300, (k, i)
+
+
+def test_reduced_demonstrator_reproduces_the_full_one(tmp_path):
+    spec = load_case("demonstrator")
+    full, red = rf.from_spec(spec, n_modes=0), rf.from_spec(spec, n_modes=8)
+    assert full.rotor.n == 38 and red.rotor.n == 10
+    lf, _ = rf.linearised(full, 20000.0)
+    lr, _ = rf.linearised(red, 20000.0)
+    ff = lf.modes(20000.0 * np.pi / 30, n_modes=6)[0]
+    fr = lr.modes(20000.0 * np.pi / 30, n_modes=6)[0]
+    assert np.all(np.abs(fr - ff) / ff < 5e-3)
+    a = ru.runup(full, t_end=0.3, dt=1e-4, out=tmp_path / "f", progress=False)
+    b = ru.runup(red, t_end=0.3, dt=1e-4, out=tmp_path / "r", progress=False)
+    C = spec.bearing.geometry.C_inner
+    for name in ("x_s", "y_s", "x_r", "y_r"):
+        assert np.abs(a.state(name) - b.state(name)).max() < 0.01 * C, name
+    assert np.nanmax(np.abs(a.ring_speed_ratio[100:] - b.ring_speed_ratio[100:])) < 1e-3
+
+
+def test_linearised_bearing_carries_the_static_load_and_whirl_is_unstable():
+    case = rf.from_spec(load_case("demonstrator"), n_modes=8)
+    load = rf.bearing_static_load(case.rotor)
+    # statics of a hinge + one bearing: the reaction is the moment of the weight about the hinge
+    rot0 = rf.from_spec(load_case("demonstrator"), n_modes=0).rotor
+    assert load == pytest.approx(rf.bearing_static_load(rot0), rel=1e-9)
+    lin, eq = rf.linearised(case, 30000.0)
+    assert eq.force_inner_n == pytest.approx(load, rel=1e-6)
+    f, z, d, _ = lin.modes(30000.0 * np.pi / 30, n_modes=6)
+    ws_hz = 500.0
+    # the subsynchronous forward whirl of the shaft in the ring is unstable (the run-up's whirl)
+    sub = [(fi, zi) for fi, zi, di in zip(f, z, d) if di == "forward" and 0.3 * ws_hz < fi < 0.5 * ws_hz]
+    assert sub and all(zi < 0 for _, zi in sub)
+
+
+def test_demonstrator_cli_runup_and_campbell(tmp_path, capsys):
+    from frbfast.cli import main
+    assert main(["runup", "demonstrator", "--t-end", "0.4", "--out", str(tmp_path / "d"), "--quiet", "--no-plots",
+                 "--whirl-hz", "150"]) == 0
+    s = json.loads((tmp_path / "d" / "summary.json").read_text())
+    assert s["case"] == "demonstrator" and s["rpm_range"][1] >= 9000
+    assert main(["campbell", "demonstrator", "--points", "3", "--rpm-max", "30000", "--out", str(tmp_path / "c")]) == 0
+    cb = json.loads((tmp_path / "c" / "campbell.json").read_text())
+    assert len(cb["rpm"]) == 3 and (tmp_path / "c" / "campbell.png").stat().st_size > 10000
+    assert main(["campbell", "point_mass"]) == 2
+    assert "needs a finite-element rotor case" in capsys.readouterr().err
