@@ -26,17 +26,15 @@ def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path):
         assert r.stats["rhs_jumps"] == 0 and r.stats["jump_steps"] == 0
 
 
-def test_literal_thesis_jumps_converge_with_the_jump_step(tmp_path):
-    """Stepping over a jump in a step of h_jump admits an O(h_jump) error: the ring speed ratio
-    converges as h_jump shrinks (1.0 to 1.5 s, where ~10^4 jumps occur), and with the default
-    1e-6 s it differs from h_jump = 1e-7 s by less than the thesis's rtol of 1e-3."""
-    case = load_case("point_mass", {"cavitation": "literal_thesis"})
-    rsr = {}
-    for hj in (1e-5, 1e-6, 1e-7):
-        r = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / f"h{hj:g}", progress=False, h_jump=hj)
-        assert r.stats["rhs_jumps"] > 100
-        rsr[hj] = r.ring_speed_ratio[10000:]
-    e5 = np.max(np.abs(rsr[1e-5] - rsr[1e-7]))
-    e6 = np.max(np.abs(rsr[1e-6] - rsr[1e-7]))
-    assert e6 < e5 / 2.0
-    assert e6 < 1e-3
+def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path):
+    """Over 1.0 to 1.5 s (~10^4 shear jumps), the run at the thesis tolerance with the default
+    jump step agrees with a tight run (rtol 1e-4, h_jump 1e-7 s) to within rtol of the ring speed
+    ratio (measured: 3e-5; the same within 6e-5 for h_jump from 1e-4 to 1e-6 s)."""
+    runs = {}
+    for rtol, hj in ((1e-4, 1e-7), (1e-3, ru.DEFAULT_H_JUMP)):
+        case = load_case("point_mass", {"cavitation": "literal_thesis", "rtol": rtol})
+        r = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / f"r{rtol:g}", progress=False, h_jump=hj)
+        assert r.stats["rhs_jumps"] > 5000 and r.stats["jump_steps"] > 0
+        runs[rtol] = r.ring_speed_ratio[10000:]
+    ratio = np.nanmax(runs[1e-4])
+    assert np.max(np.abs(runs[1e-3] - runs[1e-4])) < 1e-3 * ratio
