@@ -10,10 +10,11 @@ import json
 import os
 import platform
 import sys
+import time
 
-from . import film_eval, runup_bench
+from . import film_eval, runup_bench, sweep_bench
 
-SECTIONS = {"film": film_eval, "runup": runup_bench}
+SECTIONS = {"film": film_eval, "runup": runup_bench, "sweep": sweep_bench}
 
 
 def environment():
@@ -40,13 +41,31 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="small sizes (well under a minute)")
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
     args = ap.parse_args(argv)
+    for s in args.sections:
+        if s not in SECTIONS:
+            ap.error(f"unknown section {s!r}; allowed: {', '.join(SECTIONS)}")
     env = environment()
-    results = {"environment": env, "quick": args.quick}
-    parts = []
+    # a run of some sections keeps the others' figures from the last run (each section says when)
+    path = os.path.join(args.out, "results.json")
+    results = {}
+    if os.path.exists(path) and set(args.sections) != set(SECTIONS):
+        with open(path) as f:
+            results = json.load(f)
+        if results.get("quick") != args.quick:
+            results = {}
+    results.update({"environment": env, "quick": args.quick})
     for name in args.sections:
+        t0 = time.perf_counter()
         res = SECTIONS[name].run(quick=args.quick)
+        print(f"[benchmarks] {name}: {time.perf_counter() - t0:.1f} s", file=sys.stderr, flush=True)
+        res["_when"] = {"date": env["date"], "command": env["command"]}
         results[name] = res
-        parts.append(SECTIONS[name].markdown(res))
+    parts = []
+    for name, mod in SECTIONS.items():
+        if name in results:
+            w = results[name].get("_when", {})
+            parts.append(mod.markdown(results[name]))
+            parts.append(f"\n_(section measured {w.get('date', '?')} by `{w.get('command', '?')}`)_\n")
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=2)

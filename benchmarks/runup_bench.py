@@ -1,9 +1,16 @@
-"""Run-up cost: the full point-mass run-up, a segment against scipy's solve_ivp, cold start, memory.
+"""Run-up cost: the full point-mass run-up, the same physics five ways, scaling, cold start, memory.
 
-The scipy runs drive the same compiled right-hand side (frbfast.models.point_mass.rhs_packed,
-with the tables) through solve_ivp: what a careful Python user would write today. Accuracy of
-each run is measured against a tight-tolerance reference of the same segment (frbfast, exact
-films, rtol 1e-8): the ring speed ratio at the segment's end and the largest position error.
+"Five ways": frbfast with tables, frbfast with the exact film, and scipy's solve_ivp (LSODA, BDF,
+Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packed with the tables:
+what a careful Python user would write today), all at the thesis tolerances (rtol 1e-3, atol
+1e-10), on two windows of the thesis run-up started from the same state:
+
+    whirl window   55,000 -> 65,000 RPM (0.4 s): ring speed ratio curve, whirl ratios at 1 kHz
+    jump window   130,000 -> 145,000 RPM (0.6 s): ring speed ratio curve, jump speed
+
+Accuracy of each against a tight reference of the same window (frbfast, exact films, rtol 1e-7):
+the largest difference of the ring speed ratio curve (sampled every 1e-5 s), of the whirl ratios
+at 1 kHz and of the jump speed, from the same waterfall analysis (t_block 0.05 s, every 500 RPM).
 """
 
 import json
@@ -17,107 +24,203 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import frbfast.runup as ru
+from frbfast.analysis import summary as S
 from frbfast.cases import load_case
+from frbfast.integrate import radau as R
 from frbfast.models import point_mass as pm
+from frbfast.models import rotor_frb as rf
+from frbfast.sweep import primary_jump
 
-SEGMENT_START_S = 2.28          # ~57,000 RPM, where the issue's scipy step counts were measured
-SEGMENT_LENGTH_S = 0.02
-USE_JAC = 1
+RATE_RPM_S = 25000.0
+WINDOWS = {"whirl": (55000.0, 65000.0), "jump": (130000.0, 145000.0)}
+DT_OUT = 1e-5
+D_RPM = 500.0
 
+
+def _reps(fn, n):
+    walls, out = [], None
+    for _ in range(n):
+        t0 = time.perf_counter()
+        out = fn()
+        walls.append(time.perf_counter() - t0)
+    return walls, out
+
+
+def _spread(walls):
+    return {"wall_s": walls, "wall_median_s": float(np.median(walls)), "wall_min_s": float(min(walls)),
+            "wall_max_s": float(max(walls))}
+
+
+# ------------------------------------------------------------------------------ full run-up
 
 def _full(quick):
-    case = load_case("point_mass")
-    t_end = 1.0 if quick else case.duration
-    reps = 1 if quick else 2
-    walls, res = [], None
-    for _ in range(reps):
-        with tempfile.TemporaryDirectory() as d:
-            t0 = time.perf_counter()
-            res = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False)
-            walls.append(time.perf_counter() - t0)
-            stats = res.stats
-    return {"t_end_s": t_end, "rpm_end": float(res.shaft_speed_rpm[-1]), "wall_s": walls,
-            "wall_median_s": float(np.median(walls)), "stats": stats, "outputs": int(len(res.t))}
+    res = {}
+    for cav, reps in (("margin", 1 if quick else 3), ("literal_thesis", 1)):
+        case = load_case("point_mass", {"cavitation": cav})
+        t_end = 1.0 if quick else case.duration
+        stats = {}
+
+        def one():
+            with tempfile.TemporaryDirectory() as d:
+                r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False)
+                stats.update(r.stats)
+                return float(r.shaft_speed_rpm[-1]), len(r.t)
+        walls, (rpm_end, n_out) = _reps(one, reps)
+        res[cav] = dict(_spread(walls), t_end_s=t_end, rpm_end=rpm_end, outputs=n_out, stats=dict(stats))
+    return res
 
 
-def _segment_start(d):
+# ------------------------------------------------------------------------------ five ways
+
+def _window_case(rpm0, rpm1):
+    t1 = (rpm1 - rpm0) / RATE_RPM_S
+    return load_case("point_mass", {"speed_table": [[0.0, rpm0], [t1, rpm1]], "t_end": t1}), t1
+
+
+def _start_state(rpm0, d):
     case = load_case("point_mass")
-    r = ru.runup(case, t_end=SEGMENT_START_S, dt=1e-3, out=os.path.join(d, "start"), progress=False)
+    r = ru.runup(case, t_end=rpm0 / RATE_RPM_S, dt=1e-3, out=os.path.join(d, f"start{rpm0:.0f}"), progress=False)
     return r.y[-1].copy()
 
 
-def _segment_case(y0):
-    """The point-mass case from SEGMENT_START_S on, as a shifted speed profile."""
-    case = load_case("point_mass")
-    rpm0 = 25000.0 * SEGMENT_START_S
-    return load_case("point_mass", {"speed_table": [[0.0, rpm0], [1.0, rpm0 + 25000.0]]}), y0
-
-
-def _segment(quick):
-    with tempfile.TemporaryDirectory() as d:
-        y0 = _segment_start(d)
-        case, y0 = _segment_case(y0)
-        T = SEGMENT_LENGTH_S / (4 if quick else 1)
-        p = pm.pack_params(case, "table")
-        tab = ru._load_table("table")
-        work = np.empty(pm.N_WORK)
-        nfev = [0]
-
-        def f(t, y):
-            nfev[0] += 1
-            d_ = np.empty(9)
-            pm.rhs_packed(t, np.ascontiguousarray(y), p, tab, work, d_)
-            return d_
-
-        ref = _frbfast_segment(case.with_options(rtol=1e-8, film_method="exact"), y0, T, d, "ref")
-        rows = []
-        fr = _frbfast_segment(case, y0, T, d, "fast")
-        rows.append(dict(method="frbfast (tables)", **fr["row"], **_acc(fr["y_end"], ref["y_end"], T)))
-        fe = _frbfast_segment(case.with_options(film_method="exact"), y0, T, d, "exact")
-        rows.append(dict(method="frbfast (exact film)", **fe["row"], **_acc(fe["y_end"], ref["y_end"], T)))
-        for m in ("LSODA", "BDF", "Radau"):
-            nfev[0] = 0
-            t0 = time.perf_counter()
-            sol = solve_ivp(f, (0.0, T), y0, method=m, rtol=case.rtol, atol=case.atol)
-            wall = time.perf_counter() - t0
-            rows.append(dict(method=f"scipy {m}", wall_s=wall, steps=int(sol.t.size - 1), rhs=int(nfev[0]),
-                             status=int(sol.status), **_acc(sol.y[:, -1], ref["y_end"], T)))
-        base = rows[0]["wall_s"]
-        for r in rows:
-            r["ratio_to_frbfast_tables"] = r["wall_s"] / base
-        return {"start_s": SEGMENT_START_S, "length_s": T, "rpm_start": 25000.0 * SEGMENT_START_S, "rows": rows}
-
-
-def _frbfast_segment(case, y0, T, d, tag):
-    from frbfast.integrate import radau as R
+def _frbfast(case, y0, T, rtol, atol):
     p = pm.pack_params(case)
     tab = ru._load_table(case.film_method)
     work = np.empty(pm.N_WORK)
     y = y0.copy()
     st, stats = R.new_state(), R.new_stats()
-    oy, ot = np.empty((1, 9)), np.empty(1)
-    t0 = time.perf_counter()
-    R.radau_chunk(pm.rhs_packed, pm.jac_packed, USE_JAC, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, case.rtol,
-                  np.full(9, case.atol), 0.0, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 8)
-    wall = time.perf_counter() - t0
-    return {"y_end": y, "row": dict(wall_s=wall, steps=int(stats[1]), rhs=int(stats[3]), status=int(stats[8]))}
+    m = int(round(T / DT_OUT)) + 2
+    oy, ot = np.empty((m, 9)), np.empty(m)
+    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
+                       np.full(9, atol), DT_OUT, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 9)
+    return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 
 
-def _acc(y, yref, T):
-    ws = (25000.0 * (SEGMENT_START_S + 0)) * 2 * np.pi / 60 + 2618.0 * T
-    return {"ring_speed_ratio_err": float(abs(y[8] - yref[8]) / ws),
-            "position_err_m": float(np.max(np.abs(y[:4] - yref[:4])))}
+def _scipy(method, case, y0, T):
+    p = pm.pack_params(case, "table")
+    tab = ru._load_table("table")
+    work = np.empty(pm.N_WORK)
+    nfev = [0]
+
+    def f(t, y):
+        nfev[0] += 1
+        d = np.empty(9)
+        pm.rhs_packed(t, np.ascontiguousarray(y), p, tab, work, d)
+        return d
+    t_eval = np.arange(int(round(T / DT_OUT)) + 1) * DT_OUT
+    t_eval = t_eval[t_eval <= T]
+    sol = solve_ivp(f, (0.0, T), y0, method=method, rtol=case.rtol, atol=case.atol, t_eval=t_eval)
+    return sol.t, sol.y.T.copy(), {"steps": int(sol.t.size and len(sol.t)), "rhs": int(nfev[0]),
+                                   "jacobians": int(getattr(sol, "njev", 0)), "status": int(sol.status),
+                                   "nsteps_note": "solve_ivp does not report internal steps; see RHS calls"}
 
 
-def _cold_start():
+def _analyse(case, t, y, film="table"):
+    """Ring speed ratio curve, whirl ratios at 1 kHz and the jump speed of a window run."""
+    p = pm.pack_params(case, film)
+    res = ru.RunupResult(case=case, store="", t=t, y=y, meta={"settings": {"film": film}, "status": "complete",
+                                                              "stats": [0] * 11}, _p=p, _tab=ru._load_table(film))
+    out = {"rsr": res.ring_speed_ratio}
+    try:
+        s = S.analyse(res, d_rpm=D_RPM).summary
+        w = s["whirl_ratios"][0]
+        out.update(wr1=w["ring_in_housing"], wr2=w["shaft_in_ring"], jump=primary_jump(s["jumps"]))
+    except Exception as exc:             # noqa: BLE001 - a failed analysis is reported, not fatal
+        out.update(wr1=None, wr2=None, jump=None, analysis_error=str(exc))
+    return out
+
+
+def _diff(a, b):
+    if a is None or b is None or not np.isfinite(a) or not np.isfinite(b):
+        return None
+    return float(abs(a - b))
+
+
+def _five_ways(quick):
+    out = {}
+    with tempfile.TemporaryDirectory() as d:
+        for name, (rpm0, rpm1) in WINDOWS.items():
+            if quick:                  # 0.02 s windows; reference with tables at rtol 1e-6
+                rpm1 = rpm0 + 0.02 * RATE_RPM_S
+            y0 = _start_state(rpm0, d)
+            case, T = _window_case(rpm0, rpm1)
+            ref_case = case.with_options(film_method="exact")
+            if quick:
+                t_r, y_r, _ = _frbfast(case, y0, T, 1e-6, 1e-13)
+                ref = _analyse(case, t_r, y_r, "table")
+            else:
+                t_r, y_r, _ = _frbfast(ref_case, y0, T, 1e-7, 1e-13)
+                ref = _analyse(case, t_r, y_r, "exact")
+            rows = []
+            ways = [("frbfast (tables)", lambda: _frbfast(case, y0, T, case.rtol, case.atol), 1 if quick else 3, "table"),
+                    ("frbfast (exact film)", lambda: _frbfast(ref_case, y0, T, case.rtol, case.atol), 1, "exact"),
+                    ("scipy LSODA", lambda: _scipy("LSODA", case, y0, T), 1 if quick else 3, "table"),
+                    ("scipy BDF", lambda: _scipy("BDF", case, y0, T), 1 if quick else 3, "table"),
+                    ("scipy Radau", lambda: _scipy("Radau", case, y0, T), 1, "table")]
+            for label, fn, reps, film in ways:
+                walls, (t, y, st) = _reps(fn, reps)
+                a = _analyse(case, t, y, film)
+                n = min(len(a["rsr"]), len(ref["rsr"]))
+                rsr_err = float(np.nanmax(np.abs(a["rsr"][:n] - ref["rsr"][:n])))
+                rows.append(dict(method=label, **_spread(walls), **st, rsr_err=rsr_err,
+                                 wr1=a["wr1"], wr2=a["wr2"], jump_rpm=a["jump"],
+                                 wr1_err=_diff(a["wr1"], ref["wr1"]), wr2_err=_diff(a["wr2"], ref["wr2"]),
+                                 jump_err_rpm=_diff(a["jump"], ref["jump"])))
+            base = rows[0]["wall_median_s"]
+            for r in rows:
+                r["ratio_to_frbfast_tables"] = r["wall_median_s"] / base
+            out[name] = {"rpm": [rpm0, rpm1], "length_s": T, "rows": rows,
+                         "reference_method": "frbfast tables, rtol 1e-6" if quick else "frbfast exact films, rtol 1e-7",
+                         "reference": {"wr1": ref["wr1"], "wr2": ref["wr2"], "jump_rpm": ref["jump"]}}
+    return out
+
+
+# ------------------------------------------------------------------------------ scaling
+
+def _scaling(quick):
+    case = load_case("point_mass")
+    lengths = (0.5, 1.0) if quick else (1.0, 3.0, 9.0)
+    rows_t = []
+    for T in lengths:
+        with tempfile.TemporaryDirectory() as d:
+            walls, _ = _reps(lambda: ru.runup(case, t_end=T, out=os.path.join(d, "r"), progress=False), 1)
+        rows_t.append({"t_end_s": T, "rpm_end": RATE_RPM_S * T, "wall_s": walls[0], "wall_per_sim_s": walls[0] / T})
+    # states: the same 0 -> 40,000 RPM run-up (1.6 s) for the point mass and the demonstrator
+    T = 0.4 if quick else 1.6
+    spec = load_case("demonstrator")
+    models = [("point mass", case), ("demonstrator reduced (8 modes)", rf.from_spec(spec, n_modes=8)),
+              ("demonstrator full", rf.from_spec(spec, n_modes=0))]
+    rows_n = []
+    for label, c in models:
+        n_state = 9 if label == "point mass" else c.n_state
+        stats = {}
+
+        def one():
+            with tempfile.TemporaryDirectory() as d:
+                r = ru.runup(c, t_end=T, out=os.path.join(d, "r"), progress=False)
+                stats.update(r.stats)
+        walls, _ = _reps(one, 1 if quick else 3)
+        rows_n.append(dict(model=label, n_state=n_state, t_end_s=T, **_spread(walls), steps=stats["accepted"],
+                           rhs=stats["rhs_evaluations"]))
+    for r in rows_n:
+        r["cost_ratio_to_point_mass"] = r["wall_median_s"] / rows_n[0]["wall_median_s"]
+    return {"simulated_time": rows_t, "states": rows_n}
+
+
+# ------------------------------------------------------------------------------ cold start, memory
+
+def _cold_start(quick):
     code = ("import time; t0 = time.perf_counter(); import frbfast.runup as ru; from frbfast.cases import load_case; "
             "import tempfile, os; d = tempfile.mkdtemp(); "
             "ru.runup(load_case('point_mass'), t_end=0.01, out=os.path.join(d, 'r'), progress=False); "
             "print(time.perf_counter() - t0)")
     out = {}
+    labels = ("cache warm",) if quick else ("no cache (compiles)", "cache warm")
     with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache)
-        for label in ("no cache (compiles)", "cache warm"):
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache) if not quick else dict(os.environ)
+        if quick:      # warm the default cache first (the test suite has compiled it already)
+            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+        for label in labels:
             t0 = time.perf_counter()
             r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
             out[label] = {"in_process_s": float(r.stdout.strip().splitlines()[-1]), "process_s": time.perf_counter() - t0}
@@ -135,26 +238,53 @@ def _memory(quick):
 
 
 def run(quick=False):
-    return {"full": _full(quick), "segment": _segment(quick), "cold_start": _cold_start(), "memory": _memory(quick)}
+    return {"full": _full(quick), "five_ways": _five_ways(quick), "scaling": _scaling(quick),
+            "cold_start": _cold_start(quick), "memory": _memory(quick)}
+
+
+# ------------------------------------------------------------------------------ report
+
+def _f(v, fmt):
+    return "-" if v is None else format(v, fmt)
 
 
 def markdown(res):
-    f = res["full"]
-    s = f["stats"]
-    lines = ["## Run-up", "",
-             f"Full `point_mass` run-up with tables, {f['t_end_s']:g} s simulated (0 to {f['rpm_end']:,.0f} RPM), "
-             f"rtol 1e-3, atol 1e-10, output every 1e-5 s ({f['outputs']:,} samples): wall "
-             f"{f['wall_median_s']:.2f} s (runs: {', '.join(f'{w:.2f}' for w in f['wall_s'])}); "
-             f"{s['accepted']:,} accepted steps, {s['rejected']:,} rejected, {s['newton_failures']:,} Newton failures, "
-             f"{s['rhs_evaluations']:,} RHS evaluations, {s['jacobians']:,} Jacobians.", ""]
-    g = res["segment"]
-    lines += [f"Segment of {g['length_s']:g} s from {g['rpm_start']:,.0f} RPM, same model and tables, thesis tolerances; "
-              "errors against frbfast with exact films at rtol 1e-8:", "",
-              "| method | wall (s) | ratio to frbfast tables | steps | RHS calls | ring speed ratio err | position err (m) |",
-              "|---|---:|---:|---:|---:|---:|---:|"]
-    for r in g["rows"]:
-        lines.append(f"| {r['method']} | {r['wall_s']:.3f} | {r['ratio_to_frbfast_tables']:.1f} | {r['steps']:,} | "
-                     f"{r['rhs']:,} | {r['ring_speed_ratio_err']:.1e} | {r['position_err_m']:.1e} |")
+    lines = ["## Run-up", ""]
+    for cav, f in res["full"].items():
+        s = f["stats"]
+        lines.append(f"Full `point_mass` run-up ({cav} cavitation), tables, {f['t_end_s']:g} s simulated "
+                     f"(0 to {f['rpm_end']:,.0f} RPM), rtol 1e-3, atol 1e-10, output every 1e-5 s "
+                     f"({f['outputs']:,} samples): **wall {f['wall_median_s']:.2f} s** (median of "
+                     f"{len(f['wall_s'])}: {', '.join(f'{w:.2f}' for w in f['wall_s'])}); {s['accepted']:,} steps, "
+                     f"{s['newton_failures']:,} Newton failures, {s['rhs_evaluations']:,} RHS evaluations, "
+                     f"{s['jacobians']:,} Jacobians, {s['rhs_jumps']:,} shear jumps ({s.get('jump_steps', 0):,} "
+                     "stepped over).")
+        lines.append("")
+    for name, w in res["five_ways"].items():
+        ref = w["reference"]
+        lines += [f"### Five ways: {name} window, {w['rpm'][0]:,.0f} to {w['rpm'][1]:,.0f} RPM ({w['length_s']:g} s)", "",
+                  f"Same model and compiled RHS, thesis tolerances; errors against {w.get('reference_method', '')} "
+                  f"(reference whirl ratios at 1 kHz {_f(ref['wr1'], '.4f')} / {_f(ref['wr2'], '.4f')}, "
+                  f"jump {_f(ref['jump_rpm'], ',.0f')} RPM). Wall: median [min, max] of the repetitions.", "",
+                  "| method | wall (s) | [min, max] | ratio to frbfast tables | RHS calls | ring speed ratio err | "
+                  "WR1 err | WR2 err | jump err (RPM) |", "|---|---:|---|---:|---:|---:|---:|---:|---:|"]
+        for r in w["rows"]:
+            lines.append(f"| {r['method']} | {r['wall_median_s']:.3f} | [{r['wall_min_s']:.3f}, {r['wall_max_s']:.3f}] | "
+                         f"{r['ratio_to_frbfast_tables']:.2f} | {r['rhs']:,} | {r['rsr_err']:.1e} | "
+                         f"{_f(r['wr1_err'], '.1e')} | {_f(r['wr2_err'], '.1e')} | {_f(r['jump_err_rpm'], ',.0f')} |")
+        lines.append("")
+    sc = res["scaling"]
+    lines += ["### Scaling", "", "Wall time against simulated time (point mass, tables; one run each; the cost per "
+              "simulated second depends on the speed range, since the whirl frequencies rise with speed):", "",
+              "| t_end (s) | to RPM | wall (s) | wall per simulated s |", "|---:|---:|---:|---:|"]
+    for r in sc["simulated_time"]:
+        lines.append(f"| {r['t_end_s']:g} | {r['rpm_end']:,.0f} | {r['wall_s']:.2f} | {r['wall_per_sim_s']:.2f} |")
+    lines += ["", "Against the number of states, the same run-up 0 to 40,000 RPM:", "",
+              "| model | states | wall (s) | [min, max] | steps | RHS calls | cost ratio to point mass |",
+              "|---|---:|---:|---|---:|---:|---:|"]
+    for r in sc["states"]:
+        lines.append(f"| {r['model']} | {r['n_state']} | {r['wall_median_s']:.2f} | [{r['wall_min_s']:.2f}, "
+                     f"{r['wall_max_s']:.2f}] | {r['steps']:,} | {r['rhs']:,} | {r['cost_ratio_to_point_mass']:.2f} |")
     c = res["cold_start"]
     lines += ["", "Cold start (fresh process: import, tables, a 0.01 s run-up): " +
               "; ".join(f"{k}: {v['in_process_s']:.1f} s in process, {v['process_s']:.1f} s with interpreter start"
@@ -162,3 +292,7 @@ def markdown(res):
               "", f"Peak resident memory of a {res['memory']['t_end_s']:g} s run-up with output every 1e-5 s: "
               f"{res['memory']['peak_rss_mb']:.0f} MB."]
     return "\n".join(lines)
+
+
+if __name__ == "__main__":
+    print(json.dumps(run(quick=True), indent=2, default=str))
