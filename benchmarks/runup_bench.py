@@ -5,10 +5,10 @@ Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packe
 what a careful Python user would write today), all at the thesis tolerances (rtol 1e-3, atol
 1e-10), on two windows of the thesis run-up started from the same state:
 
-    whirl window   55,000 -> 65,000 RPM (0.4 s): ring speed ratio curve, whirl ratios at 1 kHz
-    jump window   130,000 -> 145,000 RPM (0.6 s): ring speed ratio curve, jump speed
+    whirl window   57,500 -> 62,500 RPM (0.2 s): ring speed ratio curve, whirl ratios at 1 kHz
+    jump window   134,000 -> 142,000 RPM (0.32 s): ring speed ratio curve, jump speed
 
-Accuracy of each against a tight reference of the same window (frbfast, exact films, rtol 1e-7):
+Accuracy of each against a tight reference of the same window (frbfast, exact films, rtol 1e-6):
 the largest difference of the ring speed ratio curve (sampled every 1e-5 s), of the whirl ratios
 at 1 kHz and of the jump speed, from the same waterfall analysis (t_block 0.05 s, every 500 RPM).
 """
@@ -32,7 +32,7 @@ from frbfast.models import rotor_frb as rf
 from frbfast.sweep import primary_jump
 
 RATE_RPM_S = 25000.0
-WINDOWS = {"whirl": (55000.0, 65000.0), "jump": (130000.0, 145000.0)}
+WINDOWS = {"whirl": (57500.0, 62500.0), "jump": (134000.0, 142000.0)}
 DT_OUT = 1e-5
 D_RPM = 500.0
 
@@ -149,7 +149,7 @@ def _five_ways(quick):
                 t_r, y_r, _ = _frbfast(case, y0, T, 1e-6, 1e-13)
                 ref = _analyse(case, t_r, y_r, "table")
             else:
-                t_r, y_r, _ = _frbfast(ref_case, y0, T, 1e-7, 1e-13)
+                t_r, y_r, _ = _frbfast(ref_case, y0, T, 1e-6, 1e-13)
                 ref = _analyse(case, t_r, y_r, "exact")
             rows = []
             ways = [("frbfast (tables)", lambda: _frbfast(case, y0, T, case.rtol, case.atol), 1 if quick else 3, "table"),
@@ -170,7 +170,7 @@ def _five_ways(quick):
             for r in rows:
                 r["ratio_to_frbfast_tables"] = r["wall_median_s"] / base
             out[name] = {"rpm": [rpm0, rpm1], "length_s": T, "rows": rows,
-                         "reference_method": "frbfast tables, rtol 1e-6" if quick else "frbfast exact films, rtol 1e-7",
+                         "reference_method": "frbfast tables, rtol 1e-6" if quick else "frbfast exact films, rtol 1e-6",
                          "reference": {"wr1": ref["wr1"], "wr2": ref["wr2"], "jump_rpm": ref["jump"]}}
     return out
 
