@@ -1,4 +1,4 @@
-"""Benchmark runner: ``python -m benchmarks [--quick] [--out DIR] [SECTION ...]``.
+"""Benchmark runner: ``python -m benchmarks [--quick] [--out DIR] [--report] [SECTION ...]``.
 
 Runs the sections in one process and writes RESULTS.md and results.json (machine, versions,
 date, command, figures) into ``--out`` (default: this directory).
@@ -12,9 +12,9 @@ import platform
 import sys
 import time
 
-from . import film_eval, runup_bench, sweep_bench
+from . import film_eval, memory_bench, runup_bench, sweep_bench
 
-SECTIONS = {"film": film_eval, "runup": runup_bench, "sweep": sweep_bench}
+SECTIONS = {"film": film_eval, "runup": runup_bench, "memory": memory_bench, "sweep": sweep_bench}
 
 
 def environment():
@@ -40,7 +40,10 @@ def main(argv=None):
     ap.add_argument("sections", nargs="*", default=list(SECTIONS), help=f"any of {', '.join(SECTIONS)}")
     ap.add_argument("--quick", action="store_true", help="small sizes (well under a minute)")
     ap.add_argument("--out", default=os.path.dirname(os.path.abspath(__file__)))
+    ap.add_argument("--report", action="store_true", help="only rewrite RESULTS.md from results.json")
     args = ap.parse_args(argv)
+    if args.report:
+        args.sections = []
     for s in args.sections:
         if s not in SECTIONS:
             ap.error(f"unknown section {s!r}; allowed: {', '.join(SECTIONS)}")
@@ -48,11 +51,13 @@ def main(argv=None):
     # a run of some sections keeps the others' figures from the last run (each section says when)
     path = os.path.join(args.out, "results.json")
     results = {}
-    if os.path.exists(path) and set(args.sections) != set(SECTIONS):
+    if os.path.exists(path) and (args.report or set(args.sections) != set(SECTIONS)):
         with open(path) as f:
             results = json.load(f)
         if results.get("quick") != args.quick:
             results = {}
+    if args.report:
+        env = results.get("environment", env)
     results.update({"environment": env, "quick": args.quick})
     for name in args.sections:
         t0 = time.perf_counter()
@@ -70,7 +75,8 @@ def main(argv=None):
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
     head = ["# Benchmark results", "",
-            f"- command: `{env['command']}`", f"- date: {env['date']}", f"- machine: {env['machine']}",
+            f"- latest command: `{env['command']}` ({env['date']}); each section says when it was measured",
+            f"- machine: {env['machine']}",
             f"- python {env['python']}, numpy {env['numpy']}, scipy {env['scipy']}, numba {env['numba']}",
             "- timings are medians of repetitions in one process; these machines are shared and noisy, "
             "so compare ratios within one run", ""]

@@ -1,4 +1,4 @@
-"""Run-up cost: the full point-mass run-up, the same physics five ways, scaling, cold start, memory.
+"""Run-up cost: the full point-mass run-up, the same physics five ways, scaling.
 
 "Five ways": frbfast with tables, frbfast with the exact film, and scipy's solve_ivp (LSODA, BDF,
 Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packed with the tables:
@@ -15,8 +15,6 @@ at 1 kHz and of the jump speed, from the same waterfall analysis (t_block 0.05 s
 
 import json
 import os
-import subprocess
-import sys
 import tempfile
 import time
 
@@ -207,39 +205,8 @@ def _scaling(quick):
     return {"simulated_time": rows_t, "states": rows_n}
 
 
-# ------------------------------------------------------------------------------ cold start, memory
-
-def _cold_start(quick):
-    code = ("import time; t0 = time.perf_counter(); import frbfast.runup as ru; from frbfast.cases import load_case; "
-            "import tempfile, os; d = tempfile.mkdtemp(); "
-            "ru.runup(load_case('point_mass'), t_end=0.01, out=os.path.join(d, 'r'), progress=False); "
-            "print(time.perf_counter() - t0)")
-    out = {}
-    labels = ("cache warm",) if quick else ("no cache (compiles)", "cache warm")
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache) if not quick else dict(os.environ)
-        if quick:      # warm the default cache first (the test suite has compiled it already)
-            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-        for label in labels:
-            t0 = time.perf_counter()
-            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
-            out[label] = {"in_process_s": float(r.stdout.strip().splitlines()[-1]), "process_s": time.perf_counter() - t0}
-    return out
-
-
-def _memory(quick):
-    t_end = 0.5 if quick else 9.0
-    code = ("import resource, tempfile, os, frbfast.runup as ru; from frbfast.cases import load_case; "
-            f"d = tempfile.mkdtemp(); ru.runup(load_case('point_mass'), t_end={t_end}, dt=1e-5, "
-            "out=os.path.join(d, 'r'), progress=False); "
-            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    return {"t_end_s": t_end, "dt_s": 1e-5, "peak_rss_mb": int(r.stdout.strip().splitlines()[-1]) / 1024}
-
-
 def run(quick=False):
-    return {"full": _full(quick), "five_ways": _five_ways(quick), "scaling": _scaling(quick),
-            "cold_start": _cold_start(quick), "memory": _memory(quick)}
+    return {"full": _full(quick), "five_ways": _five_ways(quick), "scaling": _scaling(quick)}
 
 
 # ------------------------------------------------------------------------------ report
@@ -285,12 +252,6 @@ def markdown(res):
     for r in sc["states"]:
         lines.append(f"| {r['model']} | {r['n_state']} | {r['wall_median_s']:.2f} | [{r['wall_min_s']:.2f}, "
                      f"{r['wall_max_s']:.2f}] | {r['steps']:,} | {r['rhs']:,} | {r['cost_ratio_to_point_mass']:.2f} |")
-    c = res["cold_start"]
-    lines += ["", "Cold start (fresh process: import, tables, a 0.01 s run-up): " +
-              "; ".join(f"{k}: {v['in_process_s']:.1f} s in process, {v['process_s']:.1f} s with interpreter start"
-                        for k, v in c.items()) + ".",
-              "", f"Peak resident memory of a {res['memory']['t_end_s']:g} s run-up with output every 1e-5 s: "
-              f"{res['memory']['peak_rss_mb']:.0f} MB."]
     return "\n".join(lines)
 
 

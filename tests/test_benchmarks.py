@@ -13,16 +13,16 @@ def test_quick_benchmarks_write_results(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     res = json.loads((tmp_path / "results.json").read_text())
-    assert res["quick"] is True and {"film", "runup", "sweep", "environment"} <= set(res)
+    assert res["quick"] is True and {"film", "runup", "memory", "sweep", "environment"} <= set(res)
     for row in res["film"]["film_eval"]:
         assert row["ns_median"] > 0
     for window in res["runup"]["five_ways"].values():
         assert [r["method"] for r in window["rows"]] == ["frbfast (tables)", "frbfast (exact film)", "scipy LSODA",
                                                          "scipy BDF", "scipy Radau"]
         assert all(r["wall_median_s"] > 0 and r["rsr_err"] >= 0 for r in window["rows"])
-    assert res["runup"]["memory"]["peak_rss_mb"] > 0
+    assert res["memory"]["memory"]["peak_rss_mb"] > 0 and "cache warm" in res["memory"]["cold_start"]
     assert res["sweep"]["n_runs"] == 3 and all(r["status"] == "complete" for r in res["sweep"]["rows"])
     md = (tmp_path / "RESULTS.md").read_text()
     for head in ("# Benchmark results", "## Film evaluation", "## Table accuracy", "## Run-up", "### Scaling",
-                 "## Sweep"):
+                 "## Cold start and memory", "## Sweep"):
         assert head in md

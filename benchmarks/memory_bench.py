@@ -1,0 +1,55 @@
+"""Cold start (first call in a fresh process, with and without numba's cache) and peak memory."""
+
+import os
+import subprocess
+import sys
+import tempfile
+import time
+
+
+
+def _cold_start(quick):
+    code = ("import time; t0 = time.perf_counter(); import frbfast.runup as ru; from frbfast.cases import load_case; "
+            "import tempfile, os; d = tempfile.mkdtemp(); "
+            "ru.runup(load_case('point_mass'), t_end=0.01, out=os.path.join(d, 'r'), progress=False); "
+            "print(time.perf_counter() - t0)")
+    out = {}
+    labels = ("cache warm",) if quick else ("no cache (compiles)", "cache warm")
+    with tempfile.TemporaryDirectory() as cache:
+        env = dict(os.environ, NUMBA_CACHE_DIR=cache) if not quick else dict(os.environ)
+        if quick:      # warm the default cache first (the test suite has compiled it already)
+            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+        for label in labels:
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            out[label] = {"in_process_s": float(r.stdout.strip().splitlines()[-1]), "process_s": time.perf_counter() - t0}
+    return out
+
+
+def _memory(quick):
+    """Peak RSS of a fresh process running the full run-up; run twice, the second counted (the
+    first may compile into the numba cache, which costs LLVM memory a user pays once)."""
+    t_end = 0.5 if quick else 9.0
+    code = ("import resource, tempfile, os, frbfast.runup as ru; from frbfast.cases import load_case; "
+            f"d = tempfile.mkdtemp(); ru.runup(load_case('point_mass'), t_end={t_end}, dt=1e-5, "
+            "out=os.path.join(d, 'r'), progress=False); "
+            "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    for _ in range(2):
+        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return {"t_end_s": t_end, "dt_s": 1e-5, "peak_rss_mb": int(r.stdout.strip().splitlines()[-1]) / 1024}
+
+
+
+
+def run(quick=False):
+    return {"cold_start": _cold_start(quick), "memory": _memory(quick)}
+
+
+def markdown(res):
+    c = res["cold_start"]
+    return "\n".join(["## Cold start and memory", "",
+                      "Cold start (fresh process: import, tables, a 0.01 s run-up): " +
+                      "; ".join(f"{k}: {v['in_process_s']:.1f} s in process, {v['process_s']:.1f} s with interpreter "
+                                "start" for k, v in c.items()) + ".", "",
+                      f"Peak resident memory of a {res['memory']['t_end_s']:g} s run-up with output every 1e-5 s "
+                      f"(fresh process, cache warm): {res['memory']['peak_rss_mb']:.0f} MB."])
