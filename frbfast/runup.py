@@ -66,6 +66,16 @@ class RunupResult:
     _films: tuple = field(repr=False, default=None)
     layout: tuple = PM_LAYOUT
     model: object = field(repr=False, default=pm)
+    bearing: int = 0
+
+    def at_bearing(self, k):
+        """The same run seen at FRB k of a rotor with several (its journal, ring and films)."""
+        from dataclasses import replace
+        n = len(getattr(self.case, "frbs", (None,)))
+        if not 0 <= k < n:
+            raise P.ParameterError(f"bearing {k}: the run has FRBs 0 .. {n - 1}")
+        lay = self.case.layout_of(k) if n > 1 else self.layout
+        return replace(self, layout=lay, bearing=k, _films=None)
 
     def state(self, name):
         """One of STATE_NAMES along the run (m, m/s, rad/s)."""
@@ -85,7 +95,8 @@ class RunupResult:
 
     def _film_outputs(self):
         if self._films is None:
-            res, ws = self.model.derived_batch(self.t, np.ascontiguousarray(self.y), self._p, self._tab)
+            res, ws = self.model.derived_batch(self.t, np.ascontiguousarray(self.y), self._p, self._tab,
+                                               self.bearing)
             self._films = (res, ws)
         return self._films
 
@@ -201,7 +212,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     n_state = len(names)
     tab = _load_table(method)
     literal = case.options.cavitation_margin == 0.0
-    n_pairs = 2 if literal else 0
+    n_margin = model.n_margin(p)
+    n_pairs = n_margin if literal else 0          # one direction pair per film
     atol = np.full(n_state, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
                     h_min=h_min, h_jump=h_jump)
@@ -237,7 +249,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     try:
         while state[0] < t_end:
             stats[ic.S_STATUS] = ic.ST_DONE
-            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, model.monitor_packed, model.N_MARGIN, n_pairs,
+            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, model.monitor_packed, n_margin, n_pairs,
                                    state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)
@@ -308,17 +320,23 @@ def _rpm(model, p, t):
 
 
 def _failure(st, state, y, p, case, store, stats, model=pm, layout=PM_LAYOUT):
-    g = case.geometry
-    xs, ys, xr, yr = (y[layout[k]] for k in range(4))
-    eps = (math.hypot(xs - xr, ys - yr) / g.C_inner, math.hypot(xr, yr) / g.C_outer)
+    frbs = getattr(case, "frbs", (case,))
+    eps_all = []
+    for b, c in enumerate(frbs):
+        L = case.layout_of(b) if len(frbs) > 1 else layout
+        xs, ys, xr, yr = (y[L[k]] for k in range(4))
+        eps_all += [math.hypot(xs - xr, ys - yr) / c.geometry.C_inner, math.hypot(xr, yr) / c.geometry.C_outer]
     t = float(state[0])
     rpm = _rpm(model, p, t)
+    k = int(stats[ic.S_MARGIN_INDEX]) if st == ic.ST_MARGIN else int(np.argmax(eps_all))
+    b = k // 2
+    eps = (eps_all[2 * b], eps_all[2 * b + 1])
+    prefix = f"FRB {b + 1} " if len(frbs) > 1 else ""
+    film = prefix + FILMS[k % 2]
+    k = k % 2
     if st == ic.ST_MARGIN:
-        k = int(stats[ic.S_MARGIN_INDEX])
-        film, why = FILMS[k], f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"
+        why = f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"
     else:
-        k = int(np.argmax(eps))
-        film = FILMS[k]
         why = {ic.ST_STEP_UNDERFLOW: "step size underflow",
                ic.ST_NONFINITE: "non-finite right-hand side",
                ic.ST_MAX_STEPS: "step budget exhausted"}.get(st, f"integrator status {st}")

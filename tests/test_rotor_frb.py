@@ -82,7 +82,7 @@ def test_linearised_bearing_carries_the_static_load_and_whirl_is_unstable():
     # statics of a hinge + one bearing: the reaction is the moment of the weight about the hinge
     rot0 = rf.from_spec(load_case("demonstrator"), n_modes=0).rotor
     assert load == pytest.approx(rf.bearing_static_load(rot0), rel=1e-9)
-    lin, eq = rf.linearised(case, 30000.0)
+    lin, (eq,) = rf.linearised(case, 30000.0)
     assert eq.force_inner_n == pytest.approx(load, rel=1e-6)
     f, z, d, _ = lin.modes(30000.0 * np.pi / 30, n_modes=6)
     ws_hz = 500.0
@@ -102,3 +102,28 @@ def test_demonstrator_cli_runup_and_campbell(tmp_path, capsys):
     assert len(cb["rpm"]) == 3 and (tmp_path / "c" / "campbell.png").stat().st_size > 10000
     assert main(["campbell", "point_mass"]) == 2
     assert "needs a finite-element rotor case" in capsys.readouterr().err
+
+
+def test_two_frbs_on_two_independent_masses_are_two_point_mass_runs(tmp_path):
+    """A 4-DOF matrix rotor of two uncoupled masses, each on its own FRB (the second FRB with a
+    larger inner clearance): each journal and ring moves as the point-mass model with that FRB
+    (at rtol 1e-6, so that the different step sequences of the 18- and 9-state systems agree)."""
+    pm1 = load_case("point_mass", {"rtol": 1e-6})
+    pm2 = load_case("point_mass", {"C_inner": 20e-6, "rtol": 1e-6})
+    m = pm1.shaft.m_shaft
+    rot = B.from_matrices(np.diag([m, m, m, m]), np.zeros((4, 4)), bearing_dof=[("a.x", "a.y"), ("b.x", "b.y")],
+                          dof=["a.x", "a.y", "b.x", "b.y"], gravity=[m, 0, m, 0], unbalance_x=[1.0, 0, 1.0, 0],
+                          unbalance_y=[0, 1.0, 0, 1.0])
+    case = rf.RotorCase(name="two", rotor=rot, frb=pm1, more_frbs=(pm2,), unbalance_scale=pm1.shaft.unbalance_kgm)
+    assert case.n_state == 2 * 4 + 2 * 5
+    r = ru.runup(case, t_end=0.2, dt=1e-4, out=tmp_path / "two", progress=False)
+    for k, pm_case in enumerate((pm1, pm2)):
+        ref = ru.runup(pm_case, t_end=0.2, dt=1e-4, out=tmp_path / f"pm{k}", progress=False)
+        rk = r.at_bearing(k)
+        for name in ru.STATE_NAMES:
+            u, v = ref.state(name), rk.state(name)
+            assert np.abs(u - v).max() <= 1e-5 * np.abs(u).max() + 1e-15, (k, name)
+        assert np.allclose(rk.film("inner", "force_n"), ref.film("inner", "force_n"), rtol=1e-4, atol=1e-9)
+    assert np.abs(r.at_bearing(0).eps_s_star - r.at_bearing(1).eps_s_star).max() > 0.01   # different FRBs
+    lin, eqs = rf.linearised(case, 30000.0)
+    assert len(eqs) == 2 and lin.n == 4 + 4 and lin.dof[-4:] == ["ring1.x", "ring1.y", "ring2.x", "ring2.y"]

@@ -180,9 +180,15 @@ def monitor_packed(t, y, p, tab, work, out):
         out[5] = y[7] - y[2] * wb
 
 
+def n_margin(p):
+    """Monitor margins (1 - eps of the inner and the outer film)."""
+    return N_MARGIN
+
+
 @njit(cache=True)
-def derived_batch(t, y, p, tab):
-    """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)."""
+def derived_batch(t, y, p, tab, k=0):
+    """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
+    (k: the FRB, always 0 here)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     n = t.size
     res = np.empty((n, 2, fk.N_OUT))

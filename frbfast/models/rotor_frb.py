@@ -1,18 +1,18 @@
-"""A finite-element (or any matrix) rotor on one floating ring bearing, compiled.
+"""A finite-element (or any matrix) rotor on one or more floating ring bearings, compiled.
 
-The rotor (:class:`frbfast.models.beam.Rotor`, full or Craig-Bampton reduced) is linear; the
-FRB (:mod:`frbfast.models.frb`) acts on its journal DOF (ix, iy) and on the ring:
+The rotor (:class:`frbfast.models.beam.Rotor`, full or Craig-Bampton reduced) is linear; FRB k
+(:mod:`frbfast.models.frb`) acts on its journal DOF (ix_k, iy_k) and on its own ring:
 
-    M q'' + (D + w_s G) q' + K q = g f_g + U(t) + B F_s(q_b, q_b', ring)
-    m_r a_r = F_r + m_r g e_x,    I_r w_r' = T_r
+    M q'' + (D + w_s G) q' + K q = g f_g + U(t) + sum_k B_k F_s,k(q_b,k, q_b,k', ring k)
+    m_r,k a_r,k = F_r,k + m_r,k g e_x,    I_r,k w_r,k' = T_r,k
 
 with f_g the rotor's gravity load vector, U the unbalance loads (u w_s^2 (cos b, sin b) -
-k u w_s' (-sin b, cos b) on each DOF's share u of the unbalance, thesis [2.4]) and B the
-journal's x and y columns. State: y = (q (n), q' (n), x_r, y_r, vx_r, vy_r, w_r).
+k u w_s' (-sin b, cos b) on each DOF's share u of the unbalance, thesis [2.4]) and B_k the
+journal's x and y columns. State: y = (q (n), q' (n), then per FRB x_r, y_r, vx_r, vy_r, w_r).
 
 The integrator sees the same three functions as for the point-mass model (``rhs_packed``,
 ``jac_packed``, ``monitor_packed``); M^-1 is applied once when packing, so a right-hand side
-costs four n x n products plus the two films.
+costs four n x n products plus two films per FRB.
 """
 
 from __future__ import annotations
@@ -30,56 +30,72 @@ from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import beam, frb
 from .point_mass import pack_tables, shaft_speed  # noqa: F401  (pack_tables: same table packing)
 
-# p header: n, ix, iy, m_r, I_r, g, unbalance tangential term (0/1), drag (0/1), films, n_knots
-H_N, H_IX, H_IY, H_MR, H_IR, H_G, H_UNBT, H_DRAG = range(8)
-H_FI = 8
-H_FO = H_FI + fk.N_FILM_PARAMS
-H_NK = H_FO + fk.N_FILM_PARAMS
-H_PROF = H_NK + 1
-N_MARGIN = 2
+# p = [header | per FRB: ix, iy, m_r, I_r, inner film, outer film | profile | M^-1 K, M^-1 D, M^-1 G |
+#      M^-1 g f_g, M^-1 u_x, M^-1 u_y | per FRB: M^-1 B_k (x, y columns)]
+H_N, H_NF, H_G, H_UNBT, H_DRAG, H_NK = range(6)
+N_HEAD = 6
+F_IX, F_IY, F_MR, F_IR = range(4)
+F_FI = 4
+F_FO = F_FI + fk.N_FILM_PARAMS
+N_FRB_PARAMS = F_FO + fk.N_FILM_PARAMS
 N_WORK = 2 * fk.N_OUT + frb.N_LOADS
 
 
 @dataclass(frozen=True)
 class RotorCase:
-    """A rotor case: the assembled rotor and the FRB/ring/speed/options of ``frb`` (a
-    :class:`frbfast.params.PointMassCase` whose shaft mass is unused). Attributes not defined
-    here (options, rtol, atol, output_dt, duration, film_method, geometry, ...) are the FRB case's."""
+    """A rotor case: the assembled rotor and, per FRB (one per ``rotor.bearings`` entry), a
+    :class:`frbfast.params.PointMassCase` holding its films, ring and options (the shaft mass is
+    unused). ``frb`` is the first FRB; ``more_frbs`` the others. Attributes not defined here
+    (speed, options, rtol, atol, output_dt, duration, film_method, geometry, ...) are the first
+    FRB case's: the speed profile, tolerances and film options are shared."""
 
     name: str
     rotor: beam.Rotor
     frb: P.PointMassCase
     notes: tuple = ()
     unbalance_scale: float = 1.0      # multiplies the rotor's unbalance vectors (kg m per unit)
+    more_frbs: tuple = ()
 
     def __getattr__(self, item):
         if item.startswith("__"):
             raise AttributeError(item)
         return getattr(self.frb, item)
 
+    @property
+    def frbs(self):
+        return (self.frb,) + tuple(self.more_frbs)
+
     def with_options(self, **changes):
-        return replace(self, frb=self.frb.with_options(**changes))
+        return replace(self, frb=self.frb.with_options(**changes),
+                       more_frbs=tuple(c.with_options(**changes) for c in self.more_frbs))
 
     def describe(self):
         d = dict(self.frb.describe())
         d["rotor"] = self.rotor.description
         d["rotor_dof"] = self.rotor.n
+        d["n_frb"] = len(self.frbs)
         return d
 
     @property
     def n_state(self):
-        return 2 * self.rotor.n + 5
+        return 2 * self.rotor.n + 5 * len(self.frbs)
+
+    def layout_of(self, k=0):
+        """State indices of (x_s, y_s, x_r, y_r, vx_s, vy_s, vx_r, vy_r, w_r) at FRB k (its journal, its ring)."""
+        n = self.rotor.n
+        ix, iy = self.rotor.bearings[k]
+        r = 2 * n + 5 * k
+        return (ix, iy, r, r + 1, n + ix, n + iy, r + 2, r + 3, r + 4)
 
     @property
     def layout(self):
-        """State indices of (x_s, y_s, x_r, y_r, vx_s, vy_s, vx_r, vy_r, w_r): the journal at the FRB."""
-        n = self.rotor.n
-        ix, iy = self.rotor.bearings[0]
-        return (ix, iy, 2 * n, 2 * n + 1, n + ix, n + iy, 2 * n + 2, 2 * n + 3, 2 * n + 4)
+        return self.layout_of(0)
 
     def state_names(self):
         d = self.rotor.dof
-        return tuple(d) + tuple(f"v.{x}" for x in d) + ("x_r", "y_r", "vx_r", "vy_r", "w_r")
+        ring = ("x_r", "y_r", "vx_r", "vy_r", "w_r")
+        rings = [f"{r}{k + 1 if len(self.frbs) > 1 else ''}" for k in range(len(self.frbs)) for r in ring]
+        return tuple(d) + tuple(f"v.{x}" for x in d) + tuple(rings)
 
 
 def pack_params(case, film=None):
@@ -87,70 +103,96 @@ def pack_params(case, film=None):
     if film is not None:
         case = case.with_options(film_method=film)
     rot = case.rotor
-    if len(rot.bearings) != 1:
-        raise P.ParameterError(f"rotor {rot.description!r}: {len(rot.bearings)} FRBs; the run-up model takes one")
+    frbs = case.frbs
+    if len(rot.bearings) != len(frbs) or not frbs:
+        raise P.ParameterError(f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
+                               f"{len(frbs)} FRB cases; give one FRB case per journal")
     n = rot.n
-    ix, iy = rot.bearings[0]
     Mi = np.linalg.inv(rot.M)
-    fi, fo = case.geometry.films(case.options, method=case.film_method)
-    prof = case.speed.packed()
-    head = np.zeros(H_FI)
-    head[H_N], head[H_IX], head[H_IY] = n, ix, iy
-    head[H_MR], head[H_IR], head[H_G] = case.ring.m_ring, case.ring.I_ring, case.gravity
+    head = np.zeros(N_HEAD)
+    head[H_N], head[H_NF], head[H_G] = n, len(frbs), case.gravity
     head[H_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     head[H_DRAG] = 1.0 if case.drag else 0.0
+    prof = case.speed.packed()
+    head[H_NK] = prof.shape[1]
+    blocks = []
+    cols = []
+    for (ix, iy), c in zip(rot.bearings, frbs):
+        fi, fo = c.geometry.films(c.options, method=case.film_method)
+        blocks.append(np.concatenate([[ix, iy, c.ring.m_ring, c.ring.I_ring], fi, fo]))
+        cols += [Mi[:, ix], Mi[:, iy]]
     scale_u = case.unbalance_scale
-    blocks = [Mi @ rot.K, Mi @ rot.D, Mi @ rot.G]
-    vecs = [case.gravity * (Mi @ rot.gravity), scale_u * (Mi @ rot.unbalance_x), scale_u * (Mi @ rot.unbalance_y),
-            Mi[:, ix], Mi[:, iy]]
-    return np.concatenate([head, fi, fo, [prof.shape[1]], prof.ravel()] + [b.ravel() for b in blocks] + vecs)
+    mats = [Mi @ rot.K, Mi @ rot.D, Mi @ rot.G]
+    vecs = [case.gravity * (Mi @ rot.gravity), scale_u * (Mi @ rot.unbalance_x), scale_u * (Mi @ rot.unbalance_y)]
+    return np.concatenate([head] + blocks + [prof.ravel()] + [m.ravel() for m in mats] + vecs + cols)
+
+
+def n_margin(p):
+    """Monitor margins (1 - eps of each film): two per FRB."""
+    return 2 * int(p[H_NF])
 
 
 @njit(cache=True, inline="always")
 def _offsets(p):
+    """(n, n_frb, profile offset, M^-1 K offset, M^-1 D, M^-1 G, vectors, per-FRB columns)."""
     n = int(p[H_N])
+    nf = int(p[H_NF])
+    op = N_HEAD + nf * N_FRB_PARAMS
+    oK = op + 3 * int(p[H_NK])
+    return n, nf, op, oK, oK + n * n, oK + 2 * n * n, oK + 3 * n * n, oK + 3 * n * n + 3 * n
+
+
+@njit(cache=True, inline="always")
+def _frb_block(p, k):
+    return p[N_HEAD + k * N_FRB_PARAMS:N_HEAD + (k + 1) * N_FRB_PARAMS]
+
+
+@njit(cache=True)
+def _profile(p):
+    n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
     nk = int(p[H_NK])
-    o = H_PROF + 3 * nk
-    return n, nk, o, o + n * n, o + 2 * n * n, o + 3 * n * n
+    return p[op:op + 3 * nk].reshape((3, nk))
 
 
 @njit(cache=True)
 def _accel(t, y, p, tmeta, tdata, work, dydt):
-    """dy/dt of the rotor + FRB; returns the shaft speed (rad/s)."""
-    n, nk, oK, oD, oG, ov = _offsets(p)
-    prof = p[H_PROF:H_PROF + 3 * nk].reshape((3, nk))
-    ws, dws, beta = shaft_speed(prof, t)
-    ix = int(p[H_IX])
-    iy = int(p[H_IY])
-    fi = p[H_FI:H_FO]
-    fo = p[H_FO:H_NK]
+    """dy/dt of the rotor + FRBs; returns the shaft speed (rad/s)."""
+    n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
+    ws, dws, beta = shaft_speed(_profile(p), t)
     oi = work[0:fk.N_OUT]
     oo = work[fk.N_OUT:2 * fk.N_OUT]
     ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
-    r0 = 2 * n
-    frb.frb_loads(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[n + ix], y[n + iy], ws,
-                  y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], ld, oi, oo)
     cb = math.cos(beta)
     sb = math.sin(beta)
     cx = ws * ws * cb + p[H_UNBT] * dws * sb
     cy = ws * ws * sb - p[H_UNBT] * dws * cb
-    fx = ld[frb.L_FXS]
-    fy = ld[frb.L_FYS]
     for i in range(n):
         dydt[i] = y[n + i]
-        s = p[ov + i] + cx * p[ov + n + i] + cy * p[ov + 2 * n + i] + fx * p[ov + 3 * n + i] + fy * p[ov + 4 * n + i]
+        s = p[ov + i] + cx * p[ov + n + i] + cy * p[ov + 2 * n + i]
         rk = oK + i * n
         rd = oD + i * n
         rg = oG + i * n
         for j in range(n):
             s -= p[rk + j] * y[j] + (p[rd + j] + ws * p[rg + j]) * y[n + j]
         dydt[n + i] = s
-    mr = p[H_MR]
-    dydt[r0] = y[r0 + 2]
-    dydt[r0 + 1] = y[r0 + 3]
-    dydt[r0 + 2] = ld[frb.L_FXR] / mr + p[H_G]
-    dydt[r0 + 3] = ld[frb.L_FYR] / mr
-    dydt[r0 + 4] = ld[frb.L_TR] / p[H_IR]
+    for k in range(nf):
+        b = _frb_block(p, k)
+        ix = int(b[F_IX])
+        iy = int(b[F_IY])
+        r0 = 2 * n + 5 * k
+        frb.frb_loads(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[n + ix],
+                      y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], ld, oi, oo)
+        fx = ld[frb.L_FXS]
+        fy = ld[frb.L_FYS]
+        cxo = oc + 2 * k * n
+        for i in range(n):
+            dydt[n + i] += fx * p[cxo + i] + fy * p[cxo + n + i]
+        mr = b[F_MR]
+        dydt[r0] = y[r0 + 2]
+        dydt[r0 + 1] = y[r0 + 3]
+        dydt[r0 + 2] = ld[frb.L_FXR] / mr + p[H_G]
+        dydt[r0 + 3] = ld[frb.L_FYR] / mr
+        dydt[r0 + 4] = ld[frb.L_TR] / b[F_IR]
     return ws
 
 
@@ -166,13 +208,9 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
     tmeta = tab[:tk_n_meta]
     tdata = tab[tk_n_meta:]
-    n, nk, oK, oD, oG, ov = _offsets(p)
-    prof = p[H_PROF:H_PROF + 3 * nk].reshape((3, nk))
-    ws = shaft_speed(prof, t)[0]
-    ix = int(p[H_IX])
-    iy = int(p[H_IY])
-    r0 = 2 * n
-    N = 2 * n + 5
+    n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
+    ws = shaft_speed(_profile(p), t)[0]
+    N = y.size
     for i in range(N):
         for j in range(N):
             J[i, j] = 0.0
@@ -181,76 +219,88 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
         for j in range(n):
             J[n + i, j] = -p[oK + i * n + j]
             J[n + i, n + j] = -(p[oD + i * n + j] + ws * p[oG + i * n + j])
-    J[r0, r0 + 2] = 1.0
-    J[r0 + 1, r0 + 3] = 1.0
-    # FRB inputs (xs, ys, vxs, vys, xr, yr, vxr, vyr, wr) -> state indices
-    idx = np.array([ix, iy, n + ix, n + iy, r0, r0 + 1, r0 + 2, r0 + 3, r0 + 4])
     st = np.empty(frb.N_INPUTS)
-    for k in range(frb.N_INPUTS):
-        st[k] = steps[idx[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    frb.frb_load_jacobian(p[H_FI:H_FO], p[H_FO:H_NK], tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[n + ix],
-                          y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], st, dL)
-    for k in range(frb.N_INPUTS):
-        c = idx[k]
-        for i in range(n):
-            J[n + i, c] += dL[frb.L_FXS, k] * p[ov + 3 * n + i] + dL[frb.L_FYS, k] * p[ov + 4 * n + i]
-        J[r0 + 2, c] += dL[frb.L_FXR, k] / p[H_MR]
-        J[r0 + 3, c] += dL[frb.L_FYR, k] / p[H_MR]
-        J[r0 + 4, c] += dL[frb.L_TR, k] / p[H_IR]
+    idx = np.empty(frb.N_INPUTS, dtype=np.int64)
+    for k in range(nf):
+        b = _frb_block(p, k)
+        ix = int(b[F_IX])
+        iy = int(b[F_IY])
+        r0 = 2 * n + 5 * k
+        J[r0, r0 + 2] = 1.0
+        J[r0 + 1, r0 + 3] = 1.0
+        # FRB inputs (xs, ys, vxs, vys, xr, yr, vxr, vyr, wr) -> state indices
+        idx[0], idx[1], idx[2], idx[3] = ix, iy, n + ix, n + iy
+        for q in range(5):
+            idx[4 + q] = r0 + q
+        for q in range(frb.N_INPUTS):
+            st[q] = steps[idx[q]]
+        frb.frb_load_jacobian(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy],
+                              y[n + ix], y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], st, dL)
+        cxo = oc + 2 * k * n
+        for q in range(frb.N_INPUTS):
+            c = idx[q]
+            for i in range(n):
+                J[n + i, c] += dL[frb.L_FXS, q] * p[cxo + i] + dL[frb.L_FYS, q] * p[cxo + n + i]
+            J[r0 + 2, c] += dL[frb.L_FXR, q] / b[F_MR]
+            J[r0 + 3, c] += dL[frb.L_FYR, q] / b[F_MR]
+            J[r0 + 4, c] += dL[frb.L_TR, q] / b[F_IR]
 
 
 @njit(MONITOR_SIG, cache=True)
 def monitor_packed(t, y, p, tab, work, out):
-    """Margins 1 - eps of both films; then the squeeze-wedge velocity directions (literal mode)."""
+    """Margins 1 - eps of both films of every FRB (out[:2 n_frb]); then, if out has room, the
+    squeeze-wedge velocity directions of every film (literal-thesis shear jumps)."""
     n = int(p[H_N])
-    ix = int(p[H_IX])
-    iy = int(p[H_IY])
-    r0 = 2 * n
-    fi = p[H_FI:H_FO]
-    fo = p[H_FO:H_NK]
-    out[0] = 1.0 - math.hypot(y[ix] - y[r0], y[iy] - y[r0 + 1]) / fi[fk.P_C]
-    out[1] = 1.0 - math.hypot(y[r0], y[r0 + 1]) / fo[fk.P_C]
-    if out.size >= N_MARGIN + 4:
-        nk = int(p[H_NK])
-        prof = p[H_PROF:H_PROF + 3 * nk].reshape((3, nk))
-        ws = shaft_speed(prof, t)[0]
-        wb = fk.wedge_speed(ws, y[r0 + 4], int(fi[fk.P_WEDGE]))
-        out[2] = (y[n + ix] - y[r0 + 2]) + (y[iy] - y[r0 + 1]) * wb
-        out[3] = (y[n + iy] - y[r0 + 3]) - (y[ix] - y[r0]) * wb
-        wb = fk.wedge_speed(y[r0 + 4], 0.0, int(fo[fk.P_WEDGE]))
-        out[4] = y[r0 + 2] + y[r0 + 1] * wb
-        out[5] = y[r0 + 3] - y[r0] * wb
+    nf = int(p[H_NF])
+    ws = shaft_speed(_profile(p), t)[0]
+    for k in range(nf):
+        b = _frb_block(p, k)
+        ix = int(b[F_IX])
+        iy = int(b[F_IY])
+        r0 = 2 * n + 5 * k
+        fi = b[F_FI:F_FO]
+        fo = b[F_FO:N_FRB_PARAMS]
+        out[2 * k] = 1.0 - math.hypot(y[ix] - y[r0], y[iy] - y[r0 + 1]) / fi[fk.P_C]
+        out[2 * k + 1] = 1.0 - math.hypot(y[r0], y[r0 + 1]) / fo[fk.P_C]
+        if out.size >= 2 * nf + 4 * nf:
+            o = 2 * nf + 4 * k
+            wb = fk.wedge_speed(ws, y[r0 + 4], int(fi[fk.P_WEDGE]))
+            out[o] = (y[n + ix] - y[r0 + 2]) + (y[iy] - y[r0 + 1]) * wb
+            out[o + 1] = (y[n + iy] - y[r0 + 3]) - (y[ix] - y[r0]) * wb
+            wb = fk.wedge_speed(y[r0 + 4], 0.0, int(fo[fk.P_WEDGE]))
+            out[o + 2] = y[r0 + 2] + y[r0 + 1] * wb
+            out[o + 3] = y[r0 + 3] - y[r0] * wb
 
 
 @njit(cache=True)
-def derived_batch(t, y, p, tab):
-    """Film outputs along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
+def derived_batch(t, y, p, tab, k=0):
+    """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
     tmeta = tab[:tk_n_meta]
     tdata = tab[tk_n_meta:]
     n = int(p[H_N])
-    nk = int(p[H_NK])
-    prof = p[H_PROF:H_PROF + 3 * nk].reshape((3, nk))
-    ix = int(p[H_IX])
-    iy = int(p[H_IY])
-    r0 = 2 * n
+    prof = _profile(p)
+    b = _frb_block(p, k)
+    ix = int(b[F_IX])
+    iy = int(b[F_IY])
+    r0 = 2 * n + 5 * k
     m = t.size
     res = np.empty((m, 2, fk.N_OUT))
     ws = np.empty(m)
     ld = np.empty(frb.N_LOADS)
-    for k in range(m):
-        w = shaft_speed(prof, t[k])[0]
-        ws[k] = w
-        yk = y[k]
-        frb.frb_loads(p[H_FI:H_FO], p[H_FO:H_NK], tmeta, tdata, p[H_DRAG] != 0.0, yk[ix], yk[iy], yk[n + ix],
-                      yk[n + iy], w, yk[r0], yk[r0 + 1], yk[r0 + 2], yk[r0 + 3], yk[r0 + 4], ld, res[k, 0], res[k, 1])
+    for i in range(m):
+        w = shaft_speed(prof, t[i])[0]
+        ws[i] = w
+        yk = y[i]
+        frb.frb_loads(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, yk[ix], yk[iy],
+                      yk[n + ix], yk[n + iy], w, yk[r0], yk[r0 + 1], yk[r0 + 2], yk[r0 + 3], yk[r0 + 4], ld,
+                      res[i, 0], res[i, 1])
     return res, ws
 
 
 def speed_profile(p):
     """The packed speed profile (3, n_knots) of a parameter vector (Python side)."""
-    nk = int(p[H_NK])
-    return p[H_PROF:H_PROF + 3 * nk].reshape((3, nk))
+    return _profile(p)
 
 
 # ------------------------------------------------------------------------------ the demonstrator
@@ -299,73 +349,83 @@ def from_spec(spec, n_modes=None, timoshenko=None, bearing_node=None):
 
 # ------------------------------------------------------------------------------ linear analysis
 
-def bearing_static_load(rotor, gravity=9.81):
-    """Static load (N, along +x) the FRB journal carries: the reaction with the journal held fixed
-    (exact for a statically determinate rotor, e.g. a hinge and one bearing)."""
-    ix, iy = rotor.bearings[0]
-    b = [ix, iy]
+def bearing_static_loads(rotor, gravity=9.81):
+    """Static loads (N, along +x) the FRB journals carry: the reactions with the journals held
+    fixed (exact for a statically determinate rotor, e.g. a hinge and one bearing)."""
+    b = [i for pair in rotor.bearings for i in pair]
     f = [i for i in range(rotor.n) if i not in b]
     F = gravity * rotor.gravity
-    qf = np.linalg.solve(rotor.K[np.ix_(f, f)], F[f])
+    qf = np.linalg.solve(rotor.K[np.ix_(f, f)], F[f]) if f else np.zeros(0)
     R = F[b] - rotor.K[np.ix_(b, f)] @ qf
-    return float(R[0])
+    return R[0::2].copy()
+
+
+def bearing_static_load(rotor, gravity=9.81, k=0):
+    """Static load (N, along +x) of journal k (see :func:`bearing_static_loads`)."""
+    return float(bearing_static_loads(rotor, gravity)[k])
 
 
 def linearised(case, rpm, tables=None):
-    """The rotor with its FRB linearised at the steady operating point at ``rpm``: a
-    :class:`frbfast.models.beam.Rotor` over the rotor DOF plus the ring's x and y, and the
-    :class:`frbfast.equilibrium.Equilibrium` it was linearised at.
+    """The rotor with its FRBs linearised at the steady operating point at ``rpm``: a
+    :class:`frbfast.models.beam.Rotor` over the rotor DOF plus each ring's x and y, and the
+    :class:`frbfast.equilibrium.Equilibrium` of each FRB (a tuple).
 
-    The operating point is that of the point-mass FRB carrying the journal's static load
-    (:func:`bearing_static_load`); the film forces are linearised in the journal's and the
+    The operating point of FRB k is that of the point-mass FRB carrying journal k's static load
+    (:func:`bearing_static_loads`); the film forces are linearised in the journal's and the
     ring's displacements and velocities (film-by-film differences), with the ring speed held at
     its steady value (the ring's spin dynamics is left out of the linear model).
     """
     from dataclasses import replace as dc_replace
 
     from .. import equilibrium
-    from ..film import table_kernel as tk
     rot = case.rotor
-    load = bearing_static_load(rot, case.gravity)
-    if not load > 0:
-        raise P.ParameterError(f"rotor {rot.description!r}: the FRB journal carries {load:g} N; the linear "
-                               "analysis needs a positive static load along +x (gravity)")
-    pm_case = dc_replace(case.frb, shaft=dc_replace(case.frb.shaft, m_shaft=load / case.gravity))
+    loads = bearing_static_loads(rot, case.gravity)
     if tables is None and case.film_method == "table":
         from ..film import tables as film_tables
         t = film_tables.load()
         tables = (t.meta, t.data)
     tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
-    eq = equilibrium.solve(pm_case, rpm, tables=tables)
-    y = eq.state()
-    ws = rpm * P.RPM
-    fi, fo = case.geometry.films(case.options, method=case.film_method)
-    steps = np.empty(frb.N_INPUTS)
-    C = case.geometry.C_inner
-    steps[:] = 1e-7 * C
-    steps[[frb.I_VXS, frb.I_VYS, frb.I_VXR, frb.I_VYR]] = 1e-7 * C * max(ws, 1.0)
-    steps[frb.I_WR] = 1e-7 * max(abs(y[8]), 1.0)
-    dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, y[0], y[1], 0.0, 0.0, ws, y[2], y[3], 0.0, 0.0, y[8],
-                          steps, dL)
     n = rot.n
-    ix, iy = rot.bearings[0]
-    rows = {frb.L_FXS: ix, frb.L_FYS: iy, frb.L_FXR: n, frb.L_FYR: n + 1}
-    cols_q = {frb.I_XS: ix, frb.I_YS: iy, frb.I_XR: n, frb.I_YR: n + 1}
-    cols_v = {frb.I_VXS: ix, frb.I_VYS: iy, frb.I_VXR: n, frb.I_VYR: n + 1}
-    pad = lambda A: np.pad(A, ((0, 2), (0, 2)))
+    nf = len(case.frbs)
+    pad = lambda A: np.pad(A, ((0, 2 * nf), (0, 2 * nf)))
     K, D, M, G = pad(rot.K), pad(rot.D), pad(rot.M), pad(rot.G)
-    M[n, n] = M[n + 1, n + 1] = case.ring.m_ring
-    for r, i in rows.items():
-        for c, j in cols_q.items():
-            K[i, j] -= dL[r, c]
-        for c, j in cols_v.items():
-            D[i, j] -= dL[r, c]
-    lin = beam.Rotor(M=M, D=D, K=K, G=G, dof=list(rot.dof) + ["ring.x", "ring.y"], bearings=rot.bearings,
-                     gravity=np.pad(rot.gravity, (0, 2)), unbalance_x=np.pad(rot.unbalance_x, (0, 2)),
-                     unbalance_y=np.pad(rot.unbalance_y, (0, 2)), z=rot.z,
-                     description=f"{rot.description}, FRB linearised at {rpm:g} RPM")
-    return lin, eq
+    ws = rpm * P.RPM
+    eqs = []
+    for k, (c, (ix, iy), load) in enumerate(zip(case.frbs, rot.bearings, loads)):
+        if not load > 0:
+            raise P.ParameterError(f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
+                                   "analysis needs a positive static load along +x (gravity)")
+        pm_case = dc_replace(c, shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
+                             film_method=case.film_method)
+        eq = equilibrium.solve(pm_case, rpm, tables=tables)
+        eqs.append(eq)
+        y = eq.state()
+        fi, fo = c.geometry.films(c.options, method=case.film_method)
+        steps = np.empty(frb.N_INPUTS)
+        C = c.geometry.C_inner
+        steps[:] = 1e-7 * C
+        steps[[frb.I_VXS, frb.I_VYS, frb.I_VXR, frb.I_VYR]] = 1e-7 * C * max(ws, 1.0)
+        steps[frb.I_WR] = 1e-7 * max(abs(y[8]), 1.0)
+        dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+        frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, y[0], y[1], 0.0, 0.0, ws, y[2], y[3], 0.0, 0.0,
+                              y[8], steps, dL)
+        jr = n + 2 * k
+        M[jr, jr] = M[jr + 1, jr + 1] = c.ring.m_ring
+        rows = {frb.L_FXS: ix, frb.L_FYS: iy, frb.L_FXR: jr, frb.L_FYR: jr + 1}
+        cols_q = {frb.I_XS: ix, frb.I_YS: iy, frb.I_XR: jr, frb.I_YR: jr + 1}
+        cols_v = {frb.I_VXS: ix, frb.I_VYS: iy, frb.I_VXR: jr, frb.I_VYR: jr + 1}
+        for r, i in rows.items():
+            for cq, j in cols_q.items():
+                K[i, j] -= dL[r, cq]
+            for cv, j in cols_v.items():
+                D[i, j] -= dL[r, cv]
+    rings = [f"ring{k + 1 if nf > 1 else ''}.{a}" for k in range(nf) for a in ("x", "y")]
+    z2 = np.zeros(2 * nf)
+    lin = beam.Rotor(M=M, D=D, K=K, G=G, dof=list(rot.dof) + rings, bearings=rot.bearings,
+                     gravity=np.concatenate([rot.gravity, z2]), unbalance_x=np.concatenate([rot.unbalance_x, z2]),
+                     unbalance_y=np.concatenate([rot.unbalance_y, z2]), z=rot.z,
+                     description=f"{rot.description}, FRBs linearised at {rpm:g} RPM")
+    return lin, tuple(eqs)
 
 
 def campbell(case, rpms, n_modes=6, tables=None):
