@@ -46,6 +46,23 @@ def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr
     loads[L_TR] = oi[fk.O_TOUT] + oo[fk.O_TIN]
 
 
+@njit(cache=True)
+def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
+    """Film outputs of one FRB along a trajectory: (m, 2, N_OUT) for the inner and the outer film.
+
+    ws (m,) shaft speed (rad/s) at each sample; y (m, n_state) the states; idx (9,) the state
+    indices of the journal's and the ring's (x, y, vx, vy), in frb_loads order, and the ring speed.
+    """
+    m = ws.size
+    res = np.empty((m, 2, fk.N_OUT))
+    ld = np.empty(N_LOADS)
+    for i in range(m):
+        yi = y[i]
+        frb_loads(fi, fo, tmeta, tdata, drag, yi[idx[0]], yi[idx[1]], yi[idx[2]], yi[idx[3]], ws[i],
+                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1])
+    return res
+
+
 # inputs of frb_loads that the loads depend on, in argument order (ws is prescribed by the rotor)
 (I_XS, I_YS, I_VXS, I_VYS, I_XR, I_YR, I_VXR, I_VYR, I_WR) = range(9)
 N_INPUTS = 9

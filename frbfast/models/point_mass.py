@@ -190,17 +190,11 @@ def derived_batch(t, y, p, tab, k=0):
     """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
     (k: the FRB, always 0 here)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-    n = t.size
-    res = np.empty((n, 2, fk.N_OUT))
-    ws = np.empty(n)
-    ld = np.empty(frb.N_LOADS)
-    for i in range(n):
-        w = shaft_speed(prof, t[i])[0]
-        ws[i] = w
-        yi = y[i]
-        frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, yi[0], yi[1], yi[4], yi[5], w,
-                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1])
-    return res, ws
+    ws = np.empty(t.size)
+    for i in range(t.size):
+        ws[i] = shaft_speed(prof, t[i])[0]
+    idx = np.array([0, 1, 4, 5, 2, 3, 6, 7, 8])
+    return frb.outputs_along(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, ws, y, idx), ws
 
 
 def speed_profile(p):

@@ -276,26 +276,18 @@ def monitor_packed(t, y, p, tab, work, out):
 @njit(cache=True)
 def derived_batch(t, y, p, tab, k=0):
     """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
     n = int(p[H_N])
     prof = _profile(p)
     b = _frb_block(p, k)
     ix = int(b[F_IX])
     iy = int(b[F_IY])
     r0 = 2 * n + 5 * k
-    m = t.size
-    res = np.empty((m, 2, fk.N_OUT))
-    ws = np.empty(m)
-    ld = np.empty(frb.N_LOADS)
-    for i in range(m):
-        w = shaft_speed(prof, t[i])[0]
-        ws[i] = w
-        yk = y[i]
-        frb.frb_loads(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, yk[ix], yk[iy],
-                      yk[n + ix], yk[n + iy], w, yk[r0], yk[r0 + 1], yk[r0 + 2], yk[r0 + 3], yk[r0 + 4], ld,
-                      res[i, 0], res[i, 1])
-    return res, ws
+    ws = np.empty(t.size)
+    for i in range(t.size):
+        ws[i] = shaft_speed(prof, t[i])[0]
+    idx = np.array([ix, iy, n + ix, n + iy, r0, r0 + 1, r0 + 2, r0 + 3, r0 + 4])
+    return frb.outputs_along(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:],
+                             p[H_DRAG] != 0.0, ws, y, idx), ws
 
 
 def speed_profile(p):
