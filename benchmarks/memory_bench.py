@@ -8,6 +8,12 @@ import time
 
 
 
+def _python(code, env=None):
+    """Run code in a fresh interpreter outside the repository (so the installed frbfast is used)."""
+    return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True,
+                          cwd=tempfile.gettempdir())
+
+
 def _cold_start(quick):
     code = ("import time; t0 = time.perf_counter(); import frbfast.runup as ru; from frbfast.cases import load_case; "
             "import tempfile, os; d = tempfile.mkdtemp(); "
@@ -18,10 +24,10 @@ def _cold_start(quick):
     with tempfile.TemporaryDirectory() as cache:
         env = dict(os.environ, NUMBA_CACHE_DIR=cache) if not quick else dict(os.environ)
         if quick:      # warm the default cache first (the test suite has compiled it already)
-            subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            _python(code, env)
         for label in labels:
             t0 = time.perf_counter()
-            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True)
+            r = _python(code, env)
             out[label] = {"in_process_s": float(r.stdout.strip().splitlines()[-1]), "process_s": time.perf_counter() - t0}
     return out
 
@@ -35,7 +41,7 @@ def _memory(quick):
             "out=os.path.join(d, 'r'), progress=False); "
             "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
     for _ in range(2):
-        r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+        r = _python(code)
     return {"t_end_s": t_end, "dt_s": 1e-5, "peak_rss_mb": int(r.stdout.strip().splitlines()[-1]) / 1024}
 
 
