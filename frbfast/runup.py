@@ -351,5 +351,5 @@ def _progress(progress, total, name, start):
         return None
     from tqdm import tqdm
     bar = tqdm(total=total, unit="s", desc=f"run-up {name}", initial=start,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}, {postfix}]")
+               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]")
     return bar
