@@ -1,16 +1,17 @@
 """Radau IIA of order 5 (three-stage collocation), compiled, for stiff ODEs y' = f(t, y).
 
-Why this method, and what the measurements say so far: the FRB equations are stiff (film
-damping against small masses, eigenvalues to ~-1e8 1/s) and their solutions are lightly damped
-limit cycles (whirl) followed for ~10^5 periods. Radau IIA 5 is L-stable and of order 5, so it
-does not damp the whirl numerically; BDF above order 2 is not A-stable. Measured on a 0.02 s
-segment of the thesis run-up at 57,000 RPM (benchmarks/RESULTS.md), at the thesis tolerance
-rtol 1e-3: this Radau and scipy's Radau reach the same accuracy (ring speed ratio error 4e-4 and
-3e-4 against a tight reference) and this one is 1.9x faster; scipy's BDF and LSODA are 10-20x
-cheaper still but 7-15x less accurate. The cost here is Newton: the film force is homogeneous in
-the squeeze-wedge velocity u and its Jacobian varies like 1/|u|, so the frozen-Jacobian Newton
-iteration fails often near half-speed whirl. Whether a compiled BDF/NDF at a tighter tolerance
-beats this at equal accuracy is the next measurement (issue 4).
+Why this method, and what the measurements say: the FRB equations are stiff (film damping
+against small masses, eigenvalues to ~-1e8 1/s) and their solutions are lightly damped limit
+cycles (whirl) followed for ~10^5 periods. Radau IIA 5 is L-stable and of order 5, so it does not
+damp the whirl numerically; BDF above order 2 is not A-stable. Measured on windows of the thesis
+run-up at the thesis tolerance rtol 1e-3 (benchmarks/RESULTS.md, "five ways"): this Radau is 20
+to 200 times more accurate than scipy's LSODA and BDF on the ring speed ratio and the whirl
+ratios, at 1.3 to 7 times less wall time than they take on the same compiled right-hand side,
+and 18 to 87 times faster than scipy's Radau. The step is limited by the Newton iteration, not
+the error estimate: the film force is strongly nonlinear in the squeeze-wedge velocity, so after
+a Newton failure the step is capped (CAP_AFTER_FAIL times the failed step, the cap growing by
+CAP_GROWTH per accepted step). Without the cap the controller kept proposing steps Newton could
+not take: 1.4 Newton failures per step and 140 s for the full run-up, against 0.26 and 19 s.
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
@@ -39,8 +40,8 @@ MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 DEBUG = False
 JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
-CAP_AFTER_FAIL = 0.6
-CAP_GROWTH = 1.2
+CAP_AFTER_FAIL = 0.6           # after a Newton failure, steps are capped at this times the failed step
+CAP_GROWTH = 1.2               # and the cap grows by this factor per accepted step
 
 
 def _method_constants():
