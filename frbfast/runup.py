@@ -187,7 +187,9 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     t_end : float, optional   simulated time (s), default the case's duration
     progress : bool           progress bar with the current shaft speed
     resume : bool             continue the run stored at ``out``
-    chunk : int               outputs per chunk written to disk
+    chunk : int               outputs per chunk written to disk (each chunk restarts the integrator's
+                              Newton state with a fresh Jacobian, so a different chunk size changes the
+                              result within the tolerance; the same inputs give bit-identical results)
     h_max : float, optional   largest internal step (s)
     h_min : float             smallest internal step (s); below it the run stops (step size underflow)
     h_jump : float            literal-thesis mode (cavitation margin 0) only: a step of at most h_jump (s)
