@@ -1,7 +1,7 @@
 """Run-ups: chunked compiled integration of a case into a result store, with progress and resume.
 
-``runup(case)`` integrates the point-mass FRB model (spec section 5) over the case's speed
-profile with the compiled Radau IIA integrator, writing the state every ``dt`` seconds (dense
+``runup(case)`` integrates the point-mass FRB model (spec section 5), or a matrix rotor on one or
+more FRBs (:mod:`frbfast.models.rotor_frb`), over the case's speed profile with the compiled Radau IIA integrator, writing the state every ``dt`` seconds (dense
 output, independent of the internal steps) and appending each chunk of outputs to a zarr store
 on disk, so memory stays constant however long the run. After every chunk the store records
 where the run stands; on Ctrl-C or an error it holds everything up to the last chunk and says
@@ -180,7 +180,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
 
     Parameters
     ----------
-    case : PointMassCase
+    case : PointMassCase, RotorCase or BeamCaseSpec (a finite-element case, built with its defaults)
     film : {"table", "exact", "rectangle"}, optional   film method (default: the case's)
     out : path, optional      result store directory (default: a new temporary directory)
     dt : float, optional      output interval (s), default the case's output_dt
