@@ -304,9 +304,6 @@ class SweepResult:
     out: str
     executed: int
 
-    def column(self, name):
-        return np.array([r.get(name, math.nan) for r in self.rows])
-
 
 def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     """Run every pending run of ``spec`` on Dask; returns a :class:`SweepResult` (rows by index)."""

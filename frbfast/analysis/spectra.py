@@ -51,11 +51,6 @@ class Waterfall:
     def resolution_hz(self):
         return 1.0 / self.t_block
 
-    def at(self, freq_hz):
-        """Amplitude (m,) at each block at the given frequencies (m,) by linear interpolation."""
-        f = np.asarray(freq_hz, float)
-        return np.array([np.interp(f[i], self.freq_hz, self.amplitude[i]) for i in range(len(self.rpm))])
-
 
 def check_time_base(t, name="t", rtol=1e-6):
     """Sampling interval of a uniform time base; ParameterError naming what is wrong otherwise."""

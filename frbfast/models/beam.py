@@ -30,7 +30,6 @@ import numpy as np
 from ..params import ParameterError
 
 DOF_NAMES = ("x", "y", "rx", "ry")
-KAPPA_SOLID = 6.0 * (1.0 + 0.3) / (7.0 + 6.0 * 0.3)      # circular section, Poisson 0.3 (Hutchinson/Cowper)
 
 
 # ------------------------------------------------------------------------------ elements
@@ -198,18 +197,6 @@ class Rotor:
             return ""
         return "forward" if fwd > bwd else "backward"
 
-    def campbell(self, speeds, K_extra=None, D_extra=None, n_modes=8):
-        """Natural frequencies (Hz) against shaft speed (rad/s): (len(speeds), n_modes) arrays of
-        frequency and whirl direction. K_extra / D_extra may be callables of the speed."""
-        F, W = [], []
-        for s in speeds:
-            ke = K_extra(s) if callable(K_extra) else K_extra
-            de = D_extra(s) if callable(D_extra) else D_extra
-            f, _, d, _ = self.modes(s, ke, de, n_modes)
-            F.append(np.pad(f, (0, n_modes - len(f)), constant_values=np.nan))
-            W.append(list(d) + [""] * (n_modes - len(d)))
-        return np.array(F), W
-
     def reduce(self, n_modes):
         """Craig-Bampton reduction: the bearing DOF stay physical (boundary); the others are
         replaced by their static constraint modes and the lowest ``n_modes`` fixed-interface
@@ -281,7 +268,7 @@ def assemble(sections, disks=(), supports=(), bearing_nodes=(), shear=False, rot
         phi = 0.0
         if shear:
             Gm = s.youngs_modulus / (2.0 * (1.0 + s.poisson))
-            kap = 6.0 * (1.0 + s.poisson) / (7.0 + 6.0 * s.poisson)
+            kap = 6.0 * (1.0 + s.poisson) / (7.0 + 6.0 * s.poisson)     # Cowper, solid circle (used for tubes too)
             phi = 12.0 * s.youngs_modulus * I / (kap * Gm * A * l * l)
         ke, me, ge = element_matrices(l, s.youngs_modulus, I, s.density, A, phi, rotary_inertia)
         sl = slice(4 * e, 4 * e + 8)
