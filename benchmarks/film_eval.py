@@ -47,6 +47,16 @@ def _loop_rect(eps, alpha, lam, n):
     return acc
 
 
+@njit(cache=True)
+def _spline_cells(meta, data, eps, alpha, u):
+    """True where the table's spline serves (not the exact-solver fallback of the validity map)."""
+    m = np.empty(eps.size, dtype=np.bool_)
+    for i in range(eps.size):
+        m[i] = (eps[i] <= meta[tk.M_EPSTOP] and 0.0 < u[i] < 1.0
+                and not tk.flagged(meta, data, np.arccos(eps[i]), abs(alpha[i]), u[i]))
+    return m
+
+
 def trajectory_states(n, seed=0):
     """A smooth path: eps 0.2..0.8, alpha sweeping the circle, u = lambda/lambda* 1e-6..1e-2."""
     s = np.linspace(0.0, 1.0, n)
@@ -82,10 +92,16 @@ def run(quick=False):
                      ("exact", _loop_exact, (eps[:n_exact], alpha[:n_exact], lam[:n_exact]), n_exact),
                      ("rectangle n=100", _loop_rect, (eps, alpha, lam, 100), n),
                      ("rectangle n=400", _loop_rect, (eps, alpha, lam, 400), n)]
+            spline = None
+            if lam_label == "lambda>0":
+                sc = _spline_cells(table.meta, table.data, eps, alpha, u)
+                spline = float(sc.mean())
+                cases.insert(1, ("table, spline cells only", _loop_table,
+                                 (table.meta, table.data, eps[sc], alpha[sc], lam[sc], False), int(sc.sum())))
             for name, fn, args, m in cases:
                 t = _timed(fn, *args, reps=reps) / m * 1e9
                 err = _error(name, table, eps[:n_exact], alpha[:n_exact], lam[:n_exact], ref)
-                rows.append({"states": label, "lambda": lam_label, "method": name,
+                rows.append({"states": label, "lambda": lam_label, "method": name, "spline_fraction": spline,
                              "ns_median": float(np.median(t)), "ns_min": float(t.min()), "ns_max": float(t.max()),
                              "reps": reps, "calls": m, "force_err_max": err[0], "J_err_max": err[1]})
     return {"film_eval": rows, "table_accuracy": tables.check(table, n=10_000 if quick else 100_000),
@@ -118,6 +134,12 @@ def markdown(res):
     for r in res["film_eval"]:
         lines.append(f"| {r['states']} | {r['lambda']} | {r['method']} | {r['ns_median']:.0f} | "
                      f"[{r['ns_min']:.0f}, {r['ns_max']:.0f}] | {r['force_err_max']:.1e} | {r['J_err_max']:.1e} |")
+    frac = {r["states"]: r["spline_fraction"] for r in res["film_eval"] if r.get("spline_fraction") is not None}
+    if frac:
+        lines += ["", "At lambda > 0 the table's spline serves " +
+                  " and ".join(f"{100 * v:.1f} % of the {k} states" for k, v in frac.items()) +
+                  "; the rest go to the exact solver (cells flagged by the validity map, eps > 0.998). "
+                  "\"spline cells only\" times those alone (its error columns are the whole table's)."]
     g = res["table"]["grid"]
     lines += ["", "## Table accuracy", "",
               f"Grid {g['n_theta']} x {g['n_a']} x {g['n_t']} (theta x |alpha| x w), eps_top {g['eps_top']}, "
