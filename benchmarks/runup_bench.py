@@ -108,9 +108,9 @@ def _scipy(method, case, y0, T):
     t_eval = np.arange(int(round(T / DT_OUT)) + 1) * DT_OUT
     t_eval = t_eval[t_eval <= T]
     sol = solve_ivp(f, (0.0, T), y0, method=method, rtol=case.rtol, atol=case.atol, t_eval=t_eval)
-    return sol.t, sol.y.T.copy(), {"steps": int(sol.t.size and len(sol.t)), "rhs": int(nfev[0]),
-                                   "jacobians": int(getattr(sol, "njev", 0)), "status": int(sol.status),
-                                   "nsteps_note": "solve_ivp does not report internal steps; see RHS calls"}
+    # solve_ivp does not report its internal steps (sol.t holds the t_eval samples): RHS calls only
+    return sol.t, sol.y.T.copy(), {"steps": None, "rhs": int(nfev[0]), "jacobians": int(sol.njev),
+                                   "status": int(sol.status)}
 
 
 def _analyse(case, t, y, film="table"):

@@ -50,7 +50,6 @@ import hashlib
 import json
 import math
 import time
-import tomllib
 from dataclasses import dataclass, field
 from itertools import product
 from pathlib import Path
@@ -117,10 +116,7 @@ def load_spec(source):
         p = Path(source)
         if not p.is_file():
             raise P.ParameterError(f"sweep spec {str(source)!r}: no such file (or bundled study: sensitivity)")
-        try:
-            data = tomllib.loads(p.read_text())
-        except tomllib.TOMLDecodeError as exc:
-            raise P.ParameterError(f"sweep spec {str(p)!r}: not valid TOML ({exc})") from None
+        data = cases.read_toml(p, "sweep spec")
         data.setdefault("sweep", {}).setdefault("name", p.stem)
     return build_spec(data)
 

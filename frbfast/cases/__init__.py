@@ -130,6 +130,14 @@ def load_case(name, overrides=None):
     return build(label, raw)
 
 
+def read_toml(path, what="case file"):
+    """The parsed TOML file at ``path``; ParameterError naming ``what`` and the file if it is not valid TOML."""
+    try:
+        return tomllib.loads(Path(path).read_text())
+    except tomllib.TOMLDecodeError as exc:
+        raise P.ParameterError(f"{what} {str(path)!r}: not valid TOML ({exc})") from None
+
+
 def _raw(name):
     bundled = _bundled()
     if name in bundled:
@@ -138,10 +146,7 @@ def _raw(name):
     p = Path(path)
     if not p.exists():
         raise P.ParameterError(f"case {name!r}: neither a bundled case ({', '.join(bundled)}) nor a file")
-    try:
-        data = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as exc:
-        raise P.ParameterError(f"case file {str(p)!r}: not valid TOML ({exc})") from None
+    data = read_toml(p)
     if section:
         if section not in data:
             raise P.ParameterError(f"case file {str(p)!r}: no section [{section}]; has {', '.join(data)}")
