@@ -71,9 +71,8 @@ def analyse_csv(path, signal, time_col="t", speed_col=None, rpm_range=None, t_bl
     if np.any(np.diff(rpm) < 0):
         # measured speeds jitter: the waterfall needs a monotone speed, keep the running maximum
         rpm = np.maximum.accumulate(rpm)
-    lo = max(4.0 * 60.0 / t_block, float(rpm[0]))
     wf = spectra.waterfall(t, cols[signal], rpm, t_block=t_block, d_rpm=d_rpm, label=signal,
-                           rpm_range=(lo, float(rpm[-1])))
+                           rpm_range=spectra.resolvable_range(rpm, t_block))
     lines = tracking.track(wf)
     jl = tracking.jumps(lines, wf)
     ratios = []

@@ -52,6 +52,12 @@ class Waterfall:
         return 1.0 / self.t_block
 
 
+def resolvable_range(shaft_rpm, t_block):
+    """(lo, hi) speed range (RPM) for whirl analysis: from where the shaft frequency spans four
+    frequency resolutions 1 / t_block (below it a whirl ratio cannot be resolved) to the end."""
+    return max(4.0 * 60.0 / t_block, float(shaft_rpm[0])), float(shaft_rpm[-1])
+
+
 def check_time_base(t, name="t", rtol=1e-6):
     """Sampling interval of a uniform time base; ParameterError naming what is wrong otherwise."""
     t = np.asarray(t, float)

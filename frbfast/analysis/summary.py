@@ -62,11 +62,9 @@ def signals(result):
 def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_RPM, whirl_hz=DEFAULT_WHIRL_HZ):
     """Analyse a :class:`frbfast.runup.RunupResult` (module doc)."""
     rpm = result.shaft_speed_rpm
-    # from the speed at which the shaft frequency spans 4 frequency resolutions (below it a
-    # whirl ratio cannot be resolved)
-    lo = max(4.0 * 60.0 / t_block, float(rpm[0]))
+    span = spectra.resolvable_range(rpm, t_block)
     wfs = {k: spectra.waterfall(result.t, s, rpm, t_block=t_block, d_rpm=d_rpm, unit="um", label=BODIES[k],
-                                rpm_range=(lo, float(rpm[-1]))) for k, s in signals(result).items()}
+                                rpm_range=span) for k, s in signals(result).items()}
     wf = wfs["shaft"]
     lines = tracking.label_bodies(tracking.track(wf), wfs["ring"], wfs["relative"])
     jl = tracking.jumps(lines, wf)
