@@ -31,7 +31,8 @@ solver cell by cell and stores, per (theta, a, w) cell, whether the table misses
 there; in such cells the exact solver is used ("validity map").
 
 Packed layout: ``tmeta`` = [version, n_theta, n_a, n_w, theta_min, theta_max, u_min, kappa,
-eps_top, offset_aux, offset_main, theta0, offset_flag]; ``tdata`` = B-spline coefficients, aux
+eps_top, offset_aux, offset_main, theta0, offset_flag, then the axis constants of
+:func:`derived_meta`]; ``tdata`` = B-spline coefficients, aux
 (n_theta+2, n_a+2) then main (n_theta+2, n_a+2, n_w+2, 5), then the validity map
 (n_theta-1, n_a-1, n_w-1) of 0 (table) / 1 (exact), C order.
 """
@@ -46,8 +47,24 @@ from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
 
 (M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN,
  M_TH0, M_OFFFLAG) = range(13)
-N_META = 13
+# derived at load time (not stored): log(theta_min + theta0), 1 / (theta node spacing in that log),
+# 1 / (a node spacing), w(u_min), 1 / (w node spacing)
+M_X0TH, M_INV_HTH, M_INV_HA, M_WMIN, M_INV_HW = range(13, 18)
+N_META = 18
 LAYOUT_VERSION = 3.0
+
+
+def derived_meta(meta):
+    """Fill the axis constants M_X0TH .. M_INV_HW of a packed ``meta`` from its stored entries
+    (computed once at load instead of per evaluation)."""
+    x0 = math.log(meta[M_THMIN] + meta[M_TH0])
+    meta[M_X0TH] = x0
+    meta[M_INV_HTH] = (meta[M_NTH] - 1) / (math.log(meta[M_THMAX] + meta[M_TH0]) - x0)
+    meta[M_INV_HA] = (meta[M_NA] - 1) / math.pi
+    wmin = math.log(meta[M_UMIN]) + meta[M_KAPPA] * meta[M_UMIN]
+    meta[M_WMIN] = wmin
+    meta[M_INV_HW] = (meta[M_NT] - 1) / (meta[M_KAPPA] - wmin)
+    return meta
 
 
 @njit(cache=True, inline="always")
@@ -59,27 +76,22 @@ def w_of_u(u, kappa):
 @njit(cache=True, inline="always")
 def theta_coord(tmeta, th):
     """Computational theta coordinate x in [0, n_theta - 1] and dx/dtheta."""
-    nth = int(tmeta[M_NTH])
-    th0 = tmeta[M_TH0]
-    x0 = math.log(tmeta[M_THMIN] + th0)
-    h = (math.log(tmeta[M_THMAX] + th0) - x0) / (nth - 1)
-    return (math.log(th + th0) - x0) / h, 1.0 / ((th + th0) * h)
+    ih = tmeta[M_INV_HTH]
+    return (math.log(th + tmeta[M_TH0]) - tmeta[M_X0TH]) * ih, ih / (th + tmeta[M_TH0])
 
 
 @njit(cache=True, inline="always")
 def a_coord(tmeta, a):
     """Computational |alpha| coordinate in [0, n_a - 1] and its derivative."""
-    h = math.pi / (tmeta[M_NA] - 1)
-    return a / h, 1.0 / h
+    ih = tmeta[M_INV_HA]
+    return a * ih, ih
 
 
 @njit(cache=True, inline="always")
 def w_coord(tmeta, w):
     """Computational w coordinate in [0, n_w - 1] and its derivative."""
-    kappa = tmeta[M_KAPPA]
-    wmin = math.log(tmeta[M_UMIN]) + kappa * tmeta[M_UMIN]
-    h = (kappa - wmin) / (tmeta[M_NT] - 1)
-    return (w - wmin) / h, 1.0 / h
+    ih = tmeta[M_INV_HW]
+    return (w - tmeta[M_WMIN]) * ih, ih
 
 
 @njit(cache=True)
@@ -113,12 +125,12 @@ def _basis(x, n):
 
 
 @njit(cache=True)
-def _gamma_max(tmeta, tdata, th, a):
-    """Bicubic gamma_max(theta, a) (rad)."""
+def _gamma_max(tmeta, tdata, xth, xa):
+    """Bicubic gamma_max (rad) at computational coordinates (xth, xa) of (theta, a)."""
     nth = int(tmeta[M_NTH])
     na = int(tmeta[M_NA])
-    i, a0, a1, a2, a3, _, _, _, _ = _basis(theta_coord(tmeta, th)[0], nth)
-    j, b0, b1, b2, b3, _, _, _, _ = _basis(a_coord(tmeta, a)[0], na)
+    i, a0, a1, a2, a3, _, _, _, _ = _basis(xth, nth)
+    j, b0, b1, b2, b3, _, _, _, _ = _basis(xa, na)
     off = int(tmeta[M_OFFAUX])
     stride = na + 2
     wa = (a0, a1, a2, a3)
@@ -131,13 +143,12 @@ def _gamma_max(tmeta, tdata, th, a):
     return v
 
 
-@njit(cache=True)
-def _H_and_partials(gam, eps, s, a):
-    """H(gamma) = N D^2 and its partial derivatives in eps and in alpha (at fixed gamma)."""
+@njit(cache=True, inline="always")
+def _H_and_partials(gam, eps, s, ca, sa):
+    """H(gamma) = N D^2 and its partial derivatives in eps and in alpha (at fixed gamma);
+    ca, sa = cos(a), sin(a)."""
     c = math.cos(gam)
     sn = math.sin(gam)
-    ca = math.cos(a)
-    sa = math.sin(a)
     N = ca * (c - eps) + s * sa * sn
     D = 1.0 - eps * c
     dN_de = -ca - (eps / s) * sa * sn
@@ -148,7 +159,7 @@ def _H_and_partials(gam, eps, s, a):
     return H, dH_de, dH_da
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath={"contract", "reassoc"})
 def _tricubic(tmeta, tdata, xth, xa, xw, want_grad):
     """Main table at computational coordinates (xth, xa, xw).
 
@@ -285,9 +296,13 @@ def _exact_grad(eps, alpha, lam, dout):
 
 
 @njit(cache=True)
-def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad):
+def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flags=True):
     """Table evaluation of the five integrals (and, if want_grad, d/d(eps, alpha, lambda) into
-    dout (5, 3)). Returns (max g, min g). Same contract as :func:`frbfast.film.exact.integrals`."""
+    dout (5, 3)). Returns (max g, min g). Same contract as :func:`frbfast.film.exact.integrals`.
+
+    use_flags=False serves the cells that the validity map sends to the exact solver from the
+    spline too (values and derivatives a little less accurate there: the Newton iteration's
+    Jacobian uses this, never the right-hand side)."""
     if eps > tmeta[M_EPSTOP]:
         gmax, gmin = exact.integrals(eps, alpha, lam, out)
         if want_grad:
@@ -301,10 +316,14 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad):
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
     th = math.acos(eps)
     s6 = s ** 6
-    gm = _gamma_max(tmeta, tdata, th, a)
-    hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, a)
-    gmx = -_gamma_max(tmeta, tdata, th, math.pi - a)
-    hmin = _H_and_partials(gmx, eps, s, a)[0]
+    xth, dxth = theta_coord(tmeta, th)
+    xa, dxa = a_coord(tmeta, a)
+    ca = math.cos(a)
+    sa = math.sin(a)
+    gm = _gamma_max(tmeta, tdata, xth, xa)
+    hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, ca, sa)
+    gmx = -_gamma_max(tmeta, tdata, xth, a_coord(tmeta, math.pi - a)[0])
+    hmin = _H_and_partials(gmx, eps, s, ca, sa)[0]
     lam_star = hmax / s6
     gmin = hmin / s6
     if lam >= lam_star:
@@ -319,10 +338,8 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad):
     umin = tmeta[M_UMIN]
     kappa = tmeta[M_KAPPA]
     w, dw_du = w_of_u(max(u, umin), kappa)
-    xth, dxth = theta_coord(tmeta, th)
-    xa, dxa = a_coord(tmeta, a)
     xw, dxw = w_coord(tmeta, w)
-    if _flag_at(tmeta, tdata, xth, xa, xw):
+    if use_flags and _flag_at(tmeta, tdata, xth, xa, xw):
         exact.integrals(eps, alpha, lam, out)
         if want_grad:
             _exact_grad(eps, alpha, lam, dout)

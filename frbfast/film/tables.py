@@ -111,6 +111,7 @@ def pack(p, grid, arrays, attrs):
     meta[tk.M_KAPPA] = grid.kappa
     meta[tk.M_TH0] = grid.theta0
     meta[tk.M_EPSTOP] = grid.eps_top
+    tk.derived_meta(meta)
     parts = [arrays["gamma_max_coef"], arrays["main_coef"], arrays["validity"]]
     sizes = [a.size for a in parts]
     meta[tk.M_OFFAUX] = 0
