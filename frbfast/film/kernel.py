@@ -95,23 +95,24 @@ def dimensionless(fp, tmeta, tdata, eps, alpha, lam, phi, out):
 
 
 @njit(cache=True)
-def assemble(fp, eps, phi, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out):
-    """Physical outputs from the dimensionless integrals I (see module docstring)."""
+def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out):
+    """Physical outputs from the dimensionless integrals I (see module docstring); cph, sph =
+    cos(phi), sin(phi). I may alias out's tail: it is read before anything is written."""
     C = fp[P_C]
     L = fp[P_L]
     R = fp[P_R]
     mu = fp[P_MU]
     dpc = fp[P_PA] - fp[P_PCAV]
-    cph = math.cos(phi)
-    sph = math.sin(phi)
-    kp = mu * R * L ** 3 * V / C ** 2
-    fr = kp * I[IDX_GN]
-    ft = kp * I[IDX_GT]
-    out[O_FX] = fr * cph - ft * sph
-    out[O_FY] = fr * sph + ft * cph
+    gn = I[IDX_GN]
+    gt = I[IDX_GT]
     J = I[IDX_J]
     Kn = I[IDX_KN]
     Kt = I[IDX_KT]
+    kp = mu * R * L ** 3 * V / C ** 2
+    fr = kp * gn
+    ft = kp * gt
+    out[O_FX] = fr * cph - ft * sph
+    out[O_FY] = fr * sph + ft * cph
     if int(fp[P_SHEAR]) == SHEAR_FULL:
         s = math.sqrt((1.0 - eps) * (1.0 + eps))
         J = TWO_PI / s
@@ -150,9 +151,11 @@ def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
         out[O_EPS] = eps
         return
     lam = film_lambda(fp, V)
-    I = np.empty(N_INTEGRALS)
+    I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
     gmax, gmin = dimensionless(fp, tmeta, tdata, eps, alpha, lam, phi, I)
-    assemble(fp, eps, phi, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
+    e = eps * fp[P_C]
+    cph, sph = (dx / e, dy / e) if e > 0.0 else (1.0, 0.0)
+    assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
 
 
 @njit(cache=True)
@@ -163,3 +166,125 @@ def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer):
     for i in range(n):
         film_outputs(fp, tmeta, tdata, dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i], res[i])
     return res
+
+
+# outputs that carry loads (the Jacobian's rows) and the inputs q = (dx, dy, vx, vy, w_inner, w_outer)
+N_LOAD_OUT = 6
+N_FILM_INPUTS = 6
+
+
+@njit(cache=True)
+def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout):
+    """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table.
+
+    dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer), k < N_LOAD_OUT, by the
+    chain rule through (eps, phi, V, alpha, lambda) and the B-spline derivatives of the integrals
+    (:func:`frbfast.film.table_kernel.integrals_grad`, the spline also in the cells the validity
+    map sends to the exact solver: this Jacobian steers Newton iterations, it never enters the
+    right-hand side). With c, s = cos phi, sin phi, e = eps C and u = (ux, uy) = V (cos psi, sin psi):
+
+        d eps = (c d dx + s d dy) / C,          d phi = (-s d dx + c d dy) / e,
+        d ux = (d vx + wbar d dy + dy d wbar) / C,   d uy = (d vy - wbar d dx - dx d wbar) / C,
+        d V = cos psi d ux + sin psi d uy,    d alpha = (cos psi d uy - sin psi d ux) / V - d phi,
+        d lambda = -lambda d V / V,
+        F = (mu R L^3 / C^2) V Rot(phi) (G_n, G_t),   d Rot(phi) x / d phi = Rot(phi) (-x_2, x_1),
+
+    and likewise for the drag and the torques (module docstring). Returns False (nothing written)
+    where it does not apply: a method other than "table", eps < 1e-6 or > eps_top, or V = 0; the
+    caller differences the film there.
+    """
+    if int(fp[P_METHOD]) != METHOD_TABLE:
+        return False
+    C = fp[P_C]
+    e = math.hypot(dx, dy)
+    eps = e / C
+    if not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP]):
+        return False
+    mode = int(fp[P_WEDGE])
+    wbar = wedge_speed(w_inner, w_outer, mode)
+    ux = (vx + dy * wbar) / C
+    uy = (vy - dx * wbar) / C
+    V = math.hypot(ux, uy)
+    if not V > 0.0:
+        return False
+    c = dx / e
+    s = dy / e
+    cu = ux / V
+    su = uy / V
+    phi = math.atan2(dy, dx)
+    alpha = exact._wrap(math.atan2(uy, ux) - phi)
+    lam = film_lambda(fp, V)
+    I = np.empty(N_INTEGRALS)
+    dI = np.empty((N_INTEGRALS, 3))
+    table_kernel.integrals_grad(tmeta, tdata, eps, alpha, lam, I, dI, True, False)
+    L = fp[P_L]
+    R = fp[P_R]
+    mu = fp[P_MU]
+    k0 = mu * R * L ** 3 / C ** 2
+    kp = k0 * V
+    gn = I[IDX_GN]
+    gt = I[IDX_GT]
+    Jv = I[IDX_J]
+    kn = I[IDX_KN]
+    kt = I[IDX_KT]
+    full_shear = int(fp[P_SHEAR]) == SHEAR_FULL
+    dj_e = dI[IDX_J, 0]
+    dkt_e = dI[IDX_KT, 0]
+    if full_shear:
+        sq = math.sqrt((1.0 - eps) * (1.0 + eps))
+        Jv = TWO_PI / sq
+        kn = 0.0
+        kt = TWO_PI * eps / (sq * (1.0 + sq))
+        dj_e = TWO_PI * eps / (sq * sq * sq)
+        den = sq + sq * sq
+        dkt_e = TWO_PI * (den + eps * eps * (1.0 + 2.0 * sq) / sq) / (den * den)
+    r_in = R - 0.5 * C
+    r_out = R + 0.5 * C
+    du = w_inner * r_in - w_outer * r_out
+    kd = -mu * du * R * L / C
+    kt_in = -mu * r_in * r_in * L / C
+    kt_out = mu * r_out * r_out * L / C
+    dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
+    fr0 = gn * c - gt * s            # Rot(phi) (G_n, G_t), and its phi-derivative Rot(phi) (-G_t, G_n)
+    ft0 = gn * s + gt * c
+    dr0 = kn * c - kt * s
+    dt0 = kn * s + kt * c
+    for j in range(N_FILM_INPUTS):
+        # seeds d q / d q_j
+        ddx = 1.0 if j == 0 else 0.0
+        ddy = 1.0 if j == 1 else 0.0
+        dvx = 1.0 if j == 2 else 0.0
+        dvy = 1.0 if j == 3 else 0.0
+        dwb = 0.5 if j == 4 else (dwb_out if j == 5 else 0.0)
+        ddu = r_in if j == 4 else (-r_out if j == 5 else 0.0)
+        d_eps = (c * ddx + s * ddy) / C
+        d_phi = (-s * ddx + c * ddy) / e
+        d_ux = (dvx + wbar * ddy + dy * dwb) / C
+        d_uy = (dvy - wbar * ddx - dx * dwb) / C
+        d_V = cu * d_ux + su * d_uy
+        d_alpha = (cu * d_uy - su * d_ux) / V - d_phi
+        d_lam = -lam * d_V / V
+        d_gn = dI[IDX_GN, 0] * d_eps + dI[IDX_GN, 1] * d_alpha + dI[IDX_GN, 2] * d_lam
+        d_gt = dI[IDX_GT, 0] * d_eps + dI[IDX_GT, 1] * d_alpha + dI[IDX_GT, 2] * d_lam
+        if full_shear:
+            d_j = dj_e * d_eps
+            d_kn = 0.0
+            d_kt = dkt_e * d_eps
+        else:
+            d_j = dj_e * d_eps + dI[IDX_J, 1] * d_alpha + dI[IDX_J, 2] * d_lam
+            d_kn = dI[IDX_KN, 0] * d_eps + dI[IDX_KN, 1] * d_alpha + dI[IDX_KN, 2] * d_lam
+            d_kt = dkt_e * d_eps + dI[IDX_KT, 1] * d_alpha + dI[IDX_KT, 2] * d_lam
+        dout[O_FX, j] = k0 * d_V * fr0 + kp * ((d_gn * c - d_gt * s) - ft0 * d_phi)
+        dout[O_FY, j] = k0 * d_V * ft0 + kp * ((d_gn * s + d_gt * c) + fr0 * d_phi)
+        dkd = -mu * ddu * R * L / C
+        dout[O_DX, j] = dkd * dr0 + kd * ((d_kn * c - d_kt * s) - dt0 * d_phi)
+        dout[O_DY, j] = dkd * dt0 + kd * ((d_kn * s + d_kt * c) + dr0 * d_phi)
+        dout[O_TIN, j] = kt_in * (ddu * Jv + du * d_j)
+        dout[O_TOUT, j] = kt_out * (ddu * Jv + du * d_j)
+    out[O_FX] = kp * fr0
+    out[O_FY] = kp * ft0
+    out[O_DX] = kd * dr0
+    out[O_DY] = kd * dt0
+    out[O_TIN] = kt_in * du * Jv
+    out[O_TOUT] = kt_out * du * Jv
+    return True

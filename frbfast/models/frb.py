@@ -87,11 +87,22 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
 
 
 @njit(cache=True)
-def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL):
-    """d loads / d inputs (N_LOADS, N_INPUTS) by forward differences film by film.
+def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout):
+    """One film's d out / d q: analytic from the table where it applies, else forward differences."""
+    if fk.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout):
+        return
+    fk.film_outputs(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
+    _film_columns(fp, tmeta, tdata, q, steps, base, dout)
 
-    Each film is differenced in its own five varying inputs (relative position and velocity,
-    ring speed): 10 film evaluations, against 18 for differencing the loads in the 9 inputs.
+
+@njit(cache=True)
+def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL):
+    """d loads / d inputs (N_LOADS, N_INPUTS), film by film.
+
+    Each film's derivatives in its own inputs come from the table's B-spline derivatives
+    (:func:`frbfast.film.kernel.film_jacobian`, one table evaluation per film) or, where that does
+    not apply (exact or rectangle film, a centred film, V = 0), from forward differences in its
+    five varying inputs (relative position and velocity, ring speed): 6 film evaluations.
     ``steps`` (N_INPUTS) are the difference steps of the inputs; a relative input (shaft minus
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
@@ -100,15 +111,13 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     oo = np.empty(fk.N_OUT)
     qi = np.array([xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr])
     qo = np.array([xr, yr, vxr, vyr, wr, 0.0])
-    fk.film_outputs(fi, tmeta, tdata, qi[0], qi[1], qi[2], qi[3], qi[4], qi[5], oi)
-    fk.film_outputs(fo, tmeta, tdata, qo[0], qo[1], qo[2], qo[3], qo[4], qo[5], oo)
     hi = np.array([max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR]),
                    max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR]), 0.0, steps[I_WR]])
     ho = np.array([steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0])
     di = np.zeros((fk.N_OUT, 6))
     do = np.zeros((fk.N_OUT, 6))
-    _film_columns(fi, tmeta, tdata, qi, hi, oi, di)
-    _film_columns(fo, tmeta, tdata, qo, ho, oo, do)
+    _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di)
+    _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do)
     # shaft load Fs = F_inner (+ D_inner), functions of qi
     fsx = np.empty(6)
     fsy = np.empty(6)

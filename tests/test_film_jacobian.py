@@ -1,0 +1,99 @@
+"""The analytic film Jacobian (chain rule through the table's B-spline derivatives) against
+central differences of the film outputs, for every formulation option."""
+
+import numpy as np
+import pytest
+
+from frbfast.film import kernel as fk, tables
+from frbfast.params import ATM, FilmOptions, pack_film
+
+LOAD_ROWS = (fk.O_FX, fk.O_FY, fk.O_DX, fk.O_DY, fk.O_TIN, fk.O_TOUT)
+
+
+@pytest.fixture(scope="module")
+def table():
+    return tables.load()
+
+
+def _states(n, seed):
+    """(dx, dy, vx, vy, w_inner, w_outer) of a 30 um film: eps in [0.05, 0.95], any velocity
+    direction, squeeze velocities from 1e-4 to 1 of the wedge term, speeds 500-20,000 rad/s."""
+    rng = np.random.default_rng(seed)
+    C = 30e-6
+    eps = rng.uniform(0.05, 0.95, n)
+    phi = rng.uniform(-np.pi, np.pi, n)
+    w_in = rng.uniform(500.0, 20000.0, n)
+    w_out = rng.uniform(0.0, 0.5, n) * w_in
+    vmag = C * w_in * 10.0 ** rng.uniform(-4.0, 0.0, n)
+    vang = rng.uniform(-np.pi, np.pi, n)
+    return np.column_stack([eps * C * np.cos(phi), eps * C * np.sin(phi), vmag * np.cos(vang),
+                            vmag * np.sin(vang), w_in, w_out]), C
+
+
+def _steps(fp, q):
+    """Central-difference steps and input scales: positions change eps by 1e-6 and the
+    squeeze-wedge velocity u by 1e-5 of itself at most, velocities and speeds u likewise."""
+    C = fp[fk.P_C]
+    wbar = fk.wedge_speed(q[4], q[5], int(fp[fk.P_WEDGE]))
+    Vc = np.hypot(q[2] + q[1] * wbar, q[3] - q[0] * wbar)
+    e = np.hypot(q[0], q[1])
+    h_pos = min(1e-6 * C, 1e-5 * Vc / abs(wbar))
+    h_w = min(1e-6 * q[4], 1e-5 * Vc / e)
+    return np.array([h_pos, h_pos, 1e-5 * Vc, 1e-5 * Vc, h_w, h_w])
+
+
+def _central(fp, table, q, j, h):
+    qp, qm = q.copy(), q.copy()
+    qp[j] += h
+    qm[j] -= h
+    op, om = np.empty(fk.N_OUT), np.empty(fk.N_OUT)
+    fk.film_outputs(fp, table.meta, table.data, *qp, op)
+    fk.film_outputs(fp, table.meta, table.data, *qm, om)
+    return (op - om) / (2 * h)
+
+
+@pytest.mark.parametrize("options", [
+    FilmOptions(),                                                  # mean wedge, margin, cavitated shear
+    FilmOptions(wedge="thesis", shear="full_film"),
+    FilmOptions(wedge="thesis", edge_pressure=ATM, cavitation_pressure=ATM),   # literal thesis, lambda = 0
+], ids=["mean-margin", "thesis-fullshear", "literal"])
+def test_film_jacobian_matches_central_differences(table, options):
+    fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, options, method="table")
+    Q, C = _states(300, seed=3)
+    out = np.empty(fk.N_OUT)
+    base = np.empty(fk.N_OUT)
+    d = np.zeros((fk.N_OUT, 6))
+    bad = []
+    n_spline = 0
+    for q in Q:
+        assert fk.film_jacobian(fp, table.meta, table.data, *q, out, d)
+        fk.film_outputs(fp, table.meta, table.data, *q, base)
+        # its values are the film's own (to 1e-9), or the spline's where the validity map sends the
+        # film to the exact solver
+        if not np.allclose(out[:6], base[:6], rtol=1e-9, atol=0.0):
+            n_spline += 1
+            assert np.allclose(out[:6], base[:6], rtol=1e-3, atol=0.0)
+        h = _steps(fp, q)
+        for j in range(6):
+            dc = _central(fp, table, q, j, h[j])
+            for k in LOAD_ROWS:
+                # to 1e-4 of the derivative, or of the output per 1e5 steps of the input
+                tol = 1e-4 * (abs(dc[k]) + abs(base[k]) / (1e5 * h[j]))
+                if not abs(d[k, j] - dc[k]) <= tol:
+                    bad.append((j, k, d[k, j], dc[k]))
+    # a central difference may straddle the full-film onset (a kink of the derivative in lambda)
+    # or a cell the validity map sends to the exact solver (the Jacobian takes the spline there)
+    assert len(bad) <= 0.005 * len(Q) * 6 * len(LOAD_ROWS), (len(bad), bad[:5])
+    assert n_spline <= 0.05 * len(Q)
+
+
+def test_film_jacobian_declines_where_it_does_not_apply(table):
+    out = np.empty(fk.N_OUT)
+    d = np.zeros((fk.N_OUT, 6))
+    fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="table")
+    assert not fk.film_jacobian(fp, table.meta, table.data, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0, out, d)   # centred
+    assert not fk.film_jacobian(fp, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0, out, d)     # V = 0
+    assert not fk.film_jacobian(fp, table.meta, table.data, 29.99e-6, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)  # eps > top
+    fe = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="exact")
+    assert not fk.film_jacobian(fe, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)     # not a table
+    assert not d.any()
