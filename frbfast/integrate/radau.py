@@ -39,9 +39,10 @@ SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 DEBUG = False
+JAC_STAGE = 1                  # the Jacobian is taken at this stage's predicted state (c = 0.645)
 JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
 CAP_AFTER_FAIL = 0.6           # after a Newton failure, steps are capped at this times the failed step
-CAP_GROWTH = 1.2               # and the cap grows by this factor per accepted step
+CAP_GROWTH = 1.1               # and the cap grows by this factor per accepted step
 
 
 def _method_constants():
@@ -191,6 +192,8 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
     f0 = np.empty(n)
     ytmp = np.empty(n)
     ftmp = np.empty(n)
+    ystage = np.empty(n)
+    fstage = np.empty(n)
     scale = np.empty(n)
     J = np.empty((n, n))
     LUr = np.empty((n, n))
@@ -228,9 +231,8 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
         d1 = rms_norm(f0, scale)
         h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
         h = min(h, abs(t_stop - t), h_max)
-    stats[S_FEV] += _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-    stats[S_JEV] += 1
-    jac_fresh = True
+    jac_due = True
+    jac_fresh = False
     h_lu = -1.0
     have_prev = False
     rejected = False
@@ -260,12 +262,6 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
         if h < h_min:
             status = ST_STEP_UNDERFLOW
             break
-        if h != h_lu:
-            if not _factor(J, h, LUr, piv_r, LUc, piv_c):
-                h *= 0.5
-                continue
-            h_lu = h
-            stats[S_LU] += 1
         # Newton starting guess: the collocation polynomial of the last accepted step, extrapolated
         # (also after a rejection or a Newton failure: a zero start makes the first correction so
         # large that the contraction-rate estimate looks fast and an unconverged solution passes)
@@ -280,6 +276,28 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
             for k in range(3):
                 for i in range(n):
                     Z[k, i] = 0.0
+        if jac_due:
+            # at the predicted state of stage JAC_STAGE, inside the step, rather than at its start:
+            # the simplified Newton iteration then sees half the variation of the Jacobian
+            # across the step (without a prediction, at the start)
+            tj = t + C[JAC_STAGE] * h if have_prev else t
+            for i in range(n):
+                ystage[i] = y[i] + Z[JAC_STAGE, i]
+                fstage[i] = f0[i]
+            if have_prev and not use_jac:
+                fun(tj, ystage, p, tab, work, fstage)
+                stats[S_FEV] += 1
+            stats[S_FEV] += _jacobian(fun, jac, use_jac, tj, ystage, fstage, p, tab, work, scale, J, ytmp, ftmp)
+            stats[S_JEV] += 1
+            jac_fresh = True
+            jac_due = False
+            h_lu = -1.0
+        if h != h_lu:
+            if not _factor(J, h, LUr, piv_r, LUc, piv_c):
+                h *= 0.5
+                continue
+            h_lu = h
+            stats[S_LU] += 1
         for k in range(3):
             for i in range(n):
                 W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
@@ -289,7 +307,7 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
         n_iter = 0
         finite = True
         for it in range(NEWTON_MAXITER):
-            n_iter = it + 1
+            n_iter += 1
             for k in range(3):
                 for i in range(n):
                     ytmp[i] = y[i] + Z[k, i]
@@ -350,14 +368,11 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
         if not converged and not over_jump:
             stats[S_NEWTON_FAIL] += 1
             if not jac_fresh:
-                fun(t, y, p, tab, work, f0)
-                stats[S_FEV] += 1 + _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-                stats[S_JEV] += 1
-                jac_fresh = True
-                h_lu = -1.0
+                jac_due = True
             else:
                 h_cap = CAP_AFTER_FAIL * h
                 h *= 0.5
+                jac_due = True             # at the shorter step's predicted stage
             rejected = True
             continue
         # error estimate
@@ -447,13 +462,9 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
             break
         for i in range(n):
             scale[i] = atol[i] + rtol * abs(y[i])
+        jac_fresh = False
         if rate > JAC_REUSE_RATE or jumps > 0:
-            stats[S_FEV] += _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp)
-            stats[S_JEV] += 1
-            jac_fresh = True
-            h_lu = -1.0
-        else:
-            jac_fresh = False
+            jac_due = True
         h = h_next
     state[0] = t
     state[1] = h
