@@ -244,40 +244,88 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
             resume=dict(state=state, y=y, k_out=0), stats=stats), chunk)
     work = np.empty(model.N_WORK)
-    buf_y = np.empty((chunk, n_state))
-    buf_t = np.empty(chunk)
+    # two output buffers: the integrator fills one while a writer thread stores the other
+    # (radau_chunk releases the GIL), so the store's compression and I/O overlap the integration
+    bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
+    writer = _ChunkWriter(store)
     bar = _progress(progress, t_end, case.name, state[0])
     wall0 = time.perf_counter()
     try:
+        i_buf = 0
         while state[0] < t_end:
+            buf_t, buf_y = bufs[i_buf]
+            writer.wait_for(i_buf)             # this buffer's previous chunk is stored
             stats[ic.S_STATUS] = ic.ST_DONE
             nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, model.monitor_packed, n_margin, n_pairs,
                                    state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)
-            store.append(buf_t[:nw], buf_y[:nw])
             k_out += nw
-            store.update(t_reached=float(state[0]), resume=dict(state=state, y=y, k_out=k_out), stats=stats)
+            writer.submit(i_buf, buf_t[:nw], buf_y[:nw],
+                          dict(t_reached=float(state[0]), resume=dict(state=state.copy(), y=y.copy(), k_out=k_out),
+                               stats=stats.copy()))
+            i_buf = 1 - i_buf
             if bar is not None:
                 bar.update(float(state[0]) - bar.n)
                 bar.set_postfix_str(f"{_rpm(model, p, state[0]):,.0f} RPM")
             st = int(stats[ic.S_STATUS])
             if st not in (ic.ST_DONE, ic.ST_BUFFER_FULL):
+                writer.close()
                 raise _failure(st, state, y, p, case, store, stats, model, layout)
+        writer.close()
     except KeyboardInterrupt:
+        writer.close()
+        t_w = float(store.meta["t_reached"])
         store.update(status="interrupted",
-                     message=f"interrupted at t = {state[0]:.6g} s ({_rpm(model, p, state[0]):,.0f} RPM); "
+                     message=f"interrupted at t = {t_w:.6g} s ({_rpm(model, p, t_w):,.0f} RPM); "
                              "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
         raise
     except RunupError as exc:
         store.update(status="failed", message=str(exc))
         raise
     finally:
+        writer.close()
         if bar is not None:
             bar.close()
     store.update(status="complete", message="",
                  wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
     return load(store.path, case, _p=p, _tab=tab)
+
+
+class _ChunkWriter:
+    """Stores output chunks in a background thread, in order: each chunk's outputs, then the
+    store's resume point after it. ``wait_for(i)`` blocks until the chunk last submitted from
+    buffer i is stored (and re-raises its error); ``close()`` waits for everything."""
+
+    def __init__(self, store):
+        from concurrent.futures import ThreadPoolExecutor
+        self._store = store
+        self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frbfast-store")
+        self._pending = {}
+        self._failed = False
+
+    def _write(self, t, y, fields):
+        if self._failed:               # never store a chunk after one that was not stored
+            return
+        try:
+            self._store.append(t, y)
+            self._store.update(**fields)
+        except BaseException:
+            self._failed = True
+            raise
+
+    def submit(self, i, t, y, fields):
+        self._pending[i] = self._pool.submit(self._write, t, y, fields)
+
+    def wait_for(self, i):
+        f = self._pending.pop(i, None)
+        if f is not None:
+            f.result()
+
+    def close(self):
+        for i in list(self._pending):
+            self.wait_for(i)
+        self._pool.shutdown(wait=True)
 
 
 def _model(case):

@@ -150,7 +150,7 @@ def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin
     return False
 
 
-@njit(CHUNK_SIG, cache=True)
+@njit(CHUNK_SIG, cache=True, nogil=True)
 def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
                 out_y, out_t, stats, h_min, h_max, h_jump, max_steps):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
