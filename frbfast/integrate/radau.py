@@ -39,7 +39,7 @@ SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
 DEBUG = False
-JAC_STAGE = 1                  # the Jacobian is taken at this stage's predicted state (c = 0.645)
+JAC_STAGE = 2                  # the Jacobian is taken at this stage's predicted state (c = 1)
 JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
 CAP_AFTER_FAIL = 0.6           # after a Newton failure, steps are capped at this times the failed step
 CAP_GROWTH = 1.1               # and the cap grows by this factor per accepted step
@@ -277,9 +277,10 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
                 for i in range(n):
                     Z[k, i] = 0.0
         if jac_due:
-            # at the predicted state of stage JAC_STAGE, inside the step, rather than at its start:
-            # the simplified Newton iteration then sees half the variation of the Jacobian
-            # across the step (without a prediction, at the start)
+            # at the predicted end of the step (stage JAC_STAGE, c = 1) rather than at its start
+            # (without a prediction, at the start). Measured on the full point-mass run-up: 2.06M
+            # right-hand sides at c = 1, 2.26M at c = 0.75, 2.57M at c = 0.645, 2.29M at c = 1.15;
+            # with the Jacobian at the step's start the steps were twice as many.
             tj = t + C[JAC_STAGE] * h if have_prev else t
             for i in range(n):
                 ystage[i] = y[i] + Z[JAC_STAGE, i]
