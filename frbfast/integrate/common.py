@@ -49,15 +49,21 @@ def rms_norm(x, scale):
     return math.sqrt(s / x.size)
 
 
+@njit(cache=True, inline="always")
+def _pivot_size(v):
+    """|Re v| + |Im v|: the pivot measure of LAPACK's complex getrf (izamax), no square root."""
+    return abs(v.real) + abs(v.imag)
+
+
 @njit(cache=True)
 def lu_factor(a, piv):
     """In-place LU with partial pivoting of a square matrix (real or complex); False if singular."""
     n = a.shape[0]
     for k in range(n):
         p = k
-        best = abs(a[k, k])
+        best = _pivot_size(a[k, k])
         for i in range(k + 1, n):
-            v = abs(a[i, k])
+            v = _pivot_size(a[i, k])
             if v > best:
                 best = v
                 p = i
