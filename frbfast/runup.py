@@ -3,7 +3,8 @@
 ``runup(case)`` integrates the point-mass FRB model (spec section 5), or a matrix rotor on one or
 more FRBs (:mod:`frbfast.models.rotor_frb`), over the case's speed profile with the compiled Radau IIA integrator, writing the state every ``dt`` seconds (dense
 output, independent of the internal steps) and appending each chunk of outputs to a zarr store
-on disk, so memory stays constant however long the run. After every chunk the store records
+on disk (from a writer thread, while the integrator fills the next chunk), so memory stays
+constant however long the run. After every chunk the store records
 where the run stands; on Ctrl-C or an error it holds everything up to the last chunk and says
 where and why it stopped, and ``runup(case, out=store, resume=True)`` continues from there and
 ends bit-identical to an uninterrupted run.

@@ -1,23 +1,30 @@
 """Radau IIA of order 5 (three-stage collocation), compiled, for stiff ODEs y' = f(t, y).
 
 Why this method, and what the measurements say: the FRB equations are stiff (film damping
-against small masses, eigenvalues to ~-1e8 1/s) and their solutions are lightly damped limit
-cycles (whirl) followed for ~10^5 periods. Radau IIA 5 is L-stable and of order 5, so it does not
-damp the whirl numerically; BDF above order 2 is not A-stable. Measured on windows of the thesis
-run-up at the thesis tolerance rtol 1e-3 (benchmarks/RESULTS.md, "five ways"): this Radau is 20
-to 200 times more accurate than scipy's LSODA and BDF on the ring speed ratio and the whirl
-ratios, at 1.3 to 7 times less wall time than they take on the same compiled right-hand side,
-and 18 to 87 times faster than scipy's Radau. The step is limited by the Newton iteration, not
-the error estimate: the film force is strongly nonlinear in the squeeze-wedge velocity, so after
-a Newton failure the step is capped (CAP_AFTER_FAIL times the failed step, the cap growing by
-CAP_GROWTH per accepted step). Without the cap the controller kept proposing steps Newton could
-not take: 1.4 Newton failures per step and 140 s for the full run-up, against 0.26 and 19 s.
+against small masses, eigenvalues to ~-3e8 1/s, so h lambda ~ 5e3 at the steps accuracy asks for:
+explicit methods are out) and their solutions are lightly damped limit cycles (whirl) followed
+for ~10^5 periods. Radau IIA 5 is L-stable and of order 5, so it does not damp the whirl
+numerically; BDF above order 2 is not A-stable. Measured on windows of the thesis run-up at the
+thesis tolerance rtol 1e-3 (benchmarks/RESULTS.md, "five ways"): this Radau is far more accurate
+than scipy's LSODA and BDF on the ring speed ratio and the whirl ratios, and faster than all
+three of scipy's methods on the same compiled right-hand side.
+
+The step is limited by the Newton iteration more than by the error estimate: the film force is
+strongly nonlinear in the squeeze-wedge velocity, so the simplified Newton iteration (one
+Jacobian for all stages) contracts slowly (rates 0.3-0.7) once h lambda is large. Two measures:
+the Jacobian is taken at the predicted end of the step (JAC_STAGE, from the last step's
+collocation polynomial) instead of at its start, which halved the steps of the full run-up; and
+after a Newton failure the step is capped (CAP_AFTER_FAIL times the failed step, the cap growing
+by CAP_GROWTH per accepted step). Without the cap the controller kept proposing steps Newton
+could not take (1.4 failures per step). Tried and measured worse: Hairer's acceptance after one
+iteration on the previous step's rate (more steps and rejections), a Jacobian refresh inside the
+iteration (no gain), looser or tighter Newton tolerances (no gain on the full run).
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
-one real and one complex n x n system, factored once and reused while Newton converges; the
-Jacobian is a compiled forward-difference Jacobian of the model's right-hand side, reused
-across steps while convergence stays fast. Error estimate: the embedded order-3 formula with
+one real and one complex n x n system, factored once per step size and Jacobian; the Jacobian
+is the model's own (``jac``, e.g. analytic from the film tables) or a compiled forward-difference
+one of the right-hand side, reused across steps while convergence stays fast (JAC_REUSE_RATE). Error estimate: the embedded order-3 formula with
 the (mu_real/h - J)^-1 filter. Step size: Gustafsson's predictive controller. Dense output: the
 collocation polynomial, from which results are written at a constant interval dt whatever
 the internal steps. All method constants are computed here from the Butcher tableau.
