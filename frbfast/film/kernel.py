@@ -153,9 +153,7 @@ def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
     lam = film_lambda(fp, V)
     I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
     gmax, gmin = dimensionless(fp, tmeta, tdata, eps, alpha, lam, phi, I)
-    e = eps * fp[P_C]
-    cph, sph = (dx / e, dy / e) if e > 0.0 else (1.0, 0.0)
-    assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
+    assemble(fp, eps, math.cos(phi), math.sin(phi), V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
 
 
 @njit(cache=True)
