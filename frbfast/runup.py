@@ -284,8 +284,15 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     except RunupError as exc:
         store.update(status="failed", message=str(exc))
         raise
+    except Exception as exc:              # e.g. a write failed (disk full): say so if the store still can
+        writer.close(raise_errors=False)
+        try:
+            store.update(status="failed", message=f"{type(exc).__name__}: {exc}")
+        except Exception:                 # noqa: BLE001 - the original error is the one to report
+            pass
+        raise
     finally:
-        writer.close()
+        writer.close(raise_errors=False)
         if bar is not None:
             bar.close()
     store.update(status="complete", message="",
@@ -323,10 +330,17 @@ class _ChunkWriter:
         if f is not None:
             f.result()
 
-    def close(self):
-        for i in list(self._pending):
-            self.wait_for(i)
-        self._pool.shutdown(wait=True)
+    def close(self, raise_errors=True):
+        try:
+            for i in list(self._pending):
+                try:
+                    self.wait_for(i)
+                except BaseException:
+                    if raise_errors:
+                        raise
+        finally:
+            self._pending.clear()
+            self._pool.shutdown(wait=True)
 
 
 def _model(case):

@@ -57,6 +57,37 @@ def test_interrupted_run_resumes_to_the_same_end(point_mass, tmp_path, monkeypat
     assert np.array_equal(resumed.y, full.y) and np.array_equal(resumed.t, full.t)
 
 
+def test_a_failed_write_stops_all_later_writes(point_mass, tmp_path, monkeypatch):
+    """Chunks are stored by a writer thread while the integrator goes on: when one write fails,
+    no later chunk is stored, the error reaches the caller, and the store holds the chunks
+    before it with a resume point that matches them."""
+    full = ru.runup(point_mass, t_end=0.1, out=tmp_path / "full", progress=False, chunk=2000)
+    calls = {"n": 0}
+    real = RunStore.append
+
+    lengths = []
+
+    def disk_full_on_the_third(self, t, y):
+        calls["n"] += 1
+        if calls["n"] == 3:
+            raise OSError("No space left on device")
+        real(self, t, y)
+        lengths.append(len(t))
+
+    monkeypatch.setattr(RunStore, "append", disk_full_on_the_third)
+    with pytest.raises(OSError, match="No space left"):
+        ru.runup(point_mass, t_end=0.1, out=tmp_path / "cut", progress=False, chunk=2000)
+    monkeypatch.setattr(RunStore, "append", real)
+    assert calls["n"] == 3                                   # nothing was written after the failure
+    partial = ru.load(tmp_path / "cut")
+    assert partial.status == "failed" and "No space left" in partial.meta["message"]
+    n = partial.meta["resume"]["k_out"]
+    assert len(partial.t) == n == sum(lengths) and len(lengths) == 2 and n < len(full.t)
+    assert np.array_equal(partial.y, full.y[:n])
+    resumed = ru.runup(point_mass, t_end=0.1, out=tmp_path / "cut", progress=False, chunk=2000, resume=True)
+    assert np.array_equal(resumed.y, full.y)
+
+
 def test_failure_stops_with_a_specific_error(point_mass, tmp_path):
     """A step size below h_min stops the run with an error naming time, speed, film and eps."""
     case = point_mass
