@@ -159,34 +159,36 @@ def _H_and_partials(gam, eps, s, ca, sa):
     return H, dH_de, dH_da
 
 
+@njit(cache=True, inline="always")
+def _main_cell(tmeta, xth, xa, xw):
+    """Where the main table's 4 x 4 x 4 coefficient block at (xth, xa, xw) starts, its strides
+    in theta and a, and the B-spline weights (value and d/dx) along each axis."""
+    na = int(tmeta[M_NA])
+    nt = int(tmeta[M_NT])
+    i, x0, x1, x2, x3, dx0, dx1, dx2, dx3 = _basis(xth, int(tmeta[M_NTH]))
+    j, y0, y1, y2, y3, dy0, dy1, dy2, dy3 = _basis(xa, na)
+    k, z0, z1, z2, z3, dz0, dz1, dz2, dz3 = _basis(xw, nt)
+    sa = (nt + 2) * N_INTEGRALS
+    sth = (na + 2) * sa
+    first = int(tmeta[M_OFFMAIN]) + i * sth + j * sa + k * N_INTEGRALS
+    return (first, sth, sa, (x0, x1, x2, x3), (y0, y1, y2, y3), (z0, z1, z2, z3),
+            (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
+
+
 @njit(cache=True, fastmath={"contract", "reassoc"})
 def _tricubic(tmeta, tdata, xth, xa, xw, want_grad):
     """Main table at computational coordinates (xth, xa, xw).
 
     Returns a 20-tuple: the 5 values, then (if want_grad, else zeros) their derivatives in xth,
     in xa and in xw (5 each). Accumulates in registers: no stores, no allocation."""
-    nth = int(tmeta[M_NTH])
-    na = int(tmeta[M_NA])
-    nt = int(tmeta[M_NT])
-    i, x0, x1, x2, x3, dx0, dx1, dx2, dx3 = _basis(xth, nth)
-    j, y0, y1, y2, y3, dy0, dy1, dy2, dy3 = _basis(xa, na)
-    k, z0, z1, z2, z3, dz0, dz1, dz2, dz3 = _basis(xw, nt)
-    wx = (x0, x1, x2, x3)
-    wy = (y0, y1, y2, y3)
-    wz = (z0, z1, z2, z3)
-    dwx = (dx0, dx1, dx2, dx3)
-    dwy = (dy0, dy1, dy2, dy3)
-    dwz = (dz0, dz1, dz2, dz3)
-    off = int(tmeta[M_OFFMAIN])
-    sa = (nt + 2) * N_INTEGRALS
-    sth = (na + 2) * sa
+    first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     v0 = v1 = v2 = v3 = v4 = 0.0
     p0 = p1 = p2 = p3 = p4 = 0.0
     q0 = q1 = q2 = q3 = q4 = 0.0
     r0 = r1 = r2 = r3 = r4 = 0.0
     for p in range(4):
         for r in range(4):
-            base = off + (i + p) * sth + (j + r) * sa + k * N_INTEGRALS
+            base = first + p * sth + r * sa
             # contract the w axis first: 4 coefficients per quantity
             c0 = c1 = c2 = c3 = c4 = 0.0
             e0 = e1 = e2 = e3 = e4 = 0.0
@@ -239,23 +241,14 @@ def _tricubic_values(tmeta, tdata, xth, xa, xw):
     of each (theta, a) node pair are summed with weight wx wy first, in 20 independent
     accumulators, and the w weights applied once at the end (320 + 20 multiply-adds with no long
     dependency chain, against 400 in chains of 4: 1.6x faster)."""
-    nth = int(tmeta[M_NTH])
-    na = int(tmeta[M_NA])
-    nt = int(tmeta[M_NT])
-    i, x0, x1, x2, x3, _, _, _, _ = _basis(xth, nth)
-    j, y0, y1, y2, y3, _, _, _, _ = _basis(xa, na)
-    k, z0, z1, z2, z3, _, _, _, _ = _basis(xw, nt)
-    wx = (x0, x1, x2, x3)
-    wy = (y0, y1, y2, y3)
-    off = int(tmeta[M_OFFMAIN])
-    sa = (nt + 2) * N_INTEGRALS
-    sth = (na + 2) * sa
+    first, sth, sa, wx, wy, wz, _, _, _ = _main_cell(tmeta, xth, xa, xw)
+    z0, z1, z2, z3 = wz
     # a_m_q: coefficient of w node m, quantity q, summed over the (theta, a) nodes
     a00 = a01 = a02 = a03 = a04 = a10 = a11 = a12 = a13 = a14 = 0.0
     a20 = a21 = a22 = a23 = a24 = a30 = a31 = a32 = a33 = a34 = 0.0
     for p in range(4):
         for r in range(4):
-            b = off + (i + p) * sth + (j + r) * sa + k * N_INTEGRALS
+            b = first + p * sth + r * sa
             w = wx[p] * wy[r]
             a00 += w * tdata[b]
             a01 += w * tdata[b + 1]
