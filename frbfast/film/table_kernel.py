@@ -176,11 +176,11 @@ def _main_cell(tmeta, xth, xa, xw):
 
 
 @njit(cache=True, fastmath={"contract", "reassoc"})
-def _tricubic(tmeta, tdata, xth, xa, xw, want_grad):
+def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     """Main table at computational coordinates (xth, xa, xw).
 
-    Returns a 20-tuple: the 5 values, then (if want_grad, else zeros) their derivatives in xth,
-    in xa and in xw (5 each). Accumulates in registers: no stores, no allocation."""
+    Returns a 20-tuple: the 5 values, then their derivatives in xth, in xa and in xw (5 each).
+    Accumulates in registers: no stores, no allocation. Values alone: :func:`_tricubic_values`."""
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     v0 = v1 = v2 = v3 = v4 = 0.0
     p0 = p1 = p2 = p3 = p4 = 0.0
@@ -200,43 +200,41 @@ def _tricubic(tmeta, tdata, xth, xa, xw, want_grad):
                 c2 += zm * tdata[b + 2]
                 c3 += zm * tdata[b + 3]
                 c4 += zm * tdata[b + 4]
-                if want_grad:
-                    dm = dwz[m]
-                    e0 += dm * tdata[b]
-                    e1 += dm * tdata[b + 1]
-                    e2 += dm * tdata[b + 2]
-                    e3 += dm * tdata[b + 3]
-                    e4 += dm * tdata[b + 4]
+                dm = dwz[m]
+                e0 += dm * tdata[b]
+                e1 += dm * tdata[b + 1]
+                e2 += dm * tdata[b + 2]
+                e3 += dm * tdata[b + 3]
+                e4 += dm * tdata[b + 4]
             wxy = wx[p] * wy[r]
             v0 += wxy * c0
             v1 += wxy * c1
             v2 += wxy * c2
             v3 += wxy * c3
             v4 += wxy * c4
-            if want_grad:
-                dxy = dwx[p] * wy[r]
-                xdy = wx[p] * dwy[r]
-                p0 += dxy * c0
-                p1 += dxy * c1
-                p2 += dxy * c2
-                p3 += dxy * c3
-                p4 += dxy * c4
-                q0 += xdy * c0
-                q1 += xdy * c1
-                q2 += xdy * c2
-                q3 += xdy * c3
-                q4 += xdy * c4
-                r0 += wxy * e0
-                r1 += wxy * e1
-                r2 += wxy * e2
-                r3 += wxy * e3
-                r4 += wxy * e4
+            dxy = dwx[p] * wy[r]
+            xdy = wx[p] * dwy[r]
+            p0 += dxy * c0
+            p1 += dxy * c1
+            p2 += dxy * c2
+            p3 += dxy * c3
+            p4 += dxy * c4
+            q0 += xdy * c0
+            q1 += xdy * c1
+            q2 += xdy * c2
+            q3 += xdy * c3
+            q4 += xdy * c4
+            r0 += wxy * e0
+            r1 += wxy * e1
+            r2 += wxy * e2
+            r3 += wxy * e3
+            r4 += wxy * e4
     return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
 
 
 @njit(cache=True, fastmath={"contract", "reassoc"})
 def _tricubic_values(tmeta, tdata, xth, xa, xw):
-    """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic` without gradients,
+    """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without gradients,
     in the other order of contraction: the 20 contiguous coefficients (4 w nodes x 5 quantities)
     of each (theta, a) node pair are summed with weight wx wy first, in 20 independent
     accumulators, and the w weights applied once at the end (320 + 20 multiply-adds with no long
@@ -394,7 +392,7 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
         for q in range(N_INTEGRALS):
             out[q] = scale[q] * v[q]
         return lam_star, gmin
-    r = _tricubic(tmeta, tdata, xth, xa, xw, True)
+    r = _tricubic_grad(tmeta, tdata, xth, xa, xw)
     val = np.empty(N_INTEGRALS)
     grad = np.empty((N_INTEGRALS, 3))
     for q in range(N_INTEGRALS):
