@@ -225,17 +225,20 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     Jv = I[IDX_J]
     kn = I[IDX_KN]
     kt = I[IDX_KT]
-    full_shear = int(fp[P_SHEAR]) == SHEAR_FULL
     dj_e = dI[IDX_J, 0]
     dkt_e = dI[IDX_KT, 0]
+    full_shear = int(fp[P_SHEAR]) == SHEAR_FULL
     if full_shear:
-        sq = math.sqrt((1.0 - eps) * (1.0 + eps))
-        Jv = TWO_PI / sq
-        kn = 0.0
-        kt = TWO_PI * eps / (sq * (1.0 + sq))
-        dj_e = TWO_PI * eps / (sq * sq * sq)
-        den = sq + sq * sq
-        dkt_e = TWO_PI * (den + eps * eps * (1.0 + 2.0 * sq) / sq) / (den * den)
+        # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
+        If = np.empty(N_INTEGRALS)
+        dIf = np.empty((N_INTEGRALS, 3))
+        exact.full_film(eps, alpha, If)
+        table_kernel._full_film_grad(eps, alpha, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
+        Jv = If[IDX_J]
+        kn = If[IDX_KN]
+        kt = If[IDX_KT]
+        dj_e = dIf[IDX_J, 0]
+        dkt_e = dIf[IDX_KT, 0]
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
