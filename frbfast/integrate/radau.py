@@ -24,10 +24,10 @@ The implementation follows the classical simplified-Newton scheme (Hairer & Wann
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
 one real and one complex n x n system, factored once per step size and Jacobian; the Jacobian
 is the model's own (``jac``, e.g. analytic from the film tables) or a compiled forward-difference
-one of the right-hand side, reused across steps while convergence stays fast (JAC_REUSE_RATE). Error estimate: the embedded order-3 formula with
-the (mu_real/h - J)^-1 filter. Step size: Gustafsson's predictive controller. Dense output: the
-collocation polynomial, from which results are written at a constant interval dt whatever
-the internal steps. All method constants are computed here from the Butcher tableau.
+one of the right-hand side, reused across steps while convergence stays fast (JAC_REUSE_RATE).
+Error estimate: the embedded order-3 formula with the (mu_real/h - J)^-1 filter. Step size:
+Gustafsson's predictive controller. Dense output: the collocation polynomial, from which results
+are written at a constant interval dt whatever the internal steps. All method constants are computed here from the Butcher tableau.
 """
 
 import math
@@ -375,12 +375,10 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
                                         n_margin, n_pairs)
         if not converged and not over_jump:
             stats[S_NEWTON_FAIL] += 1
-            if not jac_fresh:
-                jac_due = True
-            else:
+            if jac_fresh:                  # a fresh Jacobian did not help: a shorter, capped step
                 h_cap = CAP_AFTER_FAIL * h
                 h *= 0.5
-                jac_due = True             # at the shorter step's predicted stage
+            jac_due = True                 # (again) at the predicted end of the step
             rejected = True
             continue
         # error estimate
