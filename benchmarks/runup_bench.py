@@ -89,7 +89,7 @@ def _frbfast(case, y0, T, rtol, atol):
     st, stats = R.new_state(), R.new_stats()
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
-    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
+    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, R.NEWTON_SIMPLIFIED, 0, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
                        np.full(9, atol), DT_OUT, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 9)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 

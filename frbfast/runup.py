@@ -34,6 +34,7 @@ PM_LAYOUT = tuple(range(9))
 FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
 DEFAULT_CHUNK = 8192
 DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
+NEWTON_METHODS = {"simplified": radau.NEWTON_SIMPLIFIED, "full": radau.NEWTON_FULL}
 
 
 class RunupError(RuntimeError):
@@ -176,7 +177,7 @@ def _load_table(method):
 
 
 def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
-          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP):
+          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="simplified"):
     """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
 
     Parameters
@@ -197,6 +198,13 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                               in which a film's squeeze-wedge velocity reverses (its shear jumps) is
                               accepted and the controller restarts after it, instead of creeping; the
                               local error this admits is O(h_jump * jump of the ring's acceleration)
+    newton : {"simplified", "full"}   the integrator's Newton iteration: one Jacobian per step for
+                              all stages (default), or a Jacobian at every stage and iteration with
+                              the coupled stage system (point mass only sensible: its cost grows as
+                              the cube of the state count). Measured on the point mass: full takes
+                              2.5x fewer steps and is 2-3x faster below 100,000 RPM, equal above,
+                              with ring speed ratio errors about 5x larger (still within tolerance);
+                              see :mod:`frbfast.integrate.radau`.
 
     Raises
     ------
@@ -211,15 +219,18 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
     h_min = P.positive("h_min", h_min, "s")
     h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
+    newton = P.check_choice("newton", newton, tuple(NEWTON_METHODS))
     p = model.pack_params(case, method)
     n_state = len(names)
     tab = _load_table(method)
     literal = case.options.cavitation_margin == 0.0
     n_margin = model.n_margin(p)
     n_pairs = n_margin if literal else 0          # one direction pair per film
+    newton_code = NEWTON_METHODS[newton]
+    n_kin = getattr(model, "N_KINEMATIC", 0) if newton_code == radau.NEWTON_FULL else 0
     atol = np.full(n_state, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
-                    h_min=h_min, h_jump=h_jump)
+                    h_min=h_min, h_jump=h_jump, newton=newton)
     fp = _fingerprint(p, settings)
     if resume:
         if out is None:
@@ -257,7 +268,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             buf_t, buf_y = bufs[i_buf]
             writer.wait_for(i_buf)             # this buffer's previous chunk is stored
             stats[ic.S_STATUS] = ic.ST_DONE
-            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, model.monitor_packed, n_margin, n_pairs,
+            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, newton_code, n_kin, model.monitor_packed, n_margin, n_pairs,
                                    state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)

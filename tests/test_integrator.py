@@ -11,13 +11,13 @@ from frbfast.integrate import radau as R
 from stiff_problems import linear_oscillator, no_jac, no_monitor, robertson, van_der_pol, van_der_pol_jac
 
 
-def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None):
+def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None, newton=R.NEWTON_SIMPLIFIED, n_kin=0):
     y = np.array(y0, float)
     st = R.new_state(0.0, h0)
     stats = R.new_stats()
     m = int(round(t_end / dt_out)) + 2 if dt_out > 0 else 1
     oy, ot = np.empty((m, y.size)), np.empty(m)
-    nw = R.radau_chunk(fun, jac or no_jac, 0 if jac is None else 1, no_monitor, 0, 0, st, y, t_end, np.array(p, float), np.zeros(1), np.zeros(1), rtol,
+    nw = R.radau_chunk(fun, jac or no_jac, 0 if jac is None else 1, newton, n_kin, no_monitor, 0, 0, st, y, t_end, np.array(p, float), np.zeros(1), np.zeros(1), rtol,
                        np.full(y.size, atol), dt_out, 0, oy, ot, stats, 1e-14, h_max, 0.0, 10 ** 7)
     assert stats[ic.S_STATUS] == ic.ST_DONE
     return y, stats, ot[:nw], oy[:nw]
@@ -33,12 +33,17 @@ def test_method_constants():
     assert np.allclose(R.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
 
 
+# (Newton iteration, kinematic rows eliminated): van der Pol's y0' = y1 is one kinematic row
+NEWTONS = [(R.NEWTON_SIMPLIFIED, 0), (R.NEWTON_FULL, 0), (R.NEWTON_FULL, 1)]
+
+
+@pytest.mark.parametrize("newton,n_kin", NEWTONS)
 @pytest.mark.parametrize("rtol", [1e-5, 1e-7])
-def test_van_der_pol_mu_1000_against_scipy(rtol):
+def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
     mu = 1000.0
     f = lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]
     ref = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=1e-12, atol=1e-12, dense_output=True)
-    y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0)
+    y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0, newton=newton, n_kin=n_kin)
     yr = ref.sol(ot).T
     err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
     assert err.max() < 2.0             # global error within what the tolerances promise
@@ -46,25 +51,28 @@ def test_van_der_pol_mu_1000_against_scipy(rtol):
     assert stats[ic.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
 
 
+@pytest.mark.parametrize("newton", [R.NEWTON_SIMPLIFIED, R.NEWTON_FULL])
 @pytest.mark.parametrize("rtol", [1e-4, 1e-7])
-def test_robertson_against_scipy(rtol):
+def test_robertson_against_scipy(rtol, newton):
     f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
                       3e7 * y[1] ** 2]
     ref = solve_ivp(f, (0, 1e5), [1, 0, 0], method="Radau", rtol=1e-12, atol=1e-16, dense_output=True)
     atol = 1e-6 * rtol
-    y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3)
+    y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3, newton=newton)
     yr = ref.sol(ot).T
     assert (np.abs(oy - yr) / (atol + rtol * np.abs(yr))).max() < 2.0
     assert abs(y.sum() - 1.0) < 1e-12          # conservation of y0 + y1 + y2
 
 
-def test_convergence_order_is_five():
+@pytest.mark.parametrize("newton,n_kin", NEWTONS)
+def test_convergence_order_is_five(newton, n_kin):
     w, z = 2 * math.pi, 0.01
     wd = w * math.sqrt(1 - z * z)
     exact = math.exp(-z * w * 2.0) * (math.cos(wd * 2.0) + z * w / wd * math.sin(wd * 2.0))
     errs = []
     for h in (0.1, 0.05, 0.025, 0.0125):           # fixed steps: loose tolerance, step capped at h
-        y, *_ = _run(linear_oscillator, [1.0, 0.0], 2.0, [w, z], 1e3, 1e3, 0.0, h0=h, h_max=h)
+        y, *_ = _run(linear_oscillator, [1.0, 0.0], 2.0, [w, z], 1e3, 1e3, 0.0, h0=h, h_max=h, newton=newton,
+                     n_kin=n_kin)
         errs.append(abs(y[0] - exact))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(np.abs(orders - 5.0) < 0.15), orders
@@ -96,3 +104,53 @@ def test_model_jacobian_is_used_and_agrees_with_differences():
     yd, sd, otd, oyd = _run(van_der_pol, [2.0, 0.0], 3000.0, [1000.0], rtol, rtol, 30.0)
     assert sa[ic.S_JEV] > 0 and sa[ic.S_FEV] < sd[ic.S_FEV]
     assert np.abs(oya - oyd).max() < 50 * rtol * np.abs(oyd).max()
+
+
+def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_step():
+    """The reduced full-Newton correction (point mass: 4 kinematic rows eliminated, 15 unknowns)
+    equals the step of the full 27 x 27 system, solved independently by numpy after row and
+    column equilibration, from a starting guess that violates the kinematic rows; and the
+    iteration converges quadratically (the correction at least squares each time until roundoff)."""
+    import frbfast.runup as ru
+    from frbfast.cases import load_case
+    from frbfast.models import point_mass as pm
+    case = load_case("point_mass", {})
+    p = pm.pack_params(case)
+    tab = ru._load_table("table")
+    work = np.zeros(pm.N_WORK)
+    n = pm.N_STATE
+    # a state off the centre: the model's equilibrium-free state after a short run-up
+    y = ru.runup(case, t_end=0.02, progress=False).y[-1].copy()
+    t, h = 0.02, 3e-5
+    scale = 1e-10 + 1e-3 * np.abs(y)
+    Z0 = np.random.default_rng(1).normal(size=(3, n)) * scale
+
+    def stage_rhs(Z):
+        F = np.empty((3, n))
+        for k in range(3):
+            pm.rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
+        return F
+
+    def update(Z, n_kin):
+        F = stage_rhs(Z)
+        m3 = 3 * (n - n_kin)
+        Js = np.empty((3, n, n))
+        ok, dw, _ = R._full_newton_update(pm.rhs_packed, pm.jac_packed, 1, n_kin, t, h, y, Z, F, p, tab, work, scale,
+                                          Js, np.empty((m3, m3)), np.empty(m3, np.int64), np.empty(m3),
+                                          np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+        assert ok
+        return dw, Js
+
+    Z = Z0.copy()
+    _, Js = update(Z, pm.N_KINEMATIC)
+    F = stage_rhs(Z0)
+    M = np.eye(3 * n) - h * np.kron(R.A_RK, np.eye(n)) @ np.block(
+        [[Js[k] if k == i else np.zeros((n, n)) for k in range(3)] for i in range(3)])
+    G = (Z0 - h * R.A_RK @ F).ravel()
+    S = np.tile(scale, 3)
+    dz = S * np.linalg.solve(M * S[None, :] / S[:, None], -G / S)
+    assert np.abs((Z - Z0).ravel() - dz).max() / np.abs(dz).max() < 1e-8
+    dws = [update(Z, pm.N_KINEMATIC)[0] for _ in range(4)]
+    assert dws[0] < 0.1, dws            # in Newton's quadratic regime: a linear rate would show
+    for a, b in zip(dws, dws[1:]):
+        assert b < max(a * a, 1e-9), dws

@@ -126,6 +126,20 @@ def test_bad_runup_input(point_mass):
         ru.runup(point_mass, film="fast", progress=False)
     with pytest.raises(ParameterError, match="needs a point-mass or rotor case, got SensitivityStudy"):
         ru.runup(load_case("sensitivity"), progress=False)
+    with pytest.raises(ParameterError, match="newton = 'exact': allowed values are 'simplified', 'full'"):
+        ru.runup(point_mass, newton="exact", progress=False)
+
+
+def test_full_newton_follows_the_same_run_up(point_mass):
+    """newton="full" (a Jacobian per stage and iteration) integrates the same ODE: to 37,500 RPM,
+    through the onset of whirl, its ring speed ratio stays within 0.01 (3 % of the ratio) of the
+    simplified iteration's, in fewer steps (its steps are set by the error estimate)."""
+    a = ru.runup(point_mass, t_end=1.5, progress=False)
+    b = ru.runup(point_mass, t_end=1.5, progress=False, newton="full")
+    m = a.shaft_speed_rpm > 2000.0
+    assert np.nanmax(np.abs(a.ring_speed_ratio[m] - b.ring_speed_ratio[m])) < 0.01
+    assert b.stats["accepted"] < 0.6 * a.stats["accepted"]
+    assert b.meta["settings"]["newton"] == "full"
 
 
 def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, tmp_path):

@@ -20,6 +20,23 @@ could not take (1.4 failures per step). Tried and measured worse: Hairer's accep
 iteration on the previous step's rate (more steps and rejections), a Jacobian refresh inside the
 iteration (no gain), looser or tighter Newton tolerances (no gain on the full run).
 
+Why Newton is the limit, measured on the point mass (margin cavitation): near a film's
+squeeze-wedge speed V ~ 0 the film switches between full film and cavitated over a velocity
+range of about one tolerance unit (rtol |v|), so the Jacobian changes by 100 % when a ring
+velocity moves by one such unit. With one Jacobian for all stages the contraction rate grows
+with h (spectral radius 0.08 / 0.24 / 0.5 / ~1 at h = 1e-5 / 2.5e-5 / 5e-5 / 1e-4 s, even with
+the Jacobian at the converged end), and 93 % of the steps of the full run-up are capped by Newton
+failures, not by the error estimate (accepted steps' error norms 0.01-0.1). A Rosenbrock method
+(RODAS4, linearly implicit) was tried and is far worse there (8,300 rejections in the whirl
+window, errors ~1 at h = 1e-7 s). ``newton=NEWTON_FULL`` is the alternative: a Jacobian at every
+stage and iteration, the coupled stage system (:func:`_full_newton_update`, reduced by the
+kinematic rows). Its steps are set by the error estimate: the whirl window 57,500-62,500 RPM
+takes 930 steps instead of 6,265 and 0.041 s instead of 0.077 s, the full run-up 108k steps
+instead of 275k, but each step costs about 3 times as much (3 Jacobians and a 15 x 15
+factorisation per iteration, 3-4 iterations), so the full run-up takes the same time (faster
+below 100,000 RPM, slower above) and the ring speed ratio error on the whirl window is 8.7e-4
+instead of 1.0e-4. The simplified iteration stays the default.
+
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
 one real and one complex n x n system, factored once per step size and Jacobian; the Jacobian
@@ -42,6 +59,8 @@ from .common import (JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FE
 
 ORDER = 5
 NEWTON_MAXITER = 6
+NEWTON_MAXITER_FULL = 8
+NEWTON_SIMPLIFIED, NEWTON_FULL = 0, 1
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -74,14 +93,14 @@ def _method_constants():
     E = mu_r * (b_hat - b) @ Ai
     # collocation polynomial u(theta) = y0 + sum_k Q_k theta^(k+1), Q = VINV Z
     VINV = np.linalg.inv(np.column_stack([c, c ** 2, c ** 3]))
-    return c, E, mu_r, mu_c, T, TI, VINV, Ai
+    return c, E, mu_r, mu_c, T, TI, VINV, Ai, A
 
 
-C, E, MU_REAL, MU_COMPLEX, T, TI, VINV, A_INV = _method_constants()
+C, E, MU_REAL, MU_COMPLEX, T, TI, VINV, A_INV, A_RK = _method_constants()
 # complex block of TI A^-1 T is [[a, b], [-b, a]] with mu_c = a + ib: solved as (a - ib)/h - J
 MU_C_SHIFT = complex(MU_COMPLEX.real, -MU_COMPLEX.imag)
 
-CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, types.int64, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
+CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, types.int64, types.int64, types.int64, MONITOR_TYPE, types.int64, types.int64, arr, arr, f64, arr, arr, arr, f64,
                         arr, f64, types.int64, types.float64[:, ::1], arr, types.int64[::1], f64, f64, f64,
                         types.int64)
 
@@ -157,8 +176,131 @@ def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin
     return False
 
 
+@njit(cache=True)
+def _factor_real(J, h, LUr, piv_r):
+    """LU of mu_real/h - J (the error estimate's filter)."""
+    n = J.shape[0]
+    fr = MU_REAL / h
+    for i in range(n):
+        for j in range(n):
+            LUr[i, j] = -J[i, j]
+        LUr[i, i] += fr
+    return lu_factor(LUr, piv_r)
+
+
+@njit(cache=True)
+def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale):
+    """One simplified-Newton correction of the stage increments Z (and their transform W =
+    TI Z) from the stage derivatives F, with the decoupled factorisations; returns the
+    scaled RMS norm of the correction."""
+    n = Z.shape[1]
+    a_c = MU_COMPLEX.real / h
+    b_c = MU_COMPLEX.imag / h
+    for i in range(n):
+        g0 = TI[0, 0] * F[0, i] + TI[0, 1] * F[1, i] + TI[0, 2] * F[2, i]
+        g1 = TI[1, 0] * F[0, i] + TI[1, 1] * F[1, i] + TI[1, 2] * F[2, i]
+        g2 = TI[2, 0] * F[0, i] + TI[2, 1] * F[1, i] + TI[2, 2] * F[2, i]
+        dW[i] = g0 - MU_REAL / h * W[0, i]
+        r1 = g1 - (a_c * W[1, i] + b_c * W[2, i])
+        r2 = g2 - (-b_c * W[1, i] + a_c * W[2, i])
+        dWc[i] = complex(r1, r2)
+    lu_solve(LUr, piv_r, dW)
+    lu_solve(LUc, piv_c, dWc)
+    s = 0.0
+    for i in range(n):
+        v0 = dW[i] / scale[i]
+        v1 = dWc[i].real / scale[i]
+        v2 = dWc[i].imag / scale[i]
+        s += v0 * v0 + v1 * v1 + v2 * v2
+        W[0, i] += dW[i]
+        W[1, i] += dWc[i].real
+        W[2, i] += dWc[i].imag
+    for k in range(3):
+        for i in range(n):
+            Z[k, i] = T[k, 0] * W[0, i] + T[k, 1] * W[1, i] + T[k, 2] * W[2, i]
+    return math.sqrt(s / (3 * n))
+
+
+@njit(cache=True)
+def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3,
+                        ystage, fstage, ytmp, ftmp):
+    """One full-Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0,
+    a Jacobian J_k = J(t + c_k h, y + Z_k) at every stage.
+
+    The first n_kin states are positions whose derivatives are the next n_kin states (x' = v).
+    Those rows of the Newton system are linear, dZ_x = -G_x + h (A x I) dZ_v, and are eliminated
+    exactly, which leaves a system in the other n - n_kin states u = (v, w) per stage, with
+    g = (v', w') and S taking u to its velocity part:
+
+        block (i, m) = delta_im I - h A_im dg/du|_m - h^2 sum_k A_ik A_km dg/dx|_k S,
+        right-hand side  -G_u,i - h sum_k A_ik dg/dx|_k G_x,k.
+
+    The step is the same as that of the full 3n x 3n system, (I - h (A x I) diag(J_k)) dZ = -G(Z)
+    (n_kin = 0), with 3 (n - n_kin) unknowns (point mass: 15 instead of 27, a factorisation six
+    times cheaper) and far better conditioned: positions and velocities are not mixed in one
+    pivoting (condition numbers ~1e15 -> ~3e5 measured on the point mass).
+    Returns (factorisation ok, scaled RMS norm of dZ, RHS calls made for difference Jacobians)."""
+    n = y.size
+    m = n_kin
+    nu = n - m
+    nf = 0
+    for k in range(3):
+        for i in range(n):
+            ystage[i] = y[i] + Z[k, i]
+            fstage[i] = F[k, i]
+        nf += _jacobian(fun, jac, use_jac, t + C[k] * h, ystage, fstage, p, tab, work, scale, Js[k], ytmp, ftmp)
+    h2 = h * h
+    for bi in range(3):
+        for bm in range(3):
+            a = h * A_RK[bi, bm]
+            a0 = h2 * A_RK[bi, 0] * A_RK[0, bm]
+            a1 = h2 * A_RK[bi, 1] * A_RK[1, bm]
+            a2 = h2 * A_RK[bi, 2] * A_RK[2, bm]
+            for r in range(nu):
+                for c in range(nu):
+                    v = -a * Js[bm, m + r, m + c]
+                    if c < m:
+                        v -= a0 * Js[0, m + r, c] + a1 * Js[1, m + r, c] + a2 * Js[2, m + r, c]
+                    M3[bi * nu + r, bm * nu + c] = v
+    for q in range(3 * nu):
+        M3[q, q] += 1.0
+    if not lu_factor(M3, piv3):
+        return False, 0.0, nf
+    # residuals of the kinematic rows, gx[k, j] = G_x (zero once Z satisfies them)
+    gx = np.empty((3, max(m, 1)))
+    for bi in range(3):
+        for j in range(m):
+            gx[bi, j] = Z[bi, j] - h * (A_RK[bi, 0] * F[0, j] + A_RK[bi, 1] * F[1, j] + A_RK[bi, 2] * F[2, j])
+    for bi in range(3):
+        for r in range(nu):
+            j = m + r
+            g = Z[bi, j] - h * (A_RK[bi, 0] * F[0, j] + A_RK[bi, 1] * F[1, j] + A_RK[bi, 2] * F[2, j])
+            # dZ_x = -G_x + h A dZ_v carries +h sum_k A_ik dg/dx|_k G_x,k into this row's residual
+            for k in range(3):
+                a = h * A_RK[bi, k]
+                for c in range(m):
+                    g += a * Js[k, j, c] * gx[k, c]
+            r3[bi * nu + r] = -g
+    lu_solve(M3, piv3, r3)
+    s = 0.0
+    for bi in range(3):
+        for r in range(nu):
+            d = r3[bi * nu + r]
+            Z[bi, m + r] += d
+            v = d / scale[m + r]
+            s += v * v
+    # the positions follow the velocities; their change counts in the norm
+    for j in range(m):
+        for bi in range(3):
+            d = -gx[bi, j] + h * (A_RK[bi, 0] * r3[j] + A_RK[bi, 1] * r3[nu + j] + A_RK[bi, 2] * r3[2 * nu + j])
+            Z[bi, j] += d
+            v = d / scale[j]
+            s += v * v
+    return True, math.sqrt(s / (3 * n)), nf
+
+
 @njit(CHUNK_SIG, cache=True, nogil=True)
-def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
+def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
                 out_y, out_t, stats, h_min, h_max, h_jump, max_steps):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
 
@@ -166,6 +308,13 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
     ----------
     fun, jac, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
     use_jac : int   1: jac gives the Jacobian; 0: forward differences of fun
+    newton : int    NEWTON_SIMPLIFIED: one Jacobian for all stages, the stage system decoupled
+                    (cost per iteration O(n^2) after one O(n^3) factorisation per step);
+                    NEWTON_FULL: a Jacobian at every stage and iteration, the coupled 3n x 3n
+                    system factored each iteration (for small models only)
+    n_kin : int     full Newton: the first n_kin states are positions whose derivatives are the
+                    next n_kin states (x' = v exactly); their rows are solved exactly, leaving a
+                    3 (n - n_kin) system. 0: no such structure assumed.
     n_margin, n_pairs : layout of the monitor output
     state : float64[4]   (t, h, h_old, err_old) in and out; h = 0 picks a first step
     y : float64[n]       state vector, updated in place
@@ -216,6 +365,12 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
     dWc = np.empty(n, dtype=np.complex128)
     err = np.empty(n)
     y_new = np.empty(n)
+    full = newton == NEWTON_FULL
+    n3 = 3 * (n - n_kin) if full else 1
+    Js = np.empty((3, n, n)) if full else np.empty((3, 1, 1))
+    M3 = np.empty((n3, n3))
+    piv3 = np.empty(n3, dtype=np.int64)
+    r3 = np.empty(n3)
     mon = np.empty(n_margin + 2 * n_pairs)
     mon_old = np.empty(n_margin + 2 * n_pairs)
     newton_tol = max(10.0 * 2.2e-16 / rtol, min(0.03, math.sqrt(rtol)))
@@ -283,7 +438,8 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
             for k in range(3):
                 for i in range(n):
                     Z[k, i] = 0.0
-        if jac_due:
+        maxiter = NEWTON_MAXITER_FULL if full else NEWTON_MAXITER
+        if jac_due and not full:
             # at the predicted end of the step (stage JAC_STAGE, c = 1) rather than at its start
             # (without a prediction, at the start). Measured on the full point-mass run-up: 2.06M
             # right-hand sides at c = 1, 2.26M at c = 0.75, 2.57M at c = 0.645, 2.29M at c = 1.15;
@@ -300,21 +456,22 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
             jac_fresh = True
             jac_due = False
             h_lu = -1.0
-        if h != h_lu:
+        if h != h_lu and not full:
             if not _factor(J, h, LUr, piv_r, LUc, piv_c):
                 h *= 0.5
                 continue
             h_lu = h
             stats[S_LU] += 1
-        for k in range(3):
-            for i in range(n):
-                W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
+        if not full:
+            for k in range(3):
+                for i in range(n):
+                    W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
         converged = False
         dw_old = 0.0
         rate = 1.0
         n_iter = 0
         finite = True
-        for it in range(NEWTON_MAXITER):
+        for it in range(maxiter):
             n_iter += 1
             for k in range(3):
                 for i in range(n):
@@ -328,31 +485,16 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
                     finite = False
             if not finite:
                 break
-            a_c = MU_COMPLEX.real / h
-            b_c = MU_COMPLEX.imag / h
-            for i in range(n):
-                g0 = TI[0, 0] * F[0, i] + TI[0, 1] * F[1, i] + TI[0, 2] * F[2, i]
-                g1 = TI[1, 0] * F[0, i] + TI[1, 1] * F[1, i] + TI[1, 2] * F[2, i]
-                g2 = TI[2, 0] * F[0, i] + TI[2, 1] * F[1, i] + TI[2, 2] * F[2, i]
-                dW[i] = g0 - MU_REAL / h * W[0, i]
-                r1 = g1 - (a_c * W[1, i] + b_c * W[2, i])
-                r2 = g2 - (-b_c * W[1, i] + a_c * W[2, i])
-                dWc[i] = complex(r1, r2)
-            lu_solve(LUr, piv_r, dW)
-            lu_solve(LUc, piv_c, dWc)
-            s = 0.0
-            for i in range(n):
-                v0 = dW[i] / scale[i]
-                v1 = dWc[i].real / scale[i]
-                v2 = dWc[i].imag / scale[i]
-                s += v0 * v0 + v1 * v1 + v2 * v2
-                W[0, i] += dW[i]
-                W[1, i] += dWc[i].real
-                W[2, i] += dWc[i].imag
-            dw_norm = math.sqrt(s / (3 * n))
-            for k in range(3):
-                for i in range(n):
-                    Z[k, i] = T[k, 0] * W[0, i] + T[k, 1] * W[1, i] + T[k, 2] * W[2, i]
+            if full:
+                ok, dw_norm, nf = _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js,
+                                                     M3, piv3, r3, ystage, fstage, ytmp, ftmp)
+                stats[S_FEV] += nf
+                stats[S_JEV] += 3
+                stats[S_LU] += 1
+                if not ok:
+                    break
+            else:
+                dw_norm = _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale)
             if it > 0:
                 rate = dw_norm / dw_old if dw_old > 0.0 else 0.0
                 if DEBUG:
@@ -360,7 +502,10 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
                 if dw_norm < 1e-3 * newton_tol or (rate < 1.0 and rate / (1.0 - rate) * dw_norm < newton_tol):
                     converged = True
                     break
-                if rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * dw_norm > newton_tol:
+                if full:
+                    if rate >= 2.0:
+                        break              # diverging (full Newton: quadratic, a slow start is normal)
+                elif rate >= 1.0 or rate ** (NEWTON_MAXITER - it) / (1.0 - rate) * dw_norm > newton_tol:
                     break                  # diverging, or would not converge within the budget
             elif dw_norm == 0.0:
                 converged = True
@@ -375,13 +520,20 @@ def radau_chunk(fun, jac, use_jac, monitor, n_margin, n_pairs, state, y, t_stop,
                                         n_margin, n_pairs)
         if not converged and not over_jump:
             stats[S_NEWTON_FAIL] += 1
-            if jac_fresh:                  # a fresh Jacobian did not help: a shorter, capped step
+            if jac_fresh or full:          # a fresh Jacobian did not help: a shorter, capped step
                 h_cap = CAP_AFTER_FAIL * h
                 h *= 0.5
             jac_due = True                 # (again) at the predicted end of the step
             rejected = True
             continue
         # error estimate
+        if full:
+            # the filter (mu_real/h - J)^-1 with the Jacobian at the last stage (c = 1)
+            if not _factor_real(Js[2], h, LUr, piv_r):
+                h *= 0.5
+                rejected = True
+                continue
+            stats[S_LU] += 1
         for i in range(n):
             y_new[i] = y[i] + Z[2, i]
             scale[i] = atol[i] + rtol * max(abs(y[i]), abs(y_new[i]))

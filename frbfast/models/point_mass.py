@@ -27,6 +27,7 @@ from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import frb
 
 N_STATE = 9
+N_KINEMATIC = 4         # y[0:4]' = y[4:8] exactly (the integrator's full Newton eliminates these rows)
 # packed model parameters
 M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
 N_MODEL_PARAMS = 7
