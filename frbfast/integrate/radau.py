@@ -129,17 +129,28 @@ def _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
 
 
 @njit(cache=True)
-def _factor(J, h, LUr, piv_r, LUc, piv_c):
+def _factor_real(J, h, LUr, piv_r):
+    """LU of mu_real/h - J: the real system of the simplified iteration, and the error
+    estimate's filter."""
     n = J.shape[0]
     fr = MU_REAL / h
-    fc = MU_C_SHIFT / h
     for i in range(n):
         for j in range(n):
             LUr[i, j] = -J[i, j]
-            LUc[i, j] = -J[i, j]
         LUr[i, i] += fr
+    return lu_factor(LUr, piv_r)
+
+
+@njit(cache=True)
+def _factor(J, h, LUr, piv_r, LUc, piv_c):
+    """LU of mu_real/h - J and of conj(mu_complex)/h - J (the decoupled stage systems)."""
+    n = J.shape[0]
+    fc = MU_C_SHIFT / h
+    for i in range(n):
+        for j in range(n):
+            LUc[i, j] = -J[i, j]
         LUc[i, i] += fc
-    return lu_factor(LUr, piv_r) and lu_factor(LUc, piv_c)
+    return _factor_real(J, h, LUr, piv_r) and lu_factor(LUc, piv_c)
 
 
 @njit(cache=True)
@@ -177,18 +188,6 @@ def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin
 
 
 @njit(cache=True)
-def _factor_real(J, h, LUr, piv_r):
-    """LU of mu_real/h - J (the error estimate's filter)."""
-    n = J.shape[0]
-    fr = MU_REAL / h
-    for i in range(n):
-        for j in range(n):
-            LUr[i, j] = -J[i, j]
-        LUr[i, i] += fr
-    return lu_factor(LUr, piv_r)
-
-
-@njit(cache=True)
 def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale):
     """One simplified-Newton correction of the stage increments Z (and their transform W =
     TI Z) from the stage derivatives F, with the decoupled factorisations; returns the
@@ -221,8 +220,14 @@ def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale
     return math.sqrt(s / (3 * n))
 
 
+@njit(cache=True, inline="always")
+def _collocation_residual(h, Z, F, i, j):
+    """Component j of stage i of the collocation residual G = Z - h (A x I) F."""
+    return Z[i, j] - h * (A_RK[i, 0] * F[0, j] + A_RK[i, 1] * F[1, j] + A_RK[i, 2] * F[2, j])
+
+
 @njit(cache=True)
-def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3,
+def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3, gx,
                         ystage, fstage, ytmp, ftmp):
     """One full-Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0,
     a Jacobian J_k = J(t + c_k h, y + Z_k) at every stage.
@@ -239,6 +244,7 @@ def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, s
     (n_kin = 0), with 3 (n - n_kin) unknowns (point mass: 15 instead of 27, a factorisation six
     times cheaper) and far better conditioned: positions and velocities are not mixed in one
     pivoting (condition numbers ~1e15 -> ~3e5 measured on the point mass).
+    Js (3, n, n), M3, piv3, r3 and gx (3, >= n_kin) are scratch space.
     Returns (factorisation ok, scaled RMS norm of dZ, RHS calls made for difference Jacobians)."""
     n = y.size
     m = n_kin
@@ -267,14 +273,13 @@ def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, s
     if not lu_factor(M3, piv3):
         return False, 0.0, nf
     # residuals of the kinematic rows, gx[k, j] = G_x (zero once Z satisfies them)
-    gx = np.empty((3, max(m, 1)))
     for bi in range(3):
         for j in range(m):
-            gx[bi, j] = Z[bi, j] - h * (A_RK[bi, 0] * F[0, j] + A_RK[bi, 1] * F[1, j] + A_RK[bi, 2] * F[2, j])
+            gx[bi, j] = _collocation_residual(h, Z, F, bi, j)
     for bi in range(3):
         for r in range(nu):
             j = m + r
-            g = Z[bi, j] - h * (A_RK[bi, 0] * F[0, j] + A_RK[bi, 1] * F[1, j] + A_RK[bi, 2] * F[2, j])
+            g = _collocation_residual(h, Z, F, bi, j)
             # dZ_x = -G_x + h A dZ_v carries +h sum_k A_ik dg/dx|_k G_x,k into this row's residual
             for k in range(3):
                 a = h * A_RK[bi, k]
@@ -371,6 +376,8 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
     M3 = np.empty((n3, n3))
     piv3 = np.empty(n3, dtype=np.int64)
     r3 = np.empty(n3)
+    gx = np.empty((3, max(n_kin, 1)))
+    maxiter = NEWTON_MAXITER_FULL if full else NEWTON_MAXITER
     mon = np.empty(n_margin + 2 * n_pairs)
     mon_old = np.empty(n_margin + 2 * n_pairs)
     newton_tol = max(10.0 * 2.2e-16 / rtol, min(0.03, math.sqrt(rtol)))
@@ -438,7 +445,6 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
             for k in range(3):
                 for i in range(n):
                     Z[k, i] = 0.0
-        maxiter = NEWTON_MAXITER_FULL if full else NEWTON_MAXITER
         if jac_due and not full:
             # at the predicted end of the step (stage JAC_STAGE, c = 1) rather than at its start
             # (without a prediction, at the start). Measured on the full point-mass run-up: 2.06M
@@ -487,7 +493,7 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
                 break
             if full:
                 ok, dw_norm, nf = _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js,
-                                                     M3, piv3, r3, ystage, fstage, ytmp, ftmp)
+                                                     M3, piv3, r3, gx, ystage, fstage, ytmp, ftmp)
                 stats[S_FEV] += nf
                 stats[S_JEV] += 3
                 stats[S_LU] += 1
