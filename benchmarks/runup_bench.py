@@ -1,5 +1,8 @@
 """Run-up cost: the full point-mass run-up, the same physics five ways, scaling.
 
+The full run-up runs with both Newton iterations of the integrator (``runup(newton=...)``), and
+so does frbfast with tables in the windows below.
+
 "Five ways": frbfast with tables, frbfast with the exact film, and scipy's solve_ivp (LSODA, BDF,
 Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packed with the tables:
 what a careful Python user would write today), all at the thesis tolerances (rtol 1e-3, atol
@@ -53,18 +56,21 @@ def _spread(walls):
 
 def _full(quick):
     res = {}
-    for cav, reps in (("margin", 1 if quick else 3), ("literal_thesis", 1)):
+    runs = (("margin cavitation", "margin", "simplified", 1 if quick else 3),
+            ("margin cavitation, newton=\"full\"", "margin", "full", 1 if quick else 3),
+            ("literal_thesis cavitation", "literal_thesis", "simplified", 1))
+    for label, cav, newton, reps in runs:
         case = load_case("point_mass", {"cavitation": cav})
         t_end = 1.0 if quick else case.duration
         stats = {}
 
         def one():
             with tempfile.TemporaryDirectory() as d:
-                r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False)
+                r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False, newton=newton)
                 stats.update(r.stats)
                 return float(r.shaft_speed_rpm[-1]), len(r.t)
         walls, (rpm_end, n_out) = _reps(one, reps)
-        res[cav] = dict(_spread(walls), t_end_s=t_end, rpm_end=rpm_end, outputs=n_out, stats=dict(stats))
+        res[label] = dict(_spread(walls), t_end_s=t_end, rpm_end=rpm_end, outputs=n_out, stats=dict(stats))
     return res
 
 
@@ -81,7 +87,7 @@ def _start_state(rpm0, d):
     return r.y[-1].copy()
 
 
-def _frbfast(case, y0, T, rtol, atol):
+def _frbfast(case, y0, T, rtol, atol, newton=R.NEWTON_SIMPLIFIED):
     p = pm.pack_params(case)
     tab = ru._load_table(case.film_method)
     work = np.empty(pm.N_WORK)
@@ -89,7 +95,8 @@ def _frbfast(case, y0, T, rtol, atol):
     st, stats = R.new_state(), R.new_stats()
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
-    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, R.NEWTON_SIMPLIFIED, 0, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
+    n_kin = pm.N_KINEMATIC if newton == R.NEWTON_FULL else 0
+    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, newton, n_kin, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
                        np.full(9, atol), DT_OUT, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 9)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 
@@ -151,6 +158,8 @@ def _five_ways(quick):
                 ref = _analyse(case, t_r, y_r, "exact")
             rows = []
             ways = [("frbfast (tables)", lambda: _frbfast(case, y0, T, case.rtol, case.atol), 1 if quick else 3, "table"),
+                    ("frbfast (tables, full Newton)",
+                     lambda: _frbfast(case, y0, T, case.rtol, case.atol, R.NEWTON_FULL), 1 if quick else 3, "table"),
                     ("frbfast (exact film)", lambda: _frbfast(ref_case, y0, T, case.rtol, case.atol), 1, "exact"),
                     ("scipy LSODA", lambda: _scipy("LSODA", case, y0, T), 1 if quick else 3, "table"),
                     ("scipy BDF", lambda: _scipy("BDF", case, y0, T), 1 if quick else 3, "table"),
@@ -217,9 +226,9 @@ def _f(v, fmt):
 
 def markdown(res):
     lines = ["## Run-up", ""]
-    for cav, f in res["full"].items():
+    for label, f in res["full"].items():
         s = f["stats"]
-        lines.append(f"Full `point_mass` run-up ({cav} cavitation), tables, {f['t_end_s']:g} s simulated "
+        lines.append(f"Full `point_mass` run-up ({label}), tables, {f['t_end_s']:g} s simulated "
                      f"(0 to {f['rpm_end']:,.0f} RPM), rtol 1e-3, atol 1e-10, output every 1e-5 s "
                      f"({f['outputs']:,} samples): **wall {f['wall_median_s']:.2f} s** (median of "
                      f"{len(f['wall_s'])}: {', '.join(f'{w:.2f}' for w in f['wall_s'])}); {s['accepted']:,} steps, "

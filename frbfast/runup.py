@@ -201,9 +201,9 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     newton : {"simplified", "full"}   the integrator's Newton iteration: one Jacobian per step for
                               all stages (default), or a Jacobian at every stage and iteration with
                               the coupled stage system (point mass only sensible: its cost grows as
-                              the cube of the state count). Measured on the point mass: full takes
-                              2.5x fewer steps and is 2-3x faster below 100,000 RPM, equal above,
-                              with ring speed ratio errors about 5x larger (still within tolerance);
+                              the cube of the state count). Measured on the point mass (benchmarks/
+                              RESULTS.md): 2.3x fewer steps, the full run-up in about the same time,
+                              the whirl window 1.8x faster, its ring speed ratio error 2.7x larger;
                               see :mod:`frbfast.integrate.radau`.
 
     Raises

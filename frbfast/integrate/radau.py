@@ -30,12 +30,13 @@ failures, not by the error estimate (accepted steps' error norms 0.01-0.1). A Ro
 (RODAS4, linearly implicit) was tried and is far worse there (8,300 rejections in the whirl
 window, errors ~1 at h = 1e-7 s). ``newton=NEWTON_FULL`` is the alternative: a Jacobian at every
 stage and iteration, the coupled stage system (:func:`_full_newton_update`, reduced by the
-kinematic rows). Its steps are set by the error estimate: the whirl window 57,500-62,500 RPM
-takes 930 steps instead of 6,265 and 0.041 s instead of 0.077 s, the full run-up 108k steps
-instead of 275k, but each step costs about 3 times as much (3 Jacobians and a 15 x 15
-factorisation per iteration, 3-4 iterations), so the full run-up takes the same time (faster
-below 100,000 RPM, slower above) and the ring speed ratio error on the whirl window is 8.7e-4
-instead of 1.0e-4. The simplified iteration stays the default.
+kinematic rows). Its steps are set by the error estimate (the full run-up: 104,507 steps
+instead of 239,797) but each costs about 3 times as much (3 Jacobians and a 15 x 15
+factorisation per iteration, 3-4 iterations). In one run of ``python -m benchmarks runup``
+(benchmarks/RESULTS.md): the full run-up 6.52 s against 7.06 s (medians of 3, inside each
+other's spread), the whirl window 0.57x the simplified iteration's time, the jump window 0.93x;
+the ring speed ratio error on the whirl window 6.7e-4 instead of 2.5e-4, the jump speed exact
+in both. The simplified iteration stays the default.
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
