@@ -17,8 +17,9 @@ def test_quick_benchmarks_write_results(tmp_path):
     for row in res["film"]["film_eval"]:
         assert row["ns_median"] > 0
     for window in res["runup"]["five_ways"].values():
-        assert [r["method"] for r in window["rows"]] == ["frbfast (tables)", "frbfast (exact film)", "scipy LSODA",
-                                                         "scipy BDF", "scipy Radau"]
+        assert [r["method"] for r in window["rows"]] == ["frbfast (tables)", "frbfast (tables, full Newton)",
+                                                         "frbfast (exact film)", "scipy LSODA", "scipy BDF",
+                                                         "scipy Radau"]
         assert all(r["wall_median_s"] > 0 and r["rsr_err"] >= 0 for r in window["rows"])
     assert res["memory"]["memory"]["peak_rss_mb"] > 0 and "cache warm" in res["memory"]["cold_start"]
     assert res["sweep"]["n_runs"] == 3 and all(r["status"] == "complete" for r in res["sweep"]["rows"])
