@@ -22,7 +22,7 @@ def _loop_table(meta, data, eps, alpha, lam, grad):
     d = np.empty((5, 3))
     acc = 0.0
     for i in range(eps.size):
-        g1, g2 = tk.integrals_grad(meta, data, eps[i], alpha[i], lam[i], out, d, grad)
+        g1, g2, _ = tk.integrals_grad(meta, data, eps[i], alpha[i], lam[i], out, d, grad)
         acc += out[0] + out[2] + g1 + g2
     return acc
 

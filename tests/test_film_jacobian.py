@@ -97,3 +97,40 @@ def test_film_jacobian_declines_where_it_does_not_apply(table):
     fe = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="exact")
     assert not fk.film_jacobian(fe, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)     # not a table
     assert not d.any()
+
+
+def test_film_state_angles_and_their_cosines():
+    """film_state's cos/sin of phi and alpha are those of the angles, phi that of the displacement
+    and alpha the wrapped difference of the velocity's and the displacement's directions (module
+    docstring of frbfast.film.kernel)."""
+    from frbfast.film import exact
+    q, C = _states(500, 7)
+    for dx, dy, vx, vy, w_in, w_out in q:
+        wbar = fk.wedge_speed(w_in, w_out, fk.WEDGE_MEAN)
+        eps, cph, sph, V, alpha, ca, sa = fk.film_state(C, dx, dy, vx, vy, wbar)
+        phi = np.arctan2(dy, dx)
+        ux, uy = (vx + dy * wbar) / C, (vy - dx * wbar) / C
+        assert eps == pytest.approx(np.hypot(dx, dy) / C, rel=1e-15)
+        assert V == pytest.approx(np.hypot(ux, uy), rel=1e-15)
+        assert (cph, sph) == pytest.approx((np.cos(phi), np.sin(phi)), abs=1e-15)
+        ref = exact._wrap(np.arctan2(uy, ux) - phi)
+        assert abs(exact._wrap(alpha - ref)) < 1e-13
+        assert (ca, sa) == pytest.approx((np.cos(alpha), np.sin(alpha)), abs=1e-14)
+    # the centred film and the film at rest: phi = 0, alpha = 0
+    assert fk.film_state(C, 0.0, 0.0, 1e-3, 0.0, 100.0)[1:3] == (1.0, 0.0)
+    assert fk.film_state(C, 1e-6, 0.0, 0.0, 0.0, 0.0)[4:] == (0.0, 1.0, 0.0)
+
+
+@pytest.mark.parametrize("options", [FilmOptions(), FilmOptions(wedge="thesis", shear="full_film")],
+                         ids=["mean-margin", "thesis-fullshear"])
+def test_film_loads_are_film_outputs_without_the_pressures(table, options):
+    """The right-hand side's film_loads gives the same load outputs as film_outputs, bit for bit
+    (the same arithmetic; only the peak-pressure look-up is skipped), and NaN pressures."""
+    fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, options, method="table")
+    q, _ = _states(300, 11)
+    full, loads = np.empty(fk.N_OUT), np.empty(fk.N_OUT)
+    for qi in q:
+        fk.film_outputs(fp, table.meta, table.data, *qi, full)
+        fk.film_loads(fp, table.meta, table.data, *qi, loads)
+        assert np.array_equal(full[list(LOAD_ROWS)], loads[list(LOAD_ROWS)])
+        assert np.isfinite(full[fk.O_PMAX]) and np.isnan(loads[fk.O_PMAX]) and np.isnan(loads[fk.O_PMIN])

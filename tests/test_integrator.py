@@ -135,7 +135,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
         F = stage_rhs(Z)
         m3 = 3 * (n - n_kin)
         Js = np.empty((3, n, n))
-        ok, dw, _ = R._full_newton_update(pm.rhs_packed, pm.jac_packed, 1, n_kin, t, h, y, Z, F, p, tab, work, scale,
+        ok, dw, _ = R._full_newton_update(pm.rhs_packed, pm.jac_packed, 1, False, n_kin, t, h, y, Z, F, p, tab, work, scale,
                                           Js, np.empty((m3, m3)), np.empty(m3, np.int64), np.empty(m3),
                                           np.empty((3, max(n_kin, 1))), np.empty(n), np.empty(n), np.empty(n),
                                           np.empty(n))

@@ -56,15 +56,16 @@ def wedge_speed(w_inner, w_outer, mode):
 
 @njit(cache=True)
 def film_state(C, dx, dy, vx, vy, wbar):
-    """(eps, phi, V, alpha) of a film: eccentricity ratio, attitude (rad), squeeze-wedge speed
-    V (1/s) and its angle alpha (rad) relative to the displacement."""
+    """(eps, cos phi, sin phi, V, alpha, cos alpha, sin alpha) of a film: eccentricity ratio, the
+    attitude phi (rad), squeeze-wedge speed V (1/s) and its angle alpha (rad, in (-pi, pi])
+    relative to the displacement, u = ((vx + dy wbar) / C, (vy - dx wbar) / C)."""
     eps = math.hypot(dx, dy) / C
     phi = math.atan2(dy, dx)
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.hypot(ux, uy)
     alpha = exact._wrap(math.atan2(uy, ux) - phi)
-    return eps, phi, V, alpha
+    return eps, math.cos(phi), math.sin(phi), V, alpha, math.cos(alpha), math.sin(alpha)
 
 
 @njit(cache=True)
@@ -80,17 +81,19 @@ def film_lambda(fp, V):
 
 
 @njit(cache=True)
-def dimensionless(fp, tmeta, tdata, eps, alpha, lam, phi, out):
+def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
     """The five integrals by the method in fp; returns (max g, min g).
 
+    ca, sa = cos(alpha), sin(alpha); cph, sph = cos(phi), sin(phi) (see :func:`film_state`).
     tmeta, tdata are the packed look-up table (:mod:`frbfast.film.tables`); empty arrays when
-    the method is not "table".
+    the method is not "table". want_gmin=False lets the table skip min g (peak pressure only:
+    NaN is returned for it).
     """
     method = int(fp[P_METHOD])
     if method == METHOD_RECTANGLE:
-        return rectangle.integrals(eps, alpha, lam, phi, int(fp[P_NRECT]), out)
+        return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out)
     if method == METHOD_TABLE:
-        return table_kernel.integrals(tmeta, tdata, eps, alpha, lam, out)
+        return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin)
     return exact.integrals(eps, alpha, lam, out)
 
 
@@ -129,12 +132,34 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_DX] = dr * cph - dt * sph
     out[O_DY] = dr * sph + dt * cph
     P0 = 1.5 * mu * L * L * V / (C * C)
-    out[O_PMAX] = fp[P_PA] + P0 * max(-gmin, 0.0)
-    out[O_PMIN] = fp[P_PA] - min(P0 * max(gmax, 0.0), max(dpc, 0.0))
+    if math.isnan(gmin):               # pressures not asked for (a right-hand side's call)
+        out[O_PMAX] = np.nan
+        out[O_PMIN] = np.nan
+    else:
+        out[O_PMAX] = fp[P_PA] + P0 * max(-gmin, 0.0)
+        out[O_PMIN] = fp[P_PA] - min(P0 * max(gmax, 0.0), max(dpc, 0.0))
     out[O_EPS] = eps
     out[O_V] = V
     out[O_LAM] = lam
     out[O_ALPHA] = alpha
+
+
+@njit(cache=True)
+def _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures):
+    """All outputs of one film into ``out`` (length N_OUT); the peak pressures only if asked."""
+    wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
+    eps, cph, sph, V, alpha, ca, sa = film_state(fp[P_C], dx, dy, vx, vy, wbar)
+    if not eps < 1.0:
+        for k in range(N_OUT):
+            out[k] = np.nan
+        out[O_EPS] = eps
+        return
+    lam = film_lambda(fp, V)
+    I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
+    gmax, gmin = dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, I, pressures)
+    if not pressures:
+        gmin = np.nan
+    assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
 
 
 @njit(cache=True)
@@ -143,17 +168,14 @@ def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
 
     An eccentricity ratio >= 1 (contact) gives NaN outputs; callers check eps first.
     """
-    wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
-    eps, phi, V, alpha = film_state(fp[P_C], dx, dy, vx, vy, wbar)
-    if not eps < 1.0:
-        for k in range(N_OUT):
-            out[k] = np.nan
-        out[O_EPS] = eps
-        return
-    lam = film_lambda(fp, V)
-    I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
-    gmax, gmin = dimensionless(fp, tmeta, tdata, eps, alpha, lam, phi, I)
-    assemble(fp, eps, math.cos(phi), math.sin(phi), V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
+    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, True)
+
+
+@njit(cache=True)
+def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
+    """:func:`film_outputs` without the peak pressures (NaN there): what a right-hand side needs,
+    one table look-up (the bicubic min g) and its trigonometry cheaper."""
+    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, False)
 
 
 @njit(cache=True)
@@ -169,6 +191,9 @@ def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer):
 # outputs that carry loads (the Jacobian's rows) and the inputs q = (dx, dy, vx, vy, w_inner, w_outer)
 N_LOAD_OUT = 6
 N_FILM_INPUTS = 6
+# what film_jacobian did: not applicable (nothing written); derivatives and load values from the
+# table; derivatives from the table, values from its spline where the exact solver is the reference
+JAC_NONE, JAC_TABLE, JAC_TABLE_SPLINE_VALUES = 0, 1, 2
 
 
 @njit(cache=True)
@@ -187,34 +212,39 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
         d lambda = -lambda d V / V,
         F = (mu R L^3 / C^2) V Rot(phi) (G_n, G_t),   d Rot(phi) x / d phi = Rot(phi) (-x_2, x_1),
 
-    and likewise for the drag and the torques (module docstring). Returns False (nothing written)
-    where it does not apply: a method other than "table", eps < 1e-6 or > eps_top, or V = 0; the
-    caller differences the film there.
+    and likewise for the drag and the torques (module docstring). Returns JAC_NONE (nothing
+    written) where it does not apply: a method other than "table", eps < 1e-6 or > eps_top, or
+    V = 0; the caller differences the film there. Otherwise JAC_TABLE, or JAC_TABLE_SPLINE_VALUES
+    where the validity map sends the state to the exact solver: the load values written are then
+    the spline's, and a caller that needs the right-hand side's values takes them from
+    :func:`film_outputs`.
     """
     if int(fp[P_METHOD]) != METHOD_TABLE:
-        return False
+        return JAC_NONE
     C = fp[P_C]
     e = math.hypot(dx, dy)
     eps = e / C
     if not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP]):
-        return False
+        return JAC_NONE
     mode = int(fp[P_WEDGE])
     wbar = wedge_speed(w_inner, w_outer, mode)
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.hypot(ux, uy)
     if not V > 0.0:
-        return False
+        return JAC_NONE
     c = dx / e
     s = dy / e
     cu = ux / V
     su = uy / V
-    phi = math.atan2(dy, dx)
-    alpha = exact._wrap(math.atan2(uy, ux) - phi)
+    ca = (ux * c + uy * s) / V           # cos alpha, sin alpha as in film_state
+    sa = (uy * c - ux * s) / V
+    alpha = math.atan2(sa, ca)
     lam = film_lambda(fp, V)
-    I = np.empty(N_INTEGRALS)
-    dI = np.empty((N_INTEGRALS, 3))
-    table_kernel.integrals_grad(tmeta, tdata, eps, alpha, lam, I, dI, True, False)
+    sc = np.empty(8 * N_INTEGRALS)        # integrals and their derivatives, then the full-film ones
+    I = sc[0:N_INTEGRALS]
+    dI = sc[N_INTEGRALS:4 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
+    exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
     L = fp[P_L]
     R = fp[P_R]
     mu = fp[P_MU]
@@ -230,8 +260,8 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     full_shear = int(fp[P_SHEAR]) == SHEAR_FULL
     if full_shear:
         # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
-        If = np.empty(N_INTEGRALS)
-        dIf = np.empty((N_INTEGRALS, 3))
+        If = sc[4 * N_INTEGRALS:5 * N_INTEGRALS]
+        dIf = sc[5 * N_INTEGRALS:8 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
         exact.full_film(eps, alpha, If)
         table_kernel._full_film_grad(eps, alpha, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
         Jv = If[IDX_J]
@@ -288,4 +318,4 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     out[O_DY] = kd * dt0
     out[O_TIN] = kt_in * du * Jv
     out[O_TOUT] = kt_out * du * Jv
-    return True
+    return JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE

@@ -339,16 +339,35 @@ def _exact_grad(eps, alpha, lam, dout):
 @njit(cache=True)
 def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flags=True):
     """Table evaluation of the five integrals (and, if want_grad, d/d(eps, alpha, lambda) into
-    dout (5, 3)). Returns (max g, min g). Same contract as :func:`frbfast.film.exact.integrals`.
+    dout (5, 3)). Returns (max g, min g, exact_cell): the first two as
+    :func:`frbfast.film.exact.integrals`; exact_cell is True where the exact solver is the
+    reference answer here (eps > eps_top, or a cell the validity map flags).
 
     use_flags=False serves the cells that the validity map sends to the exact solver from the
     spline too (values and derivatives a little less accurate there: the Newton iteration's
-    Jacobian uses this, never the right-hand side)."""
+    Jacobian uses this; a caller that needs the values too recomputes them where exact_cell)."""
+    return integrals_core(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, dout, want_grad,
+                          use_flags, True)
+
+
+@njit(cache=True)
+def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
+    """:func:`integrals` with cos(alpha), sin(alpha) given (ca, sa); min g only if want_gmin
+    (NaN otherwise)."""
+    gmax, gmin, _ = integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, out, out.reshape((N_INTEGRALS, 1)),
+                                   False, True, want_gmin)
+    return gmax, gmin
+
+
+@njit(cache=True)
+def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dout, want_grad, use_flags, want_gmin):
+    """:func:`integrals_grad` with cos(alpha), sin(alpha) given, and min g (the peak-pressure
+    factor: one more bicubic look-up and its trigonometry) only if want_gmin (NaN otherwise)."""
     if eps > tmeta[M_EPSTOP]:
         gmax, gmin = exact.integrals(eps, alpha, lam, out)
         if want_grad:
             _exact_grad(eps, alpha, lam, dout)
-        return gmax, gmin
+        return gmax, gmin, True
     sgn = 1.0
     a = alpha
     if a < 0.0:
@@ -359,39 +378,41 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
     s6 = s ** 6
     xth, dxth = theta_coord(tmeta, th)
     xa, dxa = a_coord(tmeta, a)
-    ca = math.cos(a)
-    sa = math.sin(a)
+    ca = cos_alpha                   # cos |alpha| = cos alpha, sin |alpha| = |sin alpha|
+    sa = abs(sin_alpha)
     gm = _gamma_max(tmeta, tdata, xth, xa)
     hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, ca, sa)
-    gmx = -_gamma_max(tmeta, tdata, xth, a_coord(tmeta, math.pi - a)[0])
-    hmin = _H_and_partials(gmx, eps, s, ca, sa)[0]
+    gmin = np.nan
+    if want_gmin:
+        gmx = -_gamma_max(tmeta, tdata, xth, a_coord(tmeta, math.pi - a)[0])
+        gmin = _H_and_partials(gmx, eps, s, ca, sa)[0] / s6
     lam_star = hmax / s6
-    gmin = hmin / s6
     if lam >= lam_star:
         exact.full_film(eps, alpha, out)
         if want_grad:
             _full_film_grad(eps, alpha, s, dout)
-        return lam_star, gmin
+        return lam_star, gmin, False
     if lam <= 0.0 and not want_grad:
         exact.half_film(eps, alpha, out)
-        return lam_star, gmin
+        return lam_star, gmin, False
     u = lam / lam_star if lam > 0.0 else 0.0
     umin = tmeta[M_UMIN]
     kappa = tmeta[M_KAPPA]
     w, dw_du = w_of_u(max(u, umin), kappa)
     xw, dxw = w_coord(tmeta, w)
-    if use_flags and _flag_at(tmeta, tdata, xth, xa, xw):
+    exact_cell = _flag_at(tmeta, tdata, xth, xa, xw)
+    if use_flags and exact_cell:
         exact.integrals(eps, alpha, lam, out)
         if want_grad:
             _exact_grad(eps, alpha, lam, dout)
-        return lam_star, gmin
+        return lam_star, gmin, True
     small = u < umin
     scale = (-1.0 / s ** 5, -sgn / s ** 4, 1.0 / s, sgn, -1.0 / s)
     if not small and not want_grad:
         v = _tricubic_values(tmeta, tdata, xth, xa, xw)
         for q in range(N_INTEGRALS):
             out[q] = scale[q] * v[q]
-        return lam_star, gmin
+        return lam_star, gmin, exact_cell
     r = _tricubic_grad(tmeta, tdata, xth, xa, xw)
     val = np.empty(N_INTEGRALS)
     grad = np.empty((N_INTEGRALS, 3))
@@ -438,10 +459,10 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
             # d/d alpha = sgn * d/da (odd quantities carry another sgn in their scale)
             dout[q, 1] = scale[q] * T_a * sgn
             dout[q, 2] = scale[q] * T_l
-    return lam_star, gmin
+    return lam_star, gmin, exact_cell
 
 
 @njit(cache=True)
 def integrals(tmeta, tdata, eps, alpha, lam, out):
     """Table interpolation of the five integrals; returns (max g, min g)."""
-    return integrals_grad(tmeta, tdata, eps, alpha, lam, out, out.reshape((N_INTEGRALS, 1)), False)
+    return integrals_cs(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, True)

@@ -7,7 +7,10 @@ first-class function types, so the integrator compiles and caches once for every
     jac(t, y, f0, steps, p, tab, work, J) d(dydt)/dy into J (n x n); f0 = rhs at (t, y) and
                                          steps the suggested difference steps of y (a model
                                          without its own Jacobian passes any function of this
-                                         type and use_jac = 0: the integrator differences rhs)
+                                         type and use_jac = 0: the integrator differences rhs).
+                                         A model whose jac also writes rhs at (t, y) into f0
+                                         (a fused evaluation; f0 is then an output) says so
+                                         with use_jac = 2
     monitor(t, y, p, tab, work, out)     out[:n_margin] margins that must stay > 0 (e.g. 1 - eps
                                          of each film); out[n_margin:] pairs (x, y) of direction
                                          indicators whose reversal marks a discontinuity of the

@@ -31,12 +31,13 @@ failures, not by the error estimate (accepted steps' error norms 0.01-0.1). A Ro
 window, errors ~1 at h = 1e-7 s). ``newton=NEWTON_FULL`` is the alternative: a Jacobian at every
 stage and iteration, the coupled stage system (:func:`_full_newton_update`, reduced by the
 kinematic rows). Its steps are set by the error estimate (the full run-up: 104,507 steps
-instead of 239,797) but each costs about 3 times as much (3 Jacobians and a 15 x 15
-factorisation per iteration, 3-4 iterations). In one run of ``python -m benchmarks runup``
-(benchmarks/RESULTS.md): the full run-up 6.52 s against 7.06 s (medians of 3, inside each
-other's spread), the whirl window 0.57x the simplified iteration's time, the jump window 0.93x;
-the ring speed ratio error on the whirl window 6.7e-4 instead of 2.5e-4, the jump speed exact
-in both. The simplified iteration stays the default.
+instead of 239,797), each with 3 Jacobians and a 15 x 15 factorisation per iteration (2.6
+iterations per step on average). With ``use_jac=USE_JAC_FUSED`` the model's Jacobian call also
+returns the right-hand side (the table's values come with its derivatives), so an iteration costs
+3 model calls instead of 6: measured on the full point-mass run-up (pure integration, one
+process) 2.9 s instead of 4.4 s, against 3.8-4.0 s for the simplified iteration. runup()'s
+default ``newton="auto"`` therefore takes full Newton for the point mass with table films and the
+cavitation margin (benchmarks/RESULTS.md has the figures of one benchmark run).
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
@@ -62,6 +63,7 @@ ORDER = 5
 NEWTON_MAXITER = 6
 NEWTON_MAXITER_FULL = 8
 NEWTON_SIMPLIFIED, NEWTON_FULL = 0, 1
+USE_JAC_DIFFERENCES, USE_JAC_MODEL, USE_JAC_FUSED = 0, 1, 2      # radau_chunk's use_jac
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
@@ -106,15 +108,22 @@ CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, types.int64, types.int64, types.int6
                         types.int64)
 
 
+@njit(cache=True, inline="always")
+def _model_jacobian(jac, t, y, f, p, tab, work, scale, J, steps):
+    """The model's own Jacobian at (t, y) into J, suggesting difference steps
+    sqrt(eps) * max(|y_j|, scale_j) (written to ``steps``); f as in the jac contract."""
+    for j in range(y.size):
+        steps[j] = 1.49e-8 * max(abs(y[j]), scale[j])
+    jac(t, y, f, steps, p, tab, work, J)
+
+
 @njit(cache=True)
 def _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
     """The model's Jacobian (use_jac) or a forward-difference one, step sqrt(eps) * max(|y_j|, scale_j).
     Returns the number of right-hand-side calls made here."""
     n = y.size
     if use_jac:
-        for j in range(n):
-            ytmp[j] = 1.49e-8 * max(abs(y[j]), scale[j])
-        jac(t, y, f0, ytmp, p, tab, work, J)
+        _model_jacobian(jac, t, y, f0, p, tab, work, scale, J, ytmp)
         return 0
     for j in range(n):
         ytmp[j] = y[j]
@@ -228,10 +237,11 @@ def _collocation_residual(h, Z, F, i, j):
 
 
 @njit(cache=True)
-def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3, gx,
-                        ystage, fstage, ytmp, ftmp):
+def _full_newton_update(fun, jac, use_jac, have_js, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3,
+                        gx, ystage, fstage, ytmp, ftmp):
     """One full-Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0,
-    a Jacobian J_k = J(t + c_k h, y + Z_k) at every stage.
+    a Jacobian J_k = J(t + c_k h, y + Z_k) at every stage (taken here unless have_js: then Js
+    already holds them, from the fused evaluation that gave F).
 
     The first n_kin states are positions whose derivatives are the next n_kin states (x' = v).
     Those rows of the Newton system are linear, dZ_x = -G_x + h (A x I) dZ_v, and are eliminated
@@ -252,6 +262,8 @@ def _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, s
     nu = n - m
     nf = 0
     for k in range(3):
+        if have_js:
+            break
         for i in range(n):
             ystage[i] = y[i] + Z[k, i]
             fstage[i] = F[k, i]
@@ -313,7 +325,10 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
     Parameters
     ----------
     fun, jac, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
-    use_jac : int   1: jac gives the Jacobian; 0: forward differences of fun
+    use_jac : int   USE_JAC_MODEL (1): jac gives the Jacobian; USE_JAC_DIFFERENCES (0): forward
+                    differences of fun; USE_JAC_FUSED (2): jac gives the Jacobian and writes the
+                    right-hand side into its f0 argument, and full Newton takes its stage
+                    derivatives from those calls (one model evaluation per stage instead of two)
     newton : int    NEWTON_SIMPLIFIED: one Jacobian for all stages, the stage system decoupled
                     (cost per iteration O(n^2) after one O(n^3) factorisation per step);
                     NEWTON_FULL: a Jacobian at every stage and iteration, the coupled 3n x 3n
@@ -372,6 +387,8 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
     err = np.empty(n)
     y_new = np.empty(n)
     full = newton == NEWTON_FULL
+    fused = full and use_jac == USE_JAC_FUSED      # stage derivatives and Jacobians from one call
+    jsteps = np.empty(n)
     n3 = 3 * (n - n_kin) if full else 1
     Js = np.empty((3, n, n)) if full else np.empty((3, 1, 1))
     M3 = np.empty((n3, n3))
@@ -483,20 +500,27 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
             for k in range(3):
                 for i in range(n):
                     ytmp[i] = y[i] + Z[k, i]
-                fun(t + C[k] * h, ytmp, p, tab, work, ftmp)
+                if fused:
+                    _model_jacobian(jac, t + C[k] * h, ytmp, ftmp, p, tab, work, scale, Js[k], jsteps)
+                else:
+                    fun(t + C[k] * h, ytmp, p, tab, work, ftmp)
                 for i in range(n):
                     F[k, i] = ftmp[i]
-            stats[S_FEV] += 3
+            if fused:
+                stats[S_JEV] += 3
+            else:
+                stats[S_FEV] += 3
             for i in range(n):
                 if not (math.isfinite(F[0, i]) and math.isfinite(F[1, i]) and math.isfinite(F[2, i])):
                     finite = False
             if not finite:
                 break
             if full:
-                ok, dw_norm, nf = _full_newton_update(fun, jac, use_jac, n_kin, t, h, y, Z, F, p, tab, work, scale, Js,
-                                                     M3, piv3, r3, gx, ystage, fstage, ytmp, ftmp)
+                ok, dw_norm, nf = _full_newton_update(fun, jac, use_jac, fused, n_kin, t, h, y, Z, F, p, tab, work,
+                                                      scale, Js, M3, piv3, r3, gx, ystage, fstage, ytmp, ftmp)
                 stats[S_FEV] += nf
-                stats[S_JEV] += 3
+                if not fused:
+                    stats[S_JEV] += 3
                 stats[S_LU] += 1
                 if not ok:
                     break

@@ -22,14 +22,21 @@ N_LOADS = 5
 
 
 @njit(cache=True)
-def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo):
-    """Loads of one FRB into ``loads`` (N_LOADS); film outputs into ``oi`` (inner), ``oo`` (outer).
+def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo, pressures):
+    """Loads of one FRB into ``loads`` (N_LOADS); film outputs into ``oi`` (inner), ``oo`` (outer),
+    their peak pressures only if ``pressures`` (a right-hand side needs none).
 
     Positions in m (housing frame), velocities in m/s, speeds in rad/s. drag: include the
     traction forces (True) or only the torques (False).
     """
-    fk.film_outputs(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi)
-    fk.film_outputs(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo)
+    fk._film(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures)
+    fk._film(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures)
+    loads_of_films(oi, oo, drag, loads)
+
+
+@njit(cache=True, inline="always")
+def loads_of_films(oi, oo, drag, loads):
+    """The FRB loads [B.21] from the inner film's and the outer film's outputs (module docstring)."""
     fxs = oi[fk.O_FX]
     fys = oi[fk.O_FY]
     fxr = oo[fk.O_FX]
@@ -59,7 +66,7 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
     for i in range(m):
         yi = y[i]
         frb_loads(fi, fo, tmeta, tdata, drag, yi[idx[0]], yi[idx[1]], yi[idx[2]], yi[idx[3]], ws[i],
-                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1])
+                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], True)
     return res
 
 
@@ -72,32 +79,49 @@ N_INPUTS = 9
 def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
     """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
     dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
-    pert = np.empty(fk.N_OUT)
-    qq = q.copy()
+    sc = np.empty(fk.N_OUT + 6)
+    pert = sc[:fk.N_OUT]
+    qq = sc[fk.N_OUT:]
+    for j in range(6):
+        qq[j] = q[j]
     for j in range(6):
         h = steps[j]
         if h <= 0.0:
             continue
         qq[j] = q[j] + h
         h = qq[j] - q[j]
-        fk.film_outputs(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
+        fk.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
         for k in range(fk.N_OUT):
             dout[k, j] = (pert[k] - base[k]) / h
         qq[j] = q[j]
 
 
 @njit(cache=True)
-def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout):
-    """One film's d out / d q: analytic from the table where it applies, else forward differences."""
-    if fk.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout):
+def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
+    """One film's d out / d q: analytic from the table where it applies, else forward differences.
+    base gets the film's load outputs; rhs_values: exactly those of :func:`film_loads` (the
+    exact solver's in the cells the table's validity map flags), else the spline's may do."""
+    code = fk.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout)
+    if code != fk.JAC_NONE:
+        if rhs_values and code == fk.JAC_TABLE_SPLINE_VALUES:
+            fk.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
         return
-    fk.film_outputs(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
+    fk.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
     _film_columns(fp, tmeta, tdata, q, steps, base, dout)
 
 
+@njit(cache=True, inline="always")
+def _load_derivative(d, row_force, row_drag, j, drag):
+    """d(pressure force (+ drag))/d q_j of one film from its output derivatives d."""
+    return d[row_force, j] + (d[row_drag, j] if drag else 0.0)
+
+
 @njit(cache=True)
-def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL):
-    """d loads / d inputs (N_LOADS, N_INPUTS), film by film.
+def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL,
+                      loads, want_loads):
+    """d loads / d inputs (N_LOADS, N_INPUTS), film by film; if want_loads, also the loads
+    themselves into ``loads`` (N_LOADS), equal to :func:`frb_loads`' to rounding (the fused
+    right-hand side and Jacobian of a model).
 
     Each film's derivatives in its own inputs come from the table's B-spline derivatives
     (:func:`frbfast.film.kernel.film_jacobian`, one table evaluation per film) or, where that does
@@ -107,52 +131,51 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    oi = np.empty(fk.N_OUT)
-    oo = np.empty(fk.N_OUT)
-    qi = np.array([xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr])
-    qo = np.array([xr, yr, vxr, vyr, wr, 0.0])
-    hi = np.array([max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR]),
-                   max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR]), 0.0, steps[I_WR]])
-    ho = np.array([steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0])
-    di = np.zeros((fk.N_OUT, 6))
-    do = np.zeros((fk.N_OUT, 6))
-    _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di)
-    _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do)
-    # shaft load Fs = F_inner (+ D_inner), functions of qi
-    fsx = np.empty(6)
-    fsy = np.empty(6)
-    frx = np.empty(5)
-    fry = np.empty(5)
-    for j in range(6):
-        fsx[j] = di[fk.O_FX, j] + (di[fk.O_DX, j] if drag else 0.0)
-        fsy[j] = di[fk.O_FY, j] + (di[fk.O_DY, j] if drag else 0.0)
-    for j in range(5):
-        frx[j] = do[fk.O_FX, j] + (do[fk.O_DX, j] if drag else 0.0)
-        fry[j] = do[fk.O_FY, j] + (do[fk.O_DY, j] if drag else 0.0)
+    # one scratch allocation: film outputs, inputs and steps (6 each), and their derivatives
+    sc = np.zeros(2 * fk.N_OUT + 4 * 6 + 2 * fk.N_OUT * 6)
+    oi = sc[0:fk.N_OUT]
+    oo = sc[fk.N_OUT:2 * fk.N_OUT]
+    v = sc[2 * fk.N_OUT:2 * fk.N_OUT + 24]
+    qi, qo, hi, ho = v[0:6], v[6:12], v[12:18], v[18:24]
+    qi[0], qi[1], qi[2], qi[3], qi[4], qi[5] = xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr
+    qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = xr, yr, vxr, vyr, wr, 0.0
+    hi[0], hi[1] = max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR])
+    hi[2], hi[3] = max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR])
+    hi[4], hi[5] = 0.0, steps[I_WR]
+    ho[0], ho[1], ho[2], ho[3], ho[4], ho[5] = steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0
+    d0 = 2 * fk.N_OUT + 24
+    di = sc[d0:d0 + 6 * fk.N_OUT].reshape((fk.N_OUT, 6))
+    do = sc[d0 + 6 * fk.N_OUT:d0 + 12 * fk.N_OUT].reshape((fk.N_OUT, 6))
+    _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di, want_loads)
+    _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads)
+    if want_loads:
+        loads_of_films(oi, oo, drag, loads)
     for r in range(N_LOADS):
         for c in range(N_INPUTS):
             dL[r, c] = 0.0
-    # inner-film inputs: j = 0..3 relative position/velocity (+ for shaft, - for ring), j = 5 ring speed
+    # shaft load Fs = F_inner (+ D_inner), a function of qi: j = 0..3 relative position/velocity
+    # (+ for the shaft, - for the ring), j = 5 ring speed; the outer film's inputs are the ring's own
     shaft_cols = (I_XS, I_YS, I_VXS, I_VYS)
     ring_cols = (I_XR, I_YR, I_VXR, I_VYR)
     for j in range(4):
         cs = shaft_cols[j]
         cr = ring_cols[j]
-        dL[L_FXS, cs] += fsx[j]
-        dL[L_FYS, cs] += fsy[j]
-        dL[L_FXS, cr] -= fsx[j]
-        dL[L_FYS, cr] -= fsy[j]
+        fsx = _load_derivative(di, fk.O_FX, fk.O_DX, j, drag)
+        fsy = _load_derivative(di, fk.O_FY, fk.O_DY, j, drag)
+        dL[L_FXS, cs] += fsx
+        dL[L_FYS, cs] += fsy
+        dL[L_FXS, cr] -= fsx
+        dL[L_FYS, cr] -= fsy
         dL[L_TR, cs] += di[fk.O_TOUT, j]
         dL[L_TR, cr] -= di[fk.O_TOUT, j]
-        # outer film: inputs are the ring's own
-        dL[L_FXR, cr] += frx[j]
-        dL[L_FYR, cr] += fry[j]
+        dL[L_FXR, cr] += _load_derivative(do, fk.O_FX, fk.O_DX, j, drag)
+        dL[L_FYR, cr] += _load_derivative(do, fk.O_FY, fk.O_DY, j, drag)
         dL[L_TR, cr] += do[fk.O_TIN, j]
-    dL[L_FXS, I_WR] += fsx[5]
-    dL[L_FYS, I_WR] += fsy[5]
+    dL[L_FXS, I_WR] += _load_derivative(di, fk.O_FX, fk.O_DX, 5, drag)
+    dL[L_FYS, I_WR] += _load_derivative(di, fk.O_FY, fk.O_DY, 5, drag)
     dL[L_TR, I_WR] += di[fk.O_TOUT, 5] + do[fk.O_TIN, 4]
-    dL[L_FXR, I_WR] += frx[4]
-    dL[L_FYR, I_WR] += fry[4]
+    dL[L_FXR, I_WR] += _load_derivative(do, fk.O_FX, fk.O_DX, 4, drag)
+    dL[L_FYR, I_WR] += _load_derivative(do, fk.O_FY, fk.O_DY, 4, drag)
     # ring load F_r = -(F_inner + D_inner) + F_outer + D_outer
     for c in range(N_INPUTS):
         dL[L_FXR, c] -= dL[L_FXS, c]

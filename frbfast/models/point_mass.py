@@ -28,6 +28,7 @@ from . import frb
 
 N_STATE = 9
 N_KINEMATIC = 4         # y[0:4]' = y[4:8] exactly (the integrator's full Newton eliminates these rows)
+JAC_WRITES_RHS = True   # jac_packed also writes dy/dt into its f0 argument (the integrator's use_jac = 2)
 # packed model parameters
 M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
 N_MODEL_PARAMS = 7
@@ -57,7 +58,13 @@ def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     oo = work[fk.N_OUT:2 * fk.N_OUT]
     ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
     frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
-                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo)
+                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, False)
+    _equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
+
+
+@njit(cache=True, inline="always")
+def _equations_of_motion(y, mp, ws, dws, beta, ld, dydt):
+    """dy/dt from the FRB loads ``ld`` and the shaft speed (w_s, w_s', beta) (module docstring)."""
     ms = mp[M_MS]
     mr = mp[M_MR]
     g = mp[M_G]
@@ -142,16 +149,21 @@ _FRB_INPUT_STATE = (0, 1, 4, 5, 2, 3, 6, 7, 8)
 
 @njit(JAC_SIG, cache=True)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """d(dy/dt)/dy of :func:`rhs`: kinematic rows exact, load rows from
-    :func:`frbfast.models.frb.frb_load_jacobian` (forward differences film by film)."""
+    """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
+    table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
+    values where the table's validity map asks for them). Kinematic rows exact, load rows from
+    :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
+    differences film by film)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-    ws = shaft_speed(prof, t)[0]
+    ws, dws, beta = shaft_speed(prof, t)
     st = np.empty(frb.N_INPUTS)
     for k in range(frb.N_INPUTS):
         st[k] = steps[_FRB_INPUT_STATE[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+    ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
-                          y[2], y[3], y[6], y[7], y[8], st, dL)
+                          y[2], y[3], y[6], y[7], y[8], st, dL, ld, True)
+    _equations_of_motion(y, mp, ws, dws, beta, ld, f0)
     for i in range(N_STATE):
         for j in range(N_STATE):
             J[i, j] = 0.0

@@ -181,7 +181,7 @@ def _accel(t, y, p, tmeta, tdata, work, dydt):
         iy = int(b[F_IY])
         r0 = 2 * n + 5 * k
         frb.frb_loads(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[n + ix],
-                      y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], ld, oi, oo)
+                      y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], ld, oi, oo, False)
         fx = ld[frb.L_FXS]
         fy = ld[frb.L_FYS]
         cxo = oc + 2 * k * n
@@ -221,6 +221,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
             J[n + i, n + j] = -(p[oD + i * n + j] + ws * p[oG + i * n + j])
     st = np.empty(frb.N_INPUTS)
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+    ld_unused = np.empty(frb.N_LOADS)
     idx = np.empty(frb.N_INPUTS, dtype=np.int64)
     for k in range(nf):
         b = _frb_block(p, k)
@@ -236,7 +237,8 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
         for q in range(frb.N_INPUTS):
             st[q] = steps[idx[q]]
         frb.frb_load_jacobian(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy],
-                              y[n + ix], y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], st, dL)
+                              y[n + ix], y[n + iy], ws, y[r0], y[r0 + 1], y[r0 + 2], y[r0 + 3], y[r0 + 4], st, dL,
+                              ld_unused, False)
         cxo = oc + 2 * k * n
         for q in range(frb.N_INPUTS):
             c = idx[q]
@@ -400,7 +402,7 @@ def linearised(case, rpm, tables=None):
         steps[frb.I_WR] = 1e-7 * max(abs(y[8]), 1.0)
         dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
         frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, y[0], y[1], 0.0, 0.0, ws, y[2], y[3], 0.0, 0.0,
-                              y[8], steps, dL)
+                              y[8], steps, dL, np.empty(frb.N_LOADS), False)
         jr = n + 2 * k
         M[jr, jr] = M[jr + 1, jr + 1] = c.ring.m_ring
         rows = {frb.L_FXS: ix, frb.L_FYS: iy, frb.L_FXR: jr, frb.L_FYR: jr + 1}
