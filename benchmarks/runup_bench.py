@@ -1,7 +1,8 @@
 """Run-up cost: the full point-mass run-up, the same physics five ways, scaling.
 
-The full run-up runs with both Newton iterations of the integrator (``runup(newton=...)``), and
-so does frbfast with tables in the windows below.
+The full run-up runs with both Newton iterations of the integrator (``runup(newton=...)``: the
+default "auto" is full Newton for the point mass with tables), and so does frbfast with tables in
+the windows below.
 
 "Five ways": frbfast with tables, frbfast with the exact film, and scipy's solve_ivp (LSODA, BDF,
 Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packed with the tables:
@@ -56,9 +57,10 @@ def _spread(walls):
 
 def _full(quick):
     res = {}
-    runs = (("margin cavitation", "margin", "simplified", 1 if quick else 3),
-            ("margin cavitation, newton=\"full\"", "margin", "full", 1 if quick else 3),
-            ("literal_thesis cavitation", "literal_thesis", "simplified", 1))
+    runs = (("margin cavitation", "margin", "auto", 1 if quick else 3),
+            ("margin cavitation, newton=\"simplified\"", "margin", "simplified", 1 if quick else 3),
+            ("literal_thesis cavitation", "literal_thesis", "auto", 1),
+            ("literal_thesis cavitation, newton=\"full\"", "literal_thesis", "full", 1))
     for label, cav, newton, reps in runs:
         case = load_case("point_mass", {"cavitation": cav})
         t_end = 1.0 if quick else case.duration
@@ -87,7 +89,10 @@ def _start_state(rpm0, d):
     return r.y[-1].copy()
 
 
-def _frbfast(case, y0, T, rtol, atol, newton=R.NEWTON_SIMPLIFIED):
+def _frbfast(case, y0, T, rtol, atol, newton="auto"):
+    """frbfast's integrator on a window, as runup() drives it (its Newton choice, the fused
+    right-hand side and Jacobian), without the store."""
+    newton = ru.NEWTON_METHODS[ru.newton_for(pm, case.film_method, newton, case.options.cavitation_margin == 0.0)]
     p = pm.pack_params(case)
     tab = ru._load_table(case.film_method)
     work = np.empty(pm.N_WORK)
@@ -96,7 +101,7 @@ def _frbfast(case, y0, T, rtol, atol, newton=R.NEWTON_SIMPLIFIED):
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
     n_kin = pm.N_KINEMATIC if newton == R.NEWTON_FULL else 0
-    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, 1, newton, n_kin, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
+    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, R.USE_JAC_FUSED, newton, n_kin, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
                        np.full(9, atol), DT_OUT, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 9)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 
@@ -158,8 +163,8 @@ def _five_ways(quick):
                 ref = _analyse(case, t_r, y_r, "exact")
             rows = []
             ways = [("frbfast (tables)", lambda: _frbfast(case, y0, T, case.rtol, case.atol), 1 if quick else 3, "table"),
-                    ("frbfast (tables, full Newton)",
-                     lambda: _frbfast(case, y0, T, case.rtol, case.atol, R.NEWTON_FULL), 1 if quick else 3, "table"),
+                    ("frbfast (tables, simplified Newton)",
+                     lambda: _frbfast(case, y0, T, case.rtol, case.atol, "simplified"), 1 if quick else 3, "table"),
                     ("frbfast (exact film)", lambda: _frbfast(ref_case, y0, T, case.rtol, case.atol), 1, "exact"),
                     ("scipy LSODA", lambda: _scipy("LSODA", case, y0, T), 1 if quick else 3, "table"),
                     ("scipy BDF", lambda: _scipy("BDF", case, y0, T), 1 if quick else 3, "table"),
@@ -242,11 +247,12 @@ def markdown(res):
                   f"Same model and compiled RHS, thesis tolerances; errors against {w.get('reference_method', '')} "
                   f"(reference whirl ratios at 1 kHz {_f(ref['wr1'], '.4f')} / {_f(ref['wr2'], '.4f')}, "
                   f"jump {_f(ref['jump_rpm'], ',.0f')} RPM). Wall: median [min, max] of the repetitions.", "",
-                  "| method | wall (s) | [min, max] | ratio to frbfast tables | RHS calls | ring speed ratio err | "
-                  "WR1 err | WR2 err | jump err (RPM) |", "|---|---:|---|---:|---:|---:|---:|---:|---:|"]
+                  "| method | wall (s) | [min, max] | ratio to frbfast tables | RHS calls | Jacobians | "
+                  "ring speed ratio err | WR1 err | WR2 err | jump err (RPM) |",
+                  "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|"]
         for r in w["rows"]:
             lines.append(f"| {r['method']} | {r['wall_median_s']:.3f} | [{r['wall_min_s']:.3f}, {r['wall_max_s']:.3f}] | "
-                         f"{r['ratio_to_frbfast_tables']:.2f} | {r['rhs']:,} | {r['rsr_err']:.1e} | "
+                         f"{r['ratio_to_frbfast_tables']:.2f} | {r['rhs']:,} | {r['jacobians']:,} | {r['rsr_err']:.1e} | "
                          f"{_f(r['wr1_err'], '.1e')} | {_f(r['wr2_err'], '.1e')} | {_f(r['jump_err_rpm'], ',.0f')} |")
         lines.append("")
     sc = res["scaling"]

@@ -74,7 +74,7 @@ def _cmd_runup(args):
     out.mkdir(parents=True, exist_ok=True)
     try:
         r = ru.runup(case, film=args.film, out=out / STORE_NAME, dt=args.dt, t_end=args.t_end,
-                     progress=not args.quiet, resume=args.resume)
+                     progress=not args.quiet, resume=args.resume, newton=args.newton)
     except KeyboardInterrupt:
         print(f"frbfast: interrupted; partial results in {out / STORE_NAME}; continue with --resume --out {out}",
               file=sys.stderr)
@@ -218,6 +218,9 @@ def build_parser():
     p.add_argument("--dt", type=float, help="output interval (s)")
     p.add_argument("--t-end", type=float, help="simulated time (s), default: the whole speed profile")
     p.add_argument("--resume", action="store_true", help="continue the run stored in --out")
+    p.add_argument("--newton", choices=["auto", "simplified", "full"], default="auto",
+                   help="the integrator's Newton iteration (default auto: full for the point mass with "
+                        "table films, simplified elsewhere)")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
     p.add_argument("--snapshot-rpm", type=float, action="append", default=[],

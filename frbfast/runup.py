@@ -35,6 +35,25 @@ FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
 DEFAULT_CHUNK = 8192
 DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
 NEWTON_METHODS = {"simplified": radau.NEWTON_SIMPLIFIED, "full": radau.NEWTON_FULL}
+NEWTON_CHOICES = ("auto",) + tuple(NEWTON_METHODS)
+
+
+def newton_for(model, method, newton, literal=False):
+    """The Newton iteration a run uses: ``newton`` itself, or for "auto" full Newton where it is
+    cheap and measured to keep the tolerance, the simplified iteration elsewhere.
+
+    Full Newton is cheap for a model with a fused analytic right-hand side and Jacobian
+    (``JAC_WRITES_RHS``) and kinematic rows to eliminate, with table films: the point mass. Not for
+    the finite-element rotors (the coupled stage system grows as the cube of their state count)
+    nor for the exact and rectangle films (their Jacobians are differenced). Nor in the
+    literal-thesis mode (``literal``: the shear jumps where V reverses): there full Newton takes
+    the whole run-up in a third of the time, but over 1.0-1.5 s its ring speed ratio differs from a
+    tight run by 1.9e-4 (1.05 rtol of the ratio) against 3e-5 for the simplified iteration
+    (tests/test_full_runup.py)."""
+    if newton != "auto":
+        return newton
+    cheap = getattr(model, "JAC_WRITES_RHS", False) and getattr(model, "N_KINEMATIC", 0) > 0
+    return "full" if cheap and method == "table" and not literal else "simplified"
 
 
 class RunupError(RuntimeError):
@@ -177,7 +196,7 @@ def _load_table(method):
 
 
 def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
-          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="simplified"):
+          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="auto"):
     """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
 
     Parameters
@@ -198,13 +217,14 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                               in which a film's squeeze-wedge velocity reverses (its shear jumps) is
                               accepted and the controller restarts after it, instead of creeping; the
                               local error this admits is O(h_jump * jump of the ring's acceleration)
-    newton : {"simplified", "full"}   the integrator's Newton iteration: one Jacobian per step for
-                              all stages (default), or a Jacobian at every stage and iteration with
-                              the coupled stage system (point mass only sensible: its cost grows as
-                              the cube of the state count). Measured on the point mass (benchmarks/
-                              RESULTS.md): 2.3x fewer steps, the full run-up in about the same time,
-                              the whirl window 1.8x faster, its ring speed ratio error 2.7x larger;
-                              see :mod:`frbfast.integrate.radau`.
+    newton : {"auto", "simplified", "full"}   the integrator's Newton iteration: one Jacobian per
+                              step for all stages ("simplified"), or a Jacobian at every stage and
+                              iteration with the coupled stage system ("full": its cost grows as the
+                              cube of the state count). "auto" (default) takes "full" for the point
+                              mass with table films and the cavitation margin, "simplified"
+                              elsewhere (:func:`newton_for`).
+                              Measured on the point mass: see benchmarks/RESULTS.md and
+                              :mod:`frbfast.integrate.radau`.
 
     Raises
     ------
@@ -219,15 +239,16 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
     h_min = P.positive("h_min", h_min, "s")
     h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
-    newton = P.check_choice("newton", newton, tuple(NEWTON_METHODS))
+    literal = case.options.cavitation_margin == 0.0
+    newton = newton_for(model, method, P.check_choice("newton", newton, NEWTON_CHOICES), literal)
     p = model.pack_params(case, method)
     n_state = len(names)
     tab = _load_table(method)
-    literal = case.options.cavitation_margin == 0.0
     n_margin = model.n_margin(p)
     n_pairs = n_margin if literal else 0          # one direction pair per film
     newton_code = NEWTON_METHODS[newton]
     n_kin = getattr(model, "N_KINEMATIC", 0) if newton_code == radau.NEWTON_FULL else 0
+    use_jac = radau.USE_JAC_FUSED if getattr(model, "JAC_WRITES_RHS", False) else radau.USE_JAC_MODEL
     atol = np.full(n_state, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
                     h_min=h_min, h_jump=h_jump, newton=newton)
@@ -268,7 +289,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             buf_t, buf_y = bufs[i_buf]
             writer.wait_for(i_buf)             # this buffer's previous chunk is stored
             stats[ic.S_STATUS] = ic.ST_DONE
-            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, 1, newton_code, n_kin, model.monitor_packed, n_margin, n_pairs,
+            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, use_jac, newton_code, n_kin, model.monitor_packed, n_margin, n_pairs,
                                    state, y, t_end, p, tab,
                                    work, case.rtol, atol, dt, k_out, buf_y, buf_t, stats, h_min, h_max, h_jump,
                                    10 ** 9)

@@ -17,7 +17,7 @@ def test_quick_benchmarks_write_results(tmp_path):
     for row in res["film"]["film_eval"]:
         assert row["ns_median"] > 0
     for window in res["runup"]["five_ways"].values():
-        assert [r["method"] for r in window["rows"]] == ["frbfast (tables)", "frbfast (tables, full Newton)",
+        assert [r["method"] for r in window["rows"]] == ["frbfast (tables)", "frbfast (tables, simplified Newton)",
                                                          "frbfast (exact film)", "scipy LSODA", "scipy BDF",
                                                          "scipy Radau"]
         assert all(r["wall_median_s"] > 0 and r["rsr_err"] >= 0 for r in window["rows"])

@@ -21,8 +21,10 @@ def _jeffcott_as_matrices(pm_case):
 
 
 def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
+    """The same equations through two models, integrated the same way (the simplified Newton
+    iteration, the rotor's default): the same trajectory to 1e-6."""
     pm_case = load_case("point_mass")
-    a = ru.runup(pm_case, t_end=0.3, dt=1e-4, out=tmp_path / "pm", progress=False)
+    a = ru.runup(pm_case, t_end=0.3, dt=1e-4, out=tmp_path / "pm", progress=False, newton="simplified")
     b = ru.runup(_jeffcott_as_matrices(pm_case), t_end=0.3, dt=1e-4, out=tmp_path / "rot", progress=False)
     assert b.y.shape[1] == 9 and b.meta["state_names"][:2] == ["x", "y"]
     for name in ru.STATE_NAMES:

@@ -126,35 +126,47 @@ def test_bad_runup_input(point_mass):
         ru.runup(point_mass, film="fast", progress=False)
     with pytest.raises(ParameterError, match="needs a point-mass or rotor case, got SensitivityStudy"):
         ru.runup(load_case("sensitivity"), progress=False)
-    with pytest.raises(ParameterError, match="newton = 'exact': allowed values are 'simplified', 'full'"):
+    with pytest.raises(ParameterError, match="newton = 'exact': allowed values are 'auto', 'simplified', 'full'"):
         ru.runup(point_mass, newton="exact", progress=False)
 
 
 def test_full_newton_follows_the_same_run_up(point_mass):
     """newton="full" (a Jacobian per stage and iteration) integrates the same ODE: to 37,500 RPM,
     through the onset of whirl, its ring speed ratio stays within 0.01 (3 % of the ratio) of the
-    simplified iteration's, in fewer steps (its steps are set by the error estimate)."""
-    a = ru.runup(point_mass, t_end=1.5, progress=False)
+    simplified iteration's, in fewer steps (its steps are set by the error estimate). "auto" is
+    full Newton here (point mass, tables, margin) and the simplified iteration with the exact
+    film, the literal-thesis mode and the finite-element rotors."""
+    from frbfast.models import point_mass as pm, rotor_frb as rf
+    a = ru.runup(point_mass, t_end=1.5, progress=False, newton="simplified")
     b = ru.runup(point_mass, t_end=1.5, progress=False, newton="full")
     m = a.shaft_speed_rpm > 2000.0
     assert np.nanmax(np.abs(a.ring_speed_ratio[m] - b.ring_speed_ratio[m])) < 0.01
     assert b.stats["accepted"] < 0.6 * a.stats["accepted"]
-    assert b.meta["settings"]["newton"] == "full"
+    assert a.meta["settings"]["newton"] == "simplified" and b.meta["settings"]["newton"] == "full"
+    c = ru.runup(point_mass, t_end=0.05, progress=False)
+    assert c.meta["settings"]["newton"] == "full"
+    assert ru.newton_for(pm, "exact", "auto") == "simplified"
+    assert ru.newton_for(pm, "table", "auto", literal=True) == "simplified"
+    assert ru.newton_for(rf, "table", "auto") == "simplified"
 
 
 def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, tmp_path):
     """Over a longer span (0 to 25,000 RPM) the ring speed ratio curves agree within what rtol 1e-3
-    allows on a ratio of ~0.3 (measured: 4e-5)."""
-    a = ru.runup(point_mass, film="table", t_end=1.0, dt=1e-3, out=tmp_path / "t", progress=False)
-    b = ru.runup(point_mass, film="exact", t_end=1.0, dt=1e-3, out=tmp_path / "e", progress=False)
+    allows on a ratio of ~0.3 (measured: 4e-5), both integrated the same way (the simplified
+    iteration: newton="auto" would take full Newton with the table only)."""
+    a = ru.runup(point_mass, film="table", t_end=1.0, dt=1e-3, out=tmp_path / "t", progress=False,
+                 newton="simplified")
+    b = ru.runup(point_mass, film="exact", t_end=1.0, dt=1e-3, out=tmp_path / "e", progress=False,
+                 newton="simplified")
     sl = slice(50, None)                                 # from 1,250 RPM on (the ratio is 0/0 at rest)
     diff = np.abs(a.ring_speed_ratio[sl] - b.ring_speed_ratio[sl])
     assert diff.max() < 3e-4
 
 
 def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, tmp_path):
-    """jac_packed (film-by-film forward differences, exact kinematic rows and chain rule) against
-    central differences of the whole right-hand side, on states along a run-up."""
+    """jac_packed (analytic film derivatives, exact kinematic rows and chain rule) against central
+    differences of the whole right-hand side, on states along a run-up; the right-hand side it
+    writes as well (the fused evaluation) against rhs_packed."""
     from frbfast.models import point_mass as pm
     r = ru.runup(point_mass, t_end=0.3, dt=1e-3, out=tmp_path / "j", progress=False)
     p = pm.pack_params(point_mass)
@@ -166,7 +178,10 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
         pm.rhs_packed(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J = np.empty((9, 9))
-        pm.jac_packed(t, y, f0, steps, p, tab, work, J)
+        f_fused = np.full(9, np.nan)
+        pm.jac_packed(t, y, f_fused, steps, p, tab, work, J)
+        # the fused evaluation's right-hand side (pm.JAC_WRITES_RHS) is rhs_packed's to rounding
+        assert np.allclose(f_fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
         Jc = np.empty((9, 9))
         for j in range(9):
             h = 1e-5 * max(abs(y[j]), 1e-9)
