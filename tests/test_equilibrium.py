@@ -4,12 +4,10 @@ import math
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
+import frbfast.runup as ru
 from frbfast import equilibrium
 from frbfast.cases import load_case
-from frbfast.film import kernel as fk
-from frbfast.models import point_mass as pm
 
 G = 9.81
 
@@ -32,19 +30,16 @@ def test_films_carry_the_weights(verification):
     assert eq.formulation["wedge"] == "thesis"
 
 
-def test_time_integration_settles_to_equilibrium(verification):
+def test_time_integration_settles_to_equilibrium(verification, tmp_path):
+    """A run at constant speed (frbfast's Radau, exact films, rtol 1e-9) settles to the solution of
+    the steady force and torque balance. (scipy's BDF at rtol 1e-9, atol 1e-14 was used here before:
+    near t = 5.7 s it creeps at steps of 1e-7 s, where the accelerations are at the rounding level
+    of the film forces, and whether it got through depended on the last bits of the right-hand side.)"""
     case, eq = verification
-    mp, fi, fo, prof = pm.pack(case)
-    dy = np.empty(pm.N_STATE)
-    work = np.empty(pm.N_WORK)
-
-    def f(t, y):
-        pm.rhs(t, y, mp, fi, fo, prof, fk.NO_TABLE, fk.NO_TABLE, dy, work)
-        return dy.copy()
-
-    sol = solve_ivp(f, (0.0, 12.0), np.zeros(pm.N_STATE), method="BDF", rtol=1e-9, atol=1e-14)
-    assert sol.status == 0
-    y = sol.y[:, -1]
+    tight = case.with_options(rtol=1e-9, atol=1e-14)
+    r = ru.runup(tight, t_end=12.0, dt=0.01, out=tmp_path / "settle", progress=False)
+    assert r.status == "complete"
+    y = r.y[-1]
     ref = eq.state()
     assert np.max(np.abs(y[:4] - ref[:4])) < 1e-6 * 36e-6
     assert math.isclose(y[8], ref[8], rel_tol=1e-6)
