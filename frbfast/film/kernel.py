@@ -237,8 +237,8 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     s = dy / e
     cu = ux / V
     su = uy / V
-    ca = (ux * c + uy * s) / V           # cos alpha, sin alpha as in film_state
-    sa = (uy * c - ux * s) / V
+    ca = (ux * c + uy * s) / V           # cos alpha, sin alpha from the vectors (film_state's
+    sa = (uy * c - ux * s) / V           # trigonometric ones agree to rounding)
     alpha = math.atan2(sa, ca)
     lam = film_lambda(fp, V)
     sc = np.empty(8 * N_INTEGRALS)        # integrals and their derivatives, then the full-film ones

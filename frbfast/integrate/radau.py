@@ -34,10 +34,12 @@ kinematic rows). Its steps are set by the error estimate (the full run-up: 104,5
 instead of 239,797), each with 3 Jacobians and a 15 x 15 factorisation per iteration (2.6
 iterations per step on average). With ``use_jac=USE_JAC_FUSED`` the model's Jacobian call also
 returns the right-hand side (the table's values come with its derivatives), so an iteration costs
-3 model calls instead of 6: measured on the full point-mass run-up (pure integration, one
-process) 2.9 s instead of 4.4 s, against 3.8-4.0 s for the simplified iteration. runup()'s
-default ``newton="auto"`` therefore takes full Newton for the point mass with table films and the
-cavitation margin (benchmarks/RESULTS.md has the figures of one benchmark run).
+3 model calls instead of 6 (the full run-up: 105k right-hand sides instead of 957k). In one run
+of ``python -m benchmarks runup`` (benchmarks/RESULTS.md): the whirl window 0.46x and the jump
+window 0.78x the simplified iteration's time, the full run-up 5.54 s against 5.30 s (medians of
+3, inside each other's spread); the whirl window's ring speed ratio error 5.3e-4 instead of
+7.9e-5. runup()'s default ``newton="auto"`` takes full Newton for the point mass with table films
+and the cavitation margin.
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
@@ -261,13 +263,12 @@ def _full_newton_update(fun, jac, use_jac, have_js, n_kin, t, h, y, Z, F, p, tab
     m = n_kin
     nu = n - m
     nf = 0
-    for k in range(3):
-        if have_js:
-            break
-        for i in range(n):
-            ystage[i] = y[i] + Z[k, i]
-            fstage[i] = F[k, i]
-        nf += _jacobian(fun, jac, use_jac, t + C[k] * h, ystage, fstage, p, tab, work, scale, Js[k], ytmp, ftmp)
+    if not have_js:
+        for k in range(3):
+            for i in range(n):
+                ystage[i] = y[i] + Z[k, i]
+                fstage[i] = F[k, i]
+            nf += _jacobian(fun, jac, use_jac, t + C[k] * h, ystage, fstage, p, tab, work, scale, Js[k], ytmp, ftmp)
     h2 = h * h
     for bi in range(3):
         for bm in range(3):
