@@ -135,11 +135,11 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
         F = stage_rhs(Z)
         m3 = 3 * (n - n_kin)
         Js = np.empty((3, n, n))
-        ok, dw, _ = R._full_newton_update(pm.rhs_packed, pm.jac_packed, 1, False, n_kin, t, h, y, Z, F, p, tab, work, scale,
-                                          Js, np.empty((m3, m3)), np.empty(m3, np.int64), np.empty(m3),
-                                          np.empty((3, max(n_kin, 1))), np.empty(n), np.empty(n), np.empty(n),
-                                          np.empty(n))
-        assert ok
+        R._stage_jacobians(pm.rhs_packed, pm.jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
+                           np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+        M3, piv3 = np.empty((m3, m3)), np.empty(m3, np.int64)
+        assert R._full_newton_factor(n_kin, h, Js, M3, piv3)
+        dw = R._full_newton_update(n_kin, h, Z, F, Js, M3, piv3, np.empty(m3), np.empty((3, max(n_kin, 1))), scale)
         return dw, Js
 
     Z = Z0.copy()

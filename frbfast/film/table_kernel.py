@@ -414,34 +414,13 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
             out[q] = scale[q] * v[q]
         return lam_star, gmin, exact_cell
     r = _tricubic_grad(tmeta, tdata, xth, xa, xw)
-    val = np.empty(N_INTEGRALS)
-    grad = np.empty((N_INTEGRALS, 3))
-    for q in range(N_INTEGRALS):
-        val[q] = r[q]
-        grad[q, 0] = r[5 + q] * dxth
-        grad[q, 1] = r[10 + q] * dxa
-        grad[q, 2] = r[15 + q] * dxw * dw_du        # d/du
-    if not small:
-        for q in range(N_INTEGRALS):
-            out[q] = scale[q] * val[q]
-    else:
-        # small-lambda asymptote Q0 + u (A log(1/u) + B), matched at u_min (value and slope)
-        exact.half_film(eps, alpha, out)
+    big_l = lu = 0.0
+    if small:
+        exact.half_film(eps, alpha, out)       # Q0: read below, quantity by quantity, before out[q] is set
         big_l = -math.log(umin)
-        for q in range(N_INTEGRALS):
-            q0 = out[q] / scale[q]
-            dq = val[q] - q0
-            slope = grad[q, 2]
-            A = dq / umin - slope
-            B = dq / umin - A * big_l
-            if u > 0.0:
-                lu = -math.log(u)
-                val[q] = q0 + u * (A * lu + B)
-                grad[q, 2] = A * lu + B - A
-                out[q] = scale[q] * val[q]
-            else:
-                val[q] = q0
-                grad[q, 2] = 0.0       # d/d lambda is log-infinite at lambda = 0; unused there
+        lu = -math.log(u) if u > 0.0 else 0.0
+    dlam_de = dlam_da = du_dl = du_de = du_da = dth_de = 0.0
+    dscale = (0.0, 0.0, 0.0, 0.0, 0.0)
     if want_grad:
         # chain rule: theta(eps), u(eps, alpha, lambda) via lambda*(eps, alpha)
         dlam_de = dh_de / s6 + 6.0 * eps * lam_star / (s * s)
@@ -451,11 +430,31 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
         du_da = -u * dlam_da / lam_star
         dth_de = -1.0 / s
         dscale = (-5.0 * eps / s ** 7, -4.0 * sgn * eps / s ** 6, eps / s ** 3, 0.0, -eps / s ** 3)
-        for q in range(N_INTEGRALS):
-            T_e = grad[q, 0] * dth_de + grad[q, 2] * du_de
-            T_a = grad[q, 1] + grad[q, 2] * du_da
-            T_l = grad[q, 2] * du_dl
-            dout[q, 0] = scale[q] * T_e + dscale[q] * val[q]
+    for q in range(N_INTEGRALS):
+        val = r[q]
+        g_th = r[5 + q] * dxth
+        g_a = r[10 + q] * dxa
+        g_u = r[15 + q] * dxw * dw_du
+        if small:
+            # small-lambda asymptote Q0 + u (A log(1/u) + B), matched at u_min (value and slope)
+            q0 = out[q] / scale[q]
+            dq = val - q0
+            A = dq / umin - g_u
+            B = dq / umin - A * big_l
+            if u > 0.0:
+                val = q0 + u * (A * lu + B)
+                g_u = A * lu + B - A
+                out[q] = scale[q] * val
+            else:
+                val = q0               # out[q] is Q0 already
+                g_u = 0.0              # d/d lambda is log-infinite at lambda = 0; unused there
+        else:
+            out[q] = scale[q] * val
+        if want_grad:
+            T_e = g_th * dth_de + g_u * du_de
+            T_a = g_a + g_u * du_da
+            T_l = g_u * du_dl
+            dout[q, 0] = scale[q] * T_e + dscale[q] * val
             # d/d alpha = sgn * d/da (odd quantities carry another sgn in their scale)
             dout[q, 1] = scale[q] * T_a * sgn
             dout[q, 2] = scale[q] * T_l

@@ -239,36 +239,33 @@ def _collocation_residual(h, Z, F, i, j):
 
 
 @njit(cache=True)
-def _full_newton_update(fun, jac, use_jac, have_js, n_kin, t, h, y, Z, F, p, tab, work, scale, Js, M3, piv3, r3,
-                        gx, ystage, fstage, ytmp, ftmp):
-    """One full-Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0,
-    a Jacobian J_k = J(t + c_k h, y + Z_k) at every stage (taken here unless have_js: then Js
-    already holds them, from the fused evaluation that gave F).
+def _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js, ystage, fstage, ytmp, ftmp):
+    """J_k = J(t + c_k h, y + Z_k) at the three stages into Js (F holds the stage derivatives);
+    returns the right-hand-side calls made for difference Jacobians."""
+    nf = 0
+    for k in range(3):
+        for i in range(y.size):
+            ystage[i] = y[i] + Z[k, i]
+            fstage[i] = F[k, i]
+        nf += _jacobian(fun, jac, use_jac, t + C[k] * h, ystage, fstage, p, tab, work, scale, Js[k], ytmp, ftmp)
+    return nf
 
-    The first n_kin states are positions whose derivatives are the next n_kin states (x' = v).
-    Those rows of the Newton system are linear, dZ_x = -G_x + h (A x I) dZ_v, and are eliminated
-    exactly, which leaves a system in the other n - n_kin states u = (v, w) per stage, with
-    g = (v', w') and S taking u to its velocity part:
+
+@njit(cache=True)
+def _full_newton_factor(n_kin, h, Js, M3, piv3):
+    """Build and factor the full-Newton matrix of the collocation system from the stage
+    Jacobians Js (3, n, n), the kinematic rows (the first n_kin states are positions whose
+    derivatives are the next n_kin states, x' = v) eliminated:
 
         block (i, m) = delta_im I - h A_im dg/du|_m - h^2 sum_k A_ik A_km dg/dx|_k S,
-        right-hand side  -G_u,i - h sum_k A_ik dg/dx|_k G_x,k.
 
-    The step is the same as that of the full 3n x 3n system, (I - h (A x I) diag(J_k)) dZ = -G(Z)
-    (n_kin = 0), with 3 (n - n_kin) unknowns (point mass: 15 instead of 27, a factorisation six
-    times cheaper) and far better conditioned: positions and velocities are not mixed in one
-    pivoting (condition numbers ~1e15 -> ~3e5 measured on the point mass).
-    Js (3, n, n), M3, piv3, r3 and gx (3, >= n_kin) are scratch space.
-    Returns (factorisation ok, scaled RMS norm of dZ, RHS calls made for difference Jacobians)."""
-    n = y.size
+    with u = (v, w) the other n - n_kin states per stage, g = (v', w') and S taking u to its
+    velocity part. This is the 3n x 3n matrix I - h (A x I) diag(J_k) (n_kin = 0) with
+    3 (n - n_kin) unknowns (point mass: 15 instead of 27, a factorisation six times cheaper)
+    and far better conditioned: positions and velocities are not mixed in one pivoting
+    (condition numbers ~1e15 -> ~3e5 measured on the point mass). Returns False if singular."""
     m = n_kin
-    nu = n - m
-    nf = 0
-    if not have_js:
-        for k in range(3):
-            for i in range(n):
-                ystage[i] = y[i] + Z[k, i]
-                fstage[i] = F[k, i]
-            nf += _jacobian(fun, jac, use_jac, t + C[k] * h, ystage, fstage, p, tab, work, scale, Js[k], ytmp, ftmp)
+    nu = Js.shape[1] - m
     h2 = h * h
     for bi in range(3):
         for bm in range(3):
@@ -284,8 +281,20 @@ def _full_newton_update(fun, jac, use_jac, have_js, n_kin, t, h, y, Z, F, p, tab
                     M3[bi * nu + r, bm * nu + c] = v
     for q in range(3 * nu):
         M3[q, q] += 1.0
-    if not lu_factor(M3, piv3):
-        return False, 0.0, nf
+    return lu_factor(M3, piv3)
+
+
+@njit(cache=True)
+def _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
+    """One Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0 with
+    the matrix factored by :func:`_full_newton_factor` (from the Jacobians Js): solves
+    (I - h (A x I) diag(J_k)) dZ = -G(Z). The kinematic rows are linear, dZ_x = -G_x + h (A x I)
+    dZ_v, and are solved exactly; the others get the right-hand side
+    -G_u,i - h sum_k A_ik dg/dx|_k G_x,k. gx (3, >= n_kin) is scratch space.
+    Returns the scaled RMS norm of dZ."""
+    n = Z.shape[1]
+    m = n_kin
+    nu = n - m
     # residuals of the kinematic rows, gx[k, j] = G_x (zero once Z satisfies them)
     for bi in range(3):
         for j in range(m):
@@ -315,7 +324,7 @@ def _full_newton_update(fun, jac, use_jac, have_js, n_kin, t, h, y, Z, F, p, tab
             Z[bi, j] += d
             v = d / scale[j]
             s += v * v
-    return True, math.sqrt(s / (3 * n)), nf
+    return math.sqrt(s / (3 * n))
 
 
 @njit(CHUNK_SIG, cache=True, nogil=True)
@@ -498,16 +507,19 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
         finite = True
         for it in range(maxiter):
             n_iter += 1
+            # full Newton: fresh stage Jacobians on the first iteration and whenever the last
+            # one contracted slower than FULL_REFRESH_RATE; in between, the factored matrix is kept
+            refresh = full
             for k in range(3):
                 for i in range(n):
                     ytmp[i] = y[i] + Z[k, i]
-                if fused:
+                if fused and refresh:
                     _model_jacobian(jac, t + C[k] * h, ytmp, ftmp, p, tab, work, scale, Js[k], jsteps)
                 else:
                     fun(t + C[k] * h, ytmp, p, tab, work, ftmp)
                 for i in range(n):
                     F[k, i] = ftmp[i]
-            if fused:
+            if fused and refresh:
                 stats[S_JEV] += 3
             else:
                 stats[S_FEV] += 3
@@ -517,14 +529,15 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
             if not finite:
                 break
             if full:
-                ok, dw_norm, nf = _full_newton_update(fun, jac, use_jac, fused, n_kin, t, h, y, Z, F, p, tab, work,
-                                                      scale, Js, M3, piv3, r3, gx, ystage, fstage, ytmp, ftmp)
-                stats[S_FEV] += nf
-                if not fused:
-                    stats[S_JEV] += 3
-                stats[S_LU] += 1
-                if not ok:
-                    break
+                if refresh:
+                    if not fused:
+                        stats[S_FEV] += _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
+                                                         ystage, fstage, ytmp, ftmp)
+                        stats[S_JEV] += 3
+                    stats[S_LU] += 1
+                    if not _full_newton_factor(n_kin, h, Js, M3, piv3):
+                        break
+                dw_norm = _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale)
             else:
                 dw_norm = _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale)
             if it > 0:
