@@ -3,8 +3,10 @@
 ``runup(case)`` integrates the point-mass FRB model (spec section 5), or a matrix rotor on one or
 more FRBs (:mod:`frbfast.models.rotor_frb`), over the case's speed profile with the compiled Radau IIA integrator, writing the state every ``dt`` seconds (dense
 output, independent of the internal steps) and appending each chunk of outputs to a zarr store
-on disk (from a writer thread, while the integrator fills the next chunk), so memory stays
-constant however long the run. After every chunk the store records
+on disk (from a writer thread, while the integrator fills the next chunk). A run whose outputs
+fit KEEP_OUTPUTS_BYTES (1 GiB: a 9 s point-mass run-up at dt = 1e-5 s has 65 MB) keeps them in
+memory as well, for the result; a longer one cycles two chunk buffers, so the integration's memory
+stays constant however long the run, and its result is read from the store. After every chunk the store records
 where the run stands; on Ctrl-C or an error it holds everything up to the last chunk and says
 where and why it stopped, and ``runup(case, out=store, resume=True)`` continues from there and
 ends bit-identical to an uninterrupted run.
@@ -32,7 +34,8 @@ from .store import RunStore, StoreError
 STATE_NAMES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
 PM_LAYOUT = tuple(range(9))
 FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
-DEFAULT_CHUNK = 8192
+DEFAULT_CHUNK = 65536          # outputs per chunk (point mass: 4.7 MB, 0.66 s simulated at dt = 1e-5 s)
+KEEP_OUTPUTS_BYTES = 2 ** 30   # runs whose outputs fit keep them in memory as they are stored (see runup)
 DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
 NEWTON_METHODS = {"simplified": radau.NEWTON_SIMPLIFIED, "full": radau.NEWTON_FULL}
 NEWTON_CHOICES = ("auto",) + tuple(NEWTON_METHODS)
@@ -123,8 +126,10 @@ class RunupResult:
 
     @property
     def shaft_speed(self):
-        """Shaft speed w_s (rad/s) at the output times."""
-        return self._film_outputs()[1]
+        """Shaft speed w_s (rad/s) at the output times (from the speed profile: no film outputs)."""
+        if self._films is not None:
+            return self._films[1]
+        return pm.shaft_speeds(np.ascontiguousarray(self.model.speed_profile(self._p)), self.t)
 
     @property
     def shaft_speed_rpm(self):
@@ -277,17 +282,31 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
             resume=dict(state=state, y=y, k_out=0), stats=stats), chunk)
     work = np.empty(model.N_WORK)
-    # two output buffers: the integrator fills one while a writer thread stores the other
-    # (radau_chunk releases the GIL), so the store's compression and I/O overlap the integration
-    bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
+    # The integrator writes its outputs into buffers that a writer thread stores (radau_chunk
+    # releases the GIL, so the store's compression and I/O overlap the integration). A run whose
+    # outputs fit KEEP_OUTPUTS_BYTES writes them straight into the result's arrays (the buffers are
+    # consecutive views, nothing read back at the end); a longer one cycles two chunk buffers
+    # (constant memory) and the result is read from the store.
+    n_cap = int(math.floor(t_end / dt * (1.0 + 1e-9))) + 2
+    keep = n_cap * (n_state + 1) * 8 <= KEEP_OUTPUTS_BYTES
+    if keep:
+        all_t, all_y = np.empty(n_cap), np.empty((n_cap, n_state))
+        if k_out > 0:
+            all_t[:k_out], all_y[:k_out] = store.read(0, k_out)
+    else:
+        bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
     writer = _ChunkWriter(store)
     bar = _progress(progress, t_end, case.name, state[0])
     wall0 = time.perf_counter()
     try:
         i_buf = 0
         while state[0] < t_end:
-            buf_t, buf_y = bufs[i_buf]
-            writer.wait_for(i_buf)             # this buffer's previous chunk is stored
+            writer.wait_for(i_buf)             # the chunk before last is stored (or its error raised here)
+            if keep:
+                m = min(chunk, n_cap - k_out)
+                buf_t, buf_y = all_t[k_out:k_out + m], all_y[k_out:k_out + m]
+            else:
+                buf_t, buf_y = bufs[i_buf]
             stats[ic.S_STATUS] = ic.ST_DONE
             nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, use_jac, newton_code, n_kin, model.monitor_packed, n_margin, n_pairs,
                                    state, y, t_end, p, tab,
@@ -329,6 +348,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             bar.close()
     store.update(status="complete", message="",
                  wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
+    if keep:
+        return _result(store, case, all_t[:k_out], all_y[:k_out], p, tab)
     return load(store.path, case, _p=p, _tab=tab)
 
 
@@ -408,7 +429,13 @@ def load(path, case=None, _p=None, _tab=None):
     if y.shape[1] != len(names):
         raise StoreError(f"store {str(path)!r} has {y.shape[1]} states, case {case.name!r} has {len(names)}: "
                          "pass the case the run was made with (load(path, case))")
-    return RunupResult(case=case, store=str(store.path), t=t, y=y, meta=meta, _p=_p, _tab=_tab, layout=layout,
+    return _result(store, case, t, y, _p, _tab)
+
+
+def _result(store, case, t, y, p, tab):
+    """The :class:`RunupResult` of a store's run with its outputs (t, y) in memory."""
+    case, model, layout, _ = _model(case)
+    return RunupResult(case=case, store=str(store.path), t=t, y=y, meta=store.meta, _p=p, _tab=tab, layout=layout,
                        model=model)
 
 

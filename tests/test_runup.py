@@ -195,3 +195,15 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
         for i in range(4, 9):                       # each row to 1e-4 of its largest entry
             assert np.abs(J[i] - Jc[i]).max() < 1e-4 * np.abs(Jc[i]).max(), (k, i)
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
+
+
+def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monkeypatch):
+    """A run whose outputs fit KEEP_OUTPUTS_BYTES returns the arrays it filled; a longer one reads
+    its result back from the store. Both give the same result, bit for bit, and the same store."""
+    kept = ru.runup(point_mass, t_end=0.05, out=tmp_path / "kept", progress=False, chunk=1500)
+    monkeypatch.setattr(ru, "KEEP_OUTPUTS_BYTES", 0)
+    read = ru.runup(point_mass, t_end=0.05, out=tmp_path / "read", progress=False, chunk=1500)
+    assert len(kept.t) == 5001 and np.array_equal(kept.t, read.t) and np.array_equal(kept.y, read.y)
+    back = ru.load(tmp_path / "kept")
+    assert np.array_equal(back.t, kept.t) and np.array_equal(back.y, kept.y)
+    assert np.array_equal(kept.shaft_speed, back._film_outputs()[1])   # the profile's w_s, as the film outputs'

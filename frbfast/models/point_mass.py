@@ -51,6 +51,15 @@ def shaft_speed(prof, t):
 
 
 @njit(cache=True)
+def shaft_speeds(prof, t):
+    """w_s (rad/s) at the times t (s) of a packed profile: :func:`shaft_speed` along an array."""
+    ws = np.empty(t.size)
+    for i in range(t.size):
+        ws[i] = shaft_speed(prof, t[i])[0]
+    return ws
+
+
+@njit(cache=True)
 def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS."""
     ws, dws, beta = shaft_speed(prof, t)
@@ -203,9 +212,7 @@ def derived_batch(t, y, p, tab, k=0):
     """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
     (k: the FRB, always 0 here)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-    ws = np.empty(t.size)
-    for i in range(t.size):
-        ws[i] = shaft_speed(prof, t[i])[0]
+    ws = shaft_speeds(prof, t)
     idx = np.array([0, 1, 4, 5, 2, 3, 6, 7, 8])
     return frb.outputs_along(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, ws, y, idx), ws
 

@@ -28,7 +28,7 @@ from ..film import kernel as fk
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import beam, frb
-from .point_mass import pack_tables, shaft_speed  # noqa: F401  (pack_tables: same table packing)
+from .point_mass import pack_tables, shaft_speed, shaft_speeds  # noqa: F401  (pack_tables: same table packing)
 
 # p = [header | per FRB: ix, iy, m_r, I_r, inner film, outer film | profile | M^-1 K, M^-1 D, M^-1 G |
 #      M^-1 g f_g, M^-1 u_x, M^-1 u_y | per FRB: M^-1 B_k (x, y columns)]
@@ -284,9 +284,7 @@ def derived_batch(t, y, p, tab, k=0):
     ix = int(b[F_IX])
     iy = int(b[F_IY])
     r0 = 2 * n + 5 * k
-    ws = np.empty(t.size)
-    for i in range(t.size):
-        ws[i] = shaft_speed(prof, t[i])[0]
+    ws = shaft_speeds(prof, t)
     idx = np.array([ix, iy, n + ix, n + iy, r0, r0 + 1, r0 + 2, r0 + 3, r0 + 4])
     return frb.outputs_along(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:],
                              p[H_DRAG] != 0.0, ws, y, idx), ws
