@@ -103,6 +103,14 @@ def flagged(tmeta, tdata, th, a, u):
 
 
 @njit(cache=True, inline="always")
+def _u(i):
+    """An array index as uint64: numba then skips the negative-index wrap-around test it emits
+    for signed indices (the coefficient loads of the tricubic contraction were dominated by it:
+    1.8x faster measured on run-up states). Only for indices known to be >= 0."""
+    return np.uint64(i)
+
+
+@njit(cache=True, inline="always")
 def _basis(x, n):
     """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1]."""
     i = int(math.floor(x))
@@ -124,7 +132,7 @@ def _basis(x, n):
     return i, w0, w1, w2, w3, d0, d1, d2, d3
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _gamma_max(tmeta, tdata, xth, xa):
     """Bicubic gamma_max (rad) at computational coordinates (xth, xa) of (theta, a)."""
     nth = int(tmeta[M_NTH])
@@ -137,9 +145,9 @@ def _gamma_max(tmeta, tdata, xth, xa):
     wb = (b0, b1, b2, b3)
     v = 0.0
     for p in range(4):
-        base = off + (i + p) * stride + j
-        v += wa[p] * (wb[0] * tdata[base] + wb[1] * tdata[base + 1] + wb[2] * tdata[base + 2]
-                      + wb[3] * tdata[base + 3])
+        base = _u(off + (i + p) * stride + j)
+        v += wa[p] * (wb[0] * tdata[base] + wb[1] * tdata[base + _u(1)] + wb[2] * tdata[base + _u(2)]
+                      + wb[3] * tdata[base + _u(3)])
     return v
 
 
@@ -175,7 +183,7 @@ def _main_cell(tmeta, xth, xa, xw):
             (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
 
 
-@njit(cache=True, fastmath={"contract", "reassoc"})
+@njit(cache=True, fastmath={"contract", "reassoc"}, inline="always")
 def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     """Main table at computational coordinates (xth, xa, xw).
 
@@ -193,19 +201,19 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
             c0 = c1 = c2 = c3 = c4 = 0.0
             e0 = e1 = e2 = e3 = e4 = 0.0
             for m in range(4):
-                b = base + m * N_INTEGRALS
+                b = _u(base + m * N_INTEGRALS)
                 zm = wz[m]
                 c0 += zm * tdata[b]
-                c1 += zm * tdata[b + 1]
-                c2 += zm * tdata[b + 2]
-                c3 += zm * tdata[b + 3]
-                c4 += zm * tdata[b + 4]
+                c1 += zm * tdata[b + _u(1)]
+                c2 += zm * tdata[b + _u(2)]
+                c3 += zm * tdata[b + _u(3)]
+                c4 += zm * tdata[b + _u(4)]
                 dm = dwz[m]
                 e0 += dm * tdata[b]
-                e1 += dm * tdata[b + 1]
-                e2 += dm * tdata[b + 2]
-                e3 += dm * tdata[b + 3]
-                e4 += dm * tdata[b + 4]
+                e1 += dm * tdata[b + _u(1)]
+                e2 += dm * tdata[b + _u(2)]
+                e3 += dm * tdata[b + _u(3)]
+                e4 += dm * tdata[b + _u(4)]
             wxy = wx[p] * wy[r]
             v0 += wxy * c0
             v1 += wxy * c1
@@ -232,7 +240,7 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
 
 
-@njit(cache=True, fastmath={"contract", "reassoc"})
+@njit(cache=True, fastmath={"contract", "reassoc"}, inline="always")
 def _tricubic_values(tmeta, tdata, xth, xa, xw):
     """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without gradients,
     in the other order of contraction: the 20 contiguous coefficients (4 w nodes x 5 quantities)
@@ -246,28 +254,28 @@ def _tricubic_values(tmeta, tdata, xth, xa, xw):
     a20 = a21 = a22 = a23 = a24 = a30 = a31 = a32 = a33 = a34 = 0.0
     for p in range(4):
         for r in range(4):
-            b = first + p * sth + r * sa
+            b = _u(first + p * sth + r * sa)
             w = wx[p] * wy[r]
             a00 += w * tdata[b]
-            a01 += w * tdata[b + 1]
-            a02 += w * tdata[b + 2]
-            a03 += w * tdata[b + 3]
-            a04 += w * tdata[b + 4]
-            a10 += w * tdata[b + 5]
-            a11 += w * tdata[b + 6]
-            a12 += w * tdata[b + 7]
-            a13 += w * tdata[b + 8]
-            a14 += w * tdata[b + 9]
-            a20 += w * tdata[b + 10]
-            a21 += w * tdata[b + 11]
-            a22 += w * tdata[b + 12]
-            a23 += w * tdata[b + 13]
-            a24 += w * tdata[b + 14]
-            a30 += w * tdata[b + 15]
-            a31 += w * tdata[b + 16]
-            a32 += w * tdata[b + 17]
-            a33 += w * tdata[b + 18]
-            a34 += w * tdata[b + 19]
+            a01 += w * tdata[b + _u(1)]
+            a02 += w * tdata[b + _u(2)]
+            a03 += w * tdata[b + _u(3)]
+            a04 += w * tdata[b + _u(4)]
+            a10 += w * tdata[b + _u(5)]
+            a11 += w * tdata[b + _u(6)]
+            a12 += w * tdata[b + _u(7)]
+            a13 += w * tdata[b + _u(8)]
+            a14 += w * tdata[b + _u(9)]
+            a20 += w * tdata[b + _u(10)]
+            a21 += w * tdata[b + _u(11)]
+            a22 += w * tdata[b + _u(12)]
+            a23 += w * tdata[b + _u(13)]
+            a24 += w * tdata[b + _u(14)]
+            a30 += w * tdata[b + _u(15)]
+            a31 += w * tdata[b + _u(16)]
+            a32 += w * tdata[b + _u(17)]
+            a33 += w * tdata[b + _u(18)]
+            a34 += w * tdata[b + _u(19)]
     return (z0 * a00 + z1 * a10 + z2 * a20 + z3 * a30, z0 * a01 + z1 * a11 + z2 * a21 + z3 * a31,
             z0 * a02 + z1 * a12 + z2 * a22 + z3 * a32, z0 * a03 + z1 * a13 + z2 * a23 + z3 * a33,
             z0 * a04 + z1 * a14 + z2 * a24 + z3 * a34)
@@ -359,7 +367,7 @@ def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     return gmax, gmin
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dout, want_grad, use_flags, want_gmin):
     """:func:`integrals_grad` with cos(alpha), sin(alpha) given, and min g (the peak-pressure
     factor: one more bicubic look-up and its trigonometry) only if want_gmin (NaN otherwise)."""
