@@ -201,22 +201,25 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table.
 
     dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer), k < N_LOAD_OUT, by the
-    chain rule through (eps, phi, V, alpha, lambda) and the B-spline derivatives of the integrals
-    (:func:`frbfast.film.table_kernel.integrals_grad`, the spline also in the cells the validity
-    map sends to the exact solver: this Jacobian steers Newton iterations, it never enters the
-    right-hand side). With c, s = cos phi, sin phi, e = eps C and u = (ux, uy) = V (cos psi, sin psi):
+    chain rule through z = (eps, alpha, V, phi) and du (lambda is a function of V) and the
+    B-spline derivatives of the integrals (:func:`frbfast.film.table_kernel.integrals_grad`, the
+    spline also in the cells the validity map sends to the exact solver: this Jacobian steers
+    Newton iterations, it never enters the right-hand side). With c, s = cos phi, sin phi,
+    e = eps C and u = (ux, uy) = V (cos psi, sin psi):
 
         d eps = (c d dx + s d dy) / C,          d phi = (-s d dx + c d dy) / e,
         d ux = (d vx + wbar d dy + dy d wbar) / C,   d uy = (d vy - wbar d dx - dx d wbar) / C,
         d V = cos psi d ux + sin psi d uy,    d alpha = (cos psi d uy - sin psi d ux) / V - d phi,
-        d lambda = -lambda d V / V,
+        d lambda / d V = -lambda / V,   d du = r_in d w_inner - r_out d w_outer,
         F = (mu R L^3 / C^2) V Rot(phi) (G_n, G_t),   d Rot(phi) x / d phi = Rot(phi) (-x_2, x_1),
 
-    and likewise for the drag and the torques (module docstring). Returns JAC_NONE (nothing
-    written) where it does not apply: a method other than "table", eps < 1e-6 or > eps_top, or
-    V = 0; the caller differences the film there. Otherwise JAC_TABLE, or JAC_TABLE_SPLINE_VALUES
-    where the validity map sends the state to the exact solver: the load values written are then
-    the spline's, and a caller that needs the right-hand side's values takes them from
+    and likewise for the drag and the torques (module docstring): the outputs' partial
+    derivatives in z and du first, then their products with the (sparse) d z / d q.
+    Returns JAC_NONE (nothing written) where it does
+    not apply: a method other than "table", eps < 1e-6 or > eps_top, or V = 0; the caller
+    differences the film there. Otherwise JAC_TABLE, or JAC_TABLE_SPLINE_VALUES where the
+    validity map sends the state to the exact solver: the load values written are then the
+    spline's, and a caller that needs the right-hand side's values takes them from
     :func:`film_outputs`.
     """
     if int(fp[P_METHOD]) != METHOD_TABLE:
@@ -241,7 +244,9 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     sa = (uy * c - ux * s) / V           # trigonometric ones agree to rounding)
     alpha = math.atan2(sa, ca)
     lam = film_lambda(fp, V)
-    sc = np.empty(8 * N_INTEGRALS)        # integrals and their derivatives, then the full-film ones
+    # integrals and their derivatives, then the full-film ones (a fresh array: the compiler may
+    # then assume that it does not alias out and dout)
+    sc = np.empty(8 * N_INTEGRALS)
     I = sc[0:N_INTEGRALS]
     dI = sc[N_INTEGRALS:4 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
     exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
@@ -252,66 +257,73 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     kp = k0 * V
     gn = I[IDX_GN]
     gt = I[IDX_GT]
-    Jv = I[IDX_J]
-    kn = I[IDX_KN]
-    kt = I[IDX_KT]
-    dj_e = dI[IDX_J, 0]
-    dkt_e = dI[IDX_KT, 0]
-    full_shear = int(fp[P_SHEAR]) == SHEAR_FULL
-    if full_shear:
+    lam_v = -lam / V                     # d lambda / d V
+    # integrals' partials in eps, alpha and V (through lambda)
+    gn_e, gn_a, gn_v = dI[IDX_GN, 0], dI[IDX_GN, 1], dI[IDX_GN, 2] * lam_v
+    gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
+    if int(fp[P_SHEAR]) == SHEAR_FULL:
         # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
         If = sc[4 * N_INTEGRALS:5 * N_INTEGRALS]
         dIf = sc[5 * N_INTEGRALS:8 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
         exact.full_film(eps, alpha, If)
         table_kernel._full_film_grad(eps, alpha, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
-        Jv = If[IDX_J]
-        kn = If[IDX_KN]
-        kt = If[IDX_KT]
-        dj_e = dIf[IDX_J, 0]
-        dkt_e = dIf[IDX_KT, 0]
+        Jv, kn, kt = If[IDX_J], If[IDX_KN], If[IDX_KT]
+        j_e, j_a, j_v = dIf[IDX_J, 0], 0.0, 0.0
+        kn_e, kn_a, kn_v = 0.0, 0.0, 0.0
+        kt_e, kt_a, kt_v = dIf[IDX_KT, 0], 0.0, 0.0
+    else:
+        Jv, kn, kt = I[IDX_J], I[IDX_KN], I[IDX_KT]
+        j_e, j_a, j_v = dI[IDX_J, 0], dI[IDX_J, 1], dI[IDX_J, 2] * lam_v
+        kn_e, kn_a, kn_v = dI[IDX_KN, 0], dI[IDX_KN, 1], dI[IDX_KN, 2] * lam_v
+        kt_e, kt_a, kt_v = dI[IDX_KT, 0], dI[IDX_KT, 1], dI[IDX_KT, 2] * lam_v
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
     kd = -mu * du * R * L / C
+    kd_du = -mu * R * L / C              # d kd / d du
     kt_in = -mu * r_in * r_in * L / C
     kt_out = mu * r_out * r_out * L / C
-    dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
     fr0 = gn * c - gt * s            # Rot(phi) (G_n, G_t), and its phi-derivative Rot(phi) (-G_t, G_n)
     ft0 = gn * s + gt * c
     dr0 = kn * c - kt * s
     dt0 = kn * s + kt * c
+    # partial derivatives of the outputs in (eps, alpha, V), in phi and in du: P[k] = (e, a, v, phi, du)
+    fx = (kp * (gn_e * c - gt_e * s), kp * (gn_a * c - gt_a * s), k0 * fr0 + kp * (gn_v * c - gt_v * s),
+          -kp * ft0, 0.0)
+    fy = (kp * (gn_e * s + gt_e * c), kp * (gn_a * s + gt_a * c), k0 * ft0 + kp * (gn_v * s + gt_v * c),
+          kp * fr0, 0.0)
+    gx = (kd * (kn_e * c - kt_e * s), kd * (kn_a * c - kt_a * s), kd * (kn_v * c - kt_v * s), -kd * dt0,
+          kd_du * dr0)
+    gy = (kd * (kn_e * s + kt_e * c), kd * (kn_a * s + kt_a * c), kd * (kn_v * s + kt_v * c), kd * dr0,
+          kd_du * dt0)
+    ti = (kt_in * du * j_e, kt_in * du * j_a, kt_in * du * j_v, 0.0, kt_in * Jv)
+    to = (kt_out * du * j_e, kt_out * du * j_a, kt_out * du * j_v, 0.0, kt_out * Jv)
+    # d z / d q for q = (dx, dy, vx, vy, w_inner, w_outer)
+    iC = 1.0 / C
+    iV = 1.0 / V
+    ie = 1.0 / e
+    dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
     for j in range(N_FILM_INPUTS):
-        # seeds d q / d q_j
-        ddx = 1.0 if j == 0 else 0.0
-        ddy = 1.0 if j == 1 else 0.0
-        dvx = 1.0 if j == 2 else 0.0
-        dvy = 1.0 if j == 3 else 0.0
-        dwb = 0.5 if j == 4 else (dwb_out if j == 5 else 0.0)
-        ddu = r_in if j == 4 else (-r_out if j == 5 else 0.0)
-        d_eps = (c * ddx + s * ddy) / C
-        d_phi = (-s * ddx + c * ddy) / e
-        d_ux = (dvx + wbar * ddy + dy * dwb) / C
-        d_uy = (dvy - wbar * ddx - dx * dwb) / C
-        d_V = cu * d_ux + su * d_uy
-        d_alpha = (cu * d_uy - su * d_ux) / V - d_phi
-        d_lam = -lam * d_V / V
-        d_gn = dI[IDX_GN, 0] * d_eps + dI[IDX_GN, 1] * d_alpha + dI[IDX_GN, 2] * d_lam
-        d_gt = dI[IDX_GT, 0] * d_eps + dI[IDX_GT, 1] * d_alpha + dI[IDX_GT, 2] * d_lam
-        if full_shear:
-            d_j = dj_e * d_eps
-            d_kn = 0.0
-            d_kt = dkt_e * d_eps
+        if j == 0:
+            z_e, z_p, z_ux, z_uy, z_du = c * iC, -s * ie, 0.0, -wbar * iC, 0.0
+        elif j == 1:
+            z_e, z_p, z_ux, z_uy, z_du = s * iC, c * ie, wbar * iC, 0.0, 0.0
+        elif j == 2:
+            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, iC, 0.0, 0.0
+        elif j == 3:
+            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, 0.0, iC, 0.0
+        elif j == 4:
+            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, 0.5 * dy * iC, -0.5 * dx * iC, r_in
         else:
-            d_j = dj_e * d_eps + dI[IDX_J, 1] * d_alpha + dI[IDX_J, 2] * d_lam
-            d_kn = dI[IDX_KN, 0] * d_eps + dI[IDX_KN, 1] * d_alpha + dI[IDX_KN, 2] * d_lam
-            d_kt = dkt_e * d_eps + dI[IDX_KT, 1] * d_alpha + dI[IDX_KT, 2] * d_lam
-        dout[O_FX, j] = k0 * d_V * fr0 + kp * ((d_gn * c - d_gt * s) - ft0 * d_phi)
-        dout[O_FY, j] = k0 * d_V * ft0 + kp * ((d_gn * s + d_gt * c) + fr0 * d_phi)
-        dkd = -mu * ddu * R * L / C
-        dout[O_DX, j] = dkd * dr0 + kd * ((d_kn * c - d_kt * s) - dt0 * d_phi)
-        dout[O_DY, j] = dkd * dt0 + kd * ((d_kn * s + d_kt * c) + dr0 * d_phi)
-        dout[O_TIN, j] = kt_in * (ddu * Jv + du * d_j)
-        dout[O_TOUT, j] = kt_out * (ddu * Jv + du * d_j)
+            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out
+        z_v = cu * z_ux + su * z_uy
+        z_a = (cu * z_uy - su * z_ux) * iV - z_p
+        dout[O_FX, j] = fx[0] * z_e + fx[1] * z_a + fx[2] * z_v + fx[3] * z_p
+        dout[O_FY, j] = fy[0] * z_e + fy[1] * z_a + fy[2] * z_v + fy[3] * z_p
+        dout[O_DX, j] = gx[0] * z_e + gx[1] * z_a + gx[2] * z_v + gx[3] * z_p + gx[4] * z_du
+        dout[O_DY, j] = gy[0] * z_e + gy[1] * z_a + gy[2] * z_v + gy[3] * z_p + gy[4] * z_du
+        dout[O_TIN, j] = ti[0] * z_e + ti[1] * z_a + ti[2] * z_v + ti[4] * z_du
+        dout[O_TOUT, j] = to[0] * z_e + to[1] * z_a + to[2] * z_v + to[4] * z_du
     out[O_FX] = kp * fr0
     out[O_FY] = kp * ft0
     out[O_DX] = kd * dr0

@@ -131,7 +131,8 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    # one scratch allocation: film outputs, inputs and steps (6 each), and their derivatives
+    # one scratch allocation (a fresh array: measured 170 ns faster per call than scratch passed
+    # in, which the compiler must assume may alias dL and the loads)
     sc = np.zeros(2 * fk.N_OUT + 4 * 6 + 2 * fk.N_OUT * 6)
     oi = sc[0:fk.N_OUT]
     oo = sc[fk.N_OUT:2 * fk.N_OUT]
