@@ -237,9 +237,15 @@ def full_film(eps, alpha, out):
     G_n = -pi cos(alpha) (1 + 2 eps^2) / s^5,  G_t = -pi sin(alpha) / s^3,
     J = 2 pi / s,  K_n = 0,  K_t = 2 pi eps / (s (1 + s)).
     """
+    full_film_cs(eps, math.cos(alpha), math.sin(alpha), out)
+
+
+@njit(cache=True, inline="always")
+def full_film_cs(eps, cos_alpha, sin_alpha, out):
+    """:func:`full_film` with cos(alpha), sin(alpha) given."""
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
-    out[IDX_GN] = -math.pi * math.cos(alpha) * (1.0 + 2.0 * eps * eps) / s ** 5
-    out[IDX_GT] = -math.pi * math.sin(alpha) / s ** 3
+    out[IDX_GN] = -math.pi * cos_alpha * (1.0 + 2.0 * eps * eps) / s ** 5
+    out[IDX_GT] = -math.pi * sin_alpha / s ** 3
     out[IDX_J] = TWO_PI / s
     out[IDX_KN] = 0.0
     out[IDX_KT] = TWO_PI * eps / (s * (1.0 + s))

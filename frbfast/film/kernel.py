@@ -246,9 +246,9 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     lam = film_lambda(fp, V)
     # integrals and their derivatives, then the full-film ones (a fresh array: the compiler may
     # then assume that it does not alias out and dout)
-    sc = np.empty(8 * N_INTEGRALS)
-    I = sc[0:N_INTEGRALS]
-    dI = sc[N_INTEGRALS:4 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
+    sc = np.empty((8, N_INTEGRALS))
+    I = sc[0]
+    dI = sc[1:4].T                       # (N_INTEGRALS, 3) views without numba's reshape helper
     exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
     L = fp[P_L]
     R = fp[P_R]
@@ -263,10 +263,10 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
     if int(fp[P_SHEAR]) == SHEAR_FULL:
         # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
-        If = sc[4 * N_INTEGRALS:5 * N_INTEGRALS]
-        dIf = sc[5 * N_INTEGRALS:8 * N_INTEGRALS].reshape((N_INTEGRALS, 3))
-        exact.full_film(eps, alpha, If)
-        table_kernel._full_film_grad(eps, alpha, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
+        If = sc[4]
+        dIf = sc[5:8].T
+        exact.full_film_cs(eps, ca, sa, If)
+        table_kernel._full_film_grad_cs(eps, ca, sa, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
         Jv, kn, kt = If[IDX_J], If[IDX_KN], If[IDX_KT]
         j_e, j_a, j_v = dIf[IDX_J, 0], 0.0, 0.0
         kn_e, kn_a, kn_v = 0.0, 0.0, 0.0

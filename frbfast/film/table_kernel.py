@@ -295,9 +295,13 @@ def _flag_at(tmeta, tdata, xth, xa, xw):
 @njit(cache=True)
 def _full_film_grad(eps, alpha, s, dout):
     """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0)."""
+    _full_film_grad_cs(eps, math.cos(alpha), math.sin(alpha), s, dout)
+
+
+@njit(cache=True, inline="always")
+def _full_film_grad_cs(eps, ca, sa, s, dout):
+    """:func:`_full_film_grad` with ca, sa = cos(alpha), sin(alpha) given."""
     s2 = s * s
-    ca = math.cos(alpha)
-    sa = math.sin(alpha)
     f = 1.0 + 2.0 * eps * eps
     dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
     dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
@@ -362,7 +366,7 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
 def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     """:func:`integrals` with cos(alpha), sin(alpha) given (ca, sa); min g only if want_gmin
     (NaN otherwise)."""
-    gmax, gmin, _ = integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, out, out.reshape((N_INTEGRALS, 1)),
+    gmax, gmin, _ = integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, out, out[None, :],      # dout unused
                                    False, True, want_gmin)
     return gmax, gmin
 
@@ -396,9 +400,9 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
         gmin = _H_and_partials(gmx, eps, s, ca, sa)[0] / s6
     lam_star = hmax / s6
     if lam >= lam_star:
-        exact.full_film(eps, alpha, out)
+        exact.full_film_cs(eps, cos_alpha, sin_alpha, out)
         if want_grad:
-            _full_film_grad(eps, alpha, s, dout)
+            _full_film_grad_cs(eps, cos_alpha, sin_alpha, s, dout)
         return lam_star, gmin, False
     if lam <= 0.0 and not want_grad:
         exact.half_film(eps, alpha, out)

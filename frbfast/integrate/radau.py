@@ -267,18 +267,23 @@ def _full_newton_factor(n_kin, h, Js, M3, piv3):
     m = n_kin
     nu = Js.shape[1] - m
     h2 = h * h
+    J0, J1, J2 = Js[0], Js[1], Js[2]
     for bi in range(3):
         for bm in range(3):
             a = h * A_RK[bi, bm]
             a0 = h2 * A_RK[bi, 0] * A_RK[0, bm]
             a1 = h2 * A_RK[bi, 1] * A_RK[1, bm]
             a2 = h2 * A_RK[bi, 2] * A_RK[2, bm]
+            Jm = Js[bm]
             for r in range(nu):
-                for c in range(nu):
-                    v = -a * Js[bm, m + r, m + c]
-                    if c < m:
-                        v -= a0 * Js[0, m + r, c] + a1 * Js[1, m + r, c] + a2 * Js[2, m + r, c]
-                    M3[bi * nu + r, bm * nu + c] = v
+                # 1-D row views and unsigned column offsets: no negative-index tests per element
+                row = M3[bi * nu + r, bm * nu:(bm + 1) * nu]
+                jm = Jm[m + r, m:]
+                j0, j1, j2 = J0[m + r], J1[m + r], J2[m + r]
+                for c in range(np.uint64(nu)):
+                    row[c] = -a * jm[c]
+                for c in range(np.uint64(min(m, nu))):
+                    row[c] -= a0 * j0[c] + a1 * j1[c] + a2 * j2[c]
     for q in range(3 * nu):
         M3[q, q] += 1.0
     return lu_factor(M3, piv3)

@@ -131,9 +131,11 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    # one scratch allocation (a fresh array: measured 170 ns faster per call than scratch passed
-    # in, which the compiler must assume may alias dL and the loads)
-    sc = np.zeros(2 * fk.N_OUT + 4 * 6 + 2 * fk.N_OUT * 6)
+    # scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
+    # compiler must assume may alias dL and the loads), views by indexing (a reshape would call
+    # numba's reshape helper at every evaluation)
+    sc = np.zeros(2 * fk.N_OUT + 4 * 6)
+    dd = np.zeros((2, fk.N_OUT, 6))
     oi = sc[0:fk.N_OUT]
     oo = sc[fk.N_OUT:2 * fk.N_OUT]
     v = sc[2 * fk.N_OUT:2 * fk.N_OUT + 24]
@@ -144,9 +146,8 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     hi[2], hi[3] = max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR])
     hi[4], hi[5] = 0.0, steps[I_WR]
     ho[0], ho[1], ho[2], ho[3], ho[4], ho[5] = steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0
-    d0 = 2 * fk.N_OUT + 24
-    di = sc[d0:d0 + 6 * fk.N_OUT].reshape((fk.N_OUT, 6))
-    do = sc[d0 + 6 * fk.N_OUT:d0 + 12 * fk.N_OUT].reshape((fk.N_OUT, 6))
+    di = dd[0]
+    do = dd[1]
     _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di, want_loads)
     _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads)
     if want_loads:

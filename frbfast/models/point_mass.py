@@ -36,18 +36,21 @@ N_MODEL_PARAMS = 7
 
 @njit(cache=True)
 def shaft_speed(prof, t):
-    """(w_s, w_s', beta) at time t from the packed piecewise-linear profile (3, n)."""
+    """(w_s, w_s', beta) at time t from the packed piecewise-linear profile (3, n) (or its three
+    rows as a tuple: knot times in s, w_s in rad/s, beta in rad)."""
     tk = prof[0]
+    wk = prof[1]
+    bk = prof[2]
     n = tk.size
     if t >= tk[n - 1]:
-        w = prof[1, n - 1]
-        return w, 0.0, prof[2, n - 1] + w * (t - tk[n - 1])
+        w = wk[n - 1]
+        return w, 0.0, bk[n - 1] + w * (t - tk[n - 1])
     if t <= 0.0:
-        return prof[1, 0], 0.0, prof[1, 0] * t
+        return wk[0], 0.0, wk[0] * t
     i = np.searchsorted(tk, t, side="right") - 1
     dt = t - tk[i]
-    a = (prof[1, i + 1] - prof[1, i]) / (tk[i + 1] - tk[i])
-    return prof[1, i] + a * dt, a, prof[2, i] + prof[1, i] * dt + 0.5 * a * dt * dt
+    a = (wk[i + 1] - wk[i]) / (tk[i + 1] - tk[i])
+    return wk[i] + a * dt, a, bk[i] + wk[i] * dt + 0.5 * a * dt * dt
 
 
 @njit(cache=True)
@@ -135,9 +138,12 @@ def pack_tables(table):
 
 @njit(cache=True, inline="always")
 def profile_of(p):
-    """The packed speed profile (3, n_knots) inside a flat parameter vector."""
+    """The packed speed profile inside a flat parameter vector: its rows (knot times, w_s, beta)
+    as three views (what :func:`shaft_speed` takes, like the (3, n_knots) array; a reshape here
+    would call numba's reshape helper at every evaluation)."""
     nk = int(p[P_NK])
-    return p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
+    a = P_PROF
+    return p[a:a + nk], p[a + nk:a + 2 * nk], p[a + 2 * nk:a + 3 * nk]
 
 
 @njit(cache=True, inline="always")
