@@ -37,8 +37,10 @@ class RunStore:
     def create(cls, path, n_state, meta, chunk):
         import zarr
         g = zarr.open_group(str(path), mode="w", zarr_format=3)
-        g.create_array("t", shape=(0,), chunks=(chunk,), dtype="float64")
-        g.create_array("y", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64")
+        # uncompressed: zarr's default zstd shrank run-up states by 3 % (their mantissas are
+        # noise) for 40 % more write time, in a thread that shares the machine with the integrator
+        g.create_array("t", shape=(0,), chunks=(chunk,), dtype="float64", compressors=None)
+        g.create_array("y", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64", compressors=None)
         g.attrs[ATTR] = _jsonable(meta)
         return cls(g, path)
 
