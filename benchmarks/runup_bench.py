@@ -70,7 +70,8 @@ def _full(quick):
             with tempfile.TemporaryDirectory() as d:
                 r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False, newton=newton)
                 stats.update(r.stats)
-                return float(r.shaft_speed_rpm[-1]), len(r.t)
+                rsr = r.ring_speed_ratio          # what a user looks at first: part of the timing
+                return float(r.shaft_speed_rpm[-1]), len(rsr)
         walls, (rpm_end, n_out) = _reps(one, reps)
         res[label] = dict(_spread(walls), t_end_s=t_end, rpm_end=rpm_end, outputs=n_out, stats=dict(stats))
     return res
@@ -235,7 +236,8 @@ def markdown(res):
         s = f["stats"]
         lines.append(f"Full `point_mass` run-up ({label}), tables, {f['t_end_s']:g} s simulated "
                      f"(0 to {f['rpm_end']:,.0f} RPM), rtol 1e-3, atol 1e-10, output every 1e-5 s "
-                     f"({f['outputs']:,} samples): **wall {f['wall_median_s']:.2f} s** (median of "
+                     f"({f['outputs']:,} samples), wall from the call to the ring speed ratio curve in memory "
+                     f"(store written): **{f['wall_median_s']:.2f} s** (median of "
                      f"{len(f['wall_s'])}: {', '.join(f'{w:.2f}' for w in f['wall_s'])}); {s['accepted']:,} steps, "
                      f"{s['newton_failures']:,} Newton failures, {s['rhs_evaluations']:,} RHS evaluations, "
                      f"{s['jacobians']:,} Jacobians, {s['rhs_jumps']:,} shear jumps ({s.get('jump_steps', 0):,} "

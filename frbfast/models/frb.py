@@ -152,33 +152,29 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads)
     if want_loads:
         loads_of_films(oi, oo, drag, loads)
-    for r in range(N_LOADS):
-        for c in range(N_INPUTS):
-            dL[r, c] = 0.0
     # shaft load Fs = F_inner (+ D_inner), a function of qi: j = 0..3 relative position/velocity
-    # (+ for the shaft, - for the ring), j = 5 ring speed; the outer film's inputs are the ring's own
-    shaft_cols = (I_XS, I_YS, I_VXS, I_VYS)
-    ring_cols = (I_XR, I_YR, I_VXR, I_VYR)
+    # (+ for the shaft's inputs I_XS..I_VYS = j, - for the ring's I_XR..I_VYR = 4 + j), j = 5 ring
+    # speed; the outer film's inputs are the ring's own. Rows as views, columns from the loop index.
+    fxs, fys, fxr, fyr, tr = dL[L_FXS], dL[L_FYS], dL[L_FXR], dL[L_FYR], dL[L_TR]
     for j in range(4):
-        cs = shaft_cols[j]
-        cr = ring_cols[j]
-        fsx = _load_derivative(di, fk.O_FX, fk.O_DX, j, drag)
-        fsy = _load_derivative(di, fk.O_FY, fk.O_DY, j, drag)
-        dL[L_FXS, cs] += fsx
-        dL[L_FYS, cs] += fsy
-        dL[L_FXS, cr] -= fsx
-        dL[L_FYS, cr] -= fsy
-        dL[L_TR, cs] += di[fk.O_TOUT, j]
-        dL[L_TR, cr] -= di[fk.O_TOUT, j]
-        dL[L_FXR, cr] += _load_derivative(do, fk.O_FX, fk.O_DX, j, drag)
-        dL[L_FYR, cr] += _load_derivative(do, fk.O_FY, fk.O_DY, j, drag)
-        dL[L_TR, cr] += do[fk.O_TIN, j]
-    dL[L_FXS, I_WR] += _load_derivative(di, fk.O_FX, fk.O_DX, 5, drag)
-    dL[L_FYS, I_WR] += _load_derivative(di, fk.O_FY, fk.O_DY, 5, drag)
-    dL[L_TR, I_WR] += di[fk.O_TOUT, 5] + do[fk.O_TIN, 4]
-    dL[L_FXR, I_WR] += _load_derivative(do, fk.O_FX, fk.O_DX, 4, drag)
-    dL[L_FYR, I_WR] += _load_derivative(do, fk.O_FY, fk.O_DY, 4, drag)
-    # ring load F_r = -(F_inner + D_inner) + F_outer + D_outer
-    for c in range(N_INPUTS):
-        dL[L_FXR, c] -= dL[L_FXS, c]
-        dL[L_FYR, c] -= dL[L_FYS, c]
+        a = _load_derivative(di, fk.O_FX, fk.O_DX, j, drag)
+        b = _load_derivative(di, fk.O_FY, fk.O_DY, j, drag)
+        ti = di[fk.O_TOUT, j]
+        fxs[j] = a
+        fys[j] = b
+        fxs[4 + j] = -a
+        fys[4 + j] = -b
+        tr[j] = ti
+        tr[4 + j] = -ti + do[fk.O_TIN, j]
+        # ring load F_r = -(F_inner + D_inner) + F_outer + D_outer
+        fxr[j] = -a
+        fyr[j] = -b
+        fxr[4 + j] = _load_derivative(do, fk.O_FX, fk.O_DX, j, drag) + a
+        fyr[4 + j] = _load_derivative(do, fk.O_FY, fk.O_DY, j, drag) + b
+    a = _load_derivative(di, fk.O_FX, fk.O_DX, 5, drag)
+    b = _load_derivative(di, fk.O_FY, fk.O_DY, 5, drag)
+    fxs[I_WR] = a
+    fys[I_WR] = b
+    tr[I_WR] = di[fk.O_TOUT, 5] + do[fk.O_TIN, 4]
+    fxr[I_WR] = _load_derivative(do, fk.O_FX, fk.O_DX, 4, drag) - a
+    fyr[I_WR] = _load_derivative(do, fk.O_FY, fk.O_DY, 4, drag) - b
