@@ -244,11 +244,11 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     sa = (uy * c - ux * s) / V           # trigonometric ones agree to rounding)
     alpha = math.atan2(sa, ca)
     lam = film_lambda(fp, V)
-    # integrals and their derivatives, then the full-film ones (a fresh array: the compiler may
-    # then assume that it does not alias out and dout)
-    sc = np.empty((8, N_INTEGRALS))
+    # integrals and their derivatives, then the full-film ones (fresh arrays: the compiler may
+    # then assume that they do not alias out and dout; C-contiguous like every other caller's)
+    sc = np.empty((2, N_INTEGRALS))
     I = sc[0]
-    dI = sc[1:4].T                       # (N_INTEGRALS, 3) views without numba's reshape helper
+    dI = np.empty((N_INTEGRALS, 3))
     exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
     L = fp[P_L]
     R = fp[P_R]
@@ -263,8 +263,8 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
     if int(fp[P_SHEAR]) == SHEAR_FULL:
         # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
-        If = sc[4]
-        dIf = sc[5:8].T
+        If = sc[1]
+        dIf = np.empty((N_INTEGRALS, 3))
         exact.full_film_cs(eps, ca, sa, If)
         table_kernel._full_film_grad_cs(eps, ca, sa, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
         Jv, kn, kt = If[IDX_J], If[IDX_KN], If[IDX_KT]

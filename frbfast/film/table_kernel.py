@@ -371,7 +371,7 @@ def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     return gmax, gmin
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dout, want_grad, use_flags, want_gmin):
     """:func:`integrals_grad` with cos(alpha), sin(alpha) given, and min g (the peak-pressure
     factor: one more bicubic look-up and its trigonometry) only if want_gmin (NaN otherwise)."""
