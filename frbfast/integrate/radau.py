@@ -35,11 +35,18 @@ instead of 239,797), each with 3 Jacobians and a 15 x 15 factorisation per itera
 iterations per step on average). With ``use_jac=USE_JAC_FUSED`` the model's Jacobian call also
 returns the right-hand side (the table's values come with its derivatives), so an iteration costs
 3 model calls instead of 6 (the full run-up: 105k right-hand sides instead of 957k). In one run
-of ``python -m benchmarks runup`` (benchmarks/RESULTS.md): the whirl window 0.46x and the jump
-window 0.78x the simplified iteration's time, the full run-up 5.54 s against 5.30 s (medians of
-3, inside each other's spread); the whirl window's ring speed ratio error 5.3e-4 instead of
-7.9e-5. runup()'s default ``newton="auto"`` takes full Newton for the point mass with table films
-and the cavitation margin.
+of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 01:55 UTC): the whirl window
+0.40x and the jump window 0.67x the simplified iteration's time, the full run-up 3.53 s against
+4.01 s (medians of 3); the whirl window's ring speed ratio error 5.9e-4 instead of 9.9e-5.
+runup()'s default ``newton="auto"`` takes full Newton for the point mass with table films and the
+cavitation margin. Tried with full Newton and measured worse on the full run-up (pure
+integration, one process): keeping the stage Jacobians and the factorisation after the first
+iteration of a step (a chord iteration, refreshed when the contraction is slower than 0.1): up
+to 1.9x the steps, 20k Newton failures; accepting on a quadratic-convergence estimate
+(rate^2 |dZ|): 2.7x the rejected steps and more Jacobians in all; a looser Newton tolerance
+(0.1): more rejected steps. The first correction's scaled norm is 7-33 (10th-90th percentile),
+the predictor's error on the stiff components, and 61 % of the steps converge in 2 iterations,
+24 % in 3, 14 % in 4.
 
 The implementation follows the classical simplified-Newton scheme (Hairer & Wanner, Solving
 ODEs II, section IV.8): the stage system is decoupled by the eigen-decomposition of A^-1 into
