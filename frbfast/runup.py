@@ -50,9 +50,10 @@ def newton_for(model, method, newton, literal=False):
     the finite-element rotors (the coupled stage system grows as the cube of their state count)
     nor for the exact and rectangle films (their Jacobians are differenced). Nor in the
     literal-thesis mode (``literal``: the shear jumps where V reverses): there full Newton takes
-    the whole run-up in a third of the time, but over 1.0-1.5 s its ring speed ratio differs from a
-    tight run by 1.9e-4 (1.05 rtol of the ratio) against 3e-5 for the simplified iteration
-    (tests/test_full_runup.py)."""
+    the whole run-up in a third of the time, but it is not reliable: over 1.0-1.5 s (the test in
+    tests/test_full_runup.py) its ring speed ratio differs from a tight run by 0.28 to 61 times rtol
+    of the ratio as the chunk size goes from 2,000 to 65,536 outputs, the simplified iteration's by
+    0.04 to 0.40 times."""
     if newton != "auto":
         return newton
     cheap = getattr(model, "JAC_WRITES_RHS", False) and getattr(model, "N_KINEMATIC", 0) > 0
