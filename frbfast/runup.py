@@ -284,7 +284,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             resume=dict(state=state, y=y, k_out=0), stats=stats), chunk)
     work = np.empty(model.N_WORK)
     # The integrator writes its outputs into buffers that a writer thread stores (radau_chunk
-    # releases the GIL, so the store's compression and I/O overlap the integration). A run whose
+    # releases the GIL, so the store's I/O overlaps the integration). A run whose
     # outputs fit KEEP_OUTPUTS_BYTES writes them straight into the result's arrays (the buffers are
     # consecutive views, nothing read back at the end); a longer one cycles two chunk buffers
     # (constant memory) and the result is read from the store.
