@@ -519,19 +519,16 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
         finite = True
         for it in range(maxiter):
             n_iter += 1
-            # full Newton: fresh stage Jacobians on the first iteration and whenever the last
-            # one contracted slower than FULL_REFRESH_RATE; in between, the factored matrix is kept
-            refresh = full
             for k in range(3):
                 for i in range(n):
                     ytmp[i] = y[i] + Z[k, i]
-                if fused and refresh:
+                if fused:
                     _model_jacobian(jac, t + C[k] * h, ytmp, ftmp, p, tab, work, scale, Js[k], jsteps)
                 else:
                     fun(t + C[k] * h, ytmp, p, tab, work, ftmp)
                 for i in range(n):
                     F[k, i] = ftmp[i]
-            if fused and refresh:
+            if fused:
                 stats[S_JEV] += 3
             else:
                 stats[S_FEV] += 3
@@ -541,14 +538,14 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
             if not finite:
                 break
             if full:
-                if refresh:
-                    if not fused:
-                        stats[S_FEV] += _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
-                                                         ystage, fstage, ytmp, ftmp)
-                        stats[S_JEV] += 3
-                    stats[S_LU] += 1
-                    if not _full_newton_factor(n_kin, h, Js, M3, piv3):
-                        break
+                # a Jacobian at every stage and iteration (fused: already taken with F)
+                if not fused:
+                    stats[S_FEV] += _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
+                                                     ystage, fstage, ytmp, ftmp)
+                    stats[S_JEV] += 3
+                stats[S_LU] += 1
+                if not _full_newton_factor(n_kin, h, Js, M3, piv3):
+                    break
                 dw_norm = _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale)
             else:
                 dw_norm = _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale)
