@@ -185,21 +185,11 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
             Ji[j] = 0.0
         Ji[i + 4] = 1.0
     inv = (1.0 / mp[M_MS], 1.0 / mp[M_MS], 1.0 / mp[M_MR], 1.0 / mp[M_MR], 1.0 / mp[M_IR])
-    # load rows L_FXS..L_TR (0..4) are the state rows 4..8; the FRB inputs go to their states
-    # (_FRB_INPUT_STATE), written out with constant indices
+    rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
+    # state rows 4..8 (every column written: the FRB inputs cover all 9 states)
     for r in range(5):
-        Jr = J[4 + r]
-        d = dL[r]
-        s = inv[r]
-        Jr[0] = d[frb.I_XS] * s
-        Jr[1] = d[frb.I_YS] * s
-        Jr[2] = d[frb.I_XR] * s
-        Jr[3] = d[frb.I_YR] * s
-        Jr[4] = d[frb.I_VXS] * s
-        Jr[5] = d[frb.I_VYS] * s
-        Jr[6] = d[frb.I_VXR] * s
-        Jr[7] = d[frb.I_VYR] * s
-        Jr[8] = d[frb.I_WR] * s
+        for k in range(frb.N_INPUTS):
+            J[4 + r, _FRB_INPUT_STATE[k]] = dL[rows[r], k] * inv[r]
 
 
 @njit(MONITOR_SIG, cache=True)
