@@ -105,8 +105,9 @@ def flagged(tmeta, tdata, th, a, u):
 @njit(cache=True, inline="always")
 def _u(i):
     """An array index as uint64: numba then skips the negative-index wrap-around test it emits
-    for signed indices (the coefficient loads of the tricubic contraction were dominated by it:
-    1.8x faster measured on run-up states). Only for indices known to be >= 0."""
+    for signed indices. Only for indices known to be >= 0. (With the contractions also inlined
+    into integrals_core: the tricubic with gradients 262 -> 94 ns, values 144 -> 91 ns in isolated
+    loops on run-up states; the unsigned indices alone measured 262 -> 228 ns.)"""
     return np.uint64(i)
 
 
