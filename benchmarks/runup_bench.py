@@ -93,7 +93,7 @@ def _start_state(rpm0, d):
 def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     """frbfast's integrator on a window, as runup() drives it (its Newton choice, the fused
     right-hand side and Jacobian), without the store."""
-    newton = ru.NEWTON_METHODS[ru.newton_for(pm, case.film_method, newton, case.options.cavitation_margin == 0.0)]
+    _, newton, n_kin, use_jac, _ = ru.integrator_choices(pm, case, case.film_method, newton)
     p = pm.pack_params(case)
     tab = ru._load_table(case.film_method)
     work = np.empty(pm.N_WORK)
@@ -101,8 +101,7 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     st, stats = R.new_state(), R.new_stats()
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
-    n_kin = pm.N_KINEMATIC if newton == R.NEWTON_FULL else 0
-    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, R.USE_JAC_FUSED, newton, n_kin, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
+    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, use_jac, newton, n_kin, pm.monitor_packed, 2, 0, st, y, T, p, tab, work, rtol,
                        np.full(9, atol), DT_OUT, 0, oy, ot, stats, 1e-14, 1e9, 0.0, 10 ** 9)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 

@@ -60,6 +60,18 @@ def newton_for(model, method, newton, literal=False):
     return "full" if cheap and method == "table" and not literal else "simplified"
 
 
+def integrator_choices(model, case, method, newton):
+    """How runup() drives the integrator for ``model`` (a model module), ``case`` and the film
+    ``method``, with ``newton`` one of NEWTON_CHOICES: (Newton iteration's name, its radau code,
+    the kinematic rows full Newton eliminates, radau's use_jac, literal-thesis mode)."""
+    literal = case.options.cavitation_margin == 0.0
+    name = newton_for(model, method, newton, literal)
+    code = NEWTON_METHODS[name]
+    n_kin = getattr(model, "N_KINEMATIC", 0) if code == radau.NEWTON_FULL else 0
+    use_jac = radau.USE_JAC_FUSED if getattr(model, "JAC_WRITES_RHS", False) else radau.USE_JAC_MODEL
+    return name, code, n_kin, use_jac, literal
+
+
 class RunupError(RuntimeError):
     """A run-up stopped early; the message names the time, the shaft speed and the films' state.
 
@@ -245,16 +257,13 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
     h_min = P.positive("h_min", h_min, "s")
     h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
-    literal = case.options.cavitation_margin == 0.0
-    newton = newton_for(model, method, P.check_choice("newton", newton, NEWTON_CHOICES), literal)
+    newton, newton_code, n_kin, use_jac, literal = integrator_choices(
+        model, case, method, P.check_choice("newton", newton, NEWTON_CHOICES))
     p = model.pack_params(case, method)
     n_state = len(names)
     tab = _load_table(method)
     n_margin = model.n_margin(p)
     n_pairs = n_margin if literal else 0          # one direction pair per film
-    newton_code = NEWTON_METHODS[newton]
-    n_kin = getattr(model, "N_KINEMATIC", 0) if newton_code == radau.NEWTON_FULL else 0
-    use_jac = radau.USE_JAC_FUSED if getattr(model, "JAC_WRITES_RHS", False) else radau.USE_JAC_MODEL
     atol = np.full(n_state, case.atol)
     settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
                     h_min=h_min, h_jump=h_jump, newton=newton)
