@@ -196,16 +196,21 @@ N_FILM_INPUTS = 6
 JAC_NONE, JAC_TABLE, JAC_TABLE_SPLINE_VALUES = 0, 1, 2
 
 
-@njit(cache=True)
-def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout):
-    """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table.
+@njit(cache=True, inline="always")
+def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI):
+    """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table, as
+    tuples: (code, out, d) with out[k] the load output k < N_LOAD_OUT and d[k][j] = d out_k / d q_j
+    for q = (dx, dy, vx, vy, w_inner, w_outer).
 
-    dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer), k < N_LOAD_OUT, by the
-    chain rule through z = (eps, alpha, V, phi) and du (lambda is a function of V) and the
-    B-spline derivatives of the integrals (:func:`frbfast.film.table_kernel.integrals_grad`, the
-    spline also in the cells the validity map sends to the exact solver: this Jacobian steers
-    Newton iterations, it never enters the right-hand side). With c, s = cos phi, sin phi,
-    e = eps C and u = (ux, uy) = V (cos psi, sin psi):
+    The film's parameters are fp[o:o + N_FILM_PARAMS] (an offset into a packed parameter vector,
+    so that a model passes its own vector, not a view: every array argument and view costs numba
+    two atomic reference-count operations per call); I (N_INTEGRALS) and dI (N_INTEGRALS, 3) are
+    scratch for the table's values and derivatives. Inlined into its callers: the results stay
+    in registers. By the chain rule through z = (eps, alpha, V, phi) and du (lambda is a
+    function of V) and the B-spline derivatives of the integrals
+    (:func:`frbfast.film.table_kernel.integrals_grad`, the spline also in the cells the validity
+    map sends to the exact solver: this Jacobian steers Newton iterations, it never enters the
+    right-hand side). With c, s = cos phi, sin phi, e = eps C and u = (ux, uy) = V (cos psi, sin psi):
 
         d eps = (c d dx + s d dy) / C,          d phi = (-s d dx + c d dy) / e,
         d ux = (d vx + wbar d dy + dy d wbar) / C,   d uy = (d vy - wbar d dx - dx d wbar) / C,
@@ -215,62 +220,59 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
 
     and likewise for the drag and the torques (module docstring): the outputs' partial
     derivatives in z and du first, then their products with the (sparse) d z / d q.
-    Returns JAC_NONE (nothing written) where it does
-    not apply: a method other than "table", eps < 1e-6 or > eps_top, or V = 0; the caller
-    differences the film there. Otherwise JAC_TABLE, or JAC_TABLE_SPLINE_VALUES where the
-    validity map sends the state to the exact solver: the load values written are then the
-    spline's, and a caller that needs the right-hand side's values takes them from
-    :func:`film_outputs`.
+    code: JAC_NONE (out and d are zeros) where this does not apply: a method other than "table",
+    eps < 1e-6 or > eps_top, or V = 0; the caller differences the film there. Otherwise JAC_TABLE,
+    or JAC_TABLE_SPLINE_VALUES where the validity map sends the state to the exact solver: the
+    load values are then the spline's, and a caller that needs the right-hand side's values
+    takes them from :func:`film_outputs`.
     """
-    if int(fp[P_METHOD]) != METHOD_TABLE:
-        return JAC_NONE
-    C = fp[P_C]
-    e = math.hypot(dx, dy)
+    C = fp[o + P_C]
+    e = math.sqrt(dx * dx + dy * dy)
     eps = e / C
-    if not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP]):
-        return JAC_NONE
-    mode = int(fp[P_WEDGE])
+    mode = int(fp[o + P_WEDGE])
     wbar = wedge_speed(w_inner, w_outer, mode)
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
-    V = math.hypot(ux, uy)
-    if not V > 0.0:
-        return JAC_NONE
-    c = dx / e
-    s = dy / e
-    cu = ux / V
-    su = uy / V
-    ca = (ux * c + uy * s) / V           # cos alpha, sin alpha from the vectors (film_state's
-    sa = (uy * c - ux * s) / V           # trigonometric ones agree to rounding)
+    V = math.sqrt(ux * ux + uy * uy)
+    if (int(fp[o + P_METHOD]) != METHOD_TABLE or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP])
+            or not V > 0.0):
+        z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+        return JAC_NONE, z6, (z6, z6, z6, z6, z6, z6)
+    iC = 1.0 / C
+    iV = 1.0 / V
+    ie = 1.0 / e
+    c = dx * ie
+    s = dy * ie
+    cu = ux * iV
+    su = uy * iV
+    ca = (ux * c + uy * s) * iV          # cos alpha, sin alpha from the vectors (film_state's
+    sa = (uy * c - ux * s) * iV          # trigonometric ones agree to rounding)
     alpha = math.atan2(sa, ca)
-    lam = film_lambda(fp, V)
-    # integrals and their derivatives, then the full-film ones (fresh arrays: the compiler may
-    # then assume that they do not alias out and dout; C-contiguous like every other caller's)
-    sc = np.empty((2, N_INTEGRALS))
-    I = sc[0]
-    dI = np.empty((N_INTEGRALS, 3))
+    L = fp[o + P_L]
+    R = fp[o + P_R]
+    mu = fp[o + P_MU]
+    dpc = fp[o + P_PA] - fp[o + P_PCAV]
+    lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0      # film_lambda
     exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
-    L = fp[P_L]
-    R = fp[P_R]
-    mu = fp[P_MU]
-    k0 = mu * R * L ** 3 / C ** 2
+    k0 = mu * R * L * L * L * iC * iC
     kp = k0 * V
     gn = I[IDX_GN]
     gt = I[IDX_GT]
-    lam_v = -lam / V                     # d lambda / d V
+    lam_v = -lam * iV                    # d lambda / d V
     # integrals' partials in eps, alpha and V (through lambda)
     gn_e, gn_a, gn_v = dI[IDX_GN, 0], dI[IDX_GN, 1], dI[IDX_GN, 2] * lam_v
     gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
-    if int(fp[P_SHEAR]) == SHEAR_FULL:
-        # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps)
-        If = sc[1]
-        dIf = np.empty((N_INTEGRALS, 3))
-        exact.full_film_cs(eps, ca, sa, If)
-        table_kernel._full_film_grad_cs(eps, ca, sa, math.sqrt((1.0 - eps) * (1.0 + eps)), dIf)
-        Jv, kn, kt = If[IDX_J], If[IDX_KN], If[IDX_KT]
-        j_e, j_a, j_v = dIf[IDX_J, 0], 0.0, 0.0
-        kn_e, kn_a, kn_v = 0.0, 0.0, 0.0
-        kt_e, kt_a, kt_v = dIf[IDX_KT, 0], 0.0, 0.0
+    if int(fp[o + P_SHEAR]) == SHEAR_FULL:
+        # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps),
+        # as exact.full_film and table_kernel._full_film_grad
+        sq = math.sqrt((1.0 - eps) * (1.0 + eps))
+        Jv = TWO_PI / sq
+        kn = 0.0
+        kt = TWO_PI * eps / (sq * (1.0 + sq))
+        j_e = TWO_PI * eps / (sq * sq * sq)
+        den = sq + sq * sq
+        kt_e = TWO_PI * (den + eps * eps * (1.0 + 2.0 * sq) / sq) / (den * den)
+        j_a = j_v = kn_e = kn_a = kn_v = kt_a = kt_v = 0.0
     else:
         Jv, kn, kt = I[IDX_J], I[IDX_KN], I[IDX_KT]
         j_e, j_a, j_v = dI[IDX_J, 0], dI[IDX_J, 1], dI[IDX_J, 2] * lam_v
@@ -279,10 +281,10 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
-    kd = -mu * du * R * L / C
-    kd_du = -mu * R * L / C              # d kd / d du
-    kt_in = -mu * r_in * r_in * L / C
-    kt_out = mu * r_out * r_out * L / C
+    kd_du = -mu * R * L * iC             # d kd / d du
+    kd = kd_du * du
+    kt_in = -mu * r_in * r_in * L * iC
+    kt_out = mu * r_out * r_out * L * iC
     fr0 = gn * c - gt * s            # Rot(phi) (G_n, G_t), and its phi-derivative Rot(phi) (-G_t, G_n)
     ft0 = gn * s + gt * c
     dr0 = kn * c - kt * s
@@ -298,36 +300,50 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
           kd_du * dt0)
     ti = (kt_in * du * j_e, kt_in * du * j_a, kt_in * du * j_v, 0.0, kt_in * Jv)
     to = (kt_out * du * j_e, kt_out * du * j_a, kt_out * du * j_v, 0.0, kt_out * Jv)
-    # d z / d q for q = (dx, dy, vx, vy, w_inner, w_outer)
-    iC = 1.0 / C
-    iV = 1.0 / V
-    ie = 1.0 / e
+    # d z / d q: (d eps, d phi, d ux, d uy, d du) for q = (dx, dy, vx, vy, w_inner, w_outer)
     dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
-    for j in range(N_FILM_INPUTS):
-        if j == 0:
-            z_e, z_p, z_ux, z_uy, z_du = c * iC, -s * ie, 0.0, -wbar * iC, 0.0
-        elif j == 1:
-            z_e, z_p, z_ux, z_uy, z_du = s * iC, c * ie, wbar * iC, 0.0, 0.0
-        elif j == 2:
-            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, iC, 0.0, 0.0
-        elif j == 3:
-            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, 0.0, iC, 0.0
-        elif j == 4:
-            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, 0.5 * dy * iC, -0.5 * dx * iC, r_in
-        else:
-            z_e, z_p, z_ux, z_uy, z_du = 0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out
-        z_v = cu * z_ux + su * z_uy
-        z_a = (cu * z_uy - su * z_ux) * iV - z_p
-        dout[O_FX, j] = fx[0] * z_e + fx[1] * z_a + fx[2] * z_v + fx[3] * z_p
-        dout[O_FY, j] = fy[0] * z_e + fy[1] * z_a + fy[2] * z_v + fy[3] * z_p
-        dout[O_DX, j] = gx[0] * z_e + gx[1] * z_a + gx[2] * z_v + gx[3] * z_p + gx[4] * z_du
-        dout[O_DY, j] = gy[0] * z_e + gy[1] * z_a + gy[2] * z_v + gy[3] * z_p + gy[4] * z_du
-        dout[O_TIN, j] = ti[0] * z_e + ti[1] * z_a + ti[2] * z_v + ti[4] * z_du
-        dout[O_TOUT, j] = to[0] * z_e + to[1] * z_a + to[2] * z_v + to[4] * z_du
-    out[O_FX] = kp * fr0
-    out[O_FY] = kp * ft0
-    out[O_DX] = kd * dr0
-    out[O_DY] = kd * dt0
-    out[O_TIN] = kt_in * du * Jv
-    out[O_TOUT] = kt_out * du * Jv
-    return JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE
+    zq = ((c * iC, -s * ie, 0.0, -wbar * iC, 0.0),
+          (s * iC, c * ie, wbar * iC, 0.0, 0.0),
+          (0.0, 0.0, iC, 0.0, 0.0),
+          (0.0, 0.0, 0.0, iC, 0.0),
+          (0.0, 0.0, 0.5 * dy * iC, -0.5 * dx * iC, r_in),
+          (0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out))
+    d = (_output_row(fx, zq, cu, su, iV), _output_row(fy, zq, cu, su, iV), _output_row(gx, zq, cu, su, iV),
+         _output_row(gy, zq, cu, su, iV), _output_row(ti, zq, cu, su, iV), _output_row(to, zq, cu, su, iV))
+    out = (kp * fr0, kp * ft0, kd * dr0, kd * dt0, kt_in * du * Jv, kt_out * du * Jv)
+    return (JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE), out, d
+
+
+@njit(cache=True, inline="always")
+def _output_row(P, zq, cu, su, iV):
+    """d out / d q_j (j = 0..5) of one output from its partials P = (e, a, v, phi, du) and the
+    d z / d q columns zq (see :func:`film_jacobian_core`)."""
+    return (_output_column(P, zq[0], cu, su, iV), _output_column(P, zq[1], cu, su, iV),
+            _output_column(P, zq[2], cu, su, iV), _output_column(P, zq[3], cu, su, iV),
+            _output_column(P, zq[4], cu, su, iV), _output_column(P, zq[5], cu, su, iV))
+
+
+@njit(cache=True, inline="always")
+def _output_column(P, z, cu, su, iV):
+    z_e, z_p, z_ux, z_uy, z_du = z
+    z_v = cu * z_ux + su * z_uy
+    z_a = (cu * z_uy - su * z_ux) * iV - z_p
+    return P[0] * z_e + P[1] * z_a + P[2] * z_v + P[3] * z_p + P[4] * z_du
+
+
+@njit(cache=True)
+def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout):
+    """:func:`film_jacobian_core` into arrays: out[k] (k < N_LOAD_OUT) the load outputs O_FX..O_TOUT
+    and dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer); returns the code
+    (JAC_NONE: nothing written)."""
+    I = np.empty(N_INTEGRALS)
+    dI = np.empty((N_INTEGRALS, 3))
+    code, o6, d = film_jacobian_core(fp, 0, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI)
+    if code == JAC_NONE:
+        return code
+    for k in range(N_LOAD_OUT):
+        out[k] = o6[k]
+        dk = d[k]
+        for j in range(N_FILM_INPUTS):
+            dout[k, j] = dk[j]
+    return code

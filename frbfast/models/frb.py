@@ -116,6 +116,60 @@ def _load_derivative(d, row_force, row_drag, j, drag):
     return d[row_force, j] + (d[row_drag, j] if drag else 0.0)
 
 
+@njit(cache=True, inline="always")
+def _film_load_columns(d, j, drag):
+    """(d F_x / d q_j, d F_y / d q_j) of one film's pressure force (+ drag) from the derivative
+    rows d of :func:`frbfast.film.kernel.film_jacobian_core`."""
+    if drag:
+        return d[fk.O_FX][j] + d[fk.O_DX][j], d[fk.O_FY][j] + d[fk.O_DY][j]
+    return d[fk.O_FX][j], d[fk.O_FY][j]
+
+
+@njit(cache=True, inline="always")
+def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, I, dI):
+    """The loads [B.21] and d loads / d inputs of one FRB where both films are served by the
+    table's spline: (ok, loads, dL) as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in
+    N_INPUTS order (:func:`frb_load_jacobian`'s layout), with ok False (and zeros) where either
+    film needs more (the table does not apply, or its validity map asks for the exact solver's
+    values): the caller then takes :func:`frb_load_jacobian`'s film-by-film path.
+
+    The films' parameters are fi[o_i:], fo[o_o:] (offsets into a packed vector, see
+    :func:`frbfast.film.kernel.film_jacobian_core`); I, dI are scratch for the table. The inner
+    film sees (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr,
+    wr, 0): a relative input enters the shaft's inputs with +, the ring's with -.
+    """
+    ci, oi, di = fk.film_jacobian_core(fi, o_i, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
+    co, oo, do = fk.film_jacobian_core(fo, o_o, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
+    z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    if ci != fk.JAC_TABLE or co != fk.JAC_TABLE:
+        return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
+    fxs, fys = oi[fk.O_FX], oi[fk.O_FY]
+    fxr, fyr = oo[fk.O_FX], oo[fk.O_FY]
+    if drag:
+        fxs += oi[fk.O_DX]
+        fys += oi[fk.O_DY]
+        fxr += oo[fk.O_DX]
+        fyr += oo[fk.O_DY]
+    loads = (fxs, fys, fxr - fxs, fyr - fys, oi[fk.O_TOUT] + oo[fk.O_TIN])
+    a0, b0 = _film_load_columns(di, 0, drag)
+    a1, b1 = _film_load_columns(di, 1, drag)
+    a2, b2 = _film_load_columns(di, 2, drag)
+    a3, b3 = _film_load_columns(di, 3, drag)
+    a5, b5 = _film_load_columns(di, 5, drag)
+    c0, e0 = _film_load_columns(do, 0, drag)
+    c1, e1 = _film_load_columns(do, 1, drag)
+    c2, e2 = _film_load_columns(do, 2, drag)
+    c3, e3 = _film_load_columns(do, 3, drag)
+    c4, e4 = _film_load_columns(do, 4, drag)
+    ti, to = di[fk.O_TOUT], do[fk.O_TIN]
+    dL = ((a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
+          (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
+          (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
+          (-b0, -b1, -b2, -b3, e0 + b0, e1 + b1, e2 + b2, e3 + b3, e4 - b5),
+          (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]))
+    return True, loads, dL
+
+
 @njit(cache=True)
 def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL,
                       loads, want_loads):
@@ -123,7 +177,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     themselves into ``loads`` (N_LOADS), equal to :func:`frb_loads`' to rounding (the fused
     right-hand side and Jacobian of a model).
 
-    Each film's derivatives in its own inputs come from the table's B-spline derivatives
+    Where the table's spline serves both films this is :func:`frb_load_jacobian_core` (one table
+    evaluation per film, the results in registers). Otherwise film by film: each film's
+    derivatives in its own inputs come from the table's B-spline derivatives
     (:func:`frbfast.film.kernel.film_jacobian`, one table evaluation per film) or, where that does
     not apply (exact or rectangle film, a centred film, V = 0), from forward differences in its
     five varying inputs (relative position and velocity, ring speed): 6 film evaluations.
@@ -131,7 +187,19 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    # scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
+    I = np.empty(fk.N_INTEGRALS)
+    dI = np.empty((fk.N_INTEGRALS, 3))
+    ok, ld, dl = frb_load_jacobian_core(fi, 0, fo, 0, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr,
+                                        I, dI)
+    if ok:
+        for r in range(N_LOADS):
+            if want_loads:
+                loads[r] = ld[r]
+            row = dl[r]
+            for k in range(N_INPUTS):
+                dL[r, k] = row[k]
+        return
+    # film by film. Scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
     # compiler must assume may alias dL and the loads), views by indexing (a reshape would call
     # numba's reshape helper at every evaluation)
     sc = np.zeros(2 * fk.N_OUT + 4 * 6)

@@ -162,13 +162,30 @@ def rhs_packed(t, y, p, tab, work, dydt):
 _FRB_INPUT_STATE = (0, 1, 4, 5, 2, 3, 6, 7, 8)
 
 
-@njit(JAC_SIG, cache=True)
-def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
-    table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
-    values where the table's validity map asks for them). Kinematic rows exact, load rows from
-    :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
-    differences film by film)."""
+@njit(cache=True, inline="always")
+def _jacobian_rows(p, dL, J):
+    """J from the FRB load derivatives dL (rows L_FXS..L_TR, columns in frb_loads' input order):
+    kinematic rows 0..3, load rows 4..8 divided by the masses and the ring's inertia."""
+    for i in range(4):
+        Ji = J[i]
+        for j in range(N_STATE):
+            Ji[j] = 0.0
+        Ji[i + 4] = 1.0
+    inv = (1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MR], 1.0 / p[P_MP + M_MR],
+           1.0 / p[P_MP + M_IR])
+    rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
+    # state rows 4..8 (every column written: the FRB inputs cover all 9 states)
+    for r in range(5):
+        row = dL[rows[r]]
+        for k in range(frb.N_INPUTS):
+            J[4 + r, _FRB_INPUT_STATE[k]] = row[k] * inv[r]
+
+
+@njit(cache=True)
+def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
+    """:func:`jac_packed` through :func:`frbfast.models.frb.frb_load_jacobian` (film by film:
+    the exact solver's values where the validity map asks for them, differences where the table
+    does not apply)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     ws, dws, beta = shaft_speed(prof, t)
     st = np.empty(frb.N_INPUTS)
@@ -179,17 +196,31 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
                           y[2], y[3], y[6], y[7], y[8], st, dL, ld, True)
     _equations_of_motion(y, mp, ws, dws, beta, ld, f0)
-    for i in range(4):
-        Ji = J[i]
-        for j in range(N_STATE):
-            Ji[j] = 0.0
-        Ji[i + 4] = 1.0
-    inv = (1.0 / mp[M_MS], 1.0 / mp[M_MS], 1.0 / mp[M_MR], 1.0 / mp[M_MR], 1.0 / mp[M_IR])
-    rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
-    # state rows 4..8 (every column written: the FRB inputs cover all 9 states)
-    for r in range(5):
-        for k in range(frb.N_INPUTS):
-            J[4 + r, _FRB_INPUT_STATE[k]] = dL[rows[r], k] * inv[r]
+    _jacobian_rows(p, dL, J)
+
+
+@njit(JAC_SIG, cache=True)
+def jac_packed(t, y, f0, steps, p, tab, work, J):
+    """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
+    table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
+    values where the table's validity map asks for them). Kinematic rows exact, load rows from
+    :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
+    (the films' parameters read from p by offset, the results kept in registers: 0.67x the time
+    of the film-by-film path, measured on run-up states), else from
+    :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
+    differences film by film)."""
+    tmeta = tab[:tk_n_meta]
+    tdata = tab[tk_n_meta:]
+    ws, dws, beta = shaft_speed(profile_of(p), t)
+    I = np.empty(fk.N_INTEGRALS)
+    dI = np.empty((fk.N_INTEGRALS, 3))
+    ok, ld, dL = frb.frb_load_jacobian_core(p, P_FI, p, P_FO, tmeta, tdata, p[P_MP + M_DRAG] != 0.0, y[0], y[1], y[4],
+                                            y[5], ws, y[2], y[3], y[6], y[7], y[8], I, dI)
+    if not ok:
+        _jac_film_by_film(t, y, f0, steps, p, tab, work, J)
+        return
+    _equations_of_motion(y, p[P_MP:P_FI], ws, dws, beta, ld, f0)
+    _jacobian_rows(p, dL, J)
 
 
 @njit(MONITOR_SIG, cache=True)
