@@ -24,7 +24,10 @@ def test_store_holds_the_run_and_derived_outputs(point_mass, tmp_path):
     assert np.nanmax(r.ring_speed_ratio) < 0.5 and np.all(r.eps_s_star < 1)
     back = ru.load(tmp_path / "a")
     assert np.array_equal(back.y, r.y) and back.meta["formulation"]["wedge"] == "thesis"
-    assert r.stats["accepted"] > 0 and r.stats["rhs_evaluations"] > r.stats["accepted"]
+    # every step evaluates the model: fused right-hand-side-and-Jacobian calls (full Newton takes
+    # the end-of-step right-hand side from them, so few plain ones remain) or plain calls
+    assert r.stats["accepted"] > 0
+    assert r.stats["rhs_evaluations"] + r.stats["jacobians"] >= 3 * r.stats["steps"]
 
 
 def test_identical_input_gives_identical_output(point_mass, tmp_path):

@@ -34,7 +34,12 @@ kinematic rows). Its steps are set by the error estimate (the full run-up: 104,5
 instead of 239,797), each with 3 Jacobians and a 15 x 15 factorisation per iteration (2.6
 iterations per step on average). With ``use_jac=USE_JAC_FUSED`` the model's Jacobian call also
 returns the right-hand side (the table's values come with its derivatives), so an iteration costs
-3 model calls instead of 6 (the full run-up: 105k right-hand sides instead of 957k). In one run
+3 model calls instead of 6 (the full run-up: 105k right-hand sides instead of 957k); the right-hand
+side at the end of an accepted step, which the next step's error estimate needs, is then
+linearised from the last fused evaluation at c = 1 (f_3 + J_3 dZ_3, dZ_3 below the Newton
+tolerance) instead of one more model call: 0.92x the pure integration's time of the full run-up
+(A/B in one process), the same ring speed ratio error in the benchmark's windows (8.7e-4 / 1.2e-4
+against a rtol 1e-7 run, 1.0e-3 / 1.1e-4 with the extra call). In one run
 of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 01:55 UTC): the whirl window
 0.40x and the jump window 0.67x the simplified iteration's time, the full run-up 3.53 s against
 4.01 s (medians of 3); the whirl window's ring speed ratio error 5.9e-4 instead of 9.9e-5.
@@ -240,6 +245,19 @@ def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale
 
 
 @njit(cache=True, inline="always")
+def _linearised_rhs(f3, J3, z, z_ev, f):
+    """f = f3 + J3 (z - z_ev): the right-hand side at the step's end from the fused evaluation
+    (f3, J3) at the stage value z_ev it was taken at."""
+    n = f.size
+    for i in range(n):
+        s = f3[i]
+        Ji = J3[i]
+        for j in range(n):
+            s += Ji[j] * (z[j] - z_ev[j])
+        f[i] = s
+
+
+@njit(cache=True, inline="always")
 def _collocation_residual(h, Z, F, i, j):
     """Component j of stage i of the collocation residual G = Z - h (A x I) F."""
     return Z[i, j] - h * (A_RK[i, 0] * F[0, j] + A_RK[i, 1] * F[1, j] + A_RK[i, 2] * F[2, j])
@@ -411,6 +429,7 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
     full = newton == NEWTON_FULL
     fused = full and use_jac == USE_JAC_FUSED      # stage derivatives and Jacobians from one call
     jsteps = np.empty(n)
+    z_ev = np.empty(n)              # fused full Newton: Z_3 at the last model evaluation
     n3 = 3 * (n - n_kin) if full else 1
     Js = np.empty((3, n, n)) if full else np.empty((3, 1, 1))
     M3 = np.empty((n3, n3))
@@ -530,6 +549,8 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
                     F[k, i] = ftmp[i]
             if fused:
                 stats[S_JEV] += 3
+                for i in range(n):
+                    z_ev[i] = Z[2, i]
             else:
                 stats[S_FEV] += 3
             for i in range(n):
@@ -663,8 +684,14 @@ def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, st
             factor = 1.0            # keep h and the factorisations
         h_next = min(h * factor, h_cap)
         h_cap = min(h_max, h_cap * CAP_GROWTH)
-        fun(t, y, p, tab, work, f0)
-        stats[S_FEV] += 1
+        if fused and jumps == 0:
+            # f(t, y_new) to first order from the last fused evaluation at stage 3 (c = 1), taken
+            # before the last Newton correction dZ_3 = Z_3 - Z_ev (below the Newton tolerance):
+            # f = F_3 + J_3 dZ_3, error O(|dZ_3|^2); saves one model call per step
+            _linearised_rhs(F[2], Js[2], Z[2], z_ev, f0)
+        else:
+            fun(t, y, p, tab, work, f0)
+            stats[S_FEV] += 1
         finite_f = True
         for i in range(n):
             if not math.isfinite(f0[i]):
