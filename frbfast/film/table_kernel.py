@@ -282,7 +282,7 @@ def _tricubic_values(tmeta, tdata, xth, xa, xw):
             z0 * a04 + z1 * a14 + z2 * a24 + z3 * a34)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _flag_at(tmeta, tdata, xth, xa, xw):
     """Validity-map entry of the cell holding computational coordinates (xth, xa, xw)."""
     na = int(tmeta[M_NA])

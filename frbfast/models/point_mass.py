@@ -34,23 +34,43 @@ M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
 N_MODEL_PARAMS = 7
 
 
+@njit(cache=True, inline="always")
+def _speed_at(tk, ot, wk, ow, bk, ob, n, t):
+    """(w_s, w_s', beta) at time t from a piecewise-linear profile of n knots: knot times
+    tk[ot + i] (s), speeds wk[ow + i] (rad/s), angles bk[ob + i] (rad), beta = int w_s dt:
+    linear w_s, quadratic beta on each interval, constant speed after the last knot."""
+    t_last = tk[ot + n - 1]
+    if t >= t_last:
+        w = wk[ow + n - 1]
+        return w, 0.0, bk[ob + n - 1] + w * (t - t_last)
+    if t <= 0.0:
+        return wk[ow], 0.0, wk[ow] * t
+    lo = 0                             # the interval [tk[lo], tk[lo + 1]) that holds t
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if tk[ot + mid] <= t:
+            lo = mid
+        else:
+            hi = mid
+    dt = t - tk[ot + lo]
+    a = (wk[ow + lo + 1] - wk[ow + lo]) / (tk[ot + lo + 1] - tk[ot + lo])
+    return wk[ow + lo] + a * dt, a, bk[ob + lo] + wk[ow + lo] * dt + 0.5 * a * dt * dt
+
+
 @njit(cache=True)
 def shaft_speed(prof, t):
     """(w_s, w_s', beta) at time t from the packed piecewise-linear profile (3, n) (or its three
     rows as a tuple: knot times in s, w_s in rad/s, beta in rad)."""
-    tk = prof[0]
-    wk = prof[1]
-    bk = prof[2]
-    n = tk.size
-    if t >= tk[n - 1]:
-        w = wk[n - 1]
-        return w, 0.0, bk[n - 1] + w * (t - tk[n - 1])
-    if t <= 0.0:
-        return wk[0], 0.0, wk[0] * t
-    i = np.searchsorted(tk, t, side="right") - 1
-    dt = t - tk[i]
-    a = (wk[i + 1] - wk[i]) / (tk[i + 1] - tk[i])
-    return wk[i] + a * dt, a, bk[i] + wk[i] * dt + 0.5 * a * dt * dt
+    return _speed_at(prof[0], 0, prof[1], 0, prof[2], 0, prof[0].size, t)
+
+
+@njit(cache=True, inline="always")
+def shaft_speed_packed(p, t):
+    """:func:`shaft_speed` of the profile inside a flat parameter vector, read by offset (no
+    views: each would cost two atomic reference-count operations per call)."""
+    nk = int(p[P_NK])
+    return _speed_at(p, P_PROF, p, P_PROF + nk, p, P_PROF + 2 * nk, nk, t)
 
 
 @njit(cache=True)
@@ -211,7 +231,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     differences film by film)."""
     tmeta = tab[:tk_n_meta]
     tdata = tab[tk_n_meta:]
-    ws, dws, beta = shaft_speed(profile_of(p), t)
+    ws, dws, beta = shaft_speed_packed(p, t)
     I = np.empty(fk.N_INTEGRALS)
     dI = np.empty((fk.N_INTEGRALS, 3))
     ok, ld, dL = frb.frb_load_jacobian_core(p, P_FI, p, P_FO, tmeta, tdata, p[P_MP + M_DRAG] != 0.0, y[0], y[1], y[4],
@@ -219,7 +239,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     if not ok:
         _jac_film_by_film(t, y, f0, steps, p, tab, work, J)
         return
-    _equations_of_motion(y, p[P_MP:P_FI], ws, dws, beta, ld, f0)
+    _equations_of_motion(y, p, ws, dws, beta, ld, f0)       # the model parameters lead p (P_MP = 0)
     _jacobian_rows(p, dL, J)
 
 
