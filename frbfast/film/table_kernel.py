@@ -42,6 +42,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .._jit import FMA
 from . import exact
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
 
@@ -372,7 +373,7 @@ def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     return gmax, gmin
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FMA)
 def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dout, want_grad, use_flags, want_gmin):
     """:func:`integrals_grad` with cos(alpha), sin(alpha) given, and min g (the peak-pressure
     factor: one more bicubic look-up and its trigonometry) only if want_gmin (NaN otherwise)."""

@@ -25,6 +25,8 @@ import math
 import numpy as np
 from numba import njit, types
 
+from .._jit import FMA
+
 f64 = types.float64
 arr = types.float64[::1]
 RHS_SIG = types.void(f64, arr, arr, arr, arr, arr)
@@ -58,7 +60,7 @@ def _pivot_size(v):
     return abs(v.real) + abs(v.imag)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FMA)
 def lu_factor(a, piv):
     """In-place LU with partial pivoting of a square matrix (real or complex); False if singular."""
     n = a.shape[0]
@@ -92,7 +94,7 @@ def lu_factor(a, piv):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FMA)
 def lu_solve(a, piv, b):
     """Solve in place with the factors of :func:`lu_factor`."""
     n = a.shape[0]

@@ -68,7 +68,7 @@ import math
 import numpy as np
 from numba import njit, types
 
-from .common import (JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
+from .common import (FMA, JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
                      S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
@@ -276,7 +276,7 @@ def _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js, 
     return nf
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FMA)
 def _full_newton_factor(n_kin, h, Js, M3, piv3):
     """Build and factor the full-Newton matrix of the collocation system from the stage
     Jacobians Js (3, n, n), the kinematic rows (the first n_kin states are positions whose
@@ -314,7 +314,7 @@ def _full_newton_factor(n_kin, h, Js, M3, piv3):
     return lu_factor(M3, piv3)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=FMA)
 def _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
     """One Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0 with
     the matrix factored by :func:`_full_newton_factor` (from the Jacobians Js): solves

@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
+from .._jit import FMA
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import frb
@@ -219,7 +220,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     _jacobian_rows(p, dL, J)
 
 
-@njit(JAC_SIG, cache=True)
+@njit(JAC_SIG, cache=True, fastmath=FMA)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
     table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
