@@ -159,8 +159,15 @@ def g_extremes(eps, alpha):
 
     The dimensionless peak pressure is ``Pi = -min g``.
     """
-    s, A, B = _coeffs(eps, alpha)
     gam, hval, gs = stationary_points(eps, alpha)
+    return _extremes(eps, alpha, hval, gs)
+
+
+@njit(cache=True)
+def _extremes(eps, alpha, hval, gs):
+    """:func:`g_extremes` from the stationary values hval of H and the turn's start gs
+    (:func:`stationary_points`)."""
+    s, A, B = _coeffs(eps, alpha)
     hmax = -1e300
     hmin = 1e300
     for i in range(hval.size):
@@ -318,10 +325,13 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
     """Adaptive quadrature of the correction integrands over the cavitated gamma arc [a, b].
 
     gamma = (a+b)/2 - (b-a)/2 cos(pi t) removes the square-root edges at the break points;
-    panels are halved until the two halves agree with the whole panel.
+    panels are halved until the two halves agree with the whole panel. A panel's halves become
+    its children's wholes (kept on the stack, not recomputed: the same sums, a third fewer
+    integrand evaluations).
     """
     stack0 = np.empty(200)
     stack1 = np.empty(200)
+    stackw = np.empty((200, N_INTEGRALS))     # each pending panel's whole-panel sum
     whole = np.empty(N_INTEGRALS)
     aw = np.empty(N_INTEGRALS)
     left = np.empty(N_INTEGRALS)
@@ -332,6 +342,7 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
     _gl_panel(0.0, 1.0, a, b, eps, A, B, lam_s6, whole, aw)
     for k in range(N_INTEGRALS):
         scale[k] = aw[k] + 1e-300
+        stackw[0, k] = whole[k]
     n = 1
     stack0[0] = 0.0
     stack1[0] = 1.0
@@ -340,7 +351,8 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
         t0 = stack0[n]
         t1 = stack1[n]
         tm = 0.5 * (t0 + t1)
-        _gl_panel(t0, t1, a, b, eps, A, B, lam_s6, whole, aw)
+        for k in range(N_INTEGRALS):
+            whole[k] = stackw[n, k]
         _gl_panel(t0, tm, a, b, eps, A, B, lam_s6, left, al)
         _gl_panel(tm, t1, a, b, eps, A, B, lam_s6, right, ar)
         ok = True
@@ -356,6 +368,9 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
             stack1[n] = t1
             stack0[n + 1] = t0
             stack1[n + 1] = tm
+            for k in range(N_INTEGRALS):
+                stackw[n, k] = right[k]
+                stackw[n + 1, k] = left[k]
             n += 2
 
 
@@ -384,9 +399,16 @@ def cavitated_arcs(eps, alpha, lam):
 
     Returns an (n, 2) array of [start, end] angles (gamma).
     """
+    gam, hval, gs = stationary_points(eps, alpha)
+    return _arcs(eps, alpha, lam, gam, gs)
+
+
+@njit(cache=True)
+def _arcs(eps, alpha, lam, gam, gs):
+    """:func:`cavitated_arcs` from the stationary points gam and the turn's start gs
+    (:func:`stationary_points`)."""
     s, A, B = _coeffs(eps, alpha)
     lam_s6 = lam * s ** 6
-    gam, hval, gs = stationary_points(eps, alpha)
     m = gam.size
     # monotone pieces between consecutive stationary points, over the turn [gs, gs + 2 pi]
     knots = np.empty(m + 2)
@@ -423,7 +445,8 @@ def integrals(eps, alpha, lam, out):
     Otherwise: full-film closed form plus adaptive quadrature of the cavitated arcs.
     Returns (max g, min g): the cavitation onset lambda* and minus the peak-pressure factor Pi.
     """
-    gmax, gmin = g_extremes(eps, alpha)
+    gam, hval, gs = stationary_points(eps, alpha)      # once, for the onset and the arcs
+    gmax, gmin = _extremes(eps, alpha, hval, gs)
     if lam <= 0.0:
         half_film(eps, alpha, out)
         return gmax, gmin
@@ -432,7 +455,7 @@ def integrals(eps, alpha, lam, out):
         return gmax, gmin
     s, A, B = _coeffs(eps, alpha)
     lam_s6 = lam * s ** 6
-    arcs = cavitated_arcs(eps, alpha, lam)
+    arcs = _arcs(eps, alpha, lam, gam, gs)
     corr = np.zeros(N_INTEGRALS)
     for i in range(arcs.shape[0]):
         _cavitated_arc(arcs[i, 0], arcs[i, 1], eps, A, B, lam_s6, corr)

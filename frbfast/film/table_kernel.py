@@ -185,12 +185,13 @@ def _main_cell(tmeta, xth, xa, xw):
             (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
 
 
-@njit(cache=True, fastmath={"contract", "reassoc"}, inline="always")
+@njit(cache=True, inline="always")
 def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     """Main table at computational coordinates (xth, xa, xw).
 
     Returns a 20-tuple: the 5 values, then their derivatives in xth, in xa and in xw (5 each).
-    Accumulates in registers: no stores, no allocation. Values alone: :func:`_tricubic_values`."""
+    Accumulates in registers: no stores, no allocation. Values alone: :func:`_tricubic_values`.
+    Inlined: it runs with its caller's fastmath flags (integrals_core: FMA contraction)."""
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     v0 = v1 = v2 = v3 = v4 = 0.0
     p0 = p1 = p2 = p3 = p4 = 0.0
@@ -242,7 +243,7 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
 
 
-@njit(cache=True, fastmath={"contract", "reassoc"}, inline="always")
+@njit(cache=True, inline="always")
 def _tricubic_values(tmeta, tdata, xth, xa, xw):
     """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without gradients,
     in the other order of contraction: the 20 contiguous coefficients (4 w nodes x 5 quantities)
