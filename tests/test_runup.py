@@ -210,3 +210,21 @@ def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monk
     back = ru.load(tmp_path / "kept")
     assert np.array_equal(back.t, kept.t) and np.array_equal(back.y, kept.y)
     assert np.array_equal(kept.shaft_speed, back._film_outputs()[1])   # the profile's w_s, as the film outputs'
+
+
+def test_every_compiled_function_states_its_fastmath_flags():
+    # numba lets a function without explicit flags inherit them from the caller that compiles it
+    # first: results would then depend on the order of compilation (see frbfast._jit)
+    import importlib
+    import pkgutil
+
+    import frbfast
+    from numba.core.registry import CPUDispatcher
+    missing = []
+    for info in pkgutil.walk_packages(frbfast.__path__, "frbfast."):
+        mod = importlib.import_module(info.name)
+        for name, obj in vars(mod).items():
+            if isinstance(obj, CPUDispatcher) and obj.py_func.__module__ == mod.__name__:
+                if "fastmath" not in obj.targetoptions:
+                    missing.append(f"{mod.__name__}.{name}")
+    assert not missing, missing

@@ -48,7 +48,7 @@ IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT = 0, 1, 2, 3, 4
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _wrap(angle):
     """Wrap an angle (rad) to (-pi, pi]."""
     a = angle - TWO_PI * math.floor((angle + math.pi) / TWO_PI)
@@ -57,14 +57,14 @@ def _wrap(angle):
     return a
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _coeffs(eps, alpha):
     """s = sqrt(1 - eps^2) and the coefficients of N = A cos g + B sin g - eps A."""
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
     return s, math.cos(alpha), s * math.sin(alpha)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _H(gam, eps, A, B):
     """H(gamma) = N D^2 and its first derivative."""
     c = math.cos(gam)
@@ -76,7 +76,7 @@ def _H(gam, eps, A, B):
     return N * D * D, Np * D * D + 2.0 * N * D * Dp
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _dH2(gam, eps, A, B):
     """H'(gamma) and H''(gamma)."""
     c = math.cos(gam)
@@ -92,7 +92,7 @@ def _dH2(gam, eps, A, B):
     return d1, d2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _refine_root_dH(a, b, fa, eps, A, B):
     """Root of H' in [a, b] (sign change given) by safeguarded Newton."""
     lo, hi, flo = a, b, fa
@@ -116,7 +116,7 @@ def _refine_root_dH(a, b, fa, eps, A, B):
     return x
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def stationary_points(eps, alpha):
     """Stationary points of H over one turn, starting at the minimum of N.
 
@@ -153,7 +153,7 @@ def stationary_points(eps, alpha):
     return gam[:n], hval[:n], gs
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def g_extremes(eps, alpha):
     """(max g, min g) over the circumference; the cavitation onset is lambda* = max g.
 
@@ -163,7 +163,7 @@ def g_extremes(eps, alpha):
     return _extremes(eps, alpha, hval, gs)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _extremes(eps, alpha, hval, gs):
     """:func:`g_extremes` from the stationary values hval of H and the turn's start gs
     (:func:`stationary_points`)."""
@@ -184,7 +184,7 @@ def _extremes(eps, alpha, hval, gs):
 
 # ---------------------------------------------------------------- closed forms over arcs
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _psi_minus_gamma_over_eps(gam, eps, s):
     """(psi(gamma) - gamma) / eps, accurate for small eps."""
     c = math.cos(gam)
@@ -196,7 +196,7 @@ def _psi_minus_gamma_over_eps(gam, eps, s):
     return math.atan2(eps * num, den) / eps
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _arc_integrals(a, b, eps, s, A, B, out):
     """Add the full-film integrals over the gamma arc [a, b] to ``out`` (raw, unscaled).
 
@@ -227,7 +227,7 @@ def _arc_integrals(a, b, eps, s, A, B, out):
     out[4] += F5
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _scale(raw, eps, s, out):
     """Film-region raw integrals -> (G_n, G_t, J, K_n, K_t)."""
     out[IDX_GN] = -raw[0] / s ** 5
@@ -237,7 +237,7 @@ def _scale(raw, eps, s, out):
     out[IDX_KT] = -raw[4] / s
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def full_film(eps, alpha, out):
     """Uncavitated film (lambda >= max g), closed form.
 
@@ -247,7 +247,7 @@ def full_film(eps, alpha, out):
     full_film_cs(eps, math.cos(alpha), math.sin(alpha), out)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def full_film_cs(eps, cos_alpha, sin_alpha, out):
     """:func:`full_film` with cos(alpha), sin(alpha) given."""
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
@@ -258,7 +258,7 @@ def full_film_cs(eps, cos_alpha, sin_alpha, out):
     out[IDX_KT] = TWO_PI * eps / (s * (1.0 + s))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def half_film(eps, alpha, out):
     """Thesis cavitation rule (lambda = 0): film only where g <= 0, closed form.
 
@@ -278,7 +278,7 @@ def half_film(eps, alpha, out):
 
 # ---------------------------------------------------------------- cavitated arcs (lambda > 0)
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _cav_integrand(gam, eps, A, B, lam_s6, f):
     """Raw cavitated-zone correction integrands at gamma (into f[0:5])."""
     c = math.cos(gam)
@@ -299,7 +299,7 @@ def _cav_integrand(gam, eps, A, B, lam_s6, f):
     f[4] = zc * (c - eps) / D
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _gl_panel(t0, t1, a, b, eps, A, B, lam_s6, res, ares):
     """Gauss-Legendre on the t-panel [t0, t1] of gamma = m - h cos(pi t)."""
     f = np.empty(N_INTEGRALS)
@@ -320,7 +320,7 @@ def _gl_panel(t0, t1, a, b, eps, A, B, lam_s6, res, ares):
             ares[k] += abs(jac * f[k])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
     """Adaptive quadrature of the correction integrands over the cavitated gamma arc [a, b].
 
@@ -374,7 +374,7 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
             n += 2
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _bisect_H(lo, hi, eps, A, B, lam_s6):
     """Root of H - lam_s6 on a monotone bracket [lo, hi]."""
     flo = _H(lo, eps, A, B)[0] - lam_s6
@@ -393,7 +393,7 @@ def _bisect_H(lo, hi, eps, A, B, lam_s6):
     return 0.5 * (lo + hi)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def cavitated_arcs(eps, alpha, lam):
     """Break points of the cavitated zone: arcs in gamma where H > lambda s^6.
 
@@ -403,7 +403,7 @@ def cavitated_arcs(eps, alpha, lam):
     return _arcs(eps, alpha, lam, gam, gs)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _arcs(eps, alpha, lam, gam, gs):
     """:func:`cavitated_arcs` from the stationary points gam and the turn's start gs
     (:func:`stationary_points`)."""
@@ -437,7 +437,7 @@ def _arcs(eps, alpha, lam, gam, gs):
     return arcs[:na]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals(eps, alpha, lam, out):
     """The five film integrals at (eps, alpha, lambda) into ``out`` (see module docstring).
 
@@ -468,7 +468,7 @@ def integrals(eps, alpha, lam, out):
     return gmax, gmin
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals_batch(eps, alpha, lam):
     """Vectorised :func:`integrals`: returns (n, 5) integrals, (n,) max g and (n,) min g."""
     n = eps.size

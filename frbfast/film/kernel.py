@@ -47,7 +47,7 @@ N_OUT = 12
 NO_TABLE = np.zeros(1)      # tmeta / tdata placeholder for the exact and rectangle methods
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def wedge_speed(w_inner, w_outer, mode):
     """Wedge speed wbar (rad/s): mean (w_I + w_O)/2, or the thesis's (w_I - w_O)/2 [2.3]."""
     if mode == WEDGE_THESIS:
@@ -55,7 +55,7 @@ def wedge_speed(w_inner, w_outer, mode):
     return 0.5 * (w_inner + w_outer)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def film_state(C, dx, dy, vx, vy, wbar):
     """(eps, cos phi, sin phi, V, alpha, cos alpha, sin alpha) of a film: eccentricity ratio, the
     attitude phi (rad), squeeze-wedge speed V (1/s) and its angle alpha (rad, in (-pi, pi])
@@ -69,7 +69,7 @@ def film_state(C, dx, dy, vx, vy, wbar):
     return eps, math.cos(phi), math.sin(phi), V, alpha, math.cos(alpha), math.sin(alpha)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def film_lambda(fp, V):
     """lambda = dp_c / P0 with P0 = 3 mu L^2 V / (2 C^2); 0 in the literal-thesis mode."""
     dpc = fp[P_PA] - fp[P_PCAV]
@@ -81,7 +81,7 @@ def film_lambda(fp, V):
     return dpc / P0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
     """The five integrals by the method in fp; returns (max g, min g).
 
@@ -98,7 +98,7 @@ def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want
     return exact.integrals(eps, alpha, lam, out)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out):
     """Physical outputs from the dimensionless integrals I (see module docstring); cph, sph =
     cos(phi), sin(phi). I may alias out's tail: it is read before anything is written."""
@@ -145,7 +145,7 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_ALPHA] = alpha
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures):
     """All outputs of one film into ``out`` (length N_OUT); the peak pressures only if asked."""
     wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
@@ -163,7 +163,7 @@ def _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures):
     assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
     """All outputs of one film into ``out`` (length N_OUT).
 
@@ -172,14 +172,14 @@ def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
     _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, True)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
     """:func:`film_outputs` without the peak pressures (NaN there): what a right-hand side needs,
     one table look-up (the bicubic min g) and its trigonometry cheaper."""
     _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, False)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer):
     """Vectorised :func:`film_outputs` over equal-length 1-D state arrays."""
     n = dx.size
@@ -197,7 +197,7 @@ N_FILM_INPUTS = 6
 JAC_NONE, JAC_TABLE, JAC_TABLE_SPLINE_VALUES = 0, 1, 2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI):
     """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table, as
     tuples: (code, out, d) with out[k] the load output k < N_LOAD_OUT and d[k][j] = d out_k / d q_j
@@ -315,7 +315,7 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     return (JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE), out, d
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _output_row(P, zq, cu, su, iV):
     """d out / d q_j (j = 0..5) of one output from its partials P = (e, a, v, phi, du) and the
     d z / d q columns zq (see :func:`film_jacobian_core`)."""
@@ -324,7 +324,7 @@ def _output_row(P, zq, cu, su, iV):
             _output_column(P, zq[4], cu, su, iV), _output_column(P, zq[5], cu, su, iV))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _output_column(P, z, cu, su, iV):
     z_e, z_p, z_ux, z_uy, z_du = z
     z_v = cu * z_ux + su * z_uy

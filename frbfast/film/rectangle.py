@@ -15,7 +15,7 @@ from numba import njit
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals(eps, alpha, lam, phi, n, out):
     """Rectangle-rule film integrals with n samples at theta_k = 2 pi k / n.
 

@@ -68,34 +68,34 @@ def derived_meta(meta):
     return meta
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def w_of_u(u, kappa):
     """The lambda-axis coordinate w = log(u) + kappa u and dw/du."""
     return math.log(u) + kappa * u, 1.0 / u + kappa
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def theta_coord(tmeta, th):
     """Computational theta coordinate x in [0, n_theta - 1] and dx/dtheta."""
     ih = tmeta[M_INV_HTH]
     return (math.log(th + tmeta[M_TH0]) - tmeta[M_X0TH]) * ih, ih / (th + tmeta[M_TH0])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def a_coord(tmeta, a):
     """Computational |alpha| coordinate in [0, n_a - 1] and its derivative."""
     ih = tmeta[M_INV_HA]
     return a * ih, ih
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def w_coord(tmeta, w):
     """Computational w coordinate in [0, n_w - 1] and its derivative."""
     ih = tmeta[M_INV_HW]
     return (w - tmeta[M_WMIN]) * ih, ih
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def flagged(tmeta, tdata, th, a, u):
     """True where the validity map sends (theta, a, u) to the exact solver."""
     uu = max(u, tmeta[M_UMIN])
@@ -103,7 +103,7 @@ def flagged(tmeta, tdata, th, a, u):
                     w_coord(tmeta, w_of_u(uu, tmeta[M_KAPPA])[0])[0])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _u(i):
     """An array index as uint64: numba then skips the negative-index wrap-around test it emits
     for signed indices. Only for indices known to be >= 0. (With the contractions also inlined
@@ -112,7 +112,7 @@ def _u(i):
     return np.uint64(i)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _basis(x, n):
     """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1]."""
     i = int(math.floor(x))
@@ -134,7 +134,7 @@ def _basis(x, n):
     return i, w0, w1, w2, w3, d0, d1, d2, d3
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _gamma_max(tmeta, tdata, xth, xa):
     """Bicubic gamma_max (rad) at computational coordinates (xth, xa) of (theta, a)."""
     nth = int(tmeta[M_NTH])
@@ -153,7 +153,7 @@ def _gamma_max(tmeta, tdata, xth, xa):
     return v
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _H_and_partials(gam, eps, s, ca, sa):
     """H(gamma) = N D^2 and its partial derivatives in eps and in alpha (at fixed gamma);
     ca, sa = cos(a), sin(a)."""
@@ -169,7 +169,7 @@ def _H_and_partials(gam, eps, s, ca, sa):
     return H, dH_de, dH_da
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _main_cell(tmeta, xth, xa, xw):
     """Where the main table's 4 x 4 x 4 coefficient block at (xth, xa, xw) starts, its strides
     in theta and a, and the B-spline weights (value and d/dx) along each axis."""
@@ -185,7 +185,7 @@ def _main_cell(tmeta, xth, xa, xw):
             (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     """Main table at computational coordinates (xth, xa, xw).
 
@@ -243,7 +243,7 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _tricubic_values(tmeta, tdata, xth, xa, xw):
     """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without gradients,
     in the other order of contraction: the 20 contiguous coefficients (4 w nodes x 5 quantities)
@@ -284,7 +284,7 @@ def _tricubic_values(tmeta, tdata, xth, xa, xw):
             z0 * a04 + z1 * a14 + z2 * a24 + z3 * a34)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _flag_at(tmeta, tdata, xth, xa, xw):
     """Validity-map entry of the cell holding computational coordinates (xth, xa, xw)."""
     na = int(tmeta[M_NA])
@@ -295,13 +295,13 @@ def _flag_at(tmeta, tdata, xth, xa, xw):
     return tdata[int(tmeta[M_OFFFLAG]) + (i * (na - 1) + j) * (nw - 1) + k] != 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _full_film_grad(eps, alpha, s, dout):
     """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0)."""
     _full_film_grad_cs(eps, math.cos(alpha), math.sin(alpha), s, dout)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _full_film_grad_cs(eps, ca, sa, s, dout):
     """:func:`_full_film_grad` with ca, sa = cos(alpha), sin(alpha) given."""
     s2 = s * s
@@ -321,7 +321,7 @@ def _full_film_grad_cs(eps, ca, sa, s, dout):
         dout[q, 2] = 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _exact_grad(eps, alpha, lam, dout):
     """Central differences of the exact solver (the fallbacks' derivatives)."""
     hp = np.empty(N_INTEGRALS)
@@ -351,7 +351,7 @@ def _exact_grad(eps, alpha, lam, dout):
             dout[q, d] = (hp[q] - hm[q]) / (2.0 * h)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flags=True):
     """Table evaluation of the five integrals (and, if want_grad, d/d(eps, alpha, lambda) into
     dout (5, 3)). Returns (max g, min g, exact_cell): the first two as
@@ -365,7 +365,7 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
                           use_flags, True)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     """:func:`integrals` with cos(alpha), sin(alpha) given (ca, sa); min g only if want_gmin
     (NaN otherwise)."""
@@ -476,7 +476,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     return lam_star, gmin, exact_cell
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def integrals(tmeta, tdata, eps, alpha, lam, out):
     """Table interpolation of the five integrals; returns (max g, min g)."""
     return integrals_cs(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, True)

@@ -196,7 +196,7 @@ def format_report(report):
 from numba import njit  # noqa: E402
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _batch(meta, data, eps, alpha, lam):
     n = eps.size
     res = np.empty((n, 5))

@@ -44,7 +44,7 @@ N_STATS = 11
 ST_DONE, ST_BUFFER_FULL, ST_MAX_STEPS, ST_STEP_UNDERFLOW, ST_MARGIN, ST_NONFINITE = 0, 1, 2, -1, -2, -3
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def rms_norm(x, scale):
     """sqrt(mean((x / scale)^2))."""
     s = 0.0
@@ -54,13 +54,13 @@ def rms_norm(x, scale):
     return math.sqrt(s / x.size)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _pivot_size(v):
     """|Re v| + |Im v|: the pivot measure of LAPACK's complex getrf (izamax), no square root."""
     return abs(v.real) + abs(v.imag)
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def lu_factor(a, piv):
     """In-place LU with partial pivoting of a square matrix (real or complex); False if singular."""
     n = a.shape[0]
@@ -94,7 +94,7 @@ def lu_factor(a, piv):
     return True
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def lu_solve(a, piv, b):
     """Solve in place with the factors of :func:`lu_factor`."""
     n = a.shape[0]

@@ -122,7 +122,7 @@ CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, types.int64, types.int64, types.int6
                         types.int64)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _model_jacobian(jac, t, y, f, p, tab, work, scale, J, steps):
     """The model's own Jacobian at (t, y) into J, suggesting difference steps
     sqrt(eps) * max(|y_j|, scale_j) (written to ``steps``); f as in the jac contract."""
@@ -131,7 +131,7 @@ def _model_jacobian(jac, t, y, f, p, tab, work, scale, J, steps):
     jac(t, y, f, steps, p, tab, work, J)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
     """The model's Jacobian (use_jac) or a forward-difference one, step sqrt(eps) * max(|y_j|, scale_j).
     Returns the number of right-hand-side calls made here."""
@@ -152,7 +152,7 @@ def _jacobian(fun, jac, use_jac, t, y, f0, p, tab, work, scale, J, ytmp, ftmp):
     return n
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _factor_real(J, h, LUr, piv_r):
     """LU of mu_real/h - J: the real system of the simplified iteration, and the error
     estimate's filter."""
@@ -165,7 +165,7 @@ def _factor_real(J, h, LUr, piv_r):
     return lu_factor(LUr, piv_r)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _factor(J, h, LUr, piv_r, LUc, piv_c):
     """LU of mu_real/h - J and of conj(mu_complex)/h - J (the decoupled stage systems)."""
     n = J.shape[0]
@@ -177,7 +177,7 @@ def _factor(J, h, LUr, piv_r, LUc, piv_c):
     return _factor_real(J, h, LUr, piv_r) and lu_factor(LUc, piv_c)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, have_old):
     """(margin index violated or -1, number of direction reversals) at an accepted state."""
     monitor(t, y, p, tab, work, mon)
@@ -197,7 +197,7 @@ def _monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs,
     return bad, jumps
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin, n_pairs):
     """True if a direction pair of the monitor reversed between the step's start (mon_old) and
     the trial end state y + z (a discontinuity of the right-hand side lies inside the step)."""
@@ -211,7 +211,7 @@ def _trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale):
     """One simplified-Newton correction of the stage increments Z (and their transform W =
     TI Z) from the stage derivatives F, with the decoupled factorisations; returns the
@@ -244,7 +244,7 @@ def _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale
     return math.sqrt(s / (3 * n))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _linearised_rhs(f3, J3, z, z_ev, f):
     """f = f3 + J3 (z - z_ev): the right-hand side at the step's end from the fused evaluation
     (f3, J3) at the stage value z_ev it was taken at."""
@@ -257,13 +257,13 @@ def _linearised_rhs(f3, J3, z, z_ev, f):
         f[i] = s
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _collocation_residual(h, Z, F, i, j):
     """Component j of stage i of the collocation residual G = Z - h (A x I) F."""
     return Z[i, j] - h * (A_RK[i, 0] * F[0, j] + A_RK[i, 1] * F[1, j] + A_RK[i, 2] * F[2, j])
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js, ystage, fstage, ytmp, ftmp):
     """J_k = J(t + c_k h, y + Z_k) at the three stages into Js (F holds the stage derivatives);
     returns the right-hand-side calls made for difference Jacobians."""
@@ -357,7 +357,7 @@ def _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
     return math.sqrt(s / (3 * n))
 
 
-@njit(CHUNK_SIG, cache=True, nogil=True)
+@njit(CHUNK_SIG, cache=True, fastmath=False, nogil=True)
 def radau_chunk(fun, jac, use_jac, newton, n_kin, monitor, n_margin, n_pairs, state, y, t_stop, p, tab, work, rtol, atol, dt_out, k_out,
                 out_y, out_t, stats, h_min, h_max, h_jump, max_steps):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).

@@ -22,7 +22,7 @@ L_FXS, L_FYS, L_FXR, L_FYR, L_TR = range(5)
 N_LOADS = 5
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo, pressures):
     """Loads of one FRB into ``loads`` (N_LOADS); film outputs into ``oi`` (inner), ``oo`` (outer),
     their peak pressures only if ``pressures`` (a right-hand side needs none).
@@ -35,7 +35,7 @@ def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr
     loads_of_films(oi, oo, drag, loads)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def loads_of_films(oi, oo, drag, loads):
     """The FRB loads [B.21] from the inner film's and the outer film's outputs (module docstring)."""
     fxs = oi[fk.O_FX]
@@ -54,7 +54,7 @@ def loads_of_films(oi, oo, drag, loads):
     loads[L_TR] = oi[fk.O_TOUT] + oo[fk.O_TIN]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
     """Film outputs of one FRB along a trajectory: (m, 2, N_OUT) for the inner and the outer film.
 
@@ -76,7 +76,7 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
 N_INPUTS = 9
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
     """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
     dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
@@ -97,7 +97,7 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
         qq[j] = q[j]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
     """One film's d out / d q: analytic from the table where it applies, else forward differences.
     base gets the film's load outputs; rhs_values: exactly those of :func:`film_loads` (the
@@ -111,13 +111,13 @@ def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
     _film_columns(fp, tmeta, tdata, q, steps, base, dout)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _load_derivative(d, row_force, row_drag, j, drag):
     """d(pressure force (+ drag))/d q_j of one film from its output derivatives d."""
     return d[row_force, j] + (d[row_drag, j] if drag else 0.0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _film_load_columns(d, j, drag):
     """(d F_x / d q_j, d F_y / d q_j) of one film's pressure force (+ drag) from the derivative
     rows d of :func:`frbfast.film.kernel.film_jacobian_core`."""
@@ -126,7 +126,7 @@ def _film_load_columns(d, j, drag):
     return d[fk.O_FX][j], d[fk.O_FY][j]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, I, dI):
     """The loads [B.21] and d loads / d inputs of one FRB where both films are served by the
     table's spline: (ok, loads, dL) as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in

@@ -35,7 +35,7 @@ M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
 N_MODEL_PARAMS = 7
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _speed_at(tk, ot, wk, ow, bk, ob, n, t):
     """(w_s, w_s', beta) at time t from a piecewise-linear profile of n knots: knot times
     tk[ot + i] (s), speeds wk[ow + i] (rad/s), angles bk[ob + i] (rad), beta = int w_s dt:
@@ -59,14 +59,14 @@ def _speed_at(tk, ot, wk, ow, bk, ob, n, t):
     return wk[ow + lo] + a * dt, a, bk[ob + lo] + wk[ow + lo] * dt + 0.5 * a * dt * dt
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def shaft_speed(prof, t):
     """(w_s, w_s', beta) at time t from the packed piecewise-linear profile (3, n) (or its three
     rows as a tuple: knot times in s, w_s in rad/s, beta in rad)."""
     return _speed_at(prof[0], 0, prof[1], 0, prof[2], 0, prof[0].size, t)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def shaft_speed_packed(p, t):
     """:func:`shaft_speed` of the profile inside a flat parameter vector, read by offset (no
     views: each would cost two atomic reference-count operations per call)."""
@@ -74,7 +74,7 @@ def shaft_speed_packed(p, t):
     return _speed_at(p, P_PROF, p, P_PROF + nk, p, P_PROF + 2 * nk, nk, t)
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def shaft_speeds(prof, t):
     """w_s (rad/s) at the times t (s) of a packed profile: :func:`shaft_speed` along an array."""
     ws = np.empty(t.size)
@@ -83,7 +83,7 @@ def shaft_speeds(prof, t):
     return ws
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS."""
     ws, dws, beta = shaft_speed(prof, t)
@@ -95,7 +95,7 @@ def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     _equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _equations_of_motion(y, mp, ws, dws, beta, ld, dydt):
     """dy/dt from the FRB loads ``ld`` and the shaft speed (w_s, w_s', beta) (module docstring)."""
     ms = mp[M_MS]
@@ -157,7 +157,7 @@ def pack_tables(table):
     return table.packed
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def profile_of(p):
     """The packed speed profile inside a flat parameter vector: its rows (knot times, w_s, beta)
     as three views (what :func:`shaft_speed` takes, like the (3, n_knots) array; a reshape here
@@ -167,12 +167,12 @@ def profile_of(p):
     return p[a:a + nk], p[a + nk:a + 2 * nk], p[a + 2 * nk:a + 3 * nk]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _unpack(p, tab):
     return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], profile_of(p), tab[:tk_n_meta], tab[tk_n_meta:])
 
 
-@njit(RHS_SIG, cache=True)
+@njit(RHS_SIG, cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
@@ -183,7 +183,7 @@ def rhs_packed(t, y, p, tab, work, dydt):
 _FRB_INPUT_STATE = (0, 1, 4, 5, 2, 3, 6, 7, 8)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _jacobian_rows(p, dL, J):
     """J from the FRB load derivatives dL (rows L_FXS..L_TR, columns in frb_loads' input order):
     kinematic rows 0..3, load rows 4..8 divided by the masses and the ring's inertia."""
@@ -202,7 +202,7 @@ def _jacobian_rows(p, dL, J):
             J[4 + r, _FRB_INPUT_STATE[k]] = row[k] * inv[r]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     """:func:`jac_packed` through :func:`frbfast.models.frb.frb_load_jacobian` (film by film:
     the exact solver's values where the validity map asks for them, differences where the table
@@ -244,7 +244,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     _jacobian_rows(p, dL, J)
 
 
-@njit(MONITOR_SIG, cache=True)
+@njit(MONITOR_SIG, cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films; then, if out has room, the direction of each film's
     squeeze-wedge velocity u (its reversal is where the literal-thesis shear jumps)."""
@@ -266,7 +266,7 @@ def n_margin(p):
     return N_MARGIN
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def derived_batch(t, y, p, tab, k=0):
     """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
     (k: the FRB, always 0 here)."""

@@ -132,7 +132,7 @@ def n_margin(p):
     return 2 * int(p[H_NF])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _offsets(p):
     """(n, n_frb, profile offset, M^-1 K offset, M^-1 D, M^-1 G, vectors, per-FRB columns)."""
     n = int(p[H_N])
@@ -142,19 +142,19 @@ def _offsets(p):
     return n, nf, op, oK, oK + n * n, oK + 2 * n * n, oK + 3 * n * n, oK + 3 * n * n + 3 * n
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, fastmath=False, inline="always")
 def _frb_block(p, k):
     return p[N_HEAD + k * N_FRB_PARAMS:N_HEAD + (k + 1) * N_FRB_PARAMS]
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _profile(p):
     n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
     nk = int(p[H_NK])
     return p[op:op + 3 * nk].reshape((3, nk))
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def _accel(t, y, p, tmeta, tdata, work, dydt):
     """dy/dt of the rotor + FRBs; returns the shaft speed (rad/s)."""
     n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
@@ -196,13 +196,13 @@ def _accel(t, y, p, tmeta, tdata, work, dydt):
     return ws
 
 
-@njit(RHS_SIG, cache=True)
+@njit(RHS_SIG, cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """dy/dt in the integrator's signature (see frbfast.integrate.common)."""
     _accel(t, y, p, tab[:tk_n_meta], tab[tk_n_meta:], work, dydt)
 
 
-@njit(JAC_SIG, cache=True)
+@njit(JAC_SIG, cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """Exact rotor rows (-M^-1 K, -M^-1 (D + w_s G)), FRB rows and columns from
     :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
@@ -249,7 +249,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
             J[r0 + 4, c] += dL[frb.L_TR, q] / b[F_IR]
 
 
-@njit(MONITOR_SIG, cache=True)
+@njit(MONITOR_SIG, cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films of every FRB (out[:2 n_frb]); then, if out has room, the
     squeeze-wedge velocity directions of every film (literal-thesis shear jumps)."""
@@ -275,7 +275,7 @@ def monitor_packed(t, y, p, tab, work, out):
             out[o + 3] = y[r0 + 3] - y[r0] * wb
 
 
-@njit(cache=True)
+@njit(cache=True, fastmath=False)
 def derived_batch(t, y, p, tab, k=0):
     """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
     n = int(p[H_N])
