@@ -178,9 +178,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     themselves into ``loads`` (N_LOADS), equal to :func:`frb_loads`' to rounding (the fused
     right-hand side and Jacobian of a model).
 
-    Where the table's spline serves both films this is :func:`frb_load_jacobian_core` (one table
-    evaluation per film, the results in registers). Otherwise film by film: each film's
-    derivatives in its own inputs come from the table's B-spline derivatives
+    Film by film (a model's fast path is :func:`frb_load_jacobian_core`; inlining it here too
+    measured 96 s instead of 68 s for the cold start): each film's derivatives in its own inputs
+    come from the table's B-spline derivatives
     (:func:`frbfast.film.kernel.film_jacobian`, one table evaluation per film) or, where that does
     not apply (exact or rectangle film, a centred film, V = 0), from forward differences in its
     five varying inputs (relative position and velocity, ring speed): 6 film evaluations.
@@ -188,19 +188,7 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    I = np.empty(fk.N_INTEGRALS)
-    dI = np.empty((fk.N_INTEGRALS, 3))
-    ok, ld, dl = frb_load_jacobian_core(fi, 0, fo, 0, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr,
-                                        I, dI)
-    if ok:
-        for r in range(N_LOADS):
-            if want_loads:
-                loads[r] = ld[r]
-            row = dl[r]
-            for k in range(N_INPUTS):
-                dL[r, k] = row[k]
-        return
-    # film by film. Scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
+    # Scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
     # compiler must assume may alias dL and the loads), views by indexing (a reshape would call
     # numba's reshape helper at every evaluation)
     sc = np.zeros(2 * fk.N_OUT + 4 * 6)
