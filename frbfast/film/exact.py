@@ -253,9 +253,22 @@ def full_film_cs(eps, cos_alpha, sin_alpha, out):
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
     out[IDX_GN] = -math.pi * cos_alpha * (1.0 + 2.0 * eps * eps) / s ** 5
     out[IDX_GT] = -math.pi * sin_alpha / s ** 3
-    out[IDX_J] = TWO_PI / s
+    out[IDX_J], out[IDX_KT] = full_film_shear(eps, s)
     out[IDX_KN] = 0.0
-    out[IDX_KT] = TWO_PI * eps / (s * (1.0 + s))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def full_film_shear(eps, s):
+    """(J, K_t) of the uncavitated film, s = sqrt(1 - eps^2): J = 2 pi / s,
+    K_t = 2 pi eps / (s (1 + s)) (K_n = 0)."""
+    return TWO_PI / s, TWO_PI * eps / (s * (1.0 + s))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def full_film_shear_grad(eps, s):
+    """(dJ/d eps, dK_t/d eps) of :func:`full_film_shear` (the other partials are 0)."""
+    den = s + s * s
+    return TWO_PI * eps / (s * s * s), TWO_PI * (den + eps * eps * (1.0 + 2.0 * s) / s) / (den * den)
 
 
 @njit(cache=True, fastmath=False)

@@ -32,7 +32,7 @@ from numba import njit
 
 from .._jit import FMA
 from . import exact, rectangle, table_kernel
-from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # packed film parameters
 P_C, P_L, P_R, P_MU, P_PA, P_PCAV, P_WEDGE, P_SHEAR, P_METHOD, P_NRECT = range(10)
@@ -118,10 +118,8 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_FX] = fr * cph - ft * sph
     out[O_FY] = fr * sph + ft * cph
     if int(fp[P_SHEAR]) == SHEAR_FULL:
-        s = math.sqrt((1.0 - eps) * (1.0 + eps))
-        J = TWO_PI / s
+        J, Kt = exact.full_film_shear(eps, math.sqrt((1.0 - eps) * (1.0 + eps)))
         Kn = 0.0
-        Kt = TWO_PI * eps / (s * (1.0 + s))
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
@@ -264,15 +262,11 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     gn_e, gn_a, gn_v = dI[IDX_GN, 0], dI[IDX_GN, 1], dI[IDX_GN, 2] * lam_v
     gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
     if int(fp[o + P_SHEAR]) == SHEAR_FULL:
-        # shear over the whole film: the full-film closed forms of J, K_n, K_t (functions of eps),
-        # as exact.full_film and table_kernel._full_film_grad
+        # shear over the whole film: the full-film closed forms of J, K_n = 0, K_t (functions of eps)
         sq = math.sqrt((1.0 - eps) * (1.0 + eps))
-        Jv = TWO_PI / sq
+        Jv, kt = exact.full_film_shear(eps, sq)
+        j_e, kt_e = exact.full_film_shear_grad(eps, sq)
         kn = 0.0
-        kt = TWO_PI * eps / (sq * (1.0 + sq))
-        j_e = TWO_PI * eps / (sq * sq * sq)
-        den = sq + sq * sq
-        kt_e = TWO_PI * (den + eps * eps * (1.0 + 2.0 * sq) / sq) / (den * den)
         j_a = j_v = kn_e = kn_a = kn_v = kt_a = kt_v = 0.0
     else:
         Jv, kn, kt = I[IDX_J], I[IDX_KN], I[IDX_KT]

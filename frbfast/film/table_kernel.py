@@ -44,7 +44,7 @@ from numba import njit
 
 from .._jit import FMA
 from . import exact
-from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 (M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN,
  M_TH0, M_OFFFLAG) = range(13)
@@ -295,27 +295,19 @@ def _flag_at(tmeta, tdata, xth, xa, xw):
     return tdata[int(tmeta[M_OFFFLAG]) + (i * (na - 1) + j) * (nw - 1) + k] != 0.0
 
 
-@njit(cache=True, fastmath=False)
-def _full_film_grad(eps, alpha, s, dout):
-    """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0)."""
-    _full_film_grad_cs(eps, math.cos(alpha), math.sin(alpha), s, dout)
-
-
 @njit(cache=True, fastmath=False, inline="always")
 def _full_film_grad_cs(eps, ca, sa, s, dout):
-    """:func:`_full_film_grad` with ca, sa = cos(alpha), sin(alpha) given."""
-    s2 = s * s
+    """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0); ca, sa = cos(alpha),
+    sin(alpha)."""
     f = 1.0 + 2.0 * eps * eps
     dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
     dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
     dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s ** 5
     dout[IDX_GT, 1] = -math.pi * ca / s ** 3
-    dout[IDX_J, 0] = TWO_PI * eps / (s2 * s)
+    dout[IDX_J, 0], dout[IDX_KT, 0] = exact.full_film_shear_grad(eps, s)
     dout[IDX_J, 1] = 0.0
     dout[IDX_KN, 0] = 0.0
     dout[IDX_KN, 1] = 0.0
-    den = s + s2
-    dout[IDX_KT, 0] = TWO_PI * (den + eps * eps * (1.0 + 2.0 * s) / s) / (den * den)
     dout[IDX_KT, 1] = 0.0
     for q in range(N_INTEGRALS):
         dout[q, 2] = 0.0
