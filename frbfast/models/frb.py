@@ -37,7 +37,17 @@ def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr
 
 @njit(cache=True, fastmath=False, inline="always")
 def loads_of_films(oi, oo, drag, loads):
-    """The FRB loads [B.21] from the inner film's and the outer film's outputs (module docstring)."""
+    """The FRB loads [B.21] from the inner film's and the outer film's outputs (module docstring)
+    into ``loads``."""
+    ld = _loads(oi, oo, drag)
+    for r in range(N_LOADS):
+        loads[r] = ld[r]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _loads(oi, oo, drag):
+    """The FRB loads [B.21] as a tuple (L_FXS..L_TR) from the film outputs oi, oo (arrays or
+    tuples indexed by the O_* constants)."""
     fxs = oi[fk.O_FX]
     fys = oi[fk.O_FY]
     fxr = oo[fk.O_FX]
@@ -47,11 +57,7 @@ def loads_of_films(oi, oo, drag, loads):
         fys += oi[fk.O_DY]
         fxr += oo[fk.O_DX]
         fyr += oo[fk.O_DY]
-    loads[L_FXS] = fxs
-    loads[L_FYS] = fys
-    loads[L_FXR] = fxr - fxs
-    loads[L_FYR] = fyr - fys
-    loads[L_TR] = oi[fk.O_TOUT] + oo[fk.O_TIN]
+    return fxs, fys, fxr - fxs, fyr - fys, oi[fk.O_TOUT] + oo[fk.O_TIN]
 
 
 @njit(cache=True, fastmath=False)
@@ -112,18 +118,49 @@ def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _load_derivative(d, row_force, row_drag, j, drag):
-    """d(pressure force (+ drag))/d q_j of one film from its output derivatives d."""
-    return d[row_force, j] + (d[row_drag, j] if drag else 0.0)
-
-
-@njit(cache=True, fastmath=False, inline="always")
 def _film_load_columns(d, j, drag):
-    """(d F_x / d q_j, d F_y / d q_j) of one film's pressure force (+ drag) from the derivative
-    rows d of :func:`frbfast.film.kernel.film_jacobian_core`."""
+    """(d F_x / d q_j, d F_y / d q_j) of one film's pressure force (+ drag) from its derivative
+    rows d (d[k][j] = d out_k / d q_j, :func:`frbfast.film.kernel.film_jacobian_core`'s layout)."""
     if drag:
         return d[fk.O_FX][j] + d[fk.O_DX][j], d[fk.O_FY][j] + d[fk.O_DY][j]
     return d[fk.O_FX][j], d[fk.O_FY][j]
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _load_rows(di, do, drag):
+    """d loads / d inputs of one FRB as a tuple of rows (L_FXS..L_TR; columns in N_INPUTS
+    order) from the inner film's and the outer film's derivative rows (tuples, see
+    :func:`_film_load_columns`). The inner film's inputs 0..3 are relative (shaft minus ring:
+    + for the shaft's inputs, - for the ring's), its input 5 the ring speed; the outer film's
+    inputs are the ring's own; F_r = -(F_inner + D_inner) + F_outer + D_outer."""
+    a0, b0 = _film_load_columns(di, 0, drag)
+    a1, b1 = _film_load_columns(di, 1, drag)
+    a2, b2 = _film_load_columns(di, 2, drag)
+    a3, b3 = _film_load_columns(di, 3, drag)
+    a5, b5 = _film_load_columns(di, 5, drag)
+    c0, e0 = _film_load_columns(do, 0, drag)
+    c1, e1 = _film_load_columns(do, 1, drag)
+    c2, e2 = _film_load_columns(do, 2, drag)
+    c3, e3 = _film_load_columns(do, 3, drag)
+    c4, e4 = _film_load_columns(do, 4, drag)
+    ti, to = di[fk.O_TOUT], do[fk.O_TIN]
+    return ((a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
+            (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
+            (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
+            (-b0, -b1, -b2, -b3, e0 + b0, e1 + b1, e2 + b2, e3 + b3, e4 - b5),
+            (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _derivative_rows(d):
+    """The load-output rows k < N_LOAD_OUT of a film's derivative array d (N_OUT, 6) as tuples
+    (the layout :func:`_load_rows` takes)."""
+    return ((d[0, 0], d[0, 1], d[0, 2], d[0, 3], d[0, 4], d[0, 5]),
+            (d[1, 0], d[1, 1], d[1, 2], d[1, 3], d[1, 4], d[1, 5]),
+            (d[2, 0], d[2, 1], d[2, 2], d[2, 3], d[2, 4], d[2, 5]),
+            (d[3, 0], d[3, 1], d[3, 2], d[3, 3], d[3, 4], d[3, 5]),
+            (d[4, 0], d[4, 1], d[4, 2], d[4, 3], d[4, 4], d[4, 5]),
+            (d[5, 0], d[5, 1], d[5, 2], d[5, 3], d[5, 4], d[5, 5]))
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -144,30 +181,8 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != fk.JAC_TABLE or co != fk.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
-    fxs, fys = oi[fk.O_FX], oi[fk.O_FY]
-    fxr, fyr = oo[fk.O_FX], oo[fk.O_FY]
-    if drag:
-        fxs += oi[fk.O_DX]
-        fys += oi[fk.O_DY]
-        fxr += oo[fk.O_DX]
-        fyr += oo[fk.O_DY]
-    loads = (fxs, fys, fxr - fxs, fyr - fys, oi[fk.O_TOUT] + oo[fk.O_TIN])
-    a0, b0 = _film_load_columns(di, 0, drag)
-    a1, b1 = _film_load_columns(di, 1, drag)
-    a2, b2 = _film_load_columns(di, 2, drag)
-    a3, b3 = _film_load_columns(di, 3, drag)
-    a5, b5 = _film_load_columns(di, 5, drag)
-    c0, e0 = _film_load_columns(do, 0, drag)
-    c1, e1 = _film_load_columns(do, 1, drag)
-    c2, e2 = _film_load_columns(do, 2, drag)
-    c3, e3 = _film_load_columns(do, 3, drag)
-    c4, e4 = _film_load_columns(do, 4, drag)
-    ti, to = di[fk.O_TOUT], do[fk.O_TIN]
-    dL = ((a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
-          (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
-          (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
-          (-b0, -b1, -b2, -b3, e0 + b0, e1 + b1, e2 + b2, e3 + b3, e4 - b5),
-          (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]))
+    loads = _loads(oi, oo, drag)
+    dL = _load_rows(di, do, drag)
     return True, loads, dL
 
 
@@ -209,29 +224,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads)
     if want_loads:
         loads_of_films(oi, oo, drag, loads)
-    # shaft load Fs = F_inner (+ D_inner), a function of qi: j = 0..3 relative position/velocity
-    # (+ for the shaft's inputs I_XS..I_VYS = j, - for the ring's I_XR..I_VYR = 4 + j), j = 5 ring
-    # speed; the outer film's inputs are the ring's own. Rows as views, columns from the loop index.
-    fxs, fys, fxr, fyr, tr = dL[L_FXS], dL[L_FYS], dL[L_FXR], dL[L_FYR], dL[L_TR]
-    for j in range(4):
-        a = _load_derivative(di, fk.O_FX, fk.O_DX, j, drag)
-        b = _load_derivative(di, fk.O_FY, fk.O_DY, j, drag)
-        ti = di[fk.O_TOUT, j]
-        fxs[j] = a
-        fys[j] = b
-        fxs[4 + j] = -a
-        fys[4 + j] = -b
-        tr[j] = ti
-        tr[4 + j] = -ti + do[fk.O_TIN, j]
-        # ring load F_r = -(F_inner + D_inner) + F_outer + D_outer
-        fxr[j] = -a
-        fyr[j] = -b
-        fxr[4 + j] = _load_derivative(do, fk.O_FX, fk.O_DX, j, drag) + a
-        fyr[4 + j] = _load_derivative(do, fk.O_FY, fk.O_DY, j, drag) + b
-    a = _load_derivative(di, fk.O_FX, fk.O_DX, 5, drag)
-    b = _load_derivative(di, fk.O_FY, fk.O_DY, 5, drag)
-    fxs[I_WR] = a
-    fys[I_WR] = b
-    tr[I_WR] = di[fk.O_TOUT, 5] + do[fk.O_TIN, 4]
-    fxr[I_WR] = _load_derivative(do, fk.O_FX, fk.O_DX, 4, drag) - a
-    fyr[I_WR] = _load_derivative(do, fk.O_FY, fk.O_DY, 4, drag) - b
+    rows = _load_rows(_derivative_rows(di), _derivative_rows(do), drag)
+    for r in range(N_LOADS):
+        row = rows[r]
+        dr = dL[r]
+        for k in range(N_INPUTS):
+            dr[k] = row[k]
