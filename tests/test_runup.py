@@ -214,7 +214,10 @@ def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monk
 
 def test_every_compiled_function_states_its_fastmath_flags():
     # numba lets a function without explicit flags inherit them from the caller that compiles it
-    # first: results would then depend on the order of compilation (see frbfast._jit)
+    # first: results would then depend on the order of compilation. The package compiles without
+    # fastmath: with FMA contraction on the hot kernels (0.85x for the table kernel) the film
+    # Jacobians differed by up to 2.5e-13 between a run that compiled them and one that loaded
+    # them from numba's cache, so results were not reproducible from one process to the next
     import importlib
     import pkgutil
 

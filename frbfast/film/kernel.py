@@ -30,7 +30,6 @@ import math
 import numpy as np
 from numba import njit
 
-from .._jit import FMA
 from . import exact, rectangle, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
@@ -326,7 +325,7 @@ def _output_column(P, z, cu, su, iV):
     return P[0] * z_e + P[1] * z_a + P[2] * z_v + P[3] * z_p + P[4] * z_du
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout):
     """:func:`film_jacobian_core` into arrays: out[k] (k < N_LOAD_OUT) the load outputs O_FX..O_TOUT
     and dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer); returns the code

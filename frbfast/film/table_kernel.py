@@ -42,7 +42,6 @@ import math
 import numpy as np
 from numba import njit
 
-from .._jit import FMA
 from . import exact
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
@@ -191,7 +190,7 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
 
     Returns a 20-tuple: the 5 values, then their derivatives in xth, in xa and in xw (5 each).
     Accumulates in registers: no stores, no allocation. Values alone: :func:`_tricubic_values`.
-    Inlined: it runs with its caller's fastmath flags (integrals_core: FMA contraction)."""
+    Inlined: it runs with its caller's fastmath flags (integrals_core: none)."""
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     v0 = v1 = v2 = v3 = v4 = 0.0
     p0 = p1 = p2 = p3 = p4 = 0.0
@@ -366,7 +365,7 @@ def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     return gmax, gmin
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dout, want_grad, use_flags, want_gmin):
     """:func:`integrals_grad` with cos(alpha), sin(alpha) given, and min g (the peak-pressure
     factor: one more bicubic look-up and its trigonometry) only if want_gmin (NaN otherwise)."""

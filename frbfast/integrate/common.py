@@ -25,8 +25,6 @@ import math
 import numpy as np
 from numba import njit, types
 
-from .._jit import FMA
-
 f64 = types.float64
 arr = types.float64[::1]
 RHS_SIG = types.void(f64, arr, arr, arr, arr, arr)

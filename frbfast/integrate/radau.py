@@ -40,9 +40,9 @@ linearised from the last fused evaluation at c = 1 (f_3 + J_3 dZ_3, dZ_3 below t
 tolerance) instead of one more model call: 0.92x the pure integration's time of the full run-up
 (A/B in one process), the same ring speed ratio error in the benchmark's windows (8.7e-4 / 1.2e-4
 against a rtol 1e-7 run, 1.0e-3 / 1.1e-4 with the extra call). In one run
-of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 04:45 UTC): the whirl window
-0.28x and the jump window 0.53x the simplified iteration's time, the full run-up 1.64 s against
-3.00 s (medians of 3); the whirl window's ring speed ratio error 9.0e-4 instead of 1.5e-4.
+of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 05:25 UTC): the whirl window
+0.27x and the jump window 0.71x the simplified iteration's time, the full run-up 2.64 s against
+4.46 s (medians of 3); the whirl window's ring speed ratio error 7.5e-4 instead of 9.9e-5.
 runup()'s default ``newton="auto"`` takes full Newton for the point mass with table films and the
 cavitation margin. Tried with full Newton and measured worse on the full run-up (pure
 integration, one process): keeping the stage Jacobians and the factorisation after the first
@@ -68,7 +68,7 @@ import math
 import numpy as np
 from numba import njit, types
 
-from .common import (FMA, JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
+from .common import (JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
                      S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
@@ -276,7 +276,7 @@ def _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js, 
     return nf
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def _full_newton_factor(n_kin, h, Js, M3, piv3):
     """Build and factor the full-Newton matrix of the collocation system from the stage
     Jacobians Js (3, n, n), the kinematic rows (the first n_kin states are positions whose
@@ -314,7 +314,7 @@ def _full_newton_factor(n_kin, h, Js, M3, piv3):
     return lu_factor(M3, piv3)
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
     """One Newton correction of the collocation system G(Z) = Z - h (A x I) F(y + Z) = 0 with
     the matrix factored by :func:`_full_newton_factor` (from the Jacobians Js): solves

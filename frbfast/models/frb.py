@@ -14,7 +14,6 @@ ring (inner body) and the fixed housing. Gravity and unbalance belong to the rot
 import numpy as np
 from numba import njit
 
-from .._jit import FMA
 from ..film import kernel as fk
 
 # loads
@@ -186,7 +185,7 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     return True, loads, dL
 
 
-@njit(cache=True, fastmath=FMA)
+@njit(cache=True, fastmath=False)
 def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL,
                       loads, want_loads):
     """d loads / d inputs (N_LOADS, N_INPUTS), film by film; if want_loads, also the loads

@@ -22,7 +22,6 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
-from .._jit import FMA
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import frb
@@ -220,13 +219,13 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     _jacobian_rows(p, dL, J)
 
 
-@njit(JAC_SIG, cache=True, fastmath=FMA)
+@njit(JAC_SIG, cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
     table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
     values where the table's validity map asks for them). Kinematic rows exact, load rows from
     :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
-    (the films' parameters read from p by offset, the results kept in registers: 0.67x the time
+    (the films' parameters read from p by offset, the results kept in registers: 0.63x the time
     of the film-by-film path, measured on run-up states), else from
     :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
     differences film by film)."""
