@@ -170,3 +170,33 @@ def test_shipped_store_records_its_build(table):
     assert attrs["kind"] == "frbfast film tables" and attrs["builder_version"] == fb.BUILDER_VERSION
     assert set(attrs["grid"]) == set(fb.Grid.__dataclass_fields__)
     assert "checksum_sha256" in attrs and "options" in attrs and "scaling" in attrs
+
+
+def _bspline_weights(x, n):
+    """Cell index and cubic B-spline weights and their derivatives at x (numpy, from the
+    recurrence definition of the uniform cubic B-spline, not the kernel's closed forms)."""
+    i = min(max(int(math.floor(x)), 0), n - 2)
+    t = x - i
+    w = np.array([(1 - t) ** 3, 3 * t ** 3 - 6 * t ** 2 + 4, -3 * t ** 3 + 3 * t ** 2 + 3 * t + 1, t ** 3]) / 6
+    d = np.array([-3 * (1 - t) ** 2, 9 * t ** 2 - 12 * t, -9 * t ** 2 + 6 * t + 3, 3 * t ** 2]) / 6
+    return i, w, d
+
+
+def test_tricubic_contraction_matches_a_tensor_contraction(table):
+    """The compiled (vectorised, stack-accumulated) tricubic against numpy's einsum over the
+    4 x 4 x 4 x 5 coefficient block; the values-only path gives the same values bit for bit."""
+    meta, data = table.meta, table.data
+    nth, na, nw = int(meta[tk.M_NTH]), int(meta[tk.M_NA]), int(meta[tk.M_NT])
+    coef = data[int(meta[tk.M_OFFMAIN]):int(meta[tk.M_OFFMAIN]) + (nth + 2) * (na + 2) * (nw + 2) * 5]
+    coef = coef.reshape(nth + 2, na + 2, nw + 2, 5)
+    rng = np.random.default_rng(21)
+    for _ in range(300):
+        x = (rng.uniform(0, nth - 1), rng.uniform(0, na - 1), rng.uniform(0, nw - 1))
+        (i, wx, dx), (j, wy, dy), (k, wz, dz) = (_bspline_weights(x[a], n) for a, n in enumerate((nth, na, nw)))
+        block = coef[i:i + 4, j:j + 4, k:k + 4]
+        want = np.concatenate([np.einsum("p,r,m,prmq->q", *w, block)
+                               for w in ((wx, wy, wz), (dx, wy, wz), (wx, dy, wz), (wx, wy, dz))])
+        got = np.array(tk._tricubic_grad(meta, data, *x))
+        scale = np.abs(block).reshape(-1, 5).max(axis=0)
+        assert np.all(np.abs(got - want) <= 1e-13 * np.tile(scale, 4))
+        assert np.array_equal(np.array(tk._tricubic_values(meta, data, *x)), got[:5])

@@ -30,6 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..stack import stack_empty
 from . import exact, rectangle, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
@@ -330,8 +331,8 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     """:func:`film_jacobian_core` into arrays: out[k] (k < N_LOAD_OUT) the load outputs O_FX..O_TOUT
     and dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer); returns the code
     (JAC_NONE: nothing written)."""
-    I = np.empty(N_INTEGRALS)
-    dI = np.empty((N_INTEGRALS, 3))
+    I = stack_empty(N_INTEGRALS)
+    dI = stack_empty((N_INTEGRALS, 3))
     code, o6, d = film_jacobian_core(fp, 0, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI)
     if code == JAC_NONE:
         return code

@@ -42,6 +42,7 @@ import math
 import numpy as np
 from numba import njit
 
+from ..stack import stack_empty
 from . import exact
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
@@ -184,103 +185,80 @@ def _main_cell(tmeta, xth, xa, xw):
             (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
 
 
+N_PAIR_COEFFS = 4 * N_INTEGRALS     # coefficients of one (theta, a) node pair: 4 w nodes x 5 quantities
+N_PAIR_SUMS_GRAD = 3 * N_PAIR_COEFFS
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _pair_sums(tdata, first, sth, sa, wx, wy, acc):
+    """acc[j] = sum over the 4 x 4 (theta, a) node pairs (p, r) of wx[p] wy[r] c[p, r, j], for
+    the N_PAIR_COEFFS contiguous coefficients j (w node, quantity) of each pair.
+
+    The loop over j is outermost and its body (the 16 pairs, unrolled) has no dependence between
+    j's: LLVM's loop vectoriser turns it into SIMD arithmetic on 4 or 8 j's at once (numba
+    leaves LLVM's SLP vectoriser off, so the same sums written as 20 scalar accumulators stay
+    scalar)."""
+    for j in range(N_PAIR_COEFFS):
+        s = 0.0
+        for p in range(4):
+            for r in range(4):
+                s += (wx[p] * wy[r]) * tdata[_u(first + p * sth + r * sa + j)]
+        acc[j] = s
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc):
+    """:func:`_pair_sums` with the weights wx wy (into acc[0:20]), dwx wy (acc[20:40]) and
+    wx dwy (acc[40:60]) in one pass over the coefficients."""
+    for j in range(N_PAIR_COEFFS):
+        s = sx = sy = 0.0
+        for p in range(4):
+            for r in range(4):
+                c = tdata[_u(first + p * sth + r * sa + j)]
+                s += (wx[p] * wy[r]) * c
+                sx += (dwx[p] * wy[r]) * c
+                sy += (wx[p] * dwy[r]) * c
+        acc[j] = s
+        acc[N_PAIR_COEFFS + j] = sx
+        acc[2 * N_PAIR_COEFFS + j] = sy
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _w_contract(acc, o, wz):
+    """The 5 quantities sum_m wz[m] acc[o + 5 m + q] (the w axis contracted last)."""
+    z0, z1, z2, z3 = wz
+    return (z0 * acc[o] + z1 * acc[o + 5] + z2 * acc[o + 10] + z3 * acc[o + 15],
+            z0 * acc[o + 1] + z1 * acc[o + 6] + z2 * acc[o + 11] + z3 * acc[o + 16],
+            z0 * acc[o + 2] + z1 * acc[o + 7] + z2 * acc[o + 12] + z3 * acc[o + 17],
+            z0 * acc[o + 3] + z1 * acc[o + 8] + z2 * acc[o + 13] + z3 * acc[o + 18],
+            z0 * acc[o + 4] + z1 * acc[o + 9] + z2 * acc[o + 14] + z3 * acc[o + 19])
+
+
 @njit(cache=True, fastmath=False, inline="always")
 def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     """Main table at computational coordinates (xth, xa, xw).
 
     Returns a 20-tuple: the 5 values, then their derivatives in xth, in xa and in xw (5 each).
-    Accumulates in registers: no stores, no allocation. Values alone: :func:`_tricubic_values`.
-    Inlined: it runs with its caller's fastmath flags (integrals_core: none)."""
+    The (theta, a) axes are contracted first (:func:`_pair_sums_grad`, vectorised, into 60
+    accumulators on the stack: no allocation), then the w axis, so the values are bit-identical
+    to :func:`_tricubic_values`. (Against contracting w first in scalar registers: 0.71x the time
+    of integrals_core with gradients, measured on run-up states.)"""
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
-    v0 = v1 = v2 = v3 = v4 = 0.0
-    p0 = p1 = p2 = p3 = p4 = 0.0
-    q0 = q1 = q2 = q3 = q4 = 0.0
-    r0 = r1 = r2 = r3 = r4 = 0.0
-    for p in range(4):
-        for r in range(4):
-            base = first + p * sth + r * sa
-            # contract the w axis first: 4 coefficients per quantity
-            c0 = c1 = c2 = c3 = c4 = 0.0
-            e0 = e1 = e2 = e3 = e4 = 0.0
-            for m in range(4):
-                b = _u(base + m * N_INTEGRALS)
-                zm = wz[m]
-                c0 += zm * tdata[b]
-                c1 += zm * tdata[b + _u(1)]
-                c2 += zm * tdata[b + _u(2)]
-                c3 += zm * tdata[b + _u(3)]
-                c4 += zm * tdata[b + _u(4)]
-                dm = dwz[m]
-                e0 += dm * tdata[b]
-                e1 += dm * tdata[b + _u(1)]
-                e2 += dm * tdata[b + _u(2)]
-                e3 += dm * tdata[b + _u(3)]
-                e4 += dm * tdata[b + _u(4)]
-            wxy = wx[p] * wy[r]
-            v0 += wxy * c0
-            v1 += wxy * c1
-            v2 += wxy * c2
-            v3 += wxy * c3
-            v4 += wxy * c4
-            dxy = dwx[p] * wy[r]
-            xdy = wx[p] * dwy[r]
-            p0 += dxy * c0
-            p1 += dxy * c1
-            p2 += dxy * c2
-            p3 += dxy * c3
-            p4 += dxy * c4
-            q0 += xdy * c0
-            q1 += xdy * c1
-            q2 += xdy * c2
-            q3 += xdy * c3
-            q4 += xdy * c4
-            r0 += wxy * e0
-            r1 += wxy * e1
-            r2 += wxy * e2
-            r3 += wxy * e3
-            r4 += wxy * e4
-    return (v0, v1, v2, v3, v4, p0, p1, p2, p3, p4, q0, q1, q2, q3, q4, r0, r1, r2, r3, r4)
+    acc = stack_empty(N_PAIR_SUMS_GRAD)
+    _pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc)
+    return (_w_contract(acc, 0, wz) + _w_contract(acc, N_PAIR_COEFFS, wz)
+            + _w_contract(acc, 2 * N_PAIR_COEFFS, wz) + _w_contract(acc, 0, dwz))
 
 
 @njit(cache=True, fastmath=False, inline="always")
 def _tricubic_values(tmeta, tdata, xth, xa, xw):
-    """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without gradients,
-    in the other order of contraction: the 20 contiguous coefficients (4 w nodes x 5 quantities)
-    of each (theta, a) node pair are summed with weight wx wy first, in 20 independent
-    accumulators, and the w weights applied once at the end (320 + 20 multiply-adds with no long
-    dependency chain, against 400 in chains of 4: 1.6x faster)."""
+    """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without
+    gradients: the 20 contiguous coefficients (4 w nodes x 5 quantities) of each (theta, a) node
+    pair summed with weight wx wy first (:func:`_pair_sums`), then the w weights applied."""
     first, sth, sa, wx, wy, wz, _, _, _ = _main_cell(tmeta, xth, xa, xw)
-    z0, z1, z2, z3 = wz
-    # a_m_q: coefficient of w node m, quantity q, summed over the (theta, a) nodes
-    a00 = a01 = a02 = a03 = a04 = a10 = a11 = a12 = a13 = a14 = 0.0
-    a20 = a21 = a22 = a23 = a24 = a30 = a31 = a32 = a33 = a34 = 0.0
-    for p in range(4):
-        for r in range(4):
-            b = _u(first + p * sth + r * sa)
-            w = wx[p] * wy[r]
-            a00 += w * tdata[b]
-            a01 += w * tdata[b + _u(1)]
-            a02 += w * tdata[b + _u(2)]
-            a03 += w * tdata[b + _u(3)]
-            a04 += w * tdata[b + _u(4)]
-            a10 += w * tdata[b + _u(5)]
-            a11 += w * tdata[b + _u(6)]
-            a12 += w * tdata[b + _u(7)]
-            a13 += w * tdata[b + _u(8)]
-            a14 += w * tdata[b + _u(9)]
-            a20 += w * tdata[b + _u(10)]
-            a21 += w * tdata[b + _u(11)]
-            a22 += w * tdata[b + _u(12)]
-            a23 += w * tdata[b + _u(13)]
-            a24 += w * tdata[b + _u(14)]
-            a30 += w * tdata[b + _u(15)]
-            a31 += w * tdata[b + _u(16)]
-            a32 += w * tdata[b + _u(17)]
-            a33 += w * tdata[b + _u(18)]
-            a34 += w * tdata[b + _u(19)]
-    return (z0 * a00 + z1 * a10 + z2 * a20 + z3 * a30, z0 * a01 + z1 * a11 + z2 * a21 + z3 * a31,
-            z0 * a02 + z1 * a12 + z2 * a22 + z3 * a32, z0 * a03 + z1 * a13 + z2 * a23 + z3 * a33,
-            z0 * a04 + z1 * a14 + z2 * a24 + z3 * a34)
+    acc = stack_empty(N_PAIR_COEFFS)
+    _pair_sums(tdata, first, sth, sa, wx, wy, acc)
+    return _w_contract(acc, 0, wz)
 
 
 @njit(cache=True, fastmath=False, inline="always")

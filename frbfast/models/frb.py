@@ -15,6 +15,7 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
+from ..stack import stack_empty
 
 # loads
 L_FXS, L_FYS, L_FXR, L_FYR, L_TR = range(5)
@@ -79,6 +80,8 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
 # inputs of frb_loads that the loads depend on, in argument order (ws is prescribed by the rotor)
 (I_XS, I_YS, I_VXS, I_VYS, I_XR, I_YR, I_VXR, I_VYR, I_WR) = range(9)
 N_INPUTS = 9
+_N_OUT = fk.N_OUT                       # (module constants: stack_empty needs literal sizes)
+_N_SCRATCH = 2 * fk.N_OUT + 4 * 6
 
 
 @njit(cache=True, fastmath=False)
@@ -202,11 +205,13 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
     """
-    # Scratch: fresh arrays (measured 170 ns faster per call than scratch passed in, which the
-    # compiler must assume may alias dL and the loads), views by indexing (a reshape would call
-    # numba's reshape helper at every evaluation)
-    sc = np.zeros(2 * fk.N_OUT + 4 * 6)
-    dd = np.zeros((2, fk.N_OUT, 6))
+    # Scratch: on the stack (scratch passed in measured 170 ns slower per call: the compiler must
+    # assume it may alias dL and the loads; fresh heap arrays cost an allocation each), views by
+    # indexing (a reshape would call numba's reshape helper at every evaluation)
+    sc = stack_empty(_N_SCRATCH)
+    dd = stack_empty((2, _N_OUT, 6))
+    sc[:] = 0.0
+    dd[:] = 0.0
     oi = sc[0:fk.N_OUT]
     oo = sc[fk.N_OUT:2 * fk.N_OUT]
     v = sc[2 * fk.N_OUT:2 * fk.N_OUT + 24]

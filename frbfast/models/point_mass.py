@@ -22,8 +22,10 @@ import numpy as np
 from numba import njit
 
 from ..film import kernel as fk
+from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
+from ..stack import stack_empty
 from . import frb
 
 N_STATE = 9
@@ -226,14 +228,15 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     values where the table's validity map asks for them). Kinematic rows exact, load rows from
     :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
     (the films' parameters read from p by offset, the results kept in registers: 0.63x the time
-    of the film-by-film path, measured on run-up states), else from
+    of the film-by-film path, measured on run-up states; the table's scratch on the stack, no
+    allocation per call: with the vectorised tricubic, 645 against 861 ns per call), else from
     :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
     differences film by film)."""
     tmeta = tab[:tk_n_meta]
     tdata = tab[tk_n_meta:]
     ws, dws, beta = shaft_speed_packed(p, t)
-    I = np.empty(fk.N_INTEGRALS)
-    dI = np.empty((fk.N_INTEGRALS, 3))
+    I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
+    dI = stack_empty((N_INTEGRALS, 3))
     ok, ld, dL = frb.frb_load_jacobian_core(p, P_FI, p, P_FO, tmeta, tdata, p[P_MP + M_DRAG] != 0.0, y[0], y[1], y[4],
                                             y[5], ws, y[2], y[3], y[6], y[7], y[8], I, dI)
     if not ok:
