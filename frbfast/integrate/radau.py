@@ -40,9 +40,9 @@ linearised from the last fused evaluation at c = 1 (f_3 + J_3 dZ_3, dZ_3 below t
 tolerance) instead of one more model call: 0.92x the pure integration's time of the full run-up
 (A/B in one process), the same ring speed ratio error in the benchmark's windows (8.7e-4 / 1.2e-4
 against a rtol 1e-7 run, 1.0e-3 / 1.1e-4 with the extra call). In one run
-of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 05:25 UTC): the whirl window
-0.27x and the jump window 0.71x the simplified iteration's time, the full run-up 2.64 s against
-4.46 s (medians of 3); the whirl window's ring speed ratio error 7.5e-4 instead of 9.9e-5.
+of ``python -m benchmarks runup`` (benchmarks/RESULTS.md, 2026-12-13 06:26 UTC): the whirl window
+0.33x and the jump window 0.50x the simplified iteration's time, the full run-up 1.88 s against
+3.20 s (medians of 3); the whirl window's ring speed ratio error 5.1e-4 instead of 1.2e-4.
 runup()'s default ``newton="auto"`` takes full Newton for the point mass with table films and the
 cavitation margin. Tried with full Newton and measured worse on the full run-up (pure
 integration, one process): keeping the stage Jacobians and the factorisation after the first
