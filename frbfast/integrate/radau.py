@@ -431,6 +431,65 @@ def _newton_verdict(it, dw_norm, dw_old, rate, newton_tol, full):
     return NEWTON_CONTINUE, rate
 
 
+@njit(cache=True, fastmath=False)
+def _solve_collocation(fun, jac, use_jac, fused, full, n_kin, maxiter, newton_tol, t, h, y, Z, W, F, p, tab, work,
+                       scale, factors, full_work, scratch, stats):
+    """Solve the collocation system of one step for the stage increments Z (Hairer & Wanner IV.8).
+
+    Z = h (A kron I) F(t + c h, y + Z), from the predicted Z, by simplified Newton (the stage system
+    transformed by T^-1 into one real and one complex n x n system, factored beforehand in LUr, LUc
+    for this h) or by full Newton (a Jacobian at every stage and iteration, the coupled system
+    factored each iteration). The iteration stops as :func:`_newton_verdict` says.
+
+    Returns
+    -------
+    (converged, n_iter, rate, finite) : whether it converged, the iterations taken, the last
+    contraction-rate estimate and whether every right-hand side was finite.
+
+    factors = (LUr, piv_r, LUc, piv_c), full_work = (Js, M3, piv3, r3, gx, jsteps, z_ev) and
+    scratch = (ystage, fstage, ytmp, ftmp, dW, dWc) are work arrays (grouped: a call with more
+    than 30 arguments compiles to a *args call, which numba cannot inline).
+    """
+    LUr, piv_r, LUc, piv_c = factors
+    Js, M3, piv3, r3, gx, jsteps, z_ev = full_work
+    ystage, fstage, ytmp, ftmp, dW, dWc = scratch
+    if not full:
+        for k in range(3):
+            for i in range(y.size):
+                W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
+    converged = False
+    dw_old = 0.0
+    rate = 1.0
+    n_iter = 0
+    finite = True
+    for it in range(maxiter):
+        n_iter += 1
+        finite = _evaluate_stages(fun, jac, fused, t, h, y, Z, F, p, tab, work, scale, Js, jsteps, ytmp, ftmp,
+                                  z_ev, stats)
+        if not finite:
+            break
+        if full:
+            # a Jacobian at every stage and iteration (fused: already taken with F)
+            if not fused:
+                stats[S_FEV] += _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
+                                                 ystage, fstage, ytmp, ftmp)
+                stats[S_JEV] += 3
+            stats[S_LU] += 1
+            if not _full_newton_factor(n_kin, h, Js, M3, piv3):
+                break
+            dw_norm = _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale)
+        else:
+            dw_norm = _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale)
+        verdict, rate = _newton_verdict(it, dw_norm, dw_old, rate, newton_tol, full)
+        if verdict == NEWTON_CONVERGED:
+            converged = True
+            break
+        if verdict == NEWTON_DIVERGED:
+            break
+        dw_old = dw_norm
+    return converged, n_iter, rate, finite
+
+
 @njit(cache=True, fastmath=False, inline="always")
 def _predict_stages(Z, Q_prev, r, have_prev):
     """Newton's starting guess: the last accepted step's collocation polynomial extrapolated over
@@ -447,6 +506,23 @@ def _predict_stages(Z, Q_prev, r, have_prev):
         else:
             for i in range(n):
                 Z[k, i] = 0.0
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _outputs_in_step(t, h, t_next_out, dt_out):
+    """How many output times k dt_out, from t_next_out on, fall in (t, t + h] (0 if dt_out <= 0)."""
+    t_reach = t + h + 1e-12 * max(1.0, abs(t + h))     # k dt_out may round just past t + h
+    if dt_out > 0.0 and t_reach >= t_next_out:
+        return int(math.floor((t_reach - t_next_out) / dt_out)) + 1
+    return 0
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _dense_coefficients(Z, Q):
+    """Q = V^-1 Z: the coefficients of the collocation polynomial u(s) = y + sum_k Q_k s^(k+1), s in [0, 1]."""
+    for k in range(3):
+        for i in range(Z.shape[1]):
+            Q[k, i] = VINV[k, 0] * Z[0, i] + VINV[k, 1] * Z[1, i] + VINV[k, 2] * Z[2, i]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -579,6 +655,9 @@ def radau_chunk(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, 
     r3 = np.empty(n3)
     gx = np.empty((3, max(n_kin, 1)))
     maxiter = NEWTON_MAXITER_FULL if full else NEWTON_MAXITER
+    factors = (LUr, piv_r, LUc, piv_c)
+    full_work = (Js, M3, piv3, r3, gx, jsteps, z_ev)
+    scratch = (ystage, fstage, ytmp, ftmp, dW, dWc)
     mon = np.empty(n_margin + 2 * n_pairs)
     mon_old = np.empty(n_margin + 2 * n_pairs)
     if newton_tol <= 0.0:
@@ -620,10 +699,7 @@ def radau_chunk(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, 
         h = min(h, t_stop - t, h_max)
         if t_stop - (t + h) < 1e-12 * max(1.0, abs(t_stop)):
             h = t_stop - t
-        n_pending = 0
-        t_reach = t + h + 1e-12 * max(1.0, abs(t + h))     # k dt_out may round just past t + h
-        if dt_out > 0.0 and t_reach >= t_next_out:
-            n_pending = int(math.floor((t_reach - t_next_out) / dt_out)) + 1
+        n_pending = _outputs_in_step(t, h, t_next_out, dt_out)
         if m_step > 0 and n_steps_written >= m_step:
             status = ST_BUFFER_FULL
             break
@@ -660,40 +736,9 @@ def radau_chunk(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, 
                 continue
             h_lu = h
             stats[S_LU] += 1
-        if not full:
-            for k in range(3):
-                for i in range(n):
-                    W[k, i] = TI[k, 0] * Z[0, i] + TI[k, 1] * Z[1, i] + TI[k, 2] * Z[2, i]
-        converged = False
-        dw_old = 0.0
-        rate = 1.0
-        n_iter = 0
-        finite = True
-        for it in range(maxiter):
-            n_iter += 1
-            finite = _evaluate_stages(fun, jac, fused, t, h, y, Z, F, p, tab, work, scale, Js, jsteps, ytmp, ftmp,
-                                      z_ev, stats)
-            if not finite:
-                break
-            if full:
-                # a Jacobian at every stage and iteration (fused: already taken with F)
-                if not fused:
-                    stats[S_FEV] += _stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
-                                                     ystage, fstage, ytmp, ftmp)
-                    stats[S_JEV] += 3
-                stats[S_LU] += 1
-                if not _full_newton_factor(n_kin, h, Js, M3, piv3):
-                    break
-                dw_norm = _full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale)
-            else:
-                dw_norm = _simplified_newton_update(h, Z, W, F, LUr, piv_r, LUc, piv_c, dW, dWc, scale)
-            verdict, rate = _newton_verdict(it, dw_norm, dw_old, rate, newton_tol, full)
-            if verdict == NEWTON_CONVERGED:
-                converged = True
-                break
-            if verdict == NEWTON_DIVERGED:
-                break
-            dw_old = dw_norm
+        converged, n_iter, rate, finite = _solve_collocation(
+            fun, jac, use_jac, fused, full, n_kin, maxiter, newton_tol, t, h, y, Z, W, F, p, tab, work, scale,
+            factors, full_work, scratch, stats)
         steps += 1
         stats[S_STEPS] += 1
         # a jump of the right-hand side inside a step already as short as h_jump: step over it
@@ -731,9 +776,7 @@ def radau_chunk(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, 
             continue
         # accepted
         stats[S_ACCEPTED] += 1
-        for k in range(3):
-            for i in range(n):
-                Q[k, i] = VINV[k, 0] * Z[0, i] + VINV[k, 1] * Z[1, i] + VINV[k, 2] * Z[2, i]
+        _dense_coefficients(Z, Q)
         t_new = t + h
         if n_pending > 0:
             _write_dense_outputs(out_y, out_t, n_written, n_pending, k_out, dt_out, t, h, y, Q)
