@@ -1,0 +1,327 @@
+"""Finite-length film: the 2-D Reynolds equation with Swift-Stieber cavitation (the finite tables' reference).
+
+The incompressible, isoviscous Reynolds equation of one film (docs/frb-model.md section 8),
+
+    (1/R^2) d/dtheta (h^3 dp/dtheta) + d/dz (h^3 dp/dz) = 12 mu C V cos(psi - alpha),
+
+in the variables of the short-bearing reduction (section 4: psi = theta - phi, zeta = 2 z / L,
+H = h / C = 1 + eps cos psi, p - p_a = P0 pi, P0 = 3 mu L^2 V / (2 C^2)) reads
+
+    beta d/dpsi (H^3 d pi/dpsi) + d/dzeta (H^3 d pi/dzeta) = 2 cos(psi - alpha),   beta = (L/D)^2,
+
+with pi = 0 at the edges zeta = +-1 and pi periodic in psi (D = 2 R, R the film's mean radius).
+beta = 0 is the short bearing, pi = -g (1 - zeta^2). Cavitation is the Reynolds (Swift-Stieber)
+condition with the margin lambda = dp_c / P0: pi >= -lambda everywhere, the Reynolds equation
+where pi > -lambda, and, where pi = -lambda, a film that would only suck harder (the
+complementarity condition below). Its solution meets the cavitated zone with zero slope, and that
+zone's width varies along psi and zeta, as in real films.
+
+Discretisation: finite volumes on a tensor grid, psi = xi + b sin xi (xi uniform, n_psi points
+over one turn; b < 1 gathers points near psi = pi, the thinnest film) and zeta uniform on [0, 1]
+(the solution is even in zeta: the half film, symmetry at zeta = 0). Face coefficients take H
+at the faces exactly, so the scheme is second order in both directions. With A the matrix of
+-div(H^3 grad) and f the right-hand side the discrete problem is the linear complementarity problem
+
+    w = pi + lambda >= 0,   A pi - f >= 0,   w (A pi - f) = 0,
+
+solved by the primal-dual active-set method (Hintermueller, Ito & Kunisch, SIAM J. Optim. 13,
+2002, 865-888): A is an M-matrix, so the active sets converge monotonically in finitely many
+steps; each step factors the inactive block (scipy's SuperLU).
+
+Outputs are the short films' five integrals (frbfast/film/exact.py) with the same definitions,
+
+    G_n = (3/4) int cos(psi) int_{-1}^{1} pi dzeta dpsi,  G_t likewise with sin(psi),
+    J   = int f_full(psi) / H dpsi,  K_n = int f_full sin(psi) / H dpsi,  K_t = -int f_full cos(psi) / H dpsi,
+
+f_full the full-film fraction of the width at psi, and the peak pressure max(pi). The cavitated
+band's edge zeta_c(psi) is found to second order from the contact's zero slope: near the edge
+w = (kappa/2)(zeta - zeta_c)^2, so sqrt(w) is linear in zeta and its two nearest free values give
+zeta_c (a plain count of cavitated nodes would be first order).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+MAX_ACTIVE_SET_STEPS = 200
+DEFAULT_N_PSI = 512
+DEFAULT_N_ZETA = 64
+
+
+@dataclass(frozen=True)
+class Grid:
+    """The solver's grid: n_psi points over one turn, n_zeta intervals over the half width."""
+
+    n_psi: int = DEFAULT_N_PSI
+    n_zeta: int = DEFAULT_N_ZETA
+    stretch: float | None = None     # b in psi = xi + b sin(xi); None: chosen from eps
+
+    def refined(self, factor=2):
+        """The grid with every spacing divided by factor (for convergence studies)."""
+        return Grid(self.n_psi * factor, self.n_zeta * factor, self.stretch)
+
+
+@dataclass(frozen=True)
+class FiniteFilm:
+    """One finite-length film solution (dimensionless; see the module docstring)."""
+
+    eps: float
+    alpha: float
+    lam: float
+    length_ratio: float
+    psi: np.ndarray           # (n_psi,) rad
+    zeta: np.ndarray          # (n_zeta + 1,) from 0 (mid-plane) to 1 (edge)
+    pressure: np.ndarray      # (n_psi, n_zeta + 1) pi = (p - p_a) / P0
+    zeta_c: np.ndarray        # (n_psi,) half-width of the cavitated band (0: full film)
+    G_n: float
+    G_t: float
+    J: float
+    K_n: float
+    K_t: float
+    peak: float               # max pi
+    active_set_steps: int
+
+    @property
+    def integrals(self):
+        """(G_n, G_t, J, K_n, K_t), ordered as frbfast.film.exact's."""
+        return np.array([self.G_n, self.G_t, self.J, self.K_n, self.K_t])
+
+
+def default_stretch(eps):
+    """b of the psi grid: the spacing near psi = pi shrinks by (1 - b), which follows the width of
+    the pressure peak, of order sqrt(1 - eps); b = 0 (uniform) at small eps."""
+    return max(0.0, min(0.9, 1.0 - 2.0 * math.sqrt(max(1.0 - eps, 0.0))))
+
+
+def _check(eps, alpha, lam, length_ratio, grid):
+    if not (0.0 <= eps < 1.0):
+        raise ValueError(f"eps = {eps!r}: the eccentricity ratio must be in [0, 1)")
+    if not math.isfinite(alpha):
+        raise ValueError(f"alpha = {alpha!r}: must be a finite angle (rad)")
+    if not (lam >= 0.0):
+        raise ValueError(f"lam = {lam!r}: the dimensionless cavitation margin must be >= 0 (inf: no cavitation)")
+    if not (length_ratio > 0.0 and math.isfinite(length_ratio)):
+        raise ValueError(f"length_ratio = {length_ratio!r}: L/D must be finite and > 0")
+    if grid.n_psi < 8 or grid.n_zeta < 2:
+        raise ValueError(f"grid = {grid!r}: needs n_psi >= 8 and n_zeta >= 2")
+
+
+def _assemble(eps, alpha, length_ratio, grid, supply_line):
+    """Matrix A (-div H^3 grad, times the cell volumes), right-hand side f and the grid."""
+    n, m = grid.n_psi, grid.n_zeta
+    b = default_stretch(eps) if grid.stretch is None else grid.stretch
+    dxi = 2.0 * math.pi / n
+    xi = dxi * np.arange(n)
+    psi = xi + b * np.sin(xi)
+    dpsi = 1.0 + b * np.cos(xi)                     # d psi / d xi at the nodes
+    xi_f = xi + 0.5 * dxi                           # faces j + 1/2
+    psi_f = xi_f + b * np.sin(xi_f)
+    H_f = 1.0 + eps * np.cos(psi_f)
+    a_f = length_ratio ** 2 * H_f ** 3 / (1.0 + b * np.cos(xi_f))
+    H3 = (1.0 + eps * np.cos(psi)) ** 3
+    dz = 1.0 / m
+    # unknowns: zeta nodes k = 0 .. m-1 (k = m is the edge, pi = 0); index j * m + k
+    h_k = np.full(m, dz)
+    h_k[0] = 0.5 * dz                               # half cell at the symmetry plane
+    J_idx = np.repeat(np.arange(n), m)
+    K_idx = np.tile(np.arange(m), n)
+    idx = np.arange(n * m)
+    rows, cols, vals = [], [], []
+    diag = np.zeros(n * m)
+    # psi faces (periodic): coefficient a_f h_k / dxi between (j, k) and (j + 1, k)
+    c_psi = a_f[J_idx] * h_k[K_idx] / dxi
+    nb = ((J_idx + 1) % n) * m + K_idx
+    rows += [idx, nb]
+    cols += [nb, idx]
+    vals += [-c_psi, -c_psi]
+    diag += c_psi
+    np.add.at(diag, nb, c_psi)
+    # zeta faces: coefficient dpsi H^3 dxi / dz between (j, k) and (j, k + 1); k + 1 = m is the edge
+    c_z = dpsi[J_idx] * H3[J_idx] * dxi / dz
+    inner = K_idx < m - 1
+    up = idx + 1
+    rows += [idx[inner], up[inner]]
+    cols += [up[inner], idx[inner]]
+    vals += [-c_z[inner], -c_z[inner]]
+    diag += c_z
+    np.add.at(diag, up[inner], c_z[inner])
+    rows.append(idx)
+    cols.append(idx)
+    vals.append(diag)
+    A = sp.csr_matrix((np.concatenate(vals), (np.concatenate(rows), np.concatenate(cols))), shape=(n * m, n * m))
+    f = -2.0 * dpsi[J_idx] * np.cos(psi[J_idx] - alpha) * dxi * h_k[K_idx]
+    fixed = np.zeros(n * m, dtype=bool)
+    if supply_line:
+        fixed[J_idx == 0] = True                    # pi = 0 along psi = 0 (an axial groove at the widest gap)
+    return A, f, fixed, psi, dpsi, dxi
+
+
+def _solve_lcp(A, f, lam, fixed):
+    """Primal-dual active-set solution of w = pi + lam >= 0, A pi - f >= 0, w (A pi - f) = 0
+    (with pi = 0 on the fixed nodes). Returns pi, the cavitated mask and the steps taken."""
+    N = f.size
+    free0 = ~fixed
+    A = A.tocsc()
+    active = np.zeros(N, dtype=bool)
+    steps = 0
+    pi = np.zeros(N)
+    scale = A.diagonal()
+    while True:
+        inactive = free0 & ~active
+        pi = np.zeros(N)
+        pi[active] = -lam
+        rhs = f - A @ pi
+        ii = np.flatnonzero(inactive)
+        pi[ii] = spla.splu(A[ii][:, ii].tocsc()).solve(rhs[ii])
+        steps += 1
+        if not math.isfinite(lam):
+            return pi, active, steps
+        mult = A @ pi - f
+        mult[~active] = 0.0
+        new_active = free0 & ((mult - scale * (pi + lam)) > 0.0)
+        if np.array_equal(new_active, active):
+            return pi, active, steps
+        if steps >= MAX_ACTIVE_SET_STEPS:
+            raise RuntimeError(f"the active-set iteration did not settle in {MAX_ACTIVE_SET_STEPS} steps")
+        active = new_active
+
+
+def _band_edges(w, zeta):
+    """Half-width zeta_c of the cavitated band on every psi line (w = pi + lam, shape (n_psi, m+1))."""
+    n, m1 = w.shape
+    zc = np.zeros(n)
+    dz = zeta[1] - zeta[0]
+    for j in range(n):
+        row = w[j]
+        cav = np.flatnonzero(row[:-1] <= 0.0)
+        if cav.size == 0:
+            continue
+        k = cav[-1]                                  # last cavitated node (the band is around zeta = 0)
+        if k == m1 - 2 and row[-1] <= 0.0:
+            zc[j] = 1.0                              # cavitated across the whole width (lam = 0)
+        elif k + 2 < m1 and row[k + 1] > 0.0 and row[k + 2] > 0.0:
+            s1, s2 = math.sqrt(row[k + 1]), math.sqrt(row[k + 2])
+            zc[j] = zeta[k + 1] - s1 * dz / (s2 - s1) if s2 > s1 else zeta[k] + 0.5 * dz
+            zc[j] = min(max(zc[j], zeta[k]), zeta[k + 1])
+        else:
+            zc[j] = zeta[k] + 0.5 * dz
+    return zc
+
+
+def _simpson(P, m):
+    """int_0^1 of each row of P (m + 1 equally spaced values) by Simpson's rule (m even), which
+    integrates the parabolic profile of the short film exactly; trapezoid if m is odd."""
+    if m % 2:
+        return (np.sum(P, axis=1) - 0.5 * P[:, 0] - 0.5 * P[:, -1]) / m
+    w = np.full(m + 1, 2.0)
+    w[1::2] = 4.0
+    w[0] = w[-1] = 1.0
+    return P @ w / (3.0 * m)
+
+
+def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
+    """Solve one finite-length film.
+
+    Parameters
+    ----------
+    eps : float         eccentricity ratio e / C, in [0, 1)
+    alpha : float       rad, direction of the squeeze-and-wedge velocity relative to the displacement
+    lam : float         dp_c / P0 (0: cavitation at the edge pressure; inf: no cavitation)
+    length_ratio : float  L / D of the film (D = 2 R, R the mean radius)
+    grid : Grid
+    supply_line : bool  hold pi = 0 along psi = 0 (the widest gap), as Raimondi and Boyd's 360 degree
+                        bearing with its axial oil groove there does; False for a floating ring's films
+
+    Returns
+    -------
+    FiniteFilm
+    """
+    eps, alpha, lam, length_ratio = float(eps), float(alpha), float(lam), float(length_ratio)
+    _check(eps, alpha, lam, length_ratio, grid)
+    A, f, fixed, psi, dpsi, dxi = _assemble(eps, alpha, length_ratio, grid, supply_line)
+    pi, active, steps = _solve_lcp(A, f, lam, fixed)
+    n, m = grid.n_psi, grid.n_zeta
+    zeta = np.linspace(0.0, 1.0, m + 1)
+    P = np.zeros((n, m + 1))
+    P[:, :m] = pi.reshape(n, m)
+    if math.isfinite(lam):
+        P[:, :m][active.reshape(n, m)] = -lam        # exactly the cavitation pressure
+        zc = _band_edges(P + lam, zeta)
+    else:
+        zc = np.zeros(n)
+    width = 2.0 * _simpson(P, m)                                            # int_{-1}^{1} pi dzeta
+    wq = dpsi * dxi                                                         # d psi weights (periodic)
+    H = 1.0 + eps * np.cos(psi)
+    full = 1.0 - zc
+    return FiniteFilm(eps=eps, alpha=alpha, lam=lam, length_ratio=length_ratio, psi=psi, zeta=zeta, pressure=P,
+                      zeta_c=zc,
+                      G_n=0.75 * float(np.sum(np.cos(psi) * width * wq)),
+                      G_t=0.75 * float(np.sum(np.sin(psi) * width * wq)),
+                      J=float(np.sum(full / H * wq)),
+                      K_n=float(np.sum(full * np.sin(psi) / H * wq)),
+                      K_t=-float(np.sum(full * np.cos(psi) / H * wq)),
+                      peak=float(P.max()), active_set_steps=steps)
+
+
+def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, order=2):
+    """The integrals on grid and on grid.refined(), and Richardson's estimate of the error of the
+    finer one: (fine - coarse) / (2^order - 1). Returns (fine, error), arrays of five."""
+    coarse = solve(eps, alpha, lam, length_ratio, grid, supply_line).integrals
+    fine = solve(eps, alpha, lam, length_ratio, grid.refined(), supply_line).integrals
+    return fine, (fine - coarse) / (2.0 ** order - 1.0)
+
+
+def _g(psi, eps, alpha):
+    return np.cos(psi - alpha) / (1.0 + eps * np.cos(psi)) ** 3
+
+
+def short_flux_continuous(eps, alpha, lam):
+    """The short-bearing limit of the Swift-Stieber film with a margin (lam > 0), closed form per psi.
+
+    Where g = cos(psi - alpha) / H^3 exceeds lam the profile across the width is not the parabola
+    -g (1 - zeta^2) clipped at -lam (frbfast.film.exact's rule, whose slope jumps where the clip
+    starts) but the flux-continuous one that meets -lam with zero slope,
+
+        pi = -lam  for |zeta| < zeta_c,   pi = -lam + g (|zeta| - zeta_c)^2  outside,
+        zeta_c = 1 - sqrt(lam / g),
+
+    (the curvature 2 g is the Reynolds equation's), so that per psi
+
+        int_{-1}^{1} pi dzeta = -2 lam + (2/3) lam^(3/2) g^(-1/2),   full-film fraction = sqrt(lam / g);
+
+    where g <= lam the film is full, int pi = -(4/3) g. It is the limit L/D -> 0 of :func:`solve`
+    at a fixed lam > 0. Integrated over psi by adaptive quadrature with the break points g = lam.
+
+    Returns
+    -------
+    ndarray (5,) : (G_n, G_t, J, K_n, K_t), defined as in :func:`solve`.
+    """
+    import scipy.integrate as si
+    import scipy.optimize as so
+
+    eps, alpha, lam = float(eps), float(alpha), float(lam)
+    _check(eps, alpha, lam, 1.0, Grid())
+    grid = np.linspace(-math.pi, math.pi, 2049)
+    d = _g(grid, eps, alpha) - lam
+    breaks = [so.brentq(lambda x: _g(x, eps, alpha) - lam, grid[i], grid[i + 1], xtol=1e-15)
+              for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)]
+
+    def width(psi):
+        g = _g(psi, eps, alpha)
+        if g <= lam:
+            return -(4.0 / 3.0) * g, 1.0
+        return -2.0 * lam + (2.0 / 3.0) * lam ** 1.5 / math.sqrt(g), math.sqrt(lam / g)
+
+    def H(psi):
+        return 1.0 + eps * math.cos(psi)
+
+    kernels = [lambda x: 0.75 * math.cos(x) * width(x)[0], lambda x: 0.75 * math.sin(x) * width(x)[0],
+               lambda x: width(x)[1] / H(x), lambda x: width(x)[1] * math.sin(x) / H(x),
+               lambda x: -width(x)[1] * math.cos(x) / H(x)]
+    return np.array([si.quad(k, -math.pi, math.pi, points=breaks or None, limit=400, epsabs=1e-13,
+                             epsrel=1e-12)[0] for k in kernels])
