@@ -33,10 +33,16 @@ Outputs are the short films' five integrals (frbfast/film/exact.py) with the sam
     G_n = (3/4) int cos(psi) int_{-1}^{1} pi dzeta dpsi,  G_t likewise with sin(psi),
     J   = int f_full(psi) / H dpsi,  K_n = int f_full sin(psi) / H dpsi,  K_t = -int f_full cos(psi) / H dpsi,
 
-f_full the full-film fraction of the width at psi, and the peak pressure max(pi). The cavitated
-band's edge zeta_c(psi) is found to second order from the contact's zero slope: near the edge
-w = (kappa/2)(zeta - zeta_c)^2, so sqrt(w) is linear in zeta and its two nearest free values give
-zeta_c (a plain count of cavitated nodes would be first order).
+f_full the full-film fraction of the width at psi, the peak pressure max(pi) and the pressure-gradient
+shear integral Q (:func:`_pressure_gradient_integral`). The cavitated band's edge zeta_c(psi)
+is estimated from the contact's zero slope: near the edge w = (kappa/2)(zeta - zeta_c)^2, so
+sqrt(w) is linear in zeta and its two nearest free values give zeta_c.
+
+Accuracy (tests/test_reynolds.py): the forces converge at second order (Richardson error 6e-5 at
+the default 512 x 64 grid for a thesis inner film), as does Q. The shear integrals J, K_n, K_t
+depend on where the free boundary lies, which the discrete solution fixes only to O(h): they
+converge irregularly, to about 2e-4 (lam = 0.5) and 5e-3 (lam = 0, eps = 0.8) at the default
+grid. The peak pressure is the largest node value.
 """
 
 from __future__ import annotations
@@ -84,6 +90,7 @@ class FiniteFilm:
     K_n: float
     K_t: float
     peak: float               # max pi
+    Q: float                  # int int H d pi/d psi dpsi dzeta (zeta over -1..1): the pressure-gradient shear
     active_set_steps: int
 
     @property
@@ -213,6 +220,19 @@ def _band_edges(w, zeta):
     return zc
 
 
+def _pressure_gradient_integral(P, H, m):
+    """Q = int int H (d pi / d psi) dpsi dzeta over the film (zeta from -1 to 1), by central
+    differences in xi (dpsi = psi' dxi and d/dpsi = (1/psi') d/dxi: psi' cancels) and Simpson in zeta.
+
+    The pressure-gradient (Poiseuille) part of the shear differs between the film's two surfaces by
+    h dp/dx; over the film that difference is R C P0 (L/2) Q, and integration by parts (H' =
+    -eps sin psi, pi periodic) gives Q = eps int sin(psi) int pi dzeta dpsi = (4/3) eps G_t: the load
+    couple e W sin(phi). Computed here from the field, independently of G_t, as a check.
+    """
+    dpi = 0.5 * (np.roll(P, -1, axis=0) - np.roll(P, 1, axis=0))      # d pi / d xi * dxi
+    return float(2.0 * np.sum(H * _simpson(dpi, m)))
+
+
 def _simpson(P, m):
     """int_0^1 of each row of P (m + 1 equally spaced values) by Simpson's rule (m even), which
     integrates the parabolic profile of the short film exactly; trapezoid if m is odd."""
@@ -265,7 +285,7 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
                       J=float(np.sum(full / H * wq)),
                       K_n=float(np.sum(full * np.sin(psi) / H * wq)),
                       K_t=-float(np.sum(full * np.cos(psi) / H * wq)),
-                      peak=float(P.max()), active_set_steps=steps)
+                      peak=float(P.max()), Q=_pressure_gradient_integral(P, H, m), active_set_steps=steps)
 
 
 def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, order=2):

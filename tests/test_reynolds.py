@@ -148,3 +148,13 @@ def test_bad_inputs_are_named():
         R.solve(0.5, 0.0, -1.0, 0.5)
     with pytest.raises(ValueError, match="length_ratio"):
         R.solve(0.5, 0.0, 0.0, 0.0)
+
+
+@pytest.mark.parametrize("eps, alpha, lam, ld", [(0.5, 1.0, 0.5, 0.67), (0.8, 2.0, 0.0, 0.64), (0.3, -0.5, math.inf, 1.0)])
+def test_pressure_gradient_torque_difference_is_the_load_couple(eps, alpha, lam, ld):
+    """The two surfaces' pressure-gradient shear torques differ by e W sin(phi): Q, integrated from
+    the field's gradient, against (4/3) eps G_t from its force (second order apart)."""
+    coarse, fine = (R.solve(eps, alpha, lam, ld, g) for g in (R.Grid(128, 16), R.Grid(256, 32)))
+    gap = [abs(s.Q / (4.0 / 3.0 * eps * s.G_t) - 1.0) for s in (coarse, fine)]
+    assert gap[1] < 2e-4, gap
+    assert 3.5 < gap[0] / gap[1] < 4.5, gap           # second order
