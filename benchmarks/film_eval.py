@@ -13,7 +13,7 @@ import time
 import numpy as np
 from numba import njit
 
-from frbfast.film import exact, rectangle, table_kernel as tk, tables
+from frbfast.film import exact, rectangle, table_kernel, tables
 
 
 @njit(cache=True)
@@ -22,7 +22,7 @@ def _loop_table(meta, data, eps, alpha, lam, grad):
     d = np.empty((5, 3))
     acc = 0.0
     for i in range(eps.size):
-        g1, g2, _ = tk.integrals_grad(meta, data, eps[i], alpha[i], lam[i], out, d, grad)
+        g1, g2, _ = table_kernel.integrals_grad(meta, data, eps[i], alpha[i], lam[i], out, d, grad)
         acc += out[0] + out[2] + g1 + g2
     return acc
 
@@ -52,8 +52,8 @@ def _spline_cells(meta, data, eps, alpha, u):
     """True where the table's spline serves (not the exact-solver fallback of the validity map)."""
     m = np.empty(eps.size, dtype=np.bool_)
     for i in range(eps.size):
-        m[i] = (eps[i] <= meta[tk.M_EPSTOP] and 0.0 < u[i] < 1.0
-                and not tk.flagged(meta, data, np.arccos(eps[i]), abs(alpha[i]), u[i]))
+        m[i] = (eps[i] <= meta[table_kernel.M_EPSTOP] and 0.0 < u[i] < 1.0
+                and not table_kernel.flagged(meta, data, np.arccos(eps[i]), abs(alpha[i]), u[i]))
     return m
 
 

@@ -26,11 +26,11 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import frbfast.runup as ru
-from frbfast.analysis import summary as S
+from frbfast.analysis import summary
 from frbfast.cases import load_case
 from frbfast.integrate import radau as R
-from frbfast.models import point_mass as pm
-from frbfast.models import rotor_frb as rf
+from frbfast.models import point_mass
+from frbfast.models import rotor_frb
 from frbfast.sweep import primary_jump
 
 RATE_RPM_S = 25000.0
@@ -84,7 +84,7 @@ def _tolerance(quick):
     user reads (maxima of the film outputs at the accepted steps, jump speeds, whirl ratios at
     1 kHz, ring speed ratio range) and the wall time; then the Newton tolerance of full Newton,
     the default against the old 0.03, interleaved in this one process (A/B, 3 rounds)."""
-    from frbfast.analysis import summary as S
+    from frbfast.analysis import summary
     t_end = 1.0 if quick else None
     rows = []
     for rtol in ((1e-3, 1e-4) if quick else (1e-3, 1e-4, 1e-5)):
@@ -93,7 +93,7 @@ def _tolerance(quick):
             t0 = time.perf_counter()
             r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False)
             wall = time.perf_counter() - t0
-            s = S.analyse(r, whirl_hz=(1000.0,) if not quick else (250.0,)).summary
+            s = summary.analyse(r, whirl_hz=(1000.0,) if not quick else (250.0,)).summary
         m = s["maxima"]
         rows.append({"rtol": rtol, "wall_s": wall, "steps": r.stats["accepted"],
                      "peak_pressure_inner_pa": m["peak_pressure_inner_pa"], "force_inner_n": m["force_inner_n"],
@@ -135,30 +135,30 @@ def _start_state(rpm0, d):
 def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     """frbfast's integrator on a window, as runup() drives it (its Newton choice, the fused
     right-hand side and Jacobian), without the store."""
-    _, newton, n_kin, use_jac, _ = ru.integrator_plan(pm, case, case.film_method, newton)
-    p = pm.pack_params(case)
+    _, newton, n_kin, use_jac, _ = ru.integrator_plan(point_mass, case, case.film_method, newton)
+    p = point_mass.pack_params(case)
     tab = ru.load_table(case.film_method)
-    work = np.empty(pm.N_WORK)
+    work = np.empty(point_mass.N_WORK)
     y = y0.copy()
     st, stats = R.new_state(), R.new_stats()
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
     flags, opts = R.settings(rtol, DT_OUT, use_jac=use_jac, newton=newton, n_kin=n_kin, n_margin=2)
-    nw = R.radau_chunk(pm.rhs_packed, pm.jac_packed, pm.monitor_packed, flags, opts, st, y, T, p, tab, work,
+    nw = R.radau_chunk(point_mass.rhs_packed, point_mass.jac_packed, point_mass.monitor_packed, flags, opts, st, y, T, p, tab, work,
                        np.full(9, atol), 0, oy, ot, *R.no_step_record(9), stats)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 
 
 def _scipy(method, case, y0, T):
-    p = pm.pack_params(case, "table")
+    p = point_mass.pack_params(case, "table")
     tab = ru.load_table("table")
-    work = np.empty(pm.N_WORK)
+    work = np.empty(point_mass.N_WORK)
     nfev = [0]
 
     def f(t, y):
         nfev[0] += 1
         d = np.empty(9)
-        pm.rhs_packed(t, np.ascontiguousarray(y), p, tab, work, d)
+        point_mass.rhs_packed(t, np.ascontiguousarray(y), p, tab, work, d)
         return d
     t_eval = np.arange(int(round(T / DT_OUT)) + 1) * DT_OUT
     t_eval = t_eval[t_eval <= T]
@@ -170,13 +170,13 @@ def _scipy(method, case, y0, T):
 
 def _analyse(case, t, y, film="table"):
     """Ring speed ratio curve, whirl ratios at 1 kHz and the jump speed of a window run."""
-    p = pm.pack_params(case, film)
+    p = point_mass.pack_params(case, film)
     res = ru.RunupResult(case=case, store="", t=t, y=y, meta={"settings": {"film": film}, "status": "complete",
                                                               "stats": {k: 0 for k in ru.STAT_NAMES}},
                          _p=p, _tab=ru.load_table(film))
     out = {"rsr": res.ring_speed_ratio}
     try:
-        s = S.analyse(res, d_rpm=D_RPM).summary
+        s = summary.analyse(res, d_rpm=D_RPM).summary
         w = s["whirl_ratios"][0]
         out.update(wr1=w["ring_in_housing"], wr2=w["shaft_in_ring"], jump=primary_jump(s["jumps"]))
     except Exception as exc:             # noqa: BLE001 - a failed analysis is reported, not fatal
@@ -245,8 +245,8 @@ def _scaling(quick):
     # states: the same 0 -> 40,000 RPM run-up (1.6 s) for the point mass and the demonstrator
     T = 0.4 if quick else 1.6
     spec = load_case("demonstrator")
-    models = [("point mass", case), ("demonstrator reduced (8 modes)", rf.from_spec(spec, n_modes=8)),
-              ("demonstrator full", rf.from_spec(spec, n_modes=0))]
+    models = [("point mass", case), ("demonstrator reduced (8 modes)", rotor_frb.from_spec(spec, n_modes=8)),
+              ("demonstrator full", rotor_frb.from_spec(spec, n_modes=0))]
     rows_n = []
     for label, c in models:
         n_state = 9 if label == "point mass" else c.n_state

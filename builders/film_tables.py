@@ -98,7 +98,7 @@ _FLAG_TABLE = None      # (meta, data) of the table being checked, inherited by 
 
 def _flag_row(args):
     """Validity map of one theta cell row: 1 where the table misses tol (worker)."""
-    from frbfast.film import exact, table_kernel as tk
+    from frbfast.film import exact, table_kernel
     i, th_nodes, a_nodes, u_mid, tol = args
     meta, data = _FLAG_TABLE
     na = a_nodes.size
@@ -115,7 +115,7 @@ def _flag_row(args):
                 if flags[j, k] or u < 1e-9:
                     continue
                 exact.integrals(eps, a, u * gmax, ex)
-                tk.integrals(meta, data, eps, a, u * gmax, tb)
+                table_kernel.integrals(meta, data, eps, a, u * gmax, tb)
                 ef = math.hypot(tb[0] - ex[0], tb[1] - ex[1]) / math.hypot(ex[0], ex[1])
                 ej = abs(tb[2] - ex[2]) / ex[2]
                 if max(ef, ej) > tol:

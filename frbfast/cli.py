@@ -8,7 +8,7 @@ import sys
 
 import numpy as np
 
-from . import params as P
+from . import params
 
 
 def _cmd_equilibrium(args):
@@ -39,11 +39,11 @@ def _cmd_equilibrium(args):
 
 
 def _cmd_build_tables(args):
-    from .builders import film_tables as fb
+    from .builders import film_tables
     from .film import tables
     if args.check:
-        n = P.check_int("--samples", args.samples, lo=1)
-        path = None if args.out is None else f"{args.out}/{fb.DEFAULT_NAME}"
+        n = params.check_int("--samples", args.samples, lo=1)
+        path = None if args.out is None else f"{args.out}/{film_tables.DEFAULT_NAME}"
         t = tables.load(path, accept_inaccurate=True)
         report = tables.check(t, n=n, seed=args.seed)
         ok, worst = tables.verdict(report)
@@ -57,13 +57,13 @@ def _cmd_build_tables(args):
                   f"(tolerance {tables.ACCURACY_TOL:.0e})")
         return 0 if ok else 1
     try:
-        grid = fb.Grid.parse(args.grid) if args.grid else fb.Grid()
+        grid = film_tables.Grid.parse(args.grid) if args.grid else film_tables.Grid()
     except ValueError as exc:
-        raise P.ParameterError(str(exc)) from None
+        raise params.ParameterError(str(exc)) from None
     if args.workers is not None:
-        P.check_int("--workers", args.workers, lo=1)
+        params.check_int("--workers", args.workers, lo=1)
     out = str(_out_dir(args.out, None)) if args.out else str(tables.default_path().parent)
-    path = fb.build(out, grid, workers=args.workers, progress=not args.quiet)
+    path = film_tables.build(out, grid, workers=args.workers, progress=not args.quiet)
     print(f"wrote {path}")
     return 0
 
@@ -75,10 +75,10 @@ def _cmd_runup(args):
     _analysis_args(args)
     _snapshot_args(args, case)
     if args.resume and args.out is None:
-        raise P.ParameterError("--resume needs --out DIR (the directory of the run to continue)")
+        raise params.ParameterError("--resume needs --out DIR (the directory of the run to continue)")
     out = _out_dir(args.out, f"frbfast-{case.name}-")
     if args.resume and not (out / STORE_NAME).exists():
-        raise P.ParameterError(f"--resume: no run store {str(out / STORE_NAME)!r} to continue")
+        raise params.ParameterError(f"--resume: no run store {str(out / STORE_NAME)!r} to continue")
     try:
         r = ru.runup(case, film=args.film, out=out / STORE_NAME, dt=args.dt, t_end=args.t_end,
                      progress=not (args.quiet or args.json), resume=args.resume, newton=args.newton,
@@ -99,8 +99,8 @@ def _cmd_runup(args):
           f"store {r.store}")
     print(f"  steps {st['accepted']:,} accepted, {st['rejected']:,} rejected, {st['rhs_evaluations']:,} RHS "
           f"evaluations, {st['rhs_jumps']:,} RHS jumps, wall {r.meta.get('wall_time_s', float('nan')):.2f} s")
-    from .analysis import summary as S
-    print(S.format_summary(a.summary))
+    from .analysis import summary
+    print(summary.format_summary(a.summary))
     print(f"  wrote {out / 'summary.json'}{'' if args.no_plots else ' and the plots'} in {out}")
     return 0
 
@@ -114,14 +114,14 @@ def _out_dir(value, prefix):
     from pathlib import Path
     if value is None:
         return Path(tempfile.mkdtemp(prefix=prefix))
-    return P.make_directory("--out", value)
+    return params.make_directory("--out", value)
 
 
 def _analysis_args(args):
-    P.positive("--t-block", args.t_block, "s")
-    P.positive("--d-rpm", args.d_rpm, "RPM")
+    params.positive("--t-block", args.t_block, "s")
+    params.positive("--d-rpm", args.d_rpm, "RPM")
     for hz in args.whirl_hz:
-        P.positive("--whirl-hz", hz, "Hz")
+        params.positive("--whirl-hz", hz, "Hz")
 
 
 def _snapshot_args(args, case):
@@ -133,16 +133,16 @@ def _snapshot_args(args, case):
     t_end = args.t_end if args.t_end is not None else c.duration
     prof = c.speed
     t = np.concatenate([[0.0], [x for x in prof.t_s if x < t_end], [t_end]])
-    rpm = np.interp(t, prof.t_s, prof.w_rad_s) / P.RPM
+    rpm = np.interp(t, prof.t_s, prof.w_rad_s) / params.RPM
     lo, hi = float(rpm.min()), float(rpm.max())
     for v in args.snapshot_rpm:
-        P.check_real("--snapshot-rpm", v, unit="RPM", lo=max(lo, 0.0), hi=hi, lo_open=lo <= 0.0)
+        params.check_real("--snapshot-rpm", v, unit="RPM", lo=max(lo, 0.0), hi=hi, lo_open=lo <= 0.0)
 
 
 def _analyse_and_write(r, out, args):
     from . import report
-    from .analysis import summary as S
-    a = S.analyse(r, t_block=args.t_block, d_rpm=args.d_rpm, whirl_hz=tuple(args.whirl_hz))
+    from .analysis import summary
+    a = summary.analyse(r, t_block=args.t_block, d_rpm=args.d_rpm, whirl_hz=tuple(args.whirl_hz))
     report.write_runup(r, a, out, snapshot_rpm=args.snapshot_rpm or None, figures=not args.no_plots)
     return a
 
@@ -172,7 +172,7 @@ def _cmd_sweep(args):
 
     from . import sweep as sw
     spec = sw.load_spec(args.spec)
-    P.check_int("--workers", args.workers, lo=1)
+    params.check_int("--workers", args.workers, lo=1)
     if args.scheduler is not None:
         sw.check_scheduler_address(args.scheduler)
     out = _out_dir(args.out, f"frbfast-sweep-{spec.name}-")
@@ -189,7 +189,7 @@ def _cmd_sweep(args):
     for o in fits:
         try:
             rs = sw.response_surface(res.rows, spec.parameters, o, kind=args.fit_kind)
-        except P.ParameterError as exc:
+        except params.ParameterError as exc:
             say(f"  response surface of {o}: {exc}")
             continue
         report.append(rs.as_dict())
@@ -206,22 +206,22 @@ def _cmd_sweep(args):
 def _cmd_campbell(args):
     from . import linear
     from .cases import load_case
-    from .models import rotor_frb as rf
+    from .models import rotor_frb
     spec = load_case(args.case, args.set)
     from .cases import BeamCaseSpec
     if not isinstance(spec, BeamCaseSpec):
-        raise P.ParameterError(f"case {args.case!r}: the Campbell diagram needs a finite-element rotor case "
+        raise params.ParameterError(f"case {args.case!r}: the Campbell diagram needs a finite-element rotor case "
                                "(e.g. demonstrator)")
-    n_modes = None if args.n_modes is None else P.check_int("--n-modes", args.n_modes, lo=0)
-    P.check_int("--modes", args.modes, lo=1)
-    P.positive("--rpm-max", args.rpm_max, "RPM")
-    n = P.check_int("--points", args.points, lo=2)
+    n_modes = None if args.n_modes is None else params.check_int("--n-modes", args.n_modes, lo=0)
+    params.check_int("--modes", args.modes, lo=1)
+    params.positive("--rpm-max", args.rpm_max, "RPM")
+    n = params.check_int("--points", args.points, lo=2)
     out = _out_dir(args.out or ".", None)
-    case = rf.from_spec(spec, n_modes=n_modes)
+    case = rotor_frb.from_spec(spec, n_modes=n_modes)
     rpms = np.linspace(args.rpm_max / n, args.rpm_max, n)
     cb = linear.campbell(case, rpms, n_modes=args.modes)
     lin, eq = linear.linearised(case, rpms[-1])
-    f, z, d, v = lin.modes(rpms[-1] * P.RPM, n_modes=args.modes)
+    f, z, d, v = lin.modes(rpms[-1] * params.RPM, n_modes=args.modes)
     from . import report
     report.write_campbell(cb, lin, f, d, v, out)
     data = {"rpm": cb["rpm"].tolist(), "freq_hz": np.where(np.isnan(cb["freq_hz"]), None, cb["freq_hz"]).tolist(),
@@ -374,7 +374,7 @@ def main(argv=None):
         args.whirl_hz = [1000.0]
     try:
         return args.func(args)
-    except P.ParameterError as exc:
+    except params.ParameterError as exc:
         print(f"frbfast: error: {exc}", file=sys.stderr)
         return 2
     except RuntimeError as exc:           # RunupError, StoreError, TableError, SchedulerError: said plainly

@@ -19,8 +19,8 @@ from dataclasses import dataclass, asdict
 import numpy as np
 from scipy import optimize
 
-from . import params as P
-from .film import kernel as fk
+from . import params
+from .film import dispatch
 from .models import frb, point_mass
 
 
@@ -67,7 +67,7 @@ class Equilibrium:
 
     def state(self):
         """The 9-state vector of :mod:`frbfast.models.point_mass` at this point."""
-        w_r = self.ring_speed_rpm * P.RPM
+        w_r = self.ring_speed_rpm * params.RPM
         return np.array([*self.shaft_position_m, *self.ring_position_m, 0, 0, 0, 0, w_r], float)
 
 
@@ -88,15 +88,15 @@ def _unpack(x, Ci, Co):
 
 
 def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
-    Ci, Co = fi[fk.P_C], fo[fk.P_C]
+    Ci, Co = fi[dispatch.P_C], fo[dispatch.P_C]
     g = case.gravity
     fscale = max((case.shaft.m_shaft + case.ring.m_ring) * g, 1e-12)
     geo = case.geometry
     tscale = 2 * math.pi * geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner * w_s * geo.R_shaft / geo.C_inner
     tscale = max(tscale, 1e-30)
     ld = np.empty(frb.N_LOADS)
-    oi = np.empty(fk.N_OUT)
-    oo = np.empty(fk.N_OUT)
+    oi = np.empty(dispatch.N_OUT)
+    oo = np.empty(dispatch.N_OUT)
     drag = bool(case.drag)
 
     def loads(x):
@@ -116,13 +116,13 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
 
 def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
     """Eccentricity and attitude of one film carrying ``load`` (N, along +x) alone."""
-    out = np.empty(fk.N_OUT)
-    C = fp[fk.P_C]
+    out = np.empty(dispatch.N_OUT)
+    C = fp[dispatch.P_C]
 
     def force(eps, phi):
-        fk.film_outputs(fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi),
+        dispatch.film_outputs(fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi),
                         0.0, 0.0, w_in, w_out, out)
-        return out[fk.O_FX], out[fk.O_FY]
+        return out[dispatch.O_FX], out[dispatch.O_FY]
 
     def mag(eps):
         fx, fy = force(eps, 0.0)
@@ -180,16 +180,16 @@ def solve(case, rpm, x0=None, tables=None):
     -------
     Equilibrium
     """
-    rpm = P.check_real("rpm", rpm, unit="RPM", lo=0.0)
-    if not isinstance(case, P.PointMassCase):
-        raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case")
-    w_s = rpm * P.RPM
+    rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0)
+    if not isinstance(case, params.PointMassCase):
+        raise params.ParameterError(f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case")
+    w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
     if tables is None and case.film_method == "table":
         from .film import tables as film_tables
         t = film_tables.load()
         tables = (t.meta, t.data)
-    tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
+    tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)
     sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})
@@ -219,26 +219,26 @@ def solve(case, rpm, x0=None, tables=None):
 
 
 def _report(case, rpm, w_s, x, loads, fi, fo, r):
-    xs, ys, xr, yr, rho = _unpack(x, fi[fk.P_C], fo[fk.P_C])
+    xs, ys, xr, yr, rho = _unpack(x, fi[dispatch.P_C], fo[dispatch.P_C])
     ld, oi, oo = loads(x)
     w_r = rho * w_s
-    t_shaft = oi[fk.O_TIN]
-    t_ri = oi[fk.O_TOUT]
-    t_ro = oo[fk.O_TIN]
+    t_shaft = oi[dispatch.O_TIN]
+    t_ri = oi[dispatch.O_TOUT]
+    t_ro = oo[dispatch.O_TIN]
     p_in = -(t_shaft * w_s + t_ri * w_r)
     p_out = -(t_ro * w_r)
-    lin = math.hypot(oi[fk.O_FX] + (oi[fk.O_DX] if case.drag else 0.0),
-                     oi[fk.O_FY] + (oi[fk.O_DY] if case.drag else 0.0))
-    lout = math.hypot(oo[fk.O_FX] + (oo[fk.O_DX] if case.drag else 0.0),
-                      oo[fk.O_FY] + (oo[fk.O_DY] if case.drag else 0.0))
-    fin, fout = math.hypot(oi[fk.O_FX], oi[fk.O_FY]), math.hypot(oo[fk.O_FX], oo[fk.O_FY])
+    lin = math.hypot(oi[dispatch.O_FX] + (oi[dispatch.O_DX] if case.drag else 0.0),
+                     oi[dispatch.O_FY] + (oi[dispatch.O_DY] if case.drag else 0.0))
+    lout = math.hypot(oo[dispatch.O_FX] + (oo[dispatch.O_DX] if case.drag else 0.0),
+                      oo[dispatch.O_FY] + (oo[dispatch.O_DY] if case.drag else 0.0))
+    fin, fout = math.hypot(oi[dispatch.O_FX], oi[dispatch.O_FY]), math.hypot(oo[dispatch.O_FX], oo[dispatch.O_FY])
     return Equilibrium(
-        shaft_speed_rpm=rpm, eps_inner=float(oi[fk.O_EPS]), eps_outer=float(oo[fk.O_EPS]),
+        shaft_speed_rpm=rpm, eps_inner=float(oi[dispatch.O_EPS]), eps_outer=float(oo[dispatch.O_EPS]),
         attitude_inner_deg=math.degrees(math.atan2(ys - yr, xs - xr)),
         attitude_outer_deg=math.degrees(math.atan2(yr, xr)),
-        ring_speed_rpm=w_r / P.RPM, ring_speed_ratio=rho, force_inner_n=fin, force_outer_n=fout,
+        ring_speed_rpm=w_r / params.RPM, ring_speed_ratio=rho, force_inner_n=fin, force_outer_n=fout,
         load_inner_n=lin, load_outer_n=lout,
-        peak_pressure_inner_pa=float(oi[fk.O_PMAX]), peak_pressure_outer_pa=float(oo[fk.O_PMAX]),
+        peak_pressure_inner_pa=float(oi[dispatch.O_PMAX]), peak_pressure_outer_pa=float(oo[dispatch.O_PMAX]),
         torque_shaft_nm=float(t_shaft), torque_ring_inner_film_nm=float(t_ri),
         torque_ring_outer_film_nm=float(t_ro), power_loss_inner_w=float(p_in),
         power_loss_outer_w=float(p_out), power_loss_w=float(p_in + p_out),

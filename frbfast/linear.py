@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 
 from . import equilibrium
-from . import params as P
-from .film import kernel as fk
+from . import params
+from .film import dispatch
 from .film import packing
 from .models import beam, frb
 
@@ -51,16 +51,16 @@ def linearised(case, rpm, tables=None):
         from .film import tables as film_tables
         t = film_tables.load()
         tables = (t.meta, t.data)
-    tmeta, tdata = tables if tables is not None else (fk.NO_TABLE, fk.NO_TABLE)
+    tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     n = rot.n
     nf = len(case.frbs)
     pad = lambda A: np.pad(A, ((0, 2 * nf), (0, 2 * nf)))
     K, D, M, G = pad(rot.K), pad(rot.D), pad(rot.M), pad(rot.G)
-    ws = rpm * P.RPM
+    ws = rpm * params.RPM
     eqs = []
     for k, (c, (ix, iy), load) in enumerate(zip(case.frbs, rot.bearings, loads)):
         if not load > 0:
-            raise P.ParameterError(f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
+            raise params.ParameterError(f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
                                    "analysis needs a positive static load along +x (gravity)")
         pm_case = dc_replace(c, shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
                              film_method=case.film_method, options=case.options, drag=case.drag,
@@ -104,7 +104,7 @@ def campbell(case, rpms, n_modes=6, tables=None):
     F, Z, W = [], [], []
     for rpm in rpms:
         lin, _ = linearised(case, rpm, tables)
-        f, z, d, _ = lin.modes(rpm * P.RPM, n_modes=n_modes)
+        f, z, d, _ = lin.modes(rpm * params.RPM, n_modes=n_modes)
         F.append(np.pad(f, (0, n_modes - len(f)), constant_values=np.nan))
         Z.append(np.pad(z, (0, n_modes - len(z)), constant_values=np.nan))
         W.append(list(d) + [""] * (n_modes - len(d)))

@@ -19,8 +19,8 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from . import params as P
-from .film import kernel as fk
+from . import params
+from .film import dispatch
 from .models import RUNUP_STATE_NAMES
 from .store import RunStore, StoreError, fingerprint
 
@@ -57,11 +57,11 @@ def model_module(name):
 def load_table(method, accept_inaccurate=False):
     """The packed film table a run with film ``method`` passes to compiled code (a placeholder
     for the exact and rectangle films)."""
-    from .models import point_mass as pm
+    from .models import point_mass
     if method != "table":
-        return pm.pack_tables(None)
+        return point_mass.pack_tables(None)
     from .film import tables
-    return pm.pack_tables(tables.load(accept_inaccurate=accept_inaccurate))
+    return point_mass.pack_tables(tables.load(accept_inaccurate=accept_inaccurate))
 
 
 @dataclass
@@ -111,7 +111,7 @@ class RunupResult:
         """The same run seen at FRB k of a rotor with several (its journal, ring and films)."""
         n = len(getattr(self.case, "frbs", (None,)))
         if not 0 <= k < n:
-            raise P.ParameterError(f"bearing = {k!r}: the run has FRBs 0 .. {n - 1}")
+            raise params.ParameterError(f"bearing = {k!r}: the run has FRBs 0 .. {n - 1}")
         lay = self.case.layout_of(k) if n > 1 else self.layout
         return replace(self, layout=lay, bearing=k, _films=None)
 
@@ -152,12 +152,12 @@ class RunupResult:
 
     @property
     def shaft_speed_rpm(self):
-        return self.shaft_speed / P.RPM
+        return self.shaft_speed / params.RPM
 
     @property
     def step_shaft_speed_rpm(self):
         """Shaft speed (RPM) at the step points (the abscissa of the film outputs)."""
-        return self._speeds(self.t_step) / P.RPM
+        return self._speeds(self.t_step) / params.RPM
 
     @property
     def ring_speed(self):
@@ -202,8 +202,8 @@ class RunupResult:
 
     def velocity(self, body, component):
         """The radial or tangential velocity (m/s) of 'shaft' or 'ring' about the housing centre."""
-        P.check_choice("body", body, ("shaft", "ring"))
-        P.check_choice("component", component, ("radial", "tangential"))
+        params.check_choice("body", body, ("shaft", "ring"))
+        params.check_choice("component", component, ("radial", "tangential"))
         b = "s" if body == "shaft" else "r"
         x, yy, vx, vy = (self.state(f"{q}_{b}") for q in ("x", "y", "vx", "vy"))
         num = x * vx + yy * vy if component == "radial" else x * vy - yy * vx
@@ -236,16 +236,16 @@ class RunupResult:
         default: what the maxima and plots use) or at="outputs" (times ``t``: the dense output,
         whose velocities between steps are not error-controlled; for comparing two runs at the
         same times)."""
-        P.check_choice("which", which, ("inner", "outer"))
-        P.check_choice("quantity", quantity, tuple(FILM_QUANTITIES))
-        P.check_choice("at", at, ("steps", "outputs"))
+        params.check_choice("which", which, ("inner", "outer"))
+        params.check_choice("quantity", quantity, tuple(FILM_QUANTITIES))
+        params.check_choice("at", at, ("steps", "outputs"))
         res = self._film_outputs(at)[0][:, 0 if which == "inner" else 1]
         if quantity == "force_n":
-            return np.hypot(res[:, fk.O_FX], res[:, fk.O_FY])
+            return np.hypot(res[:, dispatch.O_FX], res[:, dispatch.O_FY])
         if quantity == "drag_n":
-            return np.hypot(res[:, fk.O_DX], res[:, fk.O_DY])
-        cols = {"peak_pressure_pa": fk.O_PMAX, "min_pressure_pa": fk.O_PMIN, "eps": fk.O_EPS, "lam": fk.O_LAM,
-                "torque_on_ring_nm": fk.O_TOUT if which == "inner" else fk.O_TIN}
+            return np.hypot(res[:, dispatch.O_DX], res[:, dispatch.O_DY])
+        cols = {"peak_pressure_pa": dispatch.O_PMAX, "min_pressure_pa": dispatch.O_PMIN, "eps": dispatch.O_EPS, "lam": dispatch.O_LAM,
+                "torque_on_ring_nm": dispatch.O_TOUT if which == "inner" else dispatch.O_TIN}
         return res[:, cols[quantity]]
 
     # ---------------------------------------------------------------- export

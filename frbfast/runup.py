@@ -24,12 +24,12 @@ from pathlib import Path
 import numpy as np
 
 from . import __version__
-from . import params as P
-from .integrate import common as ic
+from . import params
+from .integrate import common
 from .integrate import radau
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, integrator_plan, newton_iteration  # noqa: F401
 from .models import model_of
-from .models import point_mass as pm
+from .models import point_mass
 from .results import (PM_LAYOUT, STAT_NAMES, STATE_NAMES, RunupResult, load_table, load,  # noqa: F401
                       make_result, state_unit)
 from .store import RunStore, StoreError, fingerprint
@@ -102,28 +102,28 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     KeyboardInterrupt   after marking the store "interrupted" (resume with resume=True)
     """
     case, model, layout, names = model_of(case)
-    method = P.check_choice("film", film or case.film_method, P.METHODS)
-    dt = P.positive("dt", dt if dt is not None else case.output_dt, "s")
-    t_end = P.positive("t_end", t_end if t_end is not None else case.duration, "s")
+    method = params.check_choice("film", film or case.film_method, params.METHODS)
+    dt = params.positive("dt", dt if dt is not None else case.output_dt, "s")
+    t_end = params.positive("t_end", t_end if t_end is not None else case.duration, "s")
     if t_end < 2 * dt:
-        raise P.ParameterError(f"dt = {dt!r} s: a run of t_end = {t_end!r} s needs outputs at least every "
+        raise params.ParameterError(f"dt = {dt!r} s: a run of t_end = {t_end!r} s needs outputs at least every "
                                f"t_end / 2 = {t_end / 2:g} s (at least 3 output times)")
-    chunk = P.check_int("chunk", chunk, lo=1)
-    h_max = P.positive("h_max", h_max, "s") if h_max is not None else t_end
-    h_min = P.positive("h_min", h_min, "s")
+    chunk = params.check_int("chunk", chunk, lo=1)
+    h_max = params.positive("h_max", h_max, "s") if h_max is not None else t_end
+    h_min = params.positive("h_min", h_min, "s")
     if h_max < h_min:
-        raise P.ParameterError(f"h_max = {h_max!r} s: must be at least h_min = {h_min!r} s")
-    h_jump = P.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
-    newton_choice = P.check_choice("newton", newton, NEWTON_CHOICES)
+        raise params.ParameterError(f"h_max = {h_max!r} s: must be at least h_min = {h_min!r} s")
+    h_jump = params.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
+    newton_choice = params.check_choice("newton", newton, NEWTON_CHOICES)
     newton, newton_code, n_kin, use_jac, literal = integrator_plan(model, case, method, newton_choice)
     newton_tol = (float(radau.newton_tolerance(case.rtol, newton_code)) if newton_tol is None
-                  else P.check_real("newton_tol", newton_tol, lo=0.0, hi=1.0))
+                  else params.check_real("newton_tol", newton_tol, lo=0.0, hi=1.0))
     if resume and out is None:
-        raise P.ParameterError("resume = True needs out = the store of the run to continue")
-    P.check_bool("accept_inaccurate_table", accept_inaccurate_table)
-    P.check_bool("verify", verify)
+        raise params.ParameterError("resume = True needs out = the store of the run to continue")
+    params.check_bool("accept_inaccurate_table", accept_inaccurate_table)
+    params.check_bool("verify", verify)
     if verify and case.rtol / VERIFY_FACTOR < 1e-13:
-        raise P.ParameterError(f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must "
+        raise params.ParameterError(f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must "
                                "be >= 1e-13")
     p = model.pack_params(case, method)
     out = _store_path(out, case)              # the first side effect: every input is checked by now
@@ -191,7 +191,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             else:
                 buf_t, buf_y = bufs[i_buf]
             sbuf_t, sbuf_y = step_bufs[i_buf]
-            stats[ic.S_STATUS] = ic.ST_DONE
+            stats[common.S_STATUS] = common.ST_DONE
             nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, model.monitor_packed, flags, opts, state, y,
                                    t_end, p, tab, work, atol, k_out, buf_y, buf_t, sbuf_y, sbuf_t, n_step_out, stats)
             ns = int(n_step_out[0])
@@ -207,8 +207,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             if bar is not None:
                 bar.update(float(state[0]) - bar.n)
                 bar.set_postfix_str(f"{_rpm(model, p, state[0]):,.0f} RPM")
-            st = int(stats[ic.S_STATUS])
-            if st not in (ic.ST_DONE, ic.ST_BUFFER_FULL):
+            st = int(stats[common.S_STATUS])
+            if st not in (common.ST_DONE, common.ST_BUFFER_FULL):
                 writer.close()
                 raise _failure(st, state, y, p, case, store, stats, model, layout)
         writer.close()
@@ -262,7 +262,7 @@ def _case_record(case):
     given as matrices, which load() then needs passed in)."""
     from .cases import case_keys, to_toml
     from .models import rotor_frb
-    if isinstance(case, P.PointMassCase):
+    if isinstance(case, params.PointMassCase):
         return dict(case_kind="point_mass", case_toml=to_toml(case_keys(case)))
     if isinstance(case, rotor_frb.RotorCase) and case.spec is not None and not case.more_frbs:
         return dict(case_kind="rotor_spec", case_toml=to_toml(case_keys(case.spec)))
@@ -284,7 +284,7 @@ def _store_path(out, case):
     """The store directory of a run: ``out`` (its parent created), or a new temporary one."""
     if out is None:
         return Path(tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-"))
-    return P.make_directory("out", out, parent_only=True)
+    return params.make_directory("out", out, parent_only=True)
 
 
 class _ChunkWriter:
@@ -332,10 +332,10 @@ class _ChunkWriter:
 
 
 def _rpm(model, p, t):
-    return pm.shaft_speed(model.speed_profile(p), float(t))[0] / P.RPM
+    return point_mass.shaft_speed(model.speed_profile(p), float(t))[0] / params.RPM
 
 
-def _failure(st, state, y, p, case, store, stats, model=pm, layout=PM_LAYOUT):
+def _failure(st, state, y, p, case, store, stats, model=point_mass, layout=PM_LAYOUT):
     frbs = getattr(case, "frbs", (case,))
     eps_all = []
     for b, c in enumerate(frbs):
@@ -344,18 +344,18 @@ def _failure(st, state, y, p, case, store, stats, model=pm, layout=PM_LAYOUT):
         eps_all += [math.hypot(xs - xr, ys - yr) / c.geometry.C_inner, math.hypot(xr, yr) / c.geometry.C_outer]
     t = float(state[0])
     rpm = _rpm(model, p, t)
-    k = int(stats[ic.S_MARGIN_INDEX]) if st == ic.ST_MARGIN else int(np.argmax(eps_all))
+    k = int(stats[common.S_MARGIN_INDEX]) if st == common.ST_MARGIN else int(np.argmax(eps_all))
     b = k // 2
     eps = (eps_all[2 * b], eps_all[2 * b + 1])
     prefix = f"FRB {b + 1} " if len(frbs) > 1 else ""
     film = prefix + FILMS[k % 2]
     k = k % 2
-    if st == ic.ST_MARGIN:
+    if st == common.ST_MARGIN:
         why = f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"
     else:
-        why = {ic.ST_STEP_UNDERFLOW: "step size underflow",
-               ic.ST_NONFINITE: "non-finite right-hand side",
-               ic.ST_MAX_STEPS: "step budget exhausted"}.get(st, f"integrator status {st}")
+        why = {common.ST_STEP_UNDERFLOW: "step size underflow",
+               common.ST_NONFINITE: "non-finite right-hand side",
+               common.ST_MAX_STEPS: "step budget exhausted"}.get(st, f"integrator status {st}")
     msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
            f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
            f"partial results in {str(store.path)!r}")

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from frbfast import params as P
+from frbfast import params
 from frbfast.cases import load_case
 from frbfast.cli import main
 
@@ -86,7 +86,7 @@ def test_waterfall_bad_csv(tmp_path, capsys):
 
 
 def _api(fn, name):
-    with pytest.raises(P.ParameterError) as exc:
+    with pytest.raises(params.ParameterError) as exc:
         fn()
     assert name in str(exc.value), str(exc.value)
 
@@ -103,7 +103,7 @@ def test_api_refuses_by_name():
     _api(lambda: ru.runup(pm, h_max=1e-20, t_end=0.01, progress=False), "h_max")
     _api(lambda: ru.runup(pm, chunk=10.5, t_end=0.01, progress=False), "chunk")
     from frbfast.film.packing import pack_film
-    _api(lambda: pack_film(15e-6, 4e-3, 3e-3, 12e-3, P.FilmOptions(), n_points=10.5), "n_points")
+    _api(lambda: pack_film(15e-6, 4e-3, 3e-3, 12e-3, params.FilmOptions(), n_points=10.5), "n_points")
     _api(lambda: load_case("demonstrator", {"bearing_node": -1}), "bearing_node")
     _api(lambda: load_case("demonstrator", {"segments": [[0.1, "r"]]}), "segments")
 
@@ -119,7 +119,7 @@ not_a_number = st.one_of(st.text(max_size=8), st.booleans(), st.lists(st.floats(
 
 
 def _refused(key, value):
-    with pytest.raises(P.ParameterError) as exc:
+    with pytest.raises(params.ParameterError) as exc:
         load_case("point_mass", {key: value})
     assert key in str(exc.value), (key, value, str(exc.value))
 

@@ -4,11 +4,11 @@ central differences of the film outputs, for every formulation option."""
 import numpy as np
 import pytest
 
-from frbfast.film import kernel as fk, tables
+from frbfast.film import dispatch, tables
 from frbfast.film.packing import pack_film
 from frbfast.params import ATM, FilmOptions
 
-LOAD_ROWS = (fk.O_FX, fk.O_FY, fk.O_DX, fk.O_DY, fk.O_TIN, fk.O_TOUT)
+LOAD_ROWS = (dispatch.O_FX, dispatch.O_FY, dispatch.O_DX, dispatch.O_DY, dispatch.O_TIN, dispatch.O_TOUT)
 
 
 @pytest.fixture(scope="module")
@@ -34,8 +34,8 @@ def _states(n, seed):
 def _steps(fp, q):
     """Central-difference steps and input scales: positions change eps by 1e-6 and the
     squeeze-wedge velocity u by 1e-5 of itself at most, velocities and speeds u likewise."""
-    C = fp[fk.P_C]
-    wbar = fk.wedge_speed(q[4], q[5], int(fp[fk.P_WEDGE]))
+    C = fp[dispatch.P_C]
+    wbar = dispatch.wedge_speed(q[4], q[5], int(fp[dispatch.P_WEDGE]))
     Vc = np.hypot(q[2] + q[1] * wbar, q[3] - q[0] * wbar)
     e = np.hypot(q[0], q[1])
     h_pos = min(1e-6 * C, 1e-5 * Vc / abs(wbar))
@@ -47,9 +47,9 @@ def _central(fp, table, q, j, h):
     qp, qm = q.copy(), q.copy()
     qp[j] += h
     qm[j] -= h
-    op, om = np.empty(fk.N_OUT), np.empty(fk.N_OUT)
-    fk.film_outputs(fp, table.meta, table.data, *qp, op)
-    fk.film_outputs(fp, table.meta, table.data, *qm, om)
+    op, om = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
+    dispatch.film_outputs(fp, table.meta, table.data, *qp, op)
+    dispatch.film_outputs(fp, table.meta, table.data, *qm, om)
     return (op - om) / (2 * h)
 
 
@@ -61,14 +61,14 @@ def _central(fp, table, q, j, h):
 def test_film_jacobian_matches_central_differences(table, options):
     fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, options, method="table")
     Q, C = _states(300, seed=3)
-    out = np.empty(fk.N_OUT)
-    base = np.empty(fk.N_OUT)
-    d = np.zeros((fk.N_OUT, 6))
+    out = np.empty(dispatch.N_OUT)
+    base = np.empty(dispatch.N_OUT)
+    d = np.zeros((dispatch.N_OUT, 6))
     bad = []
     n_spline = 0
     for q in Q:
-        assert fk.film_jacobian(fp, table.meta, table.data, *q, out, d)
-        fk.film_outputs(fp, table.meta, table.data, *q, base)
+        assert dispatch.film_jacobian(fp, table.meta, table.data, *q, out, d)
+        dispatch.film_outputs(fp, table.meta, table.data, *q, base)
         # its values are the film's own (to 1e-9), or the spline's where the validity map sends the
         # film to the exact solver
         if not np.allclose(out[:6], base[:6], rtol=1e-9, atol=0.0):
@@ -89,26 +89,26 @@ def test_film_jacobian_matches_central_differences(table, options):
 
 
 def test_film_jacobian_declines_where_it_does_not_apply(table):
-    out = np.empty(fk.N_OUT)
-    d = np.zeros((fk.N_OUT, 6))
+    out = np.empty(dispatch.N_OUT)
+    d = np.zeros((dispatch.N_OUT, 6))
     fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="table")
-    assert not fk.film_jacobian(fp, table.meta, table.data, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0, out, d)   # centred
-    assert not fk.film_jacobian(fp, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0, out, d)     # V = 0
-    assert not fk.film_jacobian(fp, table.meta, table.data, 29.99e-6, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)  # eps > top
+    assert not dispatch.film_jacobian(fp, table.meta, table.data, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0, out, d)   # centred
+    assert not dispatch.film_jacobian(fp, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0, out, d)     # V = 0
+    assert not dispatch.film_jacobian(fp, table.meta, table.data, 29.99e-6, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)  # eps > top
     fe = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="exact")
-    assert not fk.film_jacobian(fe, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)     # not a table
+    assert not dispatch.film_jacobian(fe, table.meta, table.data, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, d)     # not a table
     assert not d.any()
 
 
 def test_film_state_angles_and_their_cosines():
     """film_state's cos/sin of phi and alpha are those of the angles, phi that of the displacement
     and alpha the wrapped difference of the velocity's and the displacement's directions (module
-    docstring of frbfast.film.kernel)."""
+    docstring of frbfast.film.dispatch)."""
     from frbfast.film import exact
     q, C = _states(500, 7)
     for dx, dy, vx, vy, w_in, w_out in q:
-        wbar = fk.wedge_speed(w_in, w_out, fk.WEDGE_MEAN)
-        eps, cph, sph, V, alpha, ca, sa = fk.film_state(C, dx, dy, vx, vy, wbar)
+        wbar = dispatch.wedge_speed(w_in, w_out, dispatch.WEDGE_MEAN)
+        eps, cph, sph, V, alpha, ca, sa = dispatch.film_state(C, dx, dy, vx, vy, wbar)
         phi = np.arctan2(dy, dx)
         ux, uy = (vx + dy * wbar) / C, (vy - dx * wbar) / C
         assert eps == pytest.approx(np.hypot(dx, dy) / C, rel=1e-15)
@@ -118,8 +118,8 @@ def test_film_state_angles_and_their_cosines():
         assert abs(exact._wrap(alpha - ref)) < 1e-13
         assert (ca, sa) == pytest.approx((np.cos(alpha), np.sin(alpha)), abs=1e-14)
     # the centred film and the film at rest: phi = 0, alpha = 0
-    assert fk.film_state(C, 0.0, 0.0, 1e-3, 0.0, 100.0)[1:3] == (1.0, 0.0)
-    assert fk.film_state(C, 1e-6, 0.0, 0.0, 0.0, 0.0)[4:] == (0.0, 1.0, 0.0)
+    assert dispatch.film_state(C, 0.0, 0.0, 1e-3, 0.0, 100.0)[1:3] == (1.0, 0.0)
+    assert dispatch.film_state(C, 1e-6, 0.0, 0.0, 0.0, 0.0)[4:] == (0.0, 1.0, 0.0)
 
 
 @pytest.mark.parametrize("options", [FilmOptions(), FilmOptions(wedge="thesis", shear="full_film")],
@@ -129,9 +129,9 @@ def test_film_loads_are_film_outputs_without_the_pressures(table, options):
     (the same arithmetic; only the peak-pressure look-up is skipped), and NaN pressures."""
     fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, options, method="table")
     q, _ = _states(300, 11)
-    full, loads = np.empty(fk.N_OUT), np.empty(fk.N_OUT)
+    full, loads = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
     for qi in q:
-        fk.film_outputs(fp, table.meta, table.data, *qi, full)
-        fk.film_loads(fp, table.meta, table.data, *qi, loads)
+        dispatch.film_outputs(fp, table.meta, table.data, *qi, full)
+        dispatch.film_loads(fp, table.meta, table.data, *qi, loads)
         assert np.array_equal(full[list(LOAD_ROWS)], loads[list(LOAD_ROWS)])
-        assert np.isfinite(full[fk.O_PMAX]) and np.isnan(loads[fk.O_PMAX]) and np.isnan(loads[fk.O_PMIN])
+        assert np.isfinite(full[dispatch.O_PMAX]) and np.isnan(loads[dispatch.O_PMAX]) and np.isnan(loads[dispatch.O_PMIN])

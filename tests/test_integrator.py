@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from frbfast.integrate import common as ic
+from frbfast.integrate import common
 from frbfast.integrate import radau as R
 from stiff_problems import linear_oscillator, no_jac, no_monitor, robertson, van_der_pol, van_der_pol_jac
 
@@ -21,7 +21,7 @@ def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None, n
                              n_kin=n_kin, max_steps=10 ** 7)
     nw = R.radau_chunk(fun, jac or no_jac, no_monitor, flags, opts, st, y, t_end, np.array(p, float), np.zeros(1),
                        np.zeros(1), np.full(y.size, atol), 0, oy, ot, *R.no_step_record(y.size), stats)
-    assert stats[ic.S_STATUS] == ic.ST_DONE
+    assert stats[common.S_STATUS] == common.ST_DONE
     return y, stats, ot[:nw], oy[:nw]
 
 
@@ -50,7 +50,7 @@ def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
     err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
     assert err.max() < 2.0             # global error within what the tolerances promise
     ours = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=rtol, atol=rtol)
-    assert stats[ic.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
+    assert stats[common.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
 
 
 @pytest.mark.parametrize("newton", [R.NEWTON_SIMPLIFIED, R.NEWTON_FULL])
@@ -87,7 +87,7 @@ def test_dense_output_at_constant_interval():
     wd = w * math.sqrt(1 - z * z)
     ex = np.exp(-z * w * ot) * (np.cos(wd * ot) + z * w / wd * np.sin(wd * ot))
     assert np.abs(oy[:, 0] - ex).max() < 1e-6
-    assert stats[ic.S_ACCEPTED] < len(ot) / 3      # far fewer steps than outputs
+    assert stats[common.S_ACCEPTED] < len(ot) / 3      # far fewer steps than outputs
 
 
 def test_lightly_damped_oscillation_keeps_its_amplitude():
@@ -104,7 +104,7 @@ def test_model_jacobian_is_used_and_agrees_with_differences():
     rtol = 1e-6
     ya, sa, ota, oya = _run(van_der_pol, [2.0, 0.0], 3000.0, [1000.0], rtol, rtol, 30.0, jac=van_der_pol_jac)
     yd, sd, otd, oyd = _run(van_der_pol, [2.0, 0.0], 3000.0, [1000.0], rtol, rtol, 30.0)
-    assert sa[ic.S_JEV] > 0 and sa[ic.S_FEV] < sd[ic.S_FEV]
+    assert sa[common.S_JEV] > 0 and sa[common.S_FEV] < sd[common.S_FEV]
     assert np.abs(oya - oyd).max() < 50 * rtol * np.abs(oyd).max()
 
 
@@ -115,12 +115,12 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     iteration converges quadratically (the correction at least squares each time until roundoff)."""
     import frbfast.runup as ru
     from frbfast.cases import load_case
-    from frbfast.models import point_mass as pm
+    from frbfast.models import point_mass
     case = load_case("point_mass", {})
-    p = pm.pack_params(case)
+    p = point_mass.pack_params(case)
     tab = ru.load_table("table")
-    work = np.zeros(pm.N_WORK)
-    n = pm.N_STATE
+    work = np.zeros(point_mass.N_WORK)
+    n = point_mass.N_STATE
     # a state off the centre: the model's equilibrium-free state after a short run-up
     y = ru.runup(case, t_end=0.02, progress=False).y[-1].copy()
     t, h = 0.02, 3e-5
@@ -130,14 +130,14 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     def stage_rhs(Z):
         F = np.empty((3, n))
         for k in range(3):
-            pm.rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
+            point_mass.rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
         return F
 
     def update(Z, n_kin):
         F = stage_rhs(Z)
         m3 = 3 * (n - n_kin)
         Js = np.empty((3, n, n))
-        R._stage_jacobians(pm.rhs_packed, pm.jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
+        R._stage_jacobians(point_mass.rhs_packed, point_mass.jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
                            np.empty(n), np.empty(n), np.empty(n), np.empty(n))
         M3, piv3 = np.empty((m3, m3)), np.empty(m3, np.int64)
         assert R._full_newton_factor(n_kin, h, Js, M3, piv3)
@@ -145,7 +145,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
         return dw, Js
 
     Z = Z0.copy()
-    _, Js = update(Z, pm.N_KINEMATIC)
+    _, Js = update(Z, point_mass.N_KINEMATIC)
     F = stage_rhs(Z0)
     M = np.eye(3 * n) - h * np.kron(R.A_RK, np.eye(n)) @ np.block(
         [[Js[k] if k == i else np.zeros((n, n)) for k in range(3)] for i in range(3)])
@@ -153,7 +153,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     S = np.tile(scale, 3)
     dz = S * np.linalg.solve(M * S[None, :] / S[:, None], -G / S)
     assert np.abs((Z - Z0).ravel() - dz).max() / np.abs(dz).max() < 1e-8
-    dws = [update(Z, pm.N_KINEMATIC)[0] for _ in range(4)]
+    dws = [update(Z, point_mass.N_KINEMATIC)[0] for _ in range(4)]
     assert dws[0] < 0.1, dws            # in Newton's quadratic regime: a linear rate would show
     for a, b in zip(dws, dws[1:]):
         assert b < max(a * a, 1e-9), dws

@@ -10,8 +10,8 @@ import frbfast.runup as ru
 from frbfast.cases import load_case
 from frbfast.models import beam as B
 from frbfast import linear
-from frbfast import params as P
-from frbfast.models import rotor_frb as rf
+from frbfast import params
+from frbfast.models import rotor_frb
 
 
 def _jeffcott_as_matrices(pm_case):
@@ -19,7 +19,7 @@ def _jeffcott_as_matrices(pm_case):
     m = pm_case.shaft.m_shaft
     rot = B.from_matrices(np.diag([m, m]), np.zeros((2, 2)), bearing_dof=[("x", "y")], dof=["x", "y"],
                           gravity=[m, 0.0], unbalance_x=[1.0, 0.0], unbalance_y=[0.0, 1.0])
-    return rf.RotorCase(name=pm_case.name, rotor=rot, frb=pm_case, unbalance_scale=pm_case.shaft.unbalance_kgm)
+    return rotor_frb.RotorCase(name=pm_case.name, rotor=rot, frb=pm_case, unbalance_scale=pm_case.shaft.unbalance_kgm)
 
 
 def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
@@ -36,19 +36,19 @@ def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
 
 
 def test_rotor_jacobian_matches_central_differences(tmp_path):
-    case = rf.from_spec(load_case("demonstrator"), n_modes=4)
+    case = rotor_frb.from_spec(load_case("demonstrator"), n_modes=4)
     r = ru.runup(case, t_end=0.2, dt=1e-3, out=tmp_path / "j", progress=False)
-    p = rf.pack_params(case)
+    p = rotor_frb.pack_params(case)
     tab = ru.load_table("table")
-    work = np.empty(rf.N_WORK)
+    work = np.empty(rotor_frb.N_WORK)
     N = case.n_state
     for k in (60, 199):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(N)
-        rf.rhs_packed(t, y, p, tab, work, f0)
+        rotor_frb.rhs_packed(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J = np.empty((N, N))
-        rf.jac_packed(t, y, f0, steps, p, tab, work, J)
+        rotor_frb.jac_packed(t, y, f0, steps, p, tab, work, J)
         Jc = np.empty((N, N))
         for j in range(N):
             h = 1e-5 * max(abs(y[j]), 1e-9)
@@ -56,8 +56,8 @@ def test_rotor_jacobian_matches_central_differences(tmp_path):
             yp[j] += h
             ym[j] -= h
             fp, fm = np.empty(N), np.empty(N)
-            rf.rhs_packed(t, yp, p, tab, work, fp)
-            rf.rhs_packed(t, ym, p, tab, work, fm)
+            rotor_frb.rhs_packed(t, yp, p, tab, work, fp)
+            rotor_frb.rhs_packed(t, ym, p, tab, work, fm)
             Jc[:, j] = (fp - fm) / (2 * h)
         for i in range(N):
             assert np.abs(J[i] - Jc[i]).max() <= 1e-4 * np.abs(Jc[i]).max() + 1e-300, (k, i)
@@ -65,7 +65,7 @@ def test_rotor_jacobian_matches_central_differences(tmp_path):
 
 def test_reduced_demonstrator_reproduces_the_full_one(tmp_path):
     spec = load_case("demonstrator")
-    full, red = rf.from_spec(spec, n_modes=0), rf.from_spec(spec, n_modes=8)
+    full, red = rotor_frb.from_spec(spec, n_modes=0), rotor_frb.from_spec(spec, n_modes=8)
     assert full.rotor.n == 38 and red.rotor.n == 10
     lf, _ = linear.linearised(full, 20000.0)
     lr, _ = linear.linearised(red, 20000.0)
@@ -81,10 +81,10 @@ def test_reduced_demonstrator_reproduces_the_full_one(tmp_path):
 
 
 def test_linearised_bearing_carries_the_static_load_and_whirl_is_unstable():
-    case = rf.from_spec(load_case("demonstrator"), n_modes=8)
+    case = rotor_frb.from_spec(load_case("demonstrator"), n_modes=8)
     load = linear.bearing_static_load(case.rotor)
     # statics of a hinge + one bearing: the reaction is the moment of the weight about the hinge
-    rot0 = rf.from_spec(load_case("demonstrator"), n_modes=0).rotor
+    rot0 = rotor_frb.from_spec(load_case("demonstrator"), n_modes=0).rotor
     assert load == pytest.approx(linear.bearing_static_load(rot0), rel=1e-9)
     lin, (eq,) = linear.linearised(case, 30000.0)
     assert eq.load_inner_n == pytest.approx(load, rel=1e-6)
@@ -118,7 +118,7 @@ def test_two_frbs_on_two_independent_masses_are_two_point_mass_runs(tmp_path):
     rot = B.from_matrices(np.diag([m, m, m, m]), np.zeros((4, 4)), bearing_dof=[("a.x", "a.y"), ("b.x", "b.y")],
                           dof=["a.x", "a.y", "b.x", "b.y"], gravity=[m, 0, m, 0], unbalance_x=[1.0, 0, 1.0, 0],
                           unbalance_y=[0, 1.0, 0, 1.0])
-    case = rf.RotorCase(name="two", rotor=rot, frb=pm1, more_frbs=(pm2,), unbalance_scale=pm1.shaft.unbalance_kgm)
+    case = rotor_frb.RotorCase(name="two", rotor=rot, frb=pm1, more_frbs=(pm2,), unbalance_scale=pm1.shaft.unbalance_kgm)
     assert case.n_state == 2 * 4 + 2 * 5
     r = ru.runup(case, t_end=0.2, dt=1e-4, out=tmp_path / "two", progress=False)
     for k, pm_case in enumerate((pm1, pm2)):
@@ -137,14 +137,14 @@ def test_a_rotor_case_has_its_own_run_options():
     """No attribute is forwarded to the first FRB: the run options are the rotor case's fields,
     taken from the first FRB only where not given, and with_options keeps the whole case one record."""
     spec = load_case("demonstrator")
-    case = rf.from_spec(spec)
+    case = rotor_frb.from_spec(spec)
     assert case.rtol == spec.bearing.rtol and case.options == spec.bearing.options and case.speed == spec.bearing.speed
     with pytest.raises(AttributeError):
         case.geometry                                     # an FRB's, not the rotor's: case.frbs[k].geometry
     tight = case.with_options(rtol=1e-5, drag=False)
     assert tight.rtol == 1e-5 and not tight.drag
     assert all(c.rtol == 1e-5 and not c.drag for c in tight.frbs) and tight.spec.bearing.rtol == 1e-5
-    with pytest.raises(P.ParameterError, match="not a run option"):
+    with pytest.raises(params.ParameterError, match="not a run option"):
         case.with_options(C_inner=1e-5)
-    own = rf.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, rtol=1e-4)
+    own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, rtol=1e-4)
     assert own.rtol == 1e-4 and own.atol == spec.bearing.atol

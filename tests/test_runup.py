@@ -139,7 +139,7 @@ def test_full_newton_follows_the_same_run_up(point_mass):
     simplified iteration's, in fewer steps (its steps are set by the error estimate). "auto" is
     full Newton here (point mass, tables, margin) and the simplified iteration with the exact
     film, the literal-thesis mode and the finite-element rotors."""
-    from frbfast.models import point_mass as pm, rotor_frb as rf
+    from frbfast.models import point_mass as point_mass_model, rotor_frb
     a = ru.runup(point_mass, t_end=1.5, progress=False, newton="simplified")
     b = ru.runup(point_mass, t_end=1.5, progress=False, newton="full")
     m = a.shaft_speed_rpm > 2000.0
@@ -148,9 +148,9 @@ def test_full_newton_follows_the_same_run_up(point_mass):
     assert a.meta["settings"]["newton"] == "simplified" and b.meta["settings"]["newton"] == "full"
     c = ru.runup(point_mass, t_end=0.05, progress=False)
     assert c.meta["settings"]["newton"] == "full"
-    assert ru.newton_iteration(pm, "exact", "auto") == "simplified"
-    assert ru.newton_iteration(pm, "table", "auto", literal=True) == "simplified"
-    assert ru.newton_iteration(rf, "table", "auto") == "simplified"
+    assert ru.newton_iteration(point_mass_model, "exact", "auto") == "simplified"
+    assert ru.newton_iteration(point_mass_model, "table", "auto", literal=True) == "simplified"
+    assert ru.newton_iteration(rotor_frb, "table", "auto") == "simplified"
 
 
 def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, tmp_path):
@@ -170,20 +170,20 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
     """jac_packed (analytic film derivatives, exact kinematic rows and chain rule) against central
     differences of the whole right-hand side, on states along a run-up; the right-hand side it
     writes as well (the fused evaluation) against rhs_packed."""
-    from frbfast.models import point_mass as pm
+    from frbfast.models import point_mass as point_mass_model
     r = ru.runup(point_mass, t_end=0.3, dt=1e-3, out=tmp_path / "j", progress=False)
-    p = pm.pack_params(point_mass)
+    p = point_mass_model.pack_params(point_mass)
     tab = ru.load_table("table")
-    work = np.empty(pm.N_WORK)
+    work = np.empty(point_mass_model.N_WORK)
     for k in (50, 150, 299):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(9)
-        pm.rhs_packed(t, y, p, tab, work, f0)
+        point_mass_model.rhs_packed(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J = np.empty((9, 9))
         f_fused = np.full(9, np.nan)
-        pm.jac_packed(t, y, f_fused, steps, p, tab, work, J)
-        # the fused evaluation's right-hand side (pm.JAC_WRITES_RHS) is rhs_packed's to rounding
+        point_mass_model.jac_packed(t, y, f_fused, steps, p, tab, work, J)
+        # the fused evaluation's right-hand side (point_mass_model.JAC_WRITES_RHS) is rhs_packed's to rounding
         assert np.allclose(f_fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
         Jc = np.empty((9, 9))
         for j in range(9):
@@ -192,8 +192,8 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
             yp, ym = y.copy(), y.copy()
             yp[j] += h
             ym[j] -= h
-            pm.rhs_packed(t, yp, p, tab, work, fp)
-            pm.rhs_packed(t, ym, p, tab, work, fm)
+            point_mass_model.rhs_packed(t, yp, p, tab, work, fp)
+            point_mass_model.rhs_packed(t, ym, p, tab, work, fm)
             Jc[:, j] = (fp - fm) / (2 * h)
         for i in range(4, 9):                       # each row to 1e-4 of its largest entry
             assert np.abs(J[i] - Jc[i]).max() < 1e-4 * np.abs(Jc[i]).max(), (k, i)

@@ -8,7 +8,7 @@ from numba.core.runtime import rtsys
 
 import frbfast.runup as ru
 from frbfast.cases import load_case
-from frbfast.models import point_mass as pm
+from frbfast.models import point_mass
 from frbfast.stack import stack_empty
 
 N = 7
@@ -47,7 +47,7 @@ def _jacobians(t, Y, p, tab, work, n):
     s = 0.0
     for _ in range(n):
         for i in range(t.size):
-            pm.jac_packed(t[i], Y[i], f, steps, p, tab, work, J)
+            point_mass.jac_packed(t[i], Y[i], f, steps, p, tab, work, J)
             s += J[8, 8]
     return s
 
@@ -88,7 +88,7 @@ def test_no_heap_allocation(nrt_stats, tmp_path):
     case = load_case("point_mass")
     r = ru.runup(case, t_end=0.05, dt=1e-3, out=tmp_path / "r", progress=False)
     t, Y = np.ascontiguousarray(r.t[10:]), np.ascontiguousarray(r.y[10:])
-    p, tab, work = pm.pack_params(case), ru.load_table("table"), np.empty(pm.N_WORK)
+    p, tab, work = point_mass.pack_params(case), ru.load_table("table"), np.empty(point_mass.N_WORK)
     counts = []
     for n in (1, 1, 20):                      # the same allocations (the call's own) however many calls
         before = nrt_stats()

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from frbfast import film
-from frbfast.builders import film_tables as fb
-from frbfast.film import exact, table_kernel as tk, tables
+from frbfast.builders import film_tables
+from frbfast.film import exact, table_kernel, tables
 
 
 @pytest.fixture(scope="module")
@@ -19,7 +19,7 @@ def table():
 
 def _table_and_exact(table, eps, alpha, lam):
     a, b = np.empty(5), np.empty(5)
-    tk.integrals(table.meta, table.data, eps, alpha, lam, a)
+    table_kernel.integrals(table.meta, table.data, eps, alpha, lam, a)
     exact.integrals(eps, alpha, lam, b)
     return a, b
 
@@ -60,12 +60,12 @@ def test_alpha_seam_is_continuous(table):
     for eps, u in [(0.3, 1e-3), (0.9, 0.2), (0.98, 1e-5)]:
         gmax, _ = exact.g_extremes(eps, math.pi)
         lo, hi = np.empty(5), np.empty(5)
-        tk.integrals(table.meta, table.data, eps, math.pi - 1e-12, u * gmax, lo)
-        tk.integrals(table.meta, table.data, eps, -math.pi + 1e-12, u * gmax, hi)
+        table_kernel.integrals(table.meta, table.data, eps, math.pi - 1e-12, u * gmax, lo)
+        table_kernel.integrals(table.meta, table.data, eps, -math.pi + 1e-12, u * gmax, hi)
         assert np.allclose(lo, hi, rtol=1e-9, atol=1e-9 * abs(lo).max())
         # and across alpha = 0 (the symmetry fold of the table)
-        tk.integrals(table.meta, table.data, eps, 1e-12, u * gmax, lo)
-        tk.integrals(table.meta, table.data, eps, -1e-12, u * gmax, hi)
+        table_kernel.integrals(table.meta, table.data, eps, 1e-12, u * gmax, lo)
+        table_kernel.integrals(table.meta, table.data, eps, -1e-12, u * gmax, hi)
         assert np.allclose(lo * [1, -1, 1, -1, 1], hi, rtol=1e-9, atol=1e-9 * abs(lo).max())
 
 
@@ -78,7 +78,7 @@ def test_onset_and_peak_factors_are_exact_to_second_order(table):
     for _ in range(300):
         eps, alpha = rng.uniform(0, table.eps_top), rng.uniform(-math.pi, math.pi)
         gmax, gmin = exact.g_extremes(eps, alpha)
-        tmax, tmin = tk.integrals(table.meta, table.data, eps, alpha, 0.0, out)
+        tmax, tmin = table_kernel.integrals(table.meta, table.data, eps, alpha, 0.0, out)
         assert abs(tmax / gmax - 1) < 1e-7 and abs(tmin / gmin - 1) < 1e-7
 
 
@@ -94,9 +94,9 @@ def test_derivatives_match_finite_differences_of_exact(table):
         eps, alpha = rng.uniform(0.05, 0.97), rng.uniform(-3.0, 3.0)
         gmax, _ = exact.g_extremes(eps, alpha)
         lam = 10 ** rng.uniform(-5, -0.2) * gmax
-        if tk.flagged(table.meta, table.data, math.acos(eps), abs(alpha), lam / gmax):
+        if table_kernel.flagged(table.meta, table.data, math.acos(eps), abs(alpha), lam / gmax):
             continue
-        tk.integrals_grad(table.meta, table.data, eps, alpha, lam, out, d, True)
+        table_kernel.integrals_grad(table.meta, table.data, eps, alpha, lam, out, d, True)
         for k, h in enumerate((1e-6, 1e-6, 1e-6 * lam)):
             x = [eps, alpha, lam]
             x[k] += h
@@ -153,9 +153,9 @@ def test_mismatched_version_is_refused(tmp_path, table):
 
 
 def test_rebuild_is_bit_identical(tmp_path):
-    grid = fb.Grid(n_theta=8, n_a=9, n_t=10)
-    a = fb.build(tmp_path / "a", grid, workers=2, progress=False)
-    b = fb.build(tmp_path / "b", grid, workers=1, progress=False)
+    grid = film_tables.Grid(n_theta=8, n_a=9, n_t=10)
+    a = film_tables.build(tmp_path / "a", grid, workers=2, progress=False)
+    b = film_tables.build(tmp_path / "b", grid, workers=1, progress=False)
     files_a = sorted(p.relative_to(a) for p in a.rglob("*") if p.is_file())
     files_b = sorted(p.relative_to(b) for p in b.rglob("*") if p.is_file())
     assert files_a == files_b and files_a
@@ -164,7 +164,7 @@ def test_rebuild_is_bit_identical(tmp_path):
     with pytest.raises(tables.TableError, match="accuracy check"):
         tables.load(a)              # so coarse a grid fails the accuracy check against the exact solver
     small = tables.load(a, accept_inaccurate=True)     # and passes its structural checks
-    assert small.meta[tk.M_NTH] == 8
+    assert small.meta[table_kernel.M_NTH] == 8
 
 
 def test_a_perturbed_table_with_its_checksum_recomputed_is_refused(tmp_path, table, capsys):
@@ -172,11 +172,11 @@ def test_a_perturbed_table_with_its_checksum_recomputed_is_refused(tmp_path, tab
     import zarr
 
     from frbfast.cli import main
-    bad = tmp_path / fb.DEFAULT_NAME
+    bad = tmp_path / film_tables.DEFAULT_NAME
     shutil.copytree(table.path, bad)
     g = zarr.open_group(str(bad), mode="r+")
     g["main_coef"][...] = np.asarray(g["main_coef"][...]) * 1.01
-    g.attrs["checksum_sha256"] = fb.checksum({k: np.asarray(g[k][...]) for k in fb.STORE_DTYPE})
+    g.attrs["checksum_sha256"] = film_tables.checksum({k: np.asarray(g[k][...]) for k in film_tables.STORE_DTYPE})
     with pytest.raises(tables.TableError, match="accuracy check.*accept"):
         tables.load(bad)
     assert main(["build-tables", "--check", "--out", str(tmp_path), "--samples", "300"]) == 1
@@ -187,8 +187,8 @@ def test_a_perturbed_table_with_its_checksum_recomputed_is_refused(tmp_path, tab
 
 def test_shipped_store_records_its_build(table):
     attrs = table.attrs
-    assert attrs["kind"] == "frbfast film tables" and attrs["builder_version"] == fb.BUILDER_VERSION
-    assert set(attrs["grid"]) == set(fb.Grid.__dataclass_fields__)
+    assert attrs["kind"] == "frbfast film tables" and attrs["builder_version"] == film_tables.BUILDER_VERSION
+    assert set(attrs["grid"]) == set(film_tables.Grid.__dataclass_fields__)
     assert "checksum_sha256" in attrs and "options" in attrs and "scaling" in attrs
 
 
@@ -206,8 +206,8 @@ def test_tricubic_contraction_matches_a_tensor_contraction(table):
     """The compiled (vectorised, stack-accumulated) tricubic against numpy's einsum over the
     4 x 4 x 4 x 5 coefficient block; the values-only path gives the same values bit for bit."""
     meta, data = table.meta, table.data
-    nth, na, nw = int(meta[tk.M_NTH]), int(meta[tk.M_NA]), int(meta[tk.M_NT])
-    coef = data[int(meta[tk.M_OFFMAIN]):int(meta[tk.M_OFFMAIN]) + (nth + 2) * (na + 2) * (nw + 2) * 5]
+    nth, na, nw = int(meta[table_kernel.M_NTH]), int(meta[table_kernel.M_NA]), int(meta[table_kernel.M_NT])
+    coef = data[int(meta[table_kernel.M_OFFMAIN]):int(meta[table_kernel.M_OFFMAIN]) + (nth + 2) * (na + 2) * (nw + 2) * 5]
     coef = coef.reshape(nth + 2, na + 2, nw + 2, 5)
     rng = np.random.default_rng(21)
     for _ in range(300):
@@ -216,7 +216,7 @@ def test_tricubic_contraction_matches_a_tensor_contraction(table):
         block = coef[i:i + 4, j:j + 4, k:k + 4]
         want = np.concatenate([np.einsum("p,r,m,prmq->q", *w, block)
                                for w in ((wx, wy, wz), (dx, wy, wz), (wx, dy, wz), (wx, wy, dz))])
-        got = np.array(tk._tricubic_grad(meta, data, *x))
+        got = np.array(table_kernel._tricubic_grad(meta, data, *x))
         scale = np.abs(block).reshape(-1, 5).max(axis=0)
         assert np.all(np.abs(got - want) <= 1e-13 * np.tile(scale, 4))
-        assert np.array_equal(np.array(tk._tricubic_values(meta, data, *x)), got[:5])
+        assert np.array_equal(np.array(table_kernel._tricubic_values(meta, data, *x)), got[:5])

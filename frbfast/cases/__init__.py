@@ -16,7 +16,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
 
-from .. import params as P
+from .. import params
 
 BUNDLED = "thesis.toml"
 THESIS_RUN_UP_RPM_PER_S = 25000.0     # thesis eq. 2.15 default
@@ -65,7 +65,7 @@ class BeamCaseSpec:
     """
 
     name: str
-    bearing: P.PointMassCase        # the FRB, ring, speed and options (m_shaft unused)
+    bearing: params.PointMassCase        # the FRB, ring, speed and options (m_shaft unused)
     density: float
     youngs_modulus: float
     segments: tuple
@@ -81,7 +81,7 @@ class SensitivityStudy:
     """A one-at-a-time study: a reference case and named variants of it."""
 
     name: str
-    reference: P.PointMassCase
+    reference: params.PointMassCase
     variants: tuple                 # ((name, PointMassCase), ...)
     outputs: tuple = ()
 
@@ -107,7 +107,7 @@ def _bundled():
 def parse_override(item):
     """'key=value' -> (key, value), the value read as TOML (numbers, bools, lists) or a bare string."""
     if "=" not in item:
-        raise P.ParameterError(f"--set {item!r}: expected key=value")
+        raise params.ParameterError(f"--set {item!r}: expected key=value")
     key, text = (s.strip() for s in item.split("=", 1))
     try:
         value = tomllib.loads(f"v = {text}")["v"]
@@ -132,7 +132,7 @@ def load_case(name, overrides=None):
     if isinstance(overrides, (list, tuple)):
         overrides = dict(parse_override(o) for o in overrides)
     if overrides is not None and not isinstance(overrides, dict):
-        raise P.ParameterError(f"overrides = {overrides!r}: expected a dict {{key: value}} or a list of "
+        raise params.ParameterError(f"overrides = {overrides!r}: expected a dict {{key: value}} or a list of "
                                "'key=value' texts")
     overrides = dict(overrides or {})
     raw, label = _raw(str(name))
@@ -149,7 +149,7 @@ def read_toml(path, what="case file"):
     try:
         return tomllib.loads(Path(path).read_text())
     except tomllib.TOMLDecodeError as exc:
-        raise P.ParameterError(f"{what} {str(path)!r}: not valid TOML ({exc})") from None
+        raise params.ParameterError(f"{what} {str(path)!r}: not valid TOML ({exc})") from None
 
 
 def _raw(name):
@@ -159,18 +159,18 @@ def _raw(name):
     path, _, section = name.partition(":") if not Path(name).exists() else (name, "", "")
     p = Path(path)
     if not p.exists():
-        raise P.ParameterError(f"case {name!r}: neither a bundled case ({', '.join(bundled)}) nor a file")
+        raise params.ParameterError(f"case {name!r}: neither a bundled case ({', '.join(bundled)}) nor a file")
     data = read_toml(p)
     if section:
         if section not in data:
-            raise P.ParameterError(f"case file {str(p)!r}: no section [{section}]; has {', '.join(data)}")
+            raise params.ParameterError(f"case file {str(p)!r}: no section [{section}]; has {', '.join(data)}")
         data, label = data[section], f"{p.stem}:{section}"
     else:
         label = p.stem
     if "base" in data:
         base = data["base"]
         if base not in bundled:
-            raise P.ParameterError(f"case {label!r}: base = {base!r}: allowed {', '.join(bundled)}")
+            raise params.ParameterError(f"case {label!r}: base = {base!r}: allowed {', '.join(bundled)}")
         merged = dict(bundled[base])
         merged.update({k: v for k, v in data.items() if k != "base"})
         data = merged
@@ -182,7 +182,7 @@ def _check_keys(label, raw, allowed):
         if key not in allowed:
             near = difflib.get_close_matches(key, list(allowed), n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise P.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: "
+            raise params.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: "
                                    f"{', '.join(sorted(allowed))}")
 
 
@@ -198,63 +198,63 @@ def build(label, raw):
 
 def _need(label, raw, key):
     if key not in raw:
-        raise P.ParameterError(f"case {label!r}: missing key {key!r} ({POINT_MASS_KEYS.get(key, '')})")
+        raise params.ParameterError(f"case {label!r}: missing key {key!r} ({POINT_MASS_KEYS.get(key, '')})")
     return raw[key]
 
 
 def _speed(label, raw):
     has = [k for k in SPEED_KEYS if k in raw]
     if len(has) != 1:
-        raise P.ParameterError(f"case {label!r}: give exactly one of {', '.join(SPEED_KEYS)} "
+        raise params.ParameterError(f"case {label!r}: give exactly one of {', '.join(SPEED_KEYS)} "
                                f"(got {has or 'none'})")
     key = has[0]
     v = raw[key]
     if key == "speed_profile_rad_s":
         if not isinstance(v, (list, tuple)) or not all(isinstance(r, (list, tuple)) and len(r) == 2 for r in v):
-            raise P.ParameterError(f"case {label!r}: speed_profile_rad_s = {v!r}: expected [[t_s, w_rad_s], ...]")
-        t = tuple(P.check_real(f"speed_profile_rad_s[{i}] time", r[0], unit="s") if i else
-                  P.check_real("speed_profile_rad_s[0] time", r[0], unit="s", lo=0.0, lo_open=False)
+            raise params.ParameterError(f"case {label!r}: speed_profile_rad_s = {v!r}: expected [[t_s, w_rad_s], ...]")
+        t = tuple(params.check_real(f"speed_profile_rad_s[{i}] time", r[0], unit="s") if i else
+                  params.check_real("speed_profile_rad_s[0] time", r[0], unit="s", lo=0.0, lo_open=False)
                   for i, r in enumerate(v))
-        return P.SpeedProfile(t, tuple(P.check_real(f"speed_profile_rad_s[{i}] speed", r[1], unit="rad/s", lo=0.0,
+        return params.SpeedProfile(t, tuple(params.check_real(f"speed_profile_rad_s[{i}] speed", r[1], unit="rad/s", lo=0.0,
                                                     lo_open=False) for i, r in enumerate(v)))
     if key == "speed_table":
         if not isinstance(v, (list, tuple)) or not v or not all(
-                isinstance(r, (list, tuple)) and len(r) == 2 and all(P._is_number(x) for x in r) for r in v):
-            raise P.ParameterError(f"case {label!r}: speed_table = {v!r}: expected [[t_s, rpm], ...] of numbers")
+                isinstance(r, (list, tuple)) and len(r) == 2 and all(params._is_number(x) for x in r) for r in v):
+            raise params.ParameterError(f"case {label!r}: speed_table = {v!r}: expected [[t_s, rpm], ...] of numbers")
         t, rpm = zip(*[(float(a), float(b)) for a, b in v])
-        return P.SpeedProfile.table(t, rpm)
-    to_rad = 2 * math.pi if key == "shaft_speed_hz" else P.RPM
+        return params.SpeedProfile.table(t, rpm)
+    to_rad = 2 * math.pi if key == "shaft_speed_hz" else params.RPM
     if isinstance(v, (list, tuple)):
         if len(v) != 2:
-            raise P.ParameterError(f"case {label!r}: {key} = {v!r}: expected a number or [start, end]")
-        rate = P.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S),
+            raise params.ParameterError(f"case {label!r}: {key} = {v!r}: expected a number or [start, end]")
+        rate = params.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S),
                             unit="RPM/s", lo=0.0)
-        return P.SpeedProfile.linear(P.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
-                                     P.check_real(key, v[1], lo=0.0) * to_rad, rate * P.RPM)
-    return P.SpeedProfile.constant(P.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
+        return params.SpeedProfile.linear(params.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
+                                     params.check_real(key, v[1], lo=0.0) * to_rad, rate * params.RPM)
+    return params.SpeedProfile.constant(params.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
 
 
 def _options(label, raw):
-    return P.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
-                         edge_pressure=raw.get("edge_pressure", P.ATM),
-                         cavitation_margin=raw.get("cavitation_margin", P.ATM))
+    return params.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
+                         edge_pressure=raw.get("edge_pressure", params.ATM),
+                         cavitation_margin=raw.get("cavitation_margin", params.ATM))
 
 
 def _bool(label, raw, key, default):
-    return P.check_bool(f"case {label!r}: {key}", raw.get(key, default))
+    return params.check_bool(f"case {label!r}: {key}", raw.get(key, default))
 
 
 def _point_mass(label, raw, m_shaft=None):
-    geo = P.FRBGeometry(**{k: _need(label, raw, k) for k in
+    geo = params.FRBGeometry(**{k: _need(label, raw, k) for k in
                            ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer",
                             "mu_inner", "mu_outer")})
-    ring = P.Ring(_need(label, raw, "m_ring"), _need(label, raw, "I_ring"))
-    shaft = P.PointMassShaft(m_shaft if m_shaft is not None else _need(label, raw, "m_shaft"),
+    ring = params.Ring(_need(label, raw, "m_ring"), _need(label, raw, "I_ring"))
+    shaft = params.PointMassShaft(m_shaft if m_shaft is not None else _need(label, raw, "m_shaft"),
                              raw.get("unbalance_kgm", 0.0), _bool(label, raw, "unbalance_tangential", True))
-    return P.PointMassCase(
+    return params.PointMassCase(
         name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
         options=_options(label, raw), drag=_bool(label, raw, "drag", True),
-        gravity=raw.get("gravity", P.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
+        gravity=raw.get("gravity", params.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
         atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5), film_method=raw.get("film", "table"))
 
 
@@ -262,15 +262,15 @@ def _beam(label, raw):
     _check_keys(label, raw, BEAM_KEYS)
     segs = raw.get("segments")
     if not segs or not isinstance(segs, (list, tuple)):
-        raise P.ParameterError(f"case {label!r}: segments = {segs!r}: expected [[length, radius], ...] in m")
+        raise params.ParameterError(f"case {label!r}: segments = {segs!r}: expected [[length, radius], ...] in m")
     for k, seg in enumerate(segs):
         if not isinstance(seg, (list, tuple)) or len(seg) != 2:
-            raise P.ParameterError(f"case {label!r}: segments[{k}] = {seg!r}: expected [length, radius] in m")
-        P.positive(f"segments[{k}] length", seg[0], "m")
-        P.positive(f"segments[{k}] radius", seg[1], "m")
+            raise params.ParameterError(f"case {label!r}: segments[{k}] = {seg!r}: expected [length, radius] in m")
+        params.positive(f"segments[{k}] length", seg[0], "m")
+        params.positive(f"segments[{k}] radius", seg[1], "m")
     assumptions = raw.get("assumptions", [])
     if not isinstance(assumptions, (list, tuple)) or not all(isinstance(x, str) for x in assumptions):
-        raise P.ParameterError(f"case {label!r}: assumptions = {assumptions!r}: expected a list of texts")
+        raise params.ParameterError(f"case {label!r}: assumptions = {assumptions!r}: expected a list of texts")
     assumptions = list(assumptions)
     raw = dict(raw)
     if "R_shaft" not in raw:
@@ -279,22 +279,22 @@ def _beam(label, raw):
                            "the FRB rides on")
     bearing = _point_mass(label, raw, m_shaft=raw.get("m_shaft", 1.0))
     return BeamCaseSpec(name=label, bearing=bearing,
-                        density=P.positive("density", _need(label, raw, "density"), "kg/m^3"),
-                        youngs_modulus=P.positive("youngs_modulus", _need(label, raw, "youngs_modulus"), "Pa"),
+                        density=params.positive("density", _need(label, raw, "density"), "kg/m^3"),
+                        youngs_modulus=params.positive("youngs_modulus", _need(label, raw, "youngs_modulus"), "Pa"),
                         segments=tuple(tuple(s) for s in segs),
                         element_groups=tuple(dict(g) for g in raw.get("element_groups", ())),
                         assumptions=tuple(assumptions),
-                        n_modes=P.check_int("n_modes", raw.get("n_modes", 8), lo=0),
+                        n_modes=params.check_int("n_modes", raw.get("n_modes", 8), lo=0),
                         timoshenko=_bool(label, raw, "timoshenko", False),
                         bearing_node=(None if raw.get("bearing_node") is None
-                                      else P.check_int("bearing_node", raw["bearing_node"], lo=0)))
+                                      else params.check_int("bearing_node", raw["bearing_node"], lo=0)))
 
 
 def _sensitivity(label, raw):
     _check_keys(label, raw, SWEEP_KEYS)
     ref_name = raw.get("reference")
     if ref_name is None:
-        raise P.ParameterError(f"case {label!r}: missing key 'reference'")
+        raise params.ParameterError(f"case {label!r}: missing key 'reference'")
     ref_raw, ref_label = _raw(ref_name)
     reference = build(ref_label, dict(ref_raw))
     variants = []
@@ -325,8 +325,8 @@ def case_keys(case):
         if case.assumptions:
             d["assumptions"] = list(case.assumptions)
         return d
-    if not isinstance(case, P.PointMassCase):
-        raise P.ParameterError(f"case {getattr(case, 'name', case)!r}: only point-mass and bundled-style "
+    if not isinstance(case, params.PointMassCase):
+        raise params.ParameterError(f"case {getattr(case, 'name', case)!r}: only point-mass and bundled-style "
                                f"finite-element cases can be written as case keys, not {type(case).__name__}")
     g, o = case.geometry, case.options
     d = {f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer",
@@ -356,7 +356,7 @@ def _toml_value(v):
         return str(v)
     if isinstance(v, float):
         if not math.isfinite(v):
-            raise P.ParameterError(f"case value {v!r}: not a finite number")
+            raise params.ParameterError(f"case value {v!r}: not a finite number")
         return repr(v)
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
@@ -364,7 +364,7 @@ def _toml_value(v):
         return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
     if isinstance(v, (list, tuple)):
         return "[" + ", ".join(_toml_value(x) for x in v) + "]"
-    raise P.ParameterError(f"case value {v!r}: cannot be written as TOML ({type(v).__name__})")
+    raise params.ParameterError(f"case value {v!r}: cannot be written as TOML ({type(v).__name__})")
 
 
 def from_toml(name, text):

@@ -14,7 +14,7 @@ import numpy as np
 from .. import params as _params
 
 ATM = 101325.0   # Pa, default edge pressure and cavitation margin
-from . import kernel as _k
+from . import dispatch
 from . import packing
 
 __all__ = ["FilmResult", "evaluate", "pressure_field"]
@@ -129,29 +129,29 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
     kmethod = "exact" if method == "quadrature" else method
     fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,
                             wedge, shear, kmethod, n_points)
-    state = _state(fp[_k.P_C], dx, dy, vx, vy, w_inner, w_outer)
+    state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
     if method == "quadrature":
         from . import quadrature
         res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
-        res = res.reshape(-1, _k.N_OUT)
-        res[:, _k.O_V:] = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)[:, _k.O_V:]
+        res = res.reshape(-1, dispatch.N_OUT)
+        res[:, dispatch.O_V:] = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *flat)[:, dispatch.O_V:]
     elif method == "table":
         from . import tables
         tab = table if table is not None else tables.load()
-        res = _k.film_outputs_batch(fp, tab.meta, tab.data, *flat)
+        res = dispatch.film_outputs_batch(fp, tab.meta, tab.data, *flat)
     else:
-        res = _k.film_outputs_batch(fp, _k.NO_TABLE, _k.NO_TABLE, *flat)
-    cols = [res[:, k].reshape(shape) for k in range(_k.N_OUT)]
+        res = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *flat)
+    cols = [res[:, k].reshape(shape) for k in range(dispatch.N_OUT)]
     if shape == ():
         cols = [float(c) for c in cols]
     form = opts.describe()
     form["method"] = method
-    return FilmResult(fx=cols[_k.O_FX], fy=cols[_k.O_FY], drag_x=cols[_k.O_DX], drag_y=cols[_k.O_DY],
-                      torque_inner=cols[_k.O_TIN], torque_outer=cols[_k.O_TOUT],
-                      peak_pressure=cols[_k.O_PMAX], min_pressure=cols[_k.O_PMIN], eps=cols[_k.O_EPS],
-                      V=cols[_k.O_V], lam=cols[_k.O_LAM], alpha=cols[_k.O_ALPHA], formulation=form)
+    return FilmResult(fx=cols[dispatch.O_FX], fy=cols[dispatch.O_FY], drag_x=cols[dispatch.O_DX], drag_y=cols[dispatch.O_DY],
+                      torque_inner=cols[dispatch.O_TIN], torque_outer=cols[dispatch.O_TOUT],
+                      peak_pressure=cols[dispatch.O_PMAX], min_pressure=cols[dispatch.O_PMIN], eps=cols[dispatch.O_EPS],
+                      V=cols[dispatch.O_V], lam=cols[dispatch.O_LAM], alpha=cols[dispatch.O_ALPHA], formulation=form)
 
 
 def pressure_field(theta, z, *, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0,
@@ -159,7 +159,7 @@ def pressure_field(theta, z, *, clearance, length, radius, viscosity, dx, dy, vx
     """Absolute film pressure p(theta, z) (Pa) for plots; theta (rad) and z (m, |z| <= L/2) broadcast."""
     fp, _ = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge,
                          "cavitated", "exact", 100)
-    state = _state(fp[_k.P_C], dx, dy, vx, vy, w_inner, w_outer)
+    state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     if any(np.ndim(a) for a in state):
         raise _params.ParameterError("pressure_field takes one state (scalars dx, dy, vx, vy, w_inner, w_outer)")
     from . import quadrature

@@ -11,14 +11,14 @@ import math
 import numpy as np
 from scipy import integrate, optimize
 
-from . import kernel as fk
+from . import dispatch
 
 
 def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
-    C, L, R, mu = fp[fk.P_C], fp[fk.P_L], fp[fk.P_R], fp[fk.P_MU]
-    pa = fp[fk.P_PA]
-    pcav = pa - fp[fk.P_DPC]            # the cavitation pressure this truth clips at
-    wbar = 0.5 * (w_inner - w_outer) if int(fp[fk.P_WEDGE]) == fk.WEDGE_THESIS else 0.5 * (w_inner + w_outer)
+    C, L, R, mu = fp[dispatch.P_C], fp[dispatch.P_L], fp[dispatch.P_R], fp[dispatch.P_MU]
+    pa = fp[dispatch.P_PA]
+    pcav = pa - fp[dispatch.P_DPC]            # the cavitation pressure this truth clips at
+    wbar = 0.5 * (w_inner - w_outer) if int(fp[dispatch.P_WEDGE]) == dispatch.WEDGE_THESIS else 0.5 * (w_inner + w_outer)
 
     def h(th):
         return C + dx * math.cos(th) + dy * math.sin(th)
@@ -42,9 +42,9 @@ def pressure_field(fp, dx, dy, vx, vy, w_inner, w_outer, theta, z):
 
 
 def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
-    """Same outputs as :func:`frbfast.film.kernel.film_outputs`, by nested adaptive quadrature."""
+    """Same outputs as :func:`frbfast.film.dispatch.film_outputs`, by nested adaptive quadrature."""
     C, L, R, mu, pa, pcav, h, numer, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
-    dpc = fp[fk.P_DPC]
+    dpc = fp[dispatch.P_DPC]
 
     def z_cav(th, side=0.0):
         """Half-width of the cavitated band at theta (0 if none): where p(theta, z) = p_cav.
@@ -77,7 +77,7 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
-    full_shear = int(fp[fk.P_SHEAR]) == fk.SHEAR_FULL
+    full_shear = int(fp[dispatch.P_SHEAR]) == dispatch.SHEAR_FULL
 
     def integrand(th, side):
         wp = width_pressure(th, side)
@@ -111,19 +111,19 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
         total += integrate.quad_vec(lambda t: integrand(t, side), a, b, epsabs=0.0, epsrel=epsrel,
                                     limit=2000)[0]
     fx, fy, shear, dgx, dgy = total
-    out = np.full(fk.N_OUT, np.nan)
-    out[fk.O_FX], out[fk.O_FY] = fx, fy
-    out[fk.O_TOUT] = shear * r_out * r_out
-    out[fk.O_TIN] = -shear * r_in * r_in
-    out[fk.O_DX], out[fk.O_DY] = dgx, dgy
+    out = np.full(dispatch.N_OUT, np.nan)
+    out[dispatch.O_FX], out[dispatch.O_FY] = fx, fy
+    out[dispatch.O_TOUT] = shear * r_out * r_out
+    out[dispatch.O_TIN] = -shear * r_in * r_in
+    out[dispatch.O_DX], out[dispatch.O_DY] = dgx, dgy
     # peak and lowest pressure on the mid-plane z = 0
     pmid = np.array([p(t, 0.0) for t in grid])
     k_hi, k_lo = int(np.argmax(pmid)), int(np.argmin(pmid))
-    out[fk.O_PMAX] = -optimize.minimize_scalar(lambda t: -p(t, 0.0), bounds=(grid[max(k_hi - 1, 0)], grid[min(k_hi + 1, 2048)]),
+    out[dispatch.O_PMAX] = -optimize.minimize_scalar(lambda t: -p(t, 0.0), bounds=(grid[max(k_hi - 1, 0)], grid[min(k_hi + 1, 2048)]),
                                                method="bounded", options={"xatol": 1e-13}).fun
-    out[fk.O_PMIN] = optimize.minimize_scalar(lambda t: p(t, 0.0), bounds=(grid[max(k_lo - 1, 0)], grid[min(k_lo + 1, 2048)]),
+    out[dispatch.O_PMIN] = optimize.minimize_scalar(lambda t: p(t, 0.0), bounds=(grid[max(k_lo - 1, 0)], grid[min(k_lo + 1, 2048)]),
                                               method="bounded", options={"xatol": 1e-13}).fun
-    out[fk.O_PMAX] = max(out[fk.O_PMAX], pmid.max())
-    out[fk.O_PMIN] = min(out[fk.O_PMIN], pmid.min())
-    out[fk.O_EPS] = math.hypot(dx, dy) / C
+    out[dispatch.O_PMAX] = max(out[dispatch.O_PMAX], pmid.max())
+    out[dispatch.O_PMIN] = min(out[dispatch.O_PMIN], pmid.min())
+    out[dispatch.O_EPS] = math.hypot(dx, dy) / C
     return out

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 
 from . import table_format as tf
-from . import table_kernel as tk
+from . import table_kernel
 
 REBUILD = "frbfast build-tables"
 ACCURACY_TOL = 1e-4          # largest relative error of force and shear integral a table may have (every band)
@@ -39,15 +39,15 @@ class FilmTable:
 
     @property
     def meta(self):
-        return self.packed[:tk.N_META]
+        return self.packed[:table_kernel.N_META]
 
     @property
     def data(self):
-        return self.packed[tk.N_META:]
+        return self.packed[table_kernel.N_META:]
 
     @property
     def eps_top(self):
-        return float(self.meta[tk.M_EPSTOP])
+        return float(self.meta[table_kernel.M_EPSTOP])
 
     @property
     def nbytes(self):
@@ -121,9 +121,9 @@ def _load(p):
         _fail(p, f"unreadable ({type(exc).__name__}: {exc})")
     if attrs.get("kind") != "frbfast film tables":
         _fail(p, "not a frbfast film table store")
-    if attrs.get("layout_version") != tk.LAYOUT_VERSION or attrs.get("builder_version") != tf.BUILDER_VERSION:
+    if attrs.get("layout_version") != table_kernel.LAYOUT_VERSION or attrs.get("builder_version") != tf.BUILDER_VERSION:
         _fail(p, f"built by layout {attrs.get('layout_version')} / builder {attrs.get('builder_version')}, "
-                 f"this frbfast needs {tk.LAYOUT_VERSION} / {tf.BUILDER_VERSION}")
+                 f"this frbfast needs {table_kernel.LAYOUT_VERSION} / {tf.BUILDER_VERSION}")
     grid = tf.Grid(**attrs["grid"])
     n1, n2, n3 = grid.n_theta, grid.n_a, grid.n_t
     want = {"gamma_max_coef": (n1 + 2, n2 + 2), "main_coef": (n1 + 2, n2 + 2, n3 + 2, 5),
@@ -137,25 +137,25 @@ def _load(p):
 
 
 def pack(p, grid, arrays, attrs):
-    meta = np.zeros(tk.N_META)
-    meta[tk.M_VERSION] = tk.LAYOUT_VERSION
-    meta[tk.M_NTH], meta[tk.M_NA], meta[tk.M_NT] = grid.n_theta, grid.n_a, grid.n_t
-    meta[tk.M_THMIN] = math.acos(grid.eps_top)
-    meta[tk.M_THMAX] = 0.5 * math.pi
-    meta[tk.M_UMIN] = grid.u_min
-    meta[tk.M_KAPPA] = grid.kappa
-    meta[tk.M_TH0] = grid.theta0
-    meta[tk.M_EPSTOP] = grid.eps_top
-    tk.derived_meta(meta)
+    meta = np.zeros(table_kernel.N_META)
+    meta[table_kernel.M_VERSION] = table_kernel.LAYOUT_VERSION
+    meta[table_kernel.M_NTH], meta[table_kernel.M_NA], meta[table_kernel.M_NT] = grid.n_theta, grid.n_a, grid.n_t
+    meta[table_kernel.M_THMIN] = math.acos(grid.eps_top)
+    meta[table_kernel.M_THMAX] = 0.5 * math.pi
+    meta[table_kernel.M_UMIN] = grid.u_min
+    meta[table_kernel.M_KAPPA] = grid.kappa
+    meta[table_kernel.M_TH0] = grid.theta0
+    meta[table_kernel.M_EPSTOP] = grid.eps_top
+    table_kernel.derived_meta(meta)
     parts = [arrays["gamma_max_coef"], arrays["main_coef"], arrays["validity"]]
     sizes = [a.size for a in parts]
-    meta[tk.M_OFFAUX] = 0
-    meta[tk.M_OFFMAIN] = sizes[0]
-    meta[tk.M_OFFFLAG] = sizes[0] + sizes[1]
+    meta[table_kernel.M_OFFAUX] = 0
+    meta[table_kernel.M_OFFMAIN] = sizes[0]
+    meta[table_kernel.M_OFFFLAG] = sizes[0] + sizes[1]
     # filled in place (float64), without a temporary copy of each part
-    packed = np.empty(tk.N_META + sum(sizes))
-    packed[:tk.N_META] = meta
-    o = tk.N_META
+    packed = np.empty(table_kernel.N_META + sum(sizes))
+    packed[:table_kernel.N_META] = meta
+    o = table_kernel.N_META
     for a, n in zip(parts, sizes):
         packed[o:o + n] = np.asarray(a).reshape(-1)
         o += n
@@ -236,5 +236,5 @@ def _batch(meta, data, eps, alpha, lam):
     n = eps.size
     res = np.empty((n, 5))
     for i in range(n):
-        tk.integrals(meta, data, eps[i], alpha[i], lam[i], res[i])
+        table_kernel.integrals(meta, data, eps[i], alpha[i], lam[i], res[i])
     return res

@@ -10,14 +10,14 @@ RUNUP_STATE_NAMES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r",
 def model_of(case):
     """(case, model module, state layout, state names) of a run-up case: a point-mass case, a
     rotor case, or a finite-element case spec (built into its rotor case with its defaults)."""
-    from .. import params as P
+    from .. import params
     from ..cases import BeamCaseSpec
     from . import point_mass, rotor_frb
     if isinstance(case, BeamCaseSpec):
         case = rotor_frb.from_spec(case)
-    if isinstance(case, P.PointMassCase):
+    if isinstance(case, params.PointMassCase):
         return case, point_mass, tuple(range(9)), RUNUP_STATE_NAMES
     if isinstance(case, rotor_frb.RotorCase):
         return case, rotor_frb, case.layout, case.state_names()
-    raise P.ParameterError(f"case = {getattr(case, 'name', case)!r}: a run-up needs a point-mass or rotor case, "
+    raise params.ParameterError(f"case = {getattr(case, 'name', case)!r}: a run-up needs a point-mass or rotor case, "
                            f"got {type(case).__name__}")

@@ -14,7 +14,7 @@ ring (inner body) and the fixed housing. Gravity and unbalance belong to the rot
 import numpy as np
 from numba import njit
 
-from ..film import kernel as fk
+from ..film import dispatch
 from ..stack import stack_empty
 
 # loads
@@ -30,8 +30,8 @@ def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr
     Positions in m (housing frame), velocities in m/s, speeds in rad/s. drag: include the
     traction forces (True) or only the torques (False).
     """
-    fk._film(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures)
-    fk._film(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures)
+    dispatch._film(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures)
+    dispatch._film(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures)
     loads_of_films(oi, oo, drag, loads)
 
 
@@ -48,16 +48,16 @@ def loads_of_films(oi, oo, drag, loads):
 def _loads(oi, oo, drag):
     """The FRB loads [B.21] as a tuple (L_FXS..L_TR) from the film outputs oi, oo (arrays or
     tuples indexed by the O_* constants)."""
-    fxs = oi[fk.O_FX]
-    fys = oi[fk.O_FY]
-    fxr = oo[fk.O_FX]
-    fyr = oo[fk.O_FY]
+    fxs = oi[dispatch.O_FX]
+    fys = oi[dispatch.O_FY]
+    fxr = oo[dispatch.O_FX]
+    fyr = oo[dispatch.O_FY]
     if drag:
-        fxs += oi[fk.O_DX]
-        fys += oi[fk.O_DY]
-        fxr += oo[fk.O_DX]
-        fyr += oo[fk.O_DY]
-    return fxs, fys, fxr - fxs, fyr - fys, oi[fk.O_TOUT] + oo[fk.O_TIN]
+        fxs += oi[dispatch.O_DX]
+        fys += oi[dispatch.O_DY]
+        fxr += oo[dispatch.O_DX]
+        fyr += oo[dispatch.O_DY]
+    return fxs, fys, fxr - fxs, fyr - fys, oi[dispatch.O_TOUT] + oo[dispatch.O_TIN]
 
 
 @njit(cache=True, fastmath=False)
@@ -68,7 +68,7 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
     indices of the journal's and the ring's (x, y, vx, vy), in frb_loads order, and the ring speed.
     """
     m = ws.size
-    res = np.empty((m, 2, fk.N_OUT))
+    res = np.empty((m, 2, dispatch.N_OUT))
     ld = np.empty(N_LOADS)
     for i in range(m):
         yi = y[i]
@@ -80,17 +80,17 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
 # inputs of frb_loads that the loads depend on, in argument order (ws is prescribed by the rotor)
 (I_XS, I_YS, I_VXS, I_VYS, I_XR, I_YR, I_VXR, I_VYR, I_WR) = range(9)
 N_INPUTS = 9
-_N_OUT = fk.N_OUT                       # (module constants: stack_empty needs literal sizes)
-_N_SCRATCH = 2 * fk.N_OUT + 4 * 6
+_N_OUT = dispatch.N_OUT                       # (module constants: stack_empty needs literal sizes)
+_N_SCRATCH = 2 * dispatch.N_OUT + 4 * 6
 
 
 @njit(cache=True, fastmath=False)
 def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
     """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
     dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
-    sc = np.empty(fk.N_OUT + 6)
-    pert = sc[:fk.N_OUT]
-    qq = sc[fk.N_OUT:]
+    sc = np.empty(dispatch.N_OUT + 6)
+    pert = sc[:dispatch.N_OUT]
+    qq = sc[dispatch.N_OUT:]
     for j in range(6):
         qq[j] = q[j]
     for j in range(6):
@@ -99,8 +99,8 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
             continue
         qq[j] = q[j] + h
         h = qq[j] - q[j]
-        fk.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
-        for k in range(fk.N_OUT):
+        dispatch.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
+        for k in range(dispatch.N_OUT):
             dout[k, j] = (pert[k] - base[k]) / h
         qq[j] = q[j]
 
@@ -110,22 +110,22 @@ def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
     """One film's d out / d q: analytic from the table where it applies, else forward differences.
     base gets the film's load outputs; rhs_values: exactly those of :func:`film_loads` (the
     exact solver's in the cells the table's validity map flags), else the spline's may do."""
-    code = fk.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout)
-    if code != fk.JAC_NONE:
-        if rhs_values and code == fk.JAC_TABLE_SPLINE_VALUES:
-            fk.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
+    code = dispatch.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout)
+    if code != dispatch.JAC_NONE:
+        if rhs_values and code == dispatch.JAC_TABLE_SPLINE_VALUES:
+            dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
         return
-    fk.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
+    dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
     _film_columns(fp, tmeta, tdata, q, steps, base, dout)
 
 
 @njit(cache=True, fastmath=False, inline="always")
 def _film_load_columns(d, j, drag):
     """(d F_x / d q_j, d F_y / d q_j) of one film's pressure force (+ drag) from its derivative
-    rows d (d[k][j] = d out_k / d q_j, :func:`frbfast.film.kernel.film_jacobian_core`'s layout)."""
+    rows d (d[k][j] = d out_k / d q_j, :func:`frbfast.film.dispatch.film_jacobian_core`'s layout)."""
     if drag:
-        return d[fk.O_FX][j] + d[fk.O_DX][j], d[fk.O_FY][j] + d[fk.O_DY][j]
-    return d[fk.O_FX][j], d[fk.O_FY][j]
+        return d[dispatch.O_FX][j] + d[dispatch.O_DX][j], d[dispatch.O_FY][j] + d[dispatch.O_DY][j]
+    return d[dispatch.O_FX][j], d[dispatch.O_FY][j]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -145,7 +145,7 @@ def _load_rows(di, do, drag):
     c2, e2 = _film_load_columns(do, 2, drag)
     c3, e3 = _film_load_columns(do, 3, drag)
     c4, e4 = _film_load_columns(do, 4, drag)
-    ti, to = di[fk.O_TOUT], do[fk.O_TIN]
+    ti, to = di[dispatch.O_TOUT], do[dispatch.O_TIN]
     return ((a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
             (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
             (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
@@ -174,14 +174,14 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     values): the caller then takes :func:`frb_load_jacobian`'s film-by-film path.
 
     The films' parameters are fi[o_i:], fo[o_o:] (offsets into a packed vector, see
-    :func:`frbfast.film.kernel.film_jacobian_core`); I, dI are scratch for the table. The inner
+    :func:`frbfast.film.dispatch.film_jacobian_core`); I, dI are scratch for the table. The inner
     film sees (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr,
     wr, 0): a relative input enters the shaft's inputs with +, the ring's with -.
     """
-    ci, oi, di = fk.film_jacobian_core(fi, o_i, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
-    co, oo, do = fk.film_jacobian_core(fo, o_o, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
+    ci, oi, di = dispatch.film_jacobian_core(fi, o_i, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
+    co, oo, do = dispatch.film_jacobian_core(fo, o_o, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    if ci != fk.JAC_TABLE or co != fk.JAC_TABLE:
+    if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
     loads = _loads(oi, oo, drag)
     dL = _load_rows(di, do, drag)
@@ -198,7 +198,7 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     Film by film (a model's fast path is :func:`frb_load_jacobian_core`; inlining it here too
     measured 96 s instead of 68 s for the cold start): each film's derivatives in its own inputs
     come from the table's B-spline derivatives
-    (:func:`frbfast.film.kernel.film_jacobian`, one table evaluation per film) or, where that does
+    (:func:`frbfast.film.dispatch.film_jacobian`, one table evaluation per film) or, where that does
     not apply (exact or rectangle film, a centred film, V = 0), from forward differences in its
     five varying inputs (relative position and velocity, ring speed): 6 film evaluations.
     ``steps`` (N_INPUTS) are the difference steps of the inputs; a relative input (shaft minus
@@ -212,9 +212,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     dd = stack_empty((2, _N_OUT, 6))
     sc[:] = 0.0
     dd[:] = 0.0
-    oi = sc[0:fk.N_OUT]
-    oo = sc[fk.N_OUT:2 * fk.N_OUT]
-    v = sc[2 * fk.N_OUT:2 * fk.N_OUT + 24]
+    oi = sc[0:dispatch.N_OUT]
+    oo = sc[dispatch.N_OUT:2 * dispatch.N_OUT]
+    v = sc[2 * dispatch.N_OUT:2 * dispatch.N_OUT + 24]
     qi, qo, hi, ho = v[0:6], v[6:12], v[12:18], v[18:24]
     qi[0], qi[1], qi[2], qi[3], qi[4], qi[5] = xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr
     qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = xr, yr, vxr, vyr, wr, 0.0

@@ -21,7 +21,7 @@ import math
 import numpy as np
 from numba import njit
 
-from ..film import kernel as fk
+from ..film import dispatch
 from ..film import packing
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
@@ -89,9 +89,9 @@ def shaft_speeds(prof, t):
 def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS."""
     ws, dws, beta = shaft_speed(prof, t)
-    oi = work[0:fk.N_OUT]
-    oo = work[fk.N_OUT:2 * fk.N_OUT]
-    ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
+    oi = work[0:dispatch.N_OUT]
+    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
                   y[2], y[3], y[6], y[7], y[8], ld, oi, oo, False)
     _equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
@@ -119,7 +119,7 @@ def _equations_of_motion(y, mp, ws, dws, beta, ld, dydt):
     dydt[8] = ld[frb.L_TR] / mp[M_IR]
 
 
-N_WORK = 2 * fk.N_OUT + frb.N_LOADS
+N_WORK = 2 * dispatch.N_OUT + frb.N_LOADS
 
 
 def pack(case):
@@ -138,8 +138,8 @@ def pack(case):
 
 # ------------------------------------------------------------- integrator-facing functions
 # p = [model (7) | inner film (10) | outer film (10) | n_knots | profile t, w, beta (3 n_knots)]
-P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + fk.N_FILM_PARAMS, \
-    N_MODEL_PARAMS + 2 * fk.N_FILM_PARAMS, N_MODEL_PARAMS + 2 * fk.N_FILM_PARAMS + 1
+P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + dispatch.N_FILM_PARAMS, \
+    N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS, N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS + 1
 N_MARGIN = 2           # 1 - eps_inner, 1 - eps_outer
 
 
@@ -153,9 +153,9 @@ def pack_params(case, film=None):
 
 def pack_tables(table):
     """tab = [tmeta | tdata] of a loaded table, or a placeholder for the exact/rectangle methods."""
-    from ..film import table_kernel as tk
+    from ..film import table_kernel
     if table is None:
-        return np.zeros(tk.N_META + 1)
+        return np.zeros(table_kernel.N_META + 1)
     return table.packed
 
 
@@ -215,7 +215,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     for k in range(frb.N_INPUTS):
         st[k] = steps[_FRB_INPUT_STATE[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
+    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
                           y[2], y[3], y[6], y[7], y[8], st, dL, ld, True)
     _equations_of_motion(y, mp, ws, dws, beta, ld, f0)
@@ -252,13 +252,13 @@ def monitor_packed(t, y, p, tab, work, out):
     squeeze-wedge velocity u (its reversal is where the literal-thesis shear jumps)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     ws = shaft_speed(prof, t)[0]
-    out[0] = 1.0 - math.hypot(y[0] - y[2], y[1] - y[3]) / fi[fk.P_C]
-    out[1] = 1.0 - math.hypot(y[2], y[3]) / fo[fk.P_C]
+    out[0] = 1.0 - math.hypot(y[0] - y[2], y[1] - y[3]) / fi[dispatch.P_C]
+    out[1] = 1.0 - math.hypot(y[2], y[3]) / fo[dispatch.P_C]
     if out.size >= N_MARGIN + 4:
-        wb = fk.wedge_speed(ws, y[8], int(fi[fk.P_WEDGE]))
+        wb = dispatch.wedge_speed(ws, y[8], int(fi[dispatch.P_WEDGE]))
         out[2] = (y[4] - y[6]) + (y[1] - y[3]) * wb
         out[3] = (y[5] - y[7]) - (y[0] - y[2]) * wb
-        wb = fk.wedge_speed(y[8], 0.0, int(fo[fk.P_WEDGE]))
+        wb = dispatch.wedge_speed(y[8], 0.0, int(fo[dispatch.P_WEDGE]))
         out[4] = y[6] + y[3] * wb
         out[5] = y[7] - y[2] * wb
 

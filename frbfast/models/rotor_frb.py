@@ -23,9 +23,9 @@ from dataclasses import dataclass, replace
 import numpy as np
 from numba import njit
 
-from .. import params as P
+from .. import params
 from ..cases.demonstrator import DEMONSTRATOR_BEARING_NODE, DEMONSTRATOR_SPLIT
-from ..film import kernel as fk
+from ..film import dispatch
 from ..film import packing
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
@@ -38,9 +38,9 @@ H_N, H_NF, H_G, H_UNBT, H_DRAG, H_NK = range(6)
 N_HEAD = 6
 F_IX, F_IY, F_MR, F_IR = range(4)
 F_FI = 4
-F_FO = F_FI + fk.N_FILM_PARAMS
-N_FRB_PARAMS = F_FO + fk.N_FILM_PARAMS
-N_WORK = 2 * fk.N_OUT + frb.N_LOADS
+F_FO = F_FI + dispatch.N_FILM_PARAMS
+N_FRB_PARAMS = F_FO + dispatch.N_FILM_PARAMS
+N_WORK = 2 * dispatch.N_OUT + frb.N_LOADS
 
 
 RUN_OPTIONS = ("speed", "options", "drag", "gravity", "unbalance_tangential", "t_end", "rtol", "atol",
@@ -58,13 +58,13 @@ class RotorCase:
 
     name: str
     rotor: beam.Rotor
-    frb: P.PointMassCase
+    frb: params.PointMassCase
     notes: tuple = ()
     unbalance_scale: float = 1.0      # multiplies the rotor's unbalance vectors (kg m per unit)
     more_frbs: tuple = ()
     spec: object = None               # the BeamCaseSpec it was built from (from_spec), what run stores record
-    speed: P.SpeedProfile = None
-    options: P.FilmOptions = None
+    speed: params.SpeedProfile = None
+    options: params.FilmOptions = None
     drag: bool = None
     gravity: float = None
     unbalance_tangential: bool = None
@@ -81,15 +81,15 @@ class RotorCase:
                 object.__setattr__(self, k, v)
         if self.t_end is None:
             object.__setattr__(self, "t_end", self.frb.t_end)
-        P.check_bool("drag", self.drag)
-        P.check_bool("unbalance_tangential", self.unbalance_tangential)
-        P.check_real("gravity", self.gravity, unit="m/s^2", lo=0.0, lo_open=False)
-        P.check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
-        P.positive("atol", self.atol, "m")
-        P.positive("output_dt", self.output_dt, "s")
-        P.check_choice("film", self.film_method, P.METHODS)
+        params.check_bool("drag", self.drag)
+        params.check_bool("unbalance_tangential", self.unbalance_tangential)
+        params.check_real("gravity", self.gravity, unit="m/s^2", lo=0.0, lo_open=False)
+        params.check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
+        params.positive("atol", self.atol, "m")
+        params.positive("output_dt", self.output_dt, "s")
+        params.check_choice("film", self.film_method, params.METHODS)
         if self.t_end is not None:
-            P.positive("t_end", self.t_end, "s")
+            params.positive("t_end", self.t_end, "s")
 
     @property
     def frbs(self):
@@ -105,7 +105,7 @@ class RotorCase:
         was built from follow, so the case stays one record)."""
         bad = [k for k in changes if k not in RUN_OPTIONS]
         if bad:
-            raise P.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(RUN_OPTIONS)}")
+            raise params.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(RUN_OPTIONS)}")
         frb_changes = {k: v for k, v in changes.items() if k != "unbalance_tangential"}
         spec = None if self.spec is None else replace(self.spec, bearing=self.spec.bearing.with_options(**frb_changes))
         return replace(self, frb=self.frb.with_options(**frb_changes),
@@ -149,7 +149,7 @@ def pack_params(case, film=None):
     rot = case.rotor
     frbs = case.frbs
     if len(rot.bearings) != len(frbs) or not frbs:
-        raise P.ParameterError(f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
+        raise params.ParameterError(f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
                                f"{len(frbs)} FRB cases; give one FRB case per journal")
     n = rot.n
     Mi = np.linalg.inv(rot.M)
@@ -203,9 +203,9 @@ def _accel(t, y, p, tmeta, tdata, work, dydt):
     """dy/dt of the rotor + FRBs; returns the shaft speed (rad/s)."""
     n, nf, op, oK, oD, oG, ov, oc = _offsets(p)
     ws, dws, beta = shaft_speed(_profile(p), t)
-    oi = work[0:fk.N_OUT]
-    oo = work[fk.N_OUT:2 * fk.N_OUT]
-    ld = work[2 * fk.N_OUT:2 * fk.N_OUT + frb.N_LOADS]
+    oi = work[0:dispatch.N_OUT]
+    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     cb = math.cos(beta)
     sb = math.sin(beta)
     cx = ws * ws * cb + p[H_UNBT] * dws * sb
@@ -307,14 +307,14 @@ def monitor_packed(t, y, p, tab, work, out):
         r0 = 2 * n + 5 * k
         fi = b[F_FI:F_FO]
         fo = b[F_FO:N_FRB_PARAMS]
-        out[2 * k] = 1.0 - math.hypot(y[ix] - y[r0], y[iy] - y[r0 + 1]) / fi[fk.P_C]
-        out[2 * k + 1] = 1.0 - math.hypot(y[r0], y[r0 + 1]) / fo[fk.P_C]
+        out[2 * k] = 1.0 - math.hypot(y[ix] - y[r0], y[iy] - y[r0 + 1]) / fi[dispatch.P_C]
+        out[2 * k + 1] = 1.0 - math.hypot(y[r0], y[r0 + 1]) / fo[dispatch.P_C]
         if out.size >= 2 * nf + 4 * nf:
             o = 2 * nf + 4 * k
-            wb = fk.wedge_speed(ws, y[r0 + 4], int(fi[fk.P_WEDGE]))
+            wb = dispatch.wedge_speed(ws, y[r0 + 4], int(fi[dispatch.P_WEDGE]))
             out[o] = (y[n + ix] - y[r0 + 2]) + (y[iy] - y[r0 + 1]) * wb
             out[o + 1] = (y[n + iy] - y[r0 + 3]) - (y[ix] - y[r0]) * wb
-            wb = fk.wedge_speed(y[r0 + 4], 0.0, int(fo[fk.P_WEDGE]))
+            wb = dispatch.wedge_speed(y[r0 + 4], 0.0, int(fo[dispatch.P_WEDGE]))
             out[o + 2] = y[r0 + 2] + y[r0 + 1] * wb
             out[o + 3] = y[r0 + 3] - y[r0] * wb
 
@@ -356,7 +356,7 @@ def from_spec(spec, n_modes=None, timoshenko=None, bearing_node=None):
         split = DEMONSTRATOR_SPLIT[k] if k < len(DEMONSTRATOR_SPLIT) and len(spec.segments) == 3 else (1, None)
         if split[1] is not None:
             if abs(sum(split[1]) - length) > 1e-9:
-                raise P.ParameterError(f"segment {k}: length {length:g} m does not match the element split")
+                raise params.ParameterError(f"segment {k}: length {length:g} m does not match the element split")
             for el in split[1]:
                 secs.append(beam.Section(el, radius, density=spec.density, youngs_modulus=spec.youngs_modulus))
                 lengths.append(el)

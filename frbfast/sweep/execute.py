@@ -7,7 +7,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import params as P
+from .. import params
 from .run import run_one
 from .spec import SweepSpec, load_spec
 from .table import write_table
@@ -33,7 +33,7 @@ def check_scheduler_address(address):
     import re
     m = re.fullmatch(r"([a-z]+)://(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+):(\d{1,5})", str(address))
     if not m or m.group(1) not in SCHEDULER_PROTOCOLS or not 0 < int(m.group(3)) < 65536:
-        raise P.ParameterError(f"scheduler = {address!r}: expected PROTOCOL://HOST:PORT with PROTOCOL one of "
+        raise params.ParameterError(f"scheduler = {address!r}: expected PROTOCOL://HOST:PORT with PROTOCOL one of "
                                f"{', '.join(SCHEDULER_PROTOCOLS)} and PORT 1 .. 65535 (e.g. tcp://10.0.0.5:8786)")
     return address
 
@@ -56,7 +56,7 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
         spec = load_spec(spec)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    n_workers = P.check_int("n_workers", n_workers, lo=1)
+    n_workers = params.check_int("n_workers", n_workers, lo=1)
     done = _existing_rows(spec, out)
     pending = [r for r in spec.runs if r.run_id not in done]
     rows = dict(done)

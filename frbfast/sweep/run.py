@@ -55,9 +55,9 @@ def _outputs(result, whirl_hz, row):
     out = _nan_outputs(whirl_hz)
     if result is None or len(result.t) < 3:
         return out
-    from ..analysis import summary as S
+    from ..analysis import summary as analysis_summary
     try:
-        s = S.analyse(result, whirl_hz=whirl_hz).summary
+        s = analysis_summary.analyse(result, whirl_hz=whirl_hz).summary
     except Exception as exc:            # noqa: BLE001 - e.g. a run too short for one FFT block
         row["analysis_error"] = f"{type(exc).__name__}: {exc}"
         return out

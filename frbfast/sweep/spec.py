@@ -11,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import params as P
+from .. import params
 
 OUTPUTS = ("jump_speed_rpm", "frsr_min", "frsr_max", "eps_s_max", "eps_r_max", "eps_s_star_max",
            "peak_pressure_inner_pa", "peak_pressure_outer_pa")
@@ -70,7 +70,7 @@ def load_spec(source):
     else:
         p = Path(source)
         if not p.is_file():
-            raise P.ParameterError(f"sweep spec {str(source)!r}: no such file (or bundled study: sensitivity)")
+            raise params.ParameterError(f"sweep spec {str(source)!r}: no such file (or bundled study: sensitivity)")
         data = cases.read_toml(p, "sweep spec")
         data.setdefault("sweep", {}).setdefault("name", p.stem)
     return build_spec(data)
@@ -82,24 +82,24 @@ def build_spec(data):
     sw = dict(data.get("sweep", {}))
     unknown = set(data) - {"sweep", "variants", "grid", "sample"}
     if unknown:
-        raise P.ParameterError(f"sweep spec: unknown table(s) {', '.join(sorted(unknown))}; "
+        raise params.ParameterError(f"sweep spec: unknown table(s) {', '.join(sorted(unknown))}; "
                                "allowed: sweep, variants, grid, sample")
     if "base" not in sw:
-        raise P.ParameterError("sweep spec: [sweep] needs base = \"CASE\" (a bundled case or a case file)")
+        raise params.ParameterError("sweep spec: [sweep] needs base = \"CASE\" (a bundled case or a case file)")
     allowed = {"name", "base", "set", "whirl_hz", *RUN_KEYS}
     bad = set(sw) - allowed
     if bad:
-        raise P.ParameterError(f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; "
+        raise params.ParameterError(f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; "
                                f"allowed: {', '.join(sorted(allowed))}")
     base = str(sw["base"])
     common = dict(sw.get("set", {}))
     run_opts = {k: sw.get(k) for k in RUN_KEYS}
     if run_opts["film"] is not None:
-        P.check_choice("film", run_opts["film"], P.METHODS)
+        params.check_choice("film", run_opts["film"], params.METHODS)
     for k in ("t_end", "dt", "h_min"):
         if run_opts[k] is not None:
-            run_opts[k] = P.positive(k, run_opts[k], "s")
-    whirl_hz = tuple(P.positive("whirl_hz", v, "Hz") for v in sw.get("whirl_hz", [1000.0]))
+            run_opts[k] = params.positive(k, run_opts[k], "s")
+    whirl_hz = tuple(params.positive("whirl_hz", v, "Hz") for v in sw.get("whirl_hz", [1000.0]))
     combos, kinds = [], []
     if "variants" in data:
         kinds.append("one_at_a_time")
@@ -113,14 +113,14 @@ def build_spec(data):
         keys = sorted(g)
         for k in keys:
             if not isinstance(g[k], list) or not g[k]:
-                raise P.ParameterError(f"sweep spec: grid {k} = {g[k]!r}: expected a non-empty list of values")
+                raise params.ParameterError(f"sweep spec: grid {k} = {g[k]!r}: expected a non-empty list of values")
         for vals in product(*(g[k] for k in keys)):
             combos.append((", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}"
                                      for k, v in zip(keys, vals)), dict(zip(keys, vals))))
     if "sample" in data:
         s = dict(data["sample"])
-        method = P.check_choice("sample.method", s.pop("method", "lhs"), ("lhs", "montecarlo"))
-        n = P.check_int("sample.n", s.pop("n", 10), lo=1)
+        method = params.check_choice("sample.method", s.pop("method", "lhs"), ("lhs", "montecarlo"))
+        n = params.check_int("sample.n", s.pop("n", 10), lo=1)
         seed = int(s.pop("seed", 0))
         kinds.append(method)
         keys = sorted(s)
@@ -128,7 +128,7 @@ def build_spec(data):
         for k in keys:
             r = s[k]
             if not (isinstance(r, list) and len(r) == 2 and float(r[0]) < float(r[1])):
-                raise P.ParameterError(f"sweep spec: sample {k} = {r!r}: expected a range [lo, hi] with lo < hi")
+                raise params.ParameterError(f"sweep spec: sample {k} = {r!r}: expected a range [lo, hi] with lo < hi")
             lo.append(float(r[0]))
             hi.append(float(r[1]))
         u = _lhs(n, len(keys), seed) if method == "lhs" else np.random.default_rng(seed).random((n, len(keys)))
@@ -136,20 +136,20 @@ def build_spec(data):
         for i in range(n):
             combos.append((f"{method} {i + 1}", {k: float(x[i, j]) for j, k in enumerate(keys)}))
     if not combos:
-        raise P.ParameterError("sweep spec: no runs: give [[variants]], [grid] or [sample]")
+        raise params.ParameterError("sweep spec: no runs: give [[variants]], [grid] or [sample]")
     runs = []
     for i, (name, ov) in enumerate(combos):
         opts = dict(run_opts)
         for k in RUN_KEYS:
             if k in ov:
-                opts[k] = ov.pop(k) if k == "film" else P.positive(k, ov.pop(k), "s")
+                opts[k] = ov.pop(k) if k == "film" else params.positive(k, ov.pop(k), "s")
         runs.append(RunSpec(i, name, base, _items({**common, **ov}), **opts))
-    params = sorted({k for _, ov in combos for k in ov})
+    varied = sorted({k for _, ov in combos for k in ov})
     for r in runs:                            # every run's case must validate before anything runs
         r.case()
     raw_base, _ = cases._raw(base)
-    base_values = {k: ({**raw_base, **common}).get(k) for k in params}
-    return SweepSpec(name=str(sw.get("name", "sweep")), base=base, runs=runs, parameters=params,
+    base_values = {k: ({**raw_base, **common}).get(k) for k in varied}
+    return SweepSpec(name=str(sw.get("name", "sweep")), base=base, runs=runs, parameters=varied,
                      kind="+".join(kinds), whirl_hz=whirl_hz, base_values=base_values)
 
 

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import params as P
+from .. import params
 
 @dataclass
 class ResponseSurface:
@@ -90,10 +90,10 @@ def response_surface(rows, inputs, output, kind="gp", folds=5, seed=0):
     anisotropic RBF kernel and a noise term, or a quadratic polynomial), scaled inputs, and its
     k-fold cross-validated error."""
     from sklearn.model_selection import KFold, cross_val_predict
-    P.check_choice("kind", kind, ("gp", "poly"))
+    params.check_choice("kind", kind, ("gp", "poly"))
     ok = [r for r in rows if r.get("status") == "complete" and np.isfinite(float(r.get(output, math.nan)))]
     if len(ok) < max(folds, 3):
-        raise P.ParameterError(f"response surface of {output!r}: {len(ok)} complete runs with a value; "
+        raise params.ParameterError(f"response surface of {output!r}: {len(ok)} complete runs with a value; "
                                f"need at least {max(folds, 3)}")
     X = np.array([[float(r[k]) for k in inputs] for r in ok])
     y = np.array([float(r[output]) for r in ok])

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import params as P
+from .. import params
 
 def write_table(spec, rows, out):
     """The sweep table as ``sweep.csv`` and ``sweep.zarr`` (one array per column)."""
@@ -46,7 +46,7 @@ def tornado_bars(result, output):
     rows = result.rows
     ref = next((r for r in rows if r["name"] == "reference"), None)
     if ref is None:
-        raise P.ParameterError("tornado: the sweep has no reference run (one-at-a-time variants)")
+        raise params.ParameterError("tornado: the sweep has no reference run (one-at-a-time variants)")
     base = ref.get(output)
     bars = []
     for r in rows:
