@@ -176,7 +176,6 @@ def _solve_lcp(A, f, lam, fixed):
     A = A.tocsc()
     active = np.zeros(N, dtype=bool)
     steps = 0
-    pi = np.zeros(N)
     scale = A.diagonal()
     while True:
         inactive = free0 & ~active
@@ -264,14 +263,13 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
     eps, alpha, lam, length_ratio = float(eps), float(alpha), float(lam), float(length_ratio)
     _check(eps, alpha, lam, length_ratio, grid)
     A, f, fixed, psi, dpsi, dxi = _assemble(eps, alpha, length_ratio, grid, supply_line)
-    pi, active, steps = _solve_lcp(A, f, lam, fixed)
+    pi, _, steps = _solve_lcp(A, f, lam, fixed)
     n, m = grid.n_psi, grid.n_zeta
     zeta = np.linspace(0.0, 1.0, m + 1)
     P = np.zeros((n, m + 1))
     P[:, :m] = pi.reshape(n, m)
     if math.isfinite(lam):
-        P[:, :m][active.reshape(n, m)] = -lam        # exactly the cavitation pressure
-        zc = _band_edges(P + lam, zeta)
+        zc = _band_edges(P + lam, zeta)              # the active nodes hold exactly -lam
     else:
         zc = np.zeros(n)
     width = 2.0 * _simpson(P, m)                                            # int_{-1}^{1} pi dzeta

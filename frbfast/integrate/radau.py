@@ -447,8 +447,8 @@ def _solve_collocation(fun, jac, use_jac, fused, full, n_kin, maxiter, newton_to
     contraction-rate estimate and whether every right-hand side was finite.
 
     factors = (LUr, piv_r, LUc, piv_c), full_work = (Js, M3, piv3, r3, gx, jsteps, z_ev) and
-    scratch = (ystage, fstage, ytmp, ftmp, dW, dWc) are work arrays (grouped: a call with more
-    than 30 arguments compiles to a *args call, which numba cannot inline).
+    scratch = (ystage, fstage, ytmp, ftmp, dW, dWc) are work arrays, grouped to keep the call under
+    30 arguments (CPython compiles a longer call as a *args call, which numba cannot inline).
     """
     LUr, piv_r, LUc, piv_c = factors
     Js, M3, piv3, r3, gx, jsteps, z_ev = full_work
