@@ -70,8 +70,8 @@ def test_cli_refuses_by_name(args, name, capsys):
 
 
 def test_unreachable_scheduler_is_said_plainly(monkeypatch, capsys):
-    from frbfast.sweep import execute
-    monkeypatch.setattr(execute, "SCHEDULER_TIMEOUT_S", 1.0)
+    from frbfast import cluster
+    monkeypatch.setattr(cluster, "SCHEDULER_TIMEOUT_S", 1.0)
     err = _cli(["sweep", "sensitivity", "--scheduler", "tcp://127.0.0.1:1"], capsys, code=1)
     assert "SchedulerError" in err and "tcp://127.0.0.1:1" in err
 

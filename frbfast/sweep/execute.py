@@ -7,7 +7,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import params
+from .. import cluster, params
 from .run import run_one
 from .spec import SweepSpec, load_spec
 from .table import write_table
@@ -20,38 +20,13 @@ class SweepResult:
     executed: int
 
 
-SCHEDULER_PROTOCOLS = ("tcp", "tls", "inproc", "ucx", "ws", "wss")
-SCHEDULER_TIMEOUT_S = 10.0
-
-
-class SchedulerError(RuntimeError):
-    """The Dask scheduler at the given address could not be reached."""
-
-
-def check_scheduler_address(address):
-    """Refuse a scheduler address that is not ``protocol://host:port`` (ParameterError)."""
-    import re
-    m = re.fullmatch(r"([a-z]+)://(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+):(\d{1,5})", str(address))
-    if not m or m.group(1) not in SCHEDULER_PROTOCOLS or not 0 < int(m.group(3)) < 65536:
-        raise params.ParameterError(f"scheduler = {address!r}: expected PROTOCOL://HOST:PORT with PROTOCOL one of "
-                               f"{', '.join(SCHEDULER_PROTOCOLS)} and PORT 1 .. 65535 (e.g. tcp://10.0.0.5:8786)")
-    return address
-
-
-def _connect(address):
-    from dask.distributed import Client
-    check_scheduler_address(address)
-    try:
-        return Client(address, timeout=SCHEDULER_TIMEOUT_S)
-    except (OSError, TimeoutError) as exc:
-        raise SchedulerError(f"no Dask scheduler answered at {address} within {SCHEDULER_TIMEOUT_S:g} s "
-                             f"({type(exc).__name__}); start one with `dask scheduler` or leave out --scheduler "
-                             "for a local cluster") from None
+SCHEDULER_PROTOCOLS, SCHEDULER_TIMEOUT_S = cluster.SCHEDULER_PROTOCOLS, cluster.SCHEDULER_TIMEOUT_S
+SchedulerError, check_scheduler_address = cluster.SchedulerError, cluster.check_scheduler_address
 
 
 def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     """Run every pending run of ``spec`` on Dask; returns a :class:`SweepResult` (rows by index)."""
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import as_completed
     if not isinstance(spec, SweepSpec):
         spec = load_spec(spec)
     out = Path(out)
@@ -61,14 +36,7 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     pending = [r for r in spec.runs if r.run_id not in done]
     rows = dict(done)
     if pending:
-        cluster = None
-        if scheduler:
-            client = _connect(scheduler)
-        else:
-            cluster = LocalCluster(n_workers=min(n_workers, len(pending)), threads_per_worker=1, processes=True,
-                                   host="127.0.0.1", dashboard_address=None)
-            client = Client(cluster)
-        try:
+        with cluster.client(scheduler, min(n_workers, len(pending))) as client:
             futs = [client.submit(run_one, r, str(out), spec.whirl_hz, spec.parameters, spec.base_values,
                                   key=f"frbfast-{spec.name}-{r.run_id}", retries=retries, pure=False)
                     for r in pending]
@@ -78,10 +46,6 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
                 if progress:
                     print(f"[{len(rows)}/{len(spec.runs)}] {row['name']}: {row['status']}"
                           f"{' - ' + row['error'] if row['error'] else ''} ({row['wall_time_s']:.1f} s)", flush=True)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
     ordered = [rows[r.run_id] for r in spec.runs]
     write_table(spec, ordered, out)
     return SweepResult(spec=spec, rows=ordered, out=str(out), executed=len(pending))
