@@ -137,7 +137,7 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     right-hand side and Jacobian), without the store."""
     _, newton, n_kin, use_jac, _ = ru.integrator_plan(point_mass, case, case.film_method, newton)
     p = point_mass.pack_params(case)
-    tab = ru.load_table(case.film_method)
+    tab = ru.load_table(case, case.film_method)
     work = np.empty(point_mass.N_WORK)
     y = y0.copy()
     st, stats = R.new_state(), R.new_stats()
@@ -151,7 +151,7 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
 
 def _scipy(method, case, y0, T):
     p = point_mass.pack_params(case, "table")
-    tab = ru.load_table("table")
+    tab = ru.load_table(case, "table")
     work = np.empty(point_mass.N_WORK)
     nfev = [0]
 
@@ -173,7 +173,7 @@ def _analyse(case, t, y, film="table"):
     p = point_mass.pack_params(case, film)
     res = ru.RunupResult(case=case, store="", t=t, y=y, meta={"settings": {"film": film}, "status": "complete",
                                                               "stats": {k: 0 for k in ru.STAT_NAMES}},
-                         _p=p, _tab=ru.load_table(film))
+                         _p=p, _tab=ru.load_table(case, film))
     out = {"rsr": res.ring_speed_ratio}
     try:
         s = summary.analyse(res, d_rpm=D_RPM).summary

@@ -92,6 +92,7 @@ class FiniteFilm:
     peak: float               # max pi
     Q: float                  # int int H d pi/d psi dpsi dzeta (zeta over -1..1): the pressure-gradient shear
     active_set_steps: int
+    cavitated: np.ndarray     # (n_psi, n_zeta) bool, the active set (pi = -lam) at the unknown nodes
 
     @property
     def integrals(self):
@@ -168,13 +169,15 @@ def _assemble(eps, alpha, length_ratio, grid, supply_line):
     return A, f, fixed, psi, dpsi, dxi
 
 
-def _solve_lcp(A, f, lam, fixed):
+def _solve_lcp(A, f, lam, fixed, active=None):
     """Primal-dual active-set solution of w = pi + lam >= 0, A pi - f >= 0, w (A pi - f) = 0
-    (with pi = 0 on the fixed nodes). Returns pi, the cavitated mask and the steps taken."""
+    (with pi = 0 on the fixed nodes), from the initial active set ``active`` (none by default; a
+    neighbouring state's set, a warm start, only shortens the iteration: the fixed point is the
+    same). Returns pi, the cavitated mask and the steps taken."""
     N = f.size
     free0 = ~fixed
-    A = A.tocsc()
-    active = np.zeros(N, dtype=bool)
+    A = A.tocsr()
+    active = np.zeros(N, dtype=bool) if active is None or not math.isfinite(lam) else active & free0
     steps = 0
     scale = A.diagonal()
     while True:
@@ -243,7 +246,7 @@ def _simpson(P, m):
     return P @ w / (3.0 * m)
 
 
-def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
+def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, warm=None):
     """Solve one finite-length film.
 
     Parameters
@@ -255,6 +258,8 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
     grid : Grid
     supply_line : bool  hold pi = 0 along psi = 0 (the widest gap), as Raimondi and Boyd's 360 degree
                         bearing with its axial oil groove there does; False for a floating ring's films
+    warm : FiniteFilm, optional  a solution on the same grid whose cavitated set starts the active-set
+                        iteration (a neighbouring state: fewer steps, the same solution)
 
     Returns
     -------
@@ -263,7 +268,10 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
     eps, alpha, lam, length_ratio = float(eps), float(alpha), float(lam), float(length_ratio)
     _check(eps, alpha, lam, length_ratio, grid)
     A, f, fixed, psi, dpsi, dxi = _assemble(eps, alpha, length_ratio, grid, supply_line)
-    pi, _, steps = _solve_lcp(A, f, lam, fixed)
+    start = None
+    if warm is not None and warm.cavitated.shape == (grid.n_psi, grid.n_zeta):
+        start = warm.cavitated.ravel()
+    pi, active, steps = _solve_lcp(A, f, lam, fixed, start)
     n, m = grid.n_psi, grid.n_zeta
     zeta = np.linspace(0.0, 1.0, m + 1)
     P = np.zeros((n, m + 1))
@@ -283,7 +291,8 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False):
                       J=float(np.sum(full / H * wq)),
                       K_n=float(np.sum(full * np.sin(psi) / H * wq)),
                       K_t=-float(np.sum(full * np.cos(psi) / H * wq)),
-                      peak=float(P.max()), Q=_pressure_gradient_integral(P, H, m), active_set_steps=steps)
+                      peak=float(P.max()), Q=_pressure_gradient_integral(P, H, m), active_set_steps=steps,
+                      cavitated=active.reshape(n, m))
 
 
 def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, order=2):
@@ -292,6 +301,27 @@ def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, or
     coarse = solve(eps, alpha, lam, length_ratio, grid, supply_line).integrals
     fine = solve(eps, alpha, lam, length_ratio, grid.refined(), supply_line).integrals
     return fine, (fine - coarse) / (2.0 ** order - 1.0)
+
+
+def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
+    """The physical outputs of one film (the layout of :func:`frbfast.film.dispatch.film_outputs`)
+    from this solver, state by state: the reference of ``frbfast.film.evaluate(film_model="finite")``.
+    fp is a short film's packed parameters (:func:`frbfast.film.packing.pack_film`, method "exact");
+    the states are equal-length 1-D arrays. Returns (n, N_OUT)."""
+    from frbfast.film import dispatch
+    state = [np.ascontiguousarray(np.atleast_1d(np.asarray(a, float))) for a in (dx, dy, vx, vy, w_inner, w_outer)]
+    state = [np.ascontiguousarray(a) for a in np.broadcast_arrays(*state)]
+    short = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state)
+    res = np.empty_like(short)
+    ld = fp[dispatch.P_L] / (2.0 * fp[dispatch.P_R])
+    for i in range(short.shape[0]):
+        eps, V, lam, alpha = (short[i, k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
+        sol = solve(eps, alpha, lam, ld, grid)
+        lowest = lam if sol.cavitated.any() else -float(sol.pressure.min())
+        phi = math.atan2(state[1][i], state[0][i])
+        dispatch.assemble(fp, eps, math.cos(phi), math.sin(phi), V, alpha, lam, sol.integrals, lowest, -sol.peak,
+                          state[4][i], state[5][i], res[i])
+    return res
 
 
 def _g(psi, eps, alpha):

@@ -20,7 +20,8 @@ import numpy as np
 from scipy import optimize
 
 from . import params
-from .film import dispatch
+from .film import dispatch, packing
+from .film.table_kernel import N_META
 from .models import frb, point_mass
 
 
@@ -165,6 +166,11 @@ def _jacobian(res, x, h=1e-7):
     return f0, J
 
 
+def split_table(tab):
+    """(tmeta, tdata) views of a run's packed table (:func:`frbfast.film.packing.run_tables`)."""
+    return tab[:N_META], tab[N_META:]
+
+
 def solve(case, rpm, x0=None, tables=None):
     """Steady operating point of ``case`` at ``rpm`` (see module docstring).
 
@@ -186,9 +192,7 @@ def solve(case, rpm, x0=None, tables=None):
     w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
     if tables is None and case.film_method == "table":
-        from .film import tables as film_tables
-        t = film_tables.load()
-        tables = (t.meta, t.data)
+        tables = split_table(packing.run_tables([case.geometry], case.options, case.film_method))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)

@@ -47,11 +47,7 @@ def linearised(case, rpm, tables=None):
 
     rot = case.rotor
     loads = bearing_static_loads(rot, case.gravity)
-    if tables is None and case.film_method == "table":
-        from .film import tables as film_tables
-        t = film_tables.load()
-        tables = (t.meta, t.data)
-    tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
+    given = tables
     n = rot.n
     nf = len(case.frbs)
     pad = lambda A: np.pad(A, ((0, 2 * nf), (0, 2 * nf)))
@@ -65,10 +61,15 @@ def linearised(case, rpm, tables=None):
         pm_case = dc_replace(c, shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
                              film_method=case.film_method, options=case.options, drag=case.drag,
                              gravity=case.gravity)       # the rotor's shared run options
+        tables = given
+        if tables is None and case.film_method == "table":       # this FRB's films (finite: their sections)
+            tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.film_method))
+        tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
         eq = equilibrium.solve(pm_case, rpm, tables=tables)
         eqs.append(eq)
         y = eq.state()
-        fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method)
+        offsets = packing.finite_offsets([c.geometry], case.options, case.film_method)[0]
+        fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method, finite_offsets=offsets)
         steps = np.empty(frb.N_INPUTS)
         C = c.geometry.C_inner
         steps[:] = 1e-7 * C

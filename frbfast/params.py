@@ -20,6 +20,16 @@ G_THESIS = 9.81                     # m/s^2, the thesis's gravity (its check use
 WEDGES = ("mean", "thesis")                     # film formulation names (their kernel codes: film.packing)
 SHEARS = ("cavitated", "full_film")
 METHODS = ("exact", "table", "rectangle")
+TORQUES = ("full", "couette")                    # film torques with the pressure-gradient shear, or the thesis's
+FILM_MODELS = ("short", "finite")                # short-bearing films, or finite-length films (docs section 9)
+
+
+def check_film_model(options, film_method):
+    """The finite film is evaluated from its table only: refuse film_model "finite" with another method."""
+    if options.film_model == "finite" and film_method != "table":
+        raise ParameterError(f"film = {film_method!r} with film_model = 'finite': the finite-length film is "
+                             "evaluated from its table; use film = \"table\" (its reference solver, "
+                             "frbfast.builders.reynolds, is for checks, not run-ups)")
 
 
 class ParameterError(ValueError):
@@ -122,6 +132,11 @@ class FilmOptions:
     wedge : "mean" (physical: wbar = (w_inner + w_outer)/2) or "thesis" ((w_inner - w_outer)/2, eq. 2.3)
     shear : "cavitated" (no shear where cavitated) or "full_film" (Petroff over the whole film)
     edge_pressure : Pa absolute, at the film edges z = +-L/2 (ambient or supply)
+    torque : "full" (physical: the shear torques with their pressure-gradient (Poiseuille) part, whose
+        sum over the two surfaces is the load couple -e F_t: docs/frb-model.md section 4) or "couette"
+        (the thesis's: the Couette shear only, so the two torques differ by (r_out / r_in)^2 only)
+    film_model : "short" (the short-bearing film, the thesis's) or "finite" (the finite-length film at the
+        film's own L/D, from the finite table: docs/frb-model.md section 9; needs film method "table")
     cavitation_margin : dp_c (Pa): how far below the edge pressure the film may go before it
         cavitates (edge pressure minus cavitation pressure); its dimensionless form in a film is
         lambda = dp_c / P0 (docs/frb-model.md section 3). The default, one atmosphere, puts the
@@ -136,10 +151,14 @@ class FilmOptions:
     shear: str = "cavitated"
     edge_pressure: float = ATM
     cavitation_margin: float = ATM
+    film_model: str = "short"
+    torque: str = "full"
 
     def __post_init__(self):
         check_choice("wedge", self.wedge, WEDGES)
         check_choice("shear", self.shear, SHEARS)
+        check_choice("film_model", self.film_model, FILM_MODELS)
+        check_choice("torque", self.torque, TORQUES)
         pa = check_real("edge_pressure", self.edge_pressure, unit="Pa", lo=0.0, lo_open=False)
         check_real("cavitation_margin", self.cavitation_margin, unit="Pa", lo=0.0, hi=pa, lo_open=False)
 
@@ -163,7 +182,8 @@ class FilmOptions:
         return {"wedge": self.wedge, "shear": self.shear, "edge_pressure_pa": self.edge_pressure,
                 "cavitation_margin_pa": self.cavitation_margin,
                 "cavitation_pressure_pa": self.cavitation_pressure,
-                "cavitation_rule": "literal_thesis" if self.literal_thesis_rule else "margin"}
+                "cavitation_rule": "literal_thesis" if self.literal_thesis_rule else "margin",
+                "film_model": self.film_model, "torque": self.torque}
 
 
 # ---------------------------------------------------------------------------- the bearing
@@ -321,6 +341,7 @@ class PointMassCase:
         positive("atol", self.atol, "m")
         positive("output_dt", self.output_dt, "s")
         check_choice("film", self.film_method, METHODS)
+        check_film_model(self.options, self.film_method)
 
     @property
     def duration(self):

@@ -241,12 +241,30 @@ def orbits(r, rpms, axes=None):
     return fig
 
 
+def _finite_mid_plane(fp, state, theta):
+    """Mid-plane pressure (Pa abs) of a finite film at one state, from its reference solver."""
+    from .builders import reynolds
+    from .film import dispatch
+    out = np.empty(dispatch.N_OUT)
+    dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, out)
+    eps, V, lam, alpha = (out[k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
+    C, L, R, mu = (fp[k] for k in (dispatch.P_C, dispatch.P_L, dispatch.P_R, dispatch.P_MU))
+    sol = reynolds.solve(eps, alpha, lam, L / (2.0 * R), reynolds.Grid(256, 32))
+    phi = np.arctan2(state[1], state[0])
+    psi = np.append(sol.psi, sol.psi[0] + 2.0 * np.pi)
+    mid = np.append(sol.pressure[:, 0], sol.pressure[0, 0])
+    return fp[dispatch.P_PA] + 1.5 * mu * L * L * V / (C * C) * np.interp((theta - phi) % (2.0 * np.pi), psi, mid)
+
+
 def pressure_profiles(r, rpms, axes=None):
-    """Mid-plane pressure (MPa abs) around each film at the accepted step nearest each speed (RPM)."""
+    """Mid-plane pressure (MPa abs) around each film at the accepted step nearest each speed (RPM): the
+    short film's closed form, or for finite films their reference solver's field (section 8)."""
+    from dataclasses import replace
     from .film import packing, quadrature
     fig, axes = _axes_row(axes, len(rpms), (4.2 * len(rpms), 4.0))
     g = r.geometry
-    fi, fo = packing.frb_films(g, r.case.options)
+    finite = r.case.options.film_model == "finite"
+    fi, fo = packing.frb_films(g, replace(r.case.options, film_model="short"))
     rpm_step = r.step_shaft_speed_rpm
     for ax, rpm in zip(axes, rpms):
         # the accepted step nearest the speed: its velocities are what the integrator's error control holds
@@ -256,7 +274,8 @@ def pressure_profiles(r, rpms, axes=None):
         for name, fp, st in (("inner", fi, (y[0] - y[2], y[1] - y[3], y[4] - y[6], y[5] - y[7], ws, y[8])),
                              ("outer", fo, (y[2], y[3], y[6], y[7], y[8], 0.0))):
             th = np.linspace(0.0, 2 * np.pi, 361)
-            p = quadrature.pressure_field(fp, *[float(v) for v in st], th, 0.0)
+            st = [float(v) for v in st]
+            p = _finite_mid_plane(fp, st, th) if finite else quadrature.pressure_field(fp, *st, th, 0.0)
             ax.plot(np.degrees(th), p / 1e6, label=f"{name} film")
         ax.set_xlabel("angle from x (deg)")
         ax.set_ylabel("pressure at mid-plane (MPa abs)")

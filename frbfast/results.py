@@ -54,14 +54,18 @@ def model_module(name):
     return {"point_mass": point_mass, "rotor_frb": rotor_frb}[name]
 
 
-def load_table(method, accept_inaccurate=False):
-    """The packed film table a run with film ``method`` passes to compiled code (a placeholder
-    for the exact and rectangle films)."""
-    from .models import point_mass
-    if method != "table":
-        return point_mass.pack_tables(None)
-    from .film import tables
-    return point_mass.pack_tables(tables.load(accept_inaccurate=accept_inaccurate))
+def frb_geometries(case):
+    """The geometry of every FRB of a case (one for the point mass, one per journal for a rotor)."""
+    frbs = getattr(case, "frbs", None)
+    return [case.geometry] if frbs is None else [c.geometry for c in frbs]
+
+
+def load_table(case, method, accept_inaccurate=False):
+    """The packed film table a run of ``case`` with film ``method`` passes to compiled code (a
+    placeholder for the exact and rectangle films; the short table with the films' finite sections
+    for finite films: :func:`frbfast.film.packing.run_tables`)."""
+    from .film import packing
+    return packing.run_tables(frb_geometries(case), case.options, method, accept_inaccurate)
 
 
 @dataclass
@@ -104,7 +108,7 @@ class RunupResult:
     @property
     def tab(self):
         if self._tab is None:
-            self._tab = load_table(self.meta["settings"]["film"], accept_inaccurate=True)   # as the run did
+            self._tab = load_table(self.case, self.meta["settings"]["film"], accept_inaccurate=True)   # as the run did
         return self._tab
 
     def at_bearing(self, k):

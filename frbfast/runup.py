@@ -128,7 +128,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     p = model.pack_params(case, method)
     out = _store_path(out, case)              # the first side effect: every input is checked by now
     n_state = len(names)
-    tab = load_table(method, accept_inaccurate_table)
+    tab = load_table(case, method, accept_inaccurate_table)
     n_margin = model.n_margin(p)
     n_pairs = n_margin if literal else 0          # one direction pair per film
     atol = np.full(n_state, case.atol)
@@ -153,7 +153,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         stats = radau.new_stats()
         store = RunStore.create(out, names, [state_unit(n) for n in names], dict(
             kind="runup", case=case.name, **_case_record(case), formulation=case.describe(), settings=settings,
-            fingerprint=fp, frbfast_version=__version__, **_tables_record(method),
+            fingerprint=fp, frbfast_version=__version__, **_tables_record(method, case),
             state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
             resume=dict(state=state, y=y, k_out=0, k_step=0), stats=_labelled(stats)), chunk)
     work = np.empty(model.N_WORK)
@@ -269,15 +269,26 @@ def _case_record(case):
     return dict(case_kind="rotor_matrices", case_toml=None)
 
 
-def _tables_record(method):
-    """What the store records of the film table a run used: its checksum and its accuracy check."""
+def _tables_record(method, case=None):
+    """What the store records of the film tables a run used: the short table's checksum and accuracy
+    check and, for finite films, each finite table's path, checksum and L/D per film."""
     if method != "table":
-        return dict(tables_checksum=None, tables_accuracy=None)
+        return dict(tables_checksum=None, tables_accuracy=None, finite_tables=None)
     from .film import tables
     ok, worst = tables.accuracy()
+    finite = None
+    if case is not None and case.options.film_model == "finite":
+        from .film import finite_tables, packing
+        from .results import frb_geometries
+        finite = []
+        for g in frb_geometries(case):
+            for side, ld in zip(("inner", "outer"), packing.length_ratios(g)):
+                t = finite_tables.table_for(ld)
+                finite.append({"film": side, "length_ratio": ld, "table": t.path,
+                               "checksum_sha256": t.attrs.get("checksum_sha256")})
     return dict(tables_checksum=tables.load(accept_inaccurate=True).attrs.get("checksum_sha256"),
                 tables_accuracy={"passes": ok, "largest_relative_error": worst, "tolerance": tables.ACCURACY_TOL,
-                                 "samples": tables.LOAD_CHECK_SAMPLES})
+                                 "samples": tables.LOAD_CHECK_SAMPLES}, finite_tables=finite)
 
 
 def _store_path(out, case):

@@ -20,7 +20,7 @@ def _near_zero_V(delta, direction, margin):
     vx = -dy * wbar + delta * math.cos(direction)
     vy = dx * wbar + delta * math.sin(direction)
     return film.evaluate(**GEO, dx=dx, dy=dy, vx=vx, vy=vy, w_inner=W_IN, w_outer=W_OUT,
-                         cavitation_margin=margin)
+                         cavitation_margin=margin, torque="couette")      # the shear's own torque
 
 
 def test_margin_makes_every_output_continuous_at_V_zero():

@@ -107,7 +107,8 @@ def test_large_margin_is_the_uncavitated_film():
     """lambda -> infinity: the full Sommerfeld short bearing, F_t = mu U L^3 pi eps / (2 C^2 s^3)."""
     w = 2000.0
     for eps in (0.1, 0.5, 0.9, 0.99):
-        r = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, edge_pressure=1e12, cavitation_margin=1e12)
+        r = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, edge_pressure=1e12, cavitation_margin=1e12,
+                          torque="couette")          # the Petroff (Couette) torque below
         s = math.sqrt(1 - eps ** 2)
         U = R * w
         ft = MU * U * L ** 3 * math.pi * eps / (2 * C ** 2 * s ** 3)
@@ -116,7 +117,8 @@ def test_large_margin_is_the_uncavitated_film():
         # shear: Petroff over the whole film, J = 2 pi / s
         r_in = R - C / 2
         assert math.isclose(r.torque_inner, -MU * w * r_in * r_in ** 2 * L * 2 * math.pi / (s * C), rel_tol=1e-12)
-        full = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, shear="full_film", cavitation_margin=0.0)
+        full = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, shear="full_film", cavitation_margin=0.0,
+                             torque="couette")
         assert math.isclose(full.torque_inner, r.torque_inner, rel_tol=1e-12)
 
 

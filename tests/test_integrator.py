@@ -118,7 +118,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     from frbfast.models import point_mass
     case = load_case("point_mass", {})
     p = point_mass.pack_params(case)
-    tab = ru.load_table("table")
+    tab = ru.load_table(case, "table")
     work = np.zeros(point_mass.N_WORK)
     n = point_mass.N_STATE
     # a state off the centre: the model's equilibrium-free state after a short run-up

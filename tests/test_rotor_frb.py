@@ -39,7 +39,7 @@ def test_rotor_jacobian_matches_central_differences(tmp_path):
     case = rotor_frb.from_spec(load_case("demonstrator"), n_modes=4)
     r = ru.runup(case, t_end=0.2, dt=1e-3, out=tmp_path / "j", progress=False)
     p = rotor_frb.pack_params(case)
-    tab = ru.load_table("table")
+    tab = ru.load_table(case, "table")
     work = np.empty(rotor_frb.N_WORK)
     N = case.n_state
     for k in (60, 199):

@@ -173,7 +173,7 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
     from frbfast.models import point_mass as point_mass_model
     r = ru.runup(point_mass, t_end=0.3, dt=1e-3, out=tmp_path / "j", progress=False)
     p = point_mass_model.pack_params(point_mass)
-    tab = ru.load_table("table")
+    tab = ru.load_table(point_mass, "table")
     work = np.empty(point_mass_model.N_WORK)
     for k in (50, 150, 299):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])

@@ -88,7 +88,7 @@ def test_no_heap_allocation(nrt_stats, tmp_path):
     case = load_case("point_mass")
     r = ru.runup(case, t_end=0.05, dt=1e-3, out=tmp_path / "r", progress=False)
     t, Y = np.ascontiguousarray(r.t[10:]), np.ascontiguousarray(r.y[10:])
-    p, tab, work = point_mass.pack_params(case), ru.load_table("table"), np.empty(point_mass.N_WORK)
+    p, tab, work = point_mass.pack_params(case), ru.load_table(case, "table"), np.empty(point_mass.N_WORK)
     counts = []
     for n in (1, 1, 20):                      # the same allocations (the call's own) however many calls
         before = nrt_stats()

@@ -47,6 +47,9 @@ POINT_MASS_KEYS = {
                          "literal rule",
     "drag": "include the film drag forces (bool)", "gravity": "gravity (m/s^2)",
     "film": '"table", "exact" or "rectangle"',
+    "torque": '"full" (with the pressure-gradient shear, physical; default) or "couette" (the thesis\'s)',
+    "film_model": '"short" (short-bearing films, the thesis\'s) or "finite" (finite-length films at each film\'s '
+                  'L/D, from the finite table; needs film = "table")',
 }
 BEAM_KEYS = dict(POINT_MASS_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
                  segments="[[length, radius], ...] (m)", element_groups="thesis element groups",
@@ -237,7 +240,8 @@ def _speed(label, raw):
 def _options(label, raw):
     return params.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
                          edge_pressure=raw.get("edge_pressure", params.ATM),
-                         cavitation_margin=raw.get("cavitation_margin", params.ATM))
+                         cavitation_margin=raw.get("cavitation_margin", params.ATM),
+                         film_model=raw.get("film_model", "short"), torque=raw.get("torque", "full"))
 
 
 def _bool(label, raw, key, default):
@@ -335,7 +339,7 @@ def case_keys(case):
              unbalance_kgm=case.shaft.unbalance_kgm, unbalance_tangential=case.shaft.unbalance_tangential,
              speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(case.speed.t_s, case.speed.w_rad_s)],
              wedge=o.wedge, shear=o.shear, edge_pressure=o.edge_pressure,
-             cavitation_margin=o.cavitation_margin, drag=case.drag, gravity=case.gravity,
+             cavitation_margin=o.cavitation_margin, film_model=o.film_model, torque=o.torque, drag=case.drag, gravity=case.gravity,
              rtol=case.rtol, atol=case.atol, output_dt=case.output_dt, film=case.film_method)
     if case.t_end is not None:
         d["t_end"] = case.t_end

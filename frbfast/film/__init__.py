@@ -16,6 +16,7 @@ from .. import params as _params
 ATM = 101325.0   # Pa, default edge pressure and cavitation margin
 from . import dispatch
 from . import packing
+from . import table_kernel
 
 __all__ = ["FilmResult", "evaluate", "pressure_field"]
 
@@ -54,12 +55,14 @@ class FilmResult:
 
 
 def _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge, shear,
-                 method, n_points):
+                 method, n_points, film_model="short", finite_offset=None, torque="full"):
     pa = _params.check_real("edge_pressure", edge_pressure, unit="Pa", lo=0.0, lo_open=False)
     dpc = _params.check_real("cavitation_margin", cavitation_margin, unit="Pa", lo=0.0, hi=pa,
                              lo_open=False)
-    opts = _params.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_margin=dpc)
-    fp = packing.pack_film(clearance, length, radius, viscosity, opts, method, n_points)
+    opts = _params.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_margin=dpc,
+                               film_model=film_model, torque=torque)
+    fp = packing.pack_film(clearance, length, radius, viscosity, opts, method, n_points,
+                           finite_offset=finite_offset)
     return fp, opts
 
 
@@ -90,8 +93,8 @@ def _state(clearance, dx, dy, vx, vy, w_inner, w_outer):
 
 def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0, w_outer=0.0,
              cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", shear="cavitated",
-             method="exact", n_points=100, table=None):
-    """Evaluate one short-bearing film (docs/frb-model.md sections 2-4).
+             method="exact", n_points=100, table=None, film_model="short", torque="full"):
+    """Evaluate one film (docs/frb-model.md sections 2-4; the finite-length film: section 9).
 
     Parameters
     ----------
@@ -113,26 +116,45 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
         Wedge speed (w_inner + w_outer)/2 (physical) or (w_inner - w_outer)/2 (thesis eq. 2.3).
     shear : {"cavitated", "full_film"}
         No shear in the cavitated zone, or Petroff shear over the whole film.
+    torque : {"full", "couette"}
+        Torques with the pressure-gradient shear (physical), or the Couette shear only (the thesis's).
     method : {"exact", "quadrature", "rectangle", "table"}
         Closed form / Sommerfeld-angle quadrature, scipy truth from p(theta, z), the thesis's
         n-point rule, or the shipped look-up tables.
     n_points : int
         Samples of the rectangle rule.
     table : frbfast.film.tables.FilmTable, optional
-        Table to use with method="table" (default: the shipped table for the cavitation model).
+        Short-film table to use with method="table" (default: the shipped one).
+    film_model : {"short", "finite"}
+        The short-bearing film, or the finite-length film at L/D = length / (2 radius) from the
+        finite table (method "table" only: what run-ups use; its reference solver, seconds per
+        state, is :func:`frbfast.builders.reynolds.film_outputs`).
 
     Returns
     -------
     FilmResult
     """
     _params.check_choice("method", method, ("exact", "quadrature", "rectangle", "table"))
+    _params.check_choice("film_model", film_model, _params.FILM_MODELS)
+    if film_model == "finite" and method != "table":
+        raise _params.ParameterError(f"method = {method!r} with film_model = 'finite': the finite film is "
+                                     "evaluated from its table (method \"table\"); its reference solver is "
+                                     "frbfast.builders.reynolds (film_outputs, solve)")
     kmethod = "exact" if method == "quadrature" else method
+    finite_table = film_model == "finite" and method == "table"
     fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,
-                            wedge, shear, kmethod, n_points)
+                            wedge, shear, kmethod, n_points, film_model if finite_table else "short",
+                            finite_offset=0.0 if finite_table else None, torque=torque)   # offset: below
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
-    if method == "quadrature":
+    if finite_table:
+        from . import finite_tables, tables
+        short = (table if table is not None else tables.load()).packed
+        tab, offsets = finite_tables.pack(short, [fp[dispatch.P_L] / (2.0 * fp[dispatch.P_R])], ["film"])
+        fp[dispatch.P_FOFF] = offsets[0]
+        res = dispatch.film_outputs_batch(fp, tab[:table_kernel.N_META], tab[table_kernel.N_META:], *flat)
+    elif method == "quadrature":
         from . import quadrature
         res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
         res = res.reshape(-1, dispatch.N_OUT)
@@ -148,6 +170,7 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
         cols = [float(c) for c in cols]
     form = opts.describe()
     form["method"] = method
+    form["film_model"] = film_model
     return FilmResult(fx=cols[dispatch.O_FX], fy=cols[dispatch.O_FY], drag_x=cols[dispatch.O_DX], drag_y=cols[dispatch.O_DY],
                       torque_inner=cols[dispatch.O_TIN], torque_outer=cols[dispatch.O_TOUT],
                       peak_pressure=cols[dispatch.O_PMAX], min_pressure=cols[dispatch.O_PMIN], eps=cols[dispatch.O_EPS],

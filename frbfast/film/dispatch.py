@@ -14,8 +14,15 @@ With (dx, dy) = e (cos phi, sin phi), eps = e / C and the wedge speed wbar,
 so V and alpha are defined without dividing by e (the centred film is regular). Outputs:
 
     pressure force on the inner body      F_r, F_t = mu R L^3 V / C^2 * (G_n, G_t)     [B.19-B.20]
-    shear torque on the inner body        T_in  = -mu du R_in^2  L J / C               [2.13-2.14]
-    shear torque on the outer body        T_out = +mu du R_out^2 L J / C
+    shear torque on the inner body        T_in  = -mu du R_in^2  L J / C  - (e/2) (R_in/R)^2 F_t    [2.13-2.14]
+    shear torque on the outer body        T_out = +mu du R_out^2 L J / C  - (e/2) (R_out/R)^2 F_t
+
+The first terms are the Couette shear (the thesis's torques, option torque = "couette"); the second
+the pressure-gradient (Poiseuille) shear, -(h/2) dp/dx on either surface, whose integral is closed
+form by parts: int int h dp/dtheta = e int int p sin(theta - phi) (h = C + e cos(theta - phi)), so
+that T_p = -(r^2 / R) (e/2) int int p sin(theta - phi) dtheta dz = -(e/2) (r/R)^2 F_t for any pressure
+field, short or finite, cavitated or not (docs/frb-model.md section 4). Their sum is the load couple
+-e F_t = -e W sin(attitude), to O((C/R)^2).
     drag (traction) force on inner body   D_r, D_t = -mu du R L / C * (K_n, K_t)
     peak pressure                          p_a + P0 max(-g);  lowest  p_a + max(-P0 max g, -dp_c)
 
@@ -31,15 +38,17 @@ import numpy as np
 from numba import njit
 
 from ..stack import stack_empty
-from . import exact, rectangle, table_kernel
+from . import exact, finite_kernel, rectangle, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # packed film parameters
-P_C, P_L, P_R, P_MU, P_PA, P_DPC, P_WEDGE, P_SHEAR, P_METHOD, P_NRECT = range(10)   # P_PA edge pressure, P_DPC dp_c
-N_FILM_PARAMS = 10
+# P_PA edge pressure, P_DPC dp_c, P_FOFF the film's finite-table section (offset into tdata; finite films)
+P_C, P_L, P_R, P_MU, P_PA, P_DPC, P_WEDGE, P_SHEAR, P_METHOD, P_NRECT, P_FOFF, P_TORQUE = range(12)
+N_FILM_PARAMS = 12
 WEDGE_MEAN, WEDGE_THESIS = 0, 1
 SHEAR_CAVITATED, SHEAR_FULL = 0, 1
-METHOD_EXACT, METHOD_TABLE, METHOD_RECTANGLE = 0, 1, 2
+TORQUE_FULL, TORQUE_COUETTE = 0, 1
+METHOD_EXACT, METHOD_TABLE, METHOD_RECTANGLE, METHOD_FINITE = 0, 1, 2, 3     # FINITE: short table x finite ratios
 
 # outputs
 (O_FX, O_FY, O_DX, O_DY, O_TIN, O_TOUT, O_PMAX, O_PMIN, O_EPS, O_V, O_LAM, O_ALPHA) = range(12)
@@ -95,6 +104,10 @@ def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want
         return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out)
     if method == METHOD_TABLE:
         return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin)
+    if method == METHOD_FINITE:
+        gmax, gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin)
+        return finite_kernel.correct(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
+                                     False, gmin)
     return exact.integrals(eps, alpha, lam, out)
 
 
@@ -125,6 +138,10 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     du = w_inner * r_in - w_outer * r_out
     out[O_TIN] = -mu * du * r_in * r_in * L * J / C
     out[O_TOUT] = mu * du * r_out * r_out * L * J / C
+    if int(fp[P_TORQUE]) == TORQUE_FULL:
+        tp = -0.5 * eps * C * ft / (R * R)          # pressure-gradient torque per r^2
+        out[O_TIN] += tp * r_in * r_in
+        out[O_TOUT] += tp * r_out * r_out
     kd = -mu * du * R * L / C
     dr = kd * Kn
     dt = kd * Kt
@@ -233,7 +250,8 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.sqrt(ux * ux + uy * uy)
-    if (int(fp[o + P_METHOD]) != METHOD_TABLE or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP])
+    method = int(fp[o + P_METHOD])
+    if ((method != METHOD_TABLE and method != METHOD_FINITE) or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP])
             or not V > 0.0):
         z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         return JAC_NONE, z6, (z6, z6, z6, z6, z6, z6)
@@ -253,6 +271,8 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     dpc = fp[o + P_DPC]
     lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0      # film_lambda
     exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
+    if method == METHOD_FINITE:
+        finite_kernel.correct(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, True, np.nan)
     k0 = mu * R * L * L * L * iC * iC
     kp = k0 * V
     gn = I[IDX_GN]
@@ -295,6 +315,17 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
           kd_du * dt0)
     ti = (kt_in * du * j_e, kt_in * du * j_a, kt_in * du * j_v, 0.0, kt_in * Jv)
     to = (kt_out * du * j_e, kt_out * du * j_a, kt_out * du * j_v, 0.0, kt_out * Jv)
+    tp_in = tp_out = 0.0
+    if int(fp[o + P_TORQUE]) == TORQUE_FULL:
+        # pressure-gradient torque -(e/2) (r/R)^2 F_t = c eps kp G_t (module docstring): its partials
+        c_p = -0.5 * C / (R * R)
+        tp_in = c_p * r_in * r_in
+        tp_out = c_p * r_out * r_out
+        pe = kp * (gt + eps * gt_e)
+        pa = kp * eps * gt_a
+        pv = eps * (k0 * gt + kp * gt_v)
+        ti = (ti[0] + tp_in * pe, ti[1] + tp_in * pa, ti[2] + tp_in * pv, 0.0, ti[4])
+        to = (to[0] + tp_out * pe, to[1] + tp_out * pa, to[2] + tp_out * pv, 0.0, to[4])
     # d z / d q: (d eps, d phi, d ux, d uy, d du) for q = (dx, dy, vx, vy, w_inner, w_outer)
     dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
     zq = ((c * iC, -s * ie, 0.0, -wbar * iC, 0.0),
@@ -305,7 +336,8 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
           (0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out))
     d = (_output_row(fx, zq, cu, su, iV), _output_row(fy, zq, cu, su, iV), _output_row(gx, zq, cu, su, iV),
          _output_row(gy, zq, cu, su, iV), _output_row(ti, zq, cu, su, iV), _output_row(to, zq, cu, su, iV))
-    out = (kp * fr0, kp * ft0, kd * dr0, kd * dt0, kt_in * du * Jv, kt_out * du * Jv)
+    tq = eps * kp * gt
+    out = (kp * fr0, kp * ft0, kd * dr0, kd * dt0, kt_in * du * Jv + tp_in * tq, kt_out * du * Jv + tp_out * tq)
     return (JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE), out, d
 
 

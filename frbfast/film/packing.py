@@ -15,17 +15,21 @@ from . import dispatch
 
 WEDGE_CODES = {"mean": dispatch.WEDGE_MEAN, "thesis": dispatch.WEDGE_THESIS}
 SHEAR_CODES = {"cavitated": dispatch.SHEAR_CAVITATED, "full_film": dispatch.SHEAR_FULL}
+TORQUE_CODES = {"full": dispatch.TORQUE_FULL, "couette": dispatch.TORQUE_COUETTE}
 METHOD_CODES = {"exact": dispatch.METHOD_EXACT, "table": dispatch.METHOD_TABLE, "rectangle": dispatch.METHOD_RECTANGLE}
 assert tuple(WEDGE_CODES) == params.WEDGES and tuple(SHEAR_CODES) == params.SHEARS and tuple(METHOD_CODES) == params.METHODS
+assert tuple(TORQUE_CODES) == params.TORQUES
 
 
 def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions, method="exact",
-              n_points=100, name="film"):
+              n_points=100, name="film", finite_offset=None):
     """Validated packed parameter vector of one film (layout of :mod:`frbfast.film.dispatch`).
 
     clearance C, length L and mean radius R of the film (m; the surfaces are at R -+ C/2),
     viscosity (Pa s), the formulation ``options``, the film ``method`` and the rectangle rule's
-    ``n_points``; ``name`` prefixes the parameter names in error messages.
+    ``n_points``; ``name`` prefixes the parameter names in error messages. A finite film
+    (options.film_model "finite", method "table") reads its section of the run's table at
+    ``finite_offset`` (:func:`finite_offsets`).
     """
     C = params.positive(f"{name}.clearance", clearance, "m")
     L = params.positive(f"{name}.length", length, "m")
@@ -44,15 +48,66 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     fp[dispatch.P_SHEAR] = SHEAR_CODES[options.shear]
     fp[dispatch.P_METHOD] = METHOD_CODES[method]
     fp[dispatch.P_NRECT] = n
+    fp[dispatch.P_FOFF] = -1.0
+    fp[dispatch.P_TORQUE] = TORQUE_CODES[options.torque]
+    if options.film_model == "finite":
+        params.check_film_model(options, method)
+        if finite_offset is None:
+            raise ValueError(f"{name}: a finite film needs its table section's offset (finite_offsets)")
+        fp[dispatch.P_METHOD] = dispatch.METHOD_FINITE
+        fp[dispatch.P_FOFF] = finite_offset
     return fp
 
 
-def frb_films(geometry: params.FRBGeometry, options: params.FilmOptions, method="exact", n_points=100):
+def frb_films(geometry: params.FRBGeometry, options: params.FilmOptions, method="exact", n_points=100,
+              finite_offsets=(None, None)):
     """Packed parameters of the inner film (shaft in ring) and the outer film (ring in housing) of
     an FRB; each film's mean radius carries its force (docs/frb-model.md section 1)."""
     g = geometry
     inner = pack_film(g.C_inner, g.L_inner, g.R_shaft + 0.5 * g.C_inner, g.mu_inner, options, method, n_points,
-                      name="inner")
+                      name="inner", finite_offset=finite_offsets[0])
     outer = pack_film(g.C_outer, g.L_outer, g.R_ring_outer + 0.5 * g.C_outer, g.mu_outer, options, method,
-                      n_points, name="outer")
+                      n_points, name="outer", finite_offset=finite_offsets[1])
     return inner, outer
+
+
+def length_ratios(geometry: params.FRBGeometry):
+    """L/D of the inner and the outer film, D = 2 R with R the film's mean radius."""
+    g = geometry
+    return (g.L_inner / (2.0 * g.R_shaft + g.C_inner), g.L_outer / (2.0 * g.R_ring_outer + g.C_outer))
+
+
+def _film_names(geometries):
+    many = len(geometries) > 1
+    return [f"{'FRB %d ' % (k + 1) if many else ''}{side} film" for k in range(len(geometries))
+            for side in ("inner", "outer")]
+
+
+def finite_offsets(geometries, options: params.FilmOptions, method):
+    """Each FRB's (inner, outer) finite-table section offsets in the run's table array
+    (:func:`run_tables`), or (None, None) where the films are short."""
+    if options.film_model != "finite" or method != "table":
+        return [(None, None)] * len(geometries)
+    from . import finite_tables, tables
+    at = tables.load().data.size
+    offs = []
+    for ld, name in zip([x for g in geometries for x in length_ratios(g)], _film_names(geometries)):
+        offs.append(float(at))
+        at += finite_tables.table_for(ld, name).section_size
+    return list(zip(offs[0::2], offs[1::2]))
+
+
+def run_tables(geometries, options: params.FilmOptions, method, accept_inaccurate=False):
+    """The table array a run passes to compiled code: the short table (a placeholder for the exact
+    and rectangle methods) and, for finite films, every film's finite section after it, at the
+    offsets :func:`finite_offsets` gives."""
+    from . import table_kernel
+    if method != "table":
+        return np.zeros(table_kernel.N_META + 1)
+    from . import tables
+    short = tables.load(accept_inaccurate=accept_inaccurate).packed
+    if options.film_model != "finite":
+        return short
+    from . import finite_tables
+    tab, _ = finite_tables.pack(short, [x for g in geometries for x in length_ratios(g)], _film_names(geometries))
+    return tab

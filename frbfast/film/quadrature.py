@@ -2,7 +2,8 @@
 
 Nothing here uses the Sommerfeld substitution or the closed forms of :mod:`.exact`: the
 pressure is the short-bearing solution [B.8] clipped at the cavitation pressure, integrated
-in the housing angle theta and the axial coordinate z with scipy's adaptive rules. It is slow
+in the housing angle theta and the axial coordinate z with scipy's adaptive rules; the
+pressure-gradient torque integrates h dp/dtheta from the field's own derivative. It is slow
 (about a second per state) and exists for the tests and the benchmarks.
 """
 
@@ -31,7 +32,7 @@ def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
         q = 6.0 * mu * numer(th) / h(th) ** 3 * (z * z - 0.25 * L * L)
         return max(pa + q, pcav)
 
-    return C, L, R, mu, pa, pcav, h, numer, p
+    return C, L, R, mu, pa, pcav, wbar, h, numer, p
 
 
 def pressure_field(fp, dx, dy, vx, vy, w_inner, w_outer, theta, z):
@@ -43,7 +44,7 @@ def pressure_field(fp, dx, dy, vx, vy, w_inner, w_outer, theta, z):
 
 def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     """Same outputs as :func:`frbfast.film.dispatch.film_outputs`, by nested adaptive quadrature."""
-    C, L, R, mu, pa, pcav, h, numer, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
+    C, L, R, mu, pa, pcav, wbar, h, numer, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
     dpc = fp[dispatch.P_DPC]
 
     def z_cav(th, side=0.0):
@@ -79,13 +80,25 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     du = w_inner * r_in - w_outer * r_out
     full_shear = int(fp[dispatch.P_SHEAR]) == dispatch.SHEAR_FULL
 
+    def dp_dtheta_width(th, side):
+        """int dp/dtheta dz across the width, from the parabola's theta-derivative where the film is
+        full (zero in the cavitated band): 6 mu (d/dtheta numer / h^3) int_{|z| > z_c} (z^2 - L^2/4) dz."""
+        zc = min(z_cav(th, side), 0.5 * L)
+        c, sn = math.cos(th), math.sin(th)
+        hh = h(th)
+        d_numer = -(vx + dy * wbar) * sn + (vy - dx * wbar) * c
+        d_h = -dx * sn + dy * c
+        d_ratio = d_numer / hh ** 3 - 3.0 * numer(th) * d_h / hh ** 4
+        return 6.0 * mu * d_ratio * 2.0 * (-L ** 3 / 12.0 - zc ** 3 / 3.0 + L * L * zc / 4.0)
+
     def integrand(th, side):
         wp = width_pressure(th, side)
         film_width = L if full_shear else L - 2.0 * z_cav(th, side)
         tau = mu * du / h(th)          # shear stress on the outer surface, along +theta
         return np.array([wp * R * math.cos(th), wp * R * math.sin(th),
                          tau * film_width,
-                         -tau * film_width * R * math.sin(th), tau * film_width * R * math.cos(th)])
+                         -tau * film_width * R * math.sin(th), tau * film_width * R * math.cos(th),
+                         h(th) * dp_dtheta_width(th, side)])
 
     # break points: the cavitation boundary at z = 0 and the smallest gap
     grid = np.linspace(0.0, 2.0 * math.pi, 2049)
@@ -105,16 +118,21 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
             pts.append(0.5 * (a + b))
     pts = sorted(set(pts))
     edges = [0.0] + [t for t in pts if 0.0 < t < 2.0 * math.pi] + [2.0 * math.pi]
-    total = np.zeros(5)
+    total = np.zeros(6)
     for a, b in zip(edges[:-1], edges[1:]):
         side = math.copysign(1.0, numer(0.5 * (a + b)))
         total += integrate.quad_vec(lambda t: integrand(t, side), a, b, epsabs=0.0, epsrel=epsrel,
                                     limit=2000)[0]
-    fx, fy, shear, dgx, dgy = total
+    fx, fy, shear, dgx, dgy, h_dp = total
     out = np.full(dispatch.N_OUT, np.nan)
     out[dispatch.O_FX], out[dispatch.O_FY] = fx, fy
     out[dispatch.O_TOUT] = shear * r_out * r_out
     out[dispatch.O_TIN] = -shear * r_in * r_in
+    if int(fp[dispatch.P_TORQUE]) == dispatch.TORQUE_FULL:
+        # the pressure-gradient shear -(h/2) dp/dx drags both surfaces along the flow: torque
+        # -(r^2 / 2R) int int h dp/dtheta dtheta dz on each (from the field, not from the force)
+        out[dispatch.O_TIN] += -r_in * r_in / (2.0 * R) * h_dp
+        out[dispatch.O_TOUT] += -r_out * r_out / (2.0 * R) * h_dp
     out[dispatch.O_DX], out[dispatch.O_DY] = dgx, dgy
     # peak and lowest pressure on the mid-plane z = 0
     pmid = np.array([p(t, 0.0) for t in grid])

@@ -72,11 +72,13 @@ class Grid:
         return g
 
 
-def checksum(arrays):
-    """SHA-256 of every array as stored (name, then little-endian bytes in its store dtype)."""
+def checksum(arrays, dtypes=None):
+    """SHA-256 of every array as stored (name, then little-endian bytes in its store dtype, from
+    ``dtypes``: this store's STORE_DTYPE by default)."""
+    dtypes = STORE_DTYPE if dtypes is None else dtypes
     h = hashlib.sha256()
     for name in sorted(arrays):
         h.update(name.encode())
-        a = np.ascontiguousarray(arrays[name], dtype=np.dtype(STORE_DTYPE[name]).newbyteorder("<"))
+        a = np.ascontiguousarray(arrays[name], dtype=np.dtype(dtypes[name]).newbyteorder("<"))
         h.update(memoryview(a).cast("B"))          # no bytes copy of the array
     return h.hexdigest()

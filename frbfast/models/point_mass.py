@@ -132,12 +132,13 @@ def pack(case):
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
-    fi, fo = packing.frb_films(case.geometry, case.options, method=case.film_method)
+    offsets = packing.finite_offsets([case.geometry], case.options, case.film_method)[0]
+    fi, fo = packing.frb_films(case.geometry, case.options, method=case.film_method, finite_offsets=offsets)
     return mp, fi, fo, case.speed.packed()
 
 
 # ------------------------------------------------------------- integrator-facing functions
-# p = [model (7) | inner film (10) | outer film (10) | n_knots | profile t, w, beta (3 n_knots)]
+# p = [model (7) | inner film (11) | outer film (11) | n_knots | profile t, w, beta (3 n_knots)]
 P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + dispatch.N_FILM_PARAMS, \
     N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS, N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS + 1
 N_MARGIN = 2           # 1 - eps_inner, 1 - eps_outer

@@ -88,6 +88,7 @@ class RotorCase:
         params.positive("atol", self.atol, "m")
         params.positive("output_dt", self.output_dt, "s")
         params.check_choice("film", self.film_method, params.METHODS)
+        params.check_film_model(self.options, self.film_method)
         if self.t_end is not None:
             params.positive("t_end", self.t_end, "s")
 
@@ -161,8 +162,10 @@ def pack_params(case, film=None):
     head[H_NK] = prof.shape[1]
     blocks = []
     cols = []
-    for (ix, iy), c in zip(rot.bearings, frbs):
-        fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method)   # shared formulation
+    offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.film_method)
+    for (ix, iy), c, off in zip(rot.bearings, frbs, offsets):
+        fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method,   # shared formulation
+                                   finite_offsets=off)
         blocks.append(np.concatenate([[ix, iy, c.ring.m_ring, c.ring.I_ring], fi, fo]))
         cols += [Mi[:, ix], Mi[:, iy]]
     scale_u = case.unbalance_scale

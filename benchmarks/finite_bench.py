@@ -1,0 +1,163 @@
+"""Finite-length films: the table's accuracy, the run-up's cost, and what the short film costs in results.
+
+- table accuracy: `frbfast.builders.finite_tables.check` on random states (L/D over the table's range,
+  eps <= 0.99 uniform in arccos, alpha uniform, v = sqrt(lambda / lambda*_f) uniform on [0, 1.1]) against
+  the finite solver as the nodes hold it;
+- cost: the full `point_mass` run-up with short and with finite films, interleaved in this one process
+  (3 rounds each), the wall-time ratio;
+- results: the headline numbers (whirl ratios at 1 kHz, jump speeds, ring speed ratio range, maxima)
+  of the `point_mass` run-up with short films, with finite films, both at rtol 1e-3 and 1e-4 (the
+  tolerance study that says which digits are the physics), and with the full (pressure-gradient)
+  torques; and the thesis's sensitivity study (each variant, short and finite).
+"""
+
+import os
+import tempfile
+import time
+
+import numpy as np
+
+import frbfast.runup as ru
+from frbfast.analysis import summary
+from frbfast.cases import load_case
+
+
+def _accuracy(quick):
+    from frbfast.builders import finite_tables as builder
+    from frbfast.film import finite_tables
+    n = 40 if quick else 1000
+    t0 = time.perf_counter()
+    rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026)
+    wall = time.perf_counter() - t0
+    out = {"samples": n, "wall_s": wall}
+    for k in ("force", "J", "drag", "peak"):
+        e = np.asarray(rep[k])
+        out[k] = {"p50": float(np.percentile(e, 50)), "p99": float(np.percentile(e, 99)),
+                  "p99.9": float(np.percentile(e, 99.9)), "max": float(e.max()),
+                  "worst_state": {c: float(rep[c][int(np.argmax(e))]) for c in ("length_ratio", "eps", "alpha", "v")}}
+    return out
+
+
+def _run(overrides, t_end, analyse=True):
+    case = load_case("point_mass", overrides)
+    with tempfile.TemporaryDirectory() as d:
+        t0 = time.perf_counter()
+        r = ru.runup(case, t_end=t_end, out=os.path.join(d, "r"), progress=False)
+        _ = r.ring_speed_ratio
+        wall = time.perf_counter() - t0
+        if not analyse:
+            return wall, None, r.stats
+        s = summary.analyse(r, whirl_hz=(1000.0,) if t_end is None else (250.0,)).summary
+    m = s["maxima"]
+    w = s["whirl_ratios"][0]
+    val = lambda k: m[k]["value"] if k in m and m[k] is not None else None
+    return wall, {"whirl_ratio_ring": w["ring_in_housing"], "whirl_ratio_shaft": w["shaft_in_ring"],
+                  "jump_speeds_rpm": list(s["jump_speeds_rpm"]),
+                  "ring_speed_ratio": [s["ring_speed_ratio"]["min"], s["ring_speed_ratio"]["max"]],
+                  "eps_s": val("eps_s"), "eps_r": val("eps_r"), "peak_pressure_inner_pa": val("peak_pressure_inner_pa"),
+                  "peak_pressure_outer_pa": val("peak_pressure_outer_pa")}, r.stats
+
+
+def _cost(quick):
+    t_end = 1.0 if quick else None
+    walls = {"short": [], "finite": []}
+    stats = {}
+    for _ in range(1 if quick else 3):
+        for label in ("short", "finite"):
+            w, _, st = _run({"film_model": label}, t_end, analyse=False)
+            walls[label].append(w)
+            stats[label] = st
+    med = {k: float(np.median(v)) for k, v in walls.items()}
+    return {"t_end_s": t_end, "walls_s": walls, "median_s": med, "ratio_finite_to_short": med["finite"] / med["short"],
+            "steps": {k: v["accepted"] for k, v in stats.items()}}
+
+
+def _results(quick):
+    t_end = 1.0 if quick else None
+    rows = []
+    for label, ov in (("short (thesis film, Couette torques)", {}),
+                      ("short, full torques", {"torque": "full"}),
+                      ("finite (Couette torques)", {"film_model": "finite"}),
+                      ("finite, full torques", {"film_model": "finite", "torque": "full"})):
+        for rtol in ((1e-3,) if quick else (1e-3, 1e-4)):
+            w, s, st = _run(dict(ov, rtol=rtol, atol=1e-10 * rtol / 1e-3), t_end)
+            rows.append({"label": label, "rtol": rtol, "wall_s": w, "steps": st["accepted"], **s})
+    return {"t_end_s": t_end, "rows": rows}
+
+
+def _sensitivity(quick):
+    from frbfast.sweep import load_spec
+    spec = load_spec("sensitivity")
+    runs = spec.runs[:2] if quick else spec.runs
+    t_end = 1.0 if quick else None
+    out = []
+    for r in runs:
+        row = {"name": r.name}
+        for label in ("short", "finite"):
+            _, s, _ = _run(dict(dict(r.overrides), film_model=label), t_end)
+            row[label] = s
+        out.append(row)
+    return {"t_end_s": t_end, "rows": out}
+
+
+def run(quick=False):
+    return {"accuracy": _accuracy(quick), "cost": _cost(quick), "results": _results(quick),
+            "sensitivity": _sensitivity(quick)}
+
+
+def _g(v, fmt=".4f"):
+    if v is None or (isinstance(v, float) and not np.isfinite(v)):
+        return "-"
+    return format(v, fmt)
+
+
+def _wr(s):
+    return f"{_g(s['whirl_ratio_ring'], '.3f')} / {_g(s['whirl_ratio_shaft'], '.3f')}"
+
+
+def _jumps(s):
+    return ", ".join(f"{x:,.0f}" for x in s["jump_speeds_rpm"]) or "none"
+
+
+def _rsr(s):
+    lo, hi = s["ring_speed_ratio"]
+    return f"{_g(lo, '.3f')} .. {_g(hi, '.3f')}"
+
+
+def markdown(res):
+    a = res["accuracy"]
+    lines = ["## Finite-length films", "",
+             f"Table accuracy against the finite solver (as the nodes hold it: forces Richardson-extrapolated "
+             f"from 256 x 32 and 128 x 16, shear from 256 x 32), {a['samples']} random states "
+             f"(`frbfast build-tables --film finite --check --samples {a['samples']}`), relative errors:", "",
+             "| quantity | median | 99th pct | 99.9th pct | worst | worst at (L/D, eps, alpha, v) |",
+             "|---|---:|---:|---:|---:|---|"]
+    for k in ("force", "J", "drag", "peak"):
+        e = a[k]
+        ws = e["worst_state"]
+        lines.append(f"| {k} | {e['p50']:.1e} | {e['p99']:.1e} | {e['p99.9']:.1e} | {e['max']:.1e} | "
+                     f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |")
+    c = res["cost"]
+    lines += ["", f"Cost: full `point_mass` run-up{'' if c['t_end_s'] is None else ' (%g s)' % c['t_end_s']}, "
+              f"short vs finite films interleaved in one process: median {c['median_s']['short']:.2f} s vs "
+              f"{c['median_s']['finite']:.2f} s, **ratio {c['ratio_finite_to_short']:.2f}** "
+              f"(walls {', '.join(f'{w:.2f}' for w in c['walls_s']['short'])} / "
+              f"{', '.join(f'{w:.2f}' for w in c['walls_s']['finite'])}; steps {c['steps']['short']:,} / "
+              f"{c['steps']['finite']:,}).", "",
+              "What the approximation costs: the `point_mass` run-up's headline numbers (rtol 1e-3 is the thesis's; "
+              "where rtol 1e-4 moves a figure, the digits it moves are not the physics):", "",
+              "| films | rtol | whirl ratios at 1 kHz (ring in housing / shaft in ring) | jump speeds (RPM) | "
+              "ring speed ratio | max eps_s / eps_r | "
+              "max peak pressure in / out (MPa) | steps |", "|---|---:|---|---|---|---|---|---:|"]
+    mpa = lambda v: "-" if v is None else f"{v / 1e6:.2f}"
+    for r in res["results"]["rows"]:
+        lines.append(f"| {r['label']} | {r['rtol']:g} | {_wr(r)} | {_jumps(r)} | {_rsr(r)} | "
+                     f"{_g(r['eps_s'], '.3f')} / {_g(r['eps_r'], '.3f')} | "
+                     f"{mpa(r['peak_pressure_inner_pa'])} / {mpa(r['peak_pressure_outer_pa'])} | {r['steps']:,} |")
+    lines += ["", "The thesis's sensitivity study (`point_mass`, one change at a time), short vs finite films:", "",
+              "| variant | short: whirl ratios at 1 kHz | finite | short: jumps (RPM) | finite | short: ring speed "
+              "ratio | finite |", "|---|---|---|---|---|---|---|"]
+    for r in res["sensitivity"]["rows"]:
+        s, f = r["short"], r["finite"]
+        lines.append(f"| {r['name']} | {_wr(s)} | {_wr(f)} | {_jumps(s)} | {_jumps(f)} | {_rsr(s)} | {_rsr(f)} |")
+    return "\n".join(lines)

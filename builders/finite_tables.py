@@ -1,0 +1,270 @@
+"""Offline builder of the finite-length film table (zarr v3), on Dask.
+
+For every node (L/D, theta, a, v) of :class:`frbfast.film.finite_format.FiniteGrid` it solves the
+finite film (:func:`frbfast.builders.reynolds.solve`) and stores its integrals as ratios to the short
+film's (:func:`frbfast.film.exact.integrals`) at the same (eps, alpha, lambda):
+
+    main (L/D, theta, a, v):  R_G = G_f / G_s,  R_J = J_f / J_s,  R_K = K_f / K_s,  R_peak = peak_f / peak_s
+    aux  (L/D, theta, a):     log lambda*_f,  R_G_full = G_f / G_s without cavitation
+
+with G = G_n + i G_t and K = K_n + i K_t complex, lambda = v^2 lambda*_f, and lambda*_f = -min pi of
+the uncavitated finite film (its cavitation onset: for lambda >= lambda*_f the finite film is full and
+its integrals are those of the uncavitated solution, which is also what the v = 1 nodes hold, so
+the table is continuous across the onset). The forces, the onset and the peak are
+Richardson-extrapolated from the solver's grid and its half; the shear integrals (J, K) are the
+solver's grid's own (their discrete free boundary converges irregularly: extrapolation does not
+help them). The Richardson estimate of the force error is stored per node.
+
+Work is split into (L/D, theta) rows, each one Dask task (an embedded LocalCluster by default, a
+cluster at an address with ``scheduler``); each finished row is written at once to a work store
+beside the table, so an interrupted build resumes where it stopped. The finished table holds the
+not-a-knot cubic B-spline coefficients over all axes, the node values and a SHA-256 checksum;
+rebuilding with the same grid gives the same bytes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from frbfast.film.finite_format import (AUX, BUILDER_VERSION, DEFAULT_NAME, MAIN, N_AUX, N_MAIN, STORE_DTYPE,
+                                        FiniteGrid, checksum)
+
+WORK_SUFFIX = ".work.zarr"
+
+
+def _richardson(fine, coarse):
+    return fine + (fine - coarse) / 3.0
+
+
+def _complex(I, k0, k1):
+    return complex(I[k0], I[k1])
+
+
+def row(grid: FiniteGrid, i_ld: int, i_theta: int):
+    """Node values of one (L/D, theta) row: main (n_a, n_v, 6), aux (n_a, 3), Richardson force error
+    (n_a, n_v) relative. A worker's task."""
+    from frbfast.builders import reynolds
+    from frbfast.film import exact
+    ld_nodes, th_nodes, a_nodes, v_nodes = grid.axes()
+    ld, eps = float(ld_nodes[i_ld]), math.cos(float(th_nodes[i_theta]))
+    fine_grid = reynolds.Grid(grid.n_psi, grid.n_zeta)
+    coarse_grid = reynolds.Grid(grid.n_psi // 2, grid.n_zeta // 2)
+    main = np.empty((a_nodes.size, v_nodes.size, N_MAIN))
+    aux = np.empty((a_nodes.size, N_AUX))
+    rich = np.empty((a_nodes.size, v_nodes.size))
+    short = np.empty(5)
+    for j, a in enumerate(a_nodes):
+        a = float(a)
+        uf = reynolds.solve(eps, a, math.inf, ld, fine_grid)
+        uc = reynolds.solve(eps, a, math.inf, ld, coarse_grid)
+        onset = _richardson(-uf.pressure.min(), -uc.pressure.min())
+        exact.full_film(eps, a, short)
+        g_full = _richardson(_complex(uf.integrals, 0, 1), _complex(uc.integrals, 0, 1))
+        r_full = g_full / _complex(short, 0, 1)
+        aux[j] = (math.log(onset), r_full.real, r_full.imag)
+        warm_f = warm_c = None
+        for k in range(v_nodes.size - 1, -1, -1):        # from the onset down: the cavitated set grows
+            lam = float(v_nodes[k]) ** 2 * onset
+            if k == v_nodes.size - 1:                    # at the onset the film is full: its own solution
+                sf, sc = uf, uc                          # (continuous with the full-film branch above it)
+            else:
+                sf = reynolds.solve(eps, a, lam, ld, fine_grid, warm=warm_f)
+                sc = reynolds.solve(eps, a, lam, ld, coarse_grid, warm=warm_c)
+                warm_f, warm_c = sf, sc
+            gf, gc = _complex(sf.integrals, 0, 1), _complex(sc.integrals, 0, 1)
+            g = _richardson(gf, gc)
+            rich[j, k] = abs(gf - gc) / 3.0 / abs(g)
+            peak = _richardson(sf.peak, sc.peak)
+            gmax, gmin = exact.integrals(eps, a, lam, short)
+            rg = g / _complex(short, 0, 1)
+            rk = _complex(sf.integrals, 3, 4) / _complex(short, 3, 4)
+            main[j, k] = (rg.real, rg.imag, sf.J / short[2], rk.real, rk.imag, peak / -gmin)
+    return main, aux, rich
+
+
+def _open_work(path, grid):
+    import zarr
+    shape_row = (grid.n_ld, grid.n_theta)
+    if path.exists():
+        g = zarr.open_group(str(path), mode="r+")
+        if g.attrs.get("grid") == asdict(grid) and g.attrs.get("builder_version") == BUILDER_VERSION:
+            return g
+        shutil.rmtree(path)                      # another grid or builder: start again
+    g = zarr.open_group(str(path), mode="w", zarr_format=3)
+    g.attrs.update({"grid": asdict(grid), "builder_version": BUILDER_VERSION})
+    na, nv = grid.n_a, grid.n_v
+    g.create_array("main_nodes", shape=shape_row + (na, nv, N_MAIN), dtype="float64", chunks=(1, 1, na, nv, N_MAIN),
+                   fill_value=np.nan)
+    g.create_array("aux_nodes", shape=shape_row + (na, N_AUX), dtype="float64", chunks=(1, 1, na, N_AUX),
+                   fill_value=np.nan)
+    g.create_array("richardson_force", shape=shape_row + (na, nv), dtype="float64", chunks=(1, 1, na, nv),
+                   fill_value=np.nan)
+    g.create_array("done", shape=shape_row, dtype="uint8", chunks=shape_row, fill_value=0)
+    return g
+
+
+def _store_row(work, i, k, result):
+    main, aux, rich = result
+    work["main_nodes"][i, k] = main
+    work["aux_nodes"][i, k] = aux
+    work["richardson_force"][i, k] = rich
+    done = work["done"][...]                     # the flag last, after the row's values
+    done[i, k] = 1
+    work["done"][...] = done
+
+
+def compute(grid: FiniteGrid, work_path, scheduler=None, n_workers=2, progress=True):
+    """Every row not yet in the work store, on Dask; returns the work group."""
+    work = _open_work(Path(work_path), grid)
+    done = work["done"][...]
+    pending = [(i, k) for i in range(grid.n_ld) for k in range(grid.n_theta) if not done[i, k]]
+    if pending:
+        from dask.distributed import as_completed
+        from frbfast import cluster
+        bar = _bar(len(pending), grid.n_ld * grid.n_theta - len(pending), progress)
+        try:
+            with cluster.client(scheduler, min(n_workers, len(pending))) as client:
+                futs = {client.submit(row, grid, i, k, key=f"frbfast-finite-{i}-{k}", pure=False, retries=1): (i, k)
+                        for i, k in pending}
+                for fut, result in as_completed(futs, with_results=True):
+                    i, k = futs[fut]
+                    _store_row(work, i, k, result)
+                    if bar is not None:
+                        bar.update(1)
+        finally:
+            if bar is not None:
+                bar.close()
+    return work
+
+
+def _bar(total, initial, progress):
+    if not progress:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=total + initial, initial=initial, desc="finite film rows", unit="row")
+
+
+def arrays_from(work):
+    """The table's arrays from a complete work store: spline coefficients and node values."""
+    from frbfast.builders.film_tables import spline_coefficients
+    main = work["main_nodes"][...]
+    aux = work["aux_nodes"][...]
+    return {"main_coef": spline_coefficients(main, axes=(0, 1, 2, 3)),
+            "aux_coef": spline_coefficients(aux, axes=(0, 1, 2)),
+            "main_nodes": main, "aux_nodes": aux, "richardson_force": work["richardson_force"][...]}
+
+
+def metadata(grid: FiniteGrid, arrays):
+    return {
+        "kind": "frbfast finite film table",
+        "builder_version": BUILDER_VERSION,
+        "solver": {"module": "frbfast.builders.reynolds", "grid": [grid.n_psi, grid.n_zeta],
+                   "richardson_against": [grid.n_psi // 2, grid.n_zeta // 2]},
+        "grid": asdict(grid),
+        "axes": {"length_ratio": "L/D, uniform", "theta": "arccos(eps), log(theta + theta0) uniform",
+                 "a": "|alpha| (rad), uniform on [0, pi]", "v": "sqrt(lambda / lambda*_f), uniform on [0, 1]"},
+        "main": MAIN, "aux": AUX,
+        "interpolant": "uniform cubic B-spline in every axis, not-a-knot ends",
+        "largest_richardson_force_error": float(np.nanmax(arrays["richardson_force"])),
+        "checksum_sha256": checksum(arrays),
+    }
+
+
+def write(path, grid, arrays):
+    import zarr
+    g = zarr.open_group(str(path), mode="w", zarr_format=3)
+    for name, arr in sorted(arrays.items()):
+        z = g.create_array(name, shape=arr.shape, dtype=STORE_DTYPE[name], chunks=arr.shape)
+        z[...] = arr
+    g.attrs.update(json.loads(json.dumps(metadata(grid, arrays))))
+    return path
+
+
+def build(out_dir, grid: FiniteGrid | None = None, scheduler=None, n_workers=2, progress=True):
+    """Build (or resume) the finite table into ``out_dir/finite_film_tables.zarr``; returns its path."""
+    grid = grid or FiniteGrid()
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    work_path = out / (DEFAULT_NAME + WORK_SUFFIX)
+    work = compute(grid, work_path, scheduler=scheduler, n_workers=n_workers, progress=progress)
+    path = write(out / DEFAULT_NAME, grid, arrays_from(work))
+    shutil.rmtree(work_path)
+    return path
+
+
+def reference(eps, alpha, lam, length_ratio, grid: FiniteGrid):
+    """The finite solver's integrals as the table's nodes hold them: forces and peak Richardson-
+    extrapolated from the builder's solver grid and its half, J and K from the solver grid.
+    Returns (G_n, G_t, J, K_n, K_t, peak)."""
+    from frbfast.builders import reynolds
+    sf = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi, grid.n_zeta))
+    sc = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi // 2, grid.n_zeta // 2))
+    g = _richardson(sf.integrals[:2], sc.integrals[:2])
+    return np.array([g[0], g[1], sf.J, sf.K_n, sf.K_t, _richardson(sf.peak, sc.peak)])
+
+
+def _check_one(args):
+    """Table and reference at one random state (worker): relative errors of force vector, J, drag
+    vector and peak."""
+    path, ld, eps, alpha, v = args
+    from frbfast.film import exact, finite_tables
+    table = finite_tables.load(path)
+    sec = table.section(ld)
+    lam_f = _onset(sec, eps, alpha)
+    lam = v * v * lam_f if v < 1.0 else math.inf
+    I = np.empty(5)
+    gmax, gmin = exact.integrals(eps, alpha, lam, I)
+    from frbfast.film import finite_kernel
+    _, gmin_f = finite_kernel.correct(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I,
+                                       np.zeros((5, 3)), False, gmin)
+    ref = reference(eps, alpha, lam, ld, table.grid)
+    e_force = math.hypot(I[0] - ref[0], I[1] - ref[1]) / math.hypot(ref[0], ref[1])
+    e_j = abs(I[2] - ref[2]) / abs(ref[2])
+    e_drag = math.hypot(I[3] - ref[3], I[4] - ref[4]) / math.hypot(ref[3], ref[4])
+    e_peak = abs(-gmin_f - ref[5]) / abs(ref[5])
+    return e_force, e_j, e_drag, e_peak
+
+
+def _onset(sec, eps, alpha):
+    """lambda*_f of the table at (eps, alpha) (the aux spline), to place random states in v."""
+    from frbfast.film import finite_kernel
+    I = np.zeros(5)
+    I[0] = I[2] = I[4] = 1.0
+    return finite_kernel.correct(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), 0.0, I, np.zeros((5, 3)),
+                                 False, -1.0)[0]
+
+
+def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, progress=False):
+    """The table at ``path`` against the finite solver at n random states: eps = cos(theta) with theta
+    uniform (eps <= the table's eps_top), alpha uniform in (-pi, pi], v = sqrt(lambda / lambda*_f)
+    uniform on [0, 1.1] (a tenth of them full films), L/D uniform over the table's range (or drawn
+    from ``length_ratios``). Returns a dict of arrays: the states and the four relative errors."""
+    from frbfast.film import finite_tables
+    table = finite_tables.load(path)
+    g = table.grid
+    rng = np.random.default_rng(seed)
+    th = rng.uniform(math.acos(g.eps_top), 0.5 * math.pi, n)
+    states = np.column_stack([
+        rng.choice(length_ratios, n) if length_ratios is not None else rng.uniform(g.ld_min, g.ld_max, n),
+        np.cos(th), rng.uniform(-math.pi, math.pi, n), rng.uniform(0.0, 1.1, n)])
+    jobs = [(str(path), *map(float, s)) for s in states]
+    from frbfast import cluster
+    with cluster.client(scheduler, n_workers) as client:
+        futs = client.map(_check_one, jobs, pure=False)
+        bar = _bar(len(futs), 0, progress)
+        res = []
+        for f in futs:
+            res.append(f.result())
+            if bar is not None:
+                bar.update(1)
+        if bar is not None:
+            bar.close()
+    e = np.array(res)
+    return {"length_ratio": states[:, 0], "eps": states[:, 1], "alpha": states[:, 2], "v": states[:, 3],
+            "force": e[:, 0], "J": e[:, 1], "drag": e[:, 2], "peak": e[:, 3]}

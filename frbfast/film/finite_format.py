@@ -1,0 +1,79 @@
+"""The finite-length film table's format, shared by its builder (:mod:`frbfast.builders.finite_tables`)
+and its loader (:mod:`frbfast.film.finite_tables`): grid, arrays, stored dtypes, checksum, name.
+
+The table holds the finite film's integrals as a correction of the short film's (docs/frb-model.md
+section 9): per state, the ratios of the finite film's integrals to the short film's at the same
+(eps, alpha, lambda), complex for the two vectors (force G = G_n + i G_t, drag K = K_n + i K_t), so
+the short film's singular growth at eps -> 1 and its alpha-structure cancel and few nodes serve.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import table_format
+
+BUILDER_VERSION = "1"
+DEFAULT_NAME = "finite_film_tables.zarr"
+MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]         # at (L/D, theta, a, v)
+AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]                    # at (L/D, theta, a)
+N_MAIN = len(MAIN)
+N_AUX = len(AUX)
+STORE_DTYPE = {"main_coef": "float64", "aux_coef": "float64", "main_nodes": "float64",
+               "aux_nodes": "float64", "richardson_force": "float64", "done": "uint8"}
+
+
+@dataclass(frozen=True)
+class FiniteGrid:
+    """Nodes of the finite table: L/D uniform on [ld_min, ld_max]; theta = arccos(eps) with
+    log(theta + theta0) uniform on [arccos(eps_top), pi/2]; a = |alpha| uniform on [0, pi];
+    v = sqrt(lambda / lambda*_f) uniform on [0, 1] (lambda*_f the finite film's cavitation onset);
+    the reference solver's grid (n_psi x n_zeta, Richardson against half of it)."""
+
+    ld_min: float = 0.3
+    ld_max: float = 1.2
+    n_ld: int = 7
+    n_theta: int = 12
+    n_a: int = 17
+    n_v: int = 11
+    eps_top: float = 0.99
+    theta0: float = 0.2
+    n_psi: int = 256
+    n_zeta: int = 32
+
+    def axes(self):
+        """Node coordinates (L/D, theta, a, v)."""
+        ld = np.linspace(self.ld_min, self.ld_max, self.n_ld)
+        x = np.linspace(math.log(math.acos(self.eps_top) + self.theta0), math.log(0.5 * math.pi + self.theta0),
+                        self.n_theta)
+        th = np.exp(x) - self.theta0
+        th[0], th[-1] = math.acos(self.eps_top), 0.5 * math.pi
+        return ld, th, np.linspace(0.0, math.pi, self.n_a), np.linspace(0.0, 1.0, self.n_v)
+
+    @classmethod
+    def parse(cls, text):
+        """'n_ld=7,n_theta=12,...' (any subset of the fields)."""
+        kw = {}
+        for item in filter(None, (s.strip() for s in text.split(","))):
+            k, _, v = (s.strip() for s in item.partition("="))
+            if k not in cls.__dataclass_fields__:
+                raise ValueError(f"--grid: unknown field {k!r}; allowed {', '.join(cls.__dataclass_fields__)}")
+            real = k in ("ld_min", "ld_max", "eps_top", "theta0")
+            try:
+                kw[k] = float(v) if real else int(v)
+            except ValueError:
+                raise ValueError(f"--grid: {k} = {v!r}: must be {'a number' if real else 'a whole number'}") from None
+        g = cls(**kw)
+        if (min(g.n_ld, g.n_theta, g.n_a, g.n_v) < 4 or not 0.05 <= g.ld_min < g.ld_max <= 4.0
+                or not 0.5 < g.eps_top <= 0.995 or g.n_psi < 32 or g.n_zeta < 4 or g.n_psi % 2 or g.n_zeta % 4):
+            raise ValueError(f"--grid {text!r}: need >= 4 nodes per axis, 0.05 <= ld_min < ld_max <= 4, "
+                             "0.5 < eps_top <= 0.995, n_psi >= 32 even, n_zeta >= 4 a multiple of 4")
+        return g
+
+
+def checksum(arrays):
+    """SHA-256 of the arrays as stored (see :func:`frbfast.film.table_format.checksum`)."""
+    return table_format.checksum(arrays, STORE_DTYPE)

@@ -1,0 +1,188 @@
+"""Compiled evaluation of the finite-length film: the short film's integrals times the finite table's ratios.
+
+The finite table (:mod:`frbfast.builders.finite_tables`) holds, per state, the ratios of the
+finite film's integrals to the short film's at the same (eps, alpha, lambda) (docs/frb-model.md
+section 9), complex for the force G = G_n + i G_t and the drag K = K_n + i K_t:
+
+    G_f = R_G G_s,   J_f = R_J J_s,   K_f = R_K K_s,   peak_f = R_peak peak_s        (lambda < lambda*_f)
+    G_f = R_G_full G_s_full,  J_f, K_f = the full-film closed forms                 (lambda >= lambda*_f)
+
+with lambda*_f the finite film's cavitation onset, v = sqrt(lambda / lambda*_f) the table's lambda
+axis. The ratios are even in alpha except Im R_G and Im R_K, which are odd (both films' G and K
+map to their conjugates, up to sign, under alpha -> -alpha). Above the table's eps_top the ratios
+are held at their eps_top values (the short film itself stays exact there).
+
+A film's section of the packed table (one per film: the table's L/D axis is contracted at the
+film's L/D when the case is packed, :mod:`frbfast.film.finite_tables`) starts at an offset into
+``tdata``: a header (H_*), the aux coefficients (n_theta+2, n_a+2, 3) and the main coefficients
+(n_theta+2, n_a+2, n_v+2, 6), C order, uniform cubic B-splines (:func:`table_kernel._basis`).
+"""
+
+import math
+
+from numba import njit
+
+from ..stack import stack_empty
+from . import exact, table_kernel
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT
+
+(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_THMAX, H_INV_HA, H_INV_HV, H_LD) = range(11)
+N_HEADER = 11
+N_AUX = 3
+N_MAIN = 6
+RE_G, IM_G, R_J, RE_K, IM_K, R_PEAK = range(6)
+
+
+def section_size(n_theta, n_a, n_v):
+    """Length of one film's section in the packed table."""
+    return N_HEADER + (n_theta + 2) * (n_a + 2) * (N_AUX + (n_v + 2) * N_MAIN)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _aux(tdata, off, xth, xa, val, dx, da):
+    """Bicubic aux values and their derivatives in the computational coordinates (xth, xa)."""
+    nth = int(tdata[off + H_NTH])
+    na = int(tdata[off + H_NA])
+    i, x0, x1, x2, x3, e0, e1, e2, e3 = table_kernel._basis(xth, nth)
+    j, y0, y1, y2, y3, f0, f1, f2, f3 = table_kernel._basis(xa, na)
+    wx = (x0, x1, x2, x3)
+    wy = (y0, y1, y2, y3)
+    dwx = (e0, e1, e2, e3)
+    dwy = (f0, f1, f2, f3)
+    base = off + N_HEADER
+    for q in range(N_AUX):
+        val[q] = 0.0
+        dx[q] = 0.0
+        da[q] = 0.0
+    for p in range(4):
+        for r in range(4):
+            k = base + ((i + p) * (na + 2) + j + r) * N_AUX
+            for q in range(N_AUX):
+                c = tdata[k + q]
+                val[q] += wx[p] * wy[r] * c
+                dx[q] += dwx[p] * wy[r] * c
+                da[q] += wx[p] * dwy[r] * c
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
+    """Tricubic main values and their derivatives in (xth, xa, xv)."""
+    nth = int(tdata[off + H_NTH])
+    na = int(tdata[off + H_NA])
+    nv = int(tdata[off + H_NV])
+    i, x0, x1, x2, x3, e0, e1, e2, e3 = table_kernel._basis(xth, nth)
+    j, y0, y1, y2, y3, f0, f1, f2, f3 = table_kernel._basis(xa, na)
+    k, z0, z1, z2, z3, g0, g1, g2, g3 = table_kernel._basis(xv, nv)
+    wx = (x0, x1, x2, x3)
+    wy = (y0, y1, y2, y3)
+    wz = (z0, z1, z2, z3)
+    dwx = (e0, e1, e2, e3)
+    dwy = (f0, f1, f2, f3)
+    dwz = (g0, g1, g2, g3)
+    base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX
+    for q in range(N_MAIN):
+        val[q] = 0.0
+        dx[q] = 0.0
+        da[q] = 0.0
+        dv[q] = 0.0
+    for p in range(4):
+        for r in range(4):
+            wpr = wx[p] * wy[r]
+            dxpr = dwx[p] * wy[r]
+            dapr = wx[p] * dwy[r]
+            row = base + (((i + p) * (na + 2) + j + r) * (nv + 2) + k) * N_MAIN
+            for m in range(4):
+                kk = row + m * N_MAIN
+                for q in range(N_MAIN):
+                    c = tdata[kk + q]
+                    val[q] += wpr * wz[m] * c
+                    dx[q] += dxpr * wz[m] * c
+                    da[q] += dapr * wz[m] * c
+                    dv[q] += wpr * dwz[m] * c
+
+
+@njit(cache=True, fastmath=False)
+def correct(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short):
+    """Turn the short film's integrals I (5) (and, if want_grad, their d/d(eps, alpha, lambda) dI
+    (5, 3)) at (eps, alpha, lambda) into the finite film's, in place, with the section at ``off``.
+    ca, sa = cos(alpha), sin(alpha). Returns (lambda*_f, min g of the finite film's peak: R_peak *
+    gmin_short), the two numbers the peak and lowest pressures need (see the module docstring)."""
+    s = math.sqrt((1.0 - eps) * (1.0 + eps))
+    th = math.acos(min(eps, 1.0))
+    dth_de = -1.0 / s if s > 0.0 else 0.0
+    if th < tdata[off + H_THMIN]:
+        th = tdata[off + H_THMIN]
+        dth_de = 0.0
+    th0 = tdata[off + H_TH0]
+    inv_hth = tdata[off + H_INV_HTH]
+    xth = (math.log(th + th0) - tdata[off + H_X0TH]) * inv_hth
+    dxth_de = inv_hth / (th + th0) * dth_de
+    sg = 1.0 if alpha >= 0.0 else -1.0
+    inv_ha = tdata[off + H_INV_HA]
+    xa = abs(alpha) * inv_ha
+    dxa_dal = sg * inv_ha
+    av = stack_empty(N_AUX)
+    ax = stack_empty(N_AUX)
+    aa = stack_empty(N_AUX)
+    _aux(tdata, off, xth, xa, av, ax, aa)
+    lam_f = math.exp(av[0])
+    dL_de = ax[0] * dxth_de
+    dL_da = aa[0] * dxa_dal
+    full = not lam < lam_f
+    nv = tdata[off + H_NV]
+    if full:
+        xv = nv - 1.0
+        v = 1.0
+    else:
+        v = math.sqrt(lam / lam_f)
+        xv = v * (nv - 1.0)
+    mv = stack_empty(N_MAIN)
+    mx = stack_empty(N_MAIN)
+    ma = stack_empty(N_MAIN)
+    mvv = stack_empty(N_MAIN)
+    _main(tdata, off, xth, xa, xv, mv, mx, ma, mvv)
+    gmin_f = mv[R_PEAK] * gmin_short
+    # the ratios and their derivatives in (eps, alpha, lambda): R[q], dR[q][0..2]
+    R = stack_empty(N_MAIN)
+    dR = stack_empty((N_MAIN, 3))
+    if full:
+        R[RE_G], R[IM_G] = av[1], sg * av[2]
+        dR[RE_G, 0], dR[RE_G, 1], dR[RE_G, 2] = ax[1] * dxth_de, aa[1] * dxa_dal, 0.0
+        dR[IM_G, 0], dR[IM_G, 1], dR[IM_G, 2] = sg * ax[2] * dxth_de, sg * aa[2] * dxa_dal, 0.0
+        exact.full_film_cs(eps, ca, sa, I)
+        if want_grad:
+            table_kernel._full_film_grad_cs(eps, ca, sa, s, dI)
+        _apply_complex(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, want_grad)
+        return lam_f, gmin_f
+    hv = nv - 1.0
+    dv_dlam = 0.5 / (v * lam_f) if v > 0.0 else 0.0
+    for q in range(N_MAIN):
+        sq = sg if (q == IM_G or q == IM_K) else 1.0
+        tv = mvv[q] * hv                      # d R / d v
+        R[q] = sq * mv[q]
+        dR[q, 0] = sq * (mx[q] * dxth_de - tv * 0.5 * v * dL_de)
+        dR[q, 1] = sq * (ma[q] * dxa_dal - tv * 0.5 * v * dL_da)
+        dR[q, 2] = sq * tv * dv_dlam
+    _apply_complex(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, want_grad)
+    _apply_complex(I, dI, IDX_KN, IDX_KT, R, dR, RE_K, IM_K, want_grad)
+    J = I[IDX_J]
+    I[IDX_J] = R[R_J] * J
+    if want_grad:
+        for d in range(3):
+            dI[IDX_J, d] = dR[R_J, d] * J + R[R_J] * dI[IDX_J, d]
+    return lam_f, gmin_f
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _apply_complex(I, dI, kr, ki, R, dR, rr, ri, want_grad):
+    """(I[kr] + i I[ki]) *= (R[rr] + i R[ri]), with the product rule on dI if want_grad."""
+    a, b = I[kr], I[ki]
+    c, d = R[rr], R[ri]
+    I[kr] = c * a - d * b
+    I[ki] = c * b + d * a
+    if want_grad:
+        for j in range(3):
+            da, db = dI[kr, j], dI[ki, j]
+            dc, dd = dR[rr, j], dR[ri, j]
+            dI[kr, j] = dc * a + c * da - dd * b - d * db
+            dI[ki, j] = dc * b + c * db + dd * a + d * da

@@ -1,0 +1,278 @@
+"""Finite-length films (docs/frb-model.md section 9) and the films' full torques (section 4).
+
+Truth used here: the short film's pressure field integrated by scipy (frbfast.film.quadrature, which
+integrates h dp/dtheta from the field's own derivative, not from the force), the finite-film solver
+(frbfast.builders.reynolds, itself tested in test_reynolds.py against closed forms, limits and
+Raimondi & Boyd's tables), and the finite table's own node values (a B-spline interpolates them).
+"""
+
+import math
+import shutil
+
+import numpy as np
+import pytest
+
+from frbfast import film, params
+from frbfast.builders import finite_tables as builder
+from frbfast.builders import reynolds
+from frbfast.cases import load_case
+from frbfast.film import dispatch, exact, finite_format, finite_kernel, finite_tables, packing, quadrature, table_kernel
+from frbfast.film.tables import TableError
+
+TINY = "n_ld=4,n_theta=5,n_a=6,n_v=4,n_psi=64,n_zeta=8,ld_min=0.4,ld_max=0.9"
+GEOM = dict(clearance=15e-6, length=4e-3, radius=3.0075e-3, viscosity=0.01)       # the thesis's inner film
+STATES = [  # dx, dy, vx, vy, w_inner, w_outer: loaded, squeezing, whirling, nearly centred
+    (7e-6, 3e-6, 0.01, 0.0, 2000.0, 500.0),
+    (-9e-6, 6e-6, -0.02, 0.03, 15000.0, 4000.0),
+    (2e-6, -1.2e-5, 0.0, 0.0, 8000.0, 3000.0),
+    (1e-7, 2e-7, 0.001, -0.002, 1000.0, 0.0),
+]
+
+
+# ------------------------------------------------------------------------------ torques
+def _pack(torque="full", dpc=101325.0):
+    opts = params.FilmOptions(wedge="mean", torque=torque, cavitation_margin=dpc)
+    return packing.pack_film(GEOM["clearance"], GEOM["length"], GEOM["radius"], GEOM["viscosity"], opts, "exact")
+
+
+@pytest.mark.parametrize("dpc", [101325.0, 0.0], ids=["margin", "literal"])
+@pytest.mark.parametrize("state", STATES[:3])
+def test_pressure_gradient_torque_against_the_field(state, dpc):
+    """The closed form -(e/2)(r/R)^2 F_t per surface against scipy's integral of -(r^2/2R) h dp/dtheta
+    over the field, and the two surfaces' sum against the load couple -e F_t (to (C/R)^2)."""
+    fp_full, fp_couette = _pack("full", dpc), _pack("couette", dpc)
+    out = np.empty(dispatch.N_OUT)
+    dispatch.film_outputs(fp_full, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, out)
+    cou = np.empty(dispatch.N_OUT)
+    dispatch.film_outputs(fp_couette, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, cou)
+    q = quadrature.film_outputs(fp_full, *state)
+    qc = quadrature.film_outputs(fp_couette, *state)
+    for k in (dispatch.O_TIN, dispatch.O_TOUT):
+        p_closed, p_field = out[k] - cou[k], q[k] - qc[k]
+        assert abs(p_closed - p_field) <= 1e-7 * abs(p_field) + 1e-12 * abs(cou[k]), (k, p_closed, p_field)
+    couple = -(state[0] * q[dispatch.O_FY] - state[1] * q[dispatch.O_FX])          # -e F_t
+    p_sum = (q[dispatch.O_TIN] - qc[dispatch.O_TIN]) + (q[dispatch.O_TOUT] - qc[dispatch.O_TOUT])
+    assert abs(p_sum - couple) <= 2.0 * (GEOM["clearance"] / GEOM["radius"]) ** 2 * abs(couple) + 1e-15
+    assert abs(couple) > 1e-3 * abs(cou[dispatch.O_TIN])      # the term matters at these states
+
+
+def test_couette_option_is_the_thesis_torque():
+    """torque = "couette": the two torques differ by (r_out / r_in)^2 only (the thesis's eqs. 2.13-2.14)."""
+    out = np.empty(dispatch.N_OUT)
+    dispatch.film_outputs(_pack("couette"), dispatch.NO_TABLE, dispatch.NO_TABLE, *STATES[0], out)
+    r_in = GEOM["radius"] - 0.5 * GEOM["clearance"]
+    r_out = GEOM["radius"] + 0.5 * GEOM["clearance"]
+    assert out[dispatch.O_TOUT] / out[dispatch.O_TIN] == pytest.approx(-(r_out / r_in) ** 2, rel=1e-14)
+
+
+def test_thesis_cases_state_the_thesis_torque_and_the_default_is_physical():
+    for name in ("verification", "point_mass"):
+        assert load_case(name).options.torque == "couette"
+    assert load_case("point_mass", {"torque": "full"}).options.torque == "full"
+    assert params.FilmOptions().torque == "full"
+    assert params.FilmOptions().film_model == "short"
+
+
+@pytest.mark.parametrize("key,value,name", [("torque", "poiseuille", "torque"),
+                                            ("film_model", "long", "film_model")])
+def test_bad_formulation_names_are_refused(key, value, name):
+    with pytest.raises(params.ParameterError, match=name):
+        load_case("point_mass", {key: value})
+
+
+def test_finite_films_need_the_table_method():
+    with pytest.raises(params.ParameterError, match="film_model"):
+        load_case("point_mass", {"film_model": "finite", "film": "exact"})
+    with pytest.raises(params.ParameterError, match="film_model"):
+        film.evaluate(**GEOM, dx=1e-6, dy=0.0, method="exact", film_model="finite")
+
+
+# --------------------------------------------------------------------- a tiny table
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory):
+    """A tiny finite table built here on Dask (one local worker, a coarse solver grid: seconds)."""
+    out = tmp_path_factory.mktemp("tiny")
+    path = builder.build(out, finite_format.FiniteGrid.parse(TINY), n_workers=1, progress=False)
+    return path
+
+
+def test_tiny_table_reproduces_its_nodes(tiny):
+    """At every node the kernel returns ratio x short film = the builder's finite value (to rounding),
+    for alpha and -alpha (the ratios' parity), cavitated and at the onset."""
+    import zarr
+    t = finite_tables.load(tiny)
+    z = zarr.open_group(str(tiny), mode="r")
+    main, aux = z["main_nodes"][...], z["aux_nodes"][...]
+    ld, th, a, v = t.grid.axes()
+    worst = 0.0
+    for il in (0, 2):
+        sec = t.section(ld[il])
+        for i in range(th.size):
+            for j in range(a.size):
+                for k in range(v.size - 1):           # cavitated nodes (v = 1 is the full film: next test)
+                    eps, lam_f = math.cos(th[i]), math.exp(aux[il, i, j, 0])
+                    lam = v[k] ** 2 * lam_f
+                    for sg in (1.0, -1.0):
+                        al = sg * a[j]
+                        I = np.empty(5)
+                        _, gmin = exact.integrals(eps, al, lam, I)
+                        s = I.copy()
+                        _, gmin_f = finite_kernel.correct(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I,
+                                                          np.zeros((5, 3)), False, gmin)
+                        R = main[il, i, j, k]
+                        G = complex(R[0], sg * R[1]) * complex(s[0], s[1])
+                        K = complex(R[3], sg * R[4]) * complex(s[3], s[4])
+                        worst = max(worst, abs(complex(I[0], I[1]) - G) / abs(G), abs(I[2] - R[2] * s[2]) / s[2],
+                                    abs(complex(I[3], I[4]) - K) / abs(K), abs(gmin_f - R[5] * gmin) / abs(gmin))
+    assert worst < 1e-11, worst
+
+
+def test_tiny_table_full_film_branch_and_continuity_at_the_onset(tiny):
+    """Above the finite onset the film is full: the forces are R_G_full x the short full film's, J
+    and K the full-film closed forms. The v = 1 nodes hold the full film's own solution, so across
+    the onset the values are continuous: to rounding on the (theta, a) nodes, to the interpolation
+    error between them (measured for the shipped table in test_shipped_table_continuous_at_the_onset)."""
+    t = finite_tables.load(tiny)
+    ld, th, a, _ = t.grid.axes()
+    sec = t.section(ld[1])
+    for eps, al in ((math.cos(th[1]), a[2]), (math.cos(th[3]), -a[4]), (math.cos(th[4]), a[1])):
+        below, above = _across_onset(sec, eps, al)
+        full = np.empty(5)
+        exact.full_film(eps, al, full)
+        assert above[2] == full[2] and above[3] == full[3] and above[4] == full[4]
+        assert abs(complex(*above[:2]) - complex(*below[:2])) < 1e-7 * abs(complex(*above[:2]))
+        assert abs(complex(*above[3:]) - complex(*below[3:])) < 1e-7 * above[2]      # K ~ eps J
+        assert abs(above[2] - below[2]) < 1e-7 * above[2]
+
+
+def _across_onset(sec, eps, al):
+    lam_f = builder._onset(sec, eps, al)
+    below, above = np.empty(5), np.empty(5)
+    for lam, I in ((lam_f * (1 - 1e-9), below), (lam_f * (1 + 1e-9), above)):
+        _, gmin = exact.integrals(eps, al, lam, I)
+        finite_kernel.correct(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, np.zeros((5, 3)), False, gmin)
+    return below, above
+
+
+def test_tiny_table_derivatives_against_differences(tiny):
+    """The kernel's d/d(eps, alpha, lambda) (chain rule through theta, |alpha|, v and lambda*_f, and
+    the product with the short film's derivatives) against central differences."""
+    sec = finite_tables.load(tiny).section(0.7)
+    rng = np.random.default_rng(3)
+
+    def f(e, a_, lam):
+        I = np.empty(5)
+        _, gmin = exact.integrals(e, a_, lam, I)
+        finite_kernel.correct(sec, 0, e, a_, math.cos(a_), math.sin(a_), lam, I, np.zeros((5, 3)), False, gmin)
+        return I
+
+    for _ in range(8):
+        eps, al = rng.uniform(0.1, 0.95), rng.uniform(-3.0, 3.0)
+        lam = rng.uniform(0.05, 0.9) * builder._onset(sec, eps, al)
+        I, dI = np.empty(5), np.empty((5, 3))
+        exact.integrals(eps, al, lam, I)
+        table_kernel._exact_grad(eps, al, lam, dI)
+        finite_kernel.correct(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, dI, True, np.nan)
+        num = np.empty((5, 3))
+        for d, h in enumerate((1e-6, 1e-6, 1e-6 * lam)):
+            xp, xm = [eps, al, lam], [eps, al, lam]
+            xp[d] += h
+            xm[d] -= h
+            num[:, d] = (f(*xp) - f(*xm)) / (2 * h)
+        scale = np.abs(num).max(axis=1, keepdims=True)
+        assert np.max(np.abs(num - dI) / scale) < 1e-5
+
+
+def test_tiny_table_continuous_across_cell_borders(tiny):
+    """Values and first derivatives continuous across the (theta, a, v) cell borders (C2 splines)."""
+    t = finite_tables.load(tiny)
+    sec = t.section(0.55)
+    _, th, a, v = t.grid.axes()
+
+    def val(eps, al, u):
+        lam = u * u * builder._onset(sec, eps, al)
+        I, dI = np.empty(5), np.empty((5, 3))
+        _, gmin = exact.integrals(eps, al, lam, I)
+        table_kernel._exact_grad(eps, al, lam, dI)
+        finite_kernel.correct(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, dI, True, gmin)
+        return I, dI
+
+    d = 1e-9
+    for eps, al, u in ((math.cos(th[2]), 1.1, 0.4), (0.6, a[3], 0.55), (0.5, 2.2, v[2])):
+        if eps == math.cos(th[2]):
+            pts = [(math.cos(th[2] - d), al, u), (math.cos(th[2] + d), al, u)]
+        elif al == a[3]:
+            pts = [(eps, al - d, u), (eps, al + d, u)]
+        else:
+            pts = [(eps, al, u - d), (eps, al, u + d)]
+        (I1, D1), (I2, D2) = val(*pts[0]), val(*pts[1])
+        assert np.all(np.abs(I1 - I2) <= 1e-6 * np.abs(I1) + 1e-12)
+        assert np.all(np.abs(D1 - D2) <= 1e-4 * np.abs(D1).max(axis=1, keepdims=True) + 1e-10)
+
+
+def test_build_resumes_to_the_same_bytes(tiny, tmp_path):
+    """An interrupted build (some rows in its work store) resumes to a table identical to a whole one."""
+    grid = finite_format.FiniteGrid.parse(TINY)
+    work = builder._open_work(tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX), grid)
+    for i, k in ((0, 0), (2, 3), (3, 1)):
+        builder._store_row(work, i, k, builder.row(grid, i, k))
+    path = builder.build(tmp_path, grid, n_workers=1, progress=False)
+    a, b = finite_tables.load(path), finite_tables.load(tiny)
+    assert a.attrs["checksum_sha256"] == b.attrs["checksum_sha256"]
+    assert not (tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX)).exists()
+
+
+def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, monkeypatch):
+    import zarr
+    bad = tmp_path / "bad.zarr"
+    shutil.copytree(tiny, bad)
+    g = zarr.open_group(str(bad), mode="r+")
+    c = g["main_coef"][...]
+    c[1, 1, 1, 1, 0] += 1e-3
+    g["main_coef"][...] = c
+    with pytest.raises(TableError, match="checksum"):
+        finite_tables.load(bad)
+    with pytest.raises(TableError, match="not found"):
+        finite_tables.load(tmp_path / "none.zarr")
+    monkeypatch.setenv("FRBFAST_CACHE", str(tmp_path / "empty"))
+    with pytest.raises(TableError, match=r"L/D = 3\.5.*build-tables --film finite"):
+        finite_tables.table_for(3.5, "inner film")
+
+
+# ------------------------------------------------------------------ the shipped table
+SHIPPED_FORCE_TOL = 2e-3      # measured (benchmarks/RESULTS.md, "finite films"): see the module docstring
+SHIPPED_SHEAR_TOL = 2e-2
+
+
+def test_shipped_table_against_the_solver_on_random_states():
+    """A sample of random states (the full study: `frbfast build-tables --film finite --check`)."""
+    rep = builder.check(finite_tables.shipped_path(), n=8, seed=11, n_workers=1)
+    assert np.max(rep["force"]) < SHIPPED_FORCE_TOL, rep
+    assert np.max(rep["J"]) < SHIPPED_SHEAR_TOL and np.max(rep["peak"]) < SHIPPED_SHEAR_TOL, rep
+
+
+def test_shipped_table_continuous_at_the_onset():
+    """Between the (theta, a) nodes the two sides of the onset differ by the table's interpolation error."""
+    sec = finite_tables.table_for(0.65).section(0.65)
+    rng = np.random.default_rng(5)
+    for _ in range(20):
+        eps, al = math.cos(rng.uniform(math.acos(0.99), 0.5 * math.pi)), rng.uniform(-math.pi, math.pi)
+        below, above = _across_onset(sec, eps, al)
+        assert abs(complex(*above[:2]) - complex(*below[:2])) < SHIPPED_FORCE_TOL * abs(complex(*above[:2]))
+        assert abs(above[2] - below[2]) < SHIPPED_SHEAR_TOL * above[2]
+
+
+def test_evaluate_finite_against_the_solver():
+    """frbfast.film.evaluate(film_model="finite") (the run-time kernel on the shipped table) against
+    the reference solver on physical states of the thesis's inner film."""
+    fp = _pack("full")
+    for st in STATES[:3]:
+        r = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5],
+                          method="table", film_model="finite")
+        ref = reynolds.film_outputs(fp, *[np.array([x]) for x in st], grid=reynolds.Grid(256, 32))[0]
+        f_ref = math.hypot(ref[dispatch.O_FX], ref[dispatch.O_FY])
+        assert math.hypot(r.fx - ref[dispatch.O_FX], r.fy - ref[dispatch.O_FY]) < 3 * SHIPPED_FORCE_TOL * f_ref
+        assert abs(r.torque_inner - ref[dispatch.O_TIN]) < SHIPPED_SHEAR_TOL * abs(ref[dispatch.O_TIN])
+        short = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5],
+                              method="table")
+        assert short.force > 1.1 * r.force            # the short film is the stiffer one at L/D 0.67
