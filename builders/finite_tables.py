@@ -18,8 +18,9 @@ help them). The Richardson estimate of the force error is stored per node.
 Work is split into (L/D, theta) rows, each one Dask task (an embedded LocalCluster by default, a
 cluster at an address with ``scheduler``); each finished row is written at once to a work store
 beside the table, so an interrupted build resumes where it stopped. The finished table holds the
-not-a-knot cubic B-spline coefficients over all axes, the node values and a SHA-256 checksum;
-rebuilding with the same grid gives the same bytes.
+not-a-knot cubic B-spline coefficients over all axes (of the forces and drags as the finite film's own
+values scaled by s^4 and s, J and the peak as ratios: :func:`spline_values`, docs/frb-model.md section 9),
+the node values and a SHA-256 checksum; rebuilding with the same grid gives the same bytes.
 """
 
 from __future__ import annotations
@@ -32,8 +33,8 @@ from pathlib import Path
 
 import numpy as np
 
-from frbfast.film.finite_format import (AUX, BUILDER_VERSION, DEFAULT_NAME, MAIN, N_AUX, N_MAIN, STORE_DTYPE,
-                                        FiniteGrid, checksum)
+from frbfast.film.finite_format import (AUX, AUX_SPLINE, BUILDER_VERSION, DEFAULT_NAME, DRAG_POWER, FORCE_POWER,
+                                        MAIN, MAIN_SPLINE, N_AUX, N_MAIN, STORE_DTYPE, FiniteGrid, checksum)
 
 WORK_SUFFIX = ".work.zarr"
 
@@ -150,13 +151,40 @@ def _bar(total, initial, progress):
     return tqdm(total=total + initial, initial=initial, desc="finite film rows", unit="row")
 
 
-def arrays_from(work):
+def spline_values(grid: FiniteGrid, main, aux, force_power=FORCE_POWER, drag_power=DRAG_POWER):
+    """What the splines interpolate (finite_format.MAIN_SPLINE, AUX_SPLINE) from the node values: the
+    force and drag ratios times the short film's values at each node's state, scaled by s^power."""
+    from frbfast.film import exact
+    _, th_nodes, a_nodes, v_nodes = grid.axes()
+    m, x = main.copy(), aux.copy()
+    short = np.empty(5)
+    for j, th in enumerate(th_nodes):
+        eps = math.cos(float(th))
+        s = math.sqrt((1.0 - eps) * (1.0 + eps))
+        for k, a in enumerate(a_nodes):
+            exact.full_film(eps, float(a), short)
+            for i in range(grid.n_ld):
+                g = complex(aux[i, j, k, 1], aux[i, j, k, 2]) * _complex(short, 0, 1) * s ** force_power
+                x[i, j, k, 1], x[i, j, k, 2] = g.real, g.imag
+        for k, a in enumerate(a_nodes):
+            for i in range(grid.n_ld):
+                onset = math.exp(aux[i, j, k, 0])
+                for n, v in enumerate(v_nodes):
+                    exact.integrals(eps, float(a), float(v) ** 2 * onset, short)
+                    g = complex(main[i, j, k, n, 0], main[i, j, k, n, 1]) * _complex(short, 0, 1) * s ** force_power
+                    d = complex(main[i, j, k, n, 3], main[i, j, k, n, 4]) * _complex(short, 3, 4) * s ** drag_power
+                    m[i, j, k, n, 0], m[i, j, k, n, 1], m[i, j, k, n, 3], m[i, j, k, n, 4] = g.real, g.imag, d.real, d.imag
+    return m, x
+
+
+def arrays_from(work, grid: FiniteGrid):
     """The table's arrays from a complete work store: spline coefficients and node values."""
     from frbfast.builders.film_tables import spline_coefficients
     main = work["main_nodes"][...]
     aux = work["aux_nodes"][...]
-    return {"main_coef": spline_coefficients(main, axes=(0, 1, 2, 3)),
-            "aux_coef": spline_coefficients(aux, axes=(0, 1, 2)),
+    m, x = spline_values(grid, main, aux)
+    return {"main_coef": spline_coefficients(m, axes=(0, 1, 2, 3)),
+            "aux_coef": spline_coefficients(x, axes=(0, 1, 2)),
             "main_nodes": main, "aux_nodes": aux, "richardson_force": work["richardson_force"][...]}
 
 
@@ -169,7 +197,8 @@ def metadata(grid: FiniteGrid, arrays):
         "grid": asdict(grid),
         "axes": {"length_ratio": "L/D, uniform", "theta": "arccos(eps), log(theta + theta0) uniform",
                  "a": "|alpha| (rad), uniform on [0, pi]", "v": "sqrt(lambda / lambda*_f), uniform on [0, 1]"},
-        "main": MAIN, "aux": AUX,
+        "main_nodes": MAIN, "aux_nodes": AUX, "main_coef": MAIN_SPLINE, "aux_coef": AUX_SPLINE,
+        "force_power": FORCE_POWER, "drag_power": DRAG_POWER,
         "interpolant": "uniform cubic B-spline in every axis, not-a-knot ends",
         "largest_richardson_force_error": float(np.nanmax(arrays["richardson_force"])),
         "checksum_sha256": checksum(arrays),
@@ -193,7 +222,7 @@ def build(out_dir, grid: FiniteGrid | None = None, scheduler=None, n_workers=2, 
     out.mkdir(parents=True, exist_ok=True)
     work_path = out / (DEFAULT_NAME + WORK_SUFFIX)
     work = compute(grid, work_path, scheduler=scheduler, n_workers=n_workers, progress=progress)
-    path = write(out / DEFAULT_NAME, grid, arrays_from(work))
+    path = write(out / DEFAULT_NAME, grid, arrays_from(work, grid))
     shutil.rmtree(work_path)
     return path
 

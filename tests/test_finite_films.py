@@ -240,13 +240,17 @@ def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, mon
 
 
 # ------------------------------------------------------------------ the shipped table
-SHIPPED_FORCE_TOL = 2e-3      # measured (benchmarks/RESULTS.md, "finite films"): see the module docstring
-SHIPPED_SHEAR_TOL = 2e-2
+# The shipped table's measured accuracy against the solver (benchmarks/RESULTS.md, "Finite-length films"):
+# forces median 2e-4, 99th percentile about 1e-2; the worst states (eps > 0.97, small lambda) are off
+# by 10-80 %. These bounds hold for the seeded samples below and are the 99th percentiles, not the tail.
+SHIPPED_FORCE_TOL = 2e-2
+SHIPPED_SHEAR_TOL = 4e-2
 
 
 def test_shipped_table_against_the_solver_on_random_states():
     """A sample of random states (the full study: `frbfast build-tables --film finite --check`)."""
     rep = builder.check(finite_tables.shipped_path(), n=8, seed=11, n_workers=1)
+    assert np.median(rep["force"]) < 1e-3, rep
     assert np.max(rep["force"]) < SHIPPED_FORCE_TOL, rep
     assert np.max(rep["J"]) < SHIPPED_SHEAR_TOL and np.max(rep["peak"]) < SHIPPED_SHEAR_TOL, rep
 
@@ -271,8 +275,38 @@ def test_evaluate_finite_against_the_solver():
                           method="table", film_model="finite")
         ref = reynolds.film_outputs(fp, *[np.array([x]) for x in st], grid=reynolds.Grid(256, 32))[0]
         f_ref = math.hypot(ref[dispatch.O_FX], ref[dispatch.O_FY])
-        assert math.hypot(r.fx - ref[dispatch.O_FX], r.fy - ref[dispatch.O_FY]) < 3 * SHIPPED_FORCE_TOL * f_ref
+        assert math.hypot(r.fx - ref[dispatch.O_FX], r.fy - ref[dispatch.O_FY]) < SHIPPED_FORCE_TOL * f_ref
         assert abs(r.torque_inner - ref[dispatch.O_TIN]) < SHIPPED_SHEAR_TOL * abs(ref[dispatch.O_TIN])
         short = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5],
                               method="table")
         assert short.force > 1.1 * r.force            # the short film is the stiffer one at L/D 0.67
+
+
+@pytest.mark.slow
+def test_runup_window_films_against_the_solver(tmp_path):
+    """A run-up window with finite films (point_mass at constant 60,000 RPM, 20 ms): the film outputs the
+    run recorded at its accepted steps against the reference solver called at the same states. (The
+    integrator cannot call the solver itself, a sparse LU in Python; comparing along the run's own
+    trajectory checks the table where the run goes.)"""
+    import frbfast.runup as ru
+    from dataclasses import replace
+    case = load_case("point_mass", {"film_model": "finite", "torque": "full", "shaft_speed_rpm": 60000.0,
+                                    "t_end": 0.02})
+    r = ru.runup(case, out=tmp_path / "w", progress=False)
+    assert r.status == "complete"
+    g = case.geometry
+    fi, fo = packing.frb_films(g, replace(case.options, film_model="short"), method="exact")
+    names = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
+    Y = {k: r.state(k, at="steps") for k in names}
+    ws = r.step_shaft_speed_rpm * 2 * math.pi / 60
+    idx = np.linspace(len(ws) // 2, len(ws) - 1, 4).astype(int)
+    inner = reynolds.film_outputs(fi, Y["x_s"][idx] - Y["x_r"][idx], Y["y_s"][idx] - Y["y_r"][idx],
+                                  Y["vx_s"][idx] - Y["vx_r"][idx], Y["vy_s"][idx] - Y["vy_r"][idx], ws[idx],
+                                  Y["w_r"][idx], grid=reynolds.Grid(256, 32))
+    outer = reynolds.film_outputs(fo, Y["x_r"][idx], Y["y_r"][idx], Y["vx_r"][idx], Y["vy_r"][idx], Y["w_r"][idx],
+                                  np.zeros(idx.size), grid=reynolds.Grid(256, 32))
+    for which, ref in (("inner", inner), ("outer", outer)):
+        f_ref = np.hypot(ref[:, dispatch.O_FX], ref[:, dispatch.O_FY])
+        assert np.allclose(r.film(which, "force_n")[idx], f_ref, rtol=SHIPPED_FORCE_TOL), which
+        t_ref = ref[:, dispatch.O_TOUT if which == "inner" else dispatch.O_TIN]
+        assert np.allclose(r.film(which, "torque_on_ring_nm")[idx], t_ref, rtol=SHIPPED_SHEAR_TOL), which

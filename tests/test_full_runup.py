@@ -63,3 +63,25 @@ def test_default_runup_maxima_are_converged_and_pinned(tmp_path):
         assert default[key]["rpm"] > 200000.0, key             # at the top speed, not a spike on the way
     assert default["peak_pressure_inner_pa"]["value"] == pytest.approx(GOLDEN_MAX_PEAK_INNER_PA, rel=0.005)
     assert default["force_inner_n"]["value"] == pytest.approx(GOLDEN_MAX_FORCE_INNER_N, rel=0.005)
+
+
+# Golden values of the point_mass run-up with finite-length films (film_model = "finite", the case's
+# Couette torques, rtol 1e-3) and their justification, from `python -m benchmarks finite`
+# (benchmarks/RESULTS.md, "Finite-length films"): max inner peak pressure 5.1618 / 5.1612 MPa, max
+# eps_s 0.9046 / 0.9050, jumps at 125,500 and 138,500 RPM at rtol 1e-3 / 1e-4: pinned to 0.5 % (the
+# jumps exactly, on the analysis's 500 RPM grid). These carry the finite table's own error too
+# (docs/frb-model.md section 9), which no tolerance study shows.
+GOLDEN_FINITE_MAX_PEAK_INNER_PA = 5.1618e6
+GOLDEN_FINITE_MAX_EPS_S = 0.9046
+GOLDEN_FINITE_JUMPS_RPM = [125500.0, 138500.0]
+
+
+@pytest.mark.slow
+def test_finite_film_runup_is_pinned(tmp_path):
+    from frbfast.analysis import summary
+    r = ru.runup(load_case("point_mass", {"film_model": "finite"}), out=tmp_path / "f", progress=False)
+    s = summary.analyse(r).summary
+    assert s["maxima"]["peak_pressure_inner_pa"]["value"] == pytest.approx(GOLDEN_FINITE_MAX_PEAK_INNER_PA, rel=0.005)
+    assert s["maxima"]["eps_s"]["value"] == pytest.approx(GOLDEN_FINITE_MAX_EPS_S, rel=0.005)
+    assert s["jump_speeds_rpm"] == GOLDEN_FINITE_JUMPS_RPM
+    assert r.meta["finite_tables"][0]["checksum_sha256"]

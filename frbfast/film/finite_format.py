@@ -1,10 +1,10 @@
 """The finite-length film table's format, shared by its builder (:mod:`frbfast.builders.finite_tables`)
 and its loader (:mod:`frbfast.film.finite_tables`): grid, arrays, stored dtypes, checksum, name.
 
-The table holds the finite film's integrals as a correction of the short film's (docs/frb-model.md
-section 9): per state, the ratios of the finite film's integrals to the short film's at the same
-(eps, alpha, lambda), complex for the two vectors (force G = G_n + i G_t, drag K = K_n + i K_t), so
-the short film's singular growth at eps -> 1 and its alpha-structure cancel and few nodes serve.
+The nodes hold the finite film's integrals as ratios to the short film's at the same (eps, alpha,
+lambda), complex for the two vectors (force G = G_n + i G_t, drag K = K_n + i K_t); the splines
+interpolate J and the peak as those ratios and the force and drag as scaled values (docs/frb-model.md
+section 9: near eps -> 1 the force ratio is not smooth in alpha).
 """
 
 from __future__ import annotations
@@ -18,8 +18,15 @@ from . import table_format
 
 BUILDER_VERSION = "1"
 DEFAULT_NAME = "finite_film_tables.zarr"
-MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]         # at (L/D, theta, a, v)
-AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]                    # at (L/D, theta, a)
+MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]         # node values at (L/D, theta, a, v)
+AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]                    # node values at (L/D, theta, a)
+# what the splines interpolate: J and the peak as the ratios above; the force and the drag as the finite
+# film's own values scaled by s^FORCE_POWER and s^DRAG_POWER (s = sqrt(1 - eps^2)): near eps -> 1 the short
+# film's force varies with alpha far faster than the finite film's, so their ratio is not smooth there
+MAIN_SPLINE = ["Re s^p G_f", "Im s^p G_f", "R_J", "Re s K_f", "Im s K_f", "R_peak"]
+AUX_SPLINE = ["log lambda*_f", "Re s^p G_f,full", "Im s^p G_f,full"]
+FORCE_POWER = 4.0
+DRAG_POWER = 1.0
 N_MAIN = len(MAIN)
 N_AUX = len(AUX)
 STORE_DTYPE = {"main_coef": "float64", "aux_coef": "float64", "main_nodes": "float64",
@@ -33,11 +40,11 @@ class FiniteGrid:
     v = sqrt(lambda / lambda*_f) uniform on [0, 1] (lambda*_f the finite film's cavitation onset);
     the reference solver's grid (n_psi x n_zeta, Richardson against half of it)."""
 
-    ld_min: float = 0.3
+    ld_min: float = 0.4
     ld_max: float = 1.2
-    n_ld: int = 7
-    n_theta: int = 12
-    n_a: int = 17
+    n_ld: int = 5
+    n_theta: int = 16
+    n_a: int = 33
     n_v: int = 11
     eps_top: float = 0.99
     theta0: float = 0.2

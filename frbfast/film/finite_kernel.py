@@ -1,20 +1,19 @@
-"""Compiled evaluation of the finite-length film: the short film's integrals times the finite table's ratios.
+"""Compiled evaluation of the finite-length film from its table, on top of the short film's integrals.
 
-The finite table (:mod:`frbfast.builders.finite_tables`) holds, per state, the ratios of the
-finite film's integrals to the short film's at the same (eps, alpha, lambda) (docs/frb-model.md
-section 9), complex for the force G = G_n + i G_t and the drag K = K_n + i K_t:
+The finite table (:mod:`frbfast.builders.finite_tables`; docs/frb-model.md section 9) gives, per state,
 
-    G_f = R_G G_s,   J_f = R_J J_s,   K_f = R_K K_s,   peak_f = R_peak peak_s        (lambda < lambda*_f)
-    G_f = R_G_full G_s_full,  J_f, K_f = the full-film closed forms                 (lambda >= lambda*_f)
+    G_f = s^-4 T_G,  K_f = s^-1 T_K,  J_f = R_J J_s,  peak_f = R_peak peak_s        (lambda < lambda*_f)
+    G_f = s^-4 T_G,full,  J_f, K_f = the full-film closed forms                    (lambda >= lambda*_f)
 
-with lambda*_f the finite film's cavitation onset, v = sqrt(lambda / lambda*_f) the table's lambda
-axis. The ratios are even in alpha except Im R_G and Im R_K, which are odd (both films' G and K
-map to their conjugates, up to sign, under alpha -> -alpha). Above the table's eps_top the ratios
-are held at their eps_top values (the short film itself stays exact there).
+with G = G_n + i G_t, K = K_n + i K_t, s = sqrt(1 - eps^2), T tabulated scaled values, R tabulated ratios
+to the short film's values at the same (eps, alpha, lambda) (J_s, peak_s: what the caller passes in I),
+lambda*_f the finite film's cavitation onset and v = sqrt(lambda / lambda*_f) the table's lambda axis.
+Im T_G (G_t) and Re T_K (K_n) are odd in alpha, the rest even. Above the table's eps_top the tabulated
+values are held at their eps_top values.
 
-A film's section of the packed table (one per film: the table's L/D axis is contracted at the
-film's L/D when the case is packed, :mod:`frbfast.film.finite_tables`) starts at an offset into
-``tdata``: a header (H_*), the aux coefficients (n_theta+2, n_a+2, 3) and the main coefficients
+A film's section of the packed table (one per film: the table's L/D axis is contracted at the film's
+L/D when the case is packed, :mod:`frbfast.film.finite_tables`) starts at an offset into ``tdata``: a
+header (H_*), the aux coefficients (n_theta+2, n_a+2, 3) and the main coefficients
 (n_theta+2, n_a+2, n_v+2, 6), C order, uniform cubic B-splines (:func:`table_kernel._basis`).
 """
 
@@ -26,11 +25,11 @@ from ..stack import stack_empty
 from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT
 
-(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_THMAX, H_INV_HA, H_INV_HV, H_LD) = range(11)
-N_HEADER = 11
+(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_THMAX, H_INV_HA, H_INV_HV, H_LD, H_PG, H_PK) = range(13)
+N_HEADER = 13
 N_AUX = 3
 N_MAIN = 6
-RE_G, IM_G, R_J, RE_K, IM_K, R_PEAK = range(6)
+RE_G, IM_G, R_J, RE_K, IM_K, R_PEAK = range(6)       # main entries (G, K: scaled values; J, peak: ratios)
 
 
 def section_size(n_theta, n_a, n_v):
@@ -62,6 +61,32 @@ def _aux(tdata, off, xth, xa, val, dx, da):
                 val[q] += wx[p] * wy[r] * c
                 dx[q] += dwx[p] * wy[r] * c
                 da[q] += wx[p] * dwy[r] * c
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _main_values(tdata, off, xth, xa, xv, val):
+    """Tricubic main values at (xth, xa, xv) (what a right-hand side needs: no derivatives)."""
+    nth = int(tdata[off + H_NTH])
+    na = int(tdata[off + H_NA])
+    nv = int(tdata[off + H_NV])
+    i, x0, x1, x2, x3, _, _, _, _ = table_kernel._basis(xth, nth)
+    j, y0, y1, y2, y3, _, _, _, _ = table_kernel._basis(xa, na)
+    k, z0, z1, z2, z3, _, _, _, _ = table_kernel._basis(xv, nv)
+    wx = (x0, x1, x2, x3)
+    wy = (y0, y1, y2, y3)
+    wz = (z0, z1, z2, z3)
+    base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX
+    for q in range(N_MAIN):
+        val[q] = 0.0
+    for p in range(4):
+        for r in range(4):
+            wpr = wx[p] * wy[r]
+            row = base + (((i + p) * (na + 2) + j + r) * (nv + 2) + k) * N_MAIN
+            for m in range(4):
+                kk = row + m * N_MAIN
+                w = wpr * wz[m]
+                for q in range(N_MAIN):
+                    val[q] += w * tdata[kk + q]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -104,7 +129,8 @@ def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
 @njit(cache=True, fastmath=False)
 def correct(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short):
     """Turn the short film's integrals I (5) (and, if want_grad, their d/d(eps, alpha, lambda) dI
-    (5, 3)) at (eps, alpha, lambda) into the finite film's, in place, with the section at ``off``.
+    (5, 3)) at (eps, alpha, lambda) into the finite film's, in place, with the section at ``off``
+    (the forces and drags replaced by the table's values, J scaled by its ratio).
     ca, sa = cos(alpha), sin(alpha). Returns (lambda*_f, min g of the finite film's peak: R_peak *
     gmin_short), the two numbers the peak and lowest pressures need (see the module docstring)."""
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
@@ -140,7 +166,12 @@ def correct(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short):
     mx = stack_empty(N_MAIN)
     ma = stack_empty(N_MAIN)
     mvv = stack_empty(N_MAIN)
-    _main(tdata, off, xth, xa, xv, mv, mx, ma, mvv)
+    if want_grad:
+        _main(tdata, off, xth, xa, xv, mv, mx, ma, mvv)
+    else:
+        _main_values(tdata, off, xth, xa, xv, mv)
+        for q in range(N_MAIN):
+            mx[q] = ma[q] = mvv[q] = 0.0
     gmin_f = mv[R_PEAK] * gmin_short
     # the ratios and their derivatives in (eps, alpha, lambda): R[q], dR[q][0..2]
     R = stack_empty(N_MAIN)
@@ -152,25 +183,41 @@ def correct(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short):
         exact.full_film_cs(eps, ca, sa, I)
         if want_grad:
             table_kernel._full_film_grad_cs(eps, ca, sa, s, dI)
-        _apply_complex(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, want_grad)
+        _scaled(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, tdata[off + H_PG], eps, s, want_grad)
         return lam_f, gmin_f
     hv = nv - 1.0
     dv_dlam = 0.5 / (v * lam_f) if v > 0.0 else 0.0
     for q in range(N_MAIN):
-        sq = sg if (q == IM_G or q == IM_K) else 1.0
+        sq = sg if (q == IM_G or q == RE_K) else 1.0     # odd in alpha: G_t, and K_n (K is held as its value)
         tv = mvv[q] * hv                      # d R / d v
         R[q] = sq * mv[q]
         dR[q, 0] = sq * (mx[q] * dxth_de - tv * 0.5 * v * dL_de)
         dR[q, 1] = sq * (ma[q] * dxa_dal - tv * 0.5 * v * dL_da)
         dR[q, 2] = sq * tv * dv_dlam
-    _apply_complex(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, want_grad)
-    _apply_complex(I, dI, IDX_KN, IDX_KT, R, dR, RE_K, IM_K, want_grad)
+    _scaled(I, dI, IDX_GN, IDX_GT, R, dR, RE_G, IM_G, tdata[off + H_PG], eps, s, want_grad)
+    _scaled(I, dI, IDX_KN, IDX_KT, R, dR, RE_K, IM_K, tdata[off + H_PK], eps, s, want_grad)
     J = I[IDX_J]
     I[IDX_J] = R[R_J] * J
     if want_grad:
         for d in range(3):
             dI[IDX_J, d] = dR[R_J, d] * J + R[R_J] * dI[IDX_J, d]
     return lam_f, gmin_f
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _scaled(I, dI, kr, ki, R, dR, rr, ri, power, eps, s, want_grad):
+    """(I[kr], I[ki]) = s^-power (R[rr], R[ri]): a vector the table holds as its scaled value, with
+    d/d(eps, alpha, lambda) into dI if want_grad (d s^-p / d eps = p eps s^-(p+2))."""
+    sp = s ** -power
+    I[kr] = sp * R[rr]
+    I[ki] = sp * R[ri]
+    if want_grad:
+        dsp = power * eps * sp / (s * s)
+        for j in range(3):
+            dI[kr, j] = sp * dR[rr, j]
+            dI[ki, j] = sp * dR[ri, j]
+        dI[kr, 0] += dsp * R[rr]
+        dI[ki, 0] += dsp * R[ri]
 
 
 @njit(cache=True, fastmath=False, inline="always")

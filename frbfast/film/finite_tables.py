@@ -62,6 +62,7 @@ class FiniteTable:
         head[finite_kernel.H_INV_HA] = (g.n_a - 1) / math.pi
         head[finite_kernel.H_INV_HV] = g.n_v - 1
         head[finite_kernel.H_LD] = length_ratio
+        head[finite_kernel.H_PG], head[finite_kernel.H_PK] = ff.FORCE_POWER, ff.DRAG_POWER
         return np.concatenate([head, aux.ravel(), main.ravel()])
 
     @property
