@@ -310,3 +310,21 @@ def test_runup_window_films_against_the_solver(tmp_path):
         assert np.allclose(r.film(which, "force_n")[idx], f_ref, rtol=SHIPPED_FORCE_TOL), which
         t_ref = ref[:, dispatch.O_TOUT if which == "inner" else dispatch.O_TIN]
         assert np.allclose(r.film(which, "torque_on_ring_nm")[idx], t_ref, rtol=SHIPPED_SHEAR_TOL), which
+
+
+@pytest.mark.slow
+def test_rotor_runs_with_finite_films(tmp_path):
+    """A finite-element rotor (the demonstrator, reduced) runs with finite films: each film reads its own
+    section (the record names each film's L/D and table), and its films are softer than short ones."""
+    import frbfast.runup as ru
+    from frbfast.models import rotor_frb
+    runs = {}
+    for model in ("short", "finite"):
+        case = rotor_frb.from_spec(load_case("demonstrator", {"film_model": model}), n_modes=4)
+        runs[model] = ru.runup(case, t_end=0.05, out=tmp_path / model, progress=False)
+        assert runs[model].status == "complete"
+    rec = runs["finite"].meta["finite_tables"]
+    assert [f["film"] for f in rec] == ["inner", "outer"] and rec[0]["length_ratio"] != rec[1]["length_ratio"]
+    assert runs["short"].meta["finite_tables"] is None
+    ecc = {m: np.max(r.film("inner", "eps")) for m, r in runs.items()}
+    assert ecc["finite"] > ecc["short"]
