@@ -197,15 +197,20 @@ def metadata(grid: Grid, arrays):
     }
 
 
-def write(path, grid: Grid, arrays):
-    """Write the zarr v3 store (coefficients as float64, node values for --check)."""
+def write_store(path, arrays, dtypes, attrs):
+    """A zarr v3 store of ``arrays`` (each one chunk, in its dtype from ``dtypes``) and ``attrs``."""
     import zarr
     g = zarr.open_group(str(path), mode="w", zarr_format=3)
     for name, arr in sorted(arrays.items()):
-        z = g.create_array(name, shape=arr.shape, dtype=STORE_DTYPE[name], chunks=arr.shape)
+        z = g.create_array(name, shape=arr.shape, dtype=dtypes[name], chunks=arr.shape)
         z[...] = arr
-    g.attrs.update(json.loads(json.dumps(metadata(grid, arrays))))
+    g.attrs.update(json.loads(json.dumps(attrs)))
     return path
+
+
+def write(path, grid: Grid, arrays):
+    """Write the zarr v3 store (coefficients as float64, node values for --check)."""
+    return write_store(path, arrays, STORE_DTYPE, metadata(grid, arrays))
 
 
 def build(out_dir, grid: Grid | None = None, workers=None, progress=True):

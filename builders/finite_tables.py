@@ -25,7 +25,6 @@ the node values and a SHA-256 checksum; rebuilding with the same grid gives the 
 
 from __future__ import annotations
 
-import json
 import math
 import shutil
 from dataclasses import asdict
@@ -45,6 +44,15 @@ def _richardson(fine, coarse):
 
 def _complex(I, k0, k1):
     return complex(I[k0], I[k1])
+
+
+def _finite_integrals(sf, sc):
+    """What the table holds of one state, from its solutions on the solver grid (sf) and its half (sc):
+    the force G = G_n + i G_t and the peak Richardson-extrapolated, J and K = K_n + i K_t from sf, and
+    the Richardson estimate of the force's relative error."""
+    gf, gc = _complex(sf.integrals, 0, 1), _complex(sc.integrals, 0, 1)
+    g = _richardson(gf, gc)
+    return g, sf.J, _complex(sf.integrals, 3, 4), _richardson(sf.peak, sc.peak), abs(gf - gc) / 3.0 / abs(g)
 
 
 def row(grid: FiniteGrid, i_ld: int, i_theta: int):
@@ -78,14 +86,11 @@ def row(grid: FiniteGrid, i_ld: int, i_theta: int):
                 sf = reynolds.solve(eps, a, lam, ld, fine_grid, warm=warm_f)
                 sc = reynolds.solve(eps, a, lam, ld, coarse_grid, warm=warm_c)
                 warm_f, warm_c = sf, sc
-            gf, gc = _complex(sf.integrals, 0, 1), _complex(sc.integrals, 0, 1)
-            g = _richardson(gf, gc)
-            rich[j, k] = abs(gf - gc) / 3.0 / abs(g)
-            peak = _richardson(sf.peak, sc.peak)
-            gmax, gmin = exact.integrals(eps, a, lam, short)
+            g, J, K, peak, rich[j, k] = _finite_integrals(sf, sc)
+            _, gmin = exact.integrals(eps, a, lam, short)
             rg = g / _complex(short, 0, 1)
-            rk = _complex(sf.integrals, 3, 4) / _complex(short, 3, 4)
-            main[j, k] = (rg.real, rg.imag, sf.J / short[2], rk.real, rk.imag, peak / -gmin)
+            rk = K / _complex(short, 3, 4)
+            main[j, k] = (rg.real, rg.imag, J / short[2], rk.real, rk.imag, peak / -gmin)
     return main, aux, rich
 
 
@@ -166,7 +171,6 @@ def spline_values(grid: FiniteGrid, main, aux, force_power=FORCE_POWER, drag_pow
             for i in range(grid.n_ld):
                 g = complex(aux[i, j, k, 1], aux[i, j, k, 2]) * _complex(short, 0, 1) * s ** force_power
                 x[i, j, k, 1], x[i, j, k, 2] = g.real, g.imag
-        for k, a in enumerate(a_nodes):
             for i in range(grid.n_ld):
                 onset = math.exp(aux[i, j, k, 0])
                 for n, v in enumerate(v_nodes):
@@ -206,13 +210,8 @@ def metadata(grid: FiniteGrid, arrays):
 
 
 def write(path, grid, arrays):
-    import zarr
-    g = zarr.open_group(str(path), mode="w", zarr_format=3)
-    for name, arr in sorted(arrays.items()):
-        z = g.create_array(name, shape=arr.shape, dtype=STORE_DTYPE[name], chunks=arr.shape)
-        z[...] = arr
-    g.attrs.update(json.loads(json.dumps(metadata(grid, arrays))))
-    return path
+    from frbfast.builders.film_tables import write_store
+    return write_store(path, arrays, STORE_DTYPE, metadata(grid, arrays))
 
 
 def build(out_dir, grid: FiniteGrid | None = None, scheduler=None, n_workers=2, progress=True):
@@ -234,22 +233,21 @@ def reference(eps, alpha, lam, length_ratio, grid: FiniteGrid):
     from frbfast.builders import reynolds
     sf = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi, grid.n_zeta))
     sc = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi // 2, grid.n_zeta // 2))
-    g = _richardson(sf.integrals[:2], sc.integrals[:2])
-    return np.array([g[0], g[1], sf.J, sf.K_n, sf.K_t, _richardson(sf.peak, sc.peak)])
+    g, J, K, peak, _ = _finite_integrals(sf, sc)
+    return np.array([g.real, g.imag, J, K.real, K.imag, peak])
 
 
 def _check_one(args):
     """Table and reference at one random state (worker): relative errors of force vector, J, drag
     vector and peak."""
     path, ld, eps, alpha, v = args
-    from frbfast.film import exact, finite_tables
+    from frbfast.film import exact, finite_kernel, finite_tables
     table = finite_tables.load(path)
     sec = table.section(ld)
     lam_f = _onset(sec, eps, alpha)
     lam = v * v * lam_f if v < 1.0 else math.inf
     I = np.empty(5)
-    gmax, gmin = exact.integrals(eps, alpha, lam, I)
-    from frbfast.film import finite_kernel
+    _, gmin = exact.integrals(eps, alpha, lam, I)
     _, gmin_f = finite_kernel.correct(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I,
                                        np.zeros((5, 3)), False, gmin)
     ref = reference(eps, alpha, lam, ld, table.grid)

@@ -308,12 +308,12 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
     from this solver, state by state: the reference of ``frbfast.film.evaluate(film_model="finite")``.
     fp is a short film's packed parameters (:func:`frbfast.film.packing.pack_film`, method "exact");
     the states are equal-length 1-D arrays. Returns (n, N_OUT)."""
-    from frbfast.film import dispatch
-    state = [np.ascontiguousarray(np.atleast_1d(np.asarray(a, float))) for a in (dx, dy, vx, vy, w_inner, w_outer)]
-    state = [np.ascontiguousarray(a) for a in np.broadcast_arrays(*state)]
+    from frbfast.film import dispatch, packing
+    state = [np.ascontiguousarray(a) for a in np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, float))
+                                                                     for a in (dx, dy, vx, vy, w_inner, w_outer)))]
     short = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state)
     res = np.empty_like(short)
-    ld = fp[dispatch.P_L] / (2.0 * fp[dispatch.P_R])
+    ld = packing.film_length_ratio(fp)
     for i in range(short.shape[0]):
         eps, V, lam, alpha = (short[i, k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
         sol = solve(eps, alpha, lam, ld, grid)

@@ -54,7 +54,6 @@ def _cmd_build_tables_finite(args):
         from .cluster import check_scheduler_address
         check_scheduler_address(args.scheduler)
     workers = params.check_int("--workers", args.workers, lo=1) if args.workers is not None else 2
-    out = str(_out_dir(args.out, None)) if args.out else str(finite_tables.user_dir())
     if args.check:
         n = params.check_int("--samples", args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
@@ -69,6 +68,7 @@ def _cmd_build_tables_finite(args):
             for k, v in summary.items():
                 print(f"  {k:<6s} median {v['p50']:.2e}   99.9th percentile {v['p99.9']:.2e}   worst {v['max']:.2e}")
         return 0
+    out = str(_out_dir(args.out, None)) if args.out else str(finite_tables.user_dir())
     path = builder.build(out, grid, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
     print(f"wrote {path}")
     return 0

@@ -244,12 +244,12 @@ def orbits(r, rpms, axes=None):
 def _finite_mid_plane(fp, state, theta):
     """Mid-plane pressure (Pa abs) of a finite film at one state, from its reference solver."""
     from .builders import reynolds
-    from .film import dispatch
+    from .film import dispatch, packing
     out = np.empty(dispatch.N_OUT)
     dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, out)
     eps, V, lam, alpha = (out[k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
-    C, L, R, mu = (fp[k] for k in (dispatch.P_C, dispatch.P_L, dispatch.P_R, dispatch.P_MU))
-    sol = reynolds.solve(eps, alpha, lam, L / (2.0 * R), reynolds.Grid(256, 32))
+    C, L, mu = (fp[k] for k in (dispatch.P_C, dispatch.P_L, dispatch.P_MU))
+    sol = reynolds.solve(eps, alpha, lam, packing.film_length_ratio(fp), reynolds.Grid(256, 32))
     phi = np.arctan2(state[1], state[0])
     psi = np.append(sol.psi, sol.psi[0] + 2.0 * np.pi)
     mid = np.append(sol.pressure[:, 0], sol.pressure[0, 0])

@@ -151,7 +151,7 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
     if finite_table:
         from . import finite_tables, tables
         short = (table if table is not None else tables.load()).packed
-        tab, offsets = finite_tables.pack(short, [fp[dispatch.P_L] / (2.0 * fp[dispatch.P_R])], ["film"])
+        tab, offsets = finite_tables.pack(short, [packing.film_length_ratio(fp)], ["film"])
         fp[dispatch.P_FOFF] = offsets[0]
         res = dispatch.film_outputs_batch(fp, tab[:table_kernel.N_META], tab[table_kernel.N_META:], *flat)
     elif method == "quadrature":

@@ -53,27 +53,14 @@ class FiniteGrid:
 
     def axes(self):
         """Node coordinates (L/D, theta, a, v)."""
-        ld = np.linspace(self.ld_min, self.ld_max, self.n_ld)
-        x = np.linspace(math.log(math.acos(self.eps_top) + self.theta0), math.log(0.5 * math.pi + self.theta0),
-                        self.n_theta)
-        th = np.exp(x) - self.theta0
-        th[0], th[-1] = math.acos(self.eps_top), 0.5 * math.pi
-        return ld, th, np.linspace(0.0, math.pi, self.n_a), np.linspace(0.0, 1.0, self.n_v)
+        return (np.linspace(self.ld_min, self.ld_max, self.n_ld),
+                table_format.theta_nodes(self.eps_top, self.theta0, self.n_theta),
+                np.linspace(0.0, math.pi, self.n_a), np.linspace(0.0, 1.0, self.n_v))
 
     @classmethod
     def parse(cls, text):
         """'n_ld=7,n_theta=12,...' (any subset of the fields)."""
-        kw = {}
-        for item in filter(None, (s.strip() for s in text.split(","))):
-            k, _, v = (s.strip() for s in item.partition("="))
-            if k not in cls.__dataclass_fields__:
-                raise ValueError(f"--grid: unknown field {k!r}; allowed {', '.join(cls.__dataclass_fields__)}")
-            real = k in ("ld_min", "ld_max", "eps_top", "theta0")
-            try:
-                kw[k] = float(v) if real else int(v)
-            except ValueError:
-                raise ValueError(f"--grid: {k} = {v!r}: must be {'a number' if real else 'a whole number'}") from None
-        g = cls(**kw)
+        g = table_format.parse_fields(cls, text, ("ld_min", "ld_max", "eps_top", "theta0"))
         if (min(g.n_ld, g.n_theta, g.n_a, g.n_v) < 4 or not 0.05 <= g.ld_min < g.ld_max <= 4.0
                 or not 0.5 < g.eps_top <= 0.995 or g.n_psi < 32 or g.n_zeta < 4 or g.n_psi % 2 or g.n_zeta % 4):
             raise ValueError(f"--grid {text!r}: need >= 4 nodes per axis, 0.05 <= ld_min < ld_max <= 4, "

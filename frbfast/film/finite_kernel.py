@@ -25,8 +25,8 @@ from ..stack import stack_empty
 from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT
 
-(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_THMAX, H_INV_HA, H_INV_HV, H_LD, H_PG, H_PK) = range(13)
-N_HEADER = 13
+(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_INV_HA, H_PG, H_PK) = range(10)
+N_HEADER = 10
 N_AUX = 3
 N_MAIN = 6
 RE_G, IM_G, R_J, RE_K, IM_K, R_PEAK = range(6)       # main entries (G, K: scaled values; J, peak: ratios)
@@ -64,24 +64,31 @@ def _aux(tdata, off, xth, xa, val, dx, da):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _main_values(tdata, off, xth, xa, xv, val):
-    """Tricubic main values at (xth, xa, xv) (what a right-hand side needs: no derivatives)."""
+def _main_cell(tdata, off, xth, xa, xv):
+    """Where the main coefficients of the cell holding (xth, xa, xv) start (index of its first
+    (theta, a) node pair's first v node), the stride between (theta, a) node pairs in a, rows per
+    theta step, and the B-spline weights (value, d/dx) along each axis."""
     nth = int(tdata[off + H_NTH])
     na = int(tdata[off + H_NA])
     nv = int(tdata[off + H_NV])
-    i, x0, x1, x2, x3, _, _, _, _ = table_kernel._basis(xth, nth)
-    j, y0, y1, y2, y3, _, _, _, _ = table_kernel._basis(xa, na)
-    k, z0, z1, z2, z3, _, _, _, _ = table_kernel._basis(xv, nv)
-    wx = (x0, x1, x2, x3)
-    wy = (y0, y1, y2, y3)
-    wz = (z0, z1, z2, z3)
-    base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX
+    i, x0, x1, x2, x3, e0, e1, e2, e3 = table_kernel._basis(xth, nth)
+    j, y0, y1, y2, y3, f0, f1, f2, f3 = table_kernel._basis(xa, na)
+    k, z0, z1, z2, z3, g0, g1, g2, g3 = table_kernel._basis(xv, nv)
+    base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX + ((i * (na + 2) + j) * (nv + 2) + k) * N_MAIN
+    return (base, (nv + 2) * N_MAIN, (na + 2) * (nv + 2) * N_MAIN, (x0, x1, x2, x3), (y0, y1, y2, y3),
+            (z0, z1, z2, z3), (e0, e1, e2, e3), (f0, f1, f2, f3), (g0, g1, g2, g3))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def _main_values(tdata, off, xth, xa, xv, val):
+    """Tricubic main values at (xth, xa, xv) (what a right-hand side needs: no derivatives)."""
+    base, sa, sth, wx, wy, wz, _, _, _ = _main_cell(tdata, off, xth, xa, xv)
     for q in range(N_MAIN):
         val[q] = 0.0
     for p in range(4):
         for r in range(4):
             wpr = wx[p] * wy[r]
-            row = base + (((i + p) * (na + 2) + j + r) * (nv + 2) + k) * N_MAIN
+            row = base + p * sth + r * sa
             for m in range(4):
                 kk = row + m * N_MAIN
                 w = wpr * wz[m]
@@ -92,19 +99,7 @@ def _main_values(tdata, off, xth, xa, xv, val):
 @njit(cache=True, fastmath=False, inline="always")
 def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
     """Tricubic main values and their derivatives in (xth, xa, xv)."""
-    nth = int(tdata[off + H_NTH])
-    na = int(tdata[off + H_NA])
-    nv = int(tdata[off + H_NV])
-    i, x0, x1, x2, x3, e0, e1, e2, e3 = table_kernel._basis(xth, nth)
-    j, y0, y1, y2, y3, f0, f1, f2, f3 = table_kernel._basis(xa, na)
-    k, z0, z1, z2, z3, g0, g1, g2, g3 = table_kernel._basis(xv, nv)
-    wx = (x0, x1, x2, x3)
-    wy = (y0, y1, y2, y3)
-    wz = (z0, z1, z2, z3)
-    dwx = (e0, e1, e2, e3)
-    dwy = (f0, f1, f2, f3)
-    dwz = (g0, g1, g2, g3)
-    base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX
+    base, sa, sth, wx, wy, wz, dwx, dwy, dwz = _main_cell(tdata, off, xth, xa, xv)
     for q in range(N_MAIN):
         val[q] = 0.0
         dx[q] = 0.0
@@ -115,7 +110,7 @@ def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
             wpr = wx[p] * wy[r]
             dxpr = dwx[p] * wy[r]
             dapr = wx[p] * dwy[r]
-            row = base + (((i + p) * (na + 2) + j + r) * (nv + 2) + k) * N_MAIN
+            row = base + p * sth + r * sa
             for m in range(4):
                 kk = row + m * N_MAIN
                 for q in range(N_MAIN):
@@ -218,18 +213,3 @@ def _scaled(I, dI, kr, ki, R, dR, rr, ri, power, eps, s, want_grad):
             dI[ki, j] = sp * dR[ri, j]
         dI[kr, 0] += dsp * R[rr]
         dI[ki, 0] += dsp * R[ri]
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _apply_complex(I, dI, kr, ki, R, dR, rr, ri, want_grad):
-    """(I[kr] + i I[ki]) *= (R[rr] + i R[ri]), with the product rule on dI if want_grad."""
-    a, b = I[kr], I[ki]
-    c, d = R[rr], R[ri]
-    I[kr] = c * a - d * b
-    I[ki] = c * b + d * a
-    if want_grad:
-        for j in range(3):
-            da, db = dI[kr, j], dI[ki, j]
-            dc, dd = dR[rr, j], dR[ri, j]
-            dI[kr, j] = dc * a + c * da - dd * b - d * db
-            dI[ki, j] = dc * b + c * db + dd * a + d * da

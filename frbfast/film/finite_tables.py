@@ -10,7 +10,7 @@ raises :class:`frbfast.film.tables.TableError` naming the command that builds on
 For a run the table's L/D axis is contracted at each film's L/D (exactly: a tensor B-spline at a
 fixed coordinate is a B-spline in the others), and the films' sections are appended to the short
 table's packed array (:func:`pack`): the compiled kernel (:mod:`frbfast.film.finite_kernel`)
-multiplies the short film's integrals by the section's ratios.
+turns the short film's integrals into the finite film's with the section.
 """
 
 from __future__ import annotations
@@ -51,17 +51,15 @@ class FiniteTable:
         w = (w0, w1, w2, w3)
         aux = sum(w[p] * self.aux_coef[i + p] for p in range(4))
         main = sum(w[p] * self.main_coef[i + p] for p in range(4))
-        ld, th, _, _ = g.axes()
+        _, th, _, _ = g.axes()
         head = np.zeros(finite_kernel.N_HEADER)
         x0 = math.log(th[0] + g.theta0)
         head[finite_kernel.H_NTH], head[finite_kernel.H_NA], head[finite_kernel.H_NV] = g.n_theta, g.n_a, g.n_v
         head[finite_kernel.H_X0TH] = x0
         head[finite_kernel.H_INV_HTH] = (g.n_theta - 1) / (math.log(th[-1] + g.theta0) - x0)
         head[finite_kernel.H_TH0] = g.theta0
-        head[finite_kernel.H_THMIN], head[finite_kernel.H_THMAX] = th[0], th[-1]
+        head[finite_kernel.H_THMIN] = th[0]
         head[finite_kernel.H_INV_HA] = (g.n_a - 1) / math.pi
-        head[finite_kernel.H_INV_HV] = g.n_v - 1
-        head[finite_kernel.H_LD] = length_ratio
         head[finite_kernel.H_PG], head[finite_kernel.H_PK] = ff.FORCE_POWER, ff.DRAG_POWER
         return np.concatenate([head, aux.ravel(), main.ravel()])
 
@@ -137,15 +135,19 @@ def table_for(length_ratio, name="film"):
                      f"`{BUILD} --grid ld_min={lo:g},ld_max={hi:g}` (it goes to {user_dir()})")
 
 
-def pack(short_packed, length_ratios, names=None):
-    """[short table | one section per film]: the array a run with finite films passes to compiled
-    code, and each film's section offset into its data part (the array after the short table's meta)."""
-    names = names or [f"film {k}" for k in range(len(length_ratios))]
-    sections, offsets = [], []
-    at = short_packed.size - table_kernel.N_META
+def offsets(short_data_size, length_ratios, names):
+    """Each film's section offset into the data part of a run's table (the array after the short
+    table's meta): the sections follow the short table's data in the films' order."""
+    out, at = [], short_data_size
     for ld, name in zip(length_ratios, names):
-        sec = table_for(ld, name).section(ld)
-        offsets.append(at)
-        sections.append(sec)
-        at += sec.size
-    return np.concatenate([short_packed] + sections), offsets
+        out.append(at)
+        at += table_for(ld, name).section_size
+    return out
+
+
+def pack(short_packed, length_ratios, names):
+    """[short table | one section per film]: the array a run with finite films passes to compiled
+    code, and each film's section offset (:func:`offsets`)."""
+    sections = [table_for(ld, name).section(ld) for ld, name in zip(length_ratios, names)]
+    return (np.concatenate([short_packed] + sections),
+            offsets(short_packed.size - table_kernel.N_META, length_ratios, names))

@@ -77,10 +77,17 @@ def length_ratios(geometry: params.FRBGeometry):
     return (g.L_inner / (2.0 * g.R_shaft + g.C_inner), g.L_outer / (2.0 * g.R_ring_outer + g.C_outer))
 
 
-def _film_names(geometries):
+def film_length_ratio(fp):
+    """L/D of a packed film, D = 2 R with R its mean radius."""
+    return fp[dispatch.P_L] / (2.0 * fp[dispatch.P_R])
+
+
+def _films(geometries):
+    """Every film's L/D and name, FRB by FRB (inner, then outer): the order of the finite sections."""
     many = len(geometries) > 1
-    return [f"{'FRB %d ' % (k + 1) if many else ''}{side} film" for k in range(len(geometries))
-            for side in ("inner", "outer")]
+    names = [f"{'FRB %d ' % (k + 1) if many else ''}{side} film" for k in range(len(geometries))
+             for side in ("inner", "outer")]
+    return [x for g in geometries for x in length_ratios(g)], names
 
 
 def finite_offsets(geometries, options: params.FilmOptions, method):
@@ -89,11 +96,7 @@ def finite_offsets(geometries, options: params.FilmOptions, method):
     if options.film_model != "finite" or method != "table":
         return [(None, None)] * len(geometries)
     from . import finite_tables, tables
-    at = tables.load().data.size
-    offs = []
-    for ld, name in zip([x for g in geometries for x in length_ratios(g)], _film_names(geometries)):
-        offs.append(float(at))
-        at += finite_tables.table_for(ld, name).section_size
+    offs = [float(o) for o in finite_tables.offsets(tables.load().data.size, *_films(geometries))]
     return list(zip(offs[0::2], offs[1::2]))
 
 
@@ -109,5 +112,4 @@ def run_tables(geometries, options: params.FilmOptions, method, accept_inaccurat
     if options.film_model != "finite":
         return short
     from . import finite_tables
-    tab, _ = finite_tables.pack(short, [x for g in geometries for x in length_ratios(g)], _film_names(geometries))
-    return tab
+    return finite_tables.pack(short, *_films(geometries))[0]

@@ -19,6 +19,31 @@ QUANTITIES = ["-s^5 G_n", "-s^4 G_t", "s J", "K_n", "-s K_t"]
 STORE_DTYPE = {"gamma_max_coef": "float64", "main_coef": "float32", "validity": "uint8"}
 
 
+def theta_nodes(eps_top, theta0, n):
+    """theta = arccos(eps) nodes with log(theta + theta0) uniform on [arccos(eps_top), pi/2], the end
+    nodes exact (both tables' eps axis: dense near eps -> 1)."""
+    x = np.linspace(math.log(math.acos(eps_top) + theta0), math.log(0.5 * math.pi + theta0), n)
+    th = np.exp(x) - theta0
+    th[0], th[-1] = math.acos(eps_top), 0.5 * math.pi
+    return th
+
+
+def parse_fields(cls, text, real_fields):
+    """The dataclass ``cls`` from 'name=value,...' (any subset of its fields): ``real_fields`` are
+    numbers, the others whole numbers; ValueError naming the field otherwise."""
+    kw = {}
+    for item in filter(None, (s.strip() for s in text.split(","))):
+        k, _, v = (s.strip() for s in item.partition("="))
+        if k not in cls.__dataclass_fields__:
+            raise ValueError(f"--grid: unknown field {k!r}; allowed {', '.join(cls.__dataclass_fields__)}")
+        real = k in real_fields
+        try:
+            kw[k] = float(v) if real else int(v)
+        except ValueError:
+            raise ValueError(f"--grid: {k} = {v!r}: must be {'a number' if real else 'a whole number'}") from None
+    return cls(**kw)
+
+
 @dataclass(frozen=True)
 class Grid:
     """Table grid: node counts on each axis, the eps top and the lambda power map."""
@@ -34,10 +59,7 @@ class Grid:
 
     def axes(self):
         """Node coordinates (theta, a, w) and the u = lambda / lambda* of each w node."""
-        x = np.linspace(math.log(math.acos(self.eps_top) + self.theta0), math.log(0.5 * math.pi + self.theta0),
-                        self.n_theta)
-        th = np.exp(x) - self.theta0
-        th[0], th[-1] = math.acos(self.eps_top), 0.5 * math.pi
+        th = theta_nodes(self.eps_top, self.theta0, self.n_theta)
         a = np.linspace(0.0, math.pi, self.n_a)
         w = np.linspace(math.log(self.u_min) + self.kappa * self.u_min, self.kappa, self.n_t)
         return th, a, w, self.u_of_w(w)
@@ -54,17 +76,7 @@ class Grid:
     @classmethod
     def parse(cls, text):
         """'n_theta=64,n_a=64,n_t=128,eps_top=0.998,u_min=1e-14,kappa=5' (any subset)."""
-        kw = {}
-        for item in filter(None, (s.strip() for s in text.split(","))):
-            k, _, v = (s.strip() for s in item.partition("="))
-            if k not in cls.__dataclass_fields__:
-                raise ValueError(f"--grid: unknown field {k!r}; allowed {', '.join(cls.__dataclass_fields__)}")
-            real = k in ("eps_top", "u_min", "kappa", "theta0", "flag_tol")
-            try:
-                kw[k] = float(v) if real else int(v)
-            except ValueError:
-                raise ValueError(f"--grid: {k} = {v!r}: must be {'a number' if real else 'a whole number'}") from None
-        g = cls(**kw)
+        g = parse_fields(cls, text, ("eps_top", "u_min", "kappa", "theta0", "flag_tol"))
         if (min(g.n_theta, g.n_a, g.n_t) < 6 or not 0.5 < g.eps_top < 0.9999 or not 0 < g.u_min < 1e-3
                 or g.kappa < 0):
             raise ValueError(f"--grid {text!r}: need >= 6 nodes per axis, 0.5 < eps_top < 0.9999, "

@@ -152,14 +152,6 @@ def pack_params(case, film=None):
     return np.concatenate([mp, fi, fo, [prof.shape[1]], prof.ravel()])
 
 
-def pack_tables(table):
-    """tab = [tmeta | tdata] of a loaded table, or a placeholder for the exact/rectangle methods."""
-    from ..film import table_kernel
-    if table is None:
-        return np.zeros(table_kernel.N_META + 1)
-    return table.packed
-
-
 @njit(cache=True, fastmath=False, inline="always")
 def profile_of(p):
     """The packed speed profile inside a flat parameter vector: its rows (knot times, w_s, beta)

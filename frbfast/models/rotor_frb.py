@@ -30,7 +30,7 @@ from ..film import packing
 from ..film.table_kernel import N_META as tk_n_meta
 from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import beam, frb
-from .point_mass import pack_tables, shaft_speed, shaft_speeds  # noqa: F401  (pack_tables: same table packing)
+from .point_mass import shaft_speed, shaft_speeds
 
 # p = [header | per FRB: ix, iy, m_r, I_r, inner film, outer film | profile | M^-1 K, M^-1 D, M^-1 G |
 #      M^-1 g f_g, M^-1 u_x, M^-1 u_y | per FRB: M^-1 B_k (x, y columns)]
