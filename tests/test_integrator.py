@@ -1,5 +1,6 @@
 """The compiled Radau IIA integrator on standard stiff problems, against scipy and theory."""
 
+import functools
 import math
 
 import numpy as np
@@ -37,6 +38,20 @@ def test_method_constants():
     assert np.allclose(R.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
 
 
+@functools.lru_cache(maxsize=None)
+def _scipy_radau(problem, rtol, atol, dense=False):
+    """scipy's Radau on a named problem: the tight reference (dense) and the step count at the test's
+    tolerance, each solved once for every parametrisation that uses it (a tight van der Pol costs seconds)."""
+    if problem == "van der Pol":
+        mu = 1000.0
+        f, t_end, y0 = (lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]), 3000.0, [2.0, 0.0]
+    else:
+        f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
+                          3e7 * y[1] ** 2]
+        t_end, y0 = 1e5, [1, 0, 0]
+    return solve_ivp(f, (0, t_end), y0, method="Radau", rtol=rtol, atol=atol, dense_output=dense)
+
+
 # (Newton iteration, kinematic rows eliminated): van der Pol's y0' = y1 is one kinematic row
 NEWTONS = [(R.NEWTON_SIMPLIFIED, 0), (R.NEWTON_SIMPLIFIED, 1), (R.NEWTON_FULL, 0), (R.NEWTON_FULL, 1)]
 
@@ -45,22 +60,19 @@ NEWTONS = [(R.NEWTON_SIMPLIFIED, 0), (R.NEWTON_SIMPLIFIED, 1), (R.NEWTON_FULL, 0
 @pytest.mark.parametrize("rtol", [1e-5, 1e-7])
 def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
     mu = 1000.0
-    f = lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]
-    ref = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=1e-12, atol=1e-12, dense_output=True)
+    ref = _scipy_radau("van der Pol", 1e-12, 1e-12, dense=True)
     y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0, newton=newton, n_kin=n_kin)
     yr = ref.sol(ot).T
     err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
     assert err.max() < 2.0             # global error within what the tolerances promise
-    ours = solve_ivp(f, (0, 3000.0), [2.0, 0.0], method="Radau", rtol=rtol, atol=rtol)
+    ours = _scipy_radau("van der Pol", rtol, rtol)
     assert stats[common.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
 
 
 @pytest.mark.parametrize("newton", [R.NEWTON_SIMPLIFIED, R.NEWTON_FULL])
 @pytest.mark.parametrize("rtol", [1e-4, 1e-7])
 def test_robertson_against_scipy(rtol, newton):
-    f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
-                      3e7 * y[1] ** 2]
-    ref = solve_ivp(f, (0, 1e5), [1, 0, 0], method="Radau", rtol=1e-12, atol=1e-16, dense_output=True)
+    ref = _scipy_radau("Robertson", 1e-12, 1e-16, dense=True)
     atol = 1e-6 * rtol
     y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3, newton=newton)
     yr = ref.sol(ot).T
