@@ -36,7 +36,8 @@ from pathlib import Path
 import numpy as np
 
 from frbfast.film.finite_format import (AUX, AUX_SPLINE, BUILDER_VERSION, DEFAULT_NAME, DRAG_POWER, FORCE_POWER,
-                                        J_POWER, MAIN, MAIN_SPLINE, N_AUX, N_MAIN, STORE_DTYPE, FiniteGrid, checksum)
+                                        J_POWER, MAIN, MAIN_SPLINE, N_AUX, N_MAIN, STORE_DTYPE, FiniteGrid, checksum,
+                                        grid_of)
 
 WORK_SUFFIX = ".work.zarr"
 
@@ -256,10 +257,12 @@ def metadata(grid: FiniteGrid, arrays):
                    "richardson_against": [grid.n_psi // 2, grid.n_zeta // 2]},
         "grid": asdict(grid),
         "axes": {"length_ratio": "L/D, uniform", "theta": "arccos(eps), log(theta + theta0) uniform",
-                 "a": "|alpha| (rad), uniform on [0, pi]", "v": "sqrt(lambda / lambda*_f), uniform on [0, 1]"},
+                 "a": "|alpha| (rad), uniform on [0, pi]", "v": "sqrt(lambda / lambda*_f) on [0, 1], v = c y + (1 - c) y^2 with y uniform, "
+                       "c = grid.v_slope0"},
         "main_nodes": MAIN, "aux_nodes": AUX, "main_coef": MAIN_SPLINE, "aux_coef": AUX_SPLINE,
         "force_power": FORCE_POWER, "drag_power": DRAG_POWER, "j_power": J_POWER,
-        "interpolant": "uniform cubic B-spline in every axis, not-a-knot ends",
+        "interpolant": "cubic B-spline uniform in each axis's node coordinate (L/D, log(theta + theta0), a, y), "
+                       "not-a-knot ends",
         "largest_richardson_force_error": float(np.nanmax(arrays["richardson_force"])),
         "checksum_sha256": checksum(arrays),
     }
@@ -288,7 +291,7 @@ def repack(src, out_dir):
     spline values and coefficients recomputed); returns the new store's path in ``out_dir``."""
     import zarr
     g = zarr.open_group(str(src), mode="r")
-    grid = FiniteGrid(**dict(g.attrs)["grid"])
+    grid = grid_of(dict(g.attrs))
     nodes = {k: np.asarray(g[k][...]) for k in ("main_nodes", "aux_nodes", "richardson_force")}
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

@@ -17,7 +17,8 @@ import numpy as np
 
 from . import table_format
 
-BUILDER_VERSION = "2"
+BUILDER_VERSION = "3"
+READS = ("2", "3")         # builder versions the loader reads: version 2 is version 3 with v_slope0 = 1
 DEFAULT_NAME = "finite_film_tables.zarr"
 MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]         # node values at (L/D, theta, a, v)
 AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]                    # node values at (L/D, theta, a)
@@ -50,7 +51,8 @@ class FiniteGrid:
     n_ld: int = 5
     n_theta: int = 16
     n_a: int = 33
-    n_v: int = 11
+    n_v: int = 15
+    v_slope0: float = 0.1
     eps_top: float = 0.99
     theta0: float = 0.2
     n_psi: int = 256
@@ -60,17 +62,38 @@ class FiniteGrid:
         """Node coordinates (L/D, theta, a, v)."""
         return (np.linspace(self.ld_min, self.ld_max, self.n_ld),
                 table_format.theta_nodes(self.eps_top, self.theta0, self.n_theta),
-                np.linspace(0.0, math.pi, self.n_a), np.linspace(0.0, 1.0, self.n_v))
+                np.linspace(0.0, math.pi, self.n_a), v_of_y(np.linspace(0.0, 1.0, self.n_v), self.v_slope0))
 
     @classmethod
     def parse(cls, text):
         """'n_ld=7,n_theta=12,...' (any subset of the fields)."""
-        g = table_format.parse_fields(cls, text, ("ld_min", "ld_max", "eps_top", "theta0"))
+        g = table_format.parse_fields(cls, text, ("ld_min", "ld_max", "eps_top", "theta0", "v_slope0"))
         if (min(g.n_ld, g.n_theta, g.n_a, g.n_v) < 4 or not 0.05 <= g.ld_min < g.ld_max <= 4.0
-                or not 0.5 < g.eps_top <= 0.995 or g.n_psi < 32 or g.n_zeta < 4 or g.n_psi % 2 or g.n_zeta % 4):
+                or not 0.5 < g.eps_top <= 0.995 or g.n_psi < 32 or g.n_zeta < 4 or g.n_psi % 2 or g.n_zeta % 4
+                or not 0.01 <= g.v_slope0 <= 1.0):
             raise ValueError(f"--grid {text!r}: need >= 4 nodes per axis, 0.05 <= ld_min < ld_max <= 4, "
-                             "0.5 < eps_top <= 0.995, n_psi >= 32 even, n_zeta >= 4 a multiple of 4")
+                             "0.5 < eps_top <= 0.995, n_psi >= 32 even, n_zeta >= 4 a multiple of 4, "
+                             "0.01 <= v_slope0 <= 1")
         return g
+
+
+def v_of_y(y, c):
+    """The table's v at its uniform node coordinate y in [0, 1]: v = c y + (1 - c) y^2."""
+    return c * y + (1.0 - c) * y * y
+
+
+def y_of_v(v, c):
+    """The inverse of :func:`v_of_y`, y = 2 v / (c + sqrt(c^2 + 4 (1 - c) v)) (no cancellation; y = v
+    exactly at c = 1), as the run-time kernel computes it (frbfast.film.finite_kernel)."""
+    return 2.0 * v / (c + np.sqrt(c * c + 4.0 * (1.0 - c) * v))
+
+
+def grid_of(attrs):
+    """The grid a stored table records (``attrs["grid"]``); a version-2 table's v nodes are uniform
+    (v_slope0 = 1)."""
+    fields = dict(attrs["grid"])
+    fields.setdefault("v_slope0", 1.0)
+    return FiniteGrid(**fields)
 
 
 def checksum(arrays):

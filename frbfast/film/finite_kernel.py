@@ -8,7 +8,8 @@ The finite table (:mod:`frbfast.builders.finite_tables`; docs/frb-model.md secti
 with G = G_n + i G_t, K = K_n + i K_t, s = sqrt(1 - eps^2), T tabulated scaled values, R_peak the
 peak's tabulated ratio to the short film's at the same (eps, alpha) (peak_s = -min g, which the
 caller passes in: it does not depend on lambda), lambda*_f the finite film's cavitation onset and
-v = sqrt(lambda / lambda*_f) the table's lambda axis. Im T_G (G_t) and Re T_K (K_n) are odd in
+v = sqrt(lambda / lambda*_f) the table's lambda axis, its nodes uniform in y with v = c y + (1 - c) y^2
+(c = H_VC: :func:`frbfast.film.finite_format.v_of_y`). Im T_G (G_t) and Re T_K (K_n) are odd in
 alpha, the rest even. Above the table's eps_top the tabulated values are held at their eps_top
 values. Nothing of the short film's table but its min g is needed, and that only where the peak is
 wanted (output points; the equations of motion need no peak).
@@ -28,8 +29,8 @@ from ..stack import stack_empty
 from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT
 
-(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_INV_HA, H_PG, H_PK, H_PJ) = range(11)
-N_HEADER = 11
+(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_INV_HA, H_PG, H_PK, H_PJ, H_VC) = range(12)
+N_HEADER = 12
 N_AUX = 3
 N_MAIN = 6
 RE_G, IM_G, S_J, RE_K, IM_K, R_PEAK = range(6)       # main entries (G, J, K: scaled values; peak: ratio)
@@ -148,12 +149,16 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
     dL_da = aa[0] * dxa_dal
     full = not lam < lam_f
     nv = tdata[off + H_NV]
+    c = tdata[off + H_VC]
     if full:
         xv = nv - 1.0
         v = 1.0
+        dy_dv = 1.0
     else:
         v = math.sqrt(lam / lam_f)
-        xv = v * (nv - 1.0)
+        y = 2.0 * v / (c + math.sqrt(c * c + 4.0 * (1.0 - c) * v))    # v = c y + (1 - c) y^2 inverted
+        dy_dv = 1.0 / (c + 2.0 * (1.0 - c) * y)
+        xv = y * (nv - 1.0)
     mv = stack_empty(N_MAIN)
     mx = stack_empty(N_MAIN)
     ma = stack_empty(N_MAIN)
@@ -180,7 +185,7 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
         _scaled(I, dI, IDX_GN, R, dR, RE_G, tdata[off + H_PG], eps, s, want_grad)
         _scaled(I, dI, IDX_GT, R, dR, IM_G, tdata[off + H_PG], eps, s, want_grad)
         return lam_f, gmin_f
-    hv = nv - 1.0
+    hv = (nv - 1.0) * dy_dv                   # d xv / d v
     dv_dlam = 0.5 / (v * lam_f) if v > 0.0 else 0.0
     for q in range(N_MAIN):
         sq = sg if (q == IM_G or q == RE_K) else 1.0     # odd in alpha: G_t, and K_n (K is held as its value)

@@ -65,6 +65,7 @@ class FiniteTable:
         head[finite_kernel.H_TH0] = g.theta0
         head[finite_kernel.H_THMIN] = th[0]
         head[finite_kernel.H_INV_HA] = (g.n_a - 1) / math.pi
+        head[finite_kernel.H_VC] = g.v_slope0
         head[finite_kernel.H_PG], head[finite_kernel.H_PK], head[finite_kernel.H_PJ] = (ff.FORCE_POWER, ff.DRAG_POWER,
                                                                                   ff.J_POWER)
         return np.concatenate([head, aux.ravel(), main.ravel()])
@@ -110,13 +111,13 @@ def _load(p):
     except Exception as exc:       # a damaged store: say which and how to rebuild
         raise TableError(f"finite film table {p} cannot be read ({type(exc).__name__}: {exc}); rebuild it with "
                          f"`{BUILD}`") from None
-    if attrs.get("kind") != "frbfast finite film table" or attrs.get("builder_version") != ff.BUILDER_VERSION:
+    if attrs.get("kind") != "frbfast finite film table" or attrs.get("builder_version") not in ff.READS:
         older = attrs.get("kind") == "frbfast finite film table" and attrs.get("builder_version") == "1"
         raise TableError(f"{p} is not a finite film table of builder version {ff.BUILDER_VERSION}; "
                          + ("it is version 1, whose nodes re-pack in seconds: `python -c \"from frbfast.builders."
                             f"finite_tables import repack; repack('{p}', 'NEW_DIR')\"` (or rebuild it with `{BUILD}`)"
                             if older else f"rebuild it with `{BUILD}`"))
-    grid = ff.FiniteGrid(**attrs["grid"])
+    grid = ff.grid_of(attrs)
     want = (grid.n_ld + 2, grid.n_theta + 2, grid.n_a + 2, grid.n_v + 2, ff.N_MAIN)
     if arrays["main_coef"].shape != want or arrays["aux_coef"].shape != want[:3] + (ff.N_AUX,):
         raise TableError(f"{p}: array shapes do not match the recorded grid; rebuild it with `{BUILD}`")
