@@ -272,6 +272,41 @@ def test_repack_from_nodes_gives_the_built_bytes(tiny, tmp_path):
     assert np.array_equal(a.main_coef, b.main_coef) and np.array_equal(a.aux_coef, b.aux_coef)
 
 
+def test_v_node_map_and_a_version_2_table(tiny, tmp_path):
+    """v = c y + (1 - c) y^2 and its closed-form inverse; a version-2 store (no v_slope0 in its grid)
+    is read with uniform v nodes (c = 1): the kernel then returns node k's value at v = k / (n_v - 1)
+    (the tiny table's stored value there: its ratio times the short film at the node it was built at)."""
+    import zarr
+    y = np.linspace(0.0, 1.0, 41)
+    for c in (0.05, 0.1, 0.5, 1.0):
+        assert np.allclose(finite_format.y_of_v(finite_format.v_of_y(y, c), c), y, rtol=0, atol=1e-15)
+    assert np.array_equal(finite_format.y_of_v(y, 1.0), y)
+    assert finite_tables.load(tiny).grid.v_slope0 == 0.1
+    old = tmp_path / "v2.zarr"
+    shutil.copytree(tiny, old)
+    attrs = zarr.open_group(str(old), mode="r+").attrs
+    grid = dict(attrs["grid"])
+    del grid["v_slope0"]
+    attrs.update({"builder_version": "2", "grid": grid})
+    t = finite_tables.load(old)
+    assert t.grid.v_slope0 == 1.0
+    z = zarr.open_group(str(old), mode="r")
+    main, aux = z["main_nodes"][...], z["aux_nodes"][...]
+    ld, th, a, _ = t.grid.axes()
+    built_at = finite_tables.load(tiny).grid.axes()[3]
+    sec = t.section(ld[1])
+    eps, al = math.cos(th[2]), a[3]
+    lam_f = math.exp(aux[1, 2, 3, 0])
+    for k in range(t.grid.n_v - 1):
+        s = np.empty(5)
+        exact.integrals(eps, al, built_at[k] ** 2 * lam_f, s)
+        I = np.empty(5)
+        finite_kernel.integrals(sec, 0, eps, al, math.cos(al), math.sin(al), (k / (t.grid.n_v - 1)) ** 2 * lam_f, I,
+                                np.zeros((5, 3)), False, np.nan)
+        G = complex(*main[1, 2, 3, k, :2]) * complex(s[0], s[1])
+        assert abs(complex(I[0], I[1]) - G) < 1e-11 * abs(G), k
+
+
 def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, monkeypatch):
     import zarr
     bad = tmp_path / "bad.zarr"
