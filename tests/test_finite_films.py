@@ -325,10 +325,12 @@ def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, mon
 
 
 # ------------------------------------------------------------------ the shipped table
-# The shipped table's measured accuracy against the solver (benchmarks/RESULTS.md, "Finite-length films"):
-# forces median 7e-5, 99th percentile about 1e-2; the worst states (eps > 0.97, small lambda) are off
-# by tens of percent. These bounds hold for the seeded samples below and are the 99th percentiles, not the tail.
-SHIPPED_FORCE_TOL = 2e-2
+# The shipped table's measured accuracy against the solver (benchmarks/RESULTS.md, "Finite-length films",
+# builder version 3): forces median 7.4e-5, 99th percentile 2.5e-3, 99.9th 4.2e-3; the worst states (eps
+# near 0.99, lambda near 0, a separating film) are off by up to 17 %. The force bound is above the 99.9th
+# percentile (the seeded sample below: worst 3.9e-3; version 2's 99th percentile was 8.8e-3); the shear
+# bound above J's and the peak's 99.9th percentiles (1.2e-2, 2.1e-2; the sample: 1.5e-2).
+SHIPPED_FORCE_TOL = 1e-2
 SHIPPED_SHEAR_TOL = 4e-2
 
 
