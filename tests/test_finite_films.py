@@ -157,7 +157,8 @@ def _across_onset(sec, eps, al):
 
 def test_tiny_table_derivatives_against_differences(tiny):
     """The kernel's d/d(eps, alpha, lambda) (chain rule through theta, |alpha|, v and lambda*_f and
-    the s^-p scalings) against central differences."""
+    the s^-p scalings) against central differences; the last four states at v < 0.22, where the v
+    nodes are closest (lambda / lambda*_f from 1e-4 to 0.05)."""
     sec = finite_tables.load(tiny).section(0.7)
     rng = np.random.default_rng(3)
 
@@ -167,9 +168,9 @@ def test_tiny_table_derivatives_against_differences(tiny):
         finite_kernel.integrals(sec, 0, e, a_, math.cos(a_), math.sin(a_), lam, I, np.zeros((5, 3)), False, gmin)
         return I
 
-    for _ in range(8):
+    for n in range(12):
         eps, al = rng.uniform(0.1, 0.95), rng.uniform(-3.0, 3.0)
-        lam = rng.uniform(0.05, 0.9) * builder._onset(sec, eps, al)
+        lam = (rng.uniform(0.05, 0.9) if n < 8 else 10 ** rng.uniform(-4.0, -1.3)) * builder._onset(sec, eps, al)
         I, dI = np.empty(5), np.empty((5, 3))
         exact.integrals(eps, al, lam, I)
         table_kernel._exact_grad(eps, al, lam, dI)
