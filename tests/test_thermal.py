@@ -45,6 +45,16 @@ def test_walther_line_passes_through_the_data_sheet_points():
     assert np.max(np.abs(np.polyval(fit, lt) - ll)) < 1e-9
 
 
+def test_walther_fit_against_an_independent_d341_calculation():
+    """An intermediate value computed by someone else's ASTM D341 implementation: the worked example of
+    olezol.com's "Viscosity-temperature extrapolation (ASTM D341)" page (an SAE 140 gear oil, 404 mm^2/s
+    at 40 C and 28 mm^2/s at 100 C: 132.126 mm^2/s at 60 C, printed to 3 decimals). A check of the
+    relation and its constants, not of any engine oil's data (no data sheet reachable here gives
+    intermediate temperatures)."""
+    o = oils.Oil.from_points(404.0, 28.0, 900.0)
+    assert o.kinematic_viscosity(60.0) * 1e6 == pytest.approx(132.126, abs=5e-4)
+
+
 def test_d341_low_viscosity_terms_invert():
     """Z(nu) and nu(Z) of ASTM D341 are inverse to within the closeness of its two correction terms (each
     a fit of the other): measured 2.4e-4 relative below 3 mm^2/s, 3e-6 from 3 to 5, 1.4e-11 from 5 to 10,
