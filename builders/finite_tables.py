@@ -257,8 +257,8 @@ def metadata(grid: FiniteGrid, arrays):
                    "richardson_against": [grid.n_psi // 2, grid.n_zeta // 2]},
         "grid": asdict(grid),
         "axes": {"length_ratio": "L/D, uniform", "theta": "arccos(eps), log(theta + theta0) uniform",
-                 "a": "|alpha| (rad), uniform on [0, pi]", "v": "sqrt(lambda / lambda*_f) on [0, 1], v = c y + (1 - c) y^2 with y uniform, "
-                       "c = grid.v_slope0"},
+                 "a": "|alpha| (rad), uniform on [0, pi]",
+                 "v": "sqrt(lambda / lambda*_f) on [0, 1], v = c y + (1 - c) y^2 with y uniform, c = grid.v_slope0"},
         "main_nodes": MAIN, "aux_nodes": AUX, "main_coef": MAIN_SPLINE, "aux_coef": AUX_SPLINE,
         "force_power": FORCE_POWER, "drag_power": DRAG_POWER, "j_power": J_POWER,
         "interpolant": "cubic B-spline uniform in each axis's node coordinate (L/D, log(theta + theta0), a, y), "

@@ -279,9 +279,10 @@ def test_v_node_map_and_a_version_2_table(tiny, tmp_path):
     (the tiny table's stored value there: its ratio times the short film at the node it was built at)."""
     import zarr
     y = np.linspace(0.0, 1.0, 41)
-    for c in (0.05, 0.1, 0.5, 1.0):
-        assert np.allclose(finite_format.y_of_v(finite_format.v_of_y(y, c), c), y, rtol=0, atol=1e-15)
-    assert np.array_equal(finite_format.y_of_v(y, 1.0), y)
+    for c in (0.05, 0.1, 0.5, 1.0):             # the kernel's inverse (compiled) of the builder's node map
+        back = np.array([finite_kernel.y_of_v(float(v), c) for v in finite_format.v_of_y(y, c)])
+        assert np.allclose(back, y, rtol=0, atol=1e-15)
+    assert all(finite_kernel.y_of_v(float(v), 1.0) == v for v in y)
     assert finite_tables.load(tiny).grid.v_slope0 == 0.1
     old = tmp_path / "v2.zarr"
     shutil.copytree(tiny, old)

@@ -78,14 +78,9 @@ class FiniteGrid:
 
 
 def v_of_y(y, c):
-    """The table's v at its uniform node coordinate y in [0, 1]: v = c y + (1 - c) y^2."""
+    """The table's v at its uniform node coordinate y in [0, 1]: v = c y + (1 - c) y^2 (the run-time
+    kernel inverts it: :func:`frbfast.film.finite_kernel.y_of_v`)."""
     return c * y + (1.0 - c) * y * y
-
-
-def y_of_v(v, c):
-    """The inverse of :func:`v_of_y`, y = 2 v / (c + sqrt(c^2 + 4 (1 - c) v)) (no cancellation; y = v
-    exactly at c = 1), as the run-time kernel computes it (frbfast.film.finite_kernel)."""
-    return 2.0 * v / (c + np.sqrt(c * c + 4.0 * (1.0 - c) * v))
 
 
 def grid_of(attrs):

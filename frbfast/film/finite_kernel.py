@@ -9,9 +9,9 @@ with G = G_n + i G_t, K = K_n + i K_t, s = sqrt(1 - eps^2), T tabulated scaled v
 peak's tabulated ratio to the short film's at the same (eps, alpha) (peak_s = -min g, which the
 caller passes in: it does not depend on lambda), lambda*_f the finite film's cavitation onset and
 v = sqrt(lambda / lambda*_f) the table's lambda axis, its nodes uniform in y with v = c y + (1 - c) y^2
-(c = H_VC: :func:`frbfast.film.finite_format.v_of_y`). Im T_G (G_t) and Re T_K (K_n) are odd in
-alpha, the rest even. Above the table's eps_top the tabulated values are held at their eps_top
-values. Nothing of the short film's table but its min g is needed, and that only where the peak is
+(c = H_VC: :func:`frbfast.film.finite_format.v_of_y`, inverted by :func:`y_of_v`). Im T_G (G_t) and
+Re T_K (K_n) are odd in alpha, the rest even. Above the table's eps_top the tabulated values are
+held at their eps_top values. Nothing of the short film's table but its min g is needed, and that only where the peak is
 wanted (output points; the equations of motion need no peak).
 
 A film's section of the packed table (one per film: the table's L/D axis is contracted at the film's
@@ -119,6 +119,14 @@ def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
     _v_contract(acc, 0, dwz, dv)
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def y_of_v(v, c):
+    """The table's uniform v-node coordinate y in [0, 1] at v, the inverse of the node map
+    v = c y + (1 - c) y^2 (:func:`frbfast.film.finite_format.v_of_y`): y = 2 v / (c + sqrt(c^2 +
+    4 (1 - c) v)), free of cancellation, and y = v exactly at c = 1 (uniform nodes)."""
+    return 2.0 * v / (c + math.sqrt(c * c + 4.0 * (1.0 - c) * v))
+
+
 @njit(cache=True, fastmath=False)
 def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short):
     """The finite film's five integrals into I (5) (and, if want_grad, their d/d(eps, alpha, lambda)
@@ -153,10 +161,9 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
     if full:
         xv = nv - 1.0
         v = 1.0
-        dy_dv = 1.0
     else:
         v = math.sqrt(lam / lam_f)
-        y = 2.0 * v / (c + math.sqrt(c * c + 4.0 * (1.0 - c) * v))    # v = c y + (1 - c) y^2 inverted
+        y = y_of_v(v, c)
         dy_dv = 1.0 / (c + 2.0 * (1.0 - c) * y)
         xv = y * (nv - 1.0)
     mv = stack_empty(N_MAIN)
