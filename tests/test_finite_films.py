@@ -125,7 +125,11 @@ def test_tiny_table_reproduces_its_nodes(tiny):
                         K = complex(R[3], sg * R[4]) * complex(s[3], s[4])
                         worst = max(worst, abs(complex(I[0], I[1]) - G) / abs(G), abs(I[2] - R[2] * s[2]) / s[2],
                                     abs(complex(I[3], I[4]) - K) / abs(K), abs(gmin_f - R[5] * gmin) / abs(gmin))
-    assert worst < 1e-11, worst
+    # Rounding only: the node's state goes back through the kernel's coordinate maps (acos, log, asinh) and
+    # the spline's coefficients, whose last bits differ between CPUs and code generators (1.0e-11 on one,
+    # 1.3e-11 with numba's generic x86-64 code); the condition of acos near theta = 0 amplifies them. A node
+    # read from the wrong cell or the wrong map is off by 1e-4 or more.
+    assert worst < 1e-9, worst
 
 
 def test_tiny_table_full_film_branch_and_continuity_at_the_onset(tiny):

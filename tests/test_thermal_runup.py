@@ -2,6 +2,8 @@
 docs/frb-model.md section 11), against the steady thermal solve, the isothermal limit and the run-up's
 contracts (determinism, resume, store, failures)."""
 
+import re
+
 import numpy as np
 import pytest
 
@@ -91,11 +93,14 @@ def test_a_film_past_the_oils_range_stops_the_run_by_name(tmp_path):
     case = load_case("point_mass", ["oil={kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=850.0, t_max_c=100.0}",
                                     "oil_supply_temperature_c=90", "shaft_speed_rpm=[0, 100000]",
                                     "output_dt=1e-4"])
-    with pytest.raises(ru.RunupError, match=r"inner film \(shaft in ring\) reached 100.0 C.*t_max_c = 100") as e:
+    with pytest.raises(ru.RunupError, match=r"inner film \(shaft in ring\) reached \d+\.\d C.*t_max_c = 100") as e:
         ru.runup(case, out=tmp_path / "f", progress=False)
+    reached_c = float(re.search(r"reached (\d+\.\d) C", str(e.value)).group(1))
     part = ru.load(e.value.store)
-    # readable up to the step that crossed t_max_c (the monitor stops the run at the end of that step)
-    assert part.status == "failed" and 100.0 <= part.thermal("inner", "temperature_c").max() < 100.1
+    # readable up to the step that crossed t_max_c (the monitor stops the run at the end of that step, so the
+    # film is past 100 C by at most one step's heating; where in that step depends on the CPU's rounding)
+    t_max = part.thermal("inner", "temperature_c").max()
+    assert part.status == "failed" and 100.0 <= t_max <= reached_c + 0.05 and reached_c < 100.5
 
 
 def test_thermal_jacobian(hot, tmp_path):
