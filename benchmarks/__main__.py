@@ -89,9 +89,9 @@ def main(argv=None):
             f"- machine: {env['machine']}",
             f"- python {env['python']}, numpy {env['numpy']}, scipy {env['scipy']}, numba {env['numba']}",
             "- timings are medians of repetitions in one process; these machines are shared and noisy, "
-            "so compare ratios within one run", ""]
-    history = os.path.join(os.path.dirname(os.path.abspath(__file__)), "HISTORY.md")
-    tail = ["", open(history).read()] if os.path.exists(history) else []
+            "so compare ratios within one run",
+            "- how these figures came about, and what was tried and dropped: benchmarks/HISTORY.md", ""]
+    tail = []
     with open(os.path.join(args.out, "RESULTS.md"), "w") as f:
         f.write("\n".join(head + parts + tail) + "\n")
     print("\n".join(head + parts))

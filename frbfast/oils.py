@@ -145,8 +145,7 @@ class Oil:
                 "source": self.source}
 
 
-# The catalogue: only oils whose numbers have a named source. SAE 0W-20, 10W-40 and 15W-40 data sheets
-# (the issue's list) were not reachable from this project's library; give them by their points.
+# The catalogue: only oils whose numbers have a named source; any other oil is given by its points.
 CATALOGUE = {
     "5W-30": Oil("5W-30", 60.0, 11.0, 850.0, pour_point_c=-35.0,
                  source="the thesis's oil (Mobil 1 5W-30) as docs/frb-model.md section 7 gives it: 'about "
