@@ -61,11 +61,11 @@ def state_unit(name):
 
 def model_module(name):
     """The model module of a stored model name ("point_mass", "point_mass_thermal" or "rotor_frb")."""
-    from .models import point_mass, rotor_frb
-    if name in ("point_mass_thermal", "rotor_frb_thermal"):
-        import importlib
-        return importlib.import_module(f"frbfast.models.{name}")
-    return {"point_mass": point_mass, "rotor_frb": rotor_frb}[name]
+    import importlib
+    if name not in ("point_mass", "point_mass_thermal", "rotor_frb", "rotor_frb_thermal"):
+        raise StoreError(f"model {name!r}: not a model of this frbfast (point_mass, point_mass_thermal, rotor_frb, "
+                         "rotor_frb_thermal)")
+    return importlib.import_module(f"frbfast.models.{name}")      # only that model's kernels compile
 
 
 def frb_geometries(case):
@@ -341,13 +341,13 @@ class RunupResult:
 def case_of_store(meta, path):
     """The case recorded in a store's record (rebuilt from its TOML), or StoreError."""
     from .cases import from_toml
-    from .models import rotor_frb
     text = meta.get("case_toml")
     if text is None:
         raise StoreError(f"store {str(path)!r}: the run's case ({meta.get('case')!r}, a rotor given as "
                          "matrices) is not recorded as TOML; pass it: load(path, case)")
     case = from_toml(meta["case"], text)
     if meta.get("case_kind") == "rotor_spec":
+        from .models import rotor_frb
         return rotor_frb.from_spec(case)
     if meta.get("case_kind") == "rotor":
         from .models import rotor_case

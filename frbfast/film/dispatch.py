@@ -105,11 +105,11 @@ def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want
         return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out,
                                    method == METHOD_RECTANGLE_FC)
     if method == METHOD_TABLE:
-        return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin)
+        return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(want_gmin))
     if method == METHOD_FINITE:            # the short table only for min g (the peak), where it is wanted
-        gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, True)[1] if want_gmin else np.nan
+        gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin else np.nan
         return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
-                                       False, gmin)
+                                       bool(False), gmin)
     return exact.integrals(eps, alpha, lam, out)
 
 
@@ -274,9 +274,10 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0      # film_lambda
     if method == METHOD_FINITE:
         exact_cell = False
-        finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, True, np.nan)
+        finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, bool(True), np.nan)
     else:
-        exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, True, False, False)[2]
+        exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, bool(True), bool(False),
+                                                    bool(False))[2]
     k0 = mu * R * L * L * L * iC * iC
     kp = k0 * V
     gn = I[IDX_GN]
@@ -369,7 +370,7 @@ def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout)
     (JAC_NONE: nothing written)."""
     I = stack_empty(N_INTEGRALS)
     dI = stack_empty((N_INTEGRALS, 3))
-    code, o6, d = film_jacobian_core(fp, 0, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI)
+    code, o6, d = film_jacobian_core(fp, int(0), tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI)
     if code == JAC_NONE:
         return code
     for k in range(N_LOAD_OUT):

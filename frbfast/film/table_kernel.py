@@ -330,8 +330,8 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
     use_flags=False serves the cells that the validity map sends to the exact solver from the
     spline too (values and derivatives a little less accurate there: the Newton iteration's
     Jacobian uses this; a caller that needs the values too recomputes them where exact_cell)."""
-    return integrals_core(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, dout, want_grad,
-                          use_flags, True)
+    return integrals_core(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, dout, bool(want_grad),
+                          bool(use_flags), bool(True))
 
 
 @njit(cache=True, fastmath=False)
@@ -339,7 +339,7 @@ def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     """:func:`integrals` with cos(alpha), sin(alpha) given (ca, sa); min g only if want_gmin
     (NaN otherwise)."""
     gmax, gmin, _ = integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, out, out[None, :],      # dout unused
-                                   False, True, want_gmin)
+                                   bool(False), bool(True), bool(want_gmin))
     return gmax, gmin
 
 
@@ -448,4 +448,4 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
 @njit(cache=True, fastmath=False)
 def integrals(tmeta, tdata, eps, alpha, lam, out):
     """Table interpolation of the five integrals; returns (max g, min g)."""
-    return integrals_cs(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, True)
+    return integrals_cs(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, bool(True))

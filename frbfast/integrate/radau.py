@@ -38,8 +38,9 @@ import math
 
 import numpy as np
 from numba import njit, types
+from numba.core.dispatcher import Dispatcher
 
-from .common import (JAC_TYPE, MONITOR_TYPE, N_STATS, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
+from .common import (JAC_SIG, JAC_TYPE, MONITOR_SIG, MONITOR_TYPE, N_STATS, RHS_SIG, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
                      S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
@@ -641,9 +642,34 @@ def _step_factor(fac, err_norm, err_old, h, h_old, predictive):
     return min(MAX_FACTOR, max(MIN_FACTOR, factor))
 
 
-@njit(CHUNK_SIG, cache=True, fastmath=False, nogil=True)
-def radau_chunk(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, atol, k_out, out_y, out_t, step_y,
-                step_t, n_step_out, stats):
+def radau_chunk(fun, jac, monitor, *args):
+    """:func:`radau_chunk_kernel` (arguments and result as there), compiled to its one signature first,
+    and fun, jac and monitor to the model contract's (:func:`compile_model_functions`)."""
+    compile_model_functions(fun, jac, monitor)
+    return compiled_chunk()(fun, jac, monitor, *args)
+
+
+def compiled_chunk():
+    """:func:`radau_chunk_kernel` compiled to CHUNK_SIG (or loaded from numba's cache), and no other
+    signature: one compiled integrator serves every model. Compiled when a run first needs it, not when
+    this module is imported."""
+    if not radau_chunk_kernel.signatures:
+        radau_chunk_kernel.compile(CHUNK_SIG)
+        radau_chunk_kernel.disable_compile()
+    return radau_chunk_kernel
+
+
+def compile_model_functions(fun, jac, monitor):
+    """Compile a model's right-hand side, Jacobian and monitor to the integrator's signatures (or load
+    them from numba's cache); a function compiled already costs nothing here."""
+    for f, sig in ((fun, RHS_SIG), (jac, JAC_SIG), (monitor, MONITOR_SIG)):
+        if isinstance(f, Dispatcher) and sig.args not in f.overloads:
+            f.compile(sig)
+
+
+@njit(cache=True, fastmath=False, nogil=True)
+def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, atol, k_out, out_y, out_t,
+                       step_y, step_t, n_step_out, stats):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
 
     Parameters

@@ -14,16 +14,18 @@ def model_of(case):
     rotor case, or a finite-element or rotor case spec (built into its rotor case with its defaults)."""
     from .. import params
     from ..cases import BeamCaseSpec, RotorSpec
-    from . import point_mass, rotor_case, rotor_frb
+    # each model's module compiles its kernels when imported: import only the one this case runs
+    if isinstance(case, params.PointMassCase) and case.thermal is not None:
+        from . import point_mass_thermal
+        return case, point_mass_thermal, tuple(range(9)), point_mass_thermal.STATE_NAMES
+    if isinstance(case, params.PointMassCase):
+        from . import point_mass
+        return case, point_mass, tuple(range(9)), RUNUP_STATE_NAMES
+    from . import rotor_case, rotor_frb
     if isinstance(case, BeamCaseSpec):
         case = rotor_frb.from_spec(case)
     if isinstance(case, RotorSpec):
         case = rotor_case.build(case)
-    if isinstance(case, params.PointMassCase) and case.thermal is not None:
-        from . import point_mass_thermal         # compiled only when a thermal case runs
-        return case, point_mass_thermal, tuple(range(9)), point_mass_thermal.STATE_NAMES
-    if isinstance(case, params.PointMassCase):
-        return case, point_mass, tuple(range(9)), RUNUP_STATE_NAMES
     if isinstance(case, rotor_frb.RotorCase) and case.frb.thermal is not None:
         from . import rotor_frb_thermal          # compiled only when a thermal case runs
         return case, rotor_frb_thermal, case.layout, rotor_frb_thermal.state_names(case)

@@ -178,8 +178,8 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     film sees (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr,
     wr, 0): a relative input enters the shaft's inputs with +, the ring's with -.
     """
-    ci, oi, di = dispatch.film_jacobian_core(fi, o_i, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
-    co, oo, do = dispatch.film_jacobian_core(fo, o_o, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
+    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
+    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)

@@ -25,7 +25,6 @@ from ..film import dispatch
 from ..film import packing
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
-from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from ..stack import stack_empty
 from . import frb
 
@@ -168,7 +167,7 @@ def _unpack(p, tab):
     return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], profile_of(p), tab[:tk_n_meta], tab[tk_n_meta:])
 
 
-@njit(RHS_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
@@ -216,7 +215,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     _jacobian_rows(p, dL, J)
 
 
-@njit(JAC_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
     table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
@@ -231,7 +230,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     ws, dws, beta = shaft_speed_packed(p, t)
     I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
     dI = stack_empty((N_INTEGRALS, 3))
-    ok, ld, dL = frb.frb_load_jacobian_core(p, P_FI, p, P_FO, tmeta, tdata, p[P_MP + M_DRAG] != 0.0, y[0], y[1], y[4],
+    ok, ld, dL = frb.frb_load_jacobian_core(p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0, y[0], y[1], y[4],
                                             y[5], ws, y[2], y[3], y[6], y[7], y[8], I, dI)
     if not ok:
         _jac_film_by_film(t, y, f0, steps, p, tab, work, J)
@@ -240,7 +239,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     _jacobian_rows(p, dL, J)
 
 
-@njit(MONITOR_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films; then, if out has room, the direction of each film's
     squeeze-wedge velocity u (its reversal is where the literal-thesis shear jumps)."""

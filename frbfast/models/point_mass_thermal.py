@@ -33,7 +33,6 @@ from numba import njit
 from ..film import dispatch
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
-from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from ..stack import stack_empty
 from . import RUNUP_STATE_NAMES, frb
 from . import point_mass as pm
@@ -182,7 +181,7 @@ def thermal_rows(J, p, o, fl, i_t, h, dli, dlo):
 
 # ------------------------------------------------------------------- integrator-facing functions
 
-@njit(RHS_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
     tmeta = tab[:tk_n_meta]
@@ -294,7 +293,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
 
 
-@njit(JAC_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """d(dy/dt)/dy into J and dy/dt into f0 (a fused evaluation, module docstring): the table's analytic
     derivatives where both films are on the table's spline, else the point mass's film-by-film path."""
@@ -306,9 +305,9 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     drag = p[pm.P_MP + pm.M_DRAG] != 0.0
     I = stack_empty(N_INTEGRALS)
     dI = stack_empty((N_INTEGRALS, 3))
-    ci, oi, di = dispatch.film_jacobian_core(fl, 0, tmeta, tdata, y[0] - y[2], y[1] - y[3], y[4] - y[6],
+    ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[0] - y[2], y[1] - y[3], y[4] - y[6],
                                              y[5] - y[7], ws, y[8], I, dI)
-    co, oo, do = dispatch.film_jacobian_core(fl, NFP, tmeta, tdata, y[2], y[3], y[6], y[7], y[8], 0.0, I, dI)
+    co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[2], y[3], y[6], y[7], y[8], 0.0, I, dI)
     if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
         ld = frb._loads(oi, oo, drag)
         dL = frb._load_rows(di, do, drag)
@@ -320,7 +319,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
     _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag)
 
 
-@njit(MONITOR_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films and (t_max - T) / T_SCALE of both films' temperatures; then, if out
     has room, the direction of each film's squeeze-wedge velocity (as the point mass's monitor)."""

@@ -31,7 +31,6 @@ from ..cases.demonstrator import DEMONSTRATOR_BEARING_NODE, DEMONSTRATOR_SPLIT
 from ..film import dispatch
 from ..film import packing
 from ..film.table_kernel import N_META as tk_n_meta
-from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from . import beam, frb
 from .point_mass import shaft_speed, shaft_speeds
 
@@ -292,7 +291,7 @@ def _accel(t, y, p, tmeta, tdata, work, dydt):
     return ws
 
 
-@njit(RHS_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """dy/dt in the integrator's signature (see frbfast.integrate.common)."""
     _accel(t, y, p, tab[:tk_n_meta], tab[tk_n_meta:], work, dydt)
@@ -343,7 +342,7 @@ def _jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J):
         J[wr, c] += dL[frb.L_TR, q] / b[F_IR]
 
 
-@njit(JAC_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """Exact rotor rows (-M^-1 K, -M^-1 (D + w_s G)), FRB rows and columns from
     :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
@@ -359,7 +358,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
         _jac_frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, steps, st, dL, ld_unused, idx, J)
 
 
-@njit(MONITOR_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films of every FRB (out[:2 n_frb]); then, if out has room, the
     squeeze-wedge velocity directions of every film (literal-thesis shear jumps)."""

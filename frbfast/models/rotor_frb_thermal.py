@@ -16,7 +16,6 @@ from numba import njit
 
 from ..film import dispatch
 from ..film.table_kernel import N_META as tk_n_meta
-from ..integrate.common import JAC_SIG, MONITOR_SIG, RHS_SIG
 from ..stack import stack_empty
 from . import frb
 from . import point_mass_thermal as pmt
@@ -64,7 +63,7 @@ def _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo):
                          ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
 
 
-@njit(RHS_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def rhs_packed(t, y, p, tab, work, dydt):
     """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
     tmeta = tab[:tk_n_meta]
@@ -82,7 +81,7 @@ def rhs_packed(t, y, p, tab, work, dydt):
         dydt[n0 + 3 * k], dydt[n0 + 3 * k + 1], dydt[n0 + 3 * k + 2] = h[0], h[1], h[2]
 
 
-@njit(JAC_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def jac_packed(t, y, f0, steps, p, tab, work, J):
     """The rotor model's Jacobian at the films' current viscosities, the loads' temperature columns and
     each FRB's heat balances' own rows (module docstring)."""
@@ -125,7 +124,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
         pmt.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
 
 
-@njit(MONITOR_SIG, cache=True, fastmath=False)
+@njit(cache=True, fastmath=False)
 def monitor_packed(t, y, p, tab, work, out):
     """Margins 1 - eps of both films of every FRB (out[:2 n_frb], as the rotor model's), then each FRB's
     films' (t_max - T) / T_SCALE (out[2 n_frb:4 n_frb]); then, if out has room, the squeeze-wedge velocity
