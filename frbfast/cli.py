@@ -184,8 +184,9 @@ def _cmd_runup(args):
     st = r.stats
     print(f"run-up of {case.name!r}: {r.t[-1]:.4g} s simulated, {r.shaft_speed_rpm[-1]:,.0f} RPM reached, "
           f"store {r.store}")
-    print(f"  steps {st['accepted']:,} accepted, {st['rejected']:,} rejected, {st['rhs_evaluations']:,} RHS "
-          f"evaluations, {st['rhs_jumps']:,} RHS jumps, wall {r.meta.get('wall_time_s', float('nan')):.2f} s")
+    print(f"  integrator: {st['accepted']:,} steps accepted, {st['rejected']:,} rejected; {st['jacobians']:,} "
+          f"Jacobian evaluations, {st['rhs_evaluations']:,} separate right-hand-side evaluations, "
+          f"{st['rhs_jumps']:,} steps across a shear jump; wall {r.meta.get('wall_time_s', float('nan')):.2f} s")
     from .analysis import summary
     print(summary.format_summary(a.summary))
     print(f"  wrote {out / 'summary.json'}{'' if args.no_plots else ' and the plots'} in {out}")
@@ -200,8 +201,21 @@ def _out_dir(value, prefix):
     import tempfile
     from pathlib import Path
     if value is None:
-        return Path(tempfile.mkdtemp(prefix=prefix))
+        path = Path(tempfile.mkdtemp(prefix=prefix))
+        _CREATED.append(path)
+        return path
     return params.make_directory("--out", value)
+
+
+_CREATED = []       # temporary output directories this command made (removed again if a refusal leaves them empty)
+
+
+def _remove_empty_created():
+    while _CREATED:
+        try:
+            _CREATED.pop().rmdir()          # only an empty directory: nothing the user asked for is lost
+        except OSError:
+            pass
 
 
 def _analysis_args(args):
@@ -239,7 +253,7 @@ def _cmd_waterfall(args):
 
     from .analysis import measured
     _analysis_args(args)
-    out = _out_dir(args.out or ".", None)
+    out = _out_dir(args.out, "frbfast-waterfall-")
     res = measured.analyse_csv(args.file, args.signal, time_col=args.time, speed_col=args.speed,
                                rpm_range=args.rpm_range, t_block=args.t_block, d_rpm=args.d_rpm,
                                whirl_hz=tuple(args.whirl_hz), speed_unit=args.speed_unit)
@@ -312,7 +326,7 @@ def _cmd_campbell(args):
     rpm_max = args.rpm_max if args.rpm_max is not None else float(np.max(case.speed.w_rad_s)) / params.RPM
     params.positive("--rpm-max", rpm_max, "RPM")
     f_max = None if args.f_max_hz is None else params.positive("--f-max-hz", args.f_max_hz, "Hz")
-    out = _out_dir(args.out or ".", None)
+    out = _out_dir(args.out, f"frbfast-campbell-{case.name}-")
     rpms = np.linspace(0.0, rpm_max, n)          # 0 RPM: the films as squeeze-film dampers about the centre
     cb = linear.campbell(case, rpms, f_max_hz=f_max)
     lin, _ = linear.linearised(case, rpms[-1])
@@ -342,7 +356,7 @@ def _cmd_campbell(args):
           f"modes up to {cb['f_max_hz']:,.0f} Hz, {len(cb['branches'])} branches")
     last = [(b["freq_hz"][-1], b["zeta"][-1], b["direction"][-1], b["overdamped"][-1]) for b in cb["branches"]
             if np.isfinite(b["freq_hz"][-1])]
-    print(f"  at {rpms[-1]:,.0f} RPM: " + ", ".join(f"{a:.1f} Hz {c[:3]} (zeta {zz:+.3f}{', overdamped' if o else ''})"
+    print(f"  at {rpms[-1]:,.0f} RPM: " + ", ".join(f"{a:.1f} Hz {c} (zeta {zz:+.3f}{', overdamped' if o else ''})"
                                                   for a, zz, c, o in sorted(last)))
     print(f"  wrote {out / 'campbell.png'}, {out / 'mode_shapes.png'}, {out / 'campbell.json'} (with the FRBs' "
           "stiffness and damping coefficients per film)")
@@ -421,7 +435,7 @@ def build_parser():
     g.add_argument("--rpm-range", type=float, nargs=2, metavar=("A", "B"),
                    help="shaft speed rises linearly from A to B RPM over the signal")
     p.add_argument("--speed-unit", choices=["rpm", "hz", "rad/s"], default="rpm", help="unit of --speed")
-    p.add_argument("--out", help="output directory (default: the current one)")
+    p.add_argument("--out", help="output directory: waterfall_summary.json and the plots (default: a new temporary one)")
     _add_analysis_options(p)
     _add_json(p)
     p.set_defaults(func=_cmd_waterfall)
@@ -466,7 +480,7 @@ def build_parser():
     p.add_argument("--f-max-hz", type=float, default=None,
                    help="highest natural frequency kept (Hz), default 1.25 x the top speed's frequency")
     p.add_argument("--n-modes", type=int, default=None, help="Craig-Bampton modes of the shaft (0: full model)")
-    p.add_argument("--out", help="output directory (default: the current one)")
+    p.add_argument("--out", help="output directory: campbell.json, campbell.png, mode_shapes.png (default: a new temporary one)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a case value")
     _add_json(p)
     p.set_defaults(func=_cmd_campbell)
@@ -499,8 +513,11 @@ def main(argv=None):
     if getattr(args, "whirl_hz", 0) is None:
         args.whirl_hz = [1000.0]
     try:
-        return args.func(args)
+        from .compiling import notice
+        with notice(sys.stderr, enabled=not getattr(args, "quiet", False)):     # a first run says it compiles
+            return args.func(args)
     except params.ParameterError as exc:
+        _remove_empty_created()
         print(f"frbfast: error: {exc}", file=sys.stderr)
         return 2
     except RuntimeError as exc:           # RunupError, StoreError, TableError, SchedulerError: said plainly
@@ -511,6 +528,8 @@ def main(argv=None):
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())      # Python's own flush at exit would raise again
         return 141
+    finally:
+        _CREATED.clear()
 
 
 if __name__ == "__main__":

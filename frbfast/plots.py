@@ -19,6 +19,11 @@ from .analysis.modes import describe
 
 FIGSIZE = (8.0, 5.0)
 COLOURS = {"ring in housing": "tab:orange", "shaft in ring": "tab:blue", "synchronous": "k", "harmonic": "0.4"}
+# tracked whirl lines on a waterfall map: one colour per mode and film, bright on the dark map
+LINE_COLOURS = {"ring in housing": "#00e5ff", "shaft in ring": "#ff3df5",
+                "conical inner-film": "#ff3df5", "cylindrical inner-film": "#ffd400", "mixed inner-film": "#ff8c00",
+                "conical outer-film": "#00e5ff", "cylindrical outer-film": "#7cff00", "mixed outer-film": "#ffffff"}
+SPARE_COLOURS = ("#ff4d4d", "#b388ff", "#00ffa2", "#ffe082")
 
 
 def _axes(ax=None, figsize=FIGSIZE, **kw):
@@ -69,11 +74,15 @@ def waterfall_map(wf, lines=None, ax=None, f_max_orders=1.25, title=None):
     fig.colorbar(m, ax=ax, label=f"amplitude (dB re 1 {wf.unit})")
     for order, ls in ((0.5, "--"), (1.0, "-")):
         ax.plot(_krpm(wf.rpm), order * wf.shaft_hz, "w", ls=ls, lw=0.8, label=f"{order:g}x")
+    spare = iter(SPARE_COLOURS * 4)
+    colours = dict(LINE_COLOURS)
     for ln in lines or []:
         if ln.kind == "subsynchronous":
             name = describe(ln) if ln.mode else (ln.body or "whirl")       # a rotor's lines: mode and film
-            ax.plot(_krpm(ln.rpm), ln.freq_hz, "o" if ln.mode == "conical" else ".", ms=3,
-                    color=COLOURS.get(ln.body, "r"), label=name)
+            if name not in colours:
+                colours[name] = next(spare, "#ff4d4d")
+            ax.plot(_krpm(ln.rpm), ln.freq_hz, "-o", lw=1.6, ms=3.5, mec="k", mew=0.4, color=colours[name],
+                    label=f"{name} whirl")
     h, lab = ax.get_legend_handles_labels()
     uniq = dict(zip(lab, h))
     ax.legend(uniq.values(), uniq.keys(), loc="upper left", fontsize=8)

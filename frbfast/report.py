@@ -46,10 +46,13 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None):
     r = result
     paths = []
     tracked = "probe" if "probe" in analysis.waterfalls else "shaft"      # the lines were tracked on it
+    several = len(getattr(r.case, "frbs", ())) > 1
     for body, wf in analysis.waterfalls.items():   # none where the run is too short (summary's not_analysed)
+        # one naming scheme for a rotor on several FRBs: every FRB's signals end in _frbK, the first's too
+        name = f"{body}_frb{r.bearing + 1}" if several and body in ("shaft", "ring", "relative") else body
         paths.append(save(plots.waterfall_map(wf, analysis.lines if body == tracked else None),
-                          out / f"waterfall_{body}.png"))
-        paths.append(save(plots.waterfall_3d(wf), out / f"waterfall3d_{body}.png"))
+                          out / f"waterfall_{name}.png"))
+        paths.append(save(plots.waterfall_3d(wf), out / f"waterfall3d_{name}.png"))
     if analysis.waterfalls:
         wf = analysis.waterfalls["shaft"]
         ring_hz = np.interp(wf.t_centre, r.t, r.ring_speed) / (2 * np.pi)

@@ -25,6 +25,8 @@ import numpy as np
 
 from . import __version__
 from . import params
+from . import compiling
+from .compiling import announced
 from .integrate import common
 from .integrate import radau
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, integrator_plan, newton_iteration  # noqa: F401
@@ -51,6 +53,7 @@ class RunupError(RuntimeError):
         self.t, self.rpm, self.film, self.eps, self.store = t, rpm, film, eps, store
 
 
+@announced
 def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
           h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="auto", accept_inaccurate_table=False,
           verify=False, newton_tol=None):
@@ -179,6 +182,9 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     flags, opts = radau.settings(case.rtol, dt, h_min=h_min, h_max=h_max, h_jump=h_jump, newton_tol=newton_tol,
                                  use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
                                  n_slow=n_slow)
+    with compiling.stage(f"{compiling.label_of(model.__name__)} and the integrator"):   # on a first run only
+        radau.compiled_chunk()
+        radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
     writer = _ChunkWriter(store)
     bar = _progress(progress, t_end, case.name, state[0])
     wall0 = time.perf_counter()
@@ -262,9 +268,9 @@ def _case_record(case):
     """What the store records of the case: its kind and every parameter as TOML (None for a rotor
     given as matrices, which load() then needs passed in)."""
     from .cases import RotorSpec, case_keys, to_toml
-    from .models import rotor_frb
     if isinstance(case, params.PointMassCase):
         return dict(case_kind="point_mass", case_toml=to_toml(case_keys(case)))
+    from .models import rotor_frb          # a rotor's kernels compile only for a rotor case
     if isinstance(case, rotor_frb.RotorCase) and isinstance(case.spec, RotorSpec):
         return dict(case_kind="rotor", case_toml=to_toml(case_keys(case.spec)))
     if isinstance(case, rotor_frb.RotorCase) and case.spec is not None and not case.more_frbs:

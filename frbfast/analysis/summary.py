@@ -169,7 +169,8 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
     sel = (rpm >= lo) & (rpm <= hi)
     everywhere = np.ones(rpm.size, bool)
     summary = {
-        "case": result.case.name, "film": result.meta["settings"]["film"], "status": result.status,
+        "case": result.case.name, "film": result.meta["settings"]["film"],
+        "film_model": _film_model(result), "status": result.status,
         "rpm_range": [lo, hi],
         "waterfall": waterfall,
         "lines": [ln.as_dict() for ln in lines],
@@ -303,23 +304,43 @@ def write_summary(analysis, path):
     return path
 
 
+FILM_MODEL_WORDS = {"short": "short films", "finite": "finite-length films",
+                    "short_flux_continuous": "short flux-continuous films"}
+FILM_METHOD_WORDS = {"table": "by table", "exact": "by the exact solver", "rectangle": "by the rectangle rule"}
+
+
+def _film_model(result):
+    """The film model a run used ("short", "finite", "short_flux_continuous"), from its recorded formulation."""
+    form = result.meta.get("formulation", {})
+    if "film_model" not in form and form.get("frbs"):
+        form = form["frbs"][0]
+    return form.get("film_model", "short")
+
+
+def film_words(s):
+    """The film model and method of a summary in words: "finite-length films, by table"."""
+    model = FILM_MODEL_WORDS.get(s.get("film_model", "short"), f"{s.get('film_model')} films")
+    return f"{model}, {FILM_METHOD_WORDS.get(s['film'], s['film'])}"
+
+
 def format_summary(s):
     """A short table for the terminal."""
-    out = [f"run-up of {s['case']!r} ({s['film']} films), {s['rpm_range'][0]:,.0f} .. {s['rpm_range'][1]:,.0f} RPM"]
+    out = [f"run-up of {s['case']!r} ({film_words(s)}), {s['rpm_range'][0]:,.0f} .. {s['rpm_range'][1]:,.0f} RPM"]
     js = ", ".join(f"{r:,.0f}" for r in s["jump_speeds_rpm"]) or "none"
     out.append(f"  jump speeds (RPM)            {js}")
     for w in s["whirl_ratios"]:
         f = lambda v: "-" if v is None else f"{v:.3f}"
         out.append(f"  whirl ratio at {w['shaft_hz']:g} Hz         ring in housing {f(w['ring_in_housing'])}, "
                    f"shaft in ring {f(w['shaft_in_ring'])}")
-    r = s["ring_speed_ratio"]
-    out.append(f"  ring speed ratio             {_f3(r['min'])} .. {_f3(r['max'])}")
-    m = s["maxima"]
-    out.append(f"  max eps_s / eps_r / eps_s*   {_f3(m['eps_s']['value'])} / {_f3(m['eps_r']['value'])} / "
-               f"{_f3(m['eps_s_star']['value'])}")
     mpa = lambda v: "-" if v is None else f"{v / 1e6:.3f}"
-    out.append(f"  max peak pressure in / out   {mpa(m['peak_pressure_inner_pa']['value'])} / "
-               f"{mpa(m['peak_pressure_outer_pa']['value'])} MPa (at the integrator's steps)")
+    if not s.get("bearings"):          # a rotor on several FRBs: these are per FRB, below
+        r = s["ring_speed_ratio"]
+        out.append(f"  ring speed ratio             {_f3(r['min'])} .. {_f3(r['max'])}")
+        m = s["maxima"]
+        out.append(f"  max eps_s / eps_r / eps_s*   {_f3(m['eps_s']['value'])} / {_f3(m['eps_r']['value'])} / "
+                   f"{_f3(m['eps_s_star']['value'])}")
+        out.append(f"  max peak pressure in / out   {mpa(m['peak_pressure_inner_pa']['value'])} / "
+                   f"{mpa(m['peak_pressure_outer_pa']['value'])} MPa (at the integrator's steps)")
     sub = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous"]
     for ln in sub:
         mode = f" {ln['mode']} (journal phase {ln['journal_phase_deg']:+.0f} deg)" if ln.get("mode") else ""
@@ -338,12 +359,13 @@ def format_summary(s):
         out.append(f"  jump at {j['rpm']:>9,.0f} RPM: " + "; ".join(j["events"]))
     for b in s.get("bearings", ()):
         r, m = b["ring_speed_ratio"], b["maxima"]
-        out.append(f"  {b['name']:<28s} ring speed ratio {_f3(r['min'])} .. {_f3(r['max'])}, max eps_s / eps_r "
-                   f"{_f3(m['eps_s']['value'])} / {_f3(m['eps_r']['value'])}, peak pressure in / out "
-                   f"{mpa(m['peak_pressure_inner_pa']['value'])} / {mpa(m['peak_pressure_outer_pa']['value'])} MPa")
+        out.append(f"  FRB {b['frb']} ({b['name']}): ring speed ratio {_f3(r['min'])} .. {_f3(r['max'])}, max eps_s / "
+                   f"eps_r / eps_s* {_f3(m['eps_s']['value'])} / {_f3(m['eps_r']['value'])} / "
+                   f"{_f3(m['eps_s_star']['value'])}, peak pressure in / out {mpa(m['peak_pressure_inner_pa']['value'])}"
+                   f" / {mpa(m['peak_pressure_outer_pa']['value'])} MPa")
         if b.get("thermal"):
             tc = lambda w: b["thermal"][w]["temperature_c"]
-            out.append(f"  {'':<28s} temperatures (C), end / max: inner film {tc('inner')['end']:.1f} / "
+            out.append(f"  FRB {b['frb']} temperatures (C), end / max: inner film {tc('inner')['end']:.1f} / "
                        f"{tc('inner')['max']:.1f}, outer film {tc('outer')['end']:.1f} / {tc('outer')['max']:.1f}, "
                        f"ring {tc('ring')['end']:.1f}")
     if "verification" in s:

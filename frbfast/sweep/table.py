@@ -87,10 +87,14 @@ def format_table(result):
         cells = []
         for k, f in cols:
             v = r.get(k)
+            width = len(f.format("") if "s" in f else f.format(0.0))
+            if v is None or (isinstance(v, float) and math.isnan(v)):
+                cells.append(f"{'-':>{width}}")           # no value (no jump, no whirl, a failed run)
+                continue
             try:
                 cells.append(f.format(v))
             except (ValueError, TypeError):
-                cells.append(f"{v!s:>8}")
+                cells.append(f"{v!s:>{width}}")
         lines.append("  ".join(cells))
         if r.get("error"):
             lines.append(f"      error: {r['error']}")

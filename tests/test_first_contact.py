@@ -1,0 +1,93 @@
+"""What a new user meets first: a run says what it compiles while it compiles, compiles only its own
+model, leaves no empty directory behind a refused input, and names what it prints."""
+
+import io
+import os
+import subprocess
+import sys
+import tempfile
+
+import numpy as np
+from numba import njit
+
+from frbfast import compiling
+from frbfast.cli import main
+
+
+def test_a_compilation_is_announced_with_its_label_and_time():
+    @njit(cache=False, fastmath=False)
+    def fresh(x):
+        return x * 2.0 + 1.0
+
+    out = io.StringIO()          # not a terminal: one line, dots, then "done in"
+    with compiling.notice(out), compiling.stage("the test kernel"):
+        assert fresh(1.0) == 3.0
+    text = out.getvalue()
+    assert text.startswith("compiling the test kernel (first run only; cached for later runs) ...")
+    assert " done in " in text and text.endswith(")\n") and "1 function" in text
+
+
+def test_nothing_is_said_when_nothing_compiles():
+    @njit(cache=False, fastmath=False)
+    def twice(x):
+        return 2.0 * x
+
+    twice(1.0)                    # compiled before the notice opens
+    out = io.StringIO()
+    with compiling.notice(out):
+        twice(2.0)
+    assert out.getvalue() == ""
+
+
+def test_labels_name_the_model_a_function_belongs_to():
+    assert compiling.label_of("frbfast.models.point_mass") == "the point-mass model"
+    assert compiling.label_of("frbfast.models.point_mass_thermal") == "the thermal point-mass model"
+    assert compiling.label_of("frbfast.models.rotor_frb") == "the rotor model"
+    assert compiling.label_of("frbfast.integrate.radau") == "the integrator"
+    assert compiling.label_of("frbfast.film.finite_kernel") == "the finite-film kernels"
+
+
+def test_a_point_mass_run_does_not_load_the_rotor_models():
+    """Each model's kernels compile when a run needs them; choosing the point mass must not import (and
+    so never compiles) a rotor model, and no model kernel is compiled before the run asks for it."""
+    code = ("import sys; import frbfast.runup as ru; from frbfast.cases import load_case; "
+            "from frbfast.models import model_of; _, m, _, _ = model_of(load_case('point_mass')); "
+            "print(m.__name__, 'frbfast.models.rotor_frb' in sys.modules, 'frbfast.models.point_mass_thermal' in "
+            "sys.modules, len(m.rhs_packed.signatures), len(m.jac_packed.signatures))")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                       cwd=tempfile.gettempdir())
+    assert r.stdout.split() == ["frbfast.models.point_mass", "False", "False", "0", "0"]
+
+
+def test_a_refused_input_leaves_no_directory(capsys):
+    before = set(os.listdir(tempfile.gettempdir()))
+    assert main(["runup", "point_mass", "--dt", "1", "--t-end", "0.5"]) == 2
+    assert "dt" in capsys.readouterr().err
+    assert set(os.listdir(tempfile.gettempdir())) == before
+
+
+def test_a_rotor_summary_names_each_frbs_maxima_and_the_film_model():
+    from frbfast.analysis.summary import format_summary
+    peak = lambda v: {"value": v, "rpm": 1000.0}
+    maxima = {"eps_s": peak(0.5), "eps_r": peak(0.4), "eps_s_star": peak(0.6), "peak_pressure_inner_pa": peak(2e6),
+              "peak_pressure_outer_pa": peak(1e6)}
+    frb = lambda k, e: {"frb": k, "name": f"bearing {k}", "ring_speed_ratio": {"min": 0.2, "max": 0.3},
+                        "maxima": dict(maxima, eps_s=peak(e))}
+    s = {"case": "tc", "film": "table", "film_model": "finite", "rpm_range": [0.0, 1000.0], "jump_speeds_rpm": [],
+         "whirl_ratios": [], "ring_speed_ratio": {"min": 0.2, "max": 0.3}, "maxima": maxima, "lines": [],
+         "jumps": [], "bearings": [frb(1, 0.5), frb(2, 0.7)]}
+    text = format_summary(s)
+    assert "(finite-length films, by table)" in text
+    assert "max eps_s / eps_r / eps_s*   " not in text          # no unnamed FRB's maxima at the top
+    assert "FRB 1 (bearing 1)" in text and "FRB 2 (bearing 2)" in text and "0.700" in text
+
+
+def test_the_sweep_table_shows_a_dash_for_no_value():
+    from types import SimpleNamespace
+
+    from frbfast.sweep.table import format_table
+    res = SimpleNamespace(spec=SimpleNamespace(whirl_hz=(1000.0,)),
+                          rows=[{"name": "a", "status": "complete", "jump_speed_rpm": np.nan, "wr1_at_1000hz": 0.1,
+                                 "wr2_at_1000hz": None, "frsr_min": 0.1, "frsr_max": 0.2, "wall_time_s": 1.0}])
+    text = format_table(res)
+    assert "nan" not in text.lower() and "None" not in text and " - " in text
