@@ -13,7 +13,7 @@ def test_quick_benchmarks_write_results(tmp_path):
                        capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-2000:]
     res = json.loads((tmp_path / "results.json").read_text())
-    assert res["quick"] is True and {"film", "runup", "memory", "sweep", "environment"} <= set(res)
+    assert res["quick"] is True and {"film", "runup", "memory", "sweep", "coldstart", "environment"} <= set(res)
     for row in res["film"]["film_eval"]:
         assert row["ns_median"] > 0
     for window in res["runup"]["five_ways"].values():
@@ -28,18 +28,18 @@ def test_quick_benchmarks_write_results(tmp_path):
     assert all(r["wall_s"] > 0 for r in res["thermal"]["rows"].values())
     md = (tmp_path / "RESULTS.md").read_text()
     for head in ("# Benchmark results", "## Film evaluation", "## Table accuracy", "## Run-up", "### Scaling",
-                 "## Cold start and memory", "## Sweep", "## Thermal run-up"):
+                 "## Cold start and memory", "## Sweep", "## Thermal run-up", "## Cold start"):
         assert head in md
 
 
-def test_quick_benchmarks_never_overwrite_the_full_results():
+def test_quick_benchmarks_never_overwrite_the_full_results(tmp_path):
     """Without --out, --quick writes to a temporary directory, not benchmarks/RESULTS.md."""
     import os
-    import tempfile
     md = ROOT / "benchmarks" / "RESULTS.md"
     before = md.read_bytes()
+    env = dict(os.environ, TMPDIR=str(tmp_path))          # the temporary directory stays inside the test's own
     r = subprocess.run([sys.executable, "-m", "benchmarks", "--quick", "film"], cwd=ROOT, capture_output=True,
-                       text=True, timeout=600)
+                       text=True, timeout=600, env=env)
     assert r.returncode == 0, r.stderr[-2000:]
     assert md.read_bytes() == before
-    assert os.path.exists(os.path.join(tempfile.gettempdir(), "frbfast-benchmarks-quick", "RESULTS.md"))
+    assert (tmp_path / "frbfast-benchmarks-quick" / "RESULTS.md").exists()

@@ -7,7 +7,7 @@ import json
 from dataclasses import dataclass
 from pathlib import Path
 
-from .. import cluster, params
+from .. import cluster, compiling, params
 from .run import run_one
 from .spec import SweepSpec, load_spec
 from .table import write_table
@@ -35,6 +35,8 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     done = _existing_rows(spec, out)
     pending = [r for r in spec.runs if r.run_id not in done]
     rows = dict(done)
+    if pending and scheduler is None:
+        compile_first(pending, progress)
     if pending:
         with cluster.client(scheduler, min(n_workers, len(pending))) as client:
             futs = [client.submit(run_one, r, str(out), spec.whirl_hz, spec.parameters, spec.base_values,
@@ -49,6 +51,35 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     ordered = [rows[r.run_id] for r in spec.runs]
     write_table(spec, ordered, out)
     return SweepResult(spec=spec, rows=ordered, out=str(out), executed=len(pending))
+
+
+def compile_first(runs, progress=True):
+    """Compile, in this process, the kernels every kind of run among ``runs`` needs (one short run-up per
+    model and film), so that the workers of a local cluster load them from numba's cache instead of each
+    compiling them at once: the workers inherit this process's environment, hence its NUMBA_CACHE_DIR.
+    A worker on another machine shares the compiled kernels only through a cache directory on a shared
+    file system given as NUMBA_CACHE_DIR to the workers and to this process (and the same CPU: numba keys
+    its cache by it). A run that fails here is left to fail, and be reported, as itself."""
+    import tempfile
+
+    from .. import runup as ru
+    from ..models import model_of
+    seen = set()
+    for run in runs:
+        try:
+            case = run.case()
+            c, model, _, _ = model_of(case)
+            options = c.options if hasattr(c, "options") else c.frb.options
+            key = (model.__name__, run.film or c.film_method, options.film_model)
+            if key in seen:
+                continue
+            seen.add(key)
+            dt = run.dt if run.dt is not None else c.output_dt
+            with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d, compiling.notice(enabled=progress):
+                ru.runup(c, film=run.film, out=Path(d) / "run.zarr", dt=dt, t_end=max(0.01, 3.0 * dt),
+                         progress=False)
+        except (params.ParameterError, RuntimeError):
+            continue
 
 
 def _existing_rows(spec, out):

@@ -4,6 +4,7 @@ a bound."""
 
 from __future__ import annotations
 
+import contextlib
 import math
 from dataclasses import dataclass
 
@@ -29,6 +30,7 @@ class ResponseSurface:
     cv_r2: float
     n: int
     p_value: float = math.nan
+    fit_notes: tuple = ()          # what the optimiser reported (a hyperparameter at its bound), in words
 
     def predict(self, x):
         """Prediction at parameter rows x (n, len(inputs)) or a dict of equal-length arrays."""
@@ -73,15 +75,17 @@ class ResponseSurface:
         if not self.predictive:
             why = ("no better than the mean of the runs" if not self.cv_r2 > 0.0 else
                    f"fits to randomly permuted outputs score as well (p = {self.p_value:.2f})")
-            return f"predicts nothing: cross-validated R^2 = {self.cv_r2:.3f} ({why}; {self.n} runs)"
-        return (f"cross-validated R^2 = {self.cv_r2:.3f}, RMSE {self.cv_rmse:.4g}, p = {self.p_value:.2f} "
-                f"against permuted outputs ({self.n} runs)")
+            text = f"predicts nothing: cross-validated R^2 = {self.cv_r2:.3f} ({why}; {self.n} runs)"
+        else:
+            text = (f"cross-validated R^2 = {self.cv_r2:.3f}, RMSE {self.cv_rmse:.4g}, p = {self.p_value:.2f} "
+                    f"against permuted outputs ({self.n} runs)")
+        return text + "".join(f"; {n}" for n in self.fit_notes)
 
     def as_dict(self):
         return {"output": self.output, "inputs": self.inputs, "kind": self.kind, "n": self.n,
                 "cv_rmse": self.cv_rmse, "cv_r2": self.cv_r2, "p_value": self.p_value,
                 "predictive": self.predictive,
-                "verdict": self.verdict(),
+                "verdict": self.verdict(), "fit_notes": list(self.fit_notes),
                 "ranges": {k: [float(a), float(b)] for k, a, b in zip(self.inputs, self.lo, self.hi)}}
 
 
@@ -101,14 +105,52 @@ def response_surface(rows, inputs, output, kind="gp", folds=5, seed=0):
     hi = np.where(hi > lo, hi, lo + 1.0)
     Xs = (X - lo) / (hi - lo)
     model = _regressor(kind, len(inputs), seed)
-    pred = cross_val_predict(model, Xs, y, cv=KFold(n_splits=folds, shuffle=True, random_state=seed))
+    with _optimiser_notes(inputs) as notes:
+        pred = cross_val_predict(model, Xs, y, cv=KFold(n_splits=folds, shuffle=True, random_state=seed))
+        model.fit(Xs, y)
     rmse = float(np.sqrt(np.mean((pred - y) ** 2)))
     ss = float(np.sum((y - y.mean()) ** 2))
     r2 = float(1.0 - np.sum((pred - y) ** 2) / ss) if ss > 0 else math.nan
     p_value = _permutation_p_value(model, Xs, y, folds, seed)
-    model.fit(Xs, y)
     return ResponseSurface(output=output, inputs=list(inputs), lo=lo, hi=hi, model=model, kind=kind,
-                           cv_rmse=rmse, cv_r2=r2, n=len(ok), p_value=p_value)
+                           cv_rmse=rmse, cv_r2=r2, n=len(ok), p_value=p_value, fit_notes=tuple(notes))
+
+
+@contextlib.contextmanager
+def _optimiser_notes(inputs):
+    """Collect scikit-learn's ConvergenceWarnings of the block as notes in words (a list, filled on
+    exit): a Gaussian process whose length scale for a parameter reaches its upper bound says the output
+    does not vary with that parameter over the sampled range; one at the lower bound, that it varies
+    faster than the runs resolve; the noise level at a bound, that the runs are (or are not) noise-free."""
+    import re
+    import warnings
+
+    from sklearn.exceptions import ConvergenceWarning
+    notes = []
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ConvergenceWarning)
+        yield notes
+    said = set()
+    for w in caught:
+        if not issubclass(w.category, ConvergenceWarning):
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)    # not ours to handle
+            continue
+        text = str(w.message)
+        m = re.search(r"dimension (\d+) of parameter (\S+) is close to the specified (upper|lower) bound", text)
+        if m and "length_scale" in m.group(2):
+            name = inputs[int(m.group(1))] if int(m.group(1)) < len(inputs) else m.group(1)
+            note = (f"the fit finds no variation with {name} over the sampled range (its length scale at the "
+                    "upper bound)" if m.group(3) == "upper" else
+                    f"the output varies with {name} faster than the runs resolve (its length scale at the lower "
+                    "bound)")
+        elif m and "noise_level" in m.group(2):
+            note = ("the runs look noise-free to the fit (its noise level at the lower bound)" if m.group(3) == "lower"
+                    else "the fit takes the runs' variation for noise (its noise level at the upper bound)")
+        else:
+            note = f"the fit's optimiser: {text.splitlines()[0]}"
+        if note not in said:
+            said.add(note)
+            notes.append(note)
 
 
 N_PERMUTATIONS = 19            # the smallest p-value: 1 / (N + 1) = 0.05

@@ -1,0 +1,117 @@
+"""Cold start: the first run of each model from an empty numba cache, its peak memory, and where the
+compile time goes (per function and per signature, from numba's own compile events).
+
+Each measurement is a fresh interpreter outside the repository with its own NUMBA_CACHE_DIR: the point
+mass from an empty cache (median of 3, a new directory each), then each further model's first run in the
+cache the point mass left (what a user meets when they try that model next).
+"""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+MODELS = {           # label -> (case, overrides); each a 0.01 s run-up
+    "point mass": ("point_mass", []),
+    "thermal point mass": ("point_mass", ["oil=5W-30", "oil_supply_temperature_c=90"]),
+    "finite films": ("point_mass", ["film_model=finite"]),
+    "rotor (turbocharger)": ("turbocharger", []),
+    "thermal rotor": ("turbocharger", ["oil=5W-30", "oil_supply_temperature_c=90"]),
+}
+
+_CHILD = r'''
+import collections, json, os, sys, tempfile, time
+from numba.core import event
+case_name, overrides = sys.argv[1], json.loads(sys.argv[2])
+events, child = [], collections.defaultdict(float)
+class Listener(event.Listener):
+    def __init__(self):
+        self.stack = []
+    def on_start(self, ev):
+        self.stack.append(time.perf_counter())
+    def on_end(self, ev):
+        el = time.perf_counter() - self.stack.pop()
+        depth = len(self.stack)
+        if depth:
+            child[depth - 1] += el
+        fn = getattr(ev.data.get("dispatcher"), "py_func", None)
+        name = f"{fn.__module__}.{fn.__qualname__}" if fn is not None else "?"
+        events.append((name, str(ev.data.get("args")), el - child.pop(depth, 0.0), depth))
+event.register("numba:compile", Listener())
+t0 = time.perf_counter()
+import frbfast.runup as ru
+from frbfast.cases import load_case
+ru.runup(load_case(case_name, overrides or None), t_end=0.01, out=os.path.join(tempfile.mkdtemp(), "r"),
+         progress=False)
+wall = time.perf_counter() - t0
+hwm = [l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM")] if os.path.exists("/proc/self/status") else ["0"]
+print(json.dumps({"wall_s": wall, "peak_rss_mb": int(hwm[0]) / 1024, "events": events}))
+'''
+
+
+def _child(case, overrides, cache):
+    """One first run in a fresh interpreter; cache None: the environment's own (warm) cache."""
+    env = dict(os.environ) if cache is None else dict(os.environ, NUMBA_CACHE_DIR=cache)
+    r = subprocess.run([sys.executable, "-c", _CHILD, case, json.dumps(overrides)], env=env, capture_output=True,
+                       text=True, check=True, cwd=tempfile.gettempdir())
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def breakdown(events, top=15):
+    """Per function: exclusive compile seconds, the number of signatures compiled and the literal ones."""
+    per = {}
+    for name, sig, excl, _depth in events:
+        d = per.setdefault(name, {"function": name, "compile_s": 0.0, "signatures": 0, "literal_signatures": 0})
+        d["compile_s"] += excl
+        d["signatures"] += 1
+        d["literal_signatures"] += "Literal" in sig
+    rows = sorted(per.values(), key=lambda d: -d["compile_s"])
+    return {"functions": len(rows), "compiles": len(events), "top": rows[:top],
+            "total_compile_s": sum(d["compile_s"] for d in rows),
+            "repeated": [d for d in rows if d["signatures"] > 1 and d["compile_s"] > 0.5]}
+
+
+def run(quick=False):
+    repeats = 1 if quick else 3
+    models = {"point mass": MODELS["point mass"]} if quick else MODELS
+    pm = []
+    with tempfile.TemporaryDirectory() as root:
+        for i in range(repeats):      # --quick checks the harness only: the warm cache, no compiling
+            cache = None if quick else os.path.join(root, f"cache{i}")
+            pm.append(_child(*MODELS["point mass"], cache))
+        further = {}
+        for label, (case, over) in models.items():
+            if label != "point mass":
+                further[label] = _child(case, over, os.path.join(root, "cache0"))
+    walls = [r["wall_s"] for r in pm]
+    med = sorted(range(len(pm)), key=lambda i: walls[i])[len(pm) // 2]
+    return {"quick_warm_cache": quick, "point_mass_cold_s": walls, "point_mass_cold_median_s": statistics.median(walls),
+            "point_mass_peak_rss_mb": [r["peak_rss_mb"] for r in pm],
+            "breakdown": breakdown(pm[med]["events"]),
+            "further": {k: {"first_run_s": v["wall_s"], "peak_rss_mb": v["peak_rss_mb"],
+                            "breakdown": breakdown(v["events"], top=6)} for k, v in further.items()}}
+
+
+def markdown(res):
+    walls = ", ".join(f"{w:.1f}" for w in res["point_mass_cold_s"])
+    out = ["## Cold start", "",
+           "First run of `point_mass` (import, tables, a 0.01 s run-up) in a fresh process from an empty numba "
+           f"cache: **{res['point_mass_cold_median_s']:.1f} s** median ({walls} s), peak resident memory "
+           f"{max(res['point_mass_peak_rss_mb']):.0f} MB.", ""]
+    if res["further"]:
+        out += ["The first run of each further model, in the cache the point mass left:", "",
+                "| model | first run (s) | peak memory (MB) | compiled functions |", "|---|---:|---:|---:|"]
+        for k, v in res["further"].items():
+            out.append(f"| {k} | {v['first_run_s']:.1f} | {v['peak_rss_mb']:.0f} | {v['breakdown']['functions']} |")
+        out.append("")
+    b = res["breakdown"]
+    out += [f"Where the point mass's compile time goes ({b['compiles']} compilations of {b['functions']} functions, "
+            f"{b['total_compile_s']:.1f} s; exclusive time: a function's own typing, lowering and LLVM work, its "
+            "callees' counted with them; a function inlined into its callers is compiled again in each):", "",
+            "| function | compile (s) | signatures | of them literal |", "|---|---:|---:|---:|"]
+    for d in b["top"]:
+        out.append(f"| `{d['function']}` | {d['compile_s']:.2f} | {d['signatures']} | {d['literal_signatures']} |")
+    out.append("")
+    return "\n".join(out)
