@@ -1,10 +1,8 @@
-"""Cold start (first call in a fresh process, with and without numba's cache) and peak memory."""
+"""Peak memory of a run-up and of the whole command (the cold start: coldstart_bench)."""
 
-import os
 import subprocess
 import sys
 import tempfile
-import time
 
 
 
@@ -12,24 +10,6 @@ def _python(code, env=None):
     """Run code in a fresh interpreter outside the repository (so the installed frbfast is used)."""
     return subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True,
                           cwd=tempfile.gettempdir())
-
-
-def _cold_start(quick):
-    code = ("import time; t0 = time.perf_counter(); import frbfast.runup as ru; from frbfast.cases import load_case; "
-            "import tempfile, os; d = tempfile.mkdtemp(); "
-            "ru.runup(load_case('point_mass'), t_end=0.01, out=os.path.join(d, 'r'), progress=False); "
-            "print(time.perf_counter() - t0)")
-    out = {}
-    labels = ("cache warm",) if quick else ("no cache (compiles)", "cache warm")
-    with tempfile.TemporaryDirectory() as cache:
-        env = dict(os.environ, NUMBA_CACHE_DIR=cache) if not quick else dict(os.environ)
-        if quick:      # warm the default cache first (the test suite has compiled it already)
-            _python(code, env)
-        for label in labels:
-            t0 = time.perf_counter()
-            r = _python(code, env)
-            out[label] = {"in_process_s": float(r.stdout.strip().splitlines()[-1]), "process_s": time.perf_counter() - t0}
-    return out
 
 
 def _memory(quick):
@@ -45,7 +25,7 @@ def _memory(quick):
             "hwm = [l.split()[1] for l in open('/proc/self/status') if l.startswith('VmHWM')] "
             "if os.path.exists('/proc/self/status') else []; "
             "print(hwm[0] if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
-    for _ in range(2):
+    for _ in range(1 if quick else 2):      # --quick checks the harness: the suite has compiled already
         r = _python(code)
     return {"t_end_s": t_end, "dt_s": 1e-5, "peak_rss_mb": int(r.stdout.strip().splitlines()[-1]) / 1024}
 
@@ -60,24 +40,21 @@ def _cli_memory(quick):
             f"subprocess.run([sys.executable, '-m', 'frbfast.cli', 'runup', 'point_mass', '--t-end', '{t_end}', "
             "'--out', d, '--quiet'], check=True, stdout=subprocess.DEVNULL); "
             "print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)")
-    _python(code)                      # the first may compile into the cache
+    if not quick:
+        _python(code)                  # the first may compile into the cache
     r = _python(code)
     return {"t_end_s": t_end, "peak_rss_mb": int(r.stdout.strip().splitlines()[-1]) / 1024}
 
 
 def run(quick=False):
-    return {"cold_start": _cold_start(quick), "memory": _memory(quick), "cli_memory": _cli_memory(quick)}
+    return {"memory": _memory(quick), "cli_memory": _cli_memory(quick)}
 
 
 def markdown(res):
-    c = res["cold_start"]
-    return "\n".join(["## Cold start and memory", "",
-                      "Cold start (fresh process: import, tables, a 0.01 s run-up): " +
-                      "; ".join(f"{k}: {v['in_process_s']:.1f} s in process, {v['process_s']:.1f} s with interpreter "
-                                "start" for k, v in c.items()) + ".", "",
+    return "\n".join(["## Memory", "",
                       f"Peak resident memory of a {res['memory']['t_end_s']:g} s run-up with output every 1e-5 s "
                       f"(fresh process, cache warm): {res['memory']['peak_rss_mb']:.0f} MB (the integration alone)."]
-                     + ([f"", f"Peak resident memory of the whole `frbfast runup point_mass --t-end "
+                     + (["", f"Peak resident memory of the whole `frbfast runup point_mass --t-end "
                            f"{res['cli_memory']['t_end_s']:g}` (integration, film outputs, analysis, summary, "
                            f"plots; cache warm): {res['cli_memory']['peak_rss_mb']:.0f} MB."]
                         if "cli_memory" in res else []))

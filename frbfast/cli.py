@@ -249,7 +249,6 @@ def _analyse_and_write(r, out, args):
 
 
 def _cmd_waterfall(args):
-    from pathlib import Path
 
     from .analysis import measured
     _analysis_args(args)
@@ -268,8 +267,6 @@ def _cmd_waterfall(args):
 
 
 def _cmd_sweep(args):
-    import tempfile
-    from pathlib import Path
 
     from . import sweep as sw
     spec = sw.load_spec(args.spec)

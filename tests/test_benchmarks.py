@@ -28,7 +28,7 @@ def test_quick_benchmarks_write_results(tmp_path):
     assert all(r["wall_s"] > 0 for r in res["thermal"]["rows"].values())
     md = (tmp_path / "RESULTS.md").read_text()
     for head in ("# Benchmark results", "## Film evaluation", "## Table accuracy", "## Run-up", "### Scaling",
-                 "## Cold start and memory", "## Sweep", "## Thermal run-up", "## Cold start"):
+                 "## Memory", "## Sweep", "## Thermal run-up", "## Cold start"):
         assert head in md
 
 
