@@ -210,7 +210,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
-                          y[2], y[3], y[6], y[7], y[8], st, dL, ld, True)
+                          y[2], y[3], y[6], y[7], y[8], st, dL, ld, bool(True))
     _equations_of_motion(y, mp, ws, dws, beta, ld, f0)
     _jacobian_rows(p, dL, J)
 

@@ -284,7 +284,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     fi, fo = fl[0:NFP], fl[NFP:2 * NFP]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8],
-                          st, dL, ld, False)
+                          st, dL, ld, bool(False))
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     frb.frb_loads(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8], ld, oi, oo,

@@ -331,7 +331,7 @@ def _jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J):
         st[q] = steps[idx[q]]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy],
                           y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], st, dL,
-                          ld, False)
+                          ld, bool(False))
     cxo = oc + 2 * k * n
     for q in range(frb.N_INPUTS):
         c = idx[q]
