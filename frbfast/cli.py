@@ -360,6 +360,38 @@ def _cmd_campbell(args):
     return 0
 
 
+# what `frbfast compile` compiles: model -> (bundled case, overrides) of a short run-up that needs its kernels
+COMPILE_MODELS = {
+    "point_mass": ("point_mass", []),
+    "thermal": ("point_mass", ["oil=5W-30", "oil_supply_temperature_c=90"]),
+    "finite": ("point_mass", ["film_model=finite"]),
+    "rotor": ("turbocharger", []),
+    "thermal_rotor": ("turbocharger", ["oil=5W-30", "oil_supply_temperature_c=90"]),
+}
+
+
+def _cmd_compile(args):
+    """Compile (or find in numba's cache) the kernels of the given models ahead of their first run: a
+    0.01 s run-up of each into a temporary directory."""
+    import tempfile
+    import time
+    from pathlib import Path
+
+    from . import runup as ru
+    from .cases import load_case
+    models = list(COMPILE_MODELS) if "all" in args.models else args.models
+    for m in models:
+        params.check_choice("model", m, tuple(COMPILE_MODELS) + ("all",))
+    for m in models:
+        case_name, overrides = COMPILE_MODELS[m]
+        t0 = time.perf_counter()
+        with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d:
+            ru.runup(load_case(case_name, overrides or None), t_end=0.01, out=Path(d) / "run.zarr", progress=False)
+        if not args.quiet:
+            print(f"{m}: ready ({time.perf_counter() - t0:.1f} s)")
+    return 0
+
+
 def _cmd_cases(args):
     from .cases import bundled_descriptions
     d = bundled_descriptions()
@@ -485,6 +517,12 @@ def build_parser():
     p = sub.add_parser("cases", help="list the bundled cases with their descriptions")
     _add_json(p)
     p.set_defaults(func=_cmd_cases)
+    p = sub.add_parser("compile", help="compile the kernels of models ahead of their first run (into numba's cache: "
+                                       "NUMBA_CACHE_DIR, or __pycache__ beside the package)")
+    p.add_argument("models", nargs="*", default=["point_mass"], metavar="MODEL",
+                   help=f"any of {', '.join(COMPILE_MODELS)}, or all (default: point_mass)")
+    p.add_argument("--quiet", action="store_true", help="say nothing, not even what compiles")
+    p.set_defaults(func=_cmd_compile)
     return ap
 
 

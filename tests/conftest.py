@@ -1,10 +1,34 @@
 """Every temporary file or directory a test makes (a run-up without ``out``, a refused command's output
 directory, a child process's) lands in the test's own temporary directory, which pytest removes: the
-suite leaves nothing in the system's temporary directory."""
+suite leaves nothing in the system's temporary directory.
 
+The suite's time is mostly numba compiling each model once into its cache. While the tests compile the
+point mass on one core, ``frbfast compile`` compiles the models that later tests need on the other
+(the cache is shared and written atomically: a kernel both compile is simply written twice); the
+benchmark harness test, which runs every model in child processes, goes last, when the cache is warm.
+"""
+
+import subprocess
+import sys
 import tempfile
 
 import pytest
+
+AHEAD = ("rotor", "thermal", "thermal_rotor")
+
+
+def pytest_collection_modifyitems(session, config, items):
+    items.sort(key=lambda item: item.nodeid.startswith("tests/test_benchmarks.py"))     # stable: order kept
+
+
+@pytest.fixture(scope="session", autouse=True)
+def _compile_ahead():
+    proc = subprocess.Popen([sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    yield
+    if proc.poll() is None:         # a short session ends before it: what it compiled so far stays cached
+        proc.kill()
+    proc.wait()
 
 
 @pytest.fixture(autouse=True)

@@ -21,7 +21,9 @@ def test_quick_benchmarks_write_results(tmp_path):
                                                          "frbfast (exact film)", "scipy LSODA", "scipy BDF",
                                                          "scipy Radau"]
         assert all(r["wall_median_s"] > 0 and r["rsr_err"] >= 0 for r in window["rows"])
-    assert res["memory"]["memory"]["peak_rss_mb"] > 0 and "cache warm" in res["memory"]["cold_start"]
+    assert res["memory"]["memory"]["peak_rss_mb"] > 0
+    cs = res["coldstart"]
+    assert cs["quick_warm_cache"] is True and cs["point_mass_cold_median_s"] > 0 and cs["breakdown"]["compiles"] >= 0
     assert res["memory"]["cli_memory"]["peak_rss_mb"] > res["memory"]["memory"]["peak_rss_mb"] * 0.5
     assert res["sweep"]["n_runs"] == 3 and all(r["status"] == "complete" for r in res["sweep"]["rows"])
     assert set(res["thermal"]["rows"]) == {"isothermal", "thermal", "thermal, temperatures coupled (n_slow 0)"}
