@@ -243,8 +243,17 @@ def _snapshot_args(args, case):
 def _analyse_and_write(r, out, args):
     from . import report
     from .analysis import summary
+    say = not (args.quiet or args.json)            # no step of a command is silent for long
+    if say:
+        print("analysing the run-up (waterfalls, whirl lines, jumps) ...", file=sys.stderr, flush=True)
     a = summary.analyse(r, t_block=args.t_block, d_rpm=args.d_rpm, whirl_hz=tuple(args.whirl_hz))
-    report.write_runup(r, a, out, snapshot_rpm=args.snapshot_rpm or None, figures=not args.no_plots)
+    if say and not args.no_plots:
+        print("writing the figures ", end="", file=sys.stderr, flush=True)
+    dot = (lambda path: print(".", end="", file=sys.stderr, flush=True)) if say else None
+    paths = report.write_runup(r, a, out, snapshot_rpm=args.snapshot_rpm or None, figures=not args.no_plots,
+                               on_figure=dot)
+    if say and not args.no_plots:
+        print(f" {len(paths) - 1} written", file=sys.stderr, flush=True)
     return a
 
 

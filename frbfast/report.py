@@ -27,17 +27,18 @@ def save(fig, path):
     return str(path)
 
 
-def write_runup(result, analysis, out_dir, snapshot_rpm=None, figures=True):
-    """``summary.json`` and the standard figures of a run-up into ``out_dir``; the paths written."""
+def write_runup(result, analysis, out_dir, snapshot_rpm=None, figures=True, on_figure=None):
+    """``summary.json`` and the standard figures of a run-up into ``out_dir``; the paths written
+    (``on_figure(path)`` is called as each figure is written)."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     paths = [str(summary.write_summary(analysis, out / "summary.json"))]
     if figures:
-        paths += write_runup_figures(result, analysis, out, snapshot_rpm)
+        paths += write_runup_figures(result, analysis, out, snapshot_rpm, on_figure)
     return paths
 
 
-def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None):
+def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=None):
     """The standard PNG figures of a run-up (waterfall maps, 3-D waterfalls and order maps when
     the run has a waterfall; eccentricities, ring speed ratio, velocities, peak pressures, film
     forces, orbits and pressure profiles always, per FRB for a rotor on several; the temperatures and
@@ -45,19 +46,26 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None):
     out = Path(out_dir)
     r = result
     paths = []
+
+    def put(fig, path):
+        written = save(fig, path)
+        if on_figure is not None:
+            on_figure(written)
+        return written
+
     tracked = "probe" if "probe" in analysis.waterfalls else "shaft"      # the lines were tracked on it
     several = len(getattr(r.case, "frbs", ())) > 1
     for body, wf in analysis.waterfalls.items():   # none where the run is too short (summary's not_analysed)
         # one naming scheme for a rotor on several FRBs: every FRB's signals end in _frbK, the first's too
         name = f"{body}_frb{r.bearing + 1}" if several and body in ("shaft", "ring", "relative") else body
-        paths.append(save(plots.waterfall_map(wf, analysis.lines if body == tracked else None),
+        paths.append(put(plots.waterfall_map(wf, analysis.lines if body == tracked else None),
                           out / f"waterfall_{name}.png"))
-        paths.append(save(plots.waterfall_3d(wf), out / f"waterfall3d_{name}.png"))
+        paths.append(put(plots.waterfall_3d(wf), out / f"waterfall3d_{name}.png"))
     if analysis.waterfalls:
         wf = analysis.waterfalls["shaft"]
         ring_hz = np.interp(wf.t_centre, r.t, r.ring_speed) / (2 * np.pi)
-        paths.append(save(plots.order_map(wf), out / "orders_shaft.png"))
-        paths.append(save(plots.order_map(wf, reference_hz=ring_hz, reference="ring", max_order=4.0),
+        paths.append(put(plots.order_map(wf), out / "orders_shaft.png"))
+        paths.append(put(plots.order_map(wf, reference_hz=ring_hz, reference="ring", max_order=4.0),
                           out / "orders_ring.png"))
     snaps = snapshot_rpm or plots.default_snapshots(analysis)
     n = len(getattr(r.case, "frbs", ())) or 1
@@ -65,11 +73,11 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None):
         rk = r.at_bearing(k) if n > 1 else r
         tag = f"_frb{k + 1}" if n > 1 else ""
         for name in ("eccentricity", "ring_speed_ratio", "velocities", "peak_pressure", "film_force"):
-            paths.append(save(getattr(plots, name)(rk), out / f"{name}{tag}.png"))
-        paths.append(save(plots.orbits(rk, snaps), out / f"orbits{tag}.png"))
-        paths.append(save(plots.pressure_profiles(rk, snaps), out / f"pressure_profiles{tag}.png"))
+            paths.append(put(getattr(plots, name)(rk), out / f"{name}{tag}.png"))
+        paths.append(put(plots.orbits(rk, snaps), out / f"orbits{tag}.png"))
+        paths.append(put(plots.pressure_profiles(rk, snaps), out / f"pressure_profiles{tag}.png"))
         if getattr(rk, "is_thermal", False):
-            paths.append(save(plots.thermal_runup(rk), out / f"thermal{tag}.png"))
+            paths.append(put(plots.thermal_runup(rk), out / f"thermal{tag}.png"))
     return paths
 
 
