@@ -99,7 +99,8 @@ def markdown(res):
     out = ["## Cold start", "",
            "First run of `point_mass` (import, tables, a 0.01 s run-up) in a fresh process from an empty numba "
            f"cache: **{res['point_mass_cold_median_s']:.1f} s** median ({walls} s), peak resident memory "
-           f"{max(res['point_mass_peak_rss_mb']):.0f} MB.", ""]
+           f"{max(res['point_mass_peak_rss_mb']):.0f} MB (the run's own process; the integrator compiles meanwhile in "
+           "a child process of its own on the second core, about 320 MB more while it lasts).", ""]
     if res["further"]:
         out += ["The first run of each further model, in the cache the point mass left:", "",
                 "| model | first run (s) | peak memory (MB) | compiled functions |", "|---|---:|---:|---:|"]

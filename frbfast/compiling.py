@@ -57,11 +57,21 @@ class _Announcer(event.Listener):
         self.depth = 0              # nesting of the compilations in progress
         self.line = None            # the open line: [label, start s, functions, dots written]
         self.thread = None
+        self.hooks = []             # [callback, called] of the open when_compiling blocks
 
     # ---- numba's events (on the compiling thread)
     def on_start(self, ev):
+        due = []
         with self.lock:
             self.depth += 1
+            if self.depth == 1:
+                for h in self.hooks:
+                    if not h[1]:
+                        h[1] = True
+                        due.append(h[0])
+        for callback in due:
+            callback()
+        with self.lock:
             if not self.streams:
                 return
             if self.depth == 1:
@@ -177,6 +187,20 @@ def stage(label):
         with _ANNOUNCER.lock:
             _ANNOUNCER.stages.pop()
         _ANNOUNCER.close_line()
+
+
+@contextlib.contextmanager
+def when_compiling(callback):
+    """Call ``callback()`` once, when numba first compiles something inside this block (never, where
+    everything comes from the cache)."""
+    hook = [callback, False]
+    with _ANNOUNCER.lock:
+        _ANNOUNCER.hooks.append(hook)
+    try:
+        yield
+    finally:
+        with _ANNOUNCER.lock:
+            _ANNOUNCER.hooks.remove(hook)
 
 
 def announced(fn):

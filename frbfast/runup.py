@@ -182,9 +182,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     flags, opts = radau.settings(case.rtol, dt, h_min=h_min, h_max=h_max, h_jump=h_jump, newton_tol=newton_tol,
                                  use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
                                  n_slow=n_slow)
-    with compiling.stage(f"{compiling.label_of(model.__name__)} and the integrator"):   # on a first run only
-        radau.compiled_chunk()
-        radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
+    _compile(model)
     writer = _ChunkWriter(store)
     bar = _progress(progress, t_end, case.name, state[0])
     wall0 = time.perf_counter()
@@ -262,6 +260,21 @@ VERIFY_FACTOR = 10.0           # verify=True reruns at rtol / VERIFY_FACTOR and 
 
 def _labelled(stats):
     return {k: int(v) for k, v in zip(STAT_NAMES, stats)}
+
+
+def _compile(model):
+    """Compile (or load from numba's cache) the model's functions and the integrator. Where the model has
+    to be compiled (a first run), the integrator compiles meanwhile in a child process on the other core
+    (:func:`frbfast.integrate.radau.compile_chunk_aside`) and is then loaded from the cache."""
+    aside = []
+    with compiling.stage(f"{compiling.label_of(model.__name__)} and the integrator"):   # on a first run only
+        if not radau.radau_chunk_kernel.signatures:
+            with compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside())):
+                radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
+            if aside and aside[0] is not None:
+                aside[0].wait()
+        radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
+        radau.compiled_chunk()          # loaded from the cache the child filled, or compiled here
 
 
 def _case_record(case):

@@ -91,3 +91,22 @@ def test_the_sweep_table_shows_a_dash_for_no_value():
                                  "wr2_at_1000hz": None, "frsr_min": 0.1, "frsr_max": 0.2, "wall_time_s": 1.0}])
     text = format_table(res)
     assert "nan" not in text.lower() and "None" not in text and " - " in text
+
+
+def test_the_first_compilation_inside_a_block_calls_its_hook_once():
+    @njit(cache=False, fastmath=False)
+    def a(x):
+        return x + 1.0
+
+    @njit(cache=False, fastmath=False)
+    def b(x):
+        return x - 1.0
+
+    calls = []
+    with compiling.when_compiling(lambda: calls.append(1)):
+        a(1.0)
+        b(1.0)
+    assert calls == [1]
+    with compiling.when_compiling(lambda: calls.append(2)):
+        a(2.0)                          # compiled already: no hook
+    assert calls == [1]

@@ -659,6 +659,20 @@ def compiled_chunk():
     return radau_chunk_kernel
 
 
+def compile_chunk_aside():
+    """Start compiling :func:`radau_chunk_kernel` into numba's cache in a child process, or None if one
+    cannot be started. numba compiles on one core: a first run starts this when its model has to be
+    compiled, compiles the model meanwhile, waits for the child and then loads the integrator from the
+    cache (same machine, same code: what it loads is what it would have compiled)."""
+    import subprocess
+    import sys
+    try:
+        return subprocess.Popen([sys.executable, "-c", "from frbfast.integrate import radau; radau.compiled_chunk()"],
+                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except OSError:
+        return None
+
+
 def compile_model_functions(fun, jac, monitor):
     """Compile a model's right-hand side, Jacobian and monitor to the integrator's signatures (or load
     them from numba's cache); a function compiled already costs nothing here."""
