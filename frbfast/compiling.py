@@ -37,6 +37,7 @@ LABELS = (
 )
 TICK_S = 0.5                # terminal: the line is rewritten this often
 DOT_S = 2.0                 # elsewhere: a dot this often
+SHOW_AFTER_S = 1.0          # a compilation shorter than this is not announced
 
 
 def label_of(module):
@@ -55,7 +56,7 @@ class _Announcer(event.Listener):
         self.streams = []           # the open notices' streams; the innermost writes
         self.stages = []            # labels of the open stages; the innermost names what compiles
         self.depth = 0              # nesting of the compilations in progress
-        self.line = None            # the open line: [label, start s, functions, dots written]
+        self.line = None            # the open line: [label, start s, functions, dots written, shown]
         self.thread = None
         self.hooks = []             # [callback, called] of the open when_compiling blocks
 
@@ -82,10 +83,8 @@ class _Announcer(event.Listener):
                     label = label_of(getattr(fn, "__module__", "") or "")
                 if self.line is not None and self.line[0] != label:
                     self._close()
-                if self.line is None:
-                    self.line = [label, time.perf_counter(), 0, 0]
-                    self._write(self._text(time.perf_counter()) if self._tty() else
-                                f"compiling {label} (first run only; cached for later runs) ...")
+                if self.line is None:       # written once it has lasted SHOW_AFTER_S (a blink says nothing)
+                    self.line = [label, time.perf_counter(), 0, 0, False]
                     self._ensure_thread()
             if self.line is not None:
                 self.line[2] += 1
@@ -111,7 +110,12 @@ class _Announcer(event.Listener):
                         return
                     continue
                 now = time.perf_counter()
-                if self._tty():
+                if not self.line[4]:
+                    if now - self.line[1] >= SHOW_AFTER_S:
+                        self.line[4] = True
+                        self._write(self._text(now) if self._tty() else
+                                    f"compiling {self.line[0]} (first run only; cached for later runs) ...")
+                elif self._tty():
                     self._write("\r" + self._text(now))
                 elif now - self.line[1] >= DOT_S * (self.line[3] + 1):
                     self.line[3] += 1
@@ -123,6 +127,9 @@ class _Announcer(event.Listener):
                 f"{n} function{'s' if n != 1 else ''}")
 
     def _close(self):
+        if not self.line[4]:            # over before it was shown: nothing to say
+            self.line = None
+            return
         label, t0, n = self.line[0], self.line[1], self.line[2]
         took = time.perf_counter() - t0
         what = f"{n} function{'s' if n != 1 else ''}"

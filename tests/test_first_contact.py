@@ -6,6 +6,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import time
 
 import numpy as np
 from numba import njit
@@ -22,6 +23,7 @@ def test_a_compilation_is_announced_with_its_label_and_time():
     out = io.StringIO()          # not a terminal: one line, dots, then "done in"
     with compiling.notice(out), compiling.stage("the test kernel"):
         assert fresh(1.0) == 3.0
+        time.sleep(compiling.SHOW_AFTER_S + 2 * compiling.TICK_S)     # a compilation shorter than that is not shown
     text = out.getvalue()
     assert text.startswith("compiling the test kernel (first run only; cached for later runs) ...")
     assert " done in " in text and text.endswith(")\n") and "1 function" in text
