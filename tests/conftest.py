@@ -8,6 +8,7 @@ point mass on one core, ``frbfast compile`` compiles the models that later tests
 benchmark harness test, which runs every model in child processes, goes last, when the cache is warm.
 """
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -23,8 +24,9 @@ def pytest_collection_modifyitems(session, config, items):
 
 @pytest.fixture(scope="session", autouse=True)
 def _compile_ahead():
+    env = dict(os.environ, FRBFAST_COMPILE_ASIDE="0")    # the tests' own first run compiles the integrator aside
     proc = subprocess.Popen([sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
     yield
     if proc.poll() is None:         # a short session ends before it: what it compiled so far stays cached
         proc.kill()
