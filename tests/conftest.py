@@ -16,6 +16,9 @@ import tempfile
 import pytest
 
 AHEAD = ("rotor", "thermal", "thermal_rotor")
+# Both cores are busy already (the tests and the background compile): a first run's integrator compiles in
+# its own process, not in a third one (tests/test_first_contact.py runs the child on its own).
+os.environ["FRBFAST_COMPILE_ASIDE"] = "0"
 
 
 def pytest_collection_modifyitems(session, config, items):
@@ -24,9 +27,8 @@ def pytest_collection_modifyitems(session, config, items):
 
 @pytest.fixture(scope="session", autouse=True)
 def _compile_ahead():
-    env = dict(os.environ, FRBFAST_COMPILE_ASIDE="0")    # the tests' own first run compiles the integrator aside
     proc = subprocess.Popen([sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, env=env)
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     yield
     if proc.poll() is None:         # a short session ends before it: what it compiled so far stays cached
         proc.kill()

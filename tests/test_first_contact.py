@@ -112,3 +112,15 @@ def test_the_first_compilation_inside_a_block_calls_its_hook_once():
     with compiling.when_compiling(lambda: calls.append(2)):
         a(2.0)                          # compiled already: no hook
     assert calls == [1]
+
+
+def test_the_integrator_compiles_aside_into_the_shared_cache(monkeypatch):
+    """The child that compiles the integrator on a first run fills (or finds) numba's cache and exits 0;
+    FRBFAST_COMPILE_ASIDE=0 starts none."""
+    from frbfast.integrate import radau
+    monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "0")
+    assert radau.compile_chunk_aside() is None
+    monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "1")
+    child = radau.compile_chunk_aside()
+    assert child is not None and child.wait(timeout=600) == 0
+    assert radau.compiled_chunk().signatures         # and this process has it, compiled or from the cache
