@@ -13,13 +13,7 @@ import subprocess
 import sys
 import tempfile
 
-MODELS = {           # label -> (case, overrides); each a 0.01 s run-up
-    "point mass": ("point_mass", []),
-    "thermal point mass": ("point_mass", ["oil=5W-30", "oil_supply_temperature_c=90"]),
-    "finite films": ("point_mass", ["film_model=finite"]),
-    "rotor (turbocharger)": ("turbocharger", []),
-    "thermal rotor": ("turbocharger", ["oil=5W-30", "oil_supply_temperature_c=90"]),
-}
+from frbfast.cli import COMPILE_MODELS as MODELS     # model -> (case, overrides), as `frbfast compile` runs them
 
 _CHILD = r'''
 import collections, json, os, sys, tempfile, time
@@ -75,15 +69,15 @@ def breakdown(events, top=15):
 
 def run(quick=False):
     repeats = 1 if quick else 3
-    models = {"point mass": MODELS["point mass"]} if quick else MODELS
+    models = {"point_mass": MODELS["point_mass"]} if quick else MODELS
     pm = []
     with tempfile.TemporaryDirectory() as root:
         for i in range(repeats):      # --quick checks the harness only: the warm cache, no compiling
             cache = None if quick else os.path.join(root, f"cache{i}")
-            pm.append(_child(*MODELS["point mass"], cache))
+            pm.append(_child(*MODELS["point_mass"], cache))
         further = {}
         for label, (case, over) in models.items():
-            if label != "point mass":
+            if label != "point_mass":
                 further[label] = _child(case, over, os.path.join(root, "cache0"))
     walls = [r["wall_s"] for r in pm]
     med = sorted(range(len(pm)), key=lambda i: walls[i])[len(pm) // 2]

@@ -258,7 +258,6 @@ def _analyse_and_write(r, out, args):
 
 
 def _cmd_waterfall(args):
-
     from .analysis import measured
     _analysis_args(args)
     out = _out_dir(args.out, "frbfast-waterfall-")
@@ -276,7 +275,6 @@ def _cmd_waterfall(args):
 
 
 def _cmd_sweep(args):
-
     from . import sweep as sw
     spec = sw.load_spec(args.spec)
     params.check_int("--workers", args.workers, lo=1)
@@ -380,11 +378,9 @@ COMPILE_MODELS = {
 
 
 def _cmd_compile(args):
-    """Compile (or find in numba's cache) the kernels of the given models ahead of their first run: a
-    0.01 s run-up of each into a temporary directory."""
-    import tempfile
+    """Compile (or find in numba's cache) the kernels of the given models ahead of their first run
+    (:func:`frbfast.runup.compile_for` of each model's case)."""
     import time
-    from pathlib import Path
 
     from . import runup as ru
     from .cases import load_case
@@ -394,8 +390,7 @@ def _cmd_compile(args):
     for m in models:
         case_name, overrides = COMPILE_MODELS[m]
         t0 = time.perf_counter()
-        with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d:
-            ru.runup(load_case(case_name, overrides or None), t_end=0.01, out=Path(d) / "run.zarr", progress=False)
+        ru.compile_for(load_case(case_name, overrides or None))
         if not args.quiet:
             print(f"{m}: ready ({time.perf_counter() - t0:.1f} s)")
     return 0

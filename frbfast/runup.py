@@ -16,6 +16,7 @@ ends bit-identical to an uninterrupted run.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import tempfile
 import time
@@ -267,14 +268,22 @@ def _compile(model):
     to be compiled (a first run), the integrator compiles meanwhile in a child process on the other core
     (:func:`frbfast.integrate.radau.compile_chunk_aside`) and is then loaded from the cache."""
     aside = []
+    start_aside = (compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside()))
+                   if not radau.radau_chunk_kernel.signatures else contextlib.nullcontext())
     with compiling.stage(f"{compiling.label_of(model.__name__)} and the integrator"):   # on a first run only
-        if not radau.radau_chunk_kernel.signatures:
-            with compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside())):
-                radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
-            if aside and aside[0] is not None:
-                aside[0].wait()
-        radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
+        with start_aside:
+            radau.compile_model_functions(model.rhs_packed, model.jac_packed, model.monitor_packed)
+        if aside and aside[0] is not None:
+            aside[0].wait()
         radau.compiled_chunk()          # loaded from the cache the child filled, or compiled here
+
+
+def compile_for(case, film=None, dt=None):
+    """Compile (or load from numba's cache) every kernel a run of ``case`` needs, by a short run-up of it
+    (0.01 s, or three output intervals ``dt``) into a temporary directory that is removed again."""
+    dt = dt if dt is not None else case.output_dt
+    with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d:
+        runup(case, film=film, out=Path(d) / "run.zarr", dt=dt, t_end=max(0.01, 3.0 * dt), progress=False)
 
 
 def _case_record(case):

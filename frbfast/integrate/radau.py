@@ -40,8 +40,8 @@ import numpy as np
 from numba import njit, types
 from numba.core.dispatcher import Dispatcher
 
-from .common import (JAC_SIG, JAC_TYPE, MONITOR_SIG, MONITOR_TYPE, N_STATS, RHS_SIG, RHS_TYPE, S_ACCEPTED, S_FEV, S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU,
-                     S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
+from .common import (JAC_SIG, JAC_TYPE, MONITOR_SIG, MONITOR_TYPE, N_STATS, RHS_SIG, RHS_TYPE, S_ACCEPTED, S_FEV,
+                     S_JEV, S_JUMP_STEPS, S_JUMPS, S_LU, S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_BUFFER_FULL, ST_DONE,
                      ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, ST_STEP_UNDERFLOW, arr, f64, lu_factor,
                      lu_solve, rms_norm)
 

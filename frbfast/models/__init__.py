@@ -14,7 +14,7 @@ def model_of(case):
     rotor case, or a finite-element or rotor case spec (built into its rotor case with its defaults)."""
     from .. import params
     from ..cases import BeamCaseSpec, RotorSpec
-    # each model's module compiles its kernels when imported: import only the one this case runs
+    # import only the model this case runs (a model's kernels compile when a run first needs them)
     if isinstance(case, params.PointMassCase) and case.thermal is not None:
         from . import point_mass_thermal
         return case, point_mass_thermal, tuple(range(9)), point_mass_thermal.STATE_NAMES
@@ -27,7 +27,7 @@ def model_of(case):
     if isinstance(case, RotorSpec):
         case = rotor_case.build(case)
     if isinstance(case, rotor_frb.RotorCase) and case.frb.thermal is not None:
-        from . import rotor_frb_thermal          # compiled only when a thermal case runs
+        from . import rotor_frb_thermal
         return case, rotor_frb_thermal, case.layout, rotor_frb_thermal.state_names(case)
     if isinstance(case, rotor_frb.RotorCase):
         return case, rotor_frb, case.layout, case.state_names()

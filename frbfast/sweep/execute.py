@@ -60,8 +60,6 @@ def compile_first(runs, progress=True):
     A worker on another machine shares the compiled kernels only through a cache directory on a shared
     file system given as NUMBA_CACHE_DIR to the workers and to this process (and the same CPU: numba keys
     its cache by it). A run that fails here is left to fail, and be reported, as itself."""
-    import tempfile
-
     from .. import runup as ru
     from ..models import model_of
     seen = set()
@@ -74,10 +72,8 @@ def compile_first(runs, progress=True):
             if key in seen:
                 continue
             seen.add(key)
-            dt = run.dt if run.dt is not None else c.output_dt
-            with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d, compiling.notice(enabled=progress):
-                ru.runup(c, film=run.film, out=Path(d) / "run.zarr", dt=dt, t_end=max(0.01, 3.0 * dt),
-                         progress=False)
+            with compiling.notice(enabled=progress):
+                ru.compile_for(c, film=run.film, dt=run.dt)
         except (params.ParameterError, RuntimeError):
             continue
 
