@@ -346,7 +346,7 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     return (JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE), out, d
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _output_row(P, zq, cu, su, iV):
     """d out / d q_j (j = 0..5) of one output from its partials P = (e, a, v, phi, du) and the
     d z / d q columns zq (see :func:`film_jacobian_core`)."""
@@ -355,7 +355,7 @@ def _output_row(P, zq, cu, su, iV):
             _output_column(P, zq[4], cu, su, iV), _output_column(P, zq[5], cu, su, iV))
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _output_column(P, z, cu, su, iV):
     z_e, z_p, z_ux, z_uy, z_du = z
     z_v = cu * z_ux + su * z_uy

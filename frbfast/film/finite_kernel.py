@@ -89,7 +89,7 @@ N_PAIR = 4 * N_MAIN     # contiguous coefficients of one (theta, a) node pair: 4
 N_PAIR_GRAD = 3 * N_PAIR
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _v_contract(acc, o, wz, val):
     """val[q] = sum_m wz[m] acc[o + 6 m + q]: the v axis contracted last."""
     z0, z1, z2, z3 = wz
@@ -105,7 +105,7 @@ def _main_values(tdata, off, xth, xa, xv, val):
     base, sa, sth, wx, wy, wz, _, _, _ = _main_cell(tdata, off, xth, xa, xv)
     acc = stack_empty(N_PAIR)
     table_kernel._pair_sums(tdata, base, sth, sa, wx, wy, acc, N_PAIR)
-    _v_contract(acc, 0, wz, val)
+    _v_contract(acc, int(0), wz, val)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -115,13 +115,13 @@ def _main(tdata, off, xth, xa, xv, val, dx, da, dv):
     base, sa, sth, wx, wy, wz, dwx, dwy, dwz = _main_cell(tdata, off, xth, xa, xv)
     acc = stack_empty(N_PAIR_GRAD)
     table_kernel._pair_sums_grad(tdata, base, sth, sa, wx, wy, dwx, dwy, acc, N_PAIR)
-    _v_contract(acc, 0, wz, val)
-    _v_contract(acc, N_PAIR, wz, dx)
-    _v_contract(acc, 2 * N_PAIR, wz, da)
-    _v_contract(acc, 0, dwz, dv)
+    _v_contract(acc, int(0), wz, val)
+    _v_contract(acc, int(N_PAIR), wz, dx)
+    _v_contract(acc, int(2 * N_PAIR), wz, da)
+    _v_contract(acc, int(0), dwz, dv)
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def v_coordinate(v, kind, a, b, c, d):
     """(y, dy/dv): the table's uniform v-node coordinate y in [0, 1] at v in [0, 1), for the map
     ``kind`` with its parameters (a, b, c, d) (:meth:`frbfast.film.finite_format.FiniteGrid.v_map_parameters`;
@@ -208,8 +208,8 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
         exact.full_film_cs(eps, ca, sa, I)
         if want_grad:
             table_kernel._full_film_grad_cs(eps, ca, sa, s, dI)
-        _scaled(I, dI, IDX_GN, R, dR, RE_G, tdata[off + H_PG], eps, s, want_grad)
-        _scaled(I, dI, IDX_GT, R, dR, IM_G, tdata[off + H_PG], eps, s, want_grad)
+        _scaled(I, dI, int(IDX_GN), R, dR, int(RE_G), tdata[off + H_PG], eps, s, want_grad)
+        _scaled(I, dI, int(IDX_GT), R, dR, int(IM_G), tdata[off + H_PG], eps, s, want_grad)
         return lam_f, gmin_f
     hv = (nv - 1.0) * dy_dv                   # d xv / d v
     dv_dlam = 0.5 / (v * lam_f) if v > 0.0 else 0.0
@@ -226,7 +226,7 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
     return lam_f, gmin_f
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _scaled(I, dI, k, R, dR, r, power, eps, s, want_grad):
     """I[k] = s^-power R[r]: a quantity the table holds as its scaled value, with d/d(eps, alpha,
     lambda) into dI[k] if want_grad (d s^-p / d eps = p eps s^-(p+2))."""

@@ -111,7 +111,7 @@ def _u(i):
     return np.uint64(i)
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _basis(x, n):
     """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1]."""
     i = int(math.floor(x))
@@ -152,7 +152,7 @@ def _gamma_max(tmeta, tdata, xth, xa):
     return v
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _H_and_partials(gam, eps, s, ca, sa):
     """H(gamma) = N D^2 and its partial derivatives in eps and in alpha (at fixed gamma);
     ca, sa = cos(a), sin(a)."""
@@ -168,7 +168,7 @@ def _H_and_partials(gam, eps, s, ca, sa):
     return H, dH_de, dH_da
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _main_cell(tmeta, xth, xa, xw):
     """Where the main table's 4 x 4 x 4 coefficient block at (xth, xa, xw) starts, its strides
     in theta and a, and the B-spline weights (value and d/dx) along each axis."""
@@ -223,7 +223,7 @@ def _pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc, n):
         acc[2 * n + j] = sy
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _w_contract(acc, o, wz):
     """The 5 quantities sum_m wz[m] acc[o + 5 m + q] (the w axis contracted last)."""
     z0, z1, z2, z3 = wz
@@ -246,8 +246,8 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     acc = stack_empty(N_PAIR_SUMS_GRAD)
     _pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc, N_PAIR_COEFFS)
-    return (_w_contract(acc, 0, wz) + _w_contract(acc, N_PAIR_COEFFS, wz)
-            + _w_contract(acc, 2 * N_PAIR_COEFFS, wz) + _w_contract(acc, 0, dwz))
+    return (_w_contract(acc, int(0), wz) + _w_contract(acc, int(N_PAIR_COEFFS), wz)
+            + _w_contract(acc, int(2 * N_PAIR_COEFFS), wz) + _w_contract(acc, int(0), dwz))
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -258,7 +258,7 @@ def _tricubic_values(tmeta, tdata, xth, xa, xw):
     first, sth, sa, wx, wy, wz, _, _, _ = _main_cell(tmeta, xth, xa, xw)
     acc = stack_empty(N_PAIR_COEFFS)
     _pair_sums(tdata, first, sth, sa, wx, wy, acc, N_PAIR_COEFFS)
-    return _w_contract(acc, 0, wz)
+    return _w_contract(acc, int(0), wz)
 
 
 @njit(cache=True, fastmath=False, inline="always")

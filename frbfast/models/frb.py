@@ -128,7 +128,7 @@ def _film_load_columns(d, j, drag):
     return d[dispatch.O_FX][j], d[dispatch.O_FY][j]
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _load_rows(di, do, drag):
     """d loads / d inputs of one FRB as a tuple of rows (L_FXS..L_TR; columns in N_INPUTS
     order) from the inner film's and the outer film's derivative rows (tuples, see
@@ -153,7 +153,7 @@ def _load_rows(di, do, drag):
             (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]))
 
 
-@njit(cache=True, fastmath=False, inline="always")
+@njit(cache=True, fastmath=False)
 def _derivative_rows(d):
     """The load-output rows k < N_LOAD_OUT of a film's derivative array d (N_OUT, 6) as tuples
     (the layout :func:`_load_rows` takes)."""
