@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import sys
 
@@ -545,6 +546,27 @@ def _return_freed_memory():
         pass
 
 
+@contextlib.contextmanager
+def _warnings_said_plainly():
+    """The package's own warnings (a store lock taken over, a fit that did not converge) as one line
+    each, "frbfast: warning: ...", instead of Python's file-and-line form."""
+    import warnings
+    from .store import StoreWarning
+    shown = warnings.showwarning
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        if issubclass(category, StoreWarning):
+            print(f"frbfast: warning: {message}", file=sys.stderr, flush=True)
+        else:
+            shown(message, category, filename, lineno, file, line)
+
+    warnings.showwarning = show
+    try:
+        yield
+    finally:
+        warnings.showwarning = shown
+
+
 def main(argv=None):
     if argv is None:                       # a process of its own (the frbfast command), not a call
         _return_freed_memory()
@@ -553,8 +575,8 @@ def main(argv=None):
         args.whirl_hz = [1000.0]
     try:
         from .compiling import notice
-        with notice(sys.stderr, enabled=not getattr(args, "quiet", False)):     # a first run says it compiles
-            return args.func(args)
+        with notice(sys.stderr, enabled=not getattr(args, "quiet", False)), _warnings_said_plainly():
+            return args.func(args)        # (a first run says it compiles)
     except params.ParameterError as exc:
         _remove_empty_created()
         print(f"frbfast: error: {exc}", file=sys.stderr)

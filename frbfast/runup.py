@@ -20,6 +20,7 @@ import contextlib
 import math
 import tempfile
 import time
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -35,7 +36,8 @@ from .models import model_of
 from .models import point_mass
 from .results import (PM_LAYOUT, STAT_NAMES, STATE_NAMES, RunupResult, load_table, load,  # noqa: F401
                       make_result, state_unit)
-from .store import RunStore, StoreError, fingerprint
+from .store import RunStore, StoreError, StoreWarning, fingerprint
+from .store_lock import LockError, WriterLock
 
 __all__ = ["runup", "load", "RunupResult", "RunupError", "STATE_NAMES", "STAT_NAMES"]
 FILMS = ("inner film (shaft in ring)", "outer film (ring in housing)")
@@ -131,122 +133,125 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                                "be >= 1e-13")
     p = model.pack_params(case, method)
     out = _store_path(out, case)              # the first side effect: every input is checked by now
-    n_state = len(names)
-    tab = load_table(case, method, accept_inaccurate_table)
-    n_margin = model.n_margin(p)
-    n_pairs = n_margin if literal else 0          # one direction pair per film
-    atol = model.state_atol(case) if hasattr(model, "state_atol") else np.full(n_state, case.atol)
-    settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
-                    h_min=h_min, h_jump=h_jump, newton=newton, newton_tol=newton_tol)
-    fp = fingerprint(p, settings)
-    if resume:
-        store = RunStore.open(out, mode="r+")
-        meta = store.meta
-        if meta.get("fingerprint") != fp:
-            raise StoreError(f"store {str(out)!r} holds a different run (case, film or settings differ)")
-        rs = meta["resume"]
-        state = np.array(rs["state"], float)
-        y = np.array(rs["y"], float)
-        k_out, k_step = int(rs["k_out"]), int(rs["k_step"])
-        stats = np.array([meta["stats"][k] for k in STAT_NAMES], dtype=np.int64)
-        store.truncate(k_out, k_step)
-    else:
-        state = radau.new_state()
-        y = np.zeros(n_state)
-        k_out = k_step = 0
-        stats = radau.new_stats()
-        store = RunStore.create(out, names, [state_unit(n) for n in names], dict(
-            kind="runup", case=case.name, **_case_record(case), formulation=case.describe(), settings=settings,
-            fingerprint=fp, frbfast_version=__version__, **_tables_record(method, case),
-            state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
-            resume=dict(state=state, y=y, k_out=0, k_step=0), stats=_labelled(stats)), chunk)
-    work = np.empty(model.N_WORK)
-    # The integrator writes its outputs into buffers that a writer thread stores (radau_chunk
-    # releases the GIL, so the store's I/O overlaps the integration). A run whose
-    # outputs fit KEEP_OUTPUTS_BYTES writes them straight into the result's arrays (the buffers are
-    # consecutive views, nothing read back at the end); a longer one cycles two chunk buffers
-    # (constant memory) and the result is read from the store. Step points go to two buffers of
-    # their own, of chunk rows (steps are fewer than outputs; a chunk also ends when one is full).
-    n_cap = int(math.floor(t_end / dt * (1.0 + 1e-9))) + 2
-    keep = n_cap * (n_state + 1) * 8 <= KEEP_OUTPUTS_BYTES
-    if keep:
-        all_t, all_y = np.empty(n_cap), np.empty((n_cap, n_state))
-        step_parts = []
-        if k_out > 0:
-            all_t[:k_out], all_y[:k_out] = store.read(0, k_out)
-        if k_step > 0:
-            step_parts.append(store.read_steps())
-    else:
-        bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
-    step_bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
-    n_step_out = np.zeros(1, dtype=np.int64)
-    flags, opts = radau.settings(case.rtol, dt, h_min=h_min, h_max=h_max, h_jump=h_jump, newton_tol=newton_tol,
-                                 use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
-                                 n_slow=n_slow)
-    _compile(model)
-    writer = _ChunkWriter(store)
-    bar = _progress(progress, t_end, case.name, state[0])
-    wall0 = time.perf_counter()
-    try:
-        i_buf = 0
-        while state[0] < t_end:
-            writer.wait_for(i_buf)             # the chunk before last is stored (or its error raised here)
-            if keep:
-                m = min(chunk, n_cap - k_out)
-                buf_t, buf_y = all_t[k_out:k_out + m], all_y[k_out:k_out + m]
-            else:
-                buf_t, buf_y = bufs[i_buf]
-            sbuf_t, sbuf_y = step_bufs[i_buf]
-            stats[common.S_STATUS] = common.ST_DONE
-            nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, model.monitor_packed, flags, opts, state, y,
-                                   t_end, p, tab, work, atol, k_out, buf_y, buf_t, sbuf_y, sbuf_t, n_step_out, stats)
-            ns = int(n_step_out[0])
-            k_out += nw
-            k_step += ns
-            if keep:
-                step_parts.append((sbuf_t[:ns].copy(), sbuf_y[:ns].copy()))
-            writer.submit(i_buf, buf_t[:nw], buf_y[:nw], sbuf_t[:ns], sbuf_y[:ns],
-                          dict(t_reached=float(state[0]),
-                               resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
-                               stats=_labelled(stats)))
-            i_buf = 1 - i_buf
-            if bar is not None:
-                bar.update(float(state[0]) - bar.n)
-                bar.set_postfix_str(f"{_rpm(model, p, state[0]):,.0f} RPM")
-            st = int(stats[common.S_STATUS])
-            if st not in (common.ST_DONE, common.ST_BUFFER_FULL):
-                writer.close()
-                raise _failure(st, state, y, p, case, store, stats, model, layout)
-        writer.close()
-    except KeyboardInterrupt:
-        writer.close(raise_errors=False)
-        t_w = float(store.meta["t_reached"])
-        store.update(status="interrupted",
-                     message=f"interrupted at t = {t_w:.6g} s ({_rpm(model, p, t_w):,.0f} RPM); "
-                             "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
-        raise
-    except RunupError as exc:
-        store.update(status="failed", message=str(exc))
-        raise
-    except Exception as exc:              # e.g. a write failed (disk full): say so if the store still can
-        writer.close(raise_errors=False)
+    with _one_writer(out), _sigterm_as_interrupt():     # one writer per store; a kill -TERM stops as Ctrl-C
+        n_state = len(names)
+        tab = load_table(case, method, accept_inaccurate_table)
+        n_margin = model.n_margin(p)
+        n_pairs = n_margin if literal else 0          # one direction pair per film
+        atol = model.state_atol(case) if hasattr(model, "state_atol") else np.full(n_state, case.atol)
+        settings = dict(film=method, dt=dt, t_end=t_end, rtol=case.rtol, atol=case.atol, chunk=chunk, h_max=h_max,
+                        h_min=h_min, h_jump=h_jump, newton=newton, newton_tol=newton_tol)
+        fp = fingerprint(p, settings)
+        if resume:
+            store = RunStore.open(out, mode="r+")
+            meta = store.meta
+            if meta.get("fingerprint") != fp:
+                raise StoreError(f"store {str(out)!r} holds a different run: {_differences(meta, settings, case)}; "
+                                 "resume with the run's own settings, or start it afresh without --resume")
+            store.verify()                     # every recorded chunk intact before the run goes on
+            rs = meta["resume"]
+            state = np.array(rs["state"], float)
+            y = np.array(rs["y"], float)
+            k_out, k_step = int(rs["k_out"]), int(rs["k_step"])
+            stats = np.array([meta["stats"][k] for k in STAT_NAMES], dtype=np.int64)
+            store.truncate(k_out, k_step)
+        else:
+            state = radau.new_state()
+            y = np.zeros(n_state)
+            k_out = k_step = 0
+            stats = radau.new_stats()
+            store = RunStore.create(out, names, [state_unit(n) for n in names], dict(
+                kind="runup", case=case.name, **_case_record(case), formulation=case.describe(), settings=settings,
+                fingerprint=fp, frbfast_version=__version__, **_tables_record(method, case),
+                state_names=list(names), layout=list(layout), status="running", message="", t_reached=0.0,
+                resume=dict(state=state, y=y, k_out=0, k_step=0), stats=_labelled(stats)), chunk)
+        work = np.empty(model.N_WORK)
+        # The integrator writes its outputs into buffers that a writer thread stores (radau_chunk
+        # releases the GIL, so the store's I/O overlaps the integration). A run whose
+        # outputs fit KEEP_OUTPUTS_BYTES writes them straight into the result's arrays (the buffers are
+        # consecutive views, nothing read back at the end); a longer one cycles two chunk buffers
+        # (constant memory) and the result is read from the store. Step points go to two buffers of
+        # their own, of chunk rows (steps are fewer than outputs; a chunk also ends when one is full).
+        n_cap = int(math.floor(t_end / dt * (1.0 + 1e-9))) + 2
+        keep = n_cap * (n_state + 1) * 8 <= KEEP_OUTPUTS_BYTES
+        if keep:
+            all_t, all_y = np.empty(n_cap), np.empty((n_cap, n_state))
+            step_parts = []
+            if k_out > 0:
+                all_t[:k_out], all_y[:k_out] = store.read(0, k_out)
+            if k_step > 0:
+                step_parts.append(store.read_steps())
+        else:
+            bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
+        step_bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
+        n_step_out = np.zeros(1, dtype=np.int64)
+        flags, opts = radau.settings(case.rtol, dt, h_min=h_min, h_max=h_max, h_jump=h_jump, newton_tol=newton_tol,
+                                     use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
+                                     n_slow=n_slow)
+        _compile(model)
+        writer = _ChunkWriter(store)
+        bar = _progress(progress, t_end, case.name, state[0])
+        wall0 = time.perf_counter()
         try:
-            store.update(status="failed", message=f"{type(exc).__name__}: {exc}")
-        except Exception:                 # noqa: BLE001 - the original error is the one to report
-            pass
-        raise
-    finally:
-        writer.close(raise_errors=False)
-        if bar is not None:
-            bar.close()
-    store.update(status="complete", message="",
-                 wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
-    if keep:
-        ts = np.concatenate([a for a, _ in step_parts]) if step_parts else np.empty(0)
-        ys = np.concatenate([b for _, b in step_parts]) if step_parts else np.empty((0, n_state))
-        result = make_result(store, case, all_t[:k_out], all_y[:k_out], ts, ys, p, tab)
-    else:
-        result = load(store.path, case, _p=p, _tab=tab)
+            i_buf = 0
+            while state[0] < t_end:
+                writer.wait_for(i_buf)             # the chunk before last is stored (or its error raised here)
+                if keep:
+                    m = min(chunk, n_cap - k_out)
+                    buf_t, buf_y = all_t[k_out:k_out + m], all_y[k_out:k_out + m]
+                else:
+                    buf_t, buf_y = bufs[i_buf]
+                sbuf_t, sbuf_y = step_bufs[i_buf]
+                stats[common.S_STATUS] = common.ST_DONE
+                nw = radau.radau_chunk(model.rhs_packed, model.jac_packed, model.monitor_packed, flags, opts, state, y,
+                                       t_end, p, tab, work, atol, k_out, buf_y, buf_t, sbuf_y, sbuf_t, n_step_out, stats)
+                ns = int(n_step_out[0])
+                k_out += nw
+                k_step += ns
+                if keep:
+                    step_parts.append((sbuf_t[:ns].copy(), sbuf_y[:ns].copy()))
+                writer.submit(i_buf, buf_t[:nw], buf_y[:nw], sbuf_t[:ns], sbuf_y[:ns],
+                              dict(t_reached=float(state[0]),
+                                   resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
+                                   stats=_labelled(stats)))
+                i_buf = 1 - i_buf
+                if bar is not None:
+                    bar.update(float(state[0]) - bar.n)
+                    bar.set_postfix_str(f"{_rpm(model, p, state[0]):,.0f} RPM")
+                st = int(stats[common.S_STATUS])
+                if st not in (common.ST_DONE, common.ST_BUFFER_FULL):
+                    writer.close()
+                    raise _failure(st, state, y, p, case, store, stats, model, layout)
+            writer.close()
+        except KeyboardInterrupt:
+            writer.close(raise_errors=False)
+            t_w = float(store.meta["t_reached"])
+            store.update(status="interrupted",
+                         message=f"interrupted at t = {t_w:.6g} s ({_rpm(model, p, t_w):,.0f} RPM); "
+                                 "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
+            raise
+        except RunupError as exc:
+            store.update(status="failed", message=str(exc))
+            raise
+        except Exception as exc:              # e.g. a write failed (disk full): say so if the store still can
+            writer.close(raise_errors=False)
+            try:
+                store.update(status="failed", message=f"{type(exc).__name__}: {exc}")
+            except Exception:                 # noqa: BLE001 - the original error is the one to report
+                pass
+            raise
+        finally:
+            writer.close(raise_errors=False)
+            if bar is not None:
+                bar.close()
+        store.update(status="complete", message="",
+                     wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
+        if keep:
+            ts = np.concatenate([a for a, _ in step_parts]) if step_parts else np.empty(0)
+            ys = np.concatenate([b for _, b in step_parts]) if step_parts else np.empty((0, n_state))
+            result = make_result(store, case, all_t[:k_out], all_y[:k_out], ts, ys, p, tab)
+        else:
+            result = load(store.path, case, _p=p, _tab=tab)
     if verify:
         tight = case.with_options(rtol=case.rtol / VERIFY_FACTOR, atol=case.atol / VERIFY_FACTOR)
         vpath = Path(out).parent / f"{Path(out).stem}_verify.zarr"
@@ -257,6 +262,28 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
 
 
 VERIFY_FACTOR = 10.0           # verify=True reruns at rtol / VERIFY_FACTOR and atol / VERIFY_FACTOR
+
+
+def _differences(meta, settings, case):
+    """What makes a resumed run differ from its store's: the settings by name, else the case."""
+    stored = meta.get("settings") or {}
+    diff = [f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})" for k in settings
+            if _jsonable_value(settings[k]) != stored.get(k)]
+    if diff:
+        return ", ".join(diff)
+    toml = _case_record(case).get("case_toml")
+    if toml is not None and meta.get("case_toml") is not None and toml != meta["case_toml"]:
+        old = dict(line.split(" = ", 1) for line in meta["case_toml"].splitlines() if " = " in line)
+        new = dict(line.split(" = ", 1) for line in toml.splitlines() if " = " in line)
+        keys = [k for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
+        if keys:
+            return ", ".join(f"{k} = {new.get(k, '(unset)')} (the store's run: {old.get(k, '(unset)')})" for k in keys)
+    return f"case {case.name!r} is not the case of the store's run (its parameters differ)"
+
+
+def _jsonable_value(v):
+    import json
+    return json.loads(json.dumps(v))
 
 
 def _labelled(stats):
@@ -323,10 +350,52 @@ def _tables_record(method, case=None):
 
 
 def _store_path(out, case):
-    """The store directory of a run: ``out`` (its parent created), or a new temporary one."""
+    """The store directory of a run: ``out`` (its parent created), or ``run.zarr`` in a new temporary
+    directory (which then also holds the store's writer lock)."""
     if out is None:
-        return Path(tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-"))
+        return Path(tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-")) / "run.zarr"
     return params.make_directory("out", out, parent_only=True)
+
+
+@contextlib.contextmanager
+def _one_writer(out):
+    """Hold the store's writer lock (:mod:`frbfast.store_lock`) while the run writes it; a lock left
+    by a writer that is gone is taken over with a warning (:class:`frbfast.store.StoreWarning`)."""
+    try:
+        lock = WriterLock(out).acquire()
+    except LockError as exc:
+        raise StoreError(str(exc)) from None
+    try:
+        if lock.took_over:
+            warnings.warn(f"{str(out)!r}: took over the store from a writer that is gone ({lock.took_over})",
+                          StoreWarning, stacklevel=5)
+        yield
+    finally:
+        lock.release()
+
+
+@contextlib.contextmanager
+def _sigterm_as_interrupt():
+    """SIGTERM (``kill``, a batch system's stop) raises KeyboardInterrupt as Ctrl-C does, so that the
+    store says "interrupted" and where; only in the main thread (a Dask worker's run keeps its own)."""
+    import signal
+    import threading
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def _raise(signum, frame):
+        raise KeyboardInterrupt(f"signal {signum}")
+
+    try:
+        previous = signal.signal(signal.SIGTERM, _raise)
+    except (ValueError, OSError):           # no signals here (an embedded interpreter)
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 class _ChunkWriter:

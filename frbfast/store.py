@@ -26,22 +26,41 @@ metadata consolidated, so the record and the consolidated metadata always descri
 rows only. Rows beyond the recorded counts (a process killed between a resize and the next
 record) are never read: :meth:`RunStore.read` and :meth:`RunStore.read_steps` stop at the
 recorded counts, and readers of the consolidated metadata (xarray) see the recorded shape.
+
+Every chunk of the row arrays carries its CRC-32C checksum (zarr's ``crc32c`` codec, checked on
+every read): a damaged chunk, a missing one or one cut short is reported as a
+:class:`StoreError` naming the array and its rows, never read as data. One process writes a store
+at a time (:mod:`frbfast.store_lock`); a store whose record says "running" while no process holds
+its lock reads as "interrupted" (its writer was killed), with the time of its last record
+("updated_utc").
 """
 
 from __future__ import annotations
 
 import json
+import time
 from pathlib import Path
 
 import numpy as np
 
 ATTR = "frbfast_run"
-FORMAT_VERSION = 2
+FORMAT_VERSION = 3              # 3: checksummed chunks
+ROW_ARRAYS = (("time", "y"), ("step_time", "y_step"))
 ARRAYS = ("time", "y", "state", "state_units", "step_time", "y_step")
 
 
 class StoreError(RuntimeError):
-    """A result store is missing, unreadable, or belongs to another run."""
+    """A result store is missing, unreadable, damaged, locked by another writer, or belongs to another run."""
+
+
+class StoreWarning(UserWarning):
+    """Something about a result store the user should know that does not stop the run (a lock taken
+    over from a writer that is gone)."""
+
+
+def _checksummed():
+    import zarr
+    return [zarr.codecs.Crc32cCodec()]
 
 
 def _zarr_open(path, mode):
@@ -66,19 +85,21 @@ class RunStore:
         g = _zarr_open(p, "w")
         n_state = len(state_names)
         # uncompressed: zarr's default zstd shrank run-up states by 3 % (their mantissas are
-        # noise) for 40 % more write time, in a thread that shares the machine with the integrator
-        a = g.create_array("time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=None,
+        # noise) for 40 % more write time, in a thread that shares the machine with the integrator;
+        # a CRC-32C checksum per chunk instead
+        a = g.create_array("time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(),
                            dimension_names=["time"])
         a.attrs.update(units="s", long_name="output time", standard_name="time")
-        a = g.create_array("y", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64", compressors=None,
+        a = g.create_array("y", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64",
+                           compressors=_checksummed(),
                            dimension_names=["time", "state"])
         a.attrs.update(long_name="state at the output times (dense output of the integrator)",
                        units_by_state="state_units", coordinates="state_units")
-        a = g.create_array("step_time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=None,
+        a = g.create_array("step_time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(),
                            dimension_names=["step"])
         a.attrs.update(units="s", long_name="time of an accepted integrator step")
         a = g.create_array("y_step", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64",
-                           compressors=None, dimension_names=["step", "state"])
+                           compressors=_checksummed(), dimension_names=["step", "state"])
         a.attrs.update(long_name="state at the accepted integrator steps", units_by_state="state_units",
                        coordinates="state_units step_time")
         a = g.create_array("state", shape=(n_state,), dtype=str, dimension_names=["state"])
@@ -89,7 +110,7 @@ class RunStore:
         a.attrs.update(long_name="unit of each state component")
         g.attrs.update({"Conventions": "CF-1.10", "title": f"frbfast {meta.get('kind', 'run')} of "
                         f"{meta.get('case', '?')!r}", "source": f"frbfast {meta.get('frbfast_version', '?')}",
-                        ATTR: _jsonable(dict(meta, format_version=FORMAT_VERSION))})
+                        ATTR: _jsonable(dict(meta, format_version=FORMAT_VERSION, updated_utc=_now()))})
         store = cls(g, p)
         store._consolidate()
         return store
@@ -106,20 +127,42 @@ class RunStore:
         if ATTR not in g.attrs:
             raise StoreError(f"{str(p)!r} is a zarr store but not a frbfast run")
         m = dict(g.attrs[ATTR])
-        if m.get("format_version") != FORMAT_VERSION or any(a not in g for a in ARRAYS):
+        if m.get("format_version") != FORMAT_VERSION:
             raise StoreError(f"{str(p)!r} was written by an older frbfast (store format "
                              f"{m.get('format_version', 1)}, this frbfast reads {FORMAT_VERSION}); "
                              "run it again to read it here")
-        return cls(g, p)
+        for a in ARRAYS:
+            try:
+                g[a]
+            except KeyError:
+                raise StoreError(f"{str(p)!r}: its array {a!r} is missing; the store is damaged: run the case "
+                                 "again") from None
+            except Exception as exc:          # noqa: BLE001 - unreadable array metadata (zarr.json)
+                raise StoreError(f"{str(p)!r}: its array {a!r} cannot be read ({type(exc).__name__}: {exc}); "
+                                 "the store is damaged: run the case again") from None
+        store = cls(g, p)
+        if mode == "r" and m.get("status") == "running":
+            from .store_lock import writer_alive
+            store._writer_gone = not writer_alive(p)
+        return store
+
+    _writer_gone = False
 
     @property
     def meta(self):
-        return dict(self._g.attrs[ATTR])
+        """The run's record; a "running" store whose writer is gone reads as "interrupted"."""
+        m = dict(self._g.attrs[ATTR])
+        if self._writer_gone:
+            m["status"] = "interrupted"
+            m["message"] = (f"its writer stopped without a word (killed, or its machine went down) after the last "
+                            f"record, at {m.get('updated_utc', '?')}, t = {float(m.get('t_reached', 0.0)):.6g} s; "
+                            "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
+        return m
 
     def update(self, **fields):
         """Update the record (and the consolidated metadata with it)."""
-        m = self.meta
-        m.update(_jsonable(fields))
+        m = dict(self._g.attrs[ATTR])
+        m.update(_jsonable(fields), updated_utc=_now())
         self._g.attrs[ATTR] = m
         self._consolidate()
 
@@ -167,15 +210,57 @@ class RunStore:
         return self.recorded()[0]
 
     def read(self, start=0, stop=None):
-        """(t, y) of outputs [start, stop), never beyond the recorded rows."""
+        """(t, y) of outputs [start, stop), never beyond the recorded rows; StoreError if a chunk there is
+        missing or damaged."""
         n = self.recorded()[0]
         stop = n if stop is None else min(stop, n)
-        return np.asarray(self._g["time"][start:stop]), np.asarray(self._g["y"][start:stop])
+        return self._rows("time", start, stop), self._rows("y", start, stop)
 
     def read_steps(self):
-        """(t, y) of the recorded step points."""
+        """(t, y) of the recorded step points (checked as :meth:`read`)."""
         k = self.recorded()[1]
-        return np.asarray(self._g["step_time"][:k]), np.asarray(self._g["y_step"][:k])
+        return self._rows("step_time", 0, k), self._rows("y_step", 0, k)
+
+    def verify(self):
+        """Check every recorded row of every row array against its chunk's checksum; StoreError naming
+        the first damaged or missing chunk."""
+        n, k = self.recorded()
+        for (a, b), m in zip(ROW_ARRAYS, (n, k)):
+            for name in (a, b):
+                c = self._g[name].chunks[0]
+                for lo in range(0, m, c):
+                    self._rows(name, lo, min(lo + c, m))
+
+    def _rows(self, name, start, stop):
+        """Rows [start, stop) of one row array, each chunk they touch present and intact."""
+        arr = self._g[name]
+        start = max(int(start), 0)
+        if stop <= start:
+            return np.asarray(arr[0:0])
+        c = arr.chunks[0]
+        for i in range(start // c, (stop - 1) // c + 1):
+            key = arr.metadata.encode_chunk_key((i,) + (0,) * (arr.ndim - 1))
+            if not (self.path / name / key).is_file():
+                raise StoreError(f"store {str(self.path)!r}: array {name!r} rows {i * c}-{(i + 1) * c - 1} are "
+                                 f"missing (chunk file {name}/{key} is gone); the store is damaged: run the case "
+                                 "again, or resume it from an intact copy")
+        try:
+            return np.asarray(arr[start:stop])
+        except (ValueError, OSError) as exc:
+            raise StoreError(f"store {str(self.path)!r}: array {name!r}, rows {start}-{stop - 1}: "
+                             f"{self._damage(name, start, stop) or exc}; the store is damaged: run the case "
+                             "again, or resume it from an intact copy") from None
+
+    def _damage(self, name, start, stop):
+        """Which chunk of rows [start, stop) fails its checksum (or cannot be decoded), as words."""
+        arr = self._g[name]
+        c = arr.chunks[0]
+        for i in range(start // c, (stop - 1) // c + 1):
+            try:
+                arr[i * c:min((i + 1) * c, arr.shape[0])]
+            except (ValueError, OSError):
+                return f"chunk {i} (rows {i * c}-{(i + 1) * c - 1}) fails its checksum or is cut short"
+        return None
 
 
 def fingerprint(p, settings):
@@ -184,6 +269,10 @@ def fingerprint(p, settings):
     h = hashlib.sha256(np.ascontiguousarray(p).tobytes())
     h.update(repr(sorted(settings.items())).encode())
     return h.hexdigest()
+
+
+def _now():
+    return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
 
 
 def _jsonable(obj):

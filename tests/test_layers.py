@@ -8,7 +8,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = [
-    ["frbfast.stack", "frbfast.store", "frbfast.integrate", "frbfast.compiling"],   # tools that know no physics
+    ["frbfast.stack", "frbfast.store_lock", "frbfast.store", "frbfast.integrate",   # tools that know no physics
+     "frbfast.compiling"],
     ["frbfast.params", "frbfast.cluster", "frbfast.oils", "frbfast.thermal_params"],   # parameters; Dask clients; oils
     ["frbfast.cases"],                                         # TOML cases -> parameters
     ["frbfast.film"],                                          # one oil film
