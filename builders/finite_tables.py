@@ -36,6 +36,7 @@ from pathlib import Path
 import numpy as np
 
 from frbfast.film.finite_format import (AUX, AUX_SPLINE, BUILDER_VERSION, DEFAULT_NAME, DRAG_POWER, FORCE_POWER,
+                                        grid_checksum,
                                         J_POWER, MAIN, MAIN_SPLINE, N_AUX, N_MAIN, STORE_DTYPE, FiniteGrid, checksum,
                                         grid_of)
 
@@ -253,7 +254,7 @@ def arrays_from(work, grid: FiniteGrid):
 
 
 def metadata(grid: FiniteGrid, arrays):
-    return {
+    meta = {
         "kind": "frbfast finite film table",
         "builder_version": BUILDER_VERSION,
         "solver": {"module": "frbfast.builders.reynolds", "grid": [grid.n_psi, grid.n_zeta],
@@ -270,6 +271,8 @@ def metadata(grid: FiniteGrid, arrays):
         "largest_richardson_force_error": float(np.nanmax(arrays["richardson_force"])),
         "checksum_sha256": checksum(arrays),
     }
+    meta["grid_sha256"] = grid_checksum(meta)
+    return meta
 
 
 def write(path, grid, arrays):

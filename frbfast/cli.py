@@ -202,7 +202,7 @@ def _out_dir(value, prefix):
     import tempfile
     from pathlib import Path
     if value is None:
-        path = Path(tempfile.mkdtemp(prefix=prefix))
+        path = Path(tempfile.mkdtemp(prefix=params.safe_file_name(prefix)))
         _CREATED.append(path)
         return path
     return params.make_directory("--out", value)
@@ -279,6 +279,8 @@ def _cmd_sweep(args):
     from . import sweep as sw
     spec = sw.load_spec(args.spec)
     params.check_int("--workers", args.workers, lo=1)
+    for o in args.fit or ():
+        params.check_choice("--fit", o, sw.OUTPUTS)      # before any run, not after the sweep
     if args.scheduler is not None:
         sw.check_scheduler_address(args.scheduler)
     out = _out_dir(args.out, f"frbfast-sweep-{spec.name}-")
@@ -546,6 +548,25 @@ def _return_freed_memory():
         pass
 
 
+def _negative_values_attached(argv):
+    """``--dt -1e-5`` as ``--dt=-1e-5``: argparse takes a value that starts with "-" and is not a plain
+    negative decimal for an option, and would answer "expected one argument"; attached, the value reaches
+    the check that names what is allowed."""
+    import re
+    out = []
+    i = 0
+    while i < len(argv):
+        a = argv[i]
+        if (a.startswith("--") and "=" not in a and i + 1 < len(argv)
+                and re.fullmatch(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf|-nan", argv[i + 1], flags=re.I)):
+            out.append(f"{a}={argv[i + 1]}")
+            i += 2
+            continue
+        out.append(a)
+        i += 1
+    return out
+
+
 @contextlib.contextmanager
 def _warnings_said_plainly():
     """The package's own warnings (a store lock taken over, a fit that did not converge) as one line
@@ -555,7 +576,7 @@ def _warnings_said_plainly():
     shown = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, StoreWarning):
+        if issubclass(category, (StoreWarning, params.AccuracyWarning)):
             print(f"frbfast: warning: {message}", file=sys.stderr, flush=True)
         else:
             shown(message, category, filename, lineno, file, line)
@@ -570,7 +591,7 @@ def _warnings_said_plainly():
 def main(argv=None):
     if argv is None:                       # a process of its own (the frbfast command), not a call
         _return_freed_memory()
-    args = build_parser().parse_args(argv)
+    args = build_parser().parse_args(_negative_values_attached(sys.argv[1:] if argv is None else list(argv)))
     if getattr(args, "whirl_hz", 0) is None:
         args.whirl_hz = [1000.0]
     try:

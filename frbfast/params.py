@@ -47,12 +47,18 @@ def _is_number(value):
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np.bool_))
 
 
+def _plain(value):
+    """A numpy scalar as the Python number it holds (so that messages show 1.0, not np.float64(1.0))."""
+    return value.item() if isinstance(value, np.generic) else value
+
+
 def check_real(name, value, *, unit="", lo=None, hi=None, lo_open=True, hi_open=False):
     """Return float(value) or raise ParameterError if it is not a finite number in range.
 
     A number must be given as one: a string ("15e-6") or a boolean (true) is refused, not
     converted, so a quoted value in a case file never passes as a number.
     """
+    value = _plain(value)
     if not _is_number(value):
         raise ParameterError(f"{name} = {value!r}: must be a number{_unit(unit)}, "
                              f"not {type(value).__name__}")
@@ -72,6 +78,7 @@ def check_int(name, value, *, lo=None, hi=None):
 
     An integral float (8.0) is taken; 2.7, a string or a boolean is refused, never rounded.
     """
+    value = _plain(value)
     if not _is_number(value) or not math.isfinite(float(value)) or float(value) != math.floor(float(value)):
         raise ParameterError(f"{name} = {value!r}: must be a whole number"
                              + _range_text(lo, hi, False, False, ""))
@@ -92,7 +99,10 @@ def make_directory(name, value, *, parent_only=False):
     """Path(value), created as a directory (with ``parent_only`` only its parent, for a store the
     caller creates itself), or ParameterError naming ``name`` if it is a file, lies under a file or
     cannot be created."""
+    import os
     from pathlib import Path
+    if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
+        raise ParameterError(f"{name} = {value!r}: give a directory path")
     p = Path(value)
     for q in (p, *p.parents):
         if q.exists():
@@ -103,11 +113,23 @@ def make_directory(name, value, *, parent_only=False):
         (p.parent if parent_only else p).mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise ParameterError(f"{name} = {str(value)!r}: cannot create the directory ({exc.strerror})") from None
+    target = p.parent if parent_only else p
+    if not os.access(target, os.W_OK | os.X_OK):
+        raise ParameterError(f"{name} = {str(value)!r}: {str(target)!r} is not writable (give a directory you can "
+                             "write to)")
     return p
 
 
+def safe_file_name(text):
+    """``text`` with every character but letters, digits, "-", "_" and "." replaced by "_" (a case
+    name such as "file:section/part" as part of a file name)."""
+    import re
+    return re.sub(r"[^A-Za-z0-9._-]", "_", str(text))
+
+
 def check_choice(name, value, choices):
-    if value not in choices:
+    value = _plain(value)
+    if not isinstance(value, (str, int, float, bool, type(None))) or value not in choices:
         raise ParameterError(f"{name} = {value!r}: allowed values are {', '.join(map(repr, choices))}")
     return value
 
@@ -168,7 +190,11 @@ class FilmOptions:
         check_choice("film_model", self.film_model, FILM_MODELS)
         check_choice("torque", self.torque, TORQUES)
         pa = check_real("edge_pressure", self.edge_pressure, unit="Pa", lo=0.0, lo_open=False)
-        check_real("cavitation_margin", self.cavitation_margin, unit="Pa", lo=0.0, hi=pa, lo_open=False)
+        dpc = check_real("cavitation_margin", self.cavitation_margin, unit="Pa", lo=0.0, lo_open=False)
+        if dpc > pa:
+            raise ParameterError(f"cavitation_margin = {dpc!r} Pa exceeds edge_pressure = {pa!r} Pa: the film would "
+                                 f"cavitate at {pa - dpc:g} Pa absolute; give cavitation_margin <= edge_pressure "
+                                 "(0 for the thesis's rule, edge_pressure for cavitation at 0 Pa absolute)")
 
     @classmethod
     def literal_thesis(cls, wedge="thesis", shear="cavitated"):
@@ -196,6 +222,9 @@ class FilmOptions:
 
 # ---------------------------------------------------------------------------- the bearing
 
+MIN_CLEARANCE_M = 5e-7    # a film thinner than the finest ground journals' roughness (Ra 0.1-0.4 um) is no film
+
+
 @dataclass(frozen=True)
 class FRBGeometry:
     """A floating ring bearing: shaft journal, ring and housing (m) and the two oils (Pa s).
@@ -221,6 +250,10 @@ class FRBGeometry:
                 f"R_ring_outer = {self.R_ring_outer!r} m: the ring must be thicker than nothing; "
                 f"allowed > R_ring_inner = R_shaft + C_inner = {self.R_ring_inner:g} m")
         for c, r in (("C_inner", self.R_shaft), ("C_outer", self.R_ring_outer)):
+            if getattr(self, c) < MIN_CLEARANCE_M:
+                raise ParameterError(f"{c} = {getattr(self, c)!r} m: below {MIN_CLEARANCE_M:g} m the oil film is "
+                                     "thinner than the surfaces' roughness and the film model does not hold; "
+                                     f"allowed >= {MIN_CLEARANCE_M:g} m (bearing clearances are 5-50 um)")
             if getattr(self, c) > 0.05 * r:
                 raise ParameterError(f"{c} = {getattr(self, c)!r} m: must be much smaller than the radius "
                                      f"it sits on; allowed <= {0.05 * r:g} m (5 %)")
@@ -264,6 +297,14 @@ class PointMassShaft:
 
 # --------------------------------------------------------------------------- speed profile
 
+MAX_SHAFT_SPEED_RPM = 1.0e6     # a shaft speed above any bearing's (turbochargers: up to about 350,000 RPM)
+MAX_PROFILE_S = 3600.0          # simulated time a speed profile may last (s)
+
+
+class AccuracyWarning(UserWarning):
+    """A setting that makes the run's numbers unreliable (it still runs)."""
+
+
 @dataclass(frozen=True)
 class SpeedProfile:
     """Prescribed shaft speed: piecewise linear in time through (t_s, w_rad_s) knots.
@@ -288,7 +329,13 @@ class SpeedProfile:
         if np.any(np.diff(t) <= 0):
             raise ParameterError("speed profile: times must increase strictly")
         if np.any(w < 0):
-            raise ParameterError(f"speed profile: speed = {w.min()!r} rad/s: allowed >= 0")
+            raise ParameterError(f"speed profile: speed = {w.min() / RPM:g} RPM ({w.min()!r} rad/s): allowed >= 0")
+        if np.any(w > MAX_SHAFT_SPEED_RPM * RPM):
+            raise ParameterError(f"speed profile: speed = {w.max() / RPM:,.0f} RPM: allowed <= "
+                                 f"{MAX_SHAFT_SPEED_RPM:,.0f} RPM (the fastest turbochargers turn about 350,000 RPM)")
+        if t[-1] > MAX_PROFILE_S:
+            raise ParameterError(f"speed profile: it lasts {t[-1]:,.6g} s (simulated); allowed <= {MAX_PROFILE_S:g} s "
+                                 "(a run-up takes seconds; a slower rate or a longer plateau: split the run)")
 
     @classmethod
     def constant(cls, w_rad_s):

@@ -364,7 +364,10 @@ def load(path, case=None, *, _p=None, _tab=None):
     Only the rows the record vouches for are read (a store cut off between a resize and its
     next record holds more).
     """
+    import os
     from .models import model_of
+    if not isinstance(path, (str, os.PathLike)):
+        raise StoreError(f"load({path!r}): expected the path of a run's store (run.zarr), not {type(path).__name__}")
     store = RunStore.open(path)
     meta = store.meta
     if case is None:

@@ -131,8 +131,16 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     if verify and case.rtol / VERIFY_FACTOR < 1e-13:
         raise params.ParameterError(f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must "
                                "be >= 1e-13")
+    if t_end > params.MAX_PROFILE_S:
+        raise params.ParameterError(f"t_end = {t_end!r} s: allowed <= {params.MAX_PROFILE_S:g} s of simulated time "
+                                    "(a run-up takes seconds; split a longer run)")
+    if case.rtol > RTOL_CONVERGED:
+        warnings.warn(f"rtol = {case.rtol:g}: above {RTOL_CONVERGED:g} the run's maxima, jump speeds and whirl ratios "
+                      "are not converged (they move with the tolerance); use the "
+                      "default rtol, or --verify to see how far they move", params.AccuracyWarning, stacklevel=3)
     p = model.pack_params(case, method)
     out = _store_path(out, case)              # the first side effect: every input is checked by now
+    _check_room(out, t_end, dt, len(names))
     with _one_writer(out), _sigterm_as_interrupt():     # one writer per store; a kill -TERM stops as Ctrl-C
         n_state = len(names)
         tab = load_table(case, method, accept_inaccurate_table)
@@ -353,8 +361,28 @@ def _store_path(out, case):
     """The store directory of a run: ``out`` (its parent created), or ``run.zarr`` in a new temporary
     directory (which then also holds the store's writer lock)."""
     if out is None:
-        return Path(tempfile.mkdtemp(prefix=f"frbfast-runup-{case.name}-")) / "run.zarr"
+        return Path(tempfile.mkdtemp(prefix=params.safe_file_name(f"frbfast-runup-{case.name}-"))) / "run.zarr"
     return params.make_directory("out", out, parent_only=True)
+
+
+RTOL_CONVERGED = 1e-2          # above it a run's headline numbers are not converged (runup warns)
+
+
+def _check_room(out, t_end, dt, n_state):
+    """Refuse a run whose outputs alone would not fit on the disk that holds ``out`` (the estimate, in the
+    message: (t_end / dt) rows of the state and the time, 8 bytes each; the step points add up to as much
+    again on a hard run)."""
+    import shutil
+    need = (t_end / dt + 2.0) * (n_state + 1) * 8.0
+    try:
+        free = shutil.disk_usage(Path(out).parent).free
+    except OSError:
+        return
+    if need > free:
+        raise params.ParameterError(f"t_end = {t_end:g} s at dt = {dt:g} s: the run's outputs need about "
+                                    f"{need / 2 ** 30:,.1f} GiB ({t_end / dt:,.0f} rows of {n_state} states), the disk "
+                                    f"of {str(Path(out).parent)!r} has {free / 2 ** 30:,.1f} GiB free; a larger dt or "
+                                    "a shorter run")
 
 
 @contextlib.contextmanager

@@ -181,3 +181,141 @@ def test_good_values_are_accepted_as_numbers(factors, unbalance, drag, wedge):
     c = load_case("point_mass", over)
     assert c.geometry.C_inner == pytest.approx(over["C_inner"]) and isinstance(c.geometry.C_inner, float)
     assert c.drag is drag and c.options.wedge == wedge
+
+
+# ------------------------------------------- what a new user tried: each refused plainly, by name
+
+SAID_PLAINLY = [
+    (["runup", "point_mass", "--set", "edge_pressure=0"], "cavitation_margin = 101325.0 Pa exceeds edge_pressure"),
+    (["runup", "point_mass", "--set", "shaft_speed_rpm=[2000, 1000]"], "end speed must exceed its start"),
+    (["runup", "point_mass", "--set", "C_inner=1e-12"], "C_inner = 1e-12 m: below 5e-07 m"),
+    (["runup", "point_mass", "--dt", "-1e-5"], "dt = -1e-05 s: allowed > 0"),
+    (["runup", "point_mass", "--t-end", "-3"], "t_end = -3.0 s: allowed > 0"),
+    (["runup", "point_mass", "--set", "c_inner=1e-5"], "did you mean 'C_inner'"),
+    (["runup", "point_mass", "--out", ""], "--out = '': give a directory path"),
+    (["runup", "point_mass", "--set", "base=demonstrator"], "base is read from a case file only"),
+    (["runup", "demonstrator", "--set", "m_shaft=5"], "m_shaft is not used by this kind of case"),
+    (["runup", "turbocharger", "--set", "unbalance_kgm=1e-6"], "unbalance_kgm is not used by this kind of case"),
+    (["runup", "point_mass", "--set", "oil=5W-30", "--set", "oil_supply_temperature_c=90", "--set", "mu_inner=0.01"],
+     "gives oil = '5W-30' and mu_inner"),
+    (["runup", "turbocharger", "--set", "element_length_max=1e-7"], "allowed at most 2,000 elements"),
+    (["runup", "point_mass", "--set", "shaft_speed_rpm=[0, 1e9]"], "allowed <= 1,000,000 RPM"),
+    (["runup", "point_mass", "--set", "run_up_rpm_per_s=1"], "allowed <= 3600 s"),
+    (["runup", "point_mass", "--t-end", "5000"], "t_end = 5000.0 s: allowed <= 3600 s"),
+    (["runup", "point_mass", "--set", "shaft_speed_rpm=1000", "--t-end", "3000", "--dt", "1e-9"], "GiB free"),
+    (["sweep", "sensitivity", "--fit", "nosuch_output"], "--fit = 'nosuch_output'"),
+]
+
+
+@pytest.mark.parametrize("args,said", SAID_PLAINLY, ids=[" ".join(a[1:]) for a, _ in SAID_PLAINLY])
+def test_a_new_users_inputs_are_refused_plainly(args, said, capsys):
+    err = _cli(args, capsys)
+    assert said in err and "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+
+
+SWEEP_SPECS = {
+    'grid_of_strings': ('[grid]\nC_inner = ["a", "b"]\n', "C_inner = 'a': must be a number"),
+    'seed_text': ('[sample]\nseed = "abc"\nC_inner = [1e-5, 2e-5]\n', "sample.seed = 'abc'"),
+    'set_text': ('set = "x"\n[grid]\nC_inner = [1e-5]\n', "set = 'x': expected a table"),
+    'film_unknown': ('[grid]\nfilm = ["foo"]\n', "film = 'foo'"),
+    't_end_text': ('t_end = "1"\n[grid]\nC_inner = [1e-5]\n', "t_end = '1': must be a number"),
+    'sample_text_range': ('[sample]\nC_inner = ["a", "b"]\n', "expected a range [lo, hi]"),
+    'too_many_runs': ('[sample]\nn = 20000\nC_inner = [1e-5, 2e-5]\n', "sample.n = 20000"),
+}
+
+
+@pytest.mark.parametrize("name", list(SWEEP_SPECS))
+def test_bad_sweep_specs_are_refused_by_name(name, tmp_path, capsys):
+    body, said = SWEEP_SPECS[name]
+    head, _, tables = body.partition("[")
+    spec = tmp_path / "s.toml"
+    spec.write_text('[sweep]\nbase = "point_mass"\n' + head + ("[" + tables if tables else ""))
+    err = _cli(["sweep", spec, "--out", tmp_path / "o"], capsys)
+    assert said in err and "Traceback" not in err, err
+
+
+def test_files_that_are_not_cases_or_not_text_are_refused_by_name(tmp_path, capsys):
+    latin = tmp_path / "latin.toml"
+    latin.write_bytes(b'C_inner = 2e-5\n# caf\xe9\n')
+    assert "not UTF-8 text" in _cli(["runup", latin], capsys)
+    assert "is a directory" in _cli(["runup", tmp_path], capsys)
+    both = tmp_path / "both.toml"
+    both.write_text('base = "point_mass"\noil = "5W-30"\noil_supply_temperature_c = 90\nmu_inner = 0.01\n')
+    assert "gives oil = '5W-30' and mu_inner" in _cli(["runup", both], capsys)
+    bom = tmp_path / "bom.toml"
+    bom.write_bytes('\ufeffbase = "point_mass"\nC_inner = 2e-5\n'.encode())
+    assert load_case(str(bom)).geometry.C_inner == 2e-5          # a byte-order mark is read, not a key
+
+
+def test_measured_signals_that_are_not_text_or_fall_are_refused_by_name(tmp_path, capsys):
+    latin = tmp_path / "latin.csv"
+    latin.write_bytes(b"t,x\n0,\xe9\n")
+    assert "not UTF-8 text" in _cli(["waterfall", latin, "--signal", "x", "--rpm-range", "0", "100"], capsys)
+    down = tmp_path / "down.csv"
+    down.write_text("t,x,rpm\n" + "".join(f"{i * 1e-4},{math.sin(i)},{60000 - 5 * i}\n" for i in range(2000)))
+    err = _cli(["waterfall", down, "--signal", "x", "--speed", "rpm"], capsys)
+    assert "the shaft speed falls from 60000" in err and "run-up" in err
+    from frbfast.analysis import measured
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes("\ufefft,x\n0,1\n1,2\n".encode())
+    assert list(measured.read_columns(bom, ["t", "x"])["t"]) == [0.0, 1.0]
+
+
+def test_api_misuse_is_named():
+    import frbfast.film as film
+    import frbfast.runup as ru
+    from frbfast.store import StoreError
+    with pytest.raises(StoreError, match=r"load\(123\): expected the path"):
+        ru.load(123)
+    _api(lambda: film.evaluate(clearance=15e-6, length=4e-3, radius=3e-3, viscosity=12e-3, dx=1e-6, dy=0.0,
+                               method="table", table="x"), "table = 'x': expected a FilmTable")
+    import numpy as np
+    with pytest.raises(params.ParameterError) as exc:
+        params.check_real("x", np.float64(-1.0), lo=0.0)
+    assert "np.float64" not in str(exc.value) and "x = -1.0" in str(exc.value)
+
+
+def test_rtol_above_the_converged_range_warns():
+    import frbfast.runup as ru
+    with pytest.warns(params.AccuracyWarning, match="rtol = 0.05: above 0.01"):
+        ru.runup(load_case("point_mass", {"rtol": 0.05}), t_end=0.002, dt=5e-4, progress=False)
+
+
+# --------------------------------------------- fuzzed: every command exits 0 or says what was wrong
+
+CASE_KEYS = ["C_inner", "C_outer", "L_inner", "mu_outer", "m_ring", "I_ring", "unbalance_kgm", "gravity",
+             "edge_pressure", "cavitation_margin", "wedge", "shear", "drag", "film", "film_model", "torque",
+             "shaft_speed_rpm", "run_up_rpm_per_s", "rtol", "atol", "output_dt", "oil", "nosuch", "base"]
+VALUE_TEXT = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True).map(repr),
+    st.integers(-10, 10 ** 7).map(str),
+    st.sampled_from(["true", "false", '"mean"', '"thesis"', '"finite"', '"5W-30"', '"table"', "[1000, 2000]",
+                     "[0, 1e9]", "[]", '"x"', "", "nan", "{a = 1}", "[[0, 1], [1, 2]]"]),
+    st.text(alphabet="abc01.-e[]\"=, ", max_size=8))
+
+
+@settings(max_examples=30, deadline=None, derandomize=True)
+@given(sets=st.lists(st.tuples(st.sampled_from(CASE_KEYS), VALUE_TEXT), max_size=3),
+       extra=st.lists(st.sampled_from([["--dt", "-1"], ["--dt", "abc"], ["--t-end", "0"], ["--film", "exact"],
+                                       ["--newton", "full"], ["--snapshot-rpm", "5e3"], ["--resume"]]), max_size=2))
+def test_fuzzed_runup_arguments_exit_plainly(sets, extra, tmp_path_factory):
+    """Random case keys and values and CLI options on a short run-up: exit 0, or exit 1 or 2 with one
+    line "frbfast: ..." that says what was wrong; never a traceback."""
+    import contextlib
+    import io
+    out = tmp_path_factory.mktemp("fuzz")
+    argv = ["runup", "point_mass", "--t-end", "0.002", "--dt", "5e-4", "--no-plots", "--quiet", "--out", str(out)]
+    for k, v in sets:
+        argv += ["--set", f"{k}={v}"]
+    for e in extra:
+        argv += e
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(io.StringIO()):
+        try:
+            rc = main(argv)
+        except SystemExit as exc:          # argparse's own refusal (an unknown option value): exit 2, one usage
+            rc = exc.code
+    text = err.getvalue()
+    assert rc in (0, 1, 2) and "Traceback" not in text, (argv, text)
+    if rc:
+        assert "error" in text.strip().splitlines()[-1], (argv, text)

@@ -317,6 +317,7 @@ def test_older_tables_read_with_their_own_v_nodes(tiny, tmp_path, version):
         grid["v_slope0"] = 0.1
     attrs.update({"builder_version": version, "grid": grid})
     del attrs["v_nodes"]                        # versions 2 and 3 did not record their nodes
+    del attrs["grid_sha256"]                    # nor their grid's checksum
     t = finite_tables.load(old)
     assert t.grid.v_map == "quadratic" and t.grid.v_slope0 == (0.1 if version == "3" else 1.0)
     z = zarr.open_group(str(old), mode="r")
@@ -349,8 +350,24 @@ def test_loader_refuses_a_table_whose_v_nodes_its_map_misplaces(tiny, tmp_path):
     nodes = list(attrs["v_nodes"])
     nodes[1] *= 1.0 + 1e-12
     attrs["v_nodes"] = nodes
+    with pytest.raises(TableError, match="grid attributes do not match their checksum"):
+        finite_tables.load(moved)               # an edit is caught by the grid's checksum first
+    attrs["grid_sha256"] = finite_format.grid_checksum(dict(attrs))      # a builder whose map differs
     with pytest.raises(TableError, match="v nodes"):
         finite_tables.load(moved)
+
+
+@pytest.mark.parametrize("field, value", [("ld_max", 1.5), ("n_psi", 128), ("v_map", "quadratic")])
+def test_loader_refuses_a_table_whose_grid_attributes_were_edited(tiny, tmp_path, field, value):
+    """The grid places every value (its L/D range, its maps): an edited grid attribute outside the content
+    checksum would move the values to other states, and is refused by the grid's own checksum."""
+    import zarr
+    edited = tmp_path / "edited.zarr"
+    shutil.copytree(tiny, edited)
+    attrs = zarr.open_group(str(edited), mode="r+").attrs
+    attrs["grid"] = dict(attrs["grid"], **{field: value})
+    with pytest.raises(TableError, match="grid attributes do not match their checksum"):
+        finite_tables.load(edited)
 
 
 def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, monkeypatch):

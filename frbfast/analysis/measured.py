@@ -24,13 +24,22 @@ from . import spectra, tracking
 TO_RPM = {"rpm": 1.0, "hz": 60.0, "rad/s": 60.0 / (2.0 * np.pi)}
 
 
+JITTER_FRACTION = 0.02      # a measured speed may dip below its running maximum by 2 % of the run-up's range
+
+
 def read_columns(path, names):
     """The named columns of a CSV file as float arrays; ParameterError for a missing file or column."""
     p = Path(path)
     if not p.is_file():
         raise ParameterError(f"file {str(p)!r}: no such file")
-    with open(p, newline="") as f:
-        rows = list(csv.reader(f))
+    try:
+        with open(p, newline="", encoding="utf-8-sig") as f:      # a byte-order mark is read, not kept
+            rows = list(csv.reader(f))
+    except UnicodeDecodeError as exc:
+        raise ParameterError(f"file {str(p)!r}: not UTF-8 text (byte {exc.start}: "
+                             f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8 (or ASCII) CSV") from None
+    except OSError as exc:
+        raise ParameterError(f"file {str(p)!r}: cannot be read ({exc.strerror or exc})") from None
     if len(rows) < 2:
         raise ParameterError(f"file {str(p)!r}: needs a header row and data rows")
     header = [h.strip() for h in rows[0]]
@@ -76,8 +85,17 @@ def analyse_csv(path, signal, time_col="t", speed_col=None, rpm_range=None, t_bl
             raise ParameterError(f"--rpm-range {a:g} {b:g}: need 0 <= A < B (a run-up)")
         rpm = a + (b - a) * (t - t[0]) / (t[-1] - t[0])
     if np.any(np.diff(rpm) < 0):
-        # measured speeds jitter: the waterfall needs a monotone speed, keep the running maximum
-        rpm = np.maximum.accumulate(rpm)
+        # measured speeds jitter: the waterfall needs a monotone speed, keep the running maximum, unless
+        # the speed falls by more than jitter (a run-down, or a run-up that stops and falls back)
+        top = np.maximum.accumulate(rpm)
+        k = int(np.argmax(top - rpm))
+        span = float(top[-1] - rpm[0])
+        if top[k] - rpm[k] > JITTER_FRACTION * max(span, 0.0) or span <= 0.0:
+            raise ParameterError(f"column {speed_col!r}: the shaft speed falls from {top[k] / TO_RPM[speed_unit]:g} "
+                                 f"to {rpm[k] / TO_RPM[speed_unit]:g} {speed_unit} (by t = {t[k]:g} s): the "
+                                 "waterfall needs a run-up, a speed that rises; analyse a run-down with its rows "
+                                 "in reverse order, or the rising part alone")
+        rpm = top
     wf = spectra.waterfall(t, cols[signal], rpm, t_block=t_block, d_rpm=d_rpm, label=signal,
                            rpm_range=spectra.resolvable_range(rpm, t_block))
     lines = tracking.track(wf)

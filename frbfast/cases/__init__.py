@@ -56,7 +56,8 @@ POINT_MASS_KEYS = {
                   'L/D, from the finite table; needs film = "table") or "short_flux_continuous" (short films with '
                   'the Swift-Stieber profile across the width; needs film = "rectangle")',
 }
-BEAM_KEYS = dict(POINT_MASS_KEYS, **thermal_params.THERMAL_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
+BEAM_KEYS = dict({k: v for k, v in POINT_MASS_KEYS.items() if k != "m_shaft"},     # the shaft's mass: its elements'
+                 **thermal_params.THERMAL_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
                  segments="[[length, radius], ...] (m)", element_groups="thesis element groups",
                  n_modes="Craig-Bampton modes of the shaft (0: full model)", timoshenko="shear deformation (bool)",
                  bearing_node="node of the FRB journal",
@@ -147,7 +148,14 @@ def load_case(name, overrides=None):
         raise params.ParameterError(f"overrides = {overrides!r}: expected a dict {{key: value}} or a list of "
                                "'key=value' texts")
     overrides = dict(overrides or {})
+    if "base" in overrides:
+        raise params.ParameterError(f"--set base = {overrides['base']!r}: base is read from a case file only (the "
+                                    "bundled case the file builds on); run that case instead: frbfast runup "
+                                    f"{overrides['base']}")
     raw, label = _raw(str(name))
+    _one_viscosity(label, overrides, "--set")
+    if "oil" not in overrides and any(k in overrides for k in ("mu_inner", "mu_outer")):
+        _one_viscosity(label, dict(raw, **overrides), "the case and --set")
     raw = dict(raw)
     if any(k in SPEED_KEYS for k in overrides):        # a new speed replaces the case's own
         for k in SPEED_KEYS:
@@ -158,8 +166,16 @@ def load_case(name, overrides=None):
 
 def read_toml(path, what="case file"):
     """The parsed TOML file at ``path``; ParameterError naming ``what`` and the file if it is not valid TOML."""
+    p = Path(path)
+    if p.is_dir():
+        raise params.ParameterError(f"{what} {str(path)!r} is a directory; give a .toml file (or a bundled case name)")
     try:
-        return tomllib.loads(Path(path).read_text())
+        return tomllib.loads(p.read_text(encoding="utf-8-sig"))       # a byte-order mark is read, not kept
+    except UnicodeDecodeError as exc:
+        raise params.ParameterError(f"{what} {str(path)!r}: not UTF-8 text (byte {exc.start}: "
+                                    f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8") from None
+    except OSError as exc:
+        raise params.ParameterError(f"{what} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
     except tomllib.TOMLDecodeError as exc:
         raise params.ParameterError(f"{what} {str(path)!r}: not valid TOML ({exc})") from None
 
@@ -179,6 +195,7 @@ def _raw(name):
         data, label = data[section], f"{p.stem}:{section}"
     else:
         label = p.stem
+    _one_viscosity(label, data, f"case file {str(p)!r}")
     if "base" in data:
         base = data["base"]
         if base not in bundled:
@@ -189,10 +206,27 @@ def _raw(name):
     return data, label
 
 
+def _one_viscosity(label, keys, where):
+    """Refuse an oil together with a viscosity: the oil's viscosity follows the films' temperatures, so a
+    mu_inner or mu_outer beside it would be dropped without a word."""
+    mus = [k for k in ("mu_inner", "mu_outer") if keys.get(k) is not None]
+    if "oil" in keys and mus:
+        raise params.ParameterError(f"case {label!r}: {where} gives oil = {keys['oil']!r} and {', '.join(mus)}: with an "
+                                    "oil the viscosities follow the films' temperatures; give the oil (a thermal "
+                                    f"run) or {' and '.join(mus)} (an isothermal run), not both")
+
+
+NOT_USED = {"m_shaft": "a rotor's or finite-element shaft's mass comes from its elements and disks",
+            "unbalance_kgm": "a rotor's unbalance is given per disk or node"}
+
+
 def _check_keys(label, raw, allowed):
     for key in raw:
+        if key not in allowed and key in NOT_USED:
+            raise params.ParameterError(f"case {label!r}: {key} is not used by this kind of case ({NOT_USED[key]})")
         if key not in allowed:
-            near = difflib.get_close_matches(key, list(allowed), n=1)
+            same = [k for k in allowed if k.lower() == str(key).lower()]
+            near = same or difflib.get_close_matches(key, list(allowed), n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
             raise params.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: "
                                    f"{', '.join(sorted(allowed))}")
@@ -244,6 +278,11 @@ def _speed(label, raw):
             raise params.ParameterError(f"case {label!r}: {key} = {v!r}: expected a number or [start, end]")
         rate = params.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S),
                             unit="RPM/s", lo=0.0)
+        unit = "Hz" if key == "shaft_speed_hz" else "RPM"
+        if all(params._is_number(x) for x in v) and not float(v[1]) > float(v[0]):
+            raise params.ParameterError(f"case {label!r}: {key} = {list(v)!r}: a run-up's end speed must exceed its "
+                                        f"start ({float(v[1]):g} {unit} <= {float(v[0]):g} {unit}); for a falling or "
+                                        "any other profile give speed_table = [[t_s, rpm], ...]")
         return params.SpeedProfile.linear(params.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
                                      params.check_real(key, v[1], lo=0.0) * to_rad, rate * params.RPM)
     return params.SpeedProfile.constant(params.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
@@ -295,7 +334,7 @@ def _beam(label, raw):
         raw["R_shaft"] = float(segs[-1][1])
         assumptions.append(f"R_shaft = {raw['R_shaft']:g} m: the radius of the last segment, the journal "
                            "the FRB rides on")
-    bearing = _point_mass(label, raw, m_shaft=raw.get("m_shaft", 1.0))
+    bearing = _point_mass(label, raw, m_shaft=1.0)          # unused: the elements carry the shaft's mass
     return BeamCaseSpec(name=label, bearing=bearing,
                         density=params.positive("density", _need(label, raw, "density"), "kg/m^3"),
                         youngs_modulus=params.positive("youngs_modulus", _need(label, raw, "youngs_modulus"), "Pa"),
@@ -336,6 +375,7 @@ def case_keys(case):
         return rotor.keys_of(case, case_keys(case.bearing))
     if isinstance(case, BeamCaseSpec):
         d = case_keys(case.bearing)
+        d.pop("m_shaft")
         d.update(density=case.density, youngs_modulus=case.youngs_modulus,
                  segments=[list(s) for s in case.segments], n_modes=case.n_modes, timoshenko=case.timoshenko)
         if case.element_groups:

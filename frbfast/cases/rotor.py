@@ -26,6 +26,7 @@ from dataclasses import dataclass
 
 from .. import params
 
+MAX_ELEMENTS = 2000           # shaft elements of a rotor model (8,004 degrees of freedom)
 ROTOR_ONLY_KEYS = {
     "shaft": "[[length, r_outer(, r_inner)], ...] shaft sections from the left end (m)",
     "density": "shaft density (kg/m^3)", "youngs_modulus": "shaft Young's modulus (Pa)",
@@ -117,6 +118,14 @@ def parse(label, raw, point_mass):
         raise params.ParameterError(f"case {label!r}: probe = {probe!r}: expected {{name = ..., z = <m>}}")
     probe = {"name": str(probe.get("name", "probe")),
              "z": params.check_real("probe z", probe["z"], unit="m", lo=0.0, hi=length, lo_open=False)}
+    el = params.positive("element_length_max", raw.get("element_length_max", DEFAULT_ELEMENT_LENGTH_M), "m")
+    n_el = length / el
+    if n_el > MAX_ELEMENTS:
+        n_dof = 4 * (n_el + 1)
+        raise params.ParameterError(f"case {label!r}: element_length_max = {el:g} m cuts the {length:g} m shaft into "
+                                    f"about {n_el:,.0f} elements ({n_dof:,.0f} degrees of freedom, dense matrices of "
+                                    f"about {3 * n_dof ** 2 * 8 / 2 ** 30:,.3g} GiB); allowed at most {MAX_ELEMENTS:,} "
+                                    f"elements: element_length_max >= {length / MAX_ELEMENTS:.3g} m")
     spec = RotorSpec(
         name=label, bearing=bearing, shaft=shaft,
         density=params.positive("density", raw.get("density"), "kg/m^3"),
@@ -124,8 +133,7 @@ def parse(label, raw, point_mass):
         disks=disks, frbs=tuple(frbs), probe=probe,
         n_modes=params.check_int("n_modes", raw.get("n_modes", DEFAULT_N_MODES), lo=0),
         timoshenko=params.check_bool("timoshenko", raw.get("timoshenko", False)),
-        element_length_max=params.positive("element_length_max", raw.get("element_length_max",
-                                                                          DEFAULT_ELEMENT_LENGTH_M), "m"),
+        element_length_max=el,
         assumptions=check_texts(label, raw, "assumptions"), sources=check_texts(label, raw, "sources"),
         description=str(raw.get("description", "")))
     spec.frb_cases()                 # every FRB's own keys validated now, not when the rotor is built

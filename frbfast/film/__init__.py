@@ -146,6 +146,13 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
                                      "flux-continuous short film is evaluated by the rectangle rule (method "
                                      "\"rectangle\"); its adaptive-quadrature reference is "
                                      "frbfast.builders.reynolds.short_flux_continuous")
+    if table is not None:
+        from .tables import FilmTable
+        if not isinstance(table, FilmTable):
+            raise _params.ParameterError(f"table = {table!r}: expected a FilmTable (frbfast.film.tables.load(path)), "
+                                         f"not {type(table).__name__}")
+        if method != "table":
+            raise _params.ParameterError(f"table given with method = {method!r}: a table serves method \"table\" only")
     kmethod = "exact" if method == "quadrature" else method
     finite_table = film_model == "finite" and method == "table"
     fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,

@@ -136,3 +136,13 @@ def grid_of(attrs):
 def checksum(arrays):
     """SHA-256 of the arrays as stored (see :func:`frbfast.film.table_format.checksum`)."""
     return table_format.checksum(arrays, STORE_DTYPE)
+
+
+def grid_checksum(attrs):
+    """SHA-256 of what places the table's values: its grid (``attrs["grid"]``) and its recorded v nodes, as
+    canonical JSON. Held beside the content checksum, so that an edited grid attribute (its L/D range,
+    its maps) is refused as a damaged table instead of moving every value to another state."""
+    import hashlib
+    import json
+    placing = {"grid": attrs.get("grid"), "v_nodes": attrs.get("v_nodes")}
+    return hashlib.sha256(json.dumps(placing, sort_keys=True).encode()).hexdigest()

@@ -124,6 +124,11 @@ def _load(p):
     if ff.checksum(arrays) != attrs.get("checksum_sha256"):
         raise TableError(f"{p}: content checksum mismatch (the table was changed or damaged); rebuild it with "
                          f"`{BUILD}`")
+    # (a table of an older builder version, which did not record it, is read without this check)
+    if (attrs.get("builder_version") == ff.BUILDER_VERSION or "grid_sha256" in attrs) and \
+            ff.grid_checksum(attrs) != attrs.get("grid_sha256"):
+        raise TableError(f"{p}: its grid attributes do not match their checksum (the grid or v nodes were changed, "
+                         f"or the table predates the grid checksum); rebuild it with `{BUILD}`")
     if "v_nodes" in attrs and not np.array_equal(np.asarray(attrs["v_nodes"], dtype=float), grid.axes()[3]):
         raise TableError(f"{p}: its v nodes (recorded when it was built) are not where this frbfast's v map puts "
                          f"them; its values belong to other nodes. Rebuild it with `{BUILD}`")

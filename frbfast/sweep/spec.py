@@ -16,6 +16,7 @@ from .. import params
 OUTPUTS = ("jump_speed_rpm", "frsr_min", "frsr_max", "eps_s_max", "eps_r_max", "eps_s_star_max",
            "peak_pressure_inner_pa", "peak_pressure_outer_pa")
 RUN_KEYS = ("film", "t_end", "dt", "h_min")
+MAX_RUNS = 10_000      # runs in one sweep
 
 
 @dataclass(frozen=True)
@@ -92,6 +93,9 @@ def build_spec(data):
         raise params.ParameterError(f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; "
                                f"allowed: {', '.join(sorted(allowed))}")
     base = str(sw["base"])
+    if not isinstance(sw.get("set", {}), dict):
+        raise params.ParameterError(f"sweep spec: [sweep] set = {sw['set']!r}: expected a table of case keys, "
+                                    "set = {C_inner = 2e-5, ...}")
     common = dict(sw.get("set", {}))
     run_opts = {k: sw.get(k) for k in RUN_KEYS}
     if run_opts["film"] is not None:
@@ -99,17 +103,22 @@ def build_spec(data):
     for k in ("t_end", "dt", "h_min"):
         if run_opts[k] is not None:
             run_opts[k] = params.positive(k, run_opts[k], "s")
-    whirl_hz = tuple(params.positive("whirl_hz", v, "Hz") for v in sw.get("whirl_hz", [1000.0]))
+    wh = sw.get("whirl_hz", [1000.0])
+    whirl_hz = tuple(params.positive("whirl_hz", v, "Hz") for v in (wh if isinstance(wh, list) else [wh]))
     combos, kinds = [], []
     if "variants" in data:
         kinds.append("one_at_a_time")
         combos.append(("reference", {}))
+        if not isinstance(data["variants"], list) or not all(isinstance(v, dict) for v in data["variants"]):
+            raise params.ParameterError("sweep spec: variants must be [[variants]] tables (name = ..., key = value)")
         for i, v in enumerate(data["variants"]):
             v = dict(v)
             combos.append((str(v.pop("name", f"variant {i + 1}")), v))
     if "grid" in data:
         kinds.append("grid")
         g = data["grid"]
+        if not isinstance(g, dict):
+            raise params.ParameterError(f"sweep spec: grid = {g!r}: expected a [grid] table of key = [values]")
         keys = sorted(g)
         for k in keys:
             if not isinstance(g[k], list) or not g[k]:
@@ -118,16 +127,19 @@ def build_spec(data):
             combos.append((", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}"
                                      for k, v in zip(keys, vals)), dict(zip(keys, vals))))
     if "sample" in data:
+        if not isinstance(data["sample"], dict):
+            raise params.ParameterError(f"sweep spec: sample = {data['sample']!r}: expected a [sample] table")
         s = dict(data["sample"])
         method = params.check_choice("sample.method", s.pop("method", "lhs"), ("lhs", "montecarlo"))
-        n = params.check_int("sample.n", s.pop("n", 10), lo=1)
-        seed = int(s.pop("seed", 0))
+        n = params.check_int("sample.n", s.pop("n", 10), lo=1, hi=MAX_RUNS)
+        seed = params.check_int("sample.seed", s.pop("seed", 0), lo=0)
         kinds.append(method)
         keys = sorted(s)
         lo, hi = [], []
         for k in keys:
             r = s[k]
-            if not (isinstance(r, list) and len(r) == 2 and float(r[0]) < float(r[1])):
+            if not (isinstance(r, list) and len(r) == 2 and all(params._is_number(x) for x in r)
+                    and float(r[0]) < float(r[1])):
                 raise params.ParameterError(f"sweep spec: sample {k} = {r!r}: expected a range [lo, hi] with lo < hi")
             lo.append(float(r[0]))
             hi.append(float(r[1]))
@@ -137,12 +149,16 @@ def build_spec(data):
             combos.append((f"{method} {i + 1}", {k: float(x[i, j]) for j, k in enumerate(keys)}))
     if not combos:
         raise params.ParameterError("sweep spec: no runs: give [[variants]], [grid] or [sample]")
+    if len(combos) > MAX_RUNS:
+        raise params.ParameterError(f"sweep spec: {len(combos):,} runs; a sweep holds at most {MAX_RUNS:,} (split it, "
+                                    "or sample the space: [sample] n = ...)")
     runs = []
     for i, (name, ov) in enumerate(combos):
         opts = dict(run_opts)
         for k in RUN_KEYS:
             if k in ov:
-                opts[k] = ov.pop(k) if k == "film" else params.positive(k, ov.pop(k), "s")
+                opts[k] = (params.check_choice("film", ov.pop(k), params.METHODS) if k == "film"
+                           else params.positive(k, ov.pop(k), "s"))
         runs.append(RunSpec(i, name, base, _items({**common, **ov}), **opts))
     varied = sorted({k for _, ov in combos for k in ov})
     for r in runs:                            # every run's case must validate before anything runs
