@@ -170,7 +170,8 @@ def _cmd_runup(args):
     try:
         r = ru.runup(case, film=args.film, out=out / STORE_NAME, dt=args.dt, t_end=args.t_end,
                      progress=not (args.quiet or args.json), resume=args.resume, newton=args.newton,
-                     accept_inaccurate_table=args.accept_inaccurate_table, verify=args.verify)
+                     accept_inaccurate_table=args.accept_inaccurate_table, verify=args.verify,
+                     outside_validity=args.outside_validity)
     except KeyboardInterrupt:
         print(f"frbfast: interrupted; partial results in {out / STORE_NAME}; continue with --resume --out {out}",
               file=sys.stderr)
@@ -447,6 +448,9 @@ def build_parser():
     p.add_argument("--dt", type=float, help="output interval (s)")
     p.add_argument("--t-end", type=float, help="simulated time (s), default: the whole speed profile")
     p.add_argument("--resume", action="store_true", help="continue the run stored in --out")
+    p.add_argument("--outside-validity", choices=["stop", "warn"], default="stop",
+                   help="where the run leaves the film model's validity (near contact, peak pressure above "
+                        "200 MPa): stop with an error (default) or go on and say so in the summary")
     p.add_argument("--newton", choices=["auto", "simplified", "full"], default="auto",
                    help="the integrator's Newton iteration (default auto: full for the point mass with "
                         "table films, simplified elsewhere)")

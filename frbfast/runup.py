@@ -28,6 +28,7 @@ import numpy as np
 from . import __version__
 from . import params
 from . import compiling
+from . import validity
 from .compiling import announced
 from .integrate import common
 from .integrate import radau
@@ -59,7 +60,7 @@ class RunupError(RuntimeError):
 @announced
 def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
           h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="auto", accept_inaccurate_table=False,
-          verify=False, newton_tol=None):
+          verify=False, newton_tol=None, outside_validity="stop"):
     """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
 
     Parameters
@@ -92,6 +93,10 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                               check (:func:`frbfast.film.tables.load`); recorded in the store
     newton_tol : float, optional   stopping tolerance of the Newton iteration (scaled norm);
                               default :func:`frbfast.integrate.radau.newton_tolerance`
+    outside_validity : {"stop", "warn"}   where the run leaves the film model's validity (a film within
+                              1 % of contact for longer than 0.01 s, a peak pressure above 200 MPa:
+                              :mod:`frbfast.validity`): stop with a RunupError naming it (default), or go
+                              on and carry it into the record, the summary and a warning
     verify : bool             then run the same case again at a tenth of rtol and atol (store
                               ``<out stem>_verify.zarr`` beside ``out``), attached as
                               ``result.verification``; the analysis reports how far every
@@ -128,6 +133,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         raise params.ParameterError("resume = True needs out = the store of the run to continue")
     params.check_bool("accept_inaccurate_table", accept_inaccurate_table)
     params.check_bool("verify", verify)
+    params.check_choice("outside_validity", outside_validity, validity.POLICIES)
     if verify and case.rtol / VERIFY_FACTOR < 1e-13:
         raise params.ParameterError(f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must "
                                "be >= 1e-13")
@@ -197,7 +203,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                                      use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
                                      n_slow=n_slow)
         _compile(model)
-        writer = _ChunkWriter(store)
+        guard = _guard(model, p, tab, case, layout)
+        writer = _ChunkWriter(store, guard)
         bar = _progress(progress, t_end, case.name, state[0])
         wall0 = time.perf_counter()
         try:
@@ -230,6 +237,9 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                 if st not in (common.ST_DONE, common.ST_BUFFER_FULL):
                     writer.close()
                     raise _failure(st, state, y, p, case, store, stats, model, layout)
+                if outside_validity == "stop" and guard.first() is not None:
+                    writer.close()
+                    raise _outside(guard.first(), state, case, store, model, p)
             writer.close()
         except KeyboardInterrupt:
             writer.close(raise_errors=False)
@@ -252,8 +262,12 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             writer.close(raise_errors=False)
             if bar is not None:
                 bar.close()
-        store.update(status="complete", message="",
+        if outside_validity == "stop" and guard.first() is not None:      # found in the last chunk
+            raise _outside(guard.first(), state, case, store, model, p)
+        store.update(status="complete", message="", outside_validity=guard.findings,
                      wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
+        for f in guard.findings:
+            warnings.warn(f"outside the model's validity: {f['message']}", params.AccuracyWarning, stacklevel=3)
         if keep:
             ts = np.concatenate([a for a, _ in step_parts]) if step_parts else np.empty(0)
             ys = np.concatenate([b for _, b in step_parts]) if step_parts else np.empty((0, n_state))
@@ -265,7 +279,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         vpath = Path(out).parent / f"{Path(out).stem}_verify.zarr"
         result.verification = runup(tight, film=method, out=vpath, dt=dt, t_end=t_end, progress=progress,
                                     chunk=chunk, h_max=h_max, h_min=h_min, h_jump=h_jump, newton=newton_choice,
-                                    accept_inaccurate_table=accept_inaccurate_table)
+                                    accept_inaccurate_table=accept_inaccurate_table,
+                                    outside_validity=outside_validity)
     return result
 
 
@@ -431,9 +446,10 @@ class _ChunkWriter:
     store's resume point after it. ``wait_for(i)`` blocks until the chunk last submitted from
     buffer i is stored (and re-raises its error); ``close()`` waits for everything."""
 
-    def __init__(self, store):
+    def __init__(self, store, guard=None):
         from concurrent.futures import ThreadPoolExecutor
         self._store = store
+        self._guard = guard
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frbfast-store")
         self._pending = {}
         self._failed = False
@@ -445,6 +461,8 @@ class _ChunkWriter:
             self._store.append(t, y)
             self._store.append_steps(ts, ys)
             self._store.update(**fields)
+            if self._guard is not None:        # the validity checks overlap the next chunk's integration
+                self._guard.check(ts, ys)
         except BaseException:
             self._failed = True
             raise
@@ -507,6 +525,25 @@ def _failure(st, state, y, p, case, store, stats, model=point_mass, layout=PM_LA
            f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
            f"partial results in {str(store.path)!r}")
     return RunupError(msg, t=t, rpm=rpm, film=film, eps=eps, store=str(store.path))
+
+
+def _guard(model, p, tab, case, layout):
+    """The run's :class:`frbfast.validity.Guard` (each FRB's inner and outer film, named as in messages)."""
+    frbs = getattr(case, "frbs", (case,))
+
+    def name(k, j):
+        return (f"FRB {k + 1} " if len(frbs) > 1 else "") + FILMS[j]
+
+    return validity.Guard(model, p, tab, len(frbs), name, lambda t: _rpm(model, p, t))
+
+
+def _outside(finding, state, case, store, model, p):
+    t = float(state[0])
+    msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {_rpm(model, p, t):,.0f} RPM: "
+           f"{finding['message']}; partial results in {str(store.path)!r} (outside_validity=\"warn\", "
+           "frbfast runup --outside-validity warn, goes on and says so)")
+    return RunupError(msg, t=t, rpm=_rpm(model, p, t), film=finding["film"], eps=(float("nan"), float("nan")),
+                      store=str(store.path))
 
 
 def _progress(progress, total, name, start):

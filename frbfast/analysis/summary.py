@@ -32,6 +32,9 @@ summary.json keys (SI units unless the name says otherwise):
                                         moves at a tenth of rtol (frbfast.analysis.verify)
     not_analysed                        [{analysis, why}]: analyses that did not apply (a run
                                         shorter than one block, a constant speed)
+    outside_validity                    [{kind, film, t_s, rpm, value, message}]: where a run made with
+                                        outside_validity="warn" left the film model's validity
+                                        (near contact, peak pressure: frbfast.validity); empty otherwise
     stats, wall_time_s                  integrator counters and wall time of the run
     thermal                             a run with thermal films (its case has an oil; a rotor: FRB 1's,
                                         each FRB's in its bearings block): per film
@@ -185,6 +188,7 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
         "maxima_where": "over the whole run: eccentricities at the output times, film outputs at the "
                         "integrator's accepted steps",
         "not_analysed": skipped,
+        "outside_validity": list(result.meta.get("outside_validity") or []),
         "stats": result.stats, "wall_time_s": result.meta.get("wall_time_s"),
     }
     if getattr(result, "is_thermal", False):
@@ -373,6 +377,8 @@ def format_summary(s):
         out.append(format_verification(s["verification"]))
     for sk in s.get("not_analysed", []):
         out.append(f"  not analysed: {sk['analysis']}: {sk['why']}")
+    for f in s.get("outside_validity", []):
+        out.append(f"  OUTSIDE THE MODEL'S VALIDITY: {f['message']}")
     return "\n".join(out)
 
 
