@@ -135,3 +135,20 @@ def test_tornado_labels_each_bar_with_its_own_variant():
                [lab.split(" ")[0] for lab in labels] == [n for n, _ in want]
         for lab, (name, ch) in zip(sorted(labels), sorted(want)):
             assert lab.startswith(name) and (("no value" in lab) if ch is None else f"{ch:+.1f} %" in lab)
+
+
+def test_a_relative_base_is_resolved_on_the_client(tmp_path, monkeypatch):
+    """A spec's base case file is named relative to the spec (or the current directory) and sent to the
+    workers as an absolute path: a worker elsewhere reads the same file, not its own of that name."""
+    from frbfast.sweep import load_spec
+    d = tmp_path / "study"
+    d.mkdir()
+    (d / "mine.toml").write_text('base = "point_mass"\nC_inner = 2.5e-5\n')
+    (d / "s.toml").write_text('[sweep]\nbase = "mine.toml"\n[grid]\nm_ring = [0.003]\n')
+    elsewhere = tmp_path / "elsewhere"
+    elsewhere.mkdir()
+    (elsewhere / "mine.toml").write_text('base = "point_mass"\nC_inner = 9e-6\n')
+    monkeypatch.chdir(elsewhere)
+    spec = load_spec(d / "s.toml")
+    assert spec.base == str((d / "mine.toml").resolve())
+    assert spec.runs[0].case().geometry.C_inner == 2.5e-5

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import frbfast.runup as ru
-from frbfast import thermal
+from frbfast import params, thermal
 from frbfast.cases import load_case
 from runup_helpers import central_differences, interrupted_run, two_mass_rotor_case
 
@@ -30,7 +30,10 @@ def test_a_settled_run_is_the_steady_thermal_state(tmp_path, extra):
     case = load_case("point_mass", OIL + ["shaft_speed_rpm=100000", "t_end=1.5", "output_dt=1e-3",
                                           "unbalance_kgm=0.0", "m_shaft=20.0", "c_ring_j_kgk=60",
                                           "h_ring_w_m2k=5000"] + extra)
-    r = ru.runup(case, out=tmp_path / "s", progress=False)
+    # the heavy shaft set down at full speed passes 200 MPa for a moment (its start-up transient, outside
+    # the isoviscous film's validity); the balance it settles to is what this test compares
+    with pytest.warns(params.AccuracyWarning, match="peak pressure reaches"):
+        r = ru.runup(case, out=tmp_path / "s", progress=False, outside_validity="warn")
     ss = thermal.steady_state(case, 100000.0)
     end = lambda w: r.thermal(w, "temperature_c")[-1]
     assert end("inner") - 90.0 > 3.0                      # a real rise, not the supply temperature

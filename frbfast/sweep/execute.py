@@ -29,7 +29,7 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     from dask.distributed import as_completed
     if not isinstance(spec, SweepSpec):
         spec = load_spec(spec)
-    out = Path(out)
+    out = Path(out).resolve()                # absolute: a worker may run in another directory
     out.mkdir(parents=True, exist_ok=True)
     n_workers = params.check_int("n_workers", n_workers, lo=1)
     done = _existing_rows(spec, out)

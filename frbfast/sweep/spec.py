@@ -74,11 +74,27 @@ def load_spec(source):
             raise params.ParameterError(f"sweep spec {str(source)!r}: no such file (or bundled study: sensitivity)")
         data = cases.read_toml(p, "sweep spec")
         data.setdefault("sweep", {}).setdefault("name", p.stem)
+        return build_spec(data, root=p.resolve().parent)
     return build_spec(data)
 
 
-def build_spec(data):
-    """A :class:`SweepSpec` from the parsed TOML (see the module doc)."""
+def _absolute_base(base, root):
+    """A case file named by a relative path, as an absolute path (beside the spec if it is there, else from
+    the current directory), so that a Dask worker in another directory reads the same file; a bundled
+    case name as it is."""
+    from .. import cases
+    if base in cases._bundled():
+        return base
+    path, sep, section = base.partition(":") if not Path(base).exists() else (base, "", "")
+    for r in ((root,) if root is not None else ()) + (Path.cwd(),):
+        if (r / path).exists():
+            return str((r / path).resolve()) + sep + section
+    return base                               # not found: the case's own loader says so by name
+
+
+def build_spec(data, root=None):
+    """A :class:`SweepSpec` from the parsed TOML (see the module doc); ``root`` the spec file's directory
+    (a relative ``base`` path is looked for there first)."""
     from .. import cases
     sw = dict(data.get("sweep", {}))
     unknown = set(data) - {"sweep", "variants", "grid", "sample"}
@@ -92,7 +108,7 @@ def build_spec(data):
     if bad:
         raise params.ParameterError(f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; "
                                f"allowed: {', '.join(sorted(allowed))}")
-    base = str(sw["base"])
+    base = _absolute_base(str(sw["base"]), root)
     if not isinstance(sw.get("set", {}), dict):
         raise params.ParameterError(f"sweep spec: [sweep] set = {sw['set']!r}: expected a table of case keys, "
                                     "set = {C_inner = 2e-5, ...}")
