@@ -103,7 +103,7 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     def loads(x):
         xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
         frb.frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, 0.0, 0.0, w_s, xr, yr, 0.0, 0.0, rho * w_s,
-                      ld, oi, oo, True)
+                      ld, oi, oo, bool(True))
         return ld, oi, oo
 
     def res(x):

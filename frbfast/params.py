@@ -403,7 +403,7 @@ class PointMassCase:
         positive("output_dt", self.output_dt, "s")
         check_choice("film", self.film_method, METHODS)
         check_film_model(self.options, self.film_method)
-        check_int("rectangle_points", self.rectangle_points, lo=3)
+        check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)   # more adds nothing but time
 
     @property
     def duration(self):

@@ -204,6 +204,7 @@ SAID_PLAINLY = [
     (["runup", "point_mass", "--t-end", "5000"], "t_end = 5000.0 s: allowed <= 3600 s"),
     (["runup", "point_mass", "--set", "shaft_speed_rpm=1000", "--t-end", "3000", "--dt", "1e-9"], "GiB free"),
     (["sweep", "sensitivity", "--fit", "nosuch_output"], "--fit = 'nosuch_output'"),
+    (["runup", "point_mass", "--set", "rectangle_points=10000000"], "rectangle_points = 10000000: allowed"),
 ]
 
 

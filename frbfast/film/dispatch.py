@@ -186,14 +186,14 @@ def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
 
     An eccentricity ratio >= 1 (contact) gives NaN outputs; callers check eps first.
     """
-    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, True)
+    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(True))
 
 
 @njit(cache=True, fastmath=False)
 def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
     """:func:`film_outputs` without the peak pressures (NaN there): what a right-hand side needs,
     one table look-up (the bicubic min g) and its trigonometry cheaper."""
-    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, False)
+    _film(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(False))
 
 
 @njit(cache=True, fastmath=False)

@@ -73,7 +73,7 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
     for i in range(m):
         yi = y[i]
         frb_loads(fi, fo, tmeta, tdata, drag, yi[idx[0]], yi[idx[1]], yi[idx[2]], yi[idx[3]], ws[i],
-                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], True)
+                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], bool(True))
     return res
 
 

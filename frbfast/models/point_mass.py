@@ -92,7 +92,7 @@ def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[0], y[1], y[4], y[5], ws,
-                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, False)
+                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, bool(False))
     _equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
 
 

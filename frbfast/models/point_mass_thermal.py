@@ -194,7 +194,7 @@ def rhs_packed(t, y, p, tab, work, dydt):
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     drag = p[pm.P_MP + pm.M_DRAG] != 0.0
     frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws,
-                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, False)
+                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, bool(False))
     pm._equations_of_motion(y, p, ws, dws, beta, ld, dydt)
     fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
     fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
@@ -288,7 +288,7 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     frb.frb_loads(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8], ld, oi, oo,
-                  False)
+                  bool(False))
     pm._equations_of_motion(y, p, ws, dws, beta, ld, f0)
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
 
@@ -443,7 +443,7 @@ def film_outputs_along(t, y, p, tab, k=0):
         yi = y[i]
         films_at(p, yi, fl)
         frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws[i],
-                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1], True)
+                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1], bool(True))
     return res, ws
 
 
@@ -480,7 +480,7 @@ def thermal_along(t, y, p, tab, k=0):
         ws = ws_all[i]
         ti, to, tr, dli, dlo = films_at(p, yi, fl)
         frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws,
-                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, oi, oo, False)
+                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, oi, oo, bool(False))
         fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
         h = heat(p, fl, yi, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
                  ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])

@@ -264,7 +264,7 @@ def _frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt):
     b = _frb_block(p, k)
     ix, iy, xr, yr, vxr, vyr, wr, m = _frb_states(p, k)
     frb.frb_loads(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[m + ix],
-                  y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], ld, oi, oo, False)
+                  y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], ld, oi, oo, bool(False))
     fx = ld[frb.L_FXS]
     fy = ld[frb.L_FYS]
     cxo = oc + 2 * k * n

@@ -106,7 +106,7 @@ def jac_packed(t, y, f0, steps, p, tab, work, J):
         b = _frb_block(p, k)
         ix, iy, xr, yr, vxr, vyr, wr, _ = _frb_states(p, k)
         frb.frb_loads(fi, fo, tmeta, tdata, drag, y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr],
-                      y[vyr], y[wr], ld, oi, oo, False)
+                      y[vyr], y[wr], ld, oi, oo, bool(False))
         it = n0 + 3 * k
         fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
         fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
@@ -203,7 +203,7 @@ def film_outputs_along(t, y, p, tab, k=0):
         yi = y[i]
         _films(p, yi, k, fl)
         frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i],
-                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, res[i, 0], res[i, 1], True)
+                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, res[i, 0], res[i, 1], bool(True))
     return res, ws
 
 
@@ -227,7 +227,7 @@ def thermal_along(t, y, p, tab, k=0):
         ws = ws_all[i]
         ti, to, tr, dli, dlo = _films(p, yi, k, fl)
         frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws,
-                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, oi, oo, False)
+                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, oi, oo, bool(False))
         h = _heat(p, yi, k, fl, ws, ti, to, tr, ld, oi, oo)
         pmt._thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
         pmt._thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
