@@ -60,6 +60,8 @@ class Oil:
     pour_point_c : lowest temperature (C) the oil is used at
     t_max_c : highest temperature (C) the fit is used at
     source : where the numbers come from (printed with every result that uses the oil)
+    hths_150c_mpas : the data sheet's high-temperature high-shear viscosity at 150 C (mPa s), if it gives
+        one: not used by the model (a shear-thinned value), a check on the low-shear line
     """
 
     name: str
@@ -71,6 +73,7 @@ class Oil:
     pour_point_c: float = POUR_POINT_DEFAULT_C
     t_max_c: float = T_MAX_DEFAULT_C
     source: str = "user's own data"
+    hths_150c_mpas: float | None = None
 
     def __post_init__(self):
         kv40 = check_real(f"oil {self.name!r}: kv40_mm2s", self.kv40_mm2s, unit="mm^2/s", lo=0.0)
@@ -142,21 +145,46 @@ class Oil:
         return {"name": self.name, "kv40_mm2s": self.kv40_mm2s, "kv100_mm2s": self.kv100_mm2s,
                 "density_15c_kg_m3": self.density_15c_kg_m3, "beta_per_k": self.beta_per_k,
                 "cp_j_kgk": self.cp_j_kgk, "pour_point_c": self.pour_point_c, "t_max_c": self.t_max_c,
-                "source": self.source}
+                "source": self.source, "hths_150c_mpas": self.hths_150c_mpas}
 
 
-# The catalogue: only oils whose numbers have a named source; any other oil is given by its points.
+# The catalogue: only oils whose numbers have a named source; any other oil is given by its points. The
+# product pages are those of the oils' maker as mirrored in the GitHub repository khwsab/Documentum
+# (ExxonMobil product pages, the file named in each entry). A density given at 15.6 C (60 F) is carried to
+# 15 C along the density line (beta 6.5e-4 /K: +0.04 %). The pour point is SAE J300's low-temperature pumping
+# limit of the winter grade (0W -40 C, 5W -35 C, 10W -30 C, 15W -25 C) where the page gives none.
+# hths_150c_mpas is the page's high-temperature high-shear viscosity at 150 C and 1e6 /s (ASTM D4683): a
+# multigrade oil's shear-thinned value, below the low-shear Walther line, kept as a check on the line.
+_MOBIL = "khwsab/Documentum (a mirror of ExxonMobil product pages), "
+
+
+def _at_15c(rho_kg_m3, t_c):
+    """A density measured at t_c (C) carried to 15 C along the default density line."""
+    return rho_kg_m3 / (1.0 - BETA_DEFAULT * (t_c - 15.0))
+
+
 CATALOGUE = {
-    "5W-30": Oil("5W-30", 60.0, 11.0, 850.0, pour_point_c=-35.0,
-                 source="the thesis's oil (Mobil 1 5W-30) as docs/frb-model.md section 7 gives it: 'about "
-                        "60 mm^2/s at 40 C, about 11 mm^2/s at 100 C, density about 850 kg/m^3'; pour point: "
-                        "SAE J300's 5W pumping temperature, -35 C"),
-    "10W-40": Oil("10W-40", 98.70, 14.42, 870.0, pour_point_c=-30.0,
-                  source="Chevron Supreme SAE 10W-40 (API SN) as tested by the Petroleum Quality Institute of "
-                         "America, 2016-05-19 (ASTM D445 at Intertek: 98.70 mm^2/s at 40 C, 14.42 mm^2/s at "
-                         "100 C; viscosity index 151), pqiadata.org/May192016SAE10W40SideBySide.html; density "
-                         "870 kg/m^3 at 15 C assumed [A] (the test does not give it); pour point: SAE J300's "
-                         "10W pumping temperature, -30 C"),
+    "0W-20": Oil("0W-20", 44.8, 8.7, _at_15c(841.0, 15.6), pour_point_c=-40.0, hths_150c_mpas=2.7,
+                 source="Mobil 1 0W-20 product page (2015-07-01): 44.8 mm^2/s at 40 C, 8.7 mm^2/s at 100 C, "
+                        "VI 173, 0.841 g/ml at 15.6 C, HTHS 2.7 mPa s; " + _MOBIL +
+                        "AP-English-LCW/carengineoils_au_products_mobil-1-0W-20.aspx"),
+    "5W-30": Oil("5W-30", 61.7, 11.0, _at_15c(855.0, 15.6), pour_point_c=-35.0, hths_150c_mpas=3.1,
+                 source="Mobil 1 5W-30 product page (2010-01-01), the thesis's oil: 61.7 mm^2/s at 40 C, "
+                        "11.0 mm^2/s at 100 C, VI 172, 0.855 g/ml at 15.6 C, HTHS 3.1 mPa s; " + _MOBIL +
+                        "Canada-English-LCW/carengineoils_products_mobil-1_5w30.aspx"),
+    "5W-30-thesis": Oil("5W-30-thesis", 60.0, 11.0, 850.0, pour_point_c=-35.0,
+                        source="the thesis's oil (Mobil 1 5W-30) with the thesis's rounded values, as "
+                               "docs/frb-model.md section 7 gives them: 'about 60 mm^2/s at 40 C, about 11 mm^2/s "
+                               "at 100 C, density about 850 kg/m^3'; the product page's values are oil 5W-30"),
+    "10W-40": Oil("10W-40", 96.0, 14.4, 877.0, pour_point_c=-30.0, hths_150c_mpas=3.8,
+                  source="Mobil Super 2000 X2 10W-40 product page (2012-08-01): 96 mm^2/s at 40 C, 14.4 mm^2/s at "
+                         "100 C, VI 155, 0.877 g/ml at 15 C, HTHS 3.8 mPa s; " + _MOBIL +
+                         "AP-English-LCW/carengineoils_au_products_mobil-super-2000-x2-10w40.aspx"),
+    "15W-40": Oil("15W-40", 110.0, 14.65, 876.0, pour_point_c=-25.0, hths_150c_mpas=4.3,
+                  source="Mobil Delvac 1300 Super 15W-40 product page (2010-01-01): 110 mm^2/s at 40 C, "
+                         "14.65 mm^2/s at 100 C, VI 137, 0.876 g/ml at 15 C, HTHS 4.3 mPa s; " + _MOBIL +
+                         "Canada-English-LCW/heavydutyengineoils_products_engine-oils_mobil-delvac-1300-super-"
+                         "15w40.aspx"),
 }
 
 # SAE J300 kinematic viscosity at 100 C (mm^2/s) of each high-temperature grade: [min, max)
@@ -164,7 +192,7 @@ J300_KV100 = {"8": (4.0, 6.1), "12": (5.0, 7.1), "16": (6.1, 8.2), "20": (6.9, 9
               "40": (12.5, 16.3), "50": (16.3, 21.9), "60": (21.9, 26.1)}
 
 OIL_KEYS = ("name", "kv40_mm2s", "kv100_mm2s", "density_15c_kg_m3", "beta_per_k", "cp_j_kgk", "pour_point_c",
-            "t_max_c", "source")
+            "t_max_c", "source", "hths_150c_mpas")
 
 
 def oil(spec):

@@ -82,7 +82,7 @@ class ThermalModel:
         """The case keys that rebuild this model (the oil by its catalogue name when it is one)."""
         d = self.describe()
         cat = oils.CATALOGUE.get(self.oil.name)
-        d["oil"] = self.oil.name if cat == self.oil else {k: v for k, v in d["oil"].items()}
+        d["oil"] = self.oil.name if cat == self.oil else {k: v for k, v in d["oil"].items() if v is not None}
         return {k: v for k, v in d.items() if v is not None}
 
 

@@ -125,7 +125,8 @@ def test_turbocharger_runup_is_pinned(tmp_path):
     assert conical and conical[0]["rpm_start"] <= 6000.0 and conical[0]["rpm_end"] >= 174000.0
 
 
-# Golden values of the thermal run-up (point_mass with 5W-30 supplied at 90 C, the temperatures as states) and
+# Golden values of the thermal run-up (point_mass with the thesis's rounded 5W-30, oil "5W-30-thesis", supplied at
+# 90 C, the temperatures as states) and
 # their justification: the same run at rtol 1e-4 (frbfast runup --verify), with the temperatures coupled in full
 # Newton (n_slow 0), in chunks of 20,000 outputs and with output every 2e-5 s (five runs): the inner film's
 # highest temperature 130.904-130.913 C, the outer film's 91.960, the ring's at the end 97.286 C, the ring speed
@@ -142,7 +143,7 @@ GOLDEN_THERMAL_JUMPS_RPM = [98500.0, 113500.0]
 @pytest.mark.slow
 def test_thermal_runup_is_pinned(tmp_path):
     from frbfast.analysis import summary
-    r = ru.runup(load_case("point_mass", ["oil=5W-30", "oil_supply_temperature_c=90"]), out=tmp_path / "t",
+    r = ru.runup(load_case("point_mass", ["oil=5W-30-thesis", "oil_supply_temperature_c=90"]), out=tmp_path / "t",
                  progress=False)
     s = summary.analyse(r).summary
     th = s["thermal"]

@@ -65,13 +65,42 @@ def test_d341_low_viscosity_terms_invert():
 
 
 def test_density_and_dynamic_viscosity():
-    o = oils.oil("5W-30")
+    o = oils.oil("5W-30-thesis")                 # the thesis's rounded values
     assert o.density_at(15.0) == 850.0
     assert o.density_at(115.0) == pytest.approx(850.0 * (1 - 6.5e-4 * 100.0), rel=1e-15)
     assert o.viscosity(100.0) == pytest.approx(o.density_at(100.0) * 11.0e-6, rel=1e-12)
     # the thesis's hand-set 12 mPa s is this oil near 86 C (a plausible oil temperature for its runs)
     assert 80.0 < o.temperature_of_viscosity(12e-3) < 92.0
     assert o.viscosity(o.temperature_of_viscosity(12e-3)) == pytest.approx(12e-3, rel=1e-8)
+
+
+def test_catalogue_entries_hold_their_product_pages():
+    """Each SAE grade's entry is its named page's numbers; a density given at 15.6 C is met there."""
+    pages = {"0W-20": (44.8, 8.7, 841.0), "5W-30": (61.7, 11.0, 855.0), "10W-40": (96.0, 14.4, 877.0),
+             "15W-40": (110.0, 14.65, 876.0)}
+    for name, (kv40, kv100, rho) in pages.items():
+        o = oils.oil(name)
+        assert (o.kv40_mm2s, o.kv100_mm2s) == (kv40, kv100) and "product page" in o.source, name
+        t = 15.6 if name in ("0W-20", "5W-30") else 15.0
+        assert o.density_at(t) == pytest.approx(rho, rel=1e-12), name
+        assert o.kinematic_viscosity(40.0) == pytest.approx(kv40 * 1e-6, rel=1e-12)
+        assert o.kinematic_viscosity(100.0) == pytest.approx(kv100 * 1e-6, rel=1e-12)
+
+
+# The low-shear Walther line at 150 C against the page's HTHS viscosity (150 C, 1e6 /s, ASTM D4683). A
+# polymer-thickened multigrade shear-thins, so the line lies above HTHS on every page; measured
+# (mu_150 / HTHS): 0W-20 1.11, 15W-40 1.05, within 15 %; 5W-30 1.19 and 10W-40 1.22, whose pages' HTHS sit
+# further below their low-shear viscosity (their viscosity-index improvers thin more at 1e6 /s).
+WITHIN_15_PERCENT = ("0W-20", "15W-40")
+
+
+@pytest.mark.parametrize("name", ["0W-20", "5W-30", "10W-40", "15W-40"])
+def test_each_oils_walther_line_stands_above_its_high_shear_viscosity(name):
+    o = oils.oil(name)
+    mu_150_mpas = o.viscosity(150.0) * 1e3
+    assert mu_150_mpas >= o.hths_150c_mpas
+    if name in WITHIN_15_PERCENT:
+        assert mu_150_mpas <= 1.15 * o.hths_150c_mpas
 
 
 def test_catalogue_entries_sit_in_their_sae_j300_grade():
@@ -100,7 +129,7 @@ def test_temperatures_outside_the_oil_are_refused():
     with pytest.raises(params.ParameterError, match=r"<= 200"):
         o.viscosity(250.0)
     with pytest.raises(params.ParameterError, match="not in the catalogue"):
-        oils.oil("0W-20")
+        oils.oil("20W-50")
     with pytest.raises(params.ParameterError, match="unknown key"):
         oils.oil({"kv40": 60.0})
     with pytest.raises(params.ParameterError, match="supply_temperature_c"):
@@ -236,7 +265,7 @@ def test_cli_sweep_writes_json_and_figure(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, word", [
-    (["--set", 'oil="0W-20"', "--set", "oil_supply_temperature_c=90"], "not in the catalogue"),
+    (["--set", 'oil="20W-50"', "--set", "oil_supply_temperature_c=90"], "not in the catalogue"),
     (["--set", "oil={kv40_mm2s=60.0,kv100_mm2s=11.0}", "--set", "oil_supply_temperature_c=90"], "missing"),
     (["--set", 'oil="5W-30"'], "oil_supply_temperature_c"),
     (["--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=-60"], "allowed >= -35"),
