@@ -580,7 +580,7 @@ def _warnings_said_plainly():
     shown = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
-        if issubclass(category, (StoreWarning, params.AccuracyWarning)):
+        if issubclass(category, (StoreWarning, params.AccuracyWarning, params.PaceWarning)):
             print(f"frbfast: warning: {message}", file=sys.stderr, flush=True)
         else:
             shown(message, category, filename, lineno, file, line)

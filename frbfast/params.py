@@ -305,6 +305,10 @@ class AccuracyWarning(UserWarning):
     """A setting that makes the run's numbers unreliable (it still runs)."""
 
 
+class PaceWarning(UserWarning):
+    """A run that advances so slowly that it would take hours more (it still runs)."""
+
+
 @dataclass(frozen=True)
 class SpeedProfile:
     """Prescribed shaft speed: piecewise linear in time through (t_s, w_rad_s) knots.

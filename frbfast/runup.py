@@ -207,6 +207,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         writer = _ChunkWriter(store, guard)
         bar = _progress(progress, t_end, case.name, state[0])
         wall0 = time.perf_counter()
+        pace = _Pace(wall0, float(state[0]), int(stats[1]))
         try:
             i_buf = 0
             while state[0] < t_end:
@@ -240,6 +241,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                 if outside_validity == "stop" and guard.first() is not None:
                     writer.close()
                     raise _outside(guard.first(), state, case, store, model, p)
+                pace.check(state, stats, t_end, case, layout, y, lambda t: _rpm(model, p, t))
             writer.close()
         except KeyboardInterrupt:
             writer.close(raise_errors=False)
@@ -502,11 +504,7 @@ def _failure(st, state, y, p, case, store, stats, model=point_mass, layout=PM_LA
                f"partial results in {str(store.path)!r}")
         return RunupError(msg, t=t, rpm=rpm, film=None, eps=(float("nan"), float("nan")), store=str(store.path))
     frbs = getattr(case, "frbs", (case,))
-    eps_all = []
-    for b, c in enumerate(frbs):
-        L = case.layout_of(b) if len(frbs) > 1 else layout
-        xs, ys, xr, yr = (y[L[k]] for k in range(4))
-        eps_all += [math.hypot(xs - xr, ys - yr) / c.geometry.C_inner, math.hypot(xr, yr) / c.geometry.C_outer]
+    eps_all = _eccentricities(case, layout, y)
     t = float(state[0])
     rpm = _rpm(model, p, t)
     k = int(stats[common.S_MARGIN_INDEX]) if st == common.ST_MARGIN else int(np.argmax(eps_all))
@@ -525,6 +523,50 @@ def _failure(st, state, y, p, case, store, stats, model=point_mass, layout=PM_LA
            f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
            f"partial results in {str(store.path)!r}")
     return RunupError(msg, t=t, rpm=rpm, film=film, eps=eps, store=str(store.path))
+
+
+def _eccentricities(case, layout, y):
+    """[eps_inner, eps_outer] of each FRB in turn at the state y (by the cold clearances)."""
+    frbs = getattr(case, "frbs", (case,))
+    eps = []
+    for b, c in enumerate(frbs):
+        L = case.layout_of(b) if len(frbs) > 1 else layout
+        xs, ys, xr, yr = (y[L[k]] for k in range(4))
+        eps += [math.hypot(xs - xr, ys - yr) / c.geometry.C_inner, math.hypot(xr, yr) / c.geometry.C_outer]
+    return eps
+
+
+SLOW_AFTER_S = 60.0            # wall time (s) before a run's pace is judged
+SLOW_PROJECTION_S = 3600.0     # a run whose remaining wall time projects beyond this (s) says so, once
+
+
+class _Pace:
+    """Says once (a :class:`frbfast.params.PaceWarning`) when a run, judged after SLOW_AFTER_S of wall time,
+    would need more than SLOW_PROJECTION_S more at its pace so far, and why it crawls: its mean step
+    against the output interval, the share of rejected steps, where it is and how close its films are to
+    contact."""
+
+    def __init__(self, wall0, t0, accepted0):
+        self.wall0, self.t0, self.accepted0 = wall0, t0, accepted0
+        self.said = False
+
+    def check(self, state, stats, t_end, case, layout, y, rpm_at):
+        elapsed = time.perf_counter() - self.wall0
+        done = float(state[0]) - self.t0
+        if self.said or elapsed < SLOW_AFTER_S or done <= 0.0:
+            return
+        remaining = (t_end - float(state[0])) * elapsed / done
+        if remaining <= SLOW_PROJECTION_S:
+            return
+        self.said = True
+        steps = max(int(stats[1]) - self.accepted0, 1)
+        eps = _eccentricities(case, layout, y)
+        warnings.warn(f"run-up of {case.name!r} advances slowly: {done:.4g} s simulated in {elapsed:,.0f} s, about "
+                      f"{remaining / 3600.0:,.1f} h more at this pace; its steps average {done / steps:.2g} s "
+                      f"({int(stats[2]):,} rejected, {int(stats[1]):,} accepted), now at t = {float(state[0]):.4g} s, "
+                      f"{rpm_at(float(state[0])):,.0f} RPM, largest eccentricity {max(eps):.4f}: a film near contact "
+                      "or a fast whirl forces small steps; Ctrl-C keeps what is done (resume with --resume)",
+                      params.PaceWarning, stacklevel=4)
 
 
 def _guard(model, p, tab, case, layout):

@@ -82,3 +82,27 @@ def test_going_on_outside_the_model_says_so_in_record_summary_and_warning(tmp_pa
 def test_the_thesis_runup_window_stays_inside_the_model(tmp_path):
     r = ru.runup(load_case("point_mass"), out=tmp_path / "r.zarr", t_end=0.5, progress=False)
     assert r.meta["outside_validity"] == []
+
+
+def test_a_run_that_would_take_hours_says_so_once_and_why(tmp_path, monkeypatch):
+    """Judged at once and against a zero budget (the thresholds patched), the pace check fires after the
+    first chunk, once, naming the pace, the projection, the mean step and where the run is."""
+    import warnings
+    monkeypatch.setattr(ru, "SLOW_AFTER_S", 0.0)
+    monkeypatch.setattr(ru, "SLOW_PROJECTION_S", 0.0)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ru.runup(load_case("point_mass"), out=tmp_path / "r.zarr", t_end=0.04, chunk=1024, progress=False)
+    pace = [w for w in caught if issubclass(w.category, params.PaceWarning)]
+    assert len(pace) == 1
+    text = str(pace[0].message)
+    assert "advances slowly" in text and "h more at this pace" in text and "steps average" in text
+    assert "RPM, largest eccentricity" in text and "--resume" in text
+
+
+def test_the_pace_check_keeps_quiet_within_its_budget(tmp_path):
+    import warnings
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        ru.runup(load_case("point_mass"), out=tmp_path / "r.zarr", t_end=0.04, chunk=1024, progress=False)
+    assert not [w for w in caught if issubclass(w.category, params.PaceWarning)]
