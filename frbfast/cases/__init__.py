@@ -58,7 +58,10 @@ POINT_MASS_KEYS = {
 }
 BEAM_KEYS = dict({k: v for k, v in POINT_MASS_KEYS.items() if k != "m_shaft"},     # the shaft's mass: its elements'
                  **thermal_params.THERMAL_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
-                 segments="[[length, radius], ...] (m)", element_groups="thesis element groups",
+                 segments="[[length, radius], ...] (m)",
+                 element_groups="the thesis's element groups, recorded with the case for reference only (the "
+                                "element split is frbfast.models.rotor_frb.from_spec's): they change nothing in "
+                                "the model",
                  n_modes="Craig-Bampton modes of the shaft (0: full model)", timoshenko="shear deformation (bool)",
                  bearing_node="node of the FRB journal",
                  assumptions="[text, ...]: values assumed where the source is silent (recorded with runs)")
