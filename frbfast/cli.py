@@ -573,8 +573,9 @@ def _negative_values_attached(argv):
 
 @contextlib.contextmanager
 def _warnings_said_plainly():
-    """The package's own warnings (a store lock taken over, a fit that did not converge) as one line
-    each, "frbfast: warning: ...", instead of Python's file-and-line form."""
+    """The package's own warnings (a store lock taken over, a setting that leaves the numbers unconverged
+    or a run outside the model's validity, a run that crawls) as one line each, "frbfast: warning: ...",
+    instead of Python's file-and-line form."""
     import warnings
     from .store import StoreWarning
     shown = warnings.showwarning

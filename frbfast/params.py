@@ -120,6 +120,22 @@ def make_directory(name, value, *, parent_only=False):
     return p
 
 
+def read_text(path, what, give):
+    """The text of the file at ``path`` (UTF-8; a byte-order mark is read, not kept); ParameterError naming
+    ``what`` and the file where it is a directory (``give``: what to give instead), not UTF-8 or unreadable."""
+    from pathlib import Path
+    p = Path(path)
+    if p.is_dir():
+        raise ParameterError(f"{what} {str(path)!r} is a directory; give {give}")
+    try:
+        return p.read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise ParameterError(f"{what} {str(path)!r}: not UTF-8 text (byte {exc.start}: "
+                             f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8") from None
+    except OSError as exc:
+        raise ParameterError(f"{what} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
+
+
 def safe_file_name(text):
     """``text`` with every character but letters, digits, "-", "_" and "." replaced by "_" (a case
     name such as "file:section/part" as part of a file name)."""

@@ -37,7 +37,7 @@ from .models import model_of
 from .models import point_mass
 from .results import (PM_LAYOUT, STAT_NAMES, STATE_NAMES, RunupResult, load_table, load,  # noqa: F401
                       make_result, state_unit)
-from .store import RunStore, StoreError, StoreWarning, fingerprint
+from .store import RunStore, StoreError, StoreWarning, fingerprint, jsonable
 from .store_lock import LockError, WriterLock
 
 __all__ = ["runup", "load", "RunupResult", "RunupError", "STATE_NAMES", "STAT_NAMES"]
@@ -162,7 +162,6 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
             if meta.get("fingerprint") != fp:
                 raise StoreError(f"store {str(out)!r} holds a different run: {_differences(meta, settings, case)}; "
                                  "resume with the run's own settings, or start it afresh without --resume")
-            store.verify()                     # every recorded chunk intact before the run goes on
             rs = meta["resume"]
             state = np.array(rs["state"], float)
             y = np.array(rs["y"], float)
@@ -197,17 +196,19 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                 step_parts.append(store.read_steps())
         else:
             bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
+        if resume and not keep:
+            store.verify()      # every recorded chunk intact before the run goes on (kept rows: read, so checked)
         step_bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
         n_step_out = np.zeros(1, dtype=np.int64)
         flags, opts = radau.settings(case.rtol, dt, h_min=h_min, h_max=h_max, h_jump=h_jump, newton_tol=newton_tol,
                                      use_jac=use_jac, newton=newton_code, n_kin=n_kin, n_margin=n_margin, n_pairs=n_pairs,
                                      n_slow=n_slow)
         _compile(model)
-        guard = _guard(model, p, tab, case, layout)
+        guard = _guard(model, p, tab, case)
         writer = _ChunkWriter(store, guard)
         bar = _progress(progress, t_end, case.name, state[0])
         wall0 = time.perf_counter()
-        pace = _Pace(wall0, float(state[0]), int(stats[1]))
+        pace = _Pace(wall0, float(state[0]), int(stats[S_ACCEPTED]))
         try:
             i_buf = 0
             while state[0] < t_end:
@@ -293,7 +294,7 @@ def _differences(meta, settings, case):
     """What makes a resumed run differ from its store's: the settings by name, else the case."""
     stored = meta.get("settings") or {}
     diff = [f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})" for k in settings
-            if _jsonable_value(settings[k]) != stored.get(k)]
+            if jsonable(settings[k]) != stored.get(k)]
     if diff:
         return ", ".join(diff)
     toml = _case_record(case).get("case_toml")
@@ -304,11 +305,6 @@ def _differences(meta, settings, case):
         if keys:
             return ", ".join(f"{k} = {new.get(k, '(unset)')} (the store's run: {old.get(k, '(unset)')})" for k in keys)
     return f"case {case.name!r} is not the case of the store's run (its parameters differ)"
-
-
-def _jsonable_value(v):
-    import json
-    return json.loads(json.dumps(v))
 
 
 def _labelled(stats):
@@ -536,15 +532,15 @@ def _eccentricities(case, layout, y):
     return eps
 
 
+S_ACCEPTED, S_REJECTED = STAT_NAMES.index("accepted"), STAT_NAMES.index("rejected")   # in the stats array
 SLOW_AFTER_S = 60.0            # wall time (s) before a run's pace is judged
 SLOW_PROJECTION_S = 3600.0     # a run whose remaining wall time projects beyond this (s) says so, once
 
 
 class _Pace:
     """Says once (a :class:`frbfast.params.PaceWarning`) when a run, judged after SLOW_AFTER_S of wall time,
-    would need more than SLOW_PROJECTION_S more at its pace so far, and why it crawls: its mean step
-    against the output interval, the share of rejected steps, where it is and how close its films are to
-    contact."""
+    would need more than SLOW_PROJECTION_S more at its pace so far, and why it crawls: its mean step, its
+    rejected and accepted steps, where it is and how close its films are to contact."""
 
     def __init__(self, wall0, t0, accepted0):
         self.wall0, self.t0, self.accepted0 = wall0, t0, accepted0
@@ -559,17 +555,17 @@ class _Pace:
         if remaining <= SLOW_PROJECTION_S:
             return
         self.said = True
-        steps = max(int(stats[1]) - self.accepted0, 1)
+        steps = max(int(stats[S_ACCEPTED]) - self.accepted0, 1)
         eps = _eccentricities(case, layout, y)
         warnings.warn(f"run-up of {case.name!r} advances slowly: {done:.4g} s simulated in {elapsed:,.0f} s, about "
                       f"{remaining / 3600.0:,.1f} h more at this pace; its steps average {done / steps:.2g} s "
-                      f"({int(stats[2]):,} rejected, {int(stats[1]):,} accepted), now at t = {float(state[0]):.4g} s, "
+                      f"({int(stats[S_REJECTED]):,} rejected, {int(stats[S_ACCEPTED]):,} accepted), now at t = {float(state[0]):.4g} s, "
                       f"{rpm_at(float(state[0])):,.0f} RPM, largest eccentricity {max(eps):.4f}: a film near contact "
                       "or a fast whirl forces small steps; Ctrl-C keeps what is done (resume with --resume)",
                       params.PaceWarning, stacklevel=4)
 
 
-def _guard(model, p, tab, case, layout):
+def _guard(model, p, tab, case):
     """The run's :class:`frbfast.validity.Guard` (each FRB's inner and outer film, named as in messages)."""
     frbs = getattr(case, "frbs", (case,))
 

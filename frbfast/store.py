@@ -38,10 +38,11 @@ its lock reads as "interrupted" (its writer was killed), with the time of its la
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
+
+from .store_lock import utc_now, writer_alive
 
 ATTR = "frbfast_run"
 FORMAT_VERSION = 3              # 3: checksummed chunks
@@ -110,7 +111,7 @@ class RunStore:
         a.attrs.update(long_name="unit of each state component")
         g.attrs.update({"Conventions": "CF-1.10", "title": f"frbfast {meta.get('kind', 'run')} of "
                         f"{meta.get('case', '?')!r}", "source": f"frbfast {meta.get('frbfast_version', '?')}",
-                        ATTR: _jsonable(dict(meta, format_version=FORMAT_VERSION, updated_utc=_now()))})
+                        ATTR: jsonable(dict(meta, format_version=FORMAT_VERSION, updated_utc=utc_now()))})
         store = cls(g, p)
         store._consolidate()
         return store
@@ -142,7 +143,6 @@ class RunStore:
                                  "the store is damaged: run the case again") from None
         store = cls(g, p)
         if mode == "r" and m.get("status") == "running":
-            from .store_lock import writer_alive
             store._writer_gone = not writer_alive(p)
         return store
 
@@ -162,7 +162,7 @@ class RunStore:
     def update(self, **fields):
         """Update the record (and the consolidated metadata with it)."""
         m = dict(self._g.attrs[ATTR])
-        m.update(_jsonable(fields), updated_utc=_now())
+        m.update(jsonable(fields), updated_utc=utc_now())
         self._g.attrs[ATTR] = m
         self._consolidate()
 
@@ -271,11 +271,9 @@ def fingerprint(p, settings):
     return h.hexdigest()
 
 
-def _now():
-    return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
-
-
-def _jsonable(obj):
+def jsonable(obj):
+    """``obj`` as the JSON values it is stored as (numpy arrays and scalars as lists and numbers): what a
+    record holds, so that a value can be compared with a stored one."""
     return json.loads(json.dumps(obj, default=_default))
 
 

@@ -27,6 +27,11 @@ class LockError(RuntimeError):
     says which, and who holds it)."""
 
 
+def utc_now():
+    """The time now, UTC, as ISO 8601 to the second ("2026-12-18T16:20:57Z")."""
+    return time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime())
+
+
 def lock_path(store_path):
     """The lock file of the store at ``store_path``: beside it, in the run's directory."""
     p = Path(store_path)
@@ -81,7 +86,7 @@ class WriterLock:
         if left:
             self.took_over = _describe(left)
         info = dict(host=socket.gethostname(), pid=os.getpid(),
-                    started_utc=time.strftime("%Y-%m-%dT%H:%M:%SZ", time.gmtime()))
+                    started_utc=utc_now())
         holder_path(self.store_path).write_text(json.dumps(info), encoding="utf-8")
         return self
 

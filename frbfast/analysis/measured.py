@@ -13,12 +13,13 @@ whirl_ratios ([{shaft_hz, rpm, subsynchronous: [ratios of the lines present, str
 from __future__ import annotations
 
 import csv
+import io
 import json
 from pathlib import Path
 
 import numpy as np
 
-from ..params import ParameterError
+from ..params import ParameterError, read_text
 from . import spectra, tracking
 
 TO_RPM = {"rpm": 1.0, "hz": 60.0, "rad/s": 60.0 / (2.0 * np.pi)}
@@ -32,14 +33,7 @@ def read_columns(path, names):
     p = Path(path)
     if not p.is_file():
         raise ParameterError(f"file {str(p)!r}: no such file")
-    try:
-        with open(p, newline="", encoding="utf-8-sig") as f:      # a byte-order mark is read, not kept
-            rows = list(csv.reader(f))
-    except UnicodeDecodeError as exc:
-        raise ParameterError(f"file {str(p)!r}: not UTF-8 text (byte {exc.start}: "
-                             f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8 (or ASCII) CSV") from None
-    except OSError as exc:
-        raise ParameterError(f"file {str(p)!r}: cannot be read ({exc.strerror or exc})") from None
+    rows = list(csv.reader(io.StringIO(read_text(p, "file", "a CSV file"))))
     if len(rows) < 2:
         raise ParameterError(f"file {str(p)!r}: needs a header row and data rows")
     header = [h.strip() for h in rows[0]]

@@ -169,25 +169,27 @@ def load_case(name, overrides=None):
 
 def read_toml(path, what="case file"):
     """The parsed TOML file at ``path``; ParameterError naming ``what`` and the file if it is not valid TOML."""
-    p = Path(path)
-    if p.is_dir():
-        raise params.ParameterError(f"{what} {str(path)!r} is a directory; give a .toml file (or a bundled case name)")
+    text = params.read_text(path, what, "a .toml file (or a bundled case name)")
     try:
-        return tomllib.loads(p.read_text(encoding="utf-8-sig"))       # a byte-order mark is read, not kept
-    except UnicodeDecodeError as exc:
-        raise params.ParameterError(f"{what} {str(path)!r}: not UTF-8 text (byte {exc.start}: "
-                                    f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8") from None
-    except OSError as exc:
-        raise params.ParameterError(f"{what} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise params.ParameterError(f"{what} {str(path)!r}: not valid TOML ({exc})") from None
+
+
+def file_and_section(name):
+    """(path, section) of a case named ``path.toml`` or ``path.toml:section`` (a file whose own name
+    holds a ":" is a path; section "" for none)."""
+    if Path(name).exists():
+        return name, ""
+    path, _, section = name.partition(":")
+    return path, section
 
 
 def _raw(name):
     bundled = _bundled()
     if name in bundled:
         return bundled[name], name
-    path, _, section = name.partition(":") if not Path(name).exists() else (name, "", "")
+    path, section = file_and_section(name)
     p = Path(path)
     if not p.exists():
         raise params.ParameterError(f"case {name!r}: neither a bundled case ({', '.join(bundled)}) nor a file")

@@ -85,10 +85,10 @@ def _absolute_base(base, root):
     from .. import cases
     if base in cases._bundled():
         return base
-    path, sep, section = base.partition(":") if not Path(base).exists() else (base, "", "")
+    path, section = cases.file_and_section(base)
     for r in ((root,) if root is not None else ()) + (Path.cwd(),):
         if (r / path).exists():
-            return str((r / path).resolve()) + sep + section
+            return str((r / path).resolve()) + (f":{section}" if section else "")
     return base                               # not found: the case's own loader says so by name
 
 
