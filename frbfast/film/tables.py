@@ -174,12 +174,20 @@ def sample_states(n, seed=0, eps_max=0.99, eps_min=0.0):
 
 def errors(table, eps, alpha, u):
     """Relative errors of the force vector (G_n, G_t) and of J, table against exact, at
-    lambda = u lambda* (u = 0: the thesis rule)."""
+    lambda = u lambda* (u = 0: the thesis rule).
+
+    State by state through the compiled functions a run's films call themselves
+    (:func:`frbfast.film.exact.integrals`, :func:`frbfast.film.table_kernel.integrals_cs`), so that the
+    check a first run makes when it loads the table compiles nothing a run would not."""
     from . import exact
-    _, gmax, _ = exact.integrals_batch(eps, alpha, np.zeros_like(eps))
-    lam = u * gmax
-    ex, _, _ = exact.integrals_batch(eps, alpha, lam)
-    tb = batch(table, eps, alpha, lam)
+    n = np.size(eps)
+    ex, tb = np.empty((n, 5)), np.empty((n, 5))
+    meta, data = table.meta, table.data
+    for i in range(n):
+        e, a = float(eps[i]), float(alpha[i])
+        lam = float(u[i]) * exact.integrals(e, a, 0.0, ex[i])[0] if u[i] != 0.0 else 0.0
+        exact.integrals(e, a, lam, ex[i])
+        table_kernel.integrals_cs(meta, data, e, a, math.cos(a), math.sin(a), lam, tb[i], True)
     ef = np.hypot(tb[:, 0] - ex[:, 0], tb[:, 1] - ex[:, 1]) / np.hypot(ex[:, 0], ex[:, 1])
     ej = np.abs(tb[:, 2] - ex[:, 2]) / ex[:, 2]
     return ef, ej
