@@ -5,7 +5,7 @@ default "auto" is full Newton for the point mass with tables), and so does frbfa
 the windows below.
 
 "Five ways": frbfast with tables, frbfast with the exact film, and scipy's solve_ivp (LSODA, BDF,
-Radau) on the same compiled right-hand side (frbfast.models.point_mass.rhs_packed with the tables:
+Radau) on the same compiled right-hand side (frbfast.models.point_mass's right-hand side with the tables:
 what a careful Python user would write today), all at the thesis tolerances (rtol 1e-3, atol
 1e-10), on two windows of the thesis run-up started from the same state:
 
@@ -30,7 +30,8 @@ from frbfast.analysis import summary
 from frbfast.cases import load_case
 from frbfast.integrate import radau as R
 from frbfast.models import point_mass
-from frbfast.models import beam_case, registry
+from frbfast.film import dispatch
+from frbfast.models import beam_case, contract, registry
 from frbfast.sweep import primary_jump
 
 RATE_RPM_S = 25000.0
@@ -145,8 +146,8 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     m = int(round(T / DT_OUT)) + 2
     oy, ot = np.empty((m, 9)), np.empty(m)
     flags, opts = R.settings(rtol, DT_OUT, use_jac=use_jac, newton=newton, n_kin=n_kin, n_margin=2)
-    nw = R.radau_chunk(point_mass.rhs_packed, point_mass.jac_packed, point_mass.monitor_packed, flags, opts, st, y, T, p,
-                       tab, work,
+    rhs, jac, _ = point_mass.compiled(contract.method_code(case))
+    nw = R.radau_chunk(rhs, jac, point_mass.monitor_packed, flags, opts, st, y, T, p, tab, work,
                        np.full(9, atol), 0, oy, ot, *R.no_step_record(9), stats)
     return ot[:nw].copy(), oy[:nw].copy(), {"steps": int(stats[1]), "rhs": int(stats[3]), "jacobians": int(stats[4])}
 
@@ -155,12 +156,13 @@ def _scipy(method, case, y0, T):
     p = point_mass.pack_params(case, "table")
     tab = ru.load_table(case, "table")
     work = np.empty(point_mass.N_WORK)
+    rhs = point_mass.compiled(dispatch.METHOD_TABLE)[0]
     nfev = [0]
 
     def f(t, y):
         nfev[0] += 1
         d = np.empty(9)
-        point_mass.rhs_packed(t, np.ascontiguousarray(y), p, tab, work, d)
+        rhs(t, np.ascontiguousarray(y), p, tab, work, d)
         return d
     t_eval = np.arange(int(round(T / DT_OUT)) + 1) * DT_OUT
     t_eval = t_eval[t_eval <= T]

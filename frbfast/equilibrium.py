@@ -110,7 +110,7 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     def loads(x):
         xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
         frb.frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, 0.0, 0.0, w_s, xr, yr, 0.0, 0.0, rho * w_s,
-                      ld, oi, oo, bool(True))
+                      ld, oi, oo, bool(True), dispatch.method_of(fi))
         return ld, oi, oo
 
     def res(x):
@@ -129,7 +129,7 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
 
     def force(eps, phi):
         dispatch.film_outputs(fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi),
-                        0.0, 0.0, w_in, w_out, out)
+                              0.0, 0.0, w_in, w_out, out, dispatch.method_of(fp))
         return out[dispatch.O_FX], out[dispatch.O_FY]
 
     def mag(eps):

@@ -118,7 +118,7 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     steps[frb.I_WR] = 1e-7 * max(abs(y[8]), 1.0)
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, y[0], y[1], 0.0, 0.0, ws, y[2], y[3], 0.0, 0.0,
-                          y[8], steps, dL, np.empty(frb.N_LOADS), False)
+                          y[8], steps, dL, np.empty(frb.N_LOADS), False, dispatch.method_of(fi))
     return eq, dL
 
 

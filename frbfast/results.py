@@ -110,7 +110,7 @@ class RunupResult:
     @property
     def model(self):
         """The run's :class:`frbfast.models.contract.Model`."""
-        return registry.model_for(self.case)
+        return registry.model_for(self.case, self.meta["settings"]["film"])
 
     @property
     def tab(self):
@@ -378,7 +378,7 @@ def load(path, case=None, *, _p=None, _tab=None):
     meta = store.meta
     if case is None:
         case = case_of_store(meta, path)
-    model = registry.model_for(case)
+    model = registry.model_for(case, meta["settings"]["film"])
     case, names = model.case, model.state_names
     if _p is None:
         _p = model.pack_params(meta["settings"]["film"])

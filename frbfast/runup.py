@@ -109,6 +109,7 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     model = registry.model_for(case)
     case = model.case
     s = _settings(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol)
+    model = registry.model_for(case, s.film)        # the compiled functions of the run's film method
     _check_options(case, s, resume, out, accept_inaccurate_table, verify, outside_validity)
     p = model.pack_params(s.film)
     out = _store_path(out, case)              # the first side effect: every input is checked by now

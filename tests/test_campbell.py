@@ -67,7 +67,7 @@ def loads_tuple(films, case, inputs, ws):
     out = np.empty(frb.N_LOADS)
     xs, ys, vxs, vys, xr, yr, vxr, vyr, wr = inputs
     frb.frb_loads(fi, fo, tmeta, tdata, case.drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, out,
-                  np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False)
+                  np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False, dispatch.method_of(fi))
     return out
 
 

@@ -61,6 +61,41 @@ def test_a_point_mass_run_does_not_load_the_rotor_models():
     assert r.stdout.split() == ["point_mass", "False", "False", "0", "0"]
 
 
+_KERNELS_COMPILED = r"""
+import json, sys
+import numpy as np
+from numba import njit
+from frbfast.film import dispatch, exact, finite_kernel, packing, rectangle, table_kernel
+from frbfast.params import FilmOptions
+fp = packing.pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method=sys.argv[1])
+method = dispatch.method_of(fp)            # a compile-time constant of film (as a model's functions hold it)
+
+@njit
+def film(fp, out):
+    dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, method)
+
+film(fp, np.empty(dispatch.N_OUT))
+print(json.dumps({k: len(f.signatures) for k, f in (("exact", exact.integrals), ("rectangle", rectangle.integrals),
+                  ("table", table_kernel.integrals_core), ("finite", finite_kernel.integrals))}))
+"""
+
+
+def test_each_film_method_compiles_its_own_kernel_alone():
+    """Where the film method is a compile-time constant (as in a model's functions), a film evaluated by the
+    exact solver compiles the exact solver and not the table's, the finite table's or the rectangle rule's
+    kernel; by the rectangle rule, the rectangle rule alone (a fresh process with an empty cache each, so
+    that what is compiled is seen, not loaded)."""
+    import json
+    seen = {}
+    for method in ("exact", "rectangle"):
+        with tempfile.TemporaryDirectory() as cache:
+            r = subprocess.run([sys.executable, "-c", _KERNELS_COMPILED, method], capture_output=True, text=True,
+                               check=True, cwd=tempfile.gettempdir(), env=dict(os.environ, NUMBA_CACHE_DIR=cache))
+        seen[method] = json.loads(r.stdout.strip().splitlines()[-1])
+    assert seen["exact"] == {"exact": 1, "rectangle": 0, "table": 0, "finite": 0}
+    assert seen["rectangle"] == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
+
+
 def test_a_refused_input_leaves_no_directory(capsys):
     before = set(os.listdir(tempfile.gettempdir()))
     assert main(["runup", "point_mass", "--dt", "1", "--t-end", "0.5"]) == 2

@@ -173,12 +173,13 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     iteration converges quadratically (the correction at least squares each time until roundoff)."""
     import frbfast.runup as ru
     from frbfast.cases import load_case
-    from frbfast.models import point_mass
+    from frbfast.models import contract, point_mass
     case = load_case("point_mass", {})
     p = point_mass.pack_params(case)
     tab = ru.load_table(case, "table")
     work = np.zeros(point_mass.N_WORK)
     n = point_mass.N_STATE
+    rhs_packed, jac_packed, _ = point_mass.compiled(contract.method_code(case))
     # a state off the centre: the model's equilibrium-free state after a short run-up
     y = ru.runup(case, t_end=0.02, progress=False).y[-1].copy()
     t, h = 0.02, 3e-5
@@ -188,14 +189,14 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     def stage_rhs(Z):
         F = np.empty((3, n))
         for k in range(3):
-            point_mass.rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
+            rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
         return F
 
     def update(Z, n_kin):
         F = stage_rhs(Z)
         m3 = 3 * (n - n_kin)
         Js = np.empty((3, n, n))
-        RN.stage_jacobians(point_mass.rhs_packed, point_mass.jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
+        RN.stage_jacobians(rhs_packed, jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
                            np.empty(n), np.empty(n), np.empty(n), np.empty(n))
         M3, piv3 = np.empty((m3, m3)), np.empty(m3, np.int64)
         assert RN.full_newton_factor(n_kin, h, Js, M3, piv3)

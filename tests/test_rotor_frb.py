@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 
 import frbfast.runup as ru
+from frbfast.models import registry
 from frbfast.cases import load_case
 from frbfast.models import beam as B
 from frbfast import linear
@@ -42,15 +43,16 @@ def test_rotor_jacobian_matches_central_differences(tmp_path):
     p = rotor_frb.pack_params(case)
     tab = ru.load_table(case, "table")
     work = np.empty(rotor_frb.N_WORK)
+    model = registry.model_for(case)            # the compiled functions of its film method
     N = case.n_state
     for k in (60, 199):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(N)
-        rotor_frb.rhs_packed(t, y, p, tab, work, f0)
+        model.rhs(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J = np.empty((N, N))
-        rotor_frb.jac_packed(t, y, f0, steps, p, tab, work, J)
-        Jc = central_differences(rotor_frb.rhs_packed, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9))
+        model.jac(t, y, f0, steps, p, tab, work, J)
+        Jc = central_differences(model.rhs, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9))
         for i in range(N):
             assert np.abs(J[i] - Jc[i]).max() <= 1e-4 * np.abs(Jc[i]).max() + 1e-300, (k, i)
 

@@ -8,6 +8,7 @@ import pytest
 import frbfast.runup as ru
 from frbfast import equilibrium
 from frbfast.cases import load_case
+from frbfast.models import registry
 from frbfast.store import RunStore
 from runup_helpers import central_differences, interrupted_run
 
@@ -167,17 +168,18 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
     p = point_mass_model.pack_params(point_mass)
     tab = ru.load_table(point_mass, "table")
     work = np.empty(point_mass_model.N_WORK)
+    model = registry.model_for(point_mass)            # the compiled functions of its film method
     for k in (50, 150, 299):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(9)
-        point_mass_model.rhs_packed(t, y, p, tab, work, f0)
+        model.rhs(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J = np.empty((9, 9))
         f_fused = np.full(9, np.nan)
-        point_mass_model.jac_packed(t, y, f_fused, steps, p, tab, work, J)
+        model.jac(t, y, f_fused, steps, p, tab, work, J)
         # the fused evaluation's right-hand side (point_mass_model.JAC_WRITES_RHS) is rhs_packed's to rounding
         assert np.allclose(f_fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
-        Jc = central_differences(point_mass_model.rhs_packed, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9))
+        Jc = central_differences(model.rhs, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9))
         for i in range(4, 9):                       # each row to 1e-4 of its largest entry
             assert np.abs(J[i] - Jc[i]).max() < 1e-4 * np.abs(Jc[i]).max(), (k, i)
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))

@@ -8,6 +8,7 @@ from numba.core.runtime import rtsys
 
 import frbfast.runup as ru
 from frbfast.cases import load_case
+from frbfast.film import dispatch
 from frbfast.models import point_mass
 from frbfast.stack import stack_empty
 
@@ -39,6 +40,9 @@ def _nested_sums(n):
     return s
 
 
+_JAC_TABLE = point_mass.compiled(dispatch.METHOD_TABLE)[1]      # the table films' Jacobian
+
+
 @njit(cache=True, fastmath=False)
 def _jacobians(t, Y, p, tab, work, n):
     f = np.empty(9)
@@ -47,7 +51,7 @@ def _jacobians(t, Y, p, tab, work, n):
     s = 0.0
     for _ in range(n):
         for i in range(t.size):
-            point_mass.jac_packed(t[i], Y[i], f, steps, p, tab, work, J)
+            _JAC_TABLE(t[i], Y[i], f, steps, p, tab, work, J)
             s += J[8, 8]
     return s
 

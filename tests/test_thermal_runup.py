@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import frbfast.runup as ru
+from frbfast.models import registry
 from frbfast import params, thermal
 from frbfast.cases import load_case
 from runup_helpers import central_differences, interrupted_run, two_mass_rotor_case
@@ -117,16 +118,17 @@ def test_thermal_jacobian(hot, tmp_path):
     p = pmt.pack_params(hot)
     tab = ru.load_table(hot, "table")
     work = np.empty(pmt.N_WORK)
+    model = registry.model_for(hot)            # the compiled functions of its film method
     n = pmt.N_STATE
     for k in (4000, 7999):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(n)
-        pmt.rhs_packed(t, y, p, tab, work, f0)
+        model.rhs(t, y, p, tab, work, f0)
         steps = 1.49e-8 * np.maximum(np.abs(y), 1e-10 + 1e-3 * np.abs(y))
         J, fused = np.empty((n, n)), np.full(n, np.nan)
-        pmt.jac_packed(t, y, fused, steps, p, tab, work, J)
+        model.jac(t, y, fused, steps, p, tab, work, J)
         assert np.allclose(fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
-        Jc = central_differences(pmt.rhs_packed, t, y, p, tab, work,
+        Jc = central_differences(model.rhs, t, y, p, tab, work,
                                  lambda j: 1e-5 * max(abs(y[j]), 1e-9) if j < 9 else 1e-3)
         for i in range(4, 9):
             assert np.abs(J[i, :9] - Jc[i, :9]).max() < 1e-4 * np.abs(Jc[i, :9]).max(), (k, i)

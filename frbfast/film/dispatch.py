@@ -38,23 +38,24 @@ import numpy as np
 from numba import njit
 
 from ..stack import stack_empty
-from . import exact, finite_kernel, rectangle, table_kernel
+from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
-# packed film parameters
-# P_PA edge pressure, P_DPC dp_c, P_FOFF the film's finite-table section (offset into tdata; finite films)
-P_C, P_L, P_R, P_MU, P_PA, P_DPC, P_WEDGE, P_SHEAR, P_METHOD, P_NRECT, P_FOFF, P_TORQUE = range(12)
-N_FILM_PARAMS = 12
-WEDGE_MEAN, WEDGE_THESIS = 0, 1
-SHEAR_CAVITATED, SHEAR_FULL = 0, 1
-TORQUE_FULL, TORQUE_COUETTE = 0, 1
-METHOD_EXACT, METHOD_TABLE, METHOD_RECTANGLE, METHOD_FINITE = 0, 1, 2, 3     # FINITE: the finite table
-METHOD_RECTANGLE_FC = 4     # the rectangle rule with the flux-continuous width profile (film_model "short_flux_continuous")
+# the packed film parameters' layout and codes (frbfast.film.layout), here for the models that read them
+from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE,  # noqa: F401, E402
+                     N_FILM_PARAMS, P_C, P_DPC, P_FOFF, P_L, P_METHOD, P_MU, P_NRECT, P_PA, P_R, P_SHEAR, P_TORQUE,
+                     P_WEDGE, SHEAR_CAVITATED, SHEAR_FULL, TORQUE_COUETTE, TORQUE_FULL, WEDGE_MEAN, WEDGE_THESIS)
+from .kernels import integrals_of, table_integrals_of  # noqa: E402
 
 # outputs
 (O_FX, O_FY, O_DX, O_DY, O_TIN, O_TOUT, O_PMAX, O_PMIN, O_EPS, O_V, O_LAM, O_ALPHA) = range(12)
 N_OUT = 12
 NO_TABLE = np.zeros(1)      # tmeta / tdata placeholder for the exact and rectangle methods
+
+
+def method_of(fp):
+    """The METHOD_* code of a packed film (what the compiled film functions take as ``method``)."""
+    return int(fp[P_METHOD])
 
 
 @njit(cache=True, fastmath=False)
@@ -89,28 +90,6 @@ def film_lambda(fp, V):
     if P0 <= 0.0:
         return np.inf
     return dpc / P0
-
-
-@njit(cache=True, fastmath=False)
-def dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
-    """The five integrals by the method in fp; returns (max g, min g).
-
-    ca, sa = cos(alpha), sin(alpha); cph, sph = cos(phi), sin(phi) (see :func:`film_state`).
-    tmeta, tdata are the packed look-up table (:mod:`frbfast.film.tables`); empty arrays when
-    the method is not "table". want_gmin=False lets the table skip min g (peak pressure only:
-    NaN is returned for it).
-    """
-    method = int(fp[P_METHOD])
-    if method == METHOD_RECTANGLE or method == METHOD_RECTANGLE_FC:
-        return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out,
-                                   method == METHOD_RECTANGLE_FC)
-    if method == METHOD_TABLE:
-        return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(want_gmin))
-    if method == METHOD_FINITE:            # the short table only for min g (the peak), where it is wanted
-        gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin else np.nan
-        return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
-                                       bool(False), gmin)
-    return exact.integrals(eps, alpha, lam, out)
 
 
 @njit(cache=True, fastmath=False)
@@ -163,8 +142,13 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
 
 
 @njit(cache=True, fastmath=False)
-def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures):
-    """All outputs of one film into ``out`` (length N_OUT); the peak pressures only if asked."""
+def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures, method):
+    """All outputs of one film into ``out`` (length N_OUT); the peak pressures only if asked.
+
+    ``method`` is the film's METHOD_* code (fp[P_METHOD]). As a compile-time constant (a model's
+    functions pass it so) numba compiles each method's chain on its own, with only that method's
+    kernel (:func:`integrals_of`); as a run-time integer (a call from Python) one chain holds every
+    kernel and chooses by its value."""
     wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
     eps, cph, sph, V, alpha, ca, sa = film_state(fp[P_C], dx, dy, vx, vy, wbar)
     if not eps < 1.0:
@@ -174,35 +158,36 @@ def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures
         return
     lam = film_lambda(fp, V)
     I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
-    gmax, gmin = dimensionless(fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, I, pressures)
+    gmax, gmin = integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, I, pressures)
     if not pressures:
         gmin = np.nan
     assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, out)
 
 
 @njit(cache=True, fastmath=False)
-def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
-    """All outputs of one film into ``out`` (length N_OUT).
+def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, method):
+    """All outputs of one film into ``out`` (length N_OUT); ``method`` its METHOD_* code
+    (:func:`film_core`).
 
     An eccentricity ratio >= 1 (contact) gives NaN outputs; callers check eps first.
     """
-    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(True))
+    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(True), method)
 
 
 @njit(cache=True, fastmath=False)
-def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out):
+def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, method):
     """:func:`film_outputs` without the peak pressures (NaN there): what a right-hand side needs,
     one table look-up (the bicubic min g) and its trigonometry cheaper."""
-    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(False))
+    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(False), method)
 
 
 @njit(cache=True, fastmath=False)
-def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer):
+def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, method):
     """Vectorised :func:`film_outputs` over equal-length 1-D state arrays."""
     n = dx.size
     res = np.empty((n, N_OUT))
     for i in range(n):
-        film_outputs(fp, tmeta, tdata, dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i], res[i])
+        film_outputs(fp, tmeta, tdata, dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i], res[i], method)
     return res
 
 
@@ -215,7 +200,7 @@ JAC_NONE, JAC_TABLE, JAC_TABLE_SPLINE_VALUES = 0, 1, 2
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI):
+def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI, method):
     """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table, as
     tuples: (code, out, d) with out[k] the load output k < N_LOAD_OUT and d[k][j] = d out_k / d q_j
     for q = (dx, dy, vx, vy, w_inner, w_outer).
@@ -223,7 +208,8 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     The film's parameters are fp[o:o + N_FILM_PARAMS] (an offset into a packed parameter vector,
     so that a model passes its own vector, not a view: every array argument and view costs numba
     two atomic reference-count operations per call); I (N_INTEGRALS) and dI (N_INTEGRALS, 3) are
-    scratch for the table's values and derivatives. Inlined into its callers: the results stay
+    scratch for the table's values and derivatives; ``method`` the film's METHOD_* code
+    (:func:`film_core`). Inlined into its callers: the results stay
     in registers. By the chain rule through z = (eps, alpha, V, phi) and du (lambda is a
     function of V) and the B-spline derivatives of the integrals
     (:func:`frbfast.film.table_kernel.integrals_grad`, the spline also in the cells the validity
@@ -252,7 +238,6 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.sqrt(ux * ux + uy * uy)
-    method = int(fp[o + P_METHOD])
     if ((method != METHOD_TABLE and method != METHOD_FINITE) or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP])
             or not V > 0.0):
         z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
@@ -272,12 +257,7 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     mu = fp[o + P_MU]
     dpc = fp[o + P_DPC]
     lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0      # film_lambda
-    if method == METHOD_FINITE:
-        exact_cell = False
-        finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, bool(True), np.nan)
-    else:
-        exact_cell = table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, bool(True), bool(False),
-                                                    bool(False))[2]
+    exact_cell = table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
     k0 = mu * R * L * L * L * iC * iC
     kp = k0 * V
     gn = I[IDX_GN]
@@ -364,13 +344,13 @@ def _output_column(P, z, cu, su, iV):
 
 
 @njit(cache=True, fastmath=False)
-def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout):
+def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout, method):
     """:func:`film_jacobian_core` into arrays: out[k] (k < N_LOAD_OUT) the load outputs O_FX..O_TOUT
     and dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer); returns the code
-    (JAC_NONE: nothing written)."""
+    (JAC_NONE: nothing written); ``method`` the film's METHOD_* code (:func:`film_core`)."""
     I = stack_empty(N_INTEGRALS)
     dI = stack_empty((N_INTEGRALS, 3))
-    code, o6, d = film_jacobian_core(fp, int(0), tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI)
+    code, o6, d = film_jacobian_core(fp, int(0), tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI, method)
     if code == JAC_NONE:
         return code
     for k in range(N_LOAD_OUT):

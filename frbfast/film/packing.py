@@ -21,6 +21,17 @@ assert tuple(WEDGE_CODES) == params.WEDGES and tuple(SHEAR_CODES) == params.SHEA
 assert tuple(TORQUE_CODES) == params.TORQUES
 
 
+def method_code(options: params.FilmOptions, method):
+    """The METHOD_* code (:mod:`frbfast.film.dispatch`) of films of the film model in ``options``
+    evaluated by ``method``: what :func:`pack_film` packs and what the compiled film functions take
+    as their compile-time ``method``."""
+    if options.film_model == "short_flux_continuous":
+        return dispatch.METHOD_RECTANGLE_FC
+    if options.film_model == "finite":
+        return dispatch.METHOD_FINITE
+    return METHOD_CODES[method]
+
+
 def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions, method="exact",
               n_points=100, name="film", finite_offset=None):
     """Validated packed parameter vector of one film (layout of :mod:`frbfast.film.dispatch`).
@@ -46,18 +57,15 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     fp[dispatch.P_DPC] = options.cavitation_margin
     fp[dispatch.P_WEDGE] = WEDGE_CODES[options.wedge]
     fp[dispatch.P_SHEAR] = SHEAR_CODES[options.shear]
-    fp[dispatch.P_METHOD] = METHOD_CODES[method]
     fp[dispatch.P_NRECT] = n
     fp[dispatch.P_FOFF] = -1.0
     fp[dispatch.P_TORQUE] = TORQUE_CODES[options.torque]
-    if options.film_model == "short_flux_continuous":
+    if options.film_model != "short":
         params.check_film_model(options, method)
-        fp[dispatch.P_METHOD] = dispatch.METHOD_RECTANGLE_FC
+    fp[dispatch.P_METHOD] = method_code(options, method)
     if options.film_model == "finite":
-        params.check_film_model(options, method)
         if finite_offset is None:
             raise ValueError(f"{name}: a finite film needs its table section's offset (finite_offsets)")
-        fp[dispatch.P_METHOD] = dispatch.METHOD_FINITE
         fp[dispatch.P_FOFF] = finite_offset
     return fp
 

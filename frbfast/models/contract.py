@@ -29,6 +29,11 @@ The rules (as scipy's ``OdeSolver`` documents its own):
   - ``film_outputs_along(t, y, p, tab, k)``: FRB ``k``'s film outputs along a trajectory, (n, 2,
     N_OUT) for its inner and outer film, and the shaft speed (n,) in rad/s.
 
+  ``rhs``, ``jac`` and ``film_outputs_along`` are those of the case's film method
+  (:func:`method_code`): each method's are compiled apart, with only that method's film kernel in
+  them, so that a run compiles what it needs (a model module makes them per method, once, in a
+  function ``compiled(method)``); ``p`` must be packed for the same method.
+
   They must be deterministic (the same inputs give bit-identical outputs) and must not allocate per
   call in ``rhs`` and ``jac`` where a table serves.
 * **Integration.** ``state_atol`` (one absolute tolerance per state, in its unit); ``kinematic_full``
@@ -48,8 +53,16 @@ from typing import Any, Callable
 
 import numpy as np
 
+from ..film import packing
+
 # the states every model names, in this order, for its first FRB (Model.layout)
 FRB_STATES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
+
+
+def method_code(case):
+    """The films' METHOD_* code of a case (:func:`frbfast.film.packing.method_code`): its film model
+    evaluated by its film method. Every film of a run shares it."""
+    return packing.method_code(case.options, case.film_method)
 
 
 @dataclass(frozen=True)

@@ -23,15 +23,18 @@ N_LOADS = 5
 
 
 @njit(cache=True, fastmath=False)
-def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo, pressures):
+def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo, pressures,
+              method):
     """Loads of one FRB into ``loads`` (N_LOADS); film outputs into ``oi`` (inner), ``oo`` (outer),
     their peak pressures only if ``pressures`` (a right-hand side needs none).
 
     Positions in m (housing frame), velocities in m/s, speeds in rad/s. drag: include the
-    traction forces (True) or only the torques (False).
+    traction forces (True) or only the torques (False). ``method``: the films' METHOD_* code (a
+    model passes it as a compile-time constant: :func:`frbfast.film.dispatch.film_core`; both films of a
+    run share it).
     """
-    dispatch.film_core(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures)
-    dispatch.film_core(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures)
+    dispatch.film_core(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures, method)
+    dispatch.film_core(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures, method)
     loads_of_films(oi, oo, drag, loads)
 
 
@@ -61,11 +64,12 @@ def loads_tuple(oi, oo, drag):
 
 
 @njit(cache=True, fastmath=False)
-def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
+def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx, method):
     """Film outputs of one FRB along a trajectory: (m, 2, N_OUT) for the inner and the outer film.
 
     ws (m,) shaft speed (rad/s) at each sample; y (m, n_state) the states; idx (9,) the state
-    indices of the journal's and the ring's (x, y, vx, vy), in frb_loads order, and the ring speed.
+    indices of the journal's and the ring's (x, y, vx, vy), in frb_loads order, and the ring speed;
+    ``method`` the films' METHOD_* code (:func:`frb_loads`).
     """
     m = ws.size
     res = np.empty((m, 2, dispatch.N_OUT))
@@ -73,7 +77,8 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx):
     for i in range(m):
         yi = y[i]
         frb_loads(fi, fo, tmeta, tdata, drag, yi[idx[0]], yi[idx[1]], yi[idx[2]], yi[idx[3]], ws[i],
-                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], bool(True))
+                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], bool(True),
+                  method)
     return res
 
 
@@ -85,7 +90,7 @@ _N_SCRATCH = 2 * dispatch.N_OUT + 4 * 6
 
 
 @njit(cache=True, fastmath=False)
-def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
+def _film_columns(fp, tmeta, tdata, q, steps, base, dout, method):
     """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
     dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
     sc = np.empty(dispatch.N_OUT + 6)
@@ -99,24 +104,24 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout):
             continue
         qq[j] = q[j] + h
         h = qq[j] - q[j]
-        dispatch.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert)
+        dispatch.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert, method)
         for k in range(dispatch.N_OUT):
             dout[k, j] = (pert[k] - base[k]) / h
         qq[j] = q[j]
 
 
 @njit(cache=True, fastmath=False)
-def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values):
+def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values, method):
     """One film's d out / d q: analytic from the table where it applies, else forward differences.
     base gets the film's load outputs; rhs_values: exactly those of :func:`film_loads` (the
     exact solver's in the cells the table's validity map flags), else the spline's may do."""
-    code = dispatch.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout)
+    code = dispatch.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout, method)
     if code != dispatch.JAC_NONE:
         if rhs_values and code == dispatch.JAC_TABLE_SPLINE_VALUES:
-            dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
+            dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, method)
         return
-    dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base)
-    _film_columns(fp, tmeta, tdata, q, steps, base, dout)
+    dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, method)
+    _film_columns(fp, tmeta, tdata, q, steps, base, dout, method)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -166,7 +171,8 @@ def _derivative_rows(d):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, I, dI):
+def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, I, dI,
+                           method):
     """The loads [B.21] and d loads / d inputs of one FRB where both films are served by the
     table's spline: (ok, loads, dL) as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in
     N_INPUTS order (:func:`frb_load_jacobian`'s layout), with ok False (and zeros) where either
@@ -176,10 +182,12 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     The films' parameters are fi[o_i:], fo[o_o:] (offsets into a packed vector, see
     :func:`frbfast.film.dispatch.film_jacobian_core`); I, dI are scratch for the table. The inner
     film sees (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr,
-    wr, 0): a relative input enters the shaft's inputs with +, the ring's with -.
+    wr, 0): a relative input enters the shaft's inputs with +, the ring's with -. ``method``: the films'
+    METHOD_* code (:func:`frb_loads`).
     """
-    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I, dI)
-    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI)
+    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I,
+                                             dI, method)
+    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI, method)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
@@ -190,7 +198,7 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
 
 @njit(cache=True, fastmath=False)
 def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL,
-                      loads, want_loads):
+                      loads, want_loads, method):
     """d loads / d inputs (N_LOADS, N_INPUTS), film by film; if want_loads, also the loads
     themselves into ``loads`` (N_LOADS), equal to :func:`frb_loads`' to rounding (the fused
     right-hand side and Jacobian of a model).
@@ -204,6 +212,7 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ``steps`` (N_INPUTS) are the difference steps of the inputs; a relative input (shaft minus
     ring) uses the larger of its two steps. The chain rule is exact: the inner film sees
     (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr, wr, 0).
+    ``method``: the films' METHOD_* code (:func:`frb_loads`).
     """
     # Scratch: on the stack (scratch passed in measured 170 ns slower per call: the compiler must
     # assume it may alias dL and the loads; fresh heap arrays cost an allocation each), views by
@@ -224,8 +233,8 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     ho[0], ho[1], ho[2], ho[3], ho[4], ho[5] = steps[I_XR], steps[I_YR], steps[I_VXR], steps[I_VYR], steps[I_WR], 0.0
     di = dd[0]
     do = dd[1]
-    _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di, want_loads)
-    _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads)
+    _film_derivatives(fi, tmeta, tdata, qi, hi, oi, di, want_loads, method)
+    _film_derivatives(fo, tmeta, tdata, qo, ho, oo, do, want_loads, method)
     if want_loads:
         loads_of_films(oi, oo, drag, loads)
     rows = load_rows(_derivative_rows(di), _derivative_rows(do), drag)

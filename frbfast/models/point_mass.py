@@ -16,6 +16,7 @@ k = 1 with the run-up (tangential) term, 0 without. (The sign follows from the s
 to accelerate the unbalance mass along its circle: the tangential reaction opposes w_s'.)
 """
 
+import functools
 import math
 
 import numpy as np
@@ -86,14 +87,15 @@ def shaft_speeds(prof, t):
 
 
 @njit(cache=True, fastmath=False)
-def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work):
-    """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS."""
+def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method):
+    """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS;
+    ``method`` the films' METHOD_* code (:func:`frbfast.models.frb.frb_loads`)."""
     ws, dws, beta = shaft_speed(prof, t)
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[X_S], y[Y_S], y[VX_S], y[VY_S], ws,
-                  y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], ld, oi, oo, bool(False))
+                  y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], ld, oi, oo, bool(False), method)
     equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
 
 
@@ -168,13 +170,6 @@ def _unpack(p, tab):
     return (p[P_MP:P_FI], p[P_FI:P_FO], p[P_FO:P_NK], profile_of(p), tab[:tk_n_meta], tab[tk_n_meta:])
 
 
-@njit(cache=True, fastmath=False)
-def rhs_packed(t, y, p, tab, work, dydt):
-    """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
-    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-    rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work)
-
-
 # state index of each frb_loads input (x_s, y_s, vx_s, vy_s, x_r, y_r, vx_r, vy_r, w_r)
 FRB_INPUT_STATE = (X_S, Y_S, VX_S, VY_S, X_R, Y_R, VX_R, VY_R, W_R)
 
@@ -199,7 +194,7 @@ def _jacobian_rows(p, dL, J):
 
 
 @njit(cache=True, fastmath=False)
-def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
+def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
     """:func:`jac_packed` through :func:`frbfast.models.frb.frb_load_jacobian` (film by film:
     the exact solver's values where the validity map asks for them, differences where the table
     does not apply)."""
@@ -211,33 +206,8 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J):
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[X_S], y[Y_S], y[VX_S], y[VY_S], ws,
-                          y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], st, dL, ld, bool(True))
+                          y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], st, dL, ld, bool(True), method)
     equations_of_motion(y, mp, ws, dws, beta, ld, f0)
-    _jacobian_rows(p, dL, J)
-
-
-@njit(cache=True, fastmath=False)
-def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
-    table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
-    values where the table's validity map asks for them). Kinematic rows exact, load rows from
-    :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
-    (the films' parameters read from p by offset, the results kept in registers, the table's
-    scratch on the stack: no allocation per call), else from
-    :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
-    differences film by film)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws, dws, beta = shaft_speed_packed(p, t)
-    I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
-    dI = stack_empty((N_INTEGRALS, 3))
-    ok, ld, dL = frb.frb_load_jacobian_core(p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0,
-                                            y[X_S], y[Y_S], y[VX_S], y[VY_S], ws, y[X_R], y[Y_R], y[VX_R], y[VY_R],
-                                            y[W_R], I, dI)
-    if not ok:
-        _jac_film_by_film(t, y, f0, steps, p, tab, work, J)
-        return
-    equations_of_motion(y, p, ws, dws, beta, ld, f0)       # the model parameters lead p (P_MP = 0)
     _jacobian_rows(p, dL, J)
 
 
@@ -263,14 +233,52 @@ def n_margin(p):
     return N_MARGIN
 
 
-@njit(cache=True, fastmath=False)
-def film_outputs_along(t, y, p, tab, k=0):
-    """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
-    (k: the FRB, always 0 here)."""
-    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-    ws = shaft_speeds(prof, t)
-    idx = np.array(FRB_INPUT_STATE)
-    return frb.outputs_along(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, ws, y, idx), ws
+@functools.cache
+def compiled(method):
+    """The integrator-facing functions (rhs, jac, film_outputs_along) of the films' METHOD_* code
+    ``method`` (:func:`frbfast.models.contract.compiled_for`): each method's own, compiled when a run
+    first needs it, with only that method's film kernel in it."""
+
+    @njit(cache=True, fastmath=False)
+    def rhs_packed(t, y, p, tab, work, dydt):
+        """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
+        mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+        rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method)
+
+    @njit(cache=True, fastmath=False)
+    def jac_packed(t, y, f0, steps, p, tab, work, J):
+        """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
+        table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
+        values where the table's validity map asks for them). Kinematic rows exact, load rows from
+        :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
+        (the films' parameters read from p by offset, the results kept in registers, the table's
+        scratch on the stack: no allocation per call), else from
+        :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
+        differences film by film)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws, dws, beta = shaft_speed_packed(p, t)
+        I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
+        dI = stack_empty((N_INTEGRALS, 3))
+        ok, ld, dL = frb.frb_load_jacobian_core(p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0,
+                                                y[X_S], y[Y_S], y[VX_S], y[VY_S], ws, y[X_R], y[Y_R], y[VX_R], y[VY_R],
+                                                y[W_R], I, dI, method)
+        if not ok:
+            _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method)
+            return
+        equations_of_motion(y, p, ws, dws, beta, ld, f0)       # the model parameters lead p (P_MP = 0)
+        _jacobian_rows(p, dL, J)
+
+    @njit(cache=True, fastmath=False)
+    def film_outputs_along(t, y, p, tab, k=0):
+        """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
+        (k: the FRB, always 0 here)."""
+        mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+        ws = shaft_speeds(prof, t)
+        idx = np.array(FRB_INPUT_STATE)
+        return frb.outputs_along(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, ws, y, idx, method), ws
+
+    return rhs_packed, jac_packed, film_outputs_along
 
 
 def speed_profile(p):
@@ -281,6 +289,7 @@ def speed_profile(p):
 
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a point-mass case (isothermal films)."""
+    rhs_packed, jac_packed, film_outputs_along = compiled(contract.method_code(case))
     return contract.Model(
         name="point_mass", case=case, state_names=contract.FRB_STATES, layout=tuple(range(N_STATE)),
         rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,

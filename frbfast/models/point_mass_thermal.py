@@ -25,6 +25,7 @@ on the motion is left out (it steers Newton's iteration only, never the right-ha
 stay inside its range: the monitor stops a run whose film would pass the oil's t_max_c.
 """
 
+import functools
 import math
 
 import numpy as np
@@ -181,28 +182,6 @@ def thermal_rows(J, p, o, fl, i_t, h, dli, dlo):
 
 # ------------------------------------------------------------------- integrator-facing functions
 
-@njit(cache=True, fastmath=False)
-def rhs_packed(t, y, p, tab, work, dydt):
-    """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws, dws, beta = pm.shaft_speed_packed(p, t)
-    fl = stack_empty(_NFL)
-    ti, to, tr, dli, dlo = films_at(p, y, fl)
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-    frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws,
-                  y[2], y[3], y[6], y[7], y[8], ld, oi, oo, bool(False))
-    pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
-    fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-    fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
-    h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo,
-             oo[dispatch.O_TIN])
-    dydt[9], dydt[10], dydt[11] = h[0], h[1], h[2]
-
-
 @njit(cache=True, fastmath=False, inline="always")
 def _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, tin_i, tout_i, tin_o, f0):
     """J from the FRB load derivatives dL (rows L_FXS..L_TR, columns in frb_loads' input order), the
@@ -273,7 +252,8 @@ def _dpower(d, j, drag, w_a, w_b, vx, vy):
 
 
 @njit(cache=True, fastmath=False)
-def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag):
+def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag,
+                      method):
     """jac_packed through frb.frb_load_jacobian (exact values where the table's validity map asks for
     them, differences where the table does not apply); the loads and the films' torques from one
     evaluation, rhs_packed's own."""
@@ -284,39 +264,13 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     fi, fo = fl[0:NFP], fl[NFP:2 * NFP]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8],
-                          st, dL, ld, bool(False))
+                          st, dL, ld, bool(False), method)
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     frb.frb_loads(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8], ld, oi, oo,
-                  bool(False))
+                  bool(False), method)
     pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
-
-
-@njit(cache=True, fastmath=False)
-def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """d(dy/dt)/dy into J and dy/dt into f0 (a fused evaluation, module docstring): the table's analytic
-    derivatives where both films are on the table's spline, else the point mass's film-by-film path."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws, dws, beta = pm.shaft_speed_packed(p, t)
-    fl = stack_empty(_NFL)
-    ti, to, tr, dli, dlo = films_at(p, y, fl)
-    drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-    I = stack_empty(N_INTEGRALS)
-    dI = stack_empty((N_INTEGRALS, 3))
-    ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[0] - y[2], y[1] - y[3], y[4] - y[6],
-                                             y[5] - y[7], ws, y[8], I, dI)
-    co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[2], y[3], y[6], y[7], y[8], 0.0, I, dI)
-    if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
-        ld = frb.loads_tuple(oi, oo, drag)
-        dL = frb.load_rows(di, do, drag)
-        pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
-        _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
-              oo[dispatch.O_TIN], f0)
-        _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to)
-        return
-    _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag)
 
 
 @njit(cache=True, fastmath=False)
@@ -428,25 +382,6 @@ speed_profile = pm.speed_profile
 
 # ------------------------------------------------------------------------------ along a run
 
-@njit(cache=True, fastmath=False)
-def film_outputs_along(t, y, p, tab, k=0):
-    """Film outputs along a trajectory at each sample's temperatures: (n, 2, N_OUT) and w_s (n)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws = pm.shaft_speeds(pm.profile_of(p), t)
-    drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-    m = ws.size
-    res = np.empty((m, 2, dispatch.N_OUT))
-    ld = np.empty(frb.N_LOADS)
-    fl = np.empty(2 * NFP)
-    for i in range(m):
-        yi = y[i]
-        films_at(p, yi, fl)
-        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws[i],
-                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1], bool(True))
-    return res, ws
-
-
 # thermal outputs along a run: per film
 (H_T, H_MU, H_POWER, H_FLOW, H_TO_OIL, H_C) = range(6)
 N_H = 6
@@ -457,41 +392,116 @@ def thermal_row(r, t_c, mu, power, flow, to_oil, c):
     r[H_T], r[H_MU], r[H_POWER], r[H_FLOW], r[H_TO_OIL], r[H_C] = t_c, mu, power, flow, to_oil, c
 
 
-@njit(cache=True, fastmath=False)
-def thermal_along(t, y, p, tab, k=0):
-    """Per sample and film (inner, outer): temperature (C), viscosity (Pa s), power (W), oil flow
-    (m^3/s), heat carried off by the supply oil (W) and clearance (m): (n, 2, N_H); and the ring's
-    temperature (C) (n). (k: the FRB, always 0 here.)"""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws_all = pm.shaft_speeds(pm.profile_of(p), t)
-    drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-    m = ws_all.size
-    res = np.empty((m, 2, N_H))
-    ring = np.empty(m)
-    ld = np.empty(frb.N_LOADS)
-    oi = np.empty(dispatch.N_OUT)
-    oo = np.empty(dispatch.N_OUT)
-    fl = np.empty(2 * NFP)
-    o = thermal_offset(p)
-    ts = p[o + TH_TSUP]
-    for i in range(m):
-        yi = y[i]
-        ws = ws_all[i]
-        ti, to, tr, dli, dlo = films_at(p, yi, fl)
-        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws,
-                      yi[2], yi[3], yi[6], yi[7], yi[8], ld, oi, oo, bool(False))
+@functools.cache
+def compiled(method):
+    """The functions of the films' METHOD_* code ``method`` (rhs, jac, film_outputs_along, thermal_along:
+    :mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
+
+    @njit(cache=True, fastmath=False)
+    def rhs_packed(t, y, p, tab, work, dydt):
+        """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws, dws, beta = pm.shaft_speed_packed(p, t)
+        fl = stack_empty(_NFL)
+        ti, to, tr, dli, dlo = films_at(p, y, fl)
+        oi = work[0:dispatch.N_OUT]
+        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+        ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
+        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws,
+                      y[2], y[3], y[6], y[7], y[8], ld, oi, oo, bool(False), method)
+        pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
         fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-        h = heat(p, fl, yi, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
-                 ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
-        thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
-        thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
-        ring[i] = tr
-    return res, ring
+        fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
+        h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo,
+                 oo[dispatch.O_TIN])
+        dydt[9], dydt[10], dydt[11] = h[0], h[1], h[2]
+
+    @njit(cache=True, fastmath=False)
+    def jac_packed(t, y, f0, steps, p, tab, work, J):
+        """d(dy/dt)/dy into J and dy/dt into f0 (a fused evaluation, module docstring): the table's analytic
+        derivatives where both films are on the table's spline, else the point mass's film-by-film path."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws, dws, beta = pm.shaft_speed_packed(p, t)
+        fl = stack_empty(_NFL)
+        ti, to, tr, dli, dlo = films_at(p, y, fl)
+        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+        I = stack_empty(N_INTEGRALS)
+        dI = stack_empty((N_INTEGRALS, 3))
+        ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[0] - y[2], y[1] - y[3], y[4] - y[6],
+                                                 y[5] - y[7], ws, y[8], I, dI, method)
+        co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[2], y[3], y[6], y[7], y[8], 0.0, I, dI,
+                                                 method)
+        if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
+            ld = frb.loads_tuple(oi, oo, drag)
+            dL = frb.load_rows(di, do, drag)
+            pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
+            _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
+                  oo[dispatch.O_TIN], f0)
+            _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to)
+            return
+        _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag,
+                          method)
+
+    @njit(cache=True, fastmath=False)
+    def film_outputs_along(t, y, p, tab, k=0):
+        """Film outputs along a trajectory at each sample's temperatures: (n, 2, N_OUT) and w_s (n)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws = pm.shaft_speeds(pm.profile_of(p), t)
+        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+        m = ws.size
+        res = np.empty((m, 2, dispatch.N_OUT))
+        ld = np.empty(frb.N_LOADS)
+        fl = np.empty(2 * NFP)
+        for i in range(m):
+            yi = y[i]
+            films_at(p, yi, fl)
+            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws[i],
+                          yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1], bool(True), method)
+        return res, ws
+
+
+    @njit(cache=True, fastmath=False)
+    def thermal_along(t, y, p, tab, k=0):
+        """Per sample and film (inner, outer): temperature (C), viscosity (Pa s), power (W), oil flow
+        (m^3/s), heat carried off by the supply oil (W) and clearance (m): (n, 2, N_H); and the ring's
+        temperature (C) (n). (k: the FRB, always 0 here.)"""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws_all = pm.shaft_speeds(pm.profile_of(p), t)
+        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+        m = ws_all.size
+        res = np.empty((m, 2, N_H))
+        ring = np.empty(m)
+        ld = np.empty(frb.N_LOADS)
+        oi = np.empty(dispatch.N_OUT)
+        oo = np.empty(dispatch.N_OUT)
+        fl = np.empty(2 * NFP)
+        o = thermal_offset(p)
+        ts = p[o + TH_TSUP]
+        for i in range(m):
+            yi = y[i]
+            ws = ws_all[i]
+            ti, to, tr, dli, dlo = films_at(p, yi, fl)
+            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws,
+                          yi[2], yi[3], yi[6], yi[7], yi[8], ld, oi, oo, bool(False), method)
+            fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
+            h = heat(p, fl, yi, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
+                     ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
+            thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
+            thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
+            ring[i] = tr
+        return res, ring
+
+    return rhs_packed, jac_packed, film_outputs_along, thermal_along
 
 
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a point-mass case with thermal films."""
+    rhs_packed, jac_packed, film_outputs_along, thermal_along = compiled(contract.method_code(case))
     return contract.Model(
         name="point_mass_thermal", case=case, state_names=STATE_NAMES, layout=tuple(range(9)),
         rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,

@@ -10,6 +10,7 @@ only when a case needs them (their kernels compile when a run first calls them).
 from __future__ import annotations
 
 import importlib
+from dataclasses import replace
 from typing import Callable, NamedTuple
 
 from .. import params
@@ -144,10 +145,15 @@ def kind_of(case):
                                 f"({type(case).__name__})")
 
 
-def model_for(case):
-    """The :class:`frbfast.models.contract.Model` of a run-up case (a spec built first, with its defaults)."""
+def model_for(case, film=None):
+    """The :class:`frbfast.models.contract.Model` of a run-up case (a spec built first, with its defaults);
+    ``film``: the run's film method where it is not the case's own (the model's compiled functions and
+    packed parameters are then that method's; its ``case`` stays the one given)."""
     case = built_case(case)
-    return model_module(kind_of(case).model_name(case)).build(case)
+    build = model_module(kind_of(case).model_name(case)).build
+    if film is None or film == case.film_method:
+        return build(case)
+    return replace(build(case.with_options(film_method=film)), case=case)
 
 
 def case_record(case):

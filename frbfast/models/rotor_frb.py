@@ -20,6 +20,7 @@ costs four n x n products plus two films per FRB.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 
@@ -257,14 +258,15 @@ def rotor_rows(t, y, p, dydt):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt):
-    """FRB k's loads (its films' parameters fi, fo) into the rotor's rows and its ring's rows of dy/dt;
-    the loads stay in ld, the films' outputs in oi, oo."""
+def frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt, method):
+    """FRB k's loads (its films' parameters fi, fo; their METHOD_* code ``method``:
+    :func:`frbfast.models.frb.frb_loads`) into the rotor's rows and its ring's rows of dy/dt; the loads stay in ld, the films'
+    outputs in oi, oo."""
     n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
     b = frb_block(p, k)
     ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
     frb.frb_loads(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[m + ix],
-                  y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], ld, oi, oo, bool(False))
+                  y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], ld, oi, oo, bool(False), method)
     fx = ld[frb.L_FXS]
     fy = ld[frb.L_FYS]
     cxo = oc + 2 * k * n
@@ -279,7 +281,7 @@ def frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt):
 
 
 @njit(cache=True, fastmath=False)
-def _accel(t, y, p, tmeta, tdata, work, dydt):
+def _accel(t, y, p, tmeta, tdata, work, dydt, method):
     """dy/dt of the rotor + FRBs; returns the shaft speed (rad/s)."""
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
@@ -287,14 +289,8 @@ def _accel(t, y, p, tmeta, tdata, work, dydt):
     ws = rotor_rows(t, y, p, dydt)
     for k in range(int(p[H_NF])):
         b = frb_block(p, k)
-        frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, ld, oi, oo, dydt)
+        frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, ld, oi, oo, dydt, method)
     return ws
-
-
-@njit(cache=True, fastmath=False)
-def rhs_packed(t, y, p, tab, work, dydt):
-    """dy/dt in the integrator's signature (see frbfast.integrate.common)."""
-    _accel(t, y, p, tab[:tk_n_meta], tab[tk_n_meta:], work, dydt)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -316,7 +312,7 @@ def jac_rotor_rows(t, y, p, J):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J):
+def jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J, method):
     """FRB k's rows and columns of J (its films' parameters fi, fo) from
     :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
     n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
@@ -331,7 +327,7 @@ def jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J):
         st[q] = steps[idx[q]]
     frb.frb_load_jacobian(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy],
                           y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], st, dL,
-                          ld, bool(False))
+                          ld, bool(False), method)
     cxo = oc + 2 * k * n
     for q in range(frb.N_INPUTS):
         c = idx[q]
@@ -340,22 +336,6 @@ def jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J):
         J[vxr, c] += dL[frb.L_FXR, q] / b[F_MR]
         J[vyr, c] += dL[frb.L_FYR, q] / b[F_MR]
         J[wr, c] += dL[frb.L_TR, q] / b[F_IR]
-
-
-@njit(cache=True, fastmath=False)
-def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """Exact rotor rows (-M^-1 K, -M^-1 (D + w_s G)), FRB rows and columns from
-    :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws = jac_rotor_rows(t, y, p, J)
-    st = np.empty(frb.N_INPUTS)
-    dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    ld_unused = np.empty(frb.N_LOADS)
-    idx = np.empty(frb.N_INPUTS, dtype=np.int64)
-    for k in range(int(p[H_NF])):
-        b = frb_block(p, k)
-        jac_frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, steps, st, dL, ld_unused, idx, J)
 
 
 @njit(cache=True, fastmath=False)
@@ -381,16 +361,43 @@ def monitor_packed(t, y, p, tab, work, out):
             out[o + 3] = y[vyr] - y[xr] * wb
 
 
-@njit(cache=True, fastmath=False)
-def film_outputs_along(t, y, p, tab, k=0):
-    """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
-    prof = profile_view(p)
-    b = frb_block(p, k)
-    ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
-    ws = shaft_speeds(prof, t)
-    idx = np.array([ix, iy, m + ix, m + iy, xr, yr, vxr, vyr, wr])
-    return frb.outputs_along(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:],
-                             p[H_DRAG] != 0.0, ws, y, idx), ws
+@functools.cache
+def compiled(method):
+    """The integrator-facing functions (rhs, jac, film_outputs_along) of the films' METHOD_* code
+    ``method`` (:mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
+
+    @njit(cache=True, fastmath=False)
+    def rhs_packed(t, y, p, tab, work, dydt):
+        """dy/dt in the integrator's signature (see frbfast.integrate.common)."""
+        _accel(t, y, p, tab[:tk_n_meta], tab[tk_n_meta:], work, dydt, method)
+
+    @njit(cache=True, fastmath=False)
+    def jac_packed(t, y, f0, steps, p, tab, work, J):
+        """Exact rotor rows (-M^-1 K, -M^-1 (D + w_s G)), FRB rows and columns from
+        :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws = jac_rotor_rows(t, y, p, J)
+        st = np.empty(frb.N_INPUTS)
+        dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+        ld_unused = np.empty(frb.N_LOADS)
+        idx = np.empty(frb.N_INPUTS, dtype=np.int64)
+        for k in range(int(p[H_NF])):
+            b = frb_block(p, k)
+            jac_frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, steps, st, dL, ld_unused, idx, J, method)
+
+    @njit(cache=True, fastmath=False)
+    def film_outputs_along(t, y, p, tab, k=0):
+        """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
+        prof = profile_view(p)
+        b = frb_block(p, k)
+        ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
+        ws = shaft_speeds(prof, t)
+        idx = np.array([ix, iy, m + ix, m + iy, xr, yr, vxr, vyr, wr])
+        return frb.outputs_along(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:],
+                                 p[H_DRAG] != 0.0, ws, y, idx, method), ws
+
+    return rhs_packed, jac_packed, film_outputs_along
 
 
 def speed_profile(p):
@@ -401,6 +408,7 @@ def speed_profile(p):
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a rotor case (isothermal films)."""
     n_kin = n_kinematic(case)
+    rhs_packed, jac_packed, film_outputs_along = compiled(contract.method_code(case))
     return contract.Model(
         name="rotor_frb", case=case, state_names=tuple(case.state_names()), layout=tuple(case.layout),
         rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,

@@ -9,6 +9,7 @@ columns (their viscosity scaling) and each FRB's heat balances' own rows; the ba
 motion is left out (the rotors run the simplified Newton iteration, whose Jacobian steers only).
 """
 
+import functools
 import math
 
 import numpy as np
@@ -61,67 +62,6 @@ def _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo):
     return pmt.heat_core(p, _thermal_offset(p, k), fl, y[ix], y[iy], y[m + ix], y[m + iy], y[xr], y[yr], y[vxr],
                          y[vyr], y[wr], ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
                          ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
-
-
-@njit(cache=True, fastmath=False)
-def rhs_packed(t, y, p, tab, work, dydt):
-    """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    ws = rf.rotor_rows(t, y, p, dydt)
-    fl = stack_empty(_NFL)
-    n0 = _n_rotor_state(p)
-    for k in range(int(p[rf.H_NF])):
-        ti, to, tr, dli, dlo = _films(p, y, k, fl)
-        rf.frb_rows(k, y, p, tmeta, tdata, fl[0:NFP], fl[NFP:_NFL], ws, ld, oi, oo, dydt)
-        h = _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo)
-        dydt[n0 + 3 * k], dydt[n0 + 3 * k + 1], dydt[n0 + 3 * k + 2] = h[0], h[1], h[2]
-
-
-@njit(cache=True, fastmath=False)
-def jac_packed(t, y, f0, steps, p, tab, work, J):
-    """The rotor model's Jacobian at the films' current viscosities, the loads' temperature columns and
-    each FRB's heat balances' own rows (module docstring)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws = rf.jac_rotor_rows(t, y, p, J)
-    st = np.empty(frb.N_INPUTS)
-    dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    ld = np.empty(frb.N_LOADS)
-    idx = np.empty(frb.N_INPUTS, dtype=np.int64)
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    fl = stack_empty(_NFL)
-    n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
-    m = n + 2 * nf
-    n0 = _n_rotor_state(p)
-    drag = p[rf.H_DRAG] != 0.0
-    for k in range(nf):
-        ti, to, tr, dli, dlo = _films(p, y, k, fl)
-        fi, fo = fl[0:NFP], fl[NFP:_NFL]
-        rf.jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J)
-        b = frb_block(p, k)
-        ix, iy, xr, yr, vxr, vyr, wr, _ = frb_states(p, k)
-        frb.frb_loads(fi, fo, tmeta, tdata, drag, y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr],
-                      y[vyr], y[wr], ld, oi, oo, bool(False))
-        it = n0 + 3 * k
-        fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-        fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
-        cxo = oc + 2 * k * n
-        for i in range(n):       # the journal's loads scale with the inner film's viscosity
-            J[m + i, it] += (fxi * p[cxo + i] + fyi * p[cxo + n + i]) * dli
-        mr, ir = b[F_MR], b[F_IR]
-        J[vxr, it] += -fxi * dli / mr
-        J[vyr, it] += -fyi * dli / mr
-        J[wr, it] += oi[dispatch.O_TOUT] * dli / ir
-        J[vxr, it + 1] += fxo * dlo / mr
-        J[vyr, it + 1] += fyo * dlo / mr
-        J[wr, it + 1] += oo[dispatch.O_TIN] * dlo / ir
-        h = _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo)
-        pmt.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
 
 
 @njit(cache=True, fastmath=False)
@@ -188,56 +128,122 @@ def pack_params(case, film=None):
     return np.concatenate([rf.pack_params(case)] + [pmt.thermal_block(c) for c in case.frbs])
 
 
-@njit(cache=True, fastmath=False)
-def film_outputs_along(t, y, p, tab, k=0):
-    """Film outputs of FRB k along a trajectory at its temperatures: (n, 2, N_OUT), and w_s (n)."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws = rf.shaft_speeds(rf.profile_view(p), t)
-    ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
-    res = np.empty((ws.size, 2, dispatch.N_OUT))
-    ld = np.empty(frb.N_LOADS)
-    fl = np.empty(_NFL)
-    drag = p[rf.H_DRAG] != 0.0
-    for i in range(ws.size):
-        yi = y[i]
-        _films(p, yi, k, fl)
-        frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i],
-                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, res[i, 0], res[i, 1], bool(True))
-    return res, ws
+@functools.cache
+def compiled(method):
+    """The functions of the films' METHOD_* code ``method`` (rhs, jac, film_outputs_along, thermal_along:
+    :mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
 
+    @njit(cache=True, fastmath=False)
+    def rhs_packed(t, y, p, tab, work, dydt):
+        """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        oi = work[0:dispatch.N_OUT]
+        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+        ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
+        ws = rf.rotor_rows(t, y, p, dydt)
+        fl = stack_empty(_NFL)
+        n0 = _n_rotor_state(p)
+        for k in range(int(p[rf.H_NF])):
+            ti, to, tr, dli, dlo = _films(p, y, k, fl)
+            rf.frb_rows(k, y, p, tmeta, tdata, fl[0:NFP], fl[NFP:_NFL], ws, ld, oi, oo, dydt, method)
+            h = _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo)
+            dydt[n0 + 3 * k], dydt[n0 + 3 * k + 1], dydt[n0 + 3 * k + 2] = h[0], h[1], h[2]
 
-@njit(cache=True, fastmath=False)
-def thermal_along(t, y, p, tab, k=0):
-    """FRB k's thermal outputs along a trajectory, as :func:`frbfast.models.point_mass_thermal.thermal_along`."""
-    tmeta = tab[:tk_n_meta]
-    tdata = tab[tk_n_meta:]
-    ws_all = rf.shaft_speeds(rf.profile_view(p), t)
-    ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
-    res = np.empty((ws_all.size, 2, pmt.N_H))
-    ring = np.empty(ws_all.size)
-    ld = np.empty(frb.N_LOADS)
-    oi = np.empty(dispatch.N_OUT)
-    oo = np.empty(dispatch.N_OUT)
-    fl = np.empty(_NFL)
-    drag = p[rf.H_DRAG] != 0.0
-    ts = p[_thermal_offset(p, k) + pmt.TH_TSUP]
-    for i in range(ws_all.size):
-        yi = y[i]
-        ws = ws_all[i]
-        ti, to, tr, dli, dlo = _films(p, yi, k, fl)
-        frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws,
-                      yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, oi, oo, bool(False))
-        h = _heat(p, yi, k, fl, ws, ti, to, tr, ld, oi, oo)
-        pmt.thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
-        pmt.thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
-        ring[i] = tr
-    return res, ring
+    @njit(cache=True, fastmath=False)
+    def jac_packed(t, y, f0, steps, p, tab, work, J):
+        """The rotor model's Jacobian at the films' current viscosities, the loads' temperature columns and
+        each FRB's heat balances' own rows (module docstring)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws = rf.jac_rotor_rows(t, y, p, J)
+        st = np.empty(frb.N_INPUTS)
+        dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
+        ld = np.empty(frb.N_LOADS)
+        idx = np.empty(frb.N_INPUTS, dtype=np.int64)
+        oi = work[0:dispatch.N_OUT]
+        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+        fl = stack_empty(_NFL)
+        n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
+        m = n + 2 * nf
+        n0 = _n_rotor_state(p)
+        drag = p[rf.H_DRAG] != 0.0
+        for k in range(nf):
+            ti, to, tr, dli, dlo = _films(p, y, k, fl)
+            fi, fo = fl[0:NFP], fl[NFP:_NFL]
+            rf.jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J, method)
+            b = frb_block(p, k)
+            ix, iy, xr, yr, vxr, vyr, wr, _ = frb_states(p, k)
+            frb.frb_loads(fi, fo, tmeta, tdata, drag, y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr],
+                          y[vyr], y[wr], ld, oi, oo, bool(False), method)
+            it = n0 + 3 * k
+            fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
+            fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
+            cxo = oc + 2 * k * n
+            for i in range(n):       # the journal's loads scale with the inner film's viscosity
+                J[m + i, it] += (fxi * p[cxo + i] + fyi * p[cxo + n + i]) * dli
+            mr, ir = b[F_MR], b[F_IR]
+            J[vxr, it] += -fxi * dli / mr
+            J[vyr, it] += -fyi * dli / mr
+            J[wr, it] += oi[dispatch.O_TOUT] * dli / ir
+            J[vxr, it + 1] += fxo * dlo / mr
+            J[vyr, it + 1] += fyo * dlo / mr
+            J[wr, it + 1] += oo[dispatch.O_TIN] * dlo / ir
+            h = _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo)
+            pmt.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
+
+    @njit(cache=True, fastmath=False)
+    def film_outputs_along(t, y, p, tab, k=0):
+        """Film outputs of FRB k along a trajectory at its temperatures: (n, 2, N_OUT), and w_s (n)."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws = rf.shaft_speeds(rf.profile_view(p), t)
+        ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
+        res = np.empty((ws.size, 2, dispatch.N_OUT))
+        ld = np.empty(frb.N_LOADS)
+        fl = np.empty(_NFL)
+        drag = p[rf.H_DRAG] != 0.0
+        for i in range(ws.size):
+            yi = y[i]
+            _films(p, yi, k, fl)
+            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i],
+                          yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, res[i, 0], res[i, 1], bool(True), method)
+        return res, ws
+
+    @njit(cache=True, fastmath=False)
+    def thermal_along(t, y, p, tab, k=0):
+        """FRB k's thermal outputs along a trajectory, as :func:`frbfast.models.point_mass_thermal.thermal_along`."""
+        tmeta = tab[:tk_n_meta]
+        tdata = tab[tk_n_meta:]
+        ws_all = rf.shaft_speeds(rf.profile_view(p), t)
+        ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
+        res = np.empty((ws_all.size, 2, pmt.N_H))
+        ring = np.empty(ws_all.size)
+        ld = np.empty(frb.N_LOADS)
+        oi = np.empty(dispatch.N_OUT)
+        oo = np.empty(dispatch.N_OUT)
+        fl = np.empty(_NFL)
+        drag = p[rf.H_DRAG] != 0.0
+        ts = p[_thermal_offset(p, k) + pmt.TH_TSUP]
+        for i in range(ws_all.size):
+            yi = y[i]
+            ws = ws_all[i]
+            ti, to, tr, dli, dlo = _films(p, yi, k, fl)
+            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws,
+                          yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, oi, oo, bool(False), method)
+            h = _heat(p, yi, k, fl, ws, ti, to, tr, ld, oi, oo)
+            pmt.thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
+            pmt.thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
+            ring[i] = tr
+        return res, ring
+
+    return rhs_packed, jac_packed, film_outputs_along, thermal_along
 
 
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a rotor case with thermal films."""
     n_kin = n_kinematic(case)
+    rhs_packed, jac_packed, film_outputs_along, thermal_along = compiled(contract.method_code(case))
     return contract.Model(
         name="rotor_frb_thermal", case=case, state_names=state_names(case), layout=tuple(case.layout),
         rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,
