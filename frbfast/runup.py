@@ -115,7 +115,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
     out = _store_path(out, case)              # the first side effect: every input is checked by now
     _check_room(out, s.t_end, s.dt, len(model.state_names))
     with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():   # one writer; kill -TERM as Ctrl-C
-        tab = load_table(case, s.film, accept_inaccurate_table)
+        with compiling.stage("the film kernels and the table's accuracy check"):   # one line, on a first run only
+            tab = load_table(case, s.film, accept_inaccurate_table)
         store, start = _open_store(out, model, p, s, resume)
         result = _integrate(model, p, tab, store, start, s, progress, outside_validity)
     if verify:
