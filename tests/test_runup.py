@@ -130,7 +130,6 @@ def test_full_newton_follows_the_same_run_up(point_mass):
     full Newton here (point mass, tables, margin) and the simplified iteration with the exact
     film, the literal-thesis mode and the finite-element rotors."""
     from frbfast.cases import load_case
-    from frbfast.models import registry
     point_mass_model = registry.model_for(point_mass)
     rotor_frb = registry.model_for(load_case("demonstrator"))
     a = ru.runup(point_mass, t_end=1.5, progress=False, newton="simplified")

@@ -42,10 +42,10 @@ from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # the packed film parameters' layout and codes (frbfast.film.layout), here for the models that read them
-from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE,  # noqa: F401, E402
+from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE,  # noqa: F401
                      N_FILM_PARAMS, P_C, P_DPC, P_FOFF, P_L, P_METHOD, P_MU, P_NRECT, P_PA, P_R, P_SHEAR, P_TORQUE,
                      P_WEDGE, SHEAR_CAVITATED, SHEAR_FULL, TORQUE_COUETTE, TORQUE_FULL, WEDGE_MEAN, WEDGE_THESIS)
-from .kernels import integrals_of, table_integrals_of  # noqa: E402
+from .kernels import integrals_of, table_integrals_of
 
 # outputs
 (O_FX, O_FY, O_DX, O_DY, O_TIN, O_TOUT, O_PMAX, O_PMIN, O_EPS, O_V, O_LAM, O_ALPHA) = range(12)

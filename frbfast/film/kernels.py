@@ -27,7 +27,7 @@ def integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, ou
 
 def _literal_method(method):
     """The METHOD_* code a compile-time ``method`` argument carries, or None where it is not a
-    literal integer (numba then retries with the literal, or the call does not type)."""
+    literal integer (a run-time method: the implementations that choose by its value)."""
     return method.literal_value if isinstance(method, types.IntegerLiteral) else None
 
 
@@ -63,17 +63,17 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
 
 
 def _any_method(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
-    """:func:`integrals_of` for a method known only at run time (a call from Python): every kernel."""
-    if method == METHOD_RECTANGLE or method == METHOD_RECTANGLE_FC:
-        return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out,
-                                   method == METHOD_RECTANGLE_FC)
+    """:func:`integrals_of` for a method known only at run time (a call from Python): every method's
+    implementation above, chosen by its value (each called with its code as a constant)."""
+    if method == METHOD_RECTANGLE:
+        return integrals_of(METHOD_RECTANGLE, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin)
+    if method == METHOD_RECTANGLE_FC:
+        return integrals_of(METHOD_RECTANGLE_FC, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin)
     if method == METHOD_TABLE:
-        return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(want_gmin))
+        return integrals_of(METHOD_TABLE, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin)
     if method == METHOD_FINITE:
-        gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin else np.nan
-        return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
-                                       bool(False), gmin)
-    return exact.integrals(eps, alpha, lam, out)
+        return integrals_of(METHOD_FINITE, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin)
+    return integrals_of(METHOD_EXACT, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin)
 
 
 def table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
@@ -105,11 +105,9 @@ def _table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I,
     if isinstance(method, types.Integer):
         def any_method(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
             if method == METHOD_FINITE:
-                finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, bool(True), np.nan)
-                return False
+                return table_integrals_of(METHOD_FINITE, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
             if method == METHOD_TABLE:
-                return table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, bool(True),
-                                                   bool(False), bool(False))[2]
+                return table_integrals_of(METHOD_TABLE, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
             return False
         return any_method
     return None

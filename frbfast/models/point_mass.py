@@ -236,7 +236,7 @@ def n_margin(p):
 @functools.cache
 def compiled(method):
     """The integrator-facing functions (rhs, jac, film_outputs_along) of the films' METHOD_* code
-    ``method`` (:func:`frbfast.models.contract.compiled_for`): each method's own, compiled when a run
+    ``method`` (:mod:`frbfast.models.contract`): each method's own, compiled when a run
     first needs it, with only that method's film kernel in it."""
 
     @njit(cache=True, fastmath=False)
