@@ -11,7 +11,8 @@ memory as well, for the result; a longer one cycles two chunk buffers, so the in
 stays constant however long the run, and its result is read from the store. After every chunk the store records
 where the run stands; on Ctrl-C or an error it holds everything up to the last chunk and says
 where and why it stopped, and ``runup(case, out=store, resume=True)`` continues from there and
-ends bit-identical to an uninterrupted run.
+ends bit-identical to an uninterrupted run; ``resume=True`` with a later ``t_end`` extends a finished
+run to it, bit-identical to a run made to the later end at once.
 """
 
 from __future__ import annotations
@@ -32,13 +33,13 @@ from . import validity
 from .compiling import announced
 from .integrate import common
 from .integrate import radau
-from . import run_stops, run_writer
+from . import run_resume, run_stops, run_writer
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, IntegratorPlan, integrator_plan, newton_iteration  # noqa: F401
 from .models import registry
 from .run_stops import FILMS, RunupError  # noqa: F401  (re-exported: the run's error and its films' names)
 from .results import (STAT_NAMES, STATE_NAMES, RunupResult, load_table, load,  # noqa: F401
                       make_result, state_unit)
-from .store import RunStore, StoreError, fingerprint, jsonable
+from .store import RunStore, fingerprint
 
 __all__ = ["runup", "load", "RunupResult", "RunupError", "STATE_NAMES", "STAT_NAMES"]
 DEFAULT_CHUNK = 65536          # outputs per chunk (point mass: 4.7 MB, 0.66 s simulated at dt = 1e-5 s)
@@ -62,7 +63,8 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
                               rtol and atol: a run setting can be given either way)
     t_end : float, optional   simulated time (s), default the case's duration
     progress : bool           progress bar with the current shaft speed
-    resume : bool             continue the run stored at ``out``
+    resume : bool             continue the run stored at ``out``; with a later ``t_end`` than its own, extend
+                              it (complete or interrupted) to that end, bit-identical to a run made to it at once
     chunk : int               outputs per chunk written to disk (each chunk restarts the integrator's
                               Newton state with a fresh Jacobian, so a different chunk size changes the
                               result within the tolerance; the same inputs give bit-identical results)
@@ -214,12 +216,13 @@ def _open_store(out, model, p, s, resume):
     if resume:
         store = RunStore.open(out, mode="r+")
         meta = store.meta
+        record = dict(resume=meta["resume"], stats=meta["stats"])
         if meta.get("fingerprint") != fp:
-            raise StoreError(f"store {str(out)!r} holds a different run: {_differences(meta, settings, case)}; "
-                             "resume with the run's own settings, or start it afresh without --resume")
-        rs = meta["resume"]
+            record = run_resume.extension_start(out, meta, settings, case, p, fp)
+            store.update(settings=settings, fingerprint=fp, status="running", message="", **record)
+        rs, stats = record["resume"], record["stats"]
         start = _Start(np.array(rs["state"], float), np.array(rs["y"], float), int(rs["k_out"]), int(rs["k_step"]),
-                       np.array([meta["stats"][k] for k in STAT_NAMES], dtype=np.int64))
+                       np.array([stats[k] for k in STAT_NAMES], dtype=np.int64))
         store.truncate(start.k_out, start.k_step)
         return store, start
     start = _Start(radau.new_state(), np.zeros(len(names)), 0, 0, radau.new_stats())
@@ -248,14 +251,19 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
                                  n_kin=plan.n_kinematic, n_margin=n_margin, n_pairs=n_pairs, n_slow=plan.n_slow)
     _compile(model)
     guard = _guard(model, p, tab, case)
+    if k_step > 0:                   # a resumed run: what its stored steps found, and the near-contact time they carry
+        guard.check(*store.read_steps())
     writer = run_writer.ChunkWriter(store, guard)
     bar = _progress(progress, s.t_end, case.name, state[0])
     wall0 = time.perf_counter()
     pace = run_stops.Pace(wall0, float(state[0]), int(stats[run_stops.S_ACCEPTED]))
     rpm_at = lambda t: run_stops.rpm_at(model, p, t)
+    chunk_start = store.meta.get("extend_from")
     try:
         i_buf = 0
         while state[0] < s.t_end:
+            chunk_start = dict(resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
+                               stats=_labelled(stats))      # where an extension to a later t_end starts
             writer.wait_for(i_buf)             # the chunk before last is stored (or its error raised here)
             buf_t, buf_y = buffers.outputs(i_buf, k_out)
             sbuf_t, sbuf_y = buffers.step_bufs[i_buf]
@@ -306,7 +314,7 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
             bar.close()
     if outside_validity == "stop" and guard.first() is not None:      # found in the last chunk
         raise run_stops.outside(guard.first(), state, case, store, model, p)
-    store.update(status="complete", message="", outside_validity=guard.findings,
+    store.update(status="complete", message="", outside_validity=guard.findings, extend_from=chunk_start,
                  wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
     for f in guard.findings:
         warnings.warn(f"outside the model's validity: {f['message']}", params.AccuracyWarning, stacklevel=4)
@@ -324,23 +332,6 @@ def _guard(model, p, tab, case):
 
 
 VERIFY_FACTOR = 10.0           # verify=True reruns at rtol / VERIFY_FACTOR and atol / VERIFY_FACTOR
-
-
-def _differences(meta, settings, case):
-    """What makes a resumed run differ from its store's: the settings by name, else the case."""
-    stored = meta.get("settings") or {}
-    diff = [f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})" for k in settings
-            if jsonable(settings[k]) != stored.get(k)]
-    if diff:
-        return ", ".join(diff)
-    toml = registry.case_record(case).get("case_toml")
-    if toml is not None and meta.get("case_toml") is not None and toml != meta["case_toml"]:
-        old = dict(line.split(" = ", 1) for line in meta["case_toml"].splitlines() if " = " in line)
-        new = dict(line.split(" = ", 1) for line in toml.splitlines() if " = " in line)
-        keys = [k for k in sorted(set(old) | set(new)) if old.get(k) != new.get(k)]
-        if keys:
-            return ", ".join(f"{k} = {new.get(k, '(unset)')} (the store's run: {old.get(k, '(unset)')})" for k in keys)
-    return f"case {case.name!r} is not the case of the store's run (its parameters differ)"
 
 
 def _labelled(stats):

@@ -18,7 +18,7 @@ LAYERS = [
     ["frbfast.equilibrium", "frbfast.thermal"],                # steady operating point (and its thermal state)
     ["frbfast.linear"],                                        # linearised FRBs, Campbell
     ["frbfast.results"],                                       # a run's record as objects
-    ["frbfast.runup", "frbfast.validity", "frbfast.run_writer",  # the driver: model -> integrator -> store
+    ["frbfast.runup", "frbfast.validity", "frbfast.run_writer", "frbfast.run_resume",  # the driver: model -> integrator -> store
      "frbfast.run_stops"],
     ["frbfast.analysis"],                                      # spectra, whirl lines, summaries
     ["frbfast.plots", "frbfast.plots_compare"],                                         # Figures

@@ -9,7 +9,7 @@ import frbfast.runup as ru
 from frbfast import equilibrium
 from frbfast.cases import load_case
 from frbfast.models import registry
-from frbfast.store import RunStore
+from frbfast.store import RunStore, StoreError
 from runup_helpers import central_differences, interrupted_run
 
 
@@ -227,3 +227,39 @@ def test_the_tolerances_can_be_given_as_the_case_keys_or_to_runup(point_mass, tm
     b = ru.runup(point_mass.with_options(rtol=1e-4, atol=1e-11), t_end=0.05, out=tmp_path / "b.zarr", progress=False)
     assert np.array_equal(a.y, b.y) and a.meta["settings"]["rtol"] == 1e-4 and a.meta["settings"]["atol"] == 1e-11
     assert main(["runup", "point_mass", "--rtol", "0.5", "--t-end", "0.05", "--out", str(tmp_path / "c")]) == 2
+
+
+@pytest.mark.parametrize("keep", [True, False], ids=["kept in memory", "read from the store"])
+def test_resume_extends_a_finished_run_bit_identical_to_one_run_at_once(point_mass, tmp_path, monkeypatch, keep):
+    """runup(..., t_end=T2, resume=True) on a store complete to T1 < T2 gives the run made to T2 at once:
+    every output, step point and counter bit for bit (the old run's last chunk, whose last step was cut to
+    T1, is integrated again)."""
+    if not keep:
+        monkeypatch.setattr(ru, "KEEP_OUTPUTS_BYTES", 0)
+    at_once = ru.runup(point_mass, t_end=0.012, out=tmp_path / "once", progress=False, chunk=300)
+    first = ru.runup(point_mass, t_end=0.0075, out=tmp_path / "ext", progress=False, chunk=300)
+    assert first.status == "complete" and len(first.t) < len(at_once.t)
+    ext = ru.runup(point_mass, t_end=0.012, out=tmp_path / "ext", progress=False, chunk=300, resume=True)
+    back = ru.load(tmp_path / "ext")
+    for r in (ext, back):
+        assert r.status == "complete"
+        assert np.array_equal(r.t, at_once.t) and np.array_equal(r.y, at_once.y)
+        assert np.array_equal(r.t_step, at_once.t_step) and np.array_equal(r.y_step, at_once.y_step)
+        assert r.stats == at_once.stats
+    assert back.meta["settings"] == at_once.meta["settings"]
+    # and again from the extended store, through an interrupted one
+    from runup_helpers import interrupted_run
+    interrupted_run(monkeypatch, point_mass, after=2, out=tmp_path / "cut", t_end=0.0075, chunk=300)
+    cut = ru.runup(point_mass, t_end=0.012, out=tmp_path / "cut", progress=False, chunk=300, resume=True)
+    assert np.array_equal(cut.y, at_once.y) and np.array_equal(cut.y_step, at_once.y_step)
+
+
+def test_resume_to_an_earlier_end_or_with_another_setting_is_refused_by_name(point_mass, tmp_path):
+    ru.runup(point_mass, t_end=0.006, out=tmp_path / "a", progress=False, chunk=300)
+    with pytest.raises(StoreError, match=r"t_end = 0.004 s: store .* holds a run to t_end = 0.006 s; resume "
+                                            r"extends a run to a later t_end only"):
+        ru.runup(point_mass, t_end=0.004, out=tmp_path / "a", progress=False, chunk=300, resume=True)
+    with pytest.raises(StoreError, match=r"different run: t_end = 0.008 \(the store's run: 0.006\), chunk = 200 "
+                                            r"\(the store's run: 300\); resume"):
+        ru.runup(point_mass, t_end=0.008, out=tmp_path / "a", progress=False, chunk=200, resume=True)
+    assert ru.load(tmp_path / "a").status == "complete"        # a refused extension leaves the store as it was

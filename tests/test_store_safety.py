@@ -138,8 +138,9 @@ def test_resume_checks_the_stored_chunks_and_names_a_setting_that_differs(run, t
     store = tmp_path / "r.zarr"
     case = load_case("point_mass")
     interrupted_run(monkeypatch, case, after=2, out=store, t_end=0.04, chunk=CHUNK)
-    with pytest.raises(StoreError, match=r"t_end = 0.05 \(the store's run: 0.04\)"):
-        ru.runup(case, out=store, t_end=0.05, chunk=CHUNK, progress=False, resume=True)
+    with pytest.raises(StoreError, match=r"holds a different run: dt = 2e-05 \(the store's run: 1e-05\), t_end = 0.05 "
+                                         r"\(the store's run: 0.04\); resume"):
+        ru.runup(case, out=store, t_end=0.05, dt=2e-5, chunk=CHUNK, progress=False, resume=True)
     with pytest.raises(StoreError, match=r"C_inner = 2e-05 \(the store's run: 1.5e-05\)"):
         ru.runup(load_case("point_mass", {"C_inner": 2e-5}), out=store, t_end=0.04, chunk=CHUNK, progress=False,
                  resume=True)

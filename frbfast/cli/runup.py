@@ -21,7 +21,8 @@ def register(sub):
     p.add_argument("--rtol", type=float, help="relative tolerance (default: the case's rtol)")
     p.add_argument("--atol", type=float, help="absolute tolerance (m; default: the case's atol)")
     p.add_argument("--t-end", type=float, help="simulated time (s), default: the whole speed profile")
-    p.add_argument("--resume", action="store_true", help="continue the run stored in --out")
+    p.add_argument("--resume", action="store_true",
+                   help="continue the run stored in --out (with a later --t-end: extend a finished run)")
     p.add_argument("--outside-validity", choices=["stop", "warn"], default="stop",
                    help="where the run leaves the film model's validity (near contact, peak pressure above "
                         "200 MPa): stop with an error (default) or go on and say so in the summary")

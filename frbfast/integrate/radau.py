@@ -125,7 +125,9 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
     ----------
     fun, jac, monitor : compiled model functions (see :mod:`frbfast.integrate.common`)
     flags : int64[N_FLAGS], opts : float64[N_OPTS]   the settings below, made by :func:`settings`
-    state : float64[4]   (t, h, h_old, err_old) in and out; h = 0 picks a first step
+    state : float64[4]   (t, h, h_old, err_old) in and out; h = 0 picks a first step; a call that stops for a
+                         full buffer hands on the controller's h, not clipped to t_stop (so the state at
+                         a chunk's end does not depend on t_stop: a run extends to a later t_stop)
     y : float64[n]       state vector, updated in place
     t_stop : float       end of the integration
     p, tab, work : model arrays passed through to fun and monitor
@@ -267,18 +269,21 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
             break
         # room for this step's outputs?
         t_next_out = k_out * dt_out
+        h_ctl = h                # the controller's step: a chunk that stops here hands it on unclipped by t_stop
         h = min(h, t_stop - t, h_max)
         if t_stop - (t + h) < 1e-12 * max(1.0, abs(t_stop)):
             h = t_stop - t
         n_pending = outputs_in_step(t, h, t_next_out, dt_out)
         if m_step > 0 and n_steps_written >= m_step:
             status = ST_BUFFER_FULL
+            h = h_ctl
             break
         if n_written + n_pending > m_out:
             if n_written == 0:
                 h = (m_out - 0.5) * dt_out + (t_next_out - t)
                 continue
             status = ST_BUFFER_FULL
+            h = h_ctl
             break
         if h < h_min:
             status = ST_STEP_UNDERFLOW
