@@ -195,6 +195,8 @@ SAID_PLAINLY = [
     (["runup", "point_mass", "--out", ""], "--out = '': give a directory path"),
     (["runup", "point_mass", "--set", "base=demonstrator"], "base is read from a case file only"),
     (["runup", "demonstrator", "--set", "m_shaft=5"], "m_shaft is not used by this kind of case"),
+    (["runup", "demonstrator", "--set", "element_groups=[]"], "element_groups is not used by this kind of case "
+                                                               "(frbfast meshes a shaft itself, from its segments"),
     (["runup", "turbocharger", "--set", "unbalance_kgm=1e-6"], "unbalance_kgm is not used by this kind of case"),
     (["runup", "point_mass", "--set", "oil=5W-30", "--set", "oil_supply_temperature_c=90", "--set", "mu_inner=0.01"],
      "gives oil = '5W-30' and mu_inner"),

@@ -29,6 +29,16 @@ def test_every_bundled_case_round_trips_through_its_toml(name):
     assert from_toml(case.name, to_toml(case_keys(case))) == case
 
 
+def test_an_older_record_with_the_thesis_element_groups_still_reads():
+    """Older stores recorded the demonstrator's element_groups (the source's table, which never set the mesh);
+    a case key no more, it is dropped from such a record and refused in a case."""
+    case = load_case("demonstrator")
+    old = to_toml(case_keys(case)) + '\nelement_groups = [{ colour = "black", radius = 4e-3, length = 15.4e-3 }]\n'
+    assert from_toml(case.name, old) == case
+    with pytest.raises(ru.params.ParameterError, match="element_groups is not used"):
+        load_case("demonstrator", {"element_groups": []})
+
+
 def test_overrides_survive_a_fresh_process(run, tmp_path):
     """The store records every parameter: a fresh process rebuilds the overridden case from it."""
     npz = tmp_path / "back.npz"

@@ -25,9 +25,6 @@ BUNDLED = ("thesis.toml", "turbocharger.toml", "semi_floating.toml")   # a secti
 BEAM_KEYS = dict({k: v for k, v in POINT_MASS_KEYS.items() if k != "m_shaft"},     # the shaft's mass: its elements'
                  **thermal_params.THERMAL_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
                  segments="[[length, radius], ...] (m)",
-                 element_groups="the thesis's element groups, recorded with the case for reference only (the "
-                                "element split is frbfast.models.beam_case.from_spec's): they change nothing in "
-                                "the model",
                  n_modes="Craig-Bampton modes of the shaft (0: full model)", timoshenko="shear deformation (bool)",
                  bearing_node="node of the FRB journal",
                  assumptions="[text, ...]: values assumed where the source is silent (recorded with runs)")
@@ -49,7 +46,6 @@ class BeamCaseSpec:
     density: float
     youngs_modulus: float
     segments: tuple
-    element_groups: tuple
     assumptions: tuple = ()
     n_modes: int = 8
     timoshenko: bool = False
@@ -197,7 +193,7 @@ def build(label, raw):
     if "frbs" in raw or "disks" in raw or "shaft" in raw:
         point_mass.check_keys(label, raw, ROTOR_KEYS)
         return rotor.parse(label, raw, point_mass.from_keys)
-    if "segments" in raw or "element_groups" in raw:
+    if "segments" in raw:
         return _beam(label, raw)
     return point_mass.build(label, raw)
 
@@ -223,7 +219,6 @@ def _beam(label, raw):
                         density=params.positive("density", point_mass.need(label, raw, "density"), "kg/m^3"),
                         youngs_modulus=params.positive("youngs_modulus", point_mass.need(label, raw, "youngs_modulus"), "Pa"),
                         segments=tuple(tuple(s) for s in segs),
-                        element_groups=tuple(dict(g) for g in raw.get("element_groups", ())),
                         assumptions=tuple(assumptions),
                         n_modes=params.check_int("n_modes", raw.get("n_modes", 8), lo=0),
                         timoshenko=point_mass.flag(label, raw, "timoshenko", False),
@@ -262,8 +257,6 @@ def case_keys(case):
         d.pop("m_shaft")
         d.update(density=case.density, youngs_modulus=case.youngs_modulus,
                  segments=[list(s) for s in case.segments], n_modes=case.n_modes, timoshenko=case.timoshenko)
-        if case.element_groups:
-            d["element_groups"] = [dict(g) for g in case.element_groups]
         if case.bearing_node is not None:
             d["bearing_node"] = case.bearing_node
         if case.assumptions:
@@ -301,5 +294,8 @@ def _toml_value(v):
 
 
 def from_toml(name, text):
-    """The case that :func:`to_toml` wrote (``name`` becomes its name)."""
-    return build(name, tomllib.loads(text))
+    """The case that :func:`to_toml` wrote (``name`` becomes its name). A record of an older frbfast may hold
+    ``element_groups`` (the source's element table, which never set the mesh): dropped."""
+    raw = tomllib.loads(text)
+    raw.pop("element_groups", None)
+    return build(name, raw)

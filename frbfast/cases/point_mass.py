@@ -45,7 +45,10 @@ POINT_MASS_KEYS = {
                   'the Swift-Stieber profile across the width; needs film = "rectangle")',
 }
 NOT_USED = {"m_shaft": "a rotor's or finite-element shaft's mass comes from its elements and disks",
-            "unbalance_kgm": "a rotor's unbalance is given per disk or node"}
+            "unbalance_kgm": "a rotor's unbalance is given per disk or node",
+            "element_groups": "frbfast meshes a shaft itself, from its segments (and bearing_node); the thesis's "
+                              "element groups (its table 4.5) are quoted in the bundled thesis.toml, and "
+                              "docs/rotors.md gives the mesh they led to"}
 
 
 def check_keys(label, raw, allowed):
