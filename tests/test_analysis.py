@@ -160,3 +160,12 @@ def test_a_whirl_that_only_becomes_resolvable_is_no_jump():
     wf = spectra.waterfall(t, sync + late, rpm, t_block=T_BLOCK, d_rpm=D_RPM)
     js = tracking.jumps(tracking.track(wf), wf)
     assert len(js) == 1 and abs(js[0]["rpm"] - JUMP_RPM) <= D_RPM and "appears" in js[0]["events"][0]
+
+
+def test_a_run_below_the_resolvable_speeds_is_named_as_such():
+    """A whirl ratio resolves from four frequency resolutions 4 / t_block up (4,800 RPM at 0.05 s): a run
+    that ends below that speed gets that said, not a speed range that runs backwards."""
+    rpm = np.linspace(0.0, 1250.0, 5001)
+    assert spectra.resolvable_range(np.linspace(0.0, 9000.0, 11), 0.05) == (4800.0, 9000.0)
+    with pytest.raises(ParameterError, match=r"the shaft reaches 1,250 RPM; whirl ratios resolve from 4,800 RPM up"):
+        spectra.resolvable_range(rpm, 0.05)

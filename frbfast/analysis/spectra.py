@@ -54,8 +54,13 @@ class Waterfall:
 
 def resolvable_range(shaft_rpm, t_block):
     """(lo, hi) speed range (RPM) for whirl analysis: from where the shaft frequency spans four
-    frequency resolutions 1 / t_block (below it a whirl ratio cannot be resolved) to the end."""
-    return max(4.0 * 60.0 / t_block, float(shaft_rpm[0])), float(shaft_rpm[-1])
+    frequency resolutions 1 / t_block (below it a whirl ratio cannot be resolved) to the end;
+    ParameterError where the shaft never gets there."""
+    lo, hi = max(4.0 * 60.0 / t_block, float(shaft_rpm[0])), float(shaft_rpm[-1])
+    if hi < lo:
+        raise ParameterError(f"the shaft reaches {hi:,.0f} RPM; whirl ratios resolve from {lo:,.0f} RPM up (four "
+                             f"frequency resolutions 1 / t_block at t_block = {t_block:g} s)")
+    return lo, hi
 
 
 def check_time_base(t, name="t", rtol=1e-6):
