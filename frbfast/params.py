@@ -37,6 +37,10 @@ def check_film_model(options, film_method):
         raise ParameterError(f"film = {film_method!r} with film_model = 'short_flux_continuous': the "
                              "flux-continuous short film is evaluated by the rectangle rule only; use film = "
                              "\"rectangle\"")
+    if options.outer_seal_leakage is not None and film_method not in ("exact", "rectangle"):
+        raise ParameterError(f"film = {film_method!r} with outer_seal_leakage = {options.outer_seal_leakage!r} m^2/(Pa s): "
+                             "the film tables carry open ends only; a film with sealed ends is evaluated by film = "
+                             "\"exact\" (or \"rectangle\")")
 
 
 @dataclass(frozen=True)
@@ -53,6 +57,9 @@ class FilmOptions:
         film's own L/D, from the finite table: docs/frb-model.md section 9; needs film method "table") or
         "short_flux_continuous" (the short film whose axial profile meets the cavitation margin with zero
         slope, the limit L/D -> 0 of the Swift-Stieber film: section 8; needs film method "rectangle")
+    outer_seal_leakage : None (open ends, default) or the leakage c_s (m^2/(Pa s)) of end seals on the outer
+        film: per metre of circumference the flow c_s (p - p_a) passes each seal (the sealed squeeze-film damper
+        of docs/frb-model.md section 12; short films, film method "exact" or "rectangle")
     cavitation_margin : dp_c (Pa): how far below the edge pressure the film may go before it
         cavitates (edge pressure minus cavitation pressure); its dimensionless form in a film is
         lambda = dp_c / P0 (docs/frb-model.md section 3). The default, one atmosphere, puts the
@@ -69,6 +76,7 @@ class FilmOptions:
     cavitation_margin: float = ATM
     film_model: str = "short"
     torque: str = "full"
+    outer_seal_leakage: float | None = None
 
     def __post_init__(self):
         check_choice("wedge", self.wedge, WEDGES)
@@ -81,6 +89,11 @@ class FilmOptions:
             raise ParameterError(f"cavitation_margin = {dpc!r} Pa exceeds edge_pressure = {pa!r} Pa: the film would "
                                  f"cavitate at {pa - dpc:g} Pa absolute; give cavitation_margin <= edge_pressure "
                                  "(0 for the thesis's rule, edge_pressure for cavitation at 0 Pa absolute)")
+        if self.outer_seal_leakage is not None:
+            positive("outer_seal_leakage", self.outer_seal_leakage, "m^2/(Pa s)")
+            if self.film_model != "short":
+                raise ParameterError(f"outer_seal_leakage = {self.outer_seal_leakage!r} m^2/(Pa s) with film_model = "
+                                     f"{self.film_model!r}: sealed ends are a short film's (film_model = \"short\")")
 
     @classmethod
     def literal_thesis(cls, wedge="thesis", shear="cavitated"):
@@ -103,7 +116,9 @@ class FilmOptions:
                 "cavitation_margin_pa": self.cavitation_margin,
                 "cavitation_pressure_pa": self.cavitation_pressure,
                 "cavitation_rule": "literal_thesis" if self.literal_thesis_rule else "margin",
-                "film_model": self.film_model, "torque": self.torque}
+                "film_model": self.film_model, "torque": self.torque,
+                "outer_ends": "open" if self.outer_seal_leakage is None else "sealed",
+                "outer_seal_leakage_m2_per_pa_s": self.outer_seal_leakage}
 
 
 # ---------------------------------------------------------------------------- the bearing
@@ -309,6 +324,10 @@ class PointMassCase:
         positive("output_dt", self.output_dt, "s")
         check_choice("film", self.film_method, METHODS)
         check_film_model(self.options, self.film_method)
+        if self.thermal is not None and self.options.outer_seal_leakage is not None:
+            raise ParameterError(f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
+                                 f"(oil = {self.thermal.oil.name!r}): the films' heat balance carries the open ends' "
+                                 "side flow only; drop the oil (an isothermal run) or the seal")
         check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)   # more adds nothing but time
 
     @property

@@ -45,7 +45,7 @@ import numpy as np
 from .store_lock import utc_now, writer_alive
 
 ATTR = "frbfast_run"
-FORMAT_VERSION = 3              # 3: checksummed chunks
+FORMAT_VERSION = 4              # 3: checksummed chunks; 4: the packed films hold the end seal (older fingerprints differ)
 ROW_ARRAYS = (("time", "y"), ("step_time", "y_step"))
 ARRAYS = ("time", "y", "state", "state_units", "step_time", "y_step")
 

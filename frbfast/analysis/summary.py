@@ -32,6 +32,7 @@ summary.json keys (SI units unless the name says otherwise):
                                         locked ring)
     bearing_kind                        "floating ring bearing" or "semi-floating ring bearing" (its
                                         ring locked: ring_rotation = "locked")
+    outer_ends                          the outer films' ends: "open" or "sealed" (outer_seal_leakage)
     pin_torque_nm                       a locked ring: max_abs {value, rpm} and end, the anti-rotation
                                         pin's torque on the ring at the integrator's steps
     maxima                              eps_s, eps_r, eps_s_star, peak_pressure_inner_pa,
@@ -186,7 +187,8 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
     everywhere = np.ones(rpm.size, bool)
     summary = {
         "case": result.case.name, "film": result.meta["settings"]["film"],
-        "film_model": _film_model(result), "bearing_kind": bearing_kind(result), "status": result.status,
+        "film_model": _film_model(result), "bearing_kind": bearing_kind(result),
+        "outer_ends": result.meta.get("formulation", {}).get("outer_ends", "open"), "status": result.status,
         "rpm_range": [lo, hi],
         "waterfall": waterfall,
         "lines": [ln.as_dict() for ln in lines],
@@ -359,7 +361,8 @@ def headline(s):
 
     lines = [{k: ln.get(k) for k in ("body", "mode", "rpm_start", "rpm_end", "whirl_ratio_min", "whirl_ratio_max",
                                      "amplitude_max")} for ln in s["lines"] if ln["kind"] == "subsynchronous"]
-    out = {"bearing_kind": s.get("bearing_kind"), "jump_speeds_rpm": s["jump_speeds_rpm"], "whirl_lines": lines}
+    out = {"bearing_kind": s.get("bearing_kind"), "outer_ends": s.get("outer_ends", "open"),
+           "jump_speeds_rpm": s["jump_speeds_rpm"], "whirl_lines": lines}
     if s.get("bearings"):
         out["bearings"] = [dict(name=b["name"], **one(b)) for b in s["bearings"]]
     else:

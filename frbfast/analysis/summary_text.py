@@ -20,6 +20,8 @@ def film_words(s):
 def format_summary(s):
     """A short table for the terminal."""
     kind = s.get("bearing_kind", BEARING_KINDS[False])
+    if s.get("outer_ends") == "sealed":
+        kind += ", sealed outer-film ends"
     out = [f"run-up of {s['case']!r} ({kind}; {film_words(s)}), {s['rpm_range'][0]:,.0f} .. "
            f"{s['rpm_range'][1]:,.0f} RPM"]
     js = ", ".join(f"{r:,.0f}" for r in s["jump_speeds_rpm"]) or "none"

@@ -34,10 +34,14 @@ POINT_MASS_KEYS = {
     "output_dt": "output interval (s)",
     "wedge": '"mean" or "thesis"', "shear": '"cavitated" or "full_film"',
     "edge_pressure": "film edge pressure (Pa abs)",
+    "outer_seal_leakage": "end seals on the outer film (a sealed squeeze-film damper): their leakage c_s "
+                          "(m^2/(Pa s)), the flow per metre of circumference and pascal across a seal; unset: open "
+                          "ends (default); needs film = \"exact\" or \"rectangle\"",
     "cavitation_margin": "dp_c (Pa): edge pressure minus cavitation pressure; default 101325; 0 = the thesis's "
                          "literal rule",
     "drag": "include the film drag forces (bool)", "gravity": "gravity (m/s^2)",
-    "film": '"table", "exact" or "rectangle"',
+    "film": '"table", "exact" or "rectangle"; default "table" ("exact" for a case with outer_seal_leakage: the '
+            'tables carry open ends only)',
     "rectangle_points": "samples of the rectangle rule around each film (film = \"rectangle\"; default 100)",
     "torque": '"full" (with the pressure-gradient shear, physical; default) or "couette" (the thesis\'s)',
     "film_model": '"short" (short-bearing films, the thesis\'s), "finite" (finite-length films at each film\'s '
@@ -117,7 +121,8 @@ def _options(label, raw):
     return params.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
                          edge_pressure=raw.get("edge_pressure", params.ATM),
                          cavitation_margin=raw.get("cavitation_margin", params.ATM),
-                         film_model=raw.get("film_model", "short"), torque=raw.get("torque", "full"))
+                         film_model=raw.get("film_model", "short"), torque=raw.get("torque", "full"),
+                         outer_seal_leakage=raw.get("outer_seal_leakage"))
 
 
 def flag(label, raw, key, default):
@@ -141,7 +146,8 @@ def from_keys(label, raw, m_shaft=None):
         name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
         options=_options(label, raw), drag=flag(label, raw, "drag", True),
         gravity=raw.get("gravity", params.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
-        atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5), film_method=raw.get("film", "table"),
+        atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5),
+        film_method=raw.get("film", "table" if raw.get("outer_seal_leakage") is None else "exact"),
         thermal=thermal, rectangle_points=raw.get("rectangle_points", params.PointMassCase.rectangle_points))
 
 
@@ -161,6 +167,8 @@ def case_keys(case):
         d["rectangle_points"] = case.rectangle_points
     if case.t_end is not None:
         d["t_end"] = case.t_end
+    if o.outer_seal_leakage is not None:  # written only where it is not the default (open ends)
+        d["outer_seal_leakage"] = o.outer_seal_leakage
     if case.ring.locked:                  # written only where it is not the default (floating)
         d["ring_rotation"] = case.ring.ring_rotation
     if case.thermal is not None:

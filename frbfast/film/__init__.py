@@ -56,14 +56,14 @@ class FilmResult:
 
 
 def _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge, shear,
-                 method, n_points, film_model="short", finite_offset=None, torque="full"):
+                 method, n_points, film_model="short", finite_offset=None, torque="full", seal_leakage=None):
     pa = _params.check_real("edge_pressure", edge_pressure, unit="Pa", lo=0.0, lo_open=False)
     dpc = _params.check_real("cavitation_margin", cavitation_margin, unit="Pa", lo=0.0, hi=pa,
                              lo_open=False)
     opts = _params.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_margin=dpc,
                                film_model=film_model, torque=torque)
     fp = packing.pack_film(clearance, length, radius, viscosity, opts, method, n_points,
-                           finite_offset=finite_offset)
+                           finite_offset=finite_offset, seal_leakage=seal_leakage)
     return fp, opts
 
 
@@ -94,7 +94,7 @@ def _state(clearance, dx, dy, vx, vy, w_inner, w_outer):
 
 def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0, w_outer=0.0,
              cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", shear="cavitated",
-             method="exact", n_points=100, table=None, film_model="short", torque="full"):
+             method="exact", n_points=100, table=None, film_model="short", torque="full", seal_leakage=None):
     """Evaluate one film (docs/frb-model.md sections 2-4; the finite-length film: section 9).
 
     Parameters
@@ -131,6 +131,10 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
         finite table (method "table" only: what run-ups use; its reference solver, seconds per
         state, is :func:`frbfast.builders.reynolds.film_outputs`), or the short film with the
         flux-continuous axial profile, the Swift-Stieber film's short limit (method "rectangle" only).
+    seal_leakage : float, optional
+        End seals at z = +-L/2 (a sealed squeeze-film damper, docs/frb-model.md section 12): their leakage
+        c_s (m^2/(Pa s)), the flow c_s (p - p_a) per metre of circumference through each; None: open ends.
+        Short films, methods "exact", "quadrature" and "rectangle".
 
     Returns
     -------
@@ -158,7 +162,8 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
     finite_table = film_model == "finite" and method == "table"
     fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,
                             wedge, shear, kmethod, n_points, film_model,
-                            finite_offset=0.0 if finite_table else None, torque=torque)   # offset: below
+                            finite_offset=0.0 if finite_table else None, torque=torque,   # offset: below
+                            seal_leakage=seal_leakage)
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
@@ -194,10 +199,11 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
 
 
 def pressure_field(theta, z, *, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0,
-                   w_outer=0.0, cavitation_margin=ATM, edge_pressure=ATM, wedge="mean"):
-    """Absolute film pressure p(theta, z) (Pa) for plots; theta (rad) and z (m, |z| <= L/2) broadcast."""
+                   w_outer=0.0, cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", seal_leakage=None):
+    """Absolute film pressure p(theta, z) (Pa) for plots; theta (rad) and z (m, |z| <= L/2) broadcast;
+    ``seal_leakage`` as in :func:`evaluate`."""
     fp, _ = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge,
-                         "cavitated", "exact", 100)
+                         "cavitated", "exact", 100, seal_leakage=seal_leakage)
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     if any(np.ndim(a) for a in state):
         raise _params.ParameterError("pressure_field takes one state (scalars dx, dy, vx, vy, w_inner, w_outer)")

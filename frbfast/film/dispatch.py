@@ -43,7 +43,7 @@ from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # the packed film parameters' layout and codes (frbfast.film.layout), here for the models that read them
 from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE,  # noqa: F401
-                     N_FILM_PARAMS, P_C, P_DPC, P_FOFF, P_L, P_METHOD, P_MU, P_NRECT, P_PA, P_R, P_SHEAR, P_TORQUE,
+                     N_FILM_PARAMS, P_C, P_DPC, P_FOFF, P_L, P_METHOD, P_MU, P_NRECT, P_PA, P_R, P_SEAL, P_SHEAR, P_TORQUE,
                      P_WEDGE, SHEAR_CAVITATED, SHEAR_FULL, TORQUE_COUETTE, TORQUE_FULL, WEDGE_MEAN, WEDGE_THESIS)
 from .kernels import integrals_of, table_integrals_of
 

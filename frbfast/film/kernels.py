@@ -14,8 +14,9 @@ from numba import types
 from numba.extending import overload
 
 from ..stack import stack_empty
-from . import exact, finite_kernel, rectangle, table_kernel
-from .layout import METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE, P_FOFF, P_NRECT
+from . import exact, finite_kernel, rectangle, sealed, table_kernel
+from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE, P_C, P_FOFF, P_L,
+                     P_MU, P_NRECT, P_SEAL)
 
 
 def integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
@@ -40,6 +41,9 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
         flux_continuous = m == METHOD_RECTANGLE_FC
 
         def rect(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
+            if fp[P_SEAL] > 0.0:        # sealed ends (the flux-continuous profile is refused with them)
+                return rectangle.integrals_sealed(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out,
+                                                  sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]))
             return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out, flux_continuous)
         return rect
     if m == METHOD_TABLE:
@@ -55,6 +59,9 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
         return finite
     if m == METHOD_EXACT:
         def exact_(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
+            if fp[P_SEAL] > 0.0:        # sealed ends: frbfast.film.sealed
+                return sealed.integrals(eps, alpha, lam, sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]),
+                                        out)
             return exact.integrals(eps, alpha, lam, out)
         return exact_
     if isinstance(method, types.Integer):

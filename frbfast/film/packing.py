@@ -33,14 +33,15 @@ def method_code(options: params.FilmOptions, method):
 
 
 def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions, method="exact",
-              n_points=100, name="film", finite_offset=None):
+              n_points=100, name="film", finite_offset=None, seal_leakage=None):
     """Validated packed parameter vector of one film (layout of :mod:`frbfast.film.dispatch`).
 
     clearance C, length L and mean radius R of the film (m; the surfaces are at R -+ C/2),
     viscosity (Pa s), the formulation ``options``, the film ``method`` and the rectangle rule's
     ``n_points``; ``name`` prefixes the parameter names in error messages. A finite film
     (options.film_model "finite", method "table") reads its section of the run's table at
-    ``finite_offset`` (:func:`finite_offsets`).
+    ``finite_offset`` (:func:`finite_offsets`). ``seal_leakage``: None (open ends) or the leakage c_s
+    (m^2/(Pa s)) of the film's end seals (:mod:`frbfast.film.sealed`).
     """
     C = params.positive(f"{name}.clearance", clearance, "m")
     L = params.positive(f"{name}.length", length, "m")
@@ -60,6 +61,11 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     fp[dispatch.P_NRECT] = n
     fp[dispatch.P_FOFF] = -1.0
     fp[dispatch.P_TORQUE] = TORQUE_CODES[options.torque]
+    if seal_leakage is not None:
+        fp[dispatch.P_SEAL] = 1.0 / params.positive(f"{name}.seal_leakage", seal_leakage, "m^2/(Pa s)")
+        if options.film_model != "short" or method not in ("exact", "rectangle"):
+            raise params.ParameterError(f"{name}.seal_leakage = {seal_leakage!r} m^2/(Pa s): sealed ends need a short "
+                                        "film (film_model \"short\") evaluated by method \"exact\" or \"rectangle\"")
     if options.film_model != "short":
         params.check_film_model(options, method)
     fp[dispatch.P_METHOD] = method_code(options, method)
@@ -78,7 +84,7 @@ def frb_films(geometry: params.FRBGeometry, options: params.FilmOptions, method=
     inner = pack_film(g.C_inner, g.L_inner, g.R_shaft + 0.5 * g.C_inner, g.mu_inner, options, method, n_points,
                       name="inner", finite_offset=finite_offsets[0])
     outer = pack_film(g.C_outer, g.L_outer, g.R_ring_outer + 0.5 * g.C_outer, g.mu_outer, options, method,
-                      n_points, name="outer", finite_offset=finite_offsets[1])
+                      n_points, name="outer", finite_offset=finite_offsets[1], seal_leakage=options.outer_seal_leakage)
     return inner, outer
 
 

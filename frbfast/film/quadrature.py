@@ -27,24 +27,27 @@ def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
     def numer(th):
         return (vx + dy * wbar) * math.cos(th) + (vy - dx * wbar) * math.sin(th)
 
+    seal = 0.5 * L * fp[dispatch.P_SEAL]      # L / (2 c_s): the end seals' pressure per unit source (0: open)
+
     def p(th, z):
-        """Absolute pressure [B.8] clipped at the cavitation pressure."""
-        q = 6.0 * mu * numer(th) / h(th) ** 3 * (z * z - 0.25 * L * L)
+        """Absolute pressure [B.8] (with the end seals' uniform part, docs/frb-model.md section 12) clipped at
+        the cavitation pressure."""
+        q = 6.0 * mu * numer(th) / h(th) ** 3 * (z * z - 0.25 * L * L) - seal * numer(th)
         return max(pa + q, pcav)
 
-    return C, L, R, mu, pa, pcav, wbar, h, numer, p
+    return C, L, R, mu, pa, pcav, wbar, h, numer, p, seal
 
 
 def pressure_field(fp, dx, dy, vx, vy, w_inner, w_outer, theta, z):
     """Absolute pressure p(theta, z) (Pa) on a grid: theta (rad) and z (m) broadcast together."""
-    *_, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
+    p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)[-2]
     th, zz = np.broadcast_arrays(np.asarray(theta, float), np.asarray(z, float))
     return np.vectorize(p)(th, zz)
 
 
 def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     """Same outputs as :func:`frbfast.film.dispatch.film_outputs`, by nested adaptive quadrature."""
-    C, L, R, mu, pa, pcav, wbar, h, numer, p = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
+    C, L, R, mu, pa, pcav, wbar, h, numer, p, seal = _film(fp, dx, dy, vx, vy, w_inner, w_outer)
     dpc = fp[dispatch.P_DPC]
 
     def z_cav(th, side=0.0):
@@ -60,15 +63,15 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
             return 0.5 * L if sucks else 0.0
         if nu <= 0.0:
             return 0.0
-        zz = 0.25 * L * L - dpc * h(th) ** 3 / (6.0 * mu * nu)
-        return math.sqrt(zz) if zz > 0.0 else 0.0
+        zz = 0.25 * L * L - (dpc - seal * nu) * h(th) ** 3 / (6.0 * mu * nu)
+        return min(math.sqrt(zz), 0.5 * L) if zz > 0.0 else 0.0
 
     def width_pressure(th, side):
         zc = z_cav(th, side)
         f = lambda z: p(th, z) - pa
         if zc <= 0.0:
             if dpc <= 0.0:   # the uncavitated branch of the panel: the parabola in z, unclipped
-                return -6.0 * mu * numer(th) / h(th) ** 3 * L ** 3 / 6.0
+                return -6.0 * mu * numer(th) / h(th) ** 3 * L ** 3 / 6.0 - seal * numer(th) * L
             return integrate.quad(f, -0.5 * L, 0.5 * L, epsabs=0.0, epsrel=1e-13)[0]
         if zc >= 0.5 * L:
             return (pcav - pa) * L
@@ -89,7 +92,8 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
         d_numer = -(vx + dy * wbar) * sn + (vy - dx * wbar) * c
         d_h = -dx * sn + dy * c
         d_ratio = d_numer / hh ** 3 - 3.0 * numer(th) * d_h / hh ** 4
-        return 6.0 * mu * d_ratio * 2.0 * (-L ** 3 / 12.0 - zc ** 3 / 3.0 + L * L * zc / 4.0)
+        return (6.0 * mu * d_ratio * 2.0 * (-L ** 3 / 12.0 - zc ** 3 / 3.0 + L * L * zc / 4.0)
+                - seal * d_numer * (L - 2.0 * zc))
 
     def integrand(th, side):
         wp = width_pressure(th, side)
@@ -109,13 +113,17 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     cav = zc > 0.0
     for i in np.nonzero(cav[1:] != cav[:-1])[0]:
         a, b = grid[i], grid[i + 1]
-        g = lambda t: (numer(t) * 6.0 * mu * 0.25 * L * L / h(t) ** 3) - dpc
+        g = lambda t: (numer(t) * (6.0 * mu * 0.25 * L * L / h(t) ** 3 + seal)) - dpc
         if dpc <= 0.0:
             g = numer
         try:
             pts.append(optimize.brentq(g, a, b, xtol=1e-15))
         except ValueError:
             pts.append(0.5 * (a + b))
+    if seal > 0.0 and dpc > 0.0:          # where the band reaches the seals (the whole width cavitated)
+        across = np.array([seal * numer(t) - dpc for t in grid])
+        for i in np.nonzero((across[1:] > 0) != (across[:-1] > 0))[0]:
+            pts.append(optimize.brentq(lambda t: seal * numer(t) - dpc, grid[i], grid[i + 1], xtol=1e-15))
     pts = sorted(set(pts))
     edges = [0.0] + [t for t in pts if 0.0 < t < 2.0 * math.pi] + [2.0 * math.pi]
     total = np.zeros(6)

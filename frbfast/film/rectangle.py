@@ -14,6 +14,7 @@ import math
 
 from numba import njit
 
+from . import sealed
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
 
 
@@ -63,6 +64,32 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False):
         else:
             w = -g
             f = 1.0
+        out[IDX_GN] += cp * w * dth
+        out[IDX_GT] += sp * w * dth
+        out[IDX_J] += f / one * dth
+        out[IDX_KN] += f * sp / one * dth
+        out[IDX_KT] -= f * cp / one * dth
+    return gmax, gmin
+
+
+@njit(cache=True, fastmath=False)
+def integrals_sealed(eps, alpha, lam, phi, n, out, sigma):
+    """:func:`integrals` of a film with sealed ends (sigma = C^3 / (2 mu L c_s) > 0): at each sample the
+    clipped profile of :mod:`frbfast.film.sealed` (its weights), so that the rule converges to that module's
+    integrals as n grows. Returns (max, min) over the samples of the mid-plane suction g + q."""
+    for k in range(N_INTEGRALS):
+        out[k] = 0.0
+    dth = TWO_PI / n
+    gmax = -1e300
+    gmin = 1e300
+    for k in range(n):
+        psi = k * dth - phi
+        cp = math.cos(psi)
+        sp = math.sin(psi)
+        one = 1.0 + eps * cp
+        w, f, mid = sealed.weights(psi, eps, alpha, lam, sigma)
+        gmax = max(gmax, mid)
+        gmin = min(gmin, mid)
         out[IDX_GN] += cp * w * dth
         out[IDX_GT] += sp * w * dth
         out[IDX_J] += f / one * dth
