@@ -109,8 +109,9 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
 
     def loads(x):
         xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
-        frb.frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, 0.0, 0.0, w_s, xr, yr, 0.0, 0.0, rho * w_s,
-                      ld, oi, oo, bool(True), dispatch.method_of(fi))
+        st = frb.BearingState(float(xs), float(ys), 0.0, 0.0, float(w_s), float(xr), float(yr), 0.0, 0.0,
+                              float(rho * w_s))
+        frb.frb_loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, bool(True), dispatch.method_of(fi))
         return ld, oi, oo
 
     def res(x):

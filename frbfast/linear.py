@@ -15,6 +15,7 @@ from . import params
 from .film import dispatch
 from .film import packing
 from .models import beam, frb
+from .models import point_mass as pm
 
 
 def bearing_static_loads(rotor, gravity=9.81):
@@ -115,10 +116,12 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     C = c.geometry.C_inner
     steps[:] = 1e-7 * C
     steps[[frb.I_VXS, frb.I_VYS, frb.I_VXR, frb.I_VYR]] = 1e-7 * C * max(ws, 1.0)
-    steps[frb.I_WR] = 1e-7 * max(abs(y[8]), 1.0)
+    steps[frb.I_WR] = 1e-7 * max(abs(y[pm.W_R]), 1.0)
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, y[0], y[1], 0.0, 0.0, ws, y[2], y[3], 0.0, 0.0,
-                          y[8], steps, dL, np.empty(frb.N_LOADS), False, dispatch.method_of(fi))
+    st = frb.BearingState(float(y[pm.X_S]), float(y[pm.Y_S]), 0.0, 0.0, float(ws), float(y[pm.X_R]), float(y[pm.Y_R]),
+                          0.0, 0.0, float(y[pm.W_R]))
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, st, steps, dL, np.empty(frb.N_LOADS), False,
+                          dispatch.method_of(fi))
     return eq, dL
 
 

@@ -66,8 +66,9 @@ def loads_tuple(films, case, inputs, ws):
     fi, fo, (tmeta, tdata) = films
     out = np.empty(frb.N_LOADS)
     xs, ys, vxs, vys, xr, yr, vxr, vyr, wr = inputs
-    frb.frb_loads(fi, fo, tmeta, tdata, case.drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, out,
-                  np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False, dispatch.method_of(fi))
+    st = frb.BearingState(*(float(v) for v in (xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr)))
+    frb.frb_loads(fi, fo, tmeta, tdata, case.drag, st, out, np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False,
+                  dispatch.method_of(fi))
     return out
 
 

@@ -11,6 +11,8 @@ The inner film lies between the shaft (inner body) and the ring; the outer film 
 ring (inner body) and the fixed housing. Gravity and unbalance belong to the rotor model.
 """
 
+from collections import namedtuple
+
 import numpy as np
 from numba import njit
 
@@ -21,20 +23,33 @@ from ..stack import stack_empty
 L_FXS, L_FYS, L_FXR, L_FYR, L_TR = range(5)
 N_LOADS = 5
 
+BearingState = namedtuple("BearingState", ("x_s", "y_s", "vx_s", "vy_s", "w_s", "x_r", "y_r", "vx_r", "vy_r", "w_r"))
+BearingState.__doc__ = """What one FRB's loads depend on: the journal's position (m, housing frame) and velocity (m/s)
+at the bearing and its speed (rad/s), and the ring's position, velocity and speed. Build it in compiled code
+with :func:`state_at` (from a model's state vector) or directly; from Python with floats."""
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def state_at(y, idx, w_s):
+    """The :class:`BearingState` of a model's state vector y: idx the state indices of the journal's (x, y,
+    vx, vy) and the ring's (x, y, vx, vy, w) in that order (N_INPUTS of them), w_s the shaft speed."""
+    return BearingState(y[idx[0]], y[idx[1]], y[idx[2]], y[idx[3]], w_s, y[idx[4]], y[idx[5]], y[idx[6]], y[idx[7]],
+                        y[idx[8]])
+
 
 @njit(cache=True, fastmath=False)
-def frb_loads(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, loads, oi, oo, pressures,
-              method):
-    """Loads of one FRB into ``loads`` (N_LOADS); film outputs into ``oi`` (inner), ``oo`` (outer),
-    their peak pressures only if ``pressures`` (a right-hand side needs none).
+def frb_loads(fi, fo, tmeta, tdata, drag, st, loads, oi, oo, pressures, method):
+    """Loads of one FRB in the state ``st`` (a :class:`BearingState`) into ``loads`` (N_LOADS); film outputs
+    into ``oi`` (inner), ``oo`` (outer), their peak pressures only if ``pressures`` (a right-hand side needs
+    none).
 
-    Positions in m (housing frame), velocities in m/s, speeds in rad/s. drag: include the
-    traction forces (True) or only the torques (False). ``method``: the films' METHOD_* code (a
-    model passes it as a compile-time constant: :func:`frbfast.film.dispatch.film_core`; both films of a
-    run share it).
+    fi, fo the films' packed parameters. drag: include the traction forces (True) or only the torques
+    (False). ``method``: the films' METHOD_* code (a model passes it as a compile-time constant:
+    :func:`frbfast.film.dispatch.film_core`; both films of a run share it).
     """
-    dispatch.film_core(fi, tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, oi, pressures, method)
-    dispatch.film_core(fo, tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, oo, pressures, method)
+    dispatch.film_core(fi, tmeta, tdata, st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r,
+                       st.w_s, st.w_r, oi, pressures, method)
+    dispatch.film_core(fo, tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0, oo, pressures, method)
     loads_of_films(oi, oo, drag, loads)
 
 
@@ -68,17 +83,14 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx, method):
     """Film outputs of one FRB along a trajectory: (m, 2, N_OUT) for the inner and the outer film.
 
     ws (m,) shaft speed (rad/s) at each sample; y (m, n_state) the states; idx (9,) the state
-    indices of the journal's and the ring's (x, y, vx, vy), in frb_loads order, and the ring speed;
+    indices of the journal's and the ring's (x, y, vx, vy) and the ring speed (:func:`state_at`);
     ``method`` the films' METHOD_* code (:func:`frb_loads`).
     """
     m = ws.size
     res = np.empty((m, 2, dispatch.N_OUT))
     ld = np.empty(N_LOADS)
     for i in range(m):
-        yi = y[i]
-        frb_loads(fi, fo, tmeta, tdata, drag, yi[idx[0]], yi[idx[1]], yi[idx[2]], yi[idx[3]], ws[i],
-                  yi[idx[4]], yi[idx[5]], yi[idx[6]], yi[idx[7]], yi[idx[8]], ld, res[i, 0], res[i, 1], bool(True),
-                  method)
+        frb_loads(fi, fo, tmeta, tdata, drag, state_at(y[i], idx, ws[i]), ld, res[i, 0], res[i, 1], bool(True), method)
     return res
 
 
@@ -171,8 +183,7 @@ def _derivative_rows(d):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, I, dI,
-                           method):
+def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, st, I, dI, method):
     """The loads [B.21] and d loads / d inputs of one FRB where both films are served by the
     table's spline: (ok, loads, dL) as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in
     N_INPUTS order (:func:`frb_load_jacobian`'s layout), with ok False (and zeros) where either
@@ -180,14 +191,15 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
     values): the caller then takes :func:`frb_load_jacobian`'s film-by-film path.
 
     The films' parameters are fi[o_i:], fo[o_o:] (offsets into a packed vector, see
-    :func:`frbfast.film.dispatch.film_jacobian_core`); I, dI are scratch for the table. The inner
+    :func:`frbfast.film.dispatch.film_jacobian_core`), st the :class:`BearingState`; I, dI are scratch for the table. The inner
     film sees (xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), the outer film (xr, yr, vxr, vyr,
     wr, 0): a relative input enters the shaft's inputs with +, the ring's with -. ``method``: the films'
     METHOD_* code (:func:`frb_loads`).
     """
-    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr, I,
-                                             dI, method)
-    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, xr, yr, vxr, vyr, wr, 0.0, I, dI, method)
+    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, st.x_s - st.x_r, st.y_s - st.y_r,
+                                             st.vx_s - st.vx_r, st.vy_s - st.vy_r, st.w_s, st.w_r, I, dI, method)
+    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0,
+                                             I, dI, method)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
@@ -197,8 +209,7 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, xs, ys, vxs, vy
 
 
 @njit(cache=True, fastmath=False)
-def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr, steps, dL,
-                      loads, want_loads, method):
+def frb_load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, loads, want_loads, method):
     """d loads / d inputs (N_LOADS, N_INPUTS), film by film; if want_loads, also the loads
     themselves into ``loads`` (N_LOADS), equal to :func:`frb_loads`' to rounding (the fused
     right-hand side and Jacobian of a model).
@@ -225,8 +236,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, xs, ys, vxs, vys, ws, xr, yr, 
     oo = sc[dispatch.N_OUT:2 * dispatch.N_OUT]
     v = sc[2 * dispatch.N_OUT:2 * dispatch.N_OUT + 24]
     qi, qo, hi, ho = v[0:6], v[6:12], v[12:18], v[18:24]
-    qi[0], qi[1], qi[2], qi[3], qi[4], qi[5] = xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr
-    qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = xr, yr, vxr, vyr, wr, 0.0
+    qi[0], qi[1], qi[2], qi[3] = st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r
+    qi[4], qi[5] = st.w_s, st.w_r
+    qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0
     hi[0], hi[1] = max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR])
     hi[2], hi[3] = max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR])
     hi[4], hi[5] = 0.0, steps[I_WR]

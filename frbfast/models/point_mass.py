@@ -94,8 +94,8 @@ def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method):
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[X_S], y[Y_S], y[VX_S], y[VY_S], ws,
-                  y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], ld, oi, oo, bool(False), method)
+    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), ld, oi, oo,
+                  bool(False), method)
     equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
 
 
@@ -205,8 +205,8 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
         st[k] = steps[FRB_INPUT_STATE[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, y[X_S], y[Y_S], y[VX_S], y[VY_S], ws,
-                          y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], st, dL, ld, bool(True), method)
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), st, dL, ld,
+                          bool(True), method)
     equations_of_motion(y, mp, ws, dws, beta, ld, f0)
     _jacobian_rows(p, dL, J)
 
@@ -261,8 +261,7 @@ def compiled(method):
         I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
         dI = stack_empty((N_INTEGRALS, 3))
         ok, ld, dL = frb.frb_load_jacobian_core(p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0,
-                                                y[X_S], y[Y_S], y[VX_S], y[VY_S], ws, y[X_R], y[Y_R], y[VX_R], y[VY_R],
-                                                y[W_R], I, dI, method)
+                                                frb.state_at(y, FRB_INPUT_STATE, ws), I, dI, method)
         if not ok:
             _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method)
             return

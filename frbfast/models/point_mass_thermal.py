@@ -263,12 +263,11 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
     ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
     fi, fo = fl[0:NFP], fl[NFP:2 * NFP]
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8],
-                          st, dL, ld, bool(False), method)
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), st, dL, ld, bool(False),
+                          method)
     oi = work[0:dispatch.N_OUT]
     oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    frb.frb_loads(fi, fo, tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8], ld, oi, oo,
-                  bool(False), method)
+    frb.frb_loads(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), ld, oi, oo, bool(False), method)
     pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
 
@@ -409,8 +408,8 @@ def compiled(method):
         oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
         ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
         drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, y[0], y[1], y[4], y[5], ws,
-                      y[2], y[3], y[6], y[7], y[8], ld, oi, oo, bool(False), method)
+        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), ld, oi,
+                      oo, bool(False), method)
         pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
         fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
         fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
@@ -459,8 +458,8 @@ def compiled(method):
         for i in range(m):
             yi = y[i]
             films_at(p, yi, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws[i],
-                          yi[2], yi[3], yi[6], yi[7], yi[8], ld, res[i, 0], res[i, 1], bool(True), method)
+            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(yi, pm.FRB_INPUT_STATE, ws[i]),
+                          ld, res[i, 0], res[i, 1], bool(True), method)
         return res, ws
 
 
@@ -486,8 +485,8 @@ def compiled(method):
             yi = y[i]
             ws = ws_all[i]
             ti, to, tr, dli, dlo = films_at(p, yi, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, yi[0], yi[1], yi[4], yi[5], ws,
-                          yi[2], yi[3], yi[6], yi[7], yi[8], ld, oi, oo, bool(False), method)
+            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(yi, pm.FRB_INPUT_STATE, ws), ld,
+                          oi, oo, bool(False), method)
             fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
             h = heat(p, fl, yi, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
                      ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])

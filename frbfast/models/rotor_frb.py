@@ -265,8 +265,8 @@ def frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt, method):
     n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
     b = frb_block(p, k)
     ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
-    frb.frb_loads(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy], y[m + ix],
-                  y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], ld, oi, oo, bool(False), method)
+    st = frb.BearingState(y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr])
+    frb.frb_loads(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, st, ld, oi, oo, bool(False), method)
     fx = ld[frb.L_FXS]
     fy = ld[frb.L_FYS]
     cxo = oc + 2 * k * n
@@ -325,9 +325,8 @@ def jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J, m
     idx[4], idx[5], idx[6], idx[7], idx[8] = xr, yr, vxr, vyr, wr
     for q in range(frb.N_INPUTS):
         st[q] = steps[idx[q]]
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, y[ix], y[iy],
-                          y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr], st, dL,
-                          ld, bool(False), method)
+    bs = frb.BearingState(y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr])
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, p[H_DRAG] != 0.0, bs, st, dL, ld, bool(False), method)
     cxo = oc + 2 * k * n
     for q in range(frb.N_INPUTS):
         c = idx[q]

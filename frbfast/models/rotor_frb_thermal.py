@@ -174,8 +174,8 @@ def compiled(method):
             rf.jac_frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, steps, st, dL, ld, idx, J, method)
             b = frb_block(p, k)
             ix, iy, xr, yr, vxr, vyr, wr, _ = frb_states(p, k)
-            frb.frb_loads(fi, fo, tmeta, tdata, drag, y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr],
-                          y[vyr], y[wr], ld, oi, oo, bool(False), method)
+            bs = frb.BearingState(y[ix], y[iy], y[m + ix], y[m + iy], ws, y[xr], y[yr], y[vxr], y[vyr], y[wr])
+            frb.frb_loads(fi, fo, tmeta, tdata, drag, bs, ld, oi, oo, bool(False), method)
             it = n0 + 3 * k
             fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
             fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
@@ -206,8 +206,9 @@ def compiled(method):
         for i in range(ws.size):
             yi = y[i]
             _films(p, yi, k, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i],
-                          yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, res[i, 0], res[i, 1], bool(True), method)
+            st = frb.BearingState(yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i], yi[xr], yi[yr], yi[vxr], yi[vyr],
+                                  yi[wr])
+            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, st, ld, res[i, 0], res[i, 1], bool(True), method)
         return res, ws
 
     @njit(cache=True, fastmath=False)
@@ -229,8 +230,8 @@ def compiled(method):
             yi = y[i]
             ws = ws_all[i]
             ti, to, tr, dli, dlo = _films(p, yi, k, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws,
-                          yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr], ld, oi, oo, bool(False), method)
+            st = frb.BearingState(yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws, yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr])
+            frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, st, ld, oi, oo, bool(False), method)
             h = _heat(p, yi, k, fl, ws, ti, to, tr, ld, oi, oo)
             pmt.thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
             pmt.thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
