@@ -290,10 +290,11 @@ def pressure_profiles(r, rpms, axes=None):
     for ax, rpm in zip(axes, rpms):
         # the accepted step nearest the speed: its velocities are what the integrator's error control holds
         i = min(int(np.searchsorted(rpm_step, rpm)), len(rpm_step) - 1)
-        y = [r.state(k, at="steps")[i] for k in ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")]
+        y = {k: r.state(k, at="steps")[i] for k in ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")}
         ws = rpm_step[i] * 2.0 * np.pi / 60.0
-        for name, fp, st in (("inner", fi, (y[0] - y[2], y[1] - y[3], y[4] - y[6], y[5] - y[7], ws, y[8])),
-                             ("outer", fo, (y[2], y[3], y[6], y[7], y[8], 0.0))):
+        inner = (y["x_s"] - y["x_r"], y["y_s"] - y["y_r"], y["vx_s"] - y["vx_r"], y["vy_s"] - y["vy_r"], ws, y["w_r"])
+        outer = (y["x_r"], y["y_r"], y["vx_r"], y["vy_r"], y["w_r"], 0.0)
+        for name, fp, st in (("inner", fi, inner), ("outer", fo, outer)):
             th = np.linspace(0.0, 2 * np.pi, 361)
             st = [float(v) for v in st]
             p = _finite_mid_plane(fp, st, th) if finite else quadrature.pressure_field(fp, *st, th, 0.0)

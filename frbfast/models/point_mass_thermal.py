@@ -39,6 +39,9 @@ from . import contract, frb
 from . import point_mass as pm
 
 THERMAL_STATE_NAMES = ("dT_inner", "dT_outer", "dT_ring")
+X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = (pm.X_S, pm.Y_S, pm.X_R, pm.Y_R, pm.VX_S, pm.VY_S, pm.VX_R, pm.VY_R,
+                                                  pm.W_R)
+T_INNER, T_OUTER, T_RING = 9, 10, 11    # the films' and the ring's temperature rises (K), after the point mass's state
 STATE_NAMES = contract.FRB_STATES + THERMAL_STATE_NAMES
 N_STATE = 12
 N_KINEMATIC = 4
@@ -107,7 +110,7 @@ def films_at_core(p, o_fi, o_fo, o, dti, dto, dtr, fl):
 @njit(cache=True, fastmath=False, inline="always")
 def films_at(p, y, fl):
     """:func:`films_at_core` of the point mass's films at its state's temperatures y[9:12]."""
-    return films_at_core(p, pm.P_FI, pm.P_FO, thermal_offset(p), y[9], y[10], y[11], fl)
+    return films_at_core(p, pm.P_FI, pm.P_FO, thermal_offset(p), y[T_INNER], y[T_OUTER], y[T_RING], fl)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -161,8 +164,8 @@ def heat_core(p, o, fl, xs, ys, vxs, vys, xr, yr, vxr, vyr, wr, ws, ti, to, tr, 
 @njit(cache=True, fastmath=False, inline="always")
 def heat(p, fl, y, ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o):
     """:func:`heat_core` of the point mass's FRB at its state y."""
-    return heat_core(p, thermal_offset(p), fl, y[0], y[1], y[4], y[5], y[2], y[3], y[6], y[7], y[8], ws, ti, to, tr,
-                     fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o)
+    return heat_core(p, thermal_offset(p), fl, y[X_S], y[Y_S], y[VX_S], y[VY_S], y[X_R], y[Y_R], y[VX_R], y[VY_R],
+                     y[W_R], ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -203,10 +206,10 @@ def _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, tin_i, tout_i, tin_o, f
         row = dL[rows[r]]
         for k in range(frb.N_INPUTS):
             J[4 + r, pm.FRB_INPUT_STATE[k]] = row[k] * inv[r]
-        J[4 + r, 9] = inner[r] * dli * inv[r]
-        J[4 + r, 10] = outer[r] * dlo * inv[r]
+        J[4 + r, T_INNER] = inner[r] * dli * inv[r]
+        J[4 + r, T_OUTER] = outer[r] * dlo * inv[r]
     h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o)
-    f0[9], f0[10], f0[11] = h[0], h[1], h[2]
+    f0[T_INNER], f0[T_OUTER], f0[T_RING] = h[0], h[1], h[2]
     thermal_rows(J, p, thermal_offset(p), fl, 9, h, dli, dlo)
 
 
@@ -216,12 +219,12 @@ def _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to):
     derivative rows di, do (d out_k / d q_j, q the film's inputs; module docstring's P_f). The flows'
     dependence on the motion is left out (as in the film-by-film path, where these rows stay 0)."""
     o = thermal_offset(p)
-    wr = y[8]
+    wr = y[W_R]
     rcp_i = p[o + TH_RHO15] * (1.0 - p[o + TH_BETA] * (ti - 15.0)) * p[o + TH_CP]
     rcp_o = p[o + TH_RHO15] * (1.0 - p[o + TH_BETA] * (to - 15.0)) * p[o + TH_CP]
     c_i = rcp_i * 2.0 * math.pi * fl[dispatch.P_R] * fl[dispatch.P_L] * fl[dispatch.P_C]
     c_o = rcp_o * 2.0 * math.pi * fl[NFP + dispatch.P_R] * fl[NFP + dispatch.P_L] * fl[NFP + dispatch.P_C]
-    vx, vy = y[4] - y[6], y[5] - y[7]
+    vx, vy = y[VX_S] - y[VX_R], y[VY_S] - y[VY_R]
     fx = oi[dispatch.O_FX] + (oi[dispatch.O_DX] if drag else 0.0)
     fy = oi[dispatch.O_FY] + (oi[dispatch.O_DY] if drag else 0.0)
     # inner film inputs: (xs - xr, ys - yr, vxs - vxr, vys - vyr, w_s, w_r)
@@ -229,17 +232,17 @@ def _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to):
     d1 = _dpower(di, 1, drag, ws, wr, vx, vy) / c_i
     d2 = (_dpower(di, 2, drag, ws, wr, vx, vy) - fx) / c_i
     d3 = (_dpower(di, 3, drag, ws, wr, vx, vy) - fy) / c_i
-    J[9, 0], J[9, 1], J[9, 4], J[9, 5] = d0, d1, d2, d3
-    J[9, 2], J[9, 3], J[9, 6], J[9, 7] = -d0, -d1, -d2, -d3
-    J[9, 8] = (_dpower(di, 5, drag, ws, wr, vx, vy) - oi[dispatch.O_TOUT]) / c_i
+    J[T_INNER, X_S], J[T_INNER, Y_S], J[T_INNER, VX_S], J[T_INNER, VY_S] = d0, d1, d2, d3
+    J[T_INNER, X_R], J[T_INNER, Y_R], J[T_INNER, VX_R], J[T_INNER, VY_R] = -d0, -d1, -d2, -d3
+    J[T_INNER, W_R] = (_dpower(di, 5, drag, ws, wr, vx, vy) - oi[dispatch.O_TOUT]) / c_i
     fx = oo[dispatch.O_FX] + (oo[dispatch.O_DX] if drag else 0.0)
     fy = oo[dispatch.O_FY] + (oo[dispatch.O_DY] if drag else 0.0)
     # outer film inputs: (xr, yr, vxr, vyr, w_r, 0)
-    J[10, 2] = _dpower(do, 0, drag, wr, 0.0, y[6], y[7]) / c_o
-    J[10, 3] = _dpower(do, 1, drag, wr, 0.0, y[6], y[7]) / c_o
-    J[10, 6] = (_dpower(do, 2, drag, wr, 0.0, y[6], y[7]) - fx) / c_o
-    J[10, 7] = (_dpower(do, 3, drag, wr, 0.0, y[6], y[7]) - fy) / c_o
-    J[10, 8] = (_dpower(do, 4, drag, wr, 0.0, y[6], y[7]) - oo[dispatch.O_TIN]) / c_o
+    J[T_OUTER, X_R] = _dpower(do, 0, drag, wr, 0.0, y[VX_R], y[VY_R]) / c_o
+    J[T_OUTER, Y_R] = _dpower(do, 1, drag, wr, 0.0, y[VX_R], y[VY_R]) / c_o
+    J[T_OUTER, VX_R] = (_dpower(do, 2, drag, wr, 0.0, y[VX_R], y[VY_R]) - fx) / c_o
+    J[T_OUTER, VY_R] = (_dpower(do, 3, drag, wr, 0.0, y[VX_R], y[VY_R]) - fy) / c_o
+    J[T_OUTER, W_R] = (_dpower(do, 4, drag, wr, 0.0, y[VX_R], y[VY_R]) - oo[dispatch.O_TIN]) / c_o
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -280,17 +283,17 @@ def monitor_packed(t, y, p, tab, work, out):
     ti, to, tr, dli, dlo = films_at(p, y, fl)
     ws = pm.shaft_speed_packed(p, t)[0]
     o = thermal_offset(p)
-    out[0] = 1.0 - math.hypot(y[0] - y[2], y[1] - y[3]) / fl[dispatch.P_C]
-    out[1] = 1.0 - math.hypot(y[2], y[3]) / fl[NFP + dispatch.P_C]
+    out[0] = 1.0 - math.hypot(y[X_S] - y[X_R], y[Y_S] - y[Y_R]) / fl[dispatch.P_C]
+    out[1] = 1.0 - math.hypot(y[X_R], y[Y_R]) / fl[NFP + dispatch.P_C]
     out[2] = (p[o + TH_TMAX] - ti) / T_SCALE
     out[3] = (p[o + TH_TMAX] - to) / T_SCALE
     if out.size >= N_MARGIN + 4:
-        wb = dispatch.wedge_speed(ws, y[8], int(fl[dispatch.P_WEDGE]))
-        out[4] = (y[4] - y[6]) + (y[1] - y[3]) * wb
-        out[5] = (y[5] - y[7]) - (y[0] - y[2]) * wb
-        wb = dispatch.wedge_speed(y[8], 0.0, int(fl[NFP + dispatch.P_WEDGE]))
-        out[6] = y[6] + y[3] * wb
-        out[7] = y[7] - y[2] * wb
+        wb = dispatch.wedge_speed(ws, y[W_R], int(fl[dispatch.P_WEDGE]))
+        out[4] = (y[VX_S] - y[VX_R]) + (y[Y_S] - y[Y_R]) * wb
+        out[5] = (y[VY_S] - y[VY_R]) - (y[X_S] - y[X_R]) * wb
+        wb = dispatch.wedge_speed(y[W_R], 0.0, int(fl[NFP + dispatch.P_WEDGE]))
+        out[6] = y[VX_R] + y[Y_R] * wb
+        out[7] = y[VY_R] - y[X_R] * wb
 
 
 H_SLOW_S = 1e-4      # s: the longest steps the mechanics take (the point mass's run-ups: 1e-5 to 1e-4 s)
@@ -415,7 +418,7 @@ def compiled(method):
         fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
         h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo,
                  oo[dispatch.O_TIN])
-        dydt[9], dydt[10], dydt[11] = h[0], h[1], h[2]
+        dydt[T_INNER], dydt[T_OUTER], dydt[T_RING] = h[0], h[1], h[2]
 
     @njit(cache=True, fastmath=False)
     def jac_packed(t, y, f0, steps, p, tab, work, J):
@@ -429,10 +432,10 @@ def compiled(method):
         drag = p[pm.P_MP + pm.M_DRAG] != 0.0
         I = stack_empty(N_INTEGRALS)
         dI = stack_empty((N_INTEGRALS, 3))
-        ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[0] - y[2], y[1] - y[3], y[4] - y[6],
-                                                 y[5] - y[7], ws, y[8], I, dI, method)
-        co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[2], y[3], y[6], y[7], y[8], 0.0, I, dI,
-                                                 method)
+        ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[X_S] - y[X_R], y[Y_S] - y[Y_R],
+                                                 y[VX_S] - y[VX_R], y[VY_S] - y[VY_R], ws, y[W_R], I, dI, method)
+        co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], 0.0,
+                                                 I, dI, method)
         if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
             ld = frb.loads_tuple(oi, oo, drag)
             dL = frb.load_rows(di, do, drag)
