@@ -313,7 +313,9 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
         if bar is not None:
             bar.close()
     if outside_validity == "stop" and guard.first() is not None:      # found in the last chunk
-        raise run_stops.outside(guard.first(), state, case, store, model, p)
+        exc = run_stops.outside(guard.first(), state, case, store, model, p)
+        store.update(status="failed", message=str(exc))
+        raise exc
     store.update(status="complete", message="", outside_validity=guard.findings, extend_from=chunk_start,
                  wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
     for f in guard.findings:
