@@ -7,6 +7,12 @@ from .models import registry
 from .store import StoreError, fingerprint, jsonable
 
 
+def _default_h_max(settings):
+    """Whether a run's settings hold h_max at its default, the run's t_end (a bound that binds only on a step
+    that would pass the end: runs to different ends with it take the same steps before the earlier end)."""
+    return settings.get("h_max") == settings.get("t_end")
+
+
 def extension_start(out, meta, settings, case, p, fp):
     """Where a run extended to a later ``t_end`` starts (``resume`` with a new ``t_end`` alone): the record of
     the start of the stored run's last chunk (a complete run; that chunk's last step was cut to the old end)
@@ -17,7 +23,7 @@ def extension_start(out, meta, settings, case, p, fp):
     stored = dict(meta.get("settings") or {})
     old_end = stored.get("t_end")
     same = dict(stored, t_end=settings["t_end"])
-    if stored.get("h_max") == old_end and settings["h_max"] == settings["t_end"]:   # both the default
+    if _default_h_max(stored) and _default_h_max(settings):
         same["h_max"] = settings["h_max"]
     if (fingerprint(p, stored) != meta.get("fingerprint") or fingerprint(p, same) != fp
             or not isinstance(old_end, (int, float))):
@@ -33,7 +39,7 @@ def extension_start(out, meta, settings, case, p, fp):
     record = dict(resume=meta["resume"], stats=meta["stats"]) if meta["status"] == "interrupted" else \
         meta.get("extend_from")
     # with h_max the default (the old t_end), a step size at the start as large as it may have been capped by it
-    capped = record is not None and stored.get("h_max") == old_end and float(record["resume"]["state"][1]) >= old_end
+    capped = record is not None and _default_h_max(stored) and float(record["resume"]["state"][1]) >= old_end
     if record is None or capped:
         raise StoreError(f"store {str(out)!r}: its run to t_end = {old_end!r} s cannot be extended bit for bit "
                          + ("(it was written by an older frbfast)" if record is None else
@@ -45,7 +51,7 @@ def extension_start(out, meta, settings, case, p, fp):
 def differences(meta, settings, case):
     """What makes a resumed run differ from its store's: the settings by name, else the case."""
     stored = meta.get("settings") or {}
-    defaulted = stored.get("h_max") == stored.get("t_end") and settings["h_max"] == settings["t_end"]
+    defaulted = _default_h_max(stored) and _default_h_max(settings)
     diff = [f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})" for k in settings
             if jsonable(settings[k]) != stored.get(k) and not (k == "h_max" and defaulted)]
     if diff:

@@ -41,10 +41,10 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
         flux_continuous = m == METHOD_RECTANGLE_FC
 
         def rect(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
-            if fp[P_SEAL] > 0.0:        # sealed ends (the flux-continuous profile is refused with them)
-                return rectangle.integrals_sealed(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out,
-                                                  sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]))
-            return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out, flux_continuous)
+            # sealed ends: sigma > 0 (the flux-continuous profile is refused with them)
+            sigma = sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]) if fp[P_SEAL] > 0.0 else 0.0
+            return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out, flux_continuous,
+                                       sigma)
         return rect
     if m == METHOD_TABLE:
         def table(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):

@@ -19,7 +19,7 @@ from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
 
 
 @njit(cache=True, fastmath=False)
-def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False):
+def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False, sigma=0.0):
     """Rectangle-rule film integrals with n samples at theta_k = 2 pi k / n.
 
     Where g = cos(psi - alpha) / H^3 > lambda the width profile is the parabola -g (1 - zeta^2) clipped
@@ -37,6 +37,9 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False):
     n : int                   number of samples
     out : ndarray (5,)        G_n, G_t, J, K_n, K_t
     flux_continuous : bool    the flux-continuous profile instead of the clipped parabola
+    sigma : float             sealed ends (sigma = C^3 / (2 mu L c_s) > 0): the clipped profile of
+                              :mod:`frbfast.film.sealed` (its weights), so that the rule converges to that
+                              module's integrals as n grows; g is then the mid-plane suction g + q
 
     Returns (max g, min g) over the samples.
     """
@@ -50,20 +53,23 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False):
         cp = math.cos(psi)
         sp = math.sin(psi)
         one = 1.0 + eps * cp
-        g = math.cos(psi - alpha) / one ** 3
+        if sigma > 0.0:
+            w, f, g = sealed.weights(psi, eps, alpha, lam, sigma)
+        else:
+            g = math.cos(psi - alpha) / one ** 3
+            if g > lam and flux_continuous:
+                r = math.sqrt(lam / g)
+                w = -1.5 * lam + 0.5 * lam * r           # (3/4) of the width integral
+                f = r
+            elif g > lam:
+                zc = math.sqrt(1.0 - lam / g) if lam > 0.0 else 1.0
+                w = -g * (1.0 - zc * zc * zc)      # (3/4) of the width integral
+                f = 1.0 - zc
+            else:
+                w = -g
+                f = 1.0
         gmax = max(gmax, g)
         gmin = min(gmin, g)
-        if g > lam and flux_continuous:
-            r = math.sqrt(lam / g)
-            w = -1.5 * lam + 0.5 * lam * r           # (3/4) of the width integral
-            f = r
-        elif g > lam:
-            zc = math.sqrt(1.0 - lam / g) if lam > 0.0 else 1.0
-            w = -g * (1.0 - zc * zc * zc)      # (3/4) of the width integral
-            f = 1.0 - zc
-        else:
-            w = -g
-            f = 1.0
         out[IDX_GN] += cp * w * dth
         out[IDX_GT] += sp * w * dth
         out[IDX_J] += f / one * dth
@@ -71,28 +77,3 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False):
         out[IDX_KT] -= f * cp / one * dth
     return gmax, gmin
 
-
-@njit(cache=True, fastmath=False)
-def integrals_sealed(eps, alpha, lam, phi, n, out, sigma):
-    """:func:`integrals` of a film with sealed ends (sigma = C^3 / (2 mu L c_s) > 0): at each sample the
-    clipped profile of :mod:`frbfast.film.sealed` (its weights), so that the rule converges to that module's
-    integrals as n grows. Returns (max, min) over the samples of the mid-plane suction g + q."""
-    for k in range(N_INTEGRALS):
-        out[k] = 0.0
-    dth = TWO_PI / n
-    gmax = -1e300
-    gmin = 1e300
-    for k in range(n):
-        psi = k * dth - phi
-        cp = math.cos(psi)
-        sp = math.sin(psi)
-        one = 1.0 + eps * cp
-        w, f, mid = sealed.weights(psi, eps, alpha, lam, sigma)
-        gmax = max(gmax, mid)
-        gmin = min(gmin, mid)
-        out[IDX_GN] += cp * w * dth
-        out[IDX_GT] += sp * w * dth
-        out[IDX_J] += f / one * dth
-        out[IDX_KN] += f * sp / one * dth
-        out[IDX_KT] -= f * cp / one * dth
-    return gmax, gmin
