@@ -36,15 +36,15 @@ from frbfast.film.table_format import (BUILDER_VERSION, DEFAULT_NAME, QUANTITIES
 
 def _gamma_max_row(args):
     """gamma_max at every a for one theta (worker)."""
-    from frbfast.film import exact
+    from frbfast.film import shape
     th, a_nodes = args
     eps = math.cos(th)
     out = np.empty(a_nodes.size)
     for j, a in enumerate(a_nodes):
         # at a = 0 two maxima may tie (eps > 0.5): take the branch that is the maximum for a > 0
-        gam, hval, _ = exact.stationary_points(eps, max(a, 1e-9))
+        gam, hval, _ = shape.stationary_points(eps, max(a, 1e-9))
         k = int(np.argmax(hval))
-        out[j] = exact.wrap_angle(gam[k])
+        out[j] = shape.wrap_angle(gam[k])
     return out
 
 
@@ -58,14 +58,14 @@ def _continuous_in_a(gm):
 
 def _main_row(args):
     """Raw gamma-form integrals at every (a, t) for one theta (worker)."""
-    from frbfast.film import exact
+    from frbfast.film import exact, shape
     th, a_nodes, u_nodes = args
     eps = math.cos(th)
     s = math.sqrt((1 - eps) * (1 + eps))
     out = np.empty(5)
     res = np.empty((a_nodes.size, u_nodes.size, 5))
     for j, a in enumerate(a_nodes):
-        gmax, _ = exact.g_extremes(eps, a)
+        gmax, _ = shape.g_extremes(eps, a)
         for k, u in enumerate(u_nodes):
             lam = u * gmax if u < 1.0 else gmax
             exact.integrals(eps, a, lam, out)
@@ -78,7 +78,7 @@ _FLAG_TABLE = None      # (meta, data) of the table being checked, inherited by 
 
 def _flag_row(args):
     """Validity map of one theta cell row: 1 where the table misses tol (worker)."""
-    from frbfast.film import exact, table_kernel
+    from frbfast.film import exact, shape, table_kernel
     i, th_nodes, a_nodes, u_mid, tol = args
     meta, data = _FLAG_TABLE
     na = a_nodes.size
@@ -90,7 +90,7 @@ def _flag_row(args):
             th = th_nodes[i] + fx * (th_nodes[i + 1] - th_nodes[i])
             a = a_nodes[j] + fa * (a_nodes[j + 1] - a_nodes[j])
             eps = math.cos(th)
-            gmax, _ = exact.g_extremes(eps, a)
+            gmax, _ = shape.g_extremes(eps, a)
             for k, u in enumerate(u_mid):
                 if flags[j, k] or u < 1e-9:
                     continue
@@ -153,12 +153,12 @@ def compute(grid: Grid, workers=None, progress=True):
 
 
 def metadata(grid: Grid, arrays):
-    from frbfast.film import exact, table_kernel
+    from frbfast.film import exact, shape, table_kernel
     return {
         "kind": "frbfast film tables",
         "layout_version": table_kernel.LAYOUT_VERSION,
         "builder_version": BUILDER_VERSION,
-        "solver": {"module": "frbfast.film.exact", "quad_tol": exact.QUAD_TOL, "n_samples": exact.N_SAMPLES},
+        "solver": {"module": "frbfast.film.exact", "quad_tol": exact.QUAD_TOL, "n_samples": shape.N_SAMPLES},
         "grid": asdict(grid),
         "axes": {"theta": "arccos(eps), uniform", "a": "|alpha| (rad), uniform on [0, pi]",
                  "w": "log(u) + kappa u, u = lambda / lambda*, uniform on [w(u_min), kappa]"},

@@ -8,7 +8,7 @@ import pytest
 from scipy import integrate, optimize
 
 from frbfast import film
-from frbfast.film import exact
+from frbfast.film import exact, shape
 
 C, L, R, MU = 15e-6, 4e-3, 3.0075e-3, 12e-3
 GEO = dict(clearance=C, length=L, radius=R, viscosity=MU)
@@ -53,7 +53,7 @@ def test_cavitation_margin_matches_quadrature_of_pressure_field(seed):
     kw = dict(GEO, **st, edge_pressure=2e6)
     # choose a margin that puts lambda inside the cavitating range
     probe = film.evaluate(**kw, cavitation_margin=1.0)
-    gmax, _ = exact.g_extremes(probe.eps, probe.alpha)
+    gmax, _ = shape.g_extremes(probe.eps, probe.alpha)
     P0 = 1.0 / probe.lam
     kw["cavitation_margin"] = min(rng.uniform(0.02, 0.9) * gmax * P0, 2e6)
     a_res = film.evaluate(**kw)
@@ -94,7 +94,7 @@ def test_dimensionless_integrals_over_random_points():
     for _ in range(40):
         eps = rng.uniform(0, 0.995)
         alpha = rng.uniform(-math.pi, math.pi)
-        gmax, _ = exact.g_extremes(eps, alpha)
+        gmax, _ = shape.g_extremes(eps, alpha)
         lam = gmax * rng.choice([0.0, rng.uniform(0, 1), rng.uniform(0.97, 1.0), 10 ** rng.uniform(-6, -2)])
         exact.integrals(eps, alpha, lam, out)
         t = _psi_truth(eps, alpha, lam)
@@ -154,7 +154,7 @@ def test_symmetry_in_alpha():
     """g(-psi; alpha) = g(psi; -alpha): G_n, J, K_t even and G_t, K_n odd in alpha."""
     a, b = np.empty(5), np.empty(5)
     for eps, alpha, lr in [(0.4, 0.7, 0.3), (0.9, 2.5, 0.05), (0.99, 1.2, 0.8)]:
-        gmax, _ = exact.g_extremes(eps, alpha)
+        gmax, _ = shape.g_extremes(eps, alpha)
         exact.integrals(eps, alpha, lr * gmax, a)
         exact.integrals(eps, -alpha, lr * gmax, b)
         assert np.allclose(a * [1, -1, 1, -1, 1], b, rtol=1e-11, atol=1e-11 * abs(a).max())

@@ -107,7 +107,7 @@ def test_film_state_angles_and_their_cosines():
     """film_state's cos/sin of phi and alpha are those of the angles, phi that of the displacement
     and alpha the wrapped difference of the velocity's and the displacement's directions (module
     docstring of frbfast.film.dispatch)."""
-    from frbfast.film import exact
+    from frbfast.film import shape
     q, C = _states(500, 7)
     for dx, dy, vx, vy, w_in, w_out in q:
         wbar = dispatch.wedge_speed(w_in, w_out, dispatch.WEDGE_MEAN)
@@ -117,8 +117,8 @@ def test_film_state_angles_and_their_cosines():
         assert eps == pytest.approx(np.hypot(dx, dy) / C, rel=1e-15)
         assert V == pytest.approx(np.hypot(ux, uy), rel=1e-15)
         assert (cph, sph) == pytest.approx((np.cos(phi), np.sin(phi)), abs=1e-15)
-        ref = exact.wrap_angle(np.arctan2(uy, ux) - phi)
-        assert abs(exact.wrap_angle(alpha - ref)) < 1e-13
+        ref = shape.wrap_angle(np.arctan2(uy, ux) - phi)
+        assert abs(shape.wrap_angle(alpha - ref)) < 1e-13
         assert (ca, sa) == pytest.approx((np.cos(alpha), np.sin(alpha)), abs=1e-14)
     # the centred film and the film at rest: phi = 0, alpha = 0
     assert dispatch.film_state(C, 0.0, 0.0, 1e-3, 0.0, 100.0)[1:3] == (1.0, 0.0)

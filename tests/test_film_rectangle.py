@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from frbfast.film import exact, rectangle
+from frbfast.film import exact, rectangle, shape
 
 # (eps, alpha, lambda / lambda*, component, expected order)
 # lambda = 0: the pressure integrand has a kink (order 2), the shear integrand a jump (order 1);
@@ -14,7 +14,7 @@ CASES = [(0.6, 1.0, 0.0, 0, 2.0), (0.6, 1.0, 0.0, 2, 1.0), (0.9, -1.3, 0.0, 0, 2
 
 @pytest.mark.parametrize("eps,alpha,lr,k,order", CASES)
 def test_rectangle_rule_convergence_order(eps, alpha, lr, k, order):
-    gmax, _ = exact.g_extremes(eps, alpha)
+    gmax, _ = shape.g_extremes(eps, alpha)
     lam = lr * gmax
     ref = np.empty(5)
     exact.integrals(eps, alpha, lam, ref)
@@ -40,7 +40,7 @@ FC_CASES = [(0.6, 1.0, 0.3, 0), (0.6, 1.0, 0.3, 2), (0.9, -1.3, 0.3, 0), (0.9, -
 @pytest.mark.parametrize("eps,alpha,lr,k", FC_CASES)
 def test_flux_continuous_rule_converges_at_order_two_to_its_quadrature(eps, alpha, lr, k):
     from frbfast.builders import reynolds
-    gmax, _ = exact.g_extremes(eps, alpha)
+    gmax, _ = shape.g_extremes(eps, alpha)
     lam = lr * gmax
     ref = reynolds.short_flux_continuous(eps, alpha, lam)
     ns = np.unique(np.round(np.logspace(1.5, 4, 40)).astype(int))
@@ -59,7 +59,7 @@ def test_flux_continuous_profile_limits_and_difference():
     the flux-continuous film carries more shear (its full-film fraction sqrt(lambda / g) exceeds
     1 - sqrt(1 - lambda / g))."""
     eps, alpha = 0.7, 0.8
-    gmax, _ = exact.g_extremes(eps, alpha)
+    gmax, _ = shape.g_extremes(eps, alpha)
     a, b = np.empty(5), np.empty(5)
     for lam in (0.0, 1.01 * gmax):
         rectangle.integrals(eps, alpha, lam, 0.3, 400, a, False)

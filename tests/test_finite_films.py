@@ -177,7 +177,7 @@ def test_tiny_table_derivatives_against_differences(tiny):
         lam = (rng.uniform(0.05, 0.9) if n < 8 else 10 ** rng.uniform(-4.0, -1.3)) * builder._onset(sec, eps, al)
         I, dI = np.empty(5), np.empty((5, 3))
         exact.integrals(eps, al, lam, I)
-        table_kernel._exact_grad(eps, al, lam, dI)
+        exact.integrals_grad_fd(eps, al, lam, dI)
         finite_kernel.integrals(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, dI, True, np.nan)
         num = np.empty((5, 3))
         for d, h in enumerate((1e-6, 1e-6, 1e-6 * lam)):
@@ -199,7 +199,7 @@ def test_tiny_table_continuous_across_cell_borders(tiny):
         lam = u * u * builder._onset(sec, eps, al)
         I, dI = np.empty(5), np.empty((5, 3))
         _, gmin = exact.integrals(eps, al, lam, I)
-        table_kernel._exact_grad(eps, al, lam, dI)
+        exact.integrals_grad_fd(eps, al, lam, dI)
         finite_kernel.integrals(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, dI, True, gmin)
         return I, dI
 

@@ -8,11 +8,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 MODULE_MAX_LINES = 450
 FUNCTION_MAX_LINES = 150
-MODULES_OVER = {
-    "frbfast/film/exact.py": "the short film's closed forms and their derivatives, one compiled family",
-    "frbfast/film/table_kernel.py": "the table's compiled B-spline evaluation and its derivatives",
-    "frbfast/models/point_mass_thermal.py": "the thermal point mass's compiled right-hand side, Jacobian and heat",
-}
+MODULES_OVER = {}
 FUNCTIONS_OVER = {
     "frbfast/integrate/radau.py:radau_chunk_kernel": "the integrator's compiled step loop: its state lives in "
                                                       "registers across the loop (split, it passes 30 values)",

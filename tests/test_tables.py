@@ -9,7 +9,7 @@ import pytest
 
 from frbfast import film
 from frbfast.builders import film_tables
-from frbfast.film import exact, table_kernel, tables
+from frbfast.film import exact, shape, table_kernel, tables
 
 
 @pytest.fixture(scope="module")
@@ -47,7 +47,7 @@ def test_near_lambda_zero(table):
     rng = np.random.default_rng(13)
     for _ in range(200):
         eps, alpha = rng.uniform(0, 0.99), rng.uniform(-math.pi, math.pi)
-        gmax, _ = exact.g_extremes(eps, alpha)
+        gmax, _ = shape.g_extremes(eps, alpha)
         u = 10 ** rng.uniform(-16, -6)          # includes u below the table's u_min
         ef, ej = _rel(*_table_and_exact(table, eps, alpha, u * gmax))
         assert ef < 1e-5 and ej < 1e-5
@@ -58,7 +58,7 @@ def test_near_lambda_zero(table):
 
 def test_alpha_seam_is_continuous(table):
     for eps, u in [(0.3, 1e-3), (0.9, 0.2), (0.98, 1e-5)]:
-        gmax, _ = exact.g_extremes(eps, math.pi)
+        gmax, _ = shape.g_extremes(eps, math.pi)
         lo, hi = np.empty(5), np.empty(5)
         table_kernel.integrals(table.meta, table.data, eps, math.pi - 1e-12, u * gmax, lo)
         table_kernel.integrals(table.meta, table.data, eps, -math.pi + 1e-12, u * gmax, hi)
@@ -77,7 +77,7 @@ def test_onset_and_peak_factors_are_exact_to_second_order(table):
     out = np.empty(5)
     for _ in range(300):
         eps, alpha = rng.uniform(0, table.eps_top), rng.uniform(-math.pi, math.pi)
-        gmax, gmin = exact.g_extremes(eps, alpha)
+        gmax, gmin = shape.g_extremes(eps, alpha)
         tmax, tmin = table_kernel.integrals(table.meta, table.data, eps, alpha, 0.0, out)
         assert abs(tmax / gmax - 1) < 1e-7 and abs(tmin / gmin - 1) < 1e-7
 
@@ -92,7 +92,7 @@ def test_derivatives_match_finite_differences_of_exact(table):
     checked = 0
     while checked < 60:
         eps, alpha = rng.uniform(0.05, 0.97), rng.uniform(-3.0, 3.0)
-        gmax, _ = exact.g_extremes(eps, alpha)
+        gmax, _ = shape.g_extremes(eps, alpha)
         lam = 10 ** rng.uniform(-5, -0.2) * gmax
         if table_kernel.flagged(table.meta, table.data, math.acos(eps), abs(alpha), lam / gmax):
             continue

@@ -38,7 +38,7 @@ import numpy as np
 from numba import njit
 
 from ..stack import stack_empty
-from . import exact, table_kernel
+from . import exact, shape, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # the packed film parameters' layout and codes (frbfast.film.layout), here for the models that read them
@@ -76,7 +76,7 @@ def film_state(C, dx, dy, vx, vy, wbar):
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.hypot(ux, uy)
-    alpha = exact.wrap_angle(math.atan2(uy, ux) - phi)
+    alpha = shape.wrap_angle(math.atan2(uy, ux) - phi)
     return eps, math.cos(phi), math.sin(phi), V, alpha, math.cos(alpha), math.sin(alpha)
 
 

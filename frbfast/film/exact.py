@@ -30,7 +30,8 @@ The five integrals (``G_n, G_t`` pressure force, ``J`` shear, ``K_n, K_t`` drag)
     K_t = -int (1 - c1) cos(psi) / (1 + eps cos psi) d psi,
 
 with ``c1 = zeta_c`` and ``c3 = zeta_c^3`` where ``g > lambda`` (else 0). ``lambda = 0`` is the
-thesis's half-film rule (closed form); ``lambda >= max g`` is the uncavitated film (closed form).
+thesis's half-film rule (closed form); ``lambda >= max g`` is the uncavitated film (closed form). H, its
+stationary points and the extremes of g are :mod:`frbfast.film.shape`'s.
 """
 
 import math
@@ -38,148 +39,13 @@ import math
 import numpy as np
 from numba import njit
 
-TWO_PI = 2.0 * math.pi
-N_SAMPLES = 96          # samples of H' around the circle when bracketing its roots
+from .shape import MAX_STATIONARY, TWO_PI, H, coeffs, extremes, stationary_points
+
 QUAD_TOL = 1e-13        # relative tolerance of the adaptive quadrature (cavitated arcs)
-MAX_STATIONARY = 8      # H' is a degree-3 trigonometric polynomial: at most 6 roots
 N_INTEGRALS = 5
 IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT = 0, 1, 2, 3, 4
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
-
-
-@njit(cache=True, fastmath=False)
-def wrap_angle(angle):
-    """Wrap an angle (rad) to (-pi, pi]."""
-    a = angle - TWO_PI * math.floor((angle + math.pi) / TWO_PI)
-    if a <= -math.pi:
-        a += TWO_PI
-    return a
-
-
-@njit(cache=True, fastmath=False)
-def _coeffs(eps, alpha):
-    """s = sqrt(1 - eps^2) and the coefficients of N = A cos g + B sin g - eps A."""
-    s = math.sqrt((1.0 - eps) * (1.0 + eps))
-    return s, math.cos(alpha), s * math.sin(alpha)
-
-
-@njit(cache=True, fastmath=False)
-def _H(gam, eps, A, B):
-    """H(gamma) = N D^2 and its first derivative."""
-    c = math.cos(gam)
-    sn = math.sin(gam)
-    N = A * c + B * sn - eps * A
-    Np = -A * sn + B * c
-    D = 1.0 - eps * c
-    Dp = eps * sn
-    return N * D * D, Np * D * D + 2.0 * N * D * Dp
-
-
-@njit(cache=True, fastmath=False)
-def _dH2(gam, eps, A, B):
-    """H'(gamma) and H''(gamma)."""
-    c = math.cos(gam)
-    sn = math.sin(gam)
-    N = A * c + B * sn - eps * A
-    Np = -A * sn + B * c
-    Npp = -A * c - B * sn
-    D = 1.0 - eps * c
-    Dp = eps * sn
-    Dpp = eps * c
-    d1 = Np * D * D + 2.0 * N * D * Dp
-    d2 = Npp * D * D + 4.0 * Np * D * Dp + 2.0 * N * (Dp * Dp + D * Dpp)
-    return d1, d2
-
-
-@njit(cache=True, fastmath=False)
-def _refine_root_dH(a, b, fa, eps, A, B):
-    """Root of H' in [a, b] (sign change given) by safeguarded Newton."""
-    lo, hi, flo = a, b, fa
-    x = 0.5 * (lo + hi)
-    for _ in range(100):
-        d1, d2 = _dH2(x, eps, A, B)
-        if d1 == 0.0:
-            return x
-        if (d1 > 0.0) == (flo > 0.0):
-            lo, flo = x, d1
-        else:
-            hi = x
-        xn = x - d1 / d2 if d2 != 0.0 else 0.5 * (lo + hi)
-        if not (lo < xn < hi):
-            xn = 0.5 * (lo + hi)
-        if abs(xn - x) <= 1e-15 * (1.0 + abs(x)):
-            return xn
-        x = xn
-        if hi - lo < 1e-15 * (1.0 + abs(x)):
-            break
-    return x
-
-
-@njit(cache=True, fastmath=False)
-def stationary_points(eps, alpha):
-    """Stationary points of H over one turn, starting at the minimum of N.
-
-    Returns
-    -------
-    gam : ndarray (n,)   angles gamma in [gs, gs + 2 pi), increasing
-    hval : ndarray (n,)  H at those angles
-    gs : float           start of the turn (centre of the N < 0 arc)
-    """
-    s, A, B = _coeffs(eps, alpha)
-    gs = math.atan2(B, A) + math.pi
-    gam = np.empty(MAX_STATIONARY)
-    hval = np.empty(MAX_STATIONARY)
-    n = 0
-    step = TWO_PI / N_SAMPLES
-    xa = gs
-    fa = _H(xa, eps, A, B)[1]
-    for k in range(1, N_SAMPLES + 1):
-        xb = gs + k * step
-        fb = _H(xb, eps, A, B)[1]
-        r = 0.0
-        found = False
-        if fb == 0.0:
-            r = xb
-            found = True
-        elif (fa > 0.0 and fb < 0.0) or (fa < 0.0 and fb > 0.0):
-            r = _refine_root_dH(xa, xb, fa, eps, A, B)
-            found = True
-        if found and n < MAX_STATIONARY and (n == 0 or r > gam[n - 1] + 1e-13):
-            gam[n] = r
-            hval[n] = _H(r, eps, A, B)[0]
-            n += 1
-        xa, fa = xb, fb
-    return gam[:n], hval[:n], gs
-
-
-@njit(cache=True, fastmath=False)
-def g_extremes(eps, alpha):
-    """(max g, min g) over the circumference; the cavitation onset is lambda* = max g.
-
-    The dimensionless peak pressure is ``Pi = -min g``.
-    """
-    gam, hval, gs = stationary_points(eps, alpha)
-    return _extremes(eps, alpha, hval, gs)
-
-
-@njit(cache=True, fastmath=False)
-def _extremes(eps, alpha, hval, gs):
-    """:func:`g_extremes` from the stationary values hval of H and the turn's start gs
-    (:func:`stationary_points`)."""
-    s, A, B = _coeffs(eps, alpha)
-    hmax = -1e300
-    hmin = 1e300
-    for i in range(hval.size):
-        if hval[i] > hmax:
-            hmax = hval[i]
-        if hval[i] < hmin:
-            hmin = hval[i]
-    # the start point is the centre of the N < 0 arc; include it for safety
-    h0 = _H(gs, eps, A, B)[0]
-    hmin = min(hmin, h0)
-    s6 = s ** 6
-    return hmax / s6, hmin / s6
 
 
 # ---------------------------------------------------------------- closed forms over arcs
@@ -278,7 +144,7 @@ def half_film(eps, alpha, out):
     N <= 0 on the gamma arc [gamma0 + delta, gamma0 - delta + 2 pi] with
     gamma0 = atan2(s sin alpha, cos alpha), cos delta = eps cos(alpha) / sqrt(1 - eps^2 sin^2 alpha).
     """
-    s, A, B = _coeffs(eps, alpha)
+    s, A, B = coeffs(eps, alpha)
     R = math.sqrt(A * A + B * B)
     g0 = math.atan2(B, A)
     c = eps * A / R
@@ -390,12 +256,12 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
 @njit(cache=True, fastmath=False)
 def _bisect_H(lo, hi, eps, A, B, lam_s6):
     """Root of H - lam_s6 on a monotone bracket [lo, hi]."""
-    flo = _H(lo, eps, A, B)[0] - lam_s6
+    flo = H(lo, eps, A, B)[0] - lam_s6
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if mid <= lo or mid >= hi:
             break
-        fm, dm = _H(mid, eps, A, B)
+        fm, dm = H(mid, eps, A, B)
         fm -= lam_s6
         if fm == 0.0:
             return mid
@@ -420,7 +286,7 @@ def cavitated_arcs(eps, alpha, lam):
 def _arcs(eps, alpha, lam, gam, gs):
     """:func:`cavitated_arcs` from the stationary points gam and the turn's start gs
     (:func:`stationary_points`)."""
-    s, A, B = _coeffs(eps, alpha)
+    s, A, B = coeffs(eps, alpha)
     lam_s6 = lam * s ** 6
     m = gam.size
     # monotone pieces between consecutive stationary points, over the turn [gs, gs + 2 pi]
@@ -435,8 +301,8 @@ def _arcs(eps, alpha, lam, gam, gs):
     for i in range(m + 1):
         lo = knots[i]
         hi = knots[i + 1]
-        flo = _H(lo, eps, A, B)[0] - lam_s6
-        fhi = _H(hi, eps, A, B)[0] - lam_s6
+        flo = H(lo, eps, A, B)[0] - lam_s6
+        fhi = H(hi, eps, A, B)[0] - lam_s6
         if (flo > 0.0) != (fhi > 0.0):
             r = _bisect_H(lo, hi, eps, A, B, lam_s6)
             if fhi > 0.0:
@@ -459,14 +325,14 @@ def integrals(eps, alpha, lam, out):
     Returns (max g, min g): the cavitation onset lambda* and minus the peak-pressure factor Pi.
     """
     gam, hval, gs = stationary_points(eps, alpha)      # once, for the onset and the arcs
-    gmax, gmin = _extremes(eps, alpha, hval, gs)
+    gmax, gmin = extremes(eps, alpha, hval, gs)
     if lam <= 0.0:
         half_film(eps, alpha, out)
         return gmax, gmin
     if lam >= gmax:
         full_film(eps, alpha, out)
         return gmax, gmin
-    s, A, B = _coeffs(eps, alpha)
+    s, A, B = coeffs(eps, alpha)
     lam_s6 = lam * s ** 6
     arcs = _arcs(eps, alpha, lam, gam, gs)
     corr = np.zeros(N_INTEGRALS)
@@ -491,3 +357,54 @@ def integrals_batch(eps, alpha, lam):
     for i in range(n):
         gmax[i], gmin[i] = integrals(eps[i], alpha[i], lam[i], res[i])
     return res, gmax, gmin
+
+
+# ---------------------------------------------------------------- derivatives
+
+@njit(cache=True, fastmath=False, inline="always")
+def full_film_grad_cs(eps, ca, sa, s, dout):
+    """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0); ca, sa = cos(alpha),
+    sin(alpha)."""
+    f = 1.0 + 2.0 * eps * eps
+    dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
+    dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
+    dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s ** 5
+    dout[IDX_GT, 1] = -math.pi * ca / s ** 3
+    dout[IDX_J, 0], dout[IDX_KT, 0] = full_film_shear_grad(eps, s)
+    dout[IDX_J, 1] = 0.0
+    dout[IDX_KN, 0] = 0.0
+    dout[IDX_KN, 1] = 0.0
+    dout[IDX_KT, 1] = 0.0
+    for q in range(N_INTEGRALS):
+        dout[q, 2] = 0.0
+
+
+@njit(cache=True, fastmath=False)
+def integrals_grad_fd(eps, alpha, lam, dout):
+    """d/d(eps, alpha, lambda) of :func:`integrals` into dout (5, 3) by central differences (steps 1e-6
+    min(1, 1 - eps), 1e-6 and 1e-6 lambda): the derivatives where a table falls back to this solver."""
+    hp = np.empty(N_INTEGRALS)
+    hm = np.empty(N_INTEGRALS)
+    he = 1e-6 * min(1.0, 1.0 - eps)
+    steps = (he, 1e-6, 1e-6 * lam)
+    for d in range(3):
+        h = steps[d]
+        if h == 0.0:
+            for q in range(N_INTEGRALS):
+                dout[q, d] = 0.0
+            continue
+        e1, a1, l1 = eps, alpha, lam
+        e2, a2, l2 = eps, alpha, lam
+        if d == 0:
+            e1 += h
+            e2 -= h
+        elif d == 1:
+            a1 += h
+            a2 -= h
+        else:
+            l1 += h
+            l2 -= h
+        integrals(e1, a1, l1, hp)
+        integrals(e2, a2, l2, hm)
+        for q in range(N_INTEGRALS):
+            dout[q, d] = (hp[q] - hm[q]) / (2.0 * h)

@@ -207,7 +207,7 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
         dR[IM_G, 0], dR[IM_G, 1], dR[IM_G, 2] = sg * ax[2] * dxth_de, sg * aa[2] * dxa_dal, 0.0
         exact.full_film_cs(eps, ca, sa, I)
         if want_grad:
-            table_kernel.full_film_grad_cs(eps, ca, sa, s, dI)
+            exact.full_film_grad_cs(eps, ca, sa, s, dI)
         _scaled(I, dI, int(IDX_GN), R, dR, int(RE_G), tdata[off + H_PG], eps, s, want_grad)
         _scaled(I, dI, int(IDX_GT), R, dR, int(IM_G), tdata[off + H_PG], eps, s, want_grad)
         return lam_f, gmin_f

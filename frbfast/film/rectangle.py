@@ -15,7 +15,8 @@ import math
 from numba import njit
 
 from . import sealed
-from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
+from .shape import TWO_PI
 
 
 @njit(cache=True, fastmath=False)

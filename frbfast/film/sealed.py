@@ -37,7 +37,8 @@ import numpy as np
 from numba import njit
 
 from . import exact
-from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS, TWO_PI
+from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
+from .shape import TWO_PI
 
 N_SAMPLES = 192         # samples of g + q around the circle when bracketing the break points
 MAX_EXTREMA = 16        # refined extrema of g + q (it has a few)

@@ -44,7 +44,7 @@ from numba import njit
 
 from ..stack import stack_empty
 from . import exact
-from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
+from .exact import N_INTEGRALS
 
 (M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN,
  M_TH0, M_OFFFLAG) = range(13)
@@ -272,54 +272,6 @@ def _flag_at(tmeta, tdata, xth, xa, xw):
     return tdata[int(tmeta[M_OFFFLAG]) + (i * (na - 1) + j) * (nw - 1) + k] != 0.0
 
 
-@njit(cache=True, fastmath=False, inline="always")
-def full_film_grad_cs(eps, ca, sa, s, dout):
-    """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0); ca, sa = cos(alpha),
-    sin(alpha)."""
-    f = 1.0 + 2.0 * eps * eps
-    dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
-    dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
-    dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s ** 5
-    dout[IDX_GT, 1] = -math.pi * ca / s ** 3
-    dout[IDX_J, 0], dout[IDX_KT, 0] = exact.full_film_shear_grad(eps, s)
-    dout[IDX_J, 1] = 0.0
-    dout[IDX_KN, 0] = 0.0
-    dout[IDX_KN, 1] = 0.0
-    dout[IDX_KT, 1] = 0.0
-    for q in range(N_INTEGRALS):
-        dout[q, 2] = 0.0
-
-
-@njit(cache=True, fastmath=False)
-def _exact_grad(eps, alpha, lam, dout):
-    """Central differences of the exact solver (the fallbacks' derivatives)."""
-    hp = np.empty(N_INTEGRALS)
-    hm = np.empty(N_INTEGRALS)
-    he = 1e-6 * min(1.0, 1.0 - eps)
-    steps = (he, 1e-6, 1e-6 * lam)
-    for d in range(3):
-        h = steps[d]
-        if h == 0.0:
-            for q in range(N_INTEGRALS):
-                dout[q, d] = 0.0
-            continue
-        e1, a1, l1 = eps, alpha, lam
-        e2, a2, l2 = eps, alpha, lam
-        if d == 0:
-            e1 += h
-            e2 -= h
-        elif d == 1:
-            a1 += h
-            a2 -= h
-        else:
-            l1 += h
-            l2 -= h
-        exact.integrals(e1, a1, l1, hp)
-        exact.integrals(e2, a2, l2, hm)
-        for q in range(N_INTEGRALS):
-            dout[q, d] = (hp[q] - hm[q]) / (2.0 * h)
-
-
 @njit(cache=True, fastmath=False)
 def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flags=True):
     """Table evaluation of the five integrals (and, if want_grad, d/d(eps, alpha, lambda) into
@@ -350,7 +302,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     if eps > tmeta[M_EPSTOP]:
         gmax, gmin = exact.integrals(eps, alpha, lam, out)
         if want_grad:
-            _exact_grad(eps, alpha, lam, dout)
+            exact.integrals_grad_fd(eps, alpha, lam, dout)
         return gmax, gmin, True
     sgn = 1.0
     a = alpha
@@ -374,7 +326,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     if lam >= lam_star:
         exact.full_film_cs(eps, cos_alpha, sin_alpha, out)
         if want_grad:
-            full_film_grad_cs(eps, cos_alpha, sin_alpha, s, dout)
+            exact.full_film_grad_cs(eps, cos_alpha, sin_alpha, s, dout)
         return lam_star, gmin, False
     if lam <= 0.0 and not want_grad:
         exact.half_film(eps, alpha, out)
@@ -388,7 +340,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     if use_flags and exact_cell:
         exact.integrals(eps, alpha, lam, out)
         if want_grad:
-            _exact_grad(eps, alpha, lam, dout)
+            exact.integrals_grad_fd(eps, alpha, lam, dout)
         return lam_star, gmin, True
     small = u < umin
     scale = (-1.0 / s ** 5, -sgn / s ** 4, 1.0 / s, sgn, -1.0 / s)

@@ -35,8 +35,11 @@ from ..film import dispatch
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
-from . import contract, frb
+from . import contract, frb, thermal_block
 from . import point_mass as pm
+from .thermal_block import (TH_BETA, TH_CI_OFF, TH_CI_SLOPE, TH_CO_OFF, TH_CO_SLOPE, TH_CP, TH_CRING,
+                            TH_DPS, TH_GROWTH, TH_HAH, TH_HARI, TH_HARO, TH_HAS, TH_KAPPA, TH_RHO15, TH_THOUS,
+                            TH_TMAX, TH_TREF, TH_TSHAFT, TH_TSUP)
 
 THERMAL_STATE_NAMES = ("dT_inner", "dT_outer", "dT_ring")
 X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = (pm.X_S, pm.Y_S, pm.X_R, pm.Y_R, pm.VX_S, pm.VY_S, pm.VX_R, pm.VY_R,
@@ -48,13 +51,6 @@ N_KINEMATIC = 4
 JAC_WRITES_RHS = True
 N_MARGIN = 4            # 1 - eps of both films, then (t_max - T) / T_SCALE of both films
 T_SCALE = 100.0         # K: the temperature margins' scale
-C_TO_K = 273.15
-LN10 = math.log(10.0)
-# the thermal block, after the point mass's parameters (its offset: thermal_offset(p))
-(TH_A, TH_B, TH_RHO15, TH_BETA, TH_CP, TH_TSUP, TH_TSHAFT, TH_THOUS, TH_DPS, TH_KAPPA, TH_HAS, TH_HARI,
- TH_HARO, TH_HAH, TH_CRING, TH_GROWTH, TH_CI_SLOPE, TH_CI_OFF, TH_CO_SLOPE, TH_CO_OFF, TH_TREF,
- TH_TMAX) = range(22)
-N_TH = 22
 NFP = dispatch.N_FILM_PARAMS
 _NFL = 2 * dispatch.N_FILM_PARAMS     # both films' parameters (a module constant: stack_empty needs a literal size)
 N_WORK = pm.N_WORK
@@ -67,22 +63,6 @@ def thermal_offset(p):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def oil_viscosity(p, o, t_c):
-    """(mu (Pa s), d ln mu / dT (1/K)) of the packed oil at t_c (C): ASTM D341's Walther line and the
-    linear density (frbfast.oils); the derivative leaves out D341's low-viscosity term (Jacobian only)."""
-    tk = t_c + C_TO_K
-    u = p[o + TH_A] - p[o + TH_B] * math.log10(tk)
-    pu = math.exp(LN10 * u)             # 10^u (exp is cheaper than pow)
-    z = math.exp(LN10 * pu)
-    a = z - 0.7
-    nu = a - math.exp(-0.7487 - 3.295 * a + 0.6119 * a * a - 0.3193 * a * a * a)
-    dens = 1.0 - p[o + TH_BETA] * (t_c - 15.0)
-    mu = p[o + TH_RHO15] * dens * nu * 1e-6
-    dlnz = -LN10 * pu * p[o + TH_B] / tk
-    return mu, z * dlnz / nu - p[o + TH_BETA] / dens
-
-
-@njit(cache=True, fastmath=False, inline="always")
 def films_at_core(p, o_fi, o_fo, o, dti, dto, dtr, fl):
     """The films' packed parameters (from p[o_fi:], p[o_fo:]) at the temperature rises dti, dto, dtr (K)
     of the thermal block p[o:] into fl (2 N_FILM_PARAMS: inner, outer): (T_inner, T_outer, T_ring (C),
@@ -92,8 +72,8 @@ def films_at_core(p, o_fi, o_fo, o, dti, dto, dtr, fl):
         fl[NFP + k] = p[o_fo + k]
     ts = p[o + TH_TSUP]
     ti, to, tr = ts + dti, ts + dto, ts + dtr
-    mu_i, dli = oil_viscosity(p, o, ti)
-    mu_o, dlo = oil_viscosity(p, o, to)
+    mu_i, dli = thermal_block.oil_viscosity(p, o, ti)
+    mu_o, dlo = thermal_block.oil_viscosity(p, o, to)
     fl[dispatch.P_MU] = mu_i
     fl[NFP + dispatch.P_MU] = mu_o
     if p[o + TH_GROWTH] != 0.0:        # the clearances grow, and each film's mean radius R + C / 2 with them
@@ -296,38 +276,18 @@ def monitor_packed(t, y, p, tab, work, out):
         out[7] = y[VY_R] - y[X_R] * wb
 
 
-H_SLOW_S = 1e-4      # s: the longest steps the mechanics take (the point mass's run-ups: 1e-5 to 1e-4 s)
-SLOW_LIMIT = 0.5     # the temperatures are slow states while H_SLOW_S times their couplings' rate stays below
-
-
-def thermal_coupling_rate(case):
-    """The largest rate (1/s) at which the temperatures drive each other: h A / C between each film and
-    the ring, in both directions (their own rates, (G + sum h A) / C, are taken exactly by the
-    integrator's diagonal correction of slow states, however stiff; the loads' dependence on them is
-    weak: a few percent per kelvin of forces that change over the orbit's period)."""
-    th, g = case.thermal, case.geometry
-    rho_cp = th.oil.density_at(th.oil.t_max_c) * th.oil.cp_j_kgk          # the lightest oil: the smallest C
-    h_ri = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_inner * g.L_inner
-    h_ro = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_outer * g.L_outer
-    c_i = rho_cp * 2 * math.pi * (g.R_shaft + 0.5 * g.C_inner) * g.L_inner * g.C_inner
-    c_o = rho_cp * 2 * math.pi * (g.R_ring_outer + 0.5 * g.C_outer) * g.L_outer * g.C_outer
-    return max(h_ri / c_i, h_ro / c_o, (h_ri + h_ro) / (case.ring.m_ring * th.c_ring_j_kgk))
-
-
 def n_slow(case):
     """The temperatures (3) are slow states for full Newton (frbfast.integrate.radau's n_slow: left out
     of its coupled system, a factorisation of 15 unknowns instead of 24, each corrected on its own
-    diagonal) when H_SLOW_S times :func:`thermal_coupling_rate` is below SLOW_LIMIT; else 0 (all coupled)."""
-    return 3 if H_SLOW_S * thermal_coupling_rate(case) < SLOW_LIMIT else 0
-
-
-ATOL_TEMPERATURE_K = 1e-4     # the temperature states' absolute tolerance (the case's atol is in m)
+    diagonal) when thermal_block's H_SLOW_S times its :func:`~frbfast.models.thermal_block.thermal_coupling_rate` is
+    below SLOW_LIMIT; else 0 (all coupled)."""
+    return 3 if thermal_block.H_SLOW_S * thermal_block.thermal_coupling_rate(case) < thermal_block.SLOW_LIMIT else 0
 
 
 def state_atol(case):
     """Absolute tolerances per state: the case's atol for the point mass's nine, ATOL_TEMPERATURE_K for the
     temperatures (an atol in metres would ask the temperatures for 1e-10 K while they are near the supply's)."""
-    return np.array([case.atol] * 9 + [ATOL_TEMPERATURE_K] * 3)
+    return np.array([case.atol] * 9 + [thermal_block.ATOL_TEMPERATURE_K] * 3)
 
 
 def n_margin(p):
@@ -346,37 +306,9 @@ def margin_failure(k, y, p):
             "more oil flow, heat transfer or a cooler supply would be needed")
 
 
-# -------------------------------------------------------------------------------- packing
-
-def thermal_block(case):
-    """The thermal block (N_TH, :data:`TH_A` ...) of a point-mass case's FRB: its oil, temperatures, flows'
-    feed, conductances and heat capacities, thermal growth (one FRB's data, for any model with thermal films)."""
-    th = case.thermal
-    g = case.geometry
-    oil = th.oil
-    a, b = oil.walther_ab
-    tb = np.zeros(N_TH)
-    tb[TH_A], tb[TH_B], tb[TH_RHO15], tb[TH_BETA], tb[TH_CP] = a, b, oil.density_15c_kg_m3, oil.beta_per_k, oil.cp_j_kgk
-    tb[TH_TSUP], tb[TH_TSHAFT], tb[TH_THOUS] = th.oil_supply_temperature_c, th.t_shaft_c, th.t_housing_c
-    tb[TH_DPS], tb[TH_KAPPA] = th.oil_supply_pressure_pa, th.hot_oil_carryover
-    tb[TH_HAS] = th.h_shaft_w_m2k * 2 * math.pi * g.R_shaft * g.L_inner
-    tb[TH_HARI] = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_inner * g.L_inner
-    tb[TH_HARO] = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_outer * g.L_outer
-    tb[TH_HAH] = th.h_housing_w_m2k * 2 * math.pi * g.R_bore * g.L_outer
-    tb[TH_CRING] = case.ring.m_ring * th.c_ring_j_kgk
-    tb[TH_GROWTH] = 1.0 if th.thermal_growth else 0.0
-    tref = th.reference_temperature_c
-    tb[TH_CI_SLOPE] = th.alpha_ring_per_k * g.R_ring_inner
-    tb[TH_CI_OFF] = -th.alpha_shaft_per_k * g.R_shaft * (th.t_shaft_c - tref)
-    tb[TH_CO_SLOPE] = -th.alpha_ring_per_k * g.R_ring_outer
-    tb[TH_CO_OFF] = th.alpha_housing_per_k * g.R_bore * (th.t_housing_c - tref)
-    tb[TH_TREF], tb[TH_TMAX] = tref, oil.t_max_c
-    return tb
-
-
 def pack_params(case, film=None):
-    """The point mass's parameter vector with the thermal block appended (:func:`thermal_block`)."""
-    return np.concatenate([pm.pack_params(case, film), thermal_block(case)])
+    """The point mass's parameter vector with the thermal block appended (:func:`frbfast.models.thermal_block.pack`)."""
+    return np.concatenate([pm.pack_params(case, film), thermal_block.pack(case)])
 
 
 speed_profile = pm.speed_profile

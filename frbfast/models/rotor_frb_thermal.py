@@ -18,7 +18,7 @@ from numba import njit
 from ..film import dispatch
 from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
-from . import contract, frb
+from . import contract, frb, thermal_block
 from . import point_mass_thermal as pmt
 from . import rotor_frb as rf
 from .rotor_frb import F_FI, F_FO, F_IR, F_MR, N_FRB_PARAMS, frb_block, frb_states, block_offsets
@@ -26,7 +26,6 @@ from .rotor_frb import F_FI, F_FO, F_IR, F_MR, N_FRB_PARAMS, frb_block, frb_stat
 NFP = dispatch.N_FILM_PARAMS
 _NFL = 2 * dispatch.N_FILM_PARAMS      # a module constant: stack_empty needs a literal size
 N_WORK = rf.N_WORK
-ATOL_TEMPERATURE_K = pmt.ATOL_TEMPERATURE_K
 n_kinematic = rf.n_kinematic
 speed_profile = rf.speed_profile
 
@@ -43,7 +42,7 @@ def _n_rotor_state(p):
 def _thermal_offset(p, k):
     """Where FRB k's thermal block starts: after the rotor model's parameters."""
     n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
-    return oc + 2 * nf * n + k * pmt.N_TH
+    return oc + 2 * nf * n + k * thermal_block.N_TH
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -77,7 +76,7 @@ def monitor_packed(t, y, p, tab, work, out):
         ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
         out[2 * k] = 1.0 - math.hypot(y[ix] - y[xr], y[iy] - y[yr]) / fl[dispatch.P_C]
         out[2 * k + 1] = 1.0 - math.hypot(y[xr], y[yr]) / fl[NFP + dispatch.P_C]
-        tmax = p[_thermal_offset(p, k) + pmt.TH_TMAX]
+        tmax = p[_thermal_offset(p, k) + thermal_block.TH_TMAX]
         out[2 * nf + 2 * k] = (tmax - ti) / pmt.T_SCALE
         out[2 * nf + 2 * k + 1] = (tmax - to) / pmt.T_SCALE
         if out.size >= 4 * nf + 4 * nf:
@@ -102,10 +101,10 @@ def margin_failure(k, y, p):
         return None
     b, f = divmod(k - 2 * nf, 2)
     o = int(_thermal_offset(p, b))
-    t = p[o + pmt.TH_TSUP] + y[int(_n_rotor_state(p)) + 3 * b + f]
+    t = p[o + thermal_block.TH_TSUP] + y[int(_n_rotor_state(p)) + 3 * b + f]
     film = ("inner film (shaft in ring)", "outer film (ring in housing)")[f]
     return (f"FRB {b + 1}'s {film} reached {t:.1f} C, the oil's highest temperature (t_max_c = "
-            f"{p[o + pmt.TH_TMAX]:g} C): more oil flow, heat transfer or a cooler supply would be needed")
+            f"{p[o + thermal_block.TH_TMAX]:g} C): more oil flow, heat transfer or a cooler supply would be needed")
 
 
 def state_names(case):
@@ -118,14 +117,14 @@ def state_names(case):
 def state_atol(case):
     """The case's atol for the rotor's states, ATOL_TEMPERATURE_K for the temperatures."""
     n0 = 2 * (case.rotor.n + 2 * len(case.frbs)) + len(case.frbs)
-    return np.array([case.atol] * n0 + [ATOL_TEMPERATURE_K] * (3 * len(case.frbs)))
+    return np.array([case.atol] * n0 + [thermal_block.ATOL_TEMPERATURE_K] * (3 * len(case.frbs)))
 
 
 def pack_params(case, film=None):
     """The rotor model's parameter vector with each FRB's thermal block appended."""
     if film is not None:
         case = case.with_options(film_method=film)
-    return np.concatenate([rf.pack_params(case)] + [pmt.thermal_block(c) for c in case.frbs])
+    return np.concatenate([rf.pack_params(case)] + [thermal_block.pack(c) for c in case.frbs])
 
 
 @functools.cache
@@ -225,7 +224,7 @@ def compiled(method):
         oo = np.empty(dispatch.N_OUT)
         fl = np.empty(_NFL)
         drag = p[rf.H_DRAG] != 0.0
-        ts = p[_thermal_offset(p, k) + pmt.TH_TSUP]
+        ts = p[_thermal_offset(p, k) + thermal_block.TH_TSUP]
         for i in range(ws_all.size):
             yi = y[i]
             ws = ws_all[i]
