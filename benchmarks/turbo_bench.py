@@ -1,6 +1,7 @@
-"""The turbocharger case: the full run-up's wall time against the point mass's (interleaved, one
-process), its cost per simulated second, and the reduced rotor against the full one on the same
-run-up (whirl ratios, jump speeds: what the reduction costs in what a user reads)."""
+"""The turbocharger case (finite-length films, its default): the full run-up's wall time against the point
+mass's and against the same rotor on short films (interleaved, one process), its cost per simulated second,
+and the reduced rotor against the full one on the same run-up (whirl ratios, jump speeds: what the reduction
+costs in what a user reads)."""
 
 import os
 import tempfile
@@ -36,10 +37,12 @@ def run(quick=False):
     spec = load_case("turbocharger")
     pm = load_case("point_mass")
     reduced = rotor_case.build(spec)
-    rows = {"turbocharger reduced (8 modes)": [], "point mass": []}
+    short = rotor_case.build(load_case("turbocharger", {"film_model": "short"}))
+    rows = {"turbocharger reduced (8 modes)": [], "turbocharger reduced, short films": [], "point mass": []}
     out = {}
-    for _ in range(1 if quick else 2):                   # interleaved: the two share the machine's noise
-        for label, case in (("turbocharger reduced (8 modes)", reduced), ("point mass", pm)):
+    for _ in range(1 if quick else 2):                   # interleaved: the three share the machine's noise
+        for label, case in (("turbocharger reduced (8 modes)", reduced), ("turbocharger reduced, short films", short),
+                            ("point mass", pm)):
             wall, sim, stats, s = _one(case, t_end)
             rows[label].append(wall)
             out[label] = {"simulated_s": float(sim), "steps": stats["accepted"],
@@ -57,6 +60,8 @@ def run(quick=False):
                       "output_dt": full.output_dt}
     out["cost_ratio_reduced_to_point_mass"] = (out["turbocharger reduced (8 modes)"]["wall_per_simulated_s"]
                                                / out["point mass"]["wall_per_simulated_s"])
+    out["cost_ratio_finite_to_short"] = (out["turbocharger reduced (8 modes)"]["wall_s"]
+                                         / out["turbocharger reduced, short films"]["wall_s"])
     return out
 
 
@@ -69,24 +74,26 @@ def _wr(r):
 def markdown(res):
     red, pm = res["turbocharger reduced (8 modes)"], res["point mass"]
     runs = [("turbocharger reduced (8 modes)", red), ("turbocharger full", res["turbocharger full"]),
-            ("turbocharger full, rtol 1e-4", res["turbocharger full, rtol 1e-4"]), ("point mass", pm)]
+            ("turbocharger full, rtol 1e-4", res["turbocharger full, rtol 1e-4"]),
+            ("turbocharger reduced, short films", res["turbocharger reduced, short films"]), ("point mass", pm)]
     lines = ["## The turbocharger run-up", "",
-             "The bundled `turbocharger` case (two thesis FRBs under an assumed 67 g rotor; short-film tables, "
-             "thesis tolerances unless stated), 0 to 225,000 RPM at 25,000 RPM/s, against the full `point_mass` "
-             "run-up (the two interleaved in one process, median of two) and against the full (unreduced) rotor "
-             "(one run each):", "",
+             "The bundled `turbocharger` case (two thesis FRBs under an assumed 67 g rotor; finite-length films by "
+             "table, its default; thesis tolerances unless stated), 0 to 225,000 RPM at 25,000 RPM/s, against the "
+             "same reduced rotor on short films and the full `point_mass` run-up (the three interleaved in one "
+             "process, median of two) and against the full (unreduced) rotor (one run each):", "",
              "| model | states | rtol | output interval (s) | simulated (s) | wall (s) | wall per simulated s | steps |",
              "|---|---:|---:|---:|---:|---:|---:|---:|"]
     for label, r in runs:
         lines.append(f"| {label} | {r['n_state']} | {r['rtol']:.0e} | {r.get('output_dt', 0):.0e} | "
                      f"{r['simulated_s']:.3g} | {r['wall_s']:.2f} | {r['wall_per_simulated_s']:.3f} | {r['steps']:,} |")
     lines += ["", f"Cost per simulated second, reduced turbocharger / point mass: "
-                  f"**{res['cost_ratio_reduced_to_point_mass']:.2f}x**.", "",
+                  f"**{res['cost_ratio_reduced_to_point_mass']:.2f}x**; the finite films against short films on "
+                  f"the same rotor: **{res['cost_ratio_finite_to_short']:.2f}x**.", "",
               f"What a user reads (waterfall step {red['read']['d_rpm']:g} RPM; whirl ratios at 1 kHz: ring in "
               "housing / shaft in ring):", "",
               "| model | jump speeds (RPM) | whirl ratios at 1 kHz | subsynchronous lines (mode, body, RPM range, "
               "median whirl ratio) |", "|---|---|---|---|"]
-    for label, r in runs[:3]:
+    for label, r in runs[:4]:
         ls = "; ".join(f"{x['mode']} {x['body']} {x['rpm'][0]:,.0f}..{x['rpm'][1]:,.0f} WR {x['whirl_ratio_median']:.3f}"
                        for x in r["read"]["lines"])
         lines.append(f"| {label} | {', '.join(f'{j:,.0f}' for j in r['read']['jump_speeds_rpm']) or '-'} | "

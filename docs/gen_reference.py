@@ -98,7 +98,8 @@ def case_keys_reference():
     lines += _key_table(thermal_params.THERMAL_KEYS, {})
     lines += ["", "## Rotor cases (a shaft with wheels on one or more FRBs, e.g. `turbocharger`)", "",
               "A rotor case takes the point-mass keys except `m_shaft` and `unbalance_kgm` (the shaft and its "
-              "wheels carry them), and these:", ""]
+              "wheels carry them; its `film_model` defaults to `\"finite\"`, the finite-length film at each film's L/D, "
+              "unless its outer films are sealed), and these:", ""]
     lines += _key_table(rotor.ROTOR_ONLY_KEYS, {})
     extra = {k: v for k, v in cases.BEAM_KEYS.items() if k not in cases.POINT_MASS_KEYS
              and k not in thermal_params.THERMAL_KEYS}

@@ -32,7 +32,8 @@ def check_film_model(options, film_method):
     if options.film_model == "finite" and film_method != "table":
         raise ParameterError(f"film = {film_method!r} with film_model = 'finite': the finite-length film is "
                              "evaluated from its table; use film = \"table\" (its reference solver, "
-                             "frbfast.builders.reynolds, is for checks, not run-ups)")
+                             "frbfast.builders.reynolds, is for checks, not run-ups), or film_model = \"short\" for "
+                             "short-bearing films (a rotor case's default is the finite film)")
     if options.film_model == "short_flux_continuous" and film_method != "rectangle":
         raise ParameterError(f"film = {film_method!r} with film_model = 'short_flux_continuous': the "
                              "flux-continuous short film is evaluated by the rectangle rule only; use film = "

@@ -149,17 +149,25 @@ def test_the_ross_form_carries_every_coefficient_over_speed(turbo):
 
 
 def test_at_0_rpm_the_films_are_squeeze_film_dampers_about_the_centre(turbo):
-    """No load capacity at rest: zero stiffness, and the short full film's squeeze damping
-    c = pi mu R L^3 / C^3 on each axis (R the film's mean radius), no cross-coupling."""
-    eq, dL = linear.frb_jacobian(turbo, 0.0, 0)
-    assert eq is None
-    co = linear.film_coefficients(dL)
-    g = turbo.frbs[0].geometry
-    for film, (mu, R, L, C) in (("inner", (g.mu_inner, g.R_shaft + g.C_inner / 2, g.L_inner, g.C_inner)),
-                                ("outer", (g.mu_outer, g.R_ring_outer + g.C_outer / 2, g.L_outer, g.C_outer))):
-        c = math.pi * mu * R * L ** 3 / C ** 3
-        assert co[film]["cxx"] == pytest.approx(c, rel=2e-3) and co[film]["cyy"] == pytest.approx(c, rel=2e-3)
-        assert all(abs(co[film][k]) <= 1e-9 * c for k in ("kxx", "kxy", "kyx", "kyy", "cxy", "cyx"))
+    """No load capacity at rest: zero stiffness, and the squeeze damping of a full film about the centre on each
+    axis (R the film's mean radius), no cross-coupling. The turbocharger's finite-length films against the
+    closed form of the centred finite film: with h = C the Reynolds equation C^3 (p_tt / R^2 + p_zz) = 12 mu v cos t
+    is solved by p = P(z) cos t, P = -(12 mu v R^2 / C^3) (1 - cosh(z / R) / cosh(L / 2R)), so
+    c = 12 pi mu R^3 / C^3 (L - 2 R tanh(L / 2R)); its short limit (L / R -> 0), pi mu R L^3 / C^3, against the
+    same rotor with short films."""
+    short = rotor_case.build(load_case("turbocharger", ["film_model=short"]))
+    for case, damping in ((turbo, lambda mu, R, L, C: 12 * math.pi * mu * R ** 3 / C ** 3 * (L - 2 * R * math.tanh(L / (2 * R)))),
+                          (short, lambda mu, R, L, C: math.pi * mu * R * L ** 3 / C ** 3)):
+        eq, dL = linear.frb_jacobian(case, 0.0, 0)
+        assert eq is None
+        co = linear.film_coefficients(dL)
+        g = case.frbs[0].geometry
+        for film, (mu, R, L, C) in (("inner", (g.mu_inner, g.R_shaft + g.C_inner / 2, g.L_inner, g.C_inner)),
+                                    ("outer", (g.mu_outer, g.R_ring_outer + g.C_outer / 2, g.L_outer, g.C_outer))):
+            c = damping(mu, R, L, C)
+            assert co[film]["cxx"] == pytest.approx(c, rel=2e-3) and co[film]["cyy"] == pytest.approx(c, rel=2e-3)
+            assert all(abs(co[film][k]) <= 1e-9 * c for k in ("kxx", "kxy", "kyx", "kyy", "cxy", "cyx"))
+    assert turbo.frbs[0].options.film_model == "finite" and short.frbs[0].options.film_model == "short"
     # the rigid-body modes have no stiffness at rest; the squeeze dampers (c w ~ 1e7 N/m at 1 kHz, far
     # stiffer than the shaft) nearly pin the journals, so the 0 RPM point's lowest mode sits by the
     # rigid-bearing (pinned at the journals) first bending frequency

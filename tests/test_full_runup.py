@@ -89,24 +89,23 @@ def test_finite_film_runup_is_pinned(tmp_path):
     assert r.meta["finite_tables"][0]["checksum_sha256"]
 
 
-# Golden values of the turbocharger run-up (8 Craig-Bampton modes, short films, rtol 1e-3) and their
-# justification: the same run at rtol 1e-4, at 12, 16 and 24 modes, the full rotor at 1e-3 and 1e-4, and
-# with the linear algebra before and after the kinematic rows were eliminated, output every 1e-5 and
-# 2e-5 s (fourteen runs; README "The turbocharger", benchmarks/RESULTS.md "The turbocharger run-up"):
-# the first jump (the outer-film whirl vanishing) at 30,500 RPM in every run; the
-# inner-film whirl ratio at 1 kHz 0.570531 in every run; the turbine-side max eps_s 0.70222 / 0.70223
-# and max inner peak pressure 5.1936 / 5.1936 MPa, the compressor-side max ring speed ratio 0.36412 /
-# 0.36413 (rtol 1e-3 / 1e-4). NOT pinned: the takeover of the conical inner-film whirl by a
-# cylindrical one near 175,000 RPM, which appears at 174,500-175,833 RPM in twelve of those fourteen runs and
-# not at all in two (two whirl states coexist there; which one the run follows turns on rounding).
-# What every run shows, and is pinned: the inner-film whirl from the lowest speeds to at least
-# 174,000 RPM. Its segments by mode (conical over 8,000-166,000 RPM, mixed at its ends), pinned with one
-# block of slack: the same at rtol 1e-3 and 1e-4 (the mixed end 167,000-174,000 / -175,000 RPM).
-GOLDEN_TC_FIRST_JUMP_RPM = 30500.0
-GOLDEN_TC_WR_INNER_1KHZ = 0.570531
-GOLDEN_TC_TURBINE_EPS_S = 0.70222
-GOLDEN_TC_TURBINE_PEAK_INNER_PA = 5.1936e6
-GOLDEN_TC_COMPRESSOR_RSR_MAX = 0.36412
+# Golden values of the turbocharger run-up (8 Craig-Bampton modes, finite-length films: a rotor case's default,
+# full torques and the mean wedge; rtol 1e-3) and their justification: the same run at rtol 1e-4, at 16 modes and
+# on the full rotor (docs/rotors.md "The turbocharger"): the jumps at 18,000 (the outer-film whirl takes over,
+# turning from mixed to conical), 21,500 (the inner-film whirl takes over again) and 28,500 RPM (the outer-film
+# whirl vanishes) in all four runs; the inner-film whirl ratio at 1 kHz 0.544412 / 0.544413 / 0.544412 / 0.544412;
+# the turbine-side max eps_s 0.76957 / 0.76958 / 0.76957 / 0.76954 and max inner peak pressure 3.3963 / 3.3963 /
+# 3.3961 / 3.3962 MPa, the compressor-side max ring speed ratio 0.44793 / 0.44793 / 0.44793 / 0.44796 (8 modes
+# at rtol 1e-3 and 1e-4, 16 modes, the full rotor). NOT pinned: where a cylindrical inner-film whirl takes over
+# from the conical one near 160,000 RPM (160,167 RPM in three runs, 161,833 at rtol 1e-4: two whirl states
+# coexist there and which one a run follows turns on the tolerance), nor the compressor side's peak pressure,
+# which peaks there (4.347 / 4.291 / 4.349 / 4.348 MPa). Pinned: the conical inner-film whirl over 8,000 to at
+# least 155,000 RPM, the takeover between 155,000 and 170,000 RPM.
+GOLDEN_TC_JUMPS_RPM = [18000.0, 21500.0, 28500.0]
+GOLDEN_TC_WR_INNER_1KHZ = 0.544412
+GOLDEN_TC_TURBINE_EPS_S = 0.76957
+GOLDEN_TC_TURBINE_PEAK_INNER_PA = 3.3963e6
+GOLDEN_TC_COMPRESSOR_RSR_MAX = 0.44793
 
 
 @pytest.mark.slow
@@ -114,9 +113,10 @@ def test_turbocharger_runup_is_pinned(tmp_path):
     from frbfast.analysis import summary
     r = ru.runup(load_case("turbocharger"), out=tmp_path / "tc", progress=False)
     s = summary.analyse(r).summary
-    assert s["jump_speeds_rpm"][0] == GOLDEN_TC_FIRST_JUMP_RPM
-    first = next(j for j in s["jumps"] if j["kind"] == "jump")
-    assert first["rpm"] == GOLDEN_TC_FIRST_JUMP_RPM and "outer-film whirl vanishes" in first["events"][0]
+    assert s["film_model"] == "finite"                              # a rotor case's default
+    assert s["jump_speeds_rpm"][:3] == GOLDEN_TC_JUMPS_RPM
+    last = next(j for j in s["jumps"] if j["kind"] == "jump" and j["rpm"] == GOLDEN_TC_JUMPS_RPM[-1])
+    assert "outer-film whirl vanishes" in last["events"][0]
     assert s["whirl_ratios"][0]["shaft_in_ring"] == pytest.approx(GOLDEN_TC_WR_INNER_1KHZ, abs=1e-5)
     comp, turb = s["bearings"]
     assert turb["maxima"]["eps_s"]["value"] == pytest.approx(GOLDEN_TC_TURBINE_EPS_S, abs=5e-5)
@@ -124,9 +124,9 @@ def test_turbocharger_runup_is_pinned(tmp_path):
     assert comp["ring_speed_ratio"]["max"] == pytest.approx(GOLDEN_TC_COMPRESSOR_RSR_MAX, abs=5e-5)
     conical = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous" and ln["mode"] == "conical"
                and ln["body"] == "shaft in ring"]
-    assert conical and conical[0]["rpm_start"] <= 8000.0 and conical[0]["rpm_end"] >= 160000.0
-    inner = [ln for ln in s["lines"] if ln.get("segment_of_line") == conical[0].get("segment_of_line", -1)]
-    assert (inner or conical)[0]["rpm_start"] <= 6000.0 and (inner or conical)[-1]["rpm_end"] >= 174000.0
+    assert conical and conical[0]["rpm_start"] <= 8000.0 and conical[0]["rpm_end"] >= 155000.0
+    takeover = [j["rpm"] for j in s["jumps"] if j["kind"] == "jump" and j["rpm"] > 100000.0]
+    assert len(takeover) <= 1 and all(155000.0 <= x <= 170000.0 for x in takeover)
 
 
 # Golden values of the thermal run-up (point_mass with the thesis's rounded 5W-30, oil "5W-30-thesis", supplied at

@@ -117,6 +117,28 @@ def test_the_case_round_trips_through_toml_and_its_overrides_reach_both_frbs():
     assert [f.geometry.C_inner for f in own.frb_cases()] == [15e-6, 20e-6]
 
 
+def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
+    """The film model's default by kind of case (cases.point_mass.film_model_of): a rotor case with open ends runs
+    finite-length films, every FRB of it; the thesis's cases, point-mass and finite-element, run short films; a
+    rotor case that names its model, or seals its dampers (the short film's only), runs that; the stored record
+    keeps the model, so a run of an older default reads back as it ran."""
+    spec = load_case("turbocharger")
+    assert spec.bearing.options.film_model == "finite"
+    assert [c.options.film_model for c in spec.frb_cases()] == ["finite", "finite"]
+    assert load_case("turbocharger_sfrb").bearing.options.film_model == "finite"
+    assert load_case("point_mass").options.film_model == "short"
+    assert load_case("demonstrator").bearing.options.film_model == "short"
+    assert load_case("turbocharger", ["film_model=short"]).bearing.options.film_model == "short"
+    sealed = load_case("turbocharger", ["outer_seal_leakage=1e-10"]).bearing
+    assert (sealed.options.film_model, sealed.film_method) == ("short", "exact")
+    short = load_case("turbocharger", ["film_model=short"])
+    assert from_toml("turbocharger", to_toml(case_keys(short))).bearing.options.film_model == "short"
+    import frbfast.runup as ru
+    with pytest.raises(params.ParameterError, match="film_model = \"short\" for short-bearing films"):
+        ru.runup(spec, film="exact", out=tmp_path / "x.zarr", progress=False)
+    assert not (tmp_path / "x.zarr").exists()
+
+
 @pytest.mark.parametrize("change, words", [
     ({"disks": [{"name": "c", "z": 0.01, "mass": 0.01, "Iq": 1e-6}]}, "unknown key 'Iq'"),
     ({"frbs": [{"name": "a", "z": 0.2}]}, "frbs[0] z"),

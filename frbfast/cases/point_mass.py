@@ -46,7 +46,8 @@ POINT_MASS_KEYS = {
     "torque": '"full" (with the pressure-gradient shear, physical; default) or "couette" (the thesis\'s)',
     "film_model": '"short" (short-bearing films, the thesis\'s), "finite" (finite-length films at each film\'s '
                   'L/D, from the finite table; needs film = "table") or "short_flux_continuous" (short films with '
-                  'the Swift-Stieber profile across the width; needs film = "rectangle")',
+                  'the Swift-Stieber profile across the width; needs film = "rectangle"); default "finite" for a '
+                  'rotor case with open ends, else "short"',
 }
 NOT_USED = {"m_shaft": "a rotor's or finite-element shaft's mass comes from its elements and disks",
             "unbalance_kgm": "a rotor's unbalance is given per disk or node",
@@ -117,11 +118,21 @@ def _speed(label, raw):
     return params.SpeedProfile.constant(params.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
 
 
-def _options(label, raw):
+def film_model_of(raw, rotor=False):
+    """The case's film_model: as given, else the default of its kind. A rotor case with open ends runs the
+    finite-length film, the physical one at the L/D of 0.3 to 0.7 where turbocharger bearings run (docs/films.md,
+    "Short or finite"); a point-mass or finite-element case runs the short film, the thesis's model, and so
+    do sealed ends (``outer_seal_leakage``), which the short film alone carries."""
+    if "film_model" in raw:
+        return raw["film_model"]
+    return "finite" if rotor and raw.get("outer_seal_leakage") is None else "short"
+
+
+def _options(label, raw, rotor=False):
     return params.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
                          edge_pressure=raw.get("edge_pressure", params.ATM),
                          cavitation_margin=raw.get("cavitation_margin", params.ATM),
-                         film_model=raw.get("film_model", "short"), torque=raw.get("torque", "full"),
+                         film_model=film_model_of(raw, rotor), torque=raw.get("torque", "full"),
                          outer_seal_leakage=raw.get("outer_seal_leakage"))
 
 
@@ -129,8 +140,9 @@ def flag(label, raw, key, default):
     return params.check_bool(f"case {label!r}: {key}", raw.get(key, default))
 
 
-def from_keys(label, raw, m_shaft=None):
-    """The :class:`frbfast.params.PointMassCase` of checked keys (``m_shaft``: given by a rotor, else the key's)."""
+def from_keys(label, raw, m_shaft=None, rotor=False):
+    """The :class:`frbfast.params.PointMassCase` of checked keys (``m_shaft``: given by a rotor, else the key's;
+    ``rotor``: the keys are a rotor case's shared FRB keys, whose film model defaults to the finite film)."""
     thermal = thermal_params.from_keys(label, raw)
     if thermal is not None:         # the films start at the oil's viscosity at the supply temperature
         mu = thermal.oil.viscosity(thermal.oil_supply_temperature_c)
@@ -144,7 +156,7 @@ def from_keys(label, raw, m_shaft=None):
                              raw.get("unbalance_kgm", 0.0), flag(label, raw, "unbalance_tangential", True))
     return params.PointMassCase(
         name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
-        options=_options(label, raw), drag=flag(label, raw, "drag", True),
+        options=_options(label, raw, rotor), drag=flag(label, raw, "drag", True),
         gravity=raw.get("gravity", params.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
         atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5),
         film_method=raw.get("film", "table" if raw.get("outer_seal_leakage") is None else "exact"),

@@ -2,7 +2,8 @@
 
 A rotor case (the bundled ``turbocharger``, ``turbocharger.toml`` beside this file) is a TOML table
 with the FRB and run keys of a point-mass case (shared by every FRB: geometry, oils, ring, speed,
-film options) and these rotor keys, SI units, axial positions z from the left end of the shaft
+film options; the film model defaults to the finite-length film here: :func:`frbfast.cases.point_mass.film_model_of`)
+and these rotor keys, SI units, axial positions z from the left end of the shaft
 (the compressor nose of a turbocharger):
 
     shaft                [[length, r_outer], ...] or [[length, r_outer, r_inner], ...] (m), left to right
@@ -112,7 +113,7 @@ def parse(label, raw, point_mass):
         shared.pop(k, None)
     if "R_shaft" not in shared:
         shared["R_shaft"] = frbs[0]["R_shaft"]          # set above: its own or the shaft's radius at z
-    bearing = point_mass(label, shared, 1.0)
+    bearing = point_mass(label, shared, 1.0, rotor=True)
     probe = raw.get("probe", {"name": "left end", "z": 0.0})
     if not isinstance(probe, dict) or set(probe) - {"name", "z"} or "z" not in probe:
         raise params.ParameterError(f"case {label!r}: probe = {probe!r}: expected {{name = ..., z = <m>}}")
