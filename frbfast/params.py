@@ -292,6 +292,23 @@ class SpeedProfile:
 
 # -------------------------------------------------------------------------------- the case
 
+def check_run_options(case):
+    """Check the run options a point-mass case and a rotor case share (each names its own defaults once: the
+    point-mass case's fields; a rotor case takes its first FRB case's): gravity (m/s^2), t_end (s), the
+    tolerances, the output interval (s), the film method with the film model it evaluates, the rectangle
+    rule's samples, the drag switch."""
+    check_bool("drag", case.drag)
+    check_real("gravity", case.gravity, unit="m/s^2", lo=0.0, lo_open=False)
+    if case.t_end is not None:
+        positive("t_end", case.t_end, "s")
+    check_real("rtol", case.rtol, lo=1e-13, hi=0.1, lo_open=False)
+    positive("atol", case.atol, "m")
+    positive("output_dt", case.output_dt, "s")
+    check_choice("film", case.film_method, METHODS)
+    check_film_model(case.options, case.film_method)
+    check_int("rectangle_points", case.rectangle_points, lo=3, hi=100_000)   # more adds nothing but time
+
+
 @dataclass(frozen=True)
 class PointMassCase:
     """A point-mass FRB simulation case (docs/frb-model.md section 5)."""
@@ -317,19 +334,11 @@ class PointMassCase:
                                                                                    "case_keys")):
             raise ParameterError(f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel "
                                  "or None (isothermal)")
-        check_real("gravity", self.gravity, unit="m/s^2", lo=0.0, lo_open=False)
-        if self.t_end is not None:
-            positive("t_end", self.t_end, "s")
-        check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
-        positive("atol", self.atol, "m")
-        positive("output_dt", self.output_dt, "s")
-        check_choice("film", self.film_method, METHODS)
-        check_film_model(self.options, self.film_method)
+        check_run_options(self)
         if self.thermal is not None and self.options.outer_seal_leakage is not None:
             raise ParameterError(f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
                                  f"(oil = {self.thermal.oil.name!r}): the films' heat balance carries the open ends' "
                                  "side flow only; drop the oil (an isothermal run) or the seal")
-        check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)   # more adds nothing but time
 
     @property
     def duration(self):

@@ -141,6 +141,13 @@ def test_a_rotor_case_has_its_own_run_options():
         case.with_options(C_inner=1e-5)
     own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, rtol=1e-4)
     assert own.rtol == 1e-4 and own.atol == spec.bearing.atol
+    # one check for the run options of both kinds of case (params.check_run_options), the same limits
+    for bad, words in (({"rectangle_points": 10 ** 6}, "rectangle_points = 1000000"), ({"rtol": 0.5}, "rtol = 0.5"),
+                       ({"drag": "yes"}, "drag = 'yes'"), ({"output_dt": -1.0}, "output_dt = -1")):
+        with pytest.raises(params.ParameterError, match=words):
+            rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, **bad)
+        with pytest.raises(params.ParameterError, match=words):
+            spec.bearing.with_options(**bad)
 
 
 def test_a_users_three_segment_shaft_is_not_given_the_demonstrators_split(tmp_path):

@@ -140,6 +140,9 @@ def flag(label, raw, key, default):
     return params.check_bool(f"case {label!r}: {key}", raw.get(key, default))
 
 
+PM = params.PointMassCase       # its fields' defaults are the case keys' (one place for each)
+
+
 def from_keys(label, raw, m_shaft=None, rotor=False):
     """The :class:`frbfast.params.PointMassCase` of checked keys (``m_shaft``: given by a rotor, else the key's;
     ``rotor``: the keys are a rotor case's shared FRB keys, whose film model defaults to the finite film)."""
@@ -156,11 +159,11 @@ def from_keys(label, raw, m_shaft=None, rotor=False):
                              raw.get("unbalance_kgm", 0.0), flag(label, raw, "unbalance_tangential", True))
     return params.PointMassCase(
         name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
-        options=_options(label, raw, rotor), drag=flag(label, raw, "drag", True),
-        gravity=raw.get("gravity", params.G_THESIS), t_end=raw.get("t_end"), rtol=raw.get("rtol", 1e-3),
-        atol=raw.get("atol", 1e-10), output_dt=raw.get("output_dt", 1e-5),
-        film_method=raw.get("film", "table" if raw.get("outer_seal_leakage") is None else "exact"),
-        thermal=thermal, rectangle_points=raw.get("rectangle_points", params.PointMassCase.rectangle_points))
+        options=_options(label, raw, rotor), drag=flag(label, raw, "drag", PM.drag),
+        gravity=raw.get("gravity", PM.gravity), t_end=raw.get("t_end"), rtol=raw.get("rtol", PM.rtol),
+        atol=raw.get("atol", PM.atol), output_dt=raw.get("output_dt", PM.output_dt),
+        film_method=raw.get("film", PM.film_method if raw.get("outer_seal_leakage") is None else "exact"),
+        thermal=thermal, rectangle_points=raw.get("rectangle_points", PM.rectangle_points))
 
 
 def case_keys(case):

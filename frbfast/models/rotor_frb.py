@@ -88,17 +88,8 @@ class RotorCase:
         for k, v in run_options_of(self.frb).items():
             if getattr(self, k) is None:
                 object.__setattr__(self, k, v)
-        params.check_bool("drag", self.drag)
         params.check_bool("unbalance_tangential", self.unbalance_tangential)
-        params.check_real("gravity", self.gravity, unit="m/s^2", lo=0.0, lo_open=False)
-        params.check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
-        params.positive("atol", self.atol, "m")
-        params.positive("output_dt", self.output_dt, "s")
-        params.check_choice("film", self.film_method, params.METHODS)
-        params.check_film_model(self.options, self.film_method)
-        params.check_int("rectangle_points", self.rectangle_points, lo=3)
-        if self.t_end is not None:
-            params.positive("t_end", self.t_end, "s")
+        params.check_run_options(self)
 
     @property
     def frbs(self):
