@@ -125,7 +125,7 @@ def stationary_points(eps, alpha):
 
 
 @njit(cache=True, fastmath=False)
-def gextremes(eps, alpha):
+def g_extremes(eps, alpha):
     """(max g, min g) over the circumference; the cavitation onset is lambda* = max g.
 
     The dimensionless peak pressure is ``Pi = -min g``.
