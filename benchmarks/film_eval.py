@@ -77,8 +77,8 @@ def _timed(fn, *args, reps):
 
 def run(quick=False):
     table = tables.load()
-    n = 20_000 if quick else 200_000
-    n_exact = 2_000 if quick else 20_000
+    n = 4_000 if quick else 200_000          # --quick: the harness, not the figures
+    n_exact = 400 if quick else 20_000
     reps = 3 if quick else 7
     rows = []
     for label, (eps, alpha, u) in (("trajectory", trajectory_states(n)),
@@ -103,7 +103,7 @@ def run(quick=False):
                 rows.append({"states": label, "lambda": lam_label, "method": name, "spline_fraction": spline,
                              "ns_median": float(np.median(t)), "ns_min": float(t.min()), "ns_max": float(t.max()),
                              "reps": reps, "calls": m, "force_err_max": err[0], "J_err_max": err[1]})
-    return {"film_eval": rows, "table_accuracy": tables.check(table, n=10_000 if quick else 100_000),
+    return {"film_eval": rows, "table_accuracy": tables.check(table, n=2_000 if quick else 100_000),
             "table": {"path": table.path, "grid": table.attrs["grid"], "bytes_in_memory": table.nbytes}}
 
 
