@@ -96,7 +96,8 @@ def markdown(res):
            f"{max(res['point_mass_peak_rss_mb']):.0f} MB (the run's own process; the integrator compiles meanwhile in "
            "a child process of its own on the second core, about 320 MB more while it lasts).", ""]
     if res["further"]:
-        out += ["The first run of each further model, in the cache the point mass left:", "",
+        out += ["The first run of each further model, one after the other in the cache the runs above it left (a row "
+                "is what its model adds; the rotor runs finite films, whose kernels the finite row compiled):", "",
                 "| model | first run (s) | peak memory (MB) | compiled functions |", "|---|---:|---:|---:|"]
         for k, v in res["further"].items():
             out.append(f"| {k} | {v['first_run_s']:.1f} | {v['peak_rss_mb']:.0f} | {v['breakdown']['functions']} |")
