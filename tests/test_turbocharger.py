@@ -128,10 +128,10 @@ def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
     assert load_case("turbocharger_sfrb").bearing.options.film_model == "finite"
     assert load_case("point_mass").options.film_model == "short"
     assert load_case("demonstrator").bearing.options.film_model == "short"
-    assert load_case("turbocharger", ["film_model=short"]).bearing.options.film_model == "short"
+    short = load_case("turbocharger", ["film_model=short"])
+    assert short.bearing.options.film_model == "short"
     sealed = load_case("turbocharger", ["outer_seal_leakage=1e-10"]).bearing
     assert (sealed.options.film_model, sealed.film_method) == ("short", "exact")
-    short = load_case("turbocharger", ["film_model=short"])
     assert from_toml("turbocharger", to_toml(case_keys(short))).bearing.options.film_model == "short"
     import frbfast.runup as ru
     with pytest.raises(params.ParameterError, match="film_model = \"short\" for short-bearing films"):

@@ -279,9 +279,8 @@ def monitor_packed(t, y, p, tab, work, out):
 def n_slow(case):
     """The temperatures (3) are slow states for full Newton (frbfast.integrate.radau's n_slow: left out
     of its coupled system, a factorisation of 15 unknowns instead of 24, each corrected on its own
-    diagonal) when thermal_block's H_SLOW_S times its :func:`~frbfast.models.thermal_block.thermal_coupling_rate` is
-    below SLOW_LIMIT; else 0 (all coupled)."""
-    return 3 if thermal_block.H_SLOW_S * thermal_block.thermal_coupling_rate(case) < thermal_block.SLOW_LIMIT else 0
+    diagonal) where :func:`frbfast.models.thermal_block.temperatures_are_slow`; else 0 (all coupled)."""
+    return 3 if thermal_block.temperatures_are_slow(case) else 0
 
 
 def state_atol(case):

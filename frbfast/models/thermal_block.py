@@ -30,12 +30,18 @@ def thermal_coupling_rate(case):
     integrator's diagonal correction of slow states, however stiff; the loads' dependence on them is
     weak: a few percent per kelvin of forces that change over the orbit's period)."""
     th, g = case.thermal, case.geometry
+    tb = pack(case)                                # the ring's conductances and heat capacity, as the run has them
+    h_ri, h_ro = tb[TH_HARI], tb[TH_HARO]
     rho_cp = th.oil.density_at(th.oil.t_max_c) * th.oil.cp_j_kgk          # the lightest oil: the smallest C
-    h_ri = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_inner * g.L_inner
-    h_ro = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_outer * g.L_outer
     c_i = rho_cp * 2 * math.pi * (g.R_shaft + 0.5 * g.C_inner) * g.L_inner * g.C_inner
     c_o = rho_cp * 2 * math.pi * (g.R_ring_outer + 0.5 * g.C_outer) * g.L_outer * g.C_outer
-    return max(h_ri / c_i, h_ro / c_o, (h_ri + h_ro) / (case.ring.m_ring * th.c_ring_j_kgk))
+    return max(h_ri / c_i, h_ro / c_o, (h_ri + h_ro) / tb[TH_CRING])
+
+
+def temperatures_are_slow(case):
+    """True where the temperatures may be left out of full Newton's coupled system: H_SLOW_S times
+    :func:`thermal_coupling_rate` below SLOW_LIMIT."""
+    return H_SLOW_S * thermal_coupling_rate(case) < SLOW_LIMIT
 
 
 def pack(case):
