@@ -51,11 +51,13 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
             return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(want_gmin))
         return table
     if m == METHOD_FINITE:           # the short table only for min g (the peak), where it is wanted
+        # want_grad a constant (False here, True in table_integrals_of): the finite kernel compiled for a
+        # run-time flag took 8 times as long per call where no derivatives are wanted (a right-hand side's)
         def finite(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
             gmin = (table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin
                     else np.nan)
             return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
-                                           bool(False), gmin)
+                                           False, gmin)
         return finite
     if m == METHOD_EXACT:
         def exact_(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
@@ -97,7 +99,7 @@ def _table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I,
     m = _literal_method(method)
     if m == METHOD_FINITE:
         def finite(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
-            finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, bool(True), np.nan)
+            finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, True, np.nan)
             return False
         return finite
     if m == METHOD_TABLE:
