@@ -27,7 +27,7 @@ from frbfast.analysis import summary
 from frbfast.cases import load_case
 
 
-QUICK_T_END_S = 0.3     # --quick: the first 0.3 s of each run-up, few states (the harness, not the figures)
+QUICK_T_END_S = 0.1     # --quick: the first 0.1 s of each run-up, few states (the harness, not the figures)
 
 
 def _accuracy(quick):
@@ -161,7 +161,7 @@ def _shear_convergence(quick):
     from frbfast.builders import reynolds
     ns = (64, 128, 256) if quick else (256, 512, 1024)
     rows = []
-    for st in SHEAR_STATES[:2] if quick else SHEAR_STATES:
+    for st in SHEAR_STATES[:1] if quick else SHEAR_STATES:
         vals = np.array([reynolds.solve(*st, grid=reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
         d1, d2 = vals[1] - vals[0], vals[2] - vals[1]
         with np.errstate(divide="ignore", invalid="ignore"):

@@ -38,6 +38,7 @@ RATE_RPM_S = 25000.0
 WINDOWS = {"whirl": (57500.0, 62500.0), "jump": (134000.0, 142000.0)}
 DT_OUT = 1e-5
 D_RPM = 500.0
+QUICK_T_END_S = 0.2     # --quick: the first 0.2 s of the whole run-ups (the harness, not the figures)
 
 
 def _reps(fn, n):
@@ -64,7 +65,7 @@ def _full(quick):
             ("literal_thesis cavitation, newton=\"full\"", "literal_thesis", "full", 1))
     for label, cav, newton, reps in runs:
         case = load_case("point_mass", {"cavitation_margin": 0.0 if cav == "literal_thesis" else 101325.0})
-        t_end = 1.0 if quick else case.duration
+        t_end = QUICK_T_END_S if quick else case.duration
         stats = {}
 
         def one():
@@ -240,14 +241,14 @@ def _five_ways(quick):
 
 def _scaling(quick):
     case = load_case("point_mass")
-    lengths = (0.5, 1.0) if quick else (1.0, 3.0, 9.0)
+    lengths = (0.5 * QUICK_T_END_S, QUICK_T_END_S) if quick else (1.0, 3.0, 9.0)
     rows_t = []
     for T in lengths:
         with tempfile.TemporaryDirectory() as d:
             walls, _ = _reps(lambda: ru.runup(case, t_end=T, out=os.path.join(d, "r"), progress=False), 1)
         rows_t.append({"t_end_s": T, "rpm_end": RATE_RPM_S * T, "wall_s": walls[0], "wall_per_sim_s": walls[0] / T})
     # states: the same 0 -> 40,000 RPM run-up (1.6 s) for the point mass and the demonstrator
-    T = 0.4 if quick else 1.6
+    T = 0.5 * QUICK_T_END_S if quick else 1.6
     spec = load_case("demonstrator")
     models = [("point mass", case), ("demonstrator reduced (8 modes)", beam_case.from_spec(spec, n_modes=8)),
               ("demonstrator full", beam_case.from_spec(spec, n_modes=0))]

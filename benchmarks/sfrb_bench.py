@@ -13,7 +13,7 @@ from frbfast.analysis import summary
 from frbfast.cases import load_case
 
 PAIRS = (("turbocharger", "turbocharger_sfrb"), ("point_mass", "semi_floating_point_mass"))
-QUICK_T_END_S = 0.3     # --quick: the first 0.3 s of each run-up (the harness, not the figures)
+QUICK_T_END_S = 0.1     # --quick: the first 0.1 s of each run-up (the harness, not the figures)
 SEALED_T_END_S = 3.0    # the sealed comparison: 0 to 75,000 RPM (exact-solver runs take minutes over the whole run-up)
 SEALED_KAPPA = 1.0      # kappa = C^3 / (3 mu L c_s): the seal's pressure equal to the open film's at a centred film
 SEALED_RUNS = (("open ends, table", {}, "table"), ("open ends, exact", {}, "exact"),

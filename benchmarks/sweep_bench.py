@@ -2,7 +2,7 @@
 
 Wall time end to end (cluster start, the nine runs, analysis, table), the speed-up from 1 to 2
 workers, and the study's table (jump speed, whirl ratios at 1 kHz, ring speed ratio range).
---quick: a three-run sweep of 0.5 s run-ups instead.
+--quick: a three-run sweep of 0.2 s run-ups instead.
 """
 
 import tempfile
@@ -10,7 +10,7 @@ import time
 
 from frbfast import sweep as sw
 
-QUICK_SPEC = {"sweep": {"name": "quick", "base": "point_mass", "t_end": 0.5, "dt": 2e-5},
+QUICK_SPEC = {"sweep": {"name": "quick", "base": "point_mass", "t_end": 0.2, "dt": 2e-5},
               "variants": [{"name": "larger L_inner", "L_inner": 5e-3}, {"name": "larger C_inner", "C_inner": 20e-6}]}
 
 

@@ -30,7 +30,7 @@ def _one(case, t_end):
 
 
 def run(quick=False):
-    t_end = 1.0 if quick else None
+    t_end = 0.3 if quick else None
     thermal = load_case("point_mass", OIL)
     g = thermal.geometry
     iso = load_case("point_mass", [f"mu_inner={g.mu_inner!r}", f"mu_outer={g.mu_outer!r}"])

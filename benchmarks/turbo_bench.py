@@ -29,7 +29,7 @@ def _read(s):
             "whirl_ratios": s["whirl_ratios"], "d_rpm": s["waterfall"]["d_rpm"] if s["waterfall"] else None}
 
 
-QUICK_T_END_S = 0.3     # --quick: the first 0.3 s of each run-up (the harness, not the figures)
+QUICK_T_END_S = 0.1     # --quick: the first 0.1 s of each run-up (the harness, not the figures)
 
 
 def run(quick=False):
