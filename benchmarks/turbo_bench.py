@@ -29,6 +29,10 @@ def _read(s):
             "whirl_ratios": s["whirl_ratios"], "d_rpm": s["waterfall"]["d_rpm"] if s["waterfall"] else None}
 
 
+def _step(d_rpm):
+    return "-: no waterfall in so short a run" if d_rpm is None else f"{d_rpm:g} RPM"
+
+
 QUICK_T_END_S = 0.1     # --quick: the first 0.1 s of each run-up (the harness, not the figures)
 
 
@@ -89,7 +93,7 @@ def markdown(res):
     lines += ["", f"Cost per simulated second, reduced turbocharger / point mass: "
                   f"**{res['cost_ratio_reduced_to_point_mass']:.2f}x**; the finite films against short films on "
                   f"the same rotor: **{res['cost_ratio_finite_to_short']:.2f}x**.", "",
-              f"What a user reads (waterfall step {red['read']['d_rpm']:g} RPM; whirl ratios at 1 kHz: ring in "
+              f"What a user reads (waterfall step {_step(red['read']['d_rpm'])}; whirl ratios at 1 kHz: ring in "
               "housing / shaft in ring):", "",
               "| model | jump speeds (RPM) | whirl ratios at 1 kHz | subsynchronous lines (mode, body, RPM range, "
               "median whirl ratio) |", "|---|---|---|---|"]
