@@ -3,8 +3,8 @@ directory, a child process's) lands in the test's own temporary directory, which
 suite leaves nothing in the system's temporary directory.
 
 The suite's time is mostly numba compiling each model once into its cache. While the tests compile the
-point mass on one core, ``frbfast compile`` compiles the models that later tests need on the other
-(the cache is shared and written atomically: a kernel both compile is simply written twice); the
+point mass, ``frbfast compile`` (started once, by the first test worker) compiles the models that
+later tests need (the cache is shared and written atomically: a kernel both compile is simply written twice); the
 benchmark harness test, which runs every model in child processes, goes last, when the cache is warm.
 """
 
@@ -27,6 +27,9 @@ def pytest_collection_modifyitems(session, config, items):
 
 @pytest.fixture(scope="session", autouse=True)
 def _compile_ahead():
+    if os.environ.get("PYTEST_XDIST_WORKER", "gw0") != "gw0":     # one background compile, not one per worker
+        yield
+        return
     proc = subprocess.Popen([sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"],
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     yield

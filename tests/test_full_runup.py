@@ -8,11 +8,22 @@ import frbfast.runup as ru
 from frbfast.cases import load_case
 
 
+@pytest.fixture(scope="module")
+def literal_thesis_run(tmp_path_factory):
+    """The whole literal-thesis run-up (no cavitation margin), output every 1e-4 s: solved once for the
+    two tests that read it."""
+    case = load_case("point_mass", {"cavitation_margin": 0.0})
+    return ru.runup(case, dt=1e-4, out=tmp_path_factory.mktemp("literal") / "r", progress=False)
+
+
 @pytest.mark.parametrize("cavitation", ["margin", "literal_thesis"])
-def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path):
-    case = load_case("point_mass", {"cavitation_margin": 0.0 if cavitation == "literal_thesis" else 101325.0})
-    assert case.drag and case.duration == pytest.approx(9.0)
-    r = ru.runup(case, dt=1e-4, out=tmp_path / "r", progress=False)
+def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path, request):
+    if cavitation == "literal_thesis":
+        r = request.getfixturevalue("literal_thesis_run")
+    else:
+        case = load_case("point_mass", {"cavitation_margin": 101325.0})
+        r = ru.runup(case, dt=1e-4, out=tmp_path / "r", progress=False)
+    assert r.case.drag and r.case.duration == pytest.approx(9.0)
     assert r.status == "complete" and r.t[-1] == pytest.approx(9.0)
     assert r.shaft_speed_rpm[-1] == pytest.approx(225000.0, rel=1e-6)
     late = r.shaft_speed_rpm > 5000.0
@@ -26,18 +37,19 @@ def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path):
         assert r.stats["rhs_jumps"] == 0 and r.stats["jump_steps"] == 0
 
 
-def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path):
+def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path, literal_thesis_run):
     """Over 1.0 to 1.5 s (~10^4 shear jumps), the run at the thesis tolerance with the default
-    jump step agrees with a tight run (rtol 1e-4, h_jump 1e-7 s) to within rtol of the ring speed
-    ratio (measured: 3e-5; the same within 6e-5 for h_jump from 1e-4 to 1e-6 s)."""
-    runs = {}
-    for rtol, hj in ((1e-4, 1e-7), (1e-3, ru.DEFAULT_H_JUMP)):
-        case = load_case("point_mass", {"cavitation_margin": 0.0, "rtol": rtol})
-        r = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / f"r{rtol:g}", progress=False, h_jump=hj)
-        assert r.stats["rhs_jumps"] > 5000 and r.stats["jump_steps"] > 0
-        runs[rtol] = r.ring_speed_ratio[10000:]
-    ratio = np.nanmax(runs[1e-4])
-    assert np.max(np.abs(runs[1e-3] - runs[1e-4])) < 1e-3 * ratio
+    jump step (the whole run-up's first 1.5 s) agrees with a tight run (rtol 1e-4, h_jump 1e-7 s) to
+    within rtol of the ring speed ratio (measured: 3e-5; the same within 6e-5 for h_jump from 1e-4 to
+    1e-6 s)."""
+    assert literal_thesis_run.case.rtol == pytest.approx(1e-3) and ru.DEFAULT_H_JUMP > 1e-7
+    case = load_case("point_mass", {"cavitation_margin": 0.0, "rtol": 1e-4})
+    tight = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / "tight", progress=False, h_jump=1e-7)
+    assert tight.stats["rhs_jumps"] > 5000 and tight.stats["jump_steps"] > 0
+    ref = tight.ring_speed_ratio[10000:]
+    default = literal_thesis_run.ring_speed_ratio[10000:10000 + ref.size]
+    assert np.allclose(literal_thesis_run.t[10000:10000 + ref.size], tight.t[10000:])
+    assert np.max(np.abs(default - ref)) < 1e-3 * np.nanmax(ref)
 
 
 # Golden values of the default run-up (point_mass, tables, rtol 1e-3, full Newton) and their
