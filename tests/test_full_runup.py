@@ -43,6 +43,7 @@ def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path, literal_thesis_r
     within rtol of the ring speed ratio (measured: 3e-5; the same within 6e-5 for h_jump from 1e-4 to
     1e-6 s)."""
     assert literal_thesis_run.case.rtol == pytest.approx(1e-3) and ru.DEFAULT_H_JUMP > 1e-7
+    assert literal_thesis_run.stats["rhs_jumps"] > 5000 and literal_thesis_run.stats["jump_steps"] > 0
     case = load_case("point_mass", {"cavitation_margin": 0.0, "rtol": 1e-4})
     tight = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / "tight", progress=False, h_jump=1e-7)
     assert tight.stats["rhs_jumps"] > 5000 and tight.stats["jump_steps"] > 0
