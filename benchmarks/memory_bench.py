@@ -12,10 +12,13 @@ def _python(code, env=None):
                           cwd=tempfile.gettempdir())
 
 
+QUICK_T_END_S = 0.2     # --quick: the first 0.2 s of the run-up (the harness, not the figures)
+
+
 def _memory(quick):
     """Peak RSS of a fresh process running the full run-up; run twice, the second counted (the
     first may compile into the numba cache, which costs LLVM memory a user pays once)."""
-    t_end = 0.2 if quick else 9.0
+    t_end = QUICK_T_END_S if quick else 9.0
     # the child's own peak: VmHWM of its address space (Linux). getrusage's ru_maxrss of a process
     # started by subprocess keeps the high-water mark of the parent it was forked from (measured: 736 MB
     # for a 289 MB run after the benchmark process had run the turbocharger section)
@@ -35,7 +38,7 @@ def _memory(quick):
 def _cli_memory(quick):
     """Peak RSS of the whole ``frbfast runup point_mass`` command (integration, film outputs,
     analysis, summary and plots) in a child process: the path a user runs."""
-    t_end = 0.2 if quick else 9.0
+    t_end = QUICK_T_END_S if quick else 9.0
     code = ("import resource, subprocess, sys, tempfile, os; d = tempfile.mkdtemp(); "
             f"subprocess.run([sys.executable, '-m', 'frbfast.cli', 'runup', 'point_mass', '--t-end', '{t_end}', "
             "'--out', d, '--quiet'], check=True, stdout=subprocess.DEVNULL); "

@@ -29,8 +29,11 @@ def _one(case, t_end):
     return row
 
 
+QUICK_T_END_S = 0.3     # --quick: the first 0.3 s of each run-up (the harness, not the figures)
+
+
 def run(quick=False):
-    t_end = 0.3 if quick else None
+    t_end = QUICK_T_END_S if quick else None
     thermal = load_case("point_mass", OIL)
     g = thermal.geometry
     iso = load_case("point_mass", [f"mu_inner={g.mu_inner!r}", f"mu_outer={g.mu_outer!r}"])
