@@ -9,6 +9,7 @@ from scipy.integrate import solve_ivp
 
 from frbfast.integrate import common
 from frbfast.integrate import radau as R
+from frbfast.integrate import radau_constants as RC
 from frbfast.integrate import radau_linalg as RL
 from frbfast.integrate import radau_newton as RN
 from stiff_problems import (heated_oscillator, linear_oscillator, no_jac, no_monitor, robertson, van_der_pol,
@@ -32,12 +33,12 @@ def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None, n
 
 def test_method_constants():
     """TI A^-1 T is block diagonal: the real eigenvalue and the complex pair of A^-1."""
-    L = R.TI @ R.A_INV @ R.T
-    assert np.allclose(L, [[R.MU_REAL, 0, 0], [0, R.MU_COMPLEX.real, R.MU_COMPLEX.imag],
-                           [0, -R.MU_COMPLEX.imag, R.MU_COMPLEX.real]], atol=1e-12)
-    assert np.allclose(R.C, [(4 - math.sqrt(6)) / 10, (4 + math.sqrt(6)) / 10, 1.0])
+    L = RC.TI @ RC.A_INV @ RC.T
+    assert np.allclose(L, [[RC.MU_REAL, 0, 0], [0, RC.MU_COMPLEX.real, RC.MU_COMPLEX.imag],
+                           [0, -RC.MU_COMPLEX.imag, RC.MU_COMPLEX.real]], atol=1e-12)
+    assert np.allclose(RC.C, [(4 - math.sqrt(6)) / 10, (4 + math.sqrt(6)) / 10, 1.0])
     # the embedded error weights: E (times z) annihilates the stage values of polynomials of degree <= 2
-    assert np.allclose(R.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
+    assert np.allclose(RC.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
 
 
 @functools.lru_cache(maxsize=None)
@@ -189,7 +190,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     def stage_rhs(Z):
         F = np.empty((3, n))
         for k in range(3):
-            rhs_packed(t + R.C[k] * h, y + Z[k], p, tab, work, F[k])
+            rhs_packed(t + RC.C[k] * h, y + Z[k], p, tab, work, F[k])
         return F
 
     def update(Z, n_kin):
@@ -206,9 +207,9 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     Z = Z0.copy()
     _, Js = update(Z, point_mass.N_KINEMATIC)
     F = stage_rhs(Z0)
-    M = np.eye(3 * n) - h * np.kron(R.A_RK, np.eye(n)) @ np.block(
+    M = np.eye(3 * n) - h * np.kron(RC.A_RK, np.eye(n)) @ np.block(
         [[Js[k] if k == i else np.zeros((n, n)) for k in range(3)] for i in range(3)])
-    G = (Z0 - h * R.A_RK @ F).ravel()
+    G = (Z0 - h * RC.A_RK @ F).ravel()
     S = np.tile(scale, 3)
     dz = S * np.linalg.solve(M * S[None, :] / S[:, None], -G / S)
     assert np.abs((Z - Z0).ravel() - dz).max() / np.abs(dz).max() < 1e-8

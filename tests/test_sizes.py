@@ -9,10 +9,7 @@ ROOT = Path(__file__).resolve().parents[1]
 MODULE_MAX_LINES = 450
 FUNCTION_MAX_LINES = 150
 MODULES_OVER = {}
-FUNCTIONS_OVER = {
-    "frbfast/integrate/radau.py:radau_chunk_kernel": "the integrator's compiled step loop: its state lives in "
-                                                      "registers across the loop (split, it passes 30 values)",
-}
+FUNCTIONS_OVER = {}
 
 
 def _sources():

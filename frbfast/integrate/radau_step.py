@@ -5,9 +5,11 @@ import math
 
 from numba import njit
 
-from .common import S_FEV, rms_norm
+from .common import (S_FEV, S_MARGIN_INDEX, ST_BUFFER_FULL, ST_DONE, ST_MARGIN, ST_NONFINITE, ST_STEP_UNDERFLOW,
+                     rms_norm)
 from .radau_constants import C, E, MAX_FACTOR, MIN_FACTOR, MU_REAL, VINV
 from .radau_linalg import solve_shifted
+from .radau_newton import linearised_rhs
 
 
 @njit(cache=True, fastmath=False)
@@ -136,3 +138,113 @@ def step_factor(fac, err_norm, err_old, h, h_old, predictive):
     if predictive and h_old > 0.0 and err_old > 0.0 and err_norm > 0.0:
         factor = min(factor, fac * err_norm ** -0.25 * (h / h_old) * (err_old / err_norm) ** 0.25)
     return min(MAX_FACTOR, max(MIN_FACTOR, factor))
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def start_check(fun, monitor, t, y, p, tab, work, f0, scale, atol, rtol, mon, mon_old, n_margin, n_pairs, stats):
+    """The right-hand side f0 and the error scale at a chunk's first point, and its monitor: ST_DONE if the
+    run may go on, ST_NONFINITE for a non-finite right-hand side, ST_MARGIN for a violated margin (its
+    index in stats[S_MARGIN_INDEX])."""
+    fun(t, y, p, tab, work, f0)
+    stats[S_FEV] += 1
+    for i in range(y.size):
+        if not math.isfinite(f0[i]):
+            return ST_NONFINITE
+        scale[i] = atol[i] + rtol * abs(y[i])
+    bad, _ = monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, False)
+    if bad >= 0:
+        stats[S_MARGIN_INDEX] = bad
+        return ST_MARGIN
+    return ST_DONE
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def first_step(y, f0, scale, span, h_max):
+    """The first step from the size of f (Hairer's heuristic, order 5), at most span and h_max (s)."""
+    d0 = rms_norm(y, scale)
+    d1 = rms_norm(f0, scale)
+    h = 1e-6 if (d0 < 1e-5 or d1 < 1e-5) else 0.01 * d0 / d1
+    return min(h, abs(span), h_max)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def next_derivative(fun, linearised, t, y, p, tab, work, F, Js, Z, z_ev, f0, scale, atol, rtol, stats):
+    """f0 = f(t, y) at the end of an accepted step and the error scale there; False if f0 is not finite.
+    ``linearised`` (fused full Newton, no jump in the step): f to first order from the last fused
+    evaluation at stage 3 (c = 1), taken before the last Newton correction dZ_3 = Z_3 - Z_ev (below the
+    Newton tolerance): f = F_3 + J_3 dZ_3, error O(|dZ_3|^2), which saves one model call per step."""
+    if linearised:
+        linearised_rhs(F[2], Js[2], Z[2], z_ev, f0)
+    else:
+        fun(t, y, p, tab, work, f0)
+        stats[S_FEV] += 1
+    finite_f = True
+    for i in range(y.size):
+        if not math.isfinite(f0[i]):
+            finite_f = False
+    if not finite_f:
+        return False
+    for i in range(y.size):
+        scale[i] = atol[i] + rtol * abs(y[i])
+    return True
+
+
+SHORTER = 1000      # plan_step's answer: a shorter step was set that fits the output buffer (not a status)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def plan_step(t, h, t_stop, h_max, h_min, k_out, dt_out, n_written, m_out, n_steps_written, m_step):
+    """The next step from t: (h, outputs inside it, ST_DONE) to take it; the controller's h with
+    ST_BUFFER_FULL when its outputs or its step point would not fit the buffers (a chunk that stops here
+    hands on the controller's step, not clipped to t_stop); a step just short enough to fill an empty
+    buffer with SHORTER; ST_STEP_UNDERFLOW below h_min. The step is clipped to t_stop and h_max, and
+    stretched to t_stop when it would stop within round-off of it."""
+    t_next_out = k_out * dt_out
+    h_ctl = h
+    h = min(h, t_stop - t, h_max)
+    if t_stop - (t + h) < 1e-12 * max(1.0, abs(t_stop)):
+        h = t_stop - t
+    n_pending = outputs_in_step(t, h, t_next_out, dt_out)
+    if m_step > 0 and n_steps_written >= m_step:
+        return h_ctl, n_pending, ST_BUFFER_FULL
+    if n_written + n_pending > m_out:
+        if n_written == 0:
+            return (m_out - 0.5) * dt_out + (t_next_out - t), n_pending, SHORTER
+        return h_ctl, n_pending, ST_BUFFER_FULL
+    if h < h_min:
+        return h, n_pending, ST_STEP_UNDERFLOW
+    return h, n_pending, ST_DONE
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def accept_step(Z, Q, y, y_new, t, h, n_pending, out_y, out_t, n_written, k_out, dt_out, step_y, step_t, k_step):
+    """An accepted step from t to t + h: the collocation polynomial's coefficients into Q, its n_pending
+    dense outputs written, y advanced to y_new, and step point k_step recorded (if step_y has rows)."""
+    dense_coefficients(Z, Q)
+    t_new = t + h
+    if n_pending > 0:
+        write_dense_outputs(out_y, out_t, n_written, n_pending, k_out, dt_out, t, h, y, Q)
+    for i in range(y.size):
+        y[i] = y_new[i]
+    if step_y.shape[0] > 0:
+        record_step(step_y, step_t, k_step, t_new, y)
+    return t_new
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def rejection_factor(fac, err_norm):
+    """The factor of a step rejected for its error estimate (MIN_FACTOR for a non-finite one)."""
+    return MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm ** -0.25)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def next_factor(fac, err_norm, err_old, h, h_old, predictive, jumps, over_jump, jac_fresh):
+    """The factor of the step after an accepted one: :func:`step_factor`, at most 1 after a jump of the
+    right-hand side inside the step (1 after a step taken over it: the controller restarts there), and
+    exactly 1 for a growth up to 1.2 with a Jacobian not fresh (keeping h keeps the factorisations)."""
+    factor = step_factor(fac, err_norm, err_old, h, h_old, predictive)
+    if jumps > 0:
+        factor = 1.0 if over_jump else min(factor, 1.0)
+    if 1.0 <= factor <= 1.2 and jac_fresh is False:
+        factor = 1.0
+    return factor
