@@ -248,7 +248,9 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
                              jac_fresh)
         stats[S_JUMPS] += jumps
         err_old = 0.0 if jumps > 0 else err_norm   # a jump of the right-hand side: the controller restarts
-        Q_prev[:, :] = Q
+        for k in range(3):
+            for i in range(n):
+                Q_prev[k, i] = Q[k, i]
         have_prev, h_old, first, rejected = True, h, False, False
         h_next = min(h * factor, h_cap)
         h_cap = min(h_max, h_cap * CAP_GROWTH)
