@@ -11,37 +11,43 @@ from dataclasses import dataclass, field, fields, replace
 
 import numpy as np
 
-from .checks import (AccuracyWarning, PaceWarning, ParameterError, check_bool, check_choice,  # noqa: F401
-                     check_int, check_real, is_number, make_directory, positive, read_text, safe_file_name)
+from .checks import ParameterError, check_bool, check_choice, check_int, check_real, positive
+from .checks import AccuracyWarning, PaceWarning, is_number, make_directory, read_text, safe_file_name  # noqa: F401 (re-exported)
 
-RPM = 2.0 * math.pi / 60.0          # rad/s per RPM
-ATM = 101325.0                      # Pa
-G_THESIS = 9.81                     # m/s^2, the thesis's gravity (its check uses 0.2 * 9.81 N)
+RPM = 2.0 * math.pi / 60.0  # rad/s per RPM
+ATM = 101325.0  # Pa
+G_THESIS = 9.81  # m/s^2, the thesis's gravity (its check uses 0.2 * 9.81 N)
 
-WEDGES = ("mean", "thesis")                     # film formulation names (their kernel codes: film.packing)
+WEDGES = ("mean", "thesis")  # film formulation names (their kernel codes: film.packing)
 SHEARS = ("cavitated", "full_film")
 METHODS = ("exact", "table", "rectangle")
-TORQUES = ("full", "couette")                    # film torques with the pressure-gradient shear, or the thesis's
-FILM_MODELS = ("short", "finite", "short_flux_continuous")   # short-bearing films, finite-length films (docs
-                                                 # section 9), or the short films' Swift-Stieber limit (section 8)
+TORQUES = ("full", "couette")  # film torques with the pressure-gradient shear, or the thesis's
+FILM_MODELS = ("short", "finite", "short_flux_continuous")  # short-bearing films, finite-length films (docs
+# section 9), or the short films' Swift-Stieber limit (section 8)
 
 
 def check_film_model(options, film_method):
     """The finite film is evaluated from its table only, the flux-continuous short film by the
     rectangle rule only: refuse either with another method."""
     if options.film_model == "finite" and film_method != "table":
-        raise ParameterError(f"film = {film_method!r} with film_model = 'finite': the finite-length film is "
-                             "evaluated from its table; use film = \"table\" (its reference solver, "
-                             "frbfast.builders.reynolds, is for checks, not run-ups), or film_model = \"short\" for "
-                             "short-bearing films (a rotor case's default is the finite film)")
+        raise ParameterError(
+            f"film = {film_method!r} with film_model = 'finite': the finite-length film is "
+            'evaluated from its table; use film = "table" (its reference solver, '
+            'frbfast.builders.reynolds, is for checks, not run-ups), or film_model = "short" for '
+            "short-bearing films (a rotor case's default is the finite film)"
+        )
     if options.film_model == "short_flux_continuous" and film_method != "rectangle":
-        raise ParameterError(f"film = {film_method!r} with film_model = 'short_flux_continuous': the "
-                             "flux-continuous short film is evaluated by the rectangle rule only; use film = "
-                             "\"rectangle\"")
+        raise ParameterError(
+            f"film = {film_method!r} with film_model = 'short_flux_continuous': the "
+            "flux-continuous short film is evaluated by the rectangle rule only; use film = "
+            '"rectangle"'
+        )
     if options.outer_seal_leakage is not None and film_method not in ("exact", "rectangle"):
-        raise ParameterError(f"film = {film_method!r} with outer_seal_leakage = {options.outer_seal_leakage!r} m^2/(Pa s): "
-                             "the film tables carry open ends only; a film with sealed ends is evaluated by film = "
-                             "\"exact\" (or \"rectangle\")")
+        raise ParameterError(
+            f"film = {film_method!r} with outer_seal_leakage = {options.outer_seal_leakage!r} m^2/(Pa s): "
+            "the film tables carry open ends only; a film with sealed ends is evaluated by film = "
+            '"exact" (or "rectangle")'
+        )
 
 
 @dataclass(frozen=True)
@@ -87,14 +93,18 @@ class FilmOptions:
         pa = check_real("edge_pressure", self.edge_pressure, unit="Pa", lo=0.0, lo_open=False)
         dpc = check_real("cavitation_margin", self.cavitation_margin, unit="Pa", lo=0.0, lo_open=False)
         if dpc > pa:
-            raise ParameterError(f"cavitation_margin = {dpc!r} Pa exceeds edge_pressure = {pa!r} Pa: the film would "
-                                 f"cavitate at {pa - dpc:g} Pa absolute; give cavitation_margin <= edge_pressure "
-                                 "(0 for the thesis's rule, edge_pressure for cavitation at 0 Pa absolute)")
+            raise ParameterError(
+                f"cavitation_margin = {dpc!r} Pa exceeds edge_pressure = {pa!r} Pa: the film would "
+                f"cavitate at {pa - dpc:g} Pa absolute; give cavitation_margin <= edge_pressure "
+                "(0 for the thesis's rule, edge_pressure for cavitation at 0 Pa absolute)"
+            )
         if self.outer_seal_leakage is not None:
             positive("outer_seal_leakage", self.outer_seal_leakage, "m^2/(Pa s)")
             if self.film_model != "short":
-                raise ParameterError(f"outer_seal_leakage = {self.outer_seal_leakage!r} m^2/(Pa s) with film_model = "
-                                     f"{self.film_model!r}: sealed ends are a short film's (film_model = \"short\")")
+                raise ParameterError(
+                    f"outer_seal_leakage = {self.outer_seal_leakage!r} m^2/(Pa s) with film_model = "
+                    f'{self.film_model!r}: sealed ends are a short film\'s (film_model = "short")'
+                )
 
     @classmethod
     def literal_thesis(cls, wedge="thesis", shear="cavitated"):
@@ -113,18 +123,23 @@ class FilmOptions:
 
     def describe(self):
         """The formulation as a plain dict (recorded with every output)."""
-        return {"wedge": self.wedge, "shear": self.shear, "edge_pressure_pa": self.edge_pressure,
-                "cavitation_margin_pa": self.cavitation_margin,
-                "cavitation_pressure_pa": self.cavitation_pressure,
-                "cavitation_rule": "literal_thesis" if self.literal_thesis_rule else "margin",
-                "film_model": self.film_model, "torque": self.torque,
-                "outer_ends": "open" if self.outer_seal_leakage is None else "sealed",
-                "outer_seal_leakage_m2_per_pa_s": self.outer_seal_leakage}
+        return {
+            "wedge": self.wedge,
+            "shear": self.shear,
+            "edge_pressure_pa": self.edge_pressure,
+            "cavitation_margin_pa": self.cavitation_margin,
+            "cavitation_pressure_pa": self.cavitation_pressure,
+            "cavitation_rule": "literal_thesis" if self.literal_thesis_rule else "margin",
+            "film_model": self.film_model,
+            "torque": self.torque,
+            "outer_ends": "open" if self.outer_seal_leakage is None else "sealed",
+            "outer_seal_leakage_m2_per_pa_s": self.outer_seal_leakage,
+        }
 
 
 # ---------------------------------------------------------------------------- the bearing
 
-MIN_CLEARANCE_M = 5e-7    # a film thinner than the finest ground journals' roughness (Ra 0.1-0.4 um) is no film
+MIN_CLEARANCE_M = 5e-7  # a film thinner than the finest ground journals' roughness (Ra 0.1-0.4 um) is no film
 
 
 @dataclass(frozen=True)
@@ -150,15 +165,20 @@ class FRBGeometry:
         if self.R_ring_inner >= self.R_ring_outer:
             raise ParameterError(
                 f"R_ring_outer = {self.R_ring_outer!r} m: the ring must be thicker than nothing; "
-                f"allowed > R_ring_inner = R_shaft + C_inner = {self.R_ring_inner:g} m")
+                f"allowed > R_ring_inner = R_shaft + C_inner = {self.R_ring_inner:g} m"
+            )
         for c, r in (("C_inner", self.R_shaft), ("C_outer", self.R_ring_outer)):
             if getattr(self, c) < MIN_CLEARANCE_M:
-                raise ParameterError(f"{c} = {getattr(self, c)!r} m: below {MIN_CLEARANCE_M:g} m the oil film is "
-                                     "thinner than the surfaces' roughness and the film model does not hold; "
-                                     f"allowed >= {MIN_CLEARANCE_M:g} m (bearing clearances are 5-50 um)")
+                raise ParameterError(
+                    f"{c} = {getattr(self, c)!r} m: below {MIN_CLEARANCE_M:g} m the oil film is "
+                    "thinner than the surfaces' roughness and the film model does not hold; "
+                    f"allowed >= {MIN_CLEARANCE_M:g} m (bearing clearances are 5-50 um)"
+                )
             if getattr(self, c) > 0.05 * r:
-                raise ParameterError(f"{c} = {getattr(self, c)!r} m: must be much smaller than the radius "
-                                     f"it sits on; allowed <= {0.05 * r:g} m (5 %)")
+                raise ParameterError(
+                    f"{c} = {getattr(self, c)!r} m: must be much smaller than the radius "
+                    f"it sits on; allowed <= {0.05 * r:g} m (5 %)"
+                )
 
     @property
     def R_ring_inner(self):
@@ -223,8 +243,8 @@ class PointMassShaft:
 
 # --------------------------------------------------------------------------- speed profile
 
-MAX_SHAFT_SPEED_RPM = 1.0e6     # a shaft speed above any bearing's (turbochargers: up to about 350,000 RPM)
-MAX_PROFILE_S = 3600.0          # simulated time a speed profile may last (s)
+MAX_SHAFT_SPEED_RPM = 1.0e6  # a shaft speed above any bearing's (turbochargers: up to about 350,000 RPM)
+MAX_PROFILE_S = 3600.0  # simulated time a speed profile may last (s)
 
 
 @dataclass(frozen=True)
@@ -242,8 +262,7 @@ class SpeedProfile:
         t = np.asarray(self.t_s, float)
         w = np.asarray(self.w_rad_s, float)
         if t.ndim != 1 or t.size < 1 or t.size != w.size:
-            raise ParameterError(f"speed profile: need equal-length time and speed lists, got {t.size} "
-                                 f"and {w.size}")
+            raise ParameterError(f"speed profile: need equal-length time and speed lists, got {t.size} and {w.size}")
         if not (np.all(np.isfinite(t)) and np.all(np.isfinite(w))):
             raise ParameterError("speed profile: times and speeds must be finite numbers")
         if t[0] != 0.0:
@@ -253,11 +272,15 @@ class SpeedProfile:
         if np.any(w < 0):
             raise ParameterError(f"speed profile: speed = {w.min() / RPM:g} RPM ({w.min()!r} rad/s): allowed >= 0")
         if np.any(w > MAX_SHAFT_SPEED_RPM * RPM):
-            raise ParameterError(f"speed profile: speed = {w.max() / RPM:,.0f} RPM: allowed <= "
-                                 f"{MAX_SHAFT_SPEED_RPM:,.0f} RPM (the fastest turbochargers turn about 350,000 RPM)")
+            raise ParameterError(
+                f"speed profile: speed = {w.max() / RPM:,.0f} RPM: allowed <= "
+                f"{MAX_SHAFT_SPEED_RPM:,.0f} RPM (the fastest turbochargers turn about 350,000 RPM)"
+            )
         if t[-1] > MAX_PROFILE_S:
-            raise ParameterError(f"speed profile: it lasts {t[-1]:,.6g} s (simulated); allowed <= {MAX_PROFILE_S:g} s "
-                                 "(a run-up takes seconds; a slower rate or a longer plateau: split the run)")
+            raise ParameterError(
+                f"speed profile: it lasts {t[-1]:,.6g} s (simulated); allowed <= {MAX_PROFILE_S:g} s "
+                "(a run-up takes seconds; a slower rate or a longer plateau: split the run)"
+            )
 
     @classmethod
     def constant(cls, w_rad_s):
@@ -292,6 +315,7 @@ class SpeedProfile:
 
 # -------------------------------------------------------------------------------- the case
 
+
 def check_run_options(case):
     """Check the run options a point-mass case and a rotor case share (each names its own defaults once: the
     point-mass case's fields; a rotor case takes its first FRB case's): gravity (m/s^2), t_end (s), the
@@ -306,7 +330,7 @@ def check_run_options(case):
     positive("output_dt", case.output_dt, "s")
     check_choice("film", case.film_method, METHODS)
     check_film_model(case.options, case.film_method)
-    check_int("rectangle_points", case.rectangle_points, lo=3, hi=100_000)   # more adds nothing but time
+    check_int("rectangle_points", case.rectangle_points, lo=3, hi=100_000)  # more adds nothing but time
 
 
 @dataclass(frozen=True)
@@ -326,19 +350,23 @@ class PointMassCase:
     atol: float = 1e-10
     output_dt: float = 1e-5
     film_method: str = "table"
-    thermal: object = None        # a frbfast.thermal_params.ThermalModel: the films' temperatures as states
-    rectangle_points: int = 100   # samples of the rectangle rule around each film (film_method "rectangle")
+    thermal: object = None  # a frbfast.thermal_params.ThermalModel: the films' temperatures as states
+    rectangle_points: int = 100  # samples of the rectangle rule around each film (film_method "rectangle")
 
     def __post_init__(self):
-        if self.thermal is not None and not all(hasattr(self.thermal, k) for k in ("oil", "oil_supply_temperature_c",
-                                                                                   "case_keys")):
-            raise ParameterError(f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel "
-                                 "or None (isothermal)")
+        if self.thermal is not None and not all(
+            hasattr(self.thermal, k) for k in ("oil", "oil_supply_temperature_c", "case_keys")
+        ):
+            raise ParameterError(
+                f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel or None (isothermal)"
+            )
         check_run_options(self)
         if self.thermal is not None and self.options.outer_seal_leakage is not None:
-            raise ParameterError(f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
-                                 f"(oil = {self.thermal.oil.name!r}): the films' heat balance carries the open ends' "
-                                 "side flow only; drop the oil (an isothermal run) or the seal")
+            raise ParameterError(
+                f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
+                f"(oil = {self.thermal.oil.name!r}): the films' heat balance carries the open ends' "
+                "side flow only; drop the oil (an isothermal run) or the seal"
+            )
 
     @property
     def duration(self):
@@ -351,9 +379,15 @@ class PointMassCase:
     def describe(self):
         """The formulation recorded with every output."""
         d = self.options.describe()
-        d.update(case=self.name, ring_rotation=self.ring.ring_rotation, drag=self.drag, gravity_m_s2=self.gravity,
-                 unbalance_tangential=self.shaft.unbalance_tangential, film=self.film_method,
-                 thermal=None if self.thermal is None else self.thermal.describe())
+        d.update(
+            case=self.name,
+            ring_rotation=self.ring.ring_rotation,
+            drag=self.drag,
+            gravity_m_s2=self.gravity,
+            unbalance_tangential=self.shaft.unbalance_tangential,
+            film=self.film_method,
+            thermal=None if self.thermal is None else self.thermal.describe(),
+        )
         if self.film_method == "rectangle":
             d["rectangle_points"] = self.rectangle_points
         return d

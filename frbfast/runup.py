@@ -37,8 +37,8 @@ from . import run_resume, run_stops, run_writer
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, IntegratorPlan, integrator_plan, newton_iteration  # noqa: F401
 from .models import registry
 from .run_stops import FILMS, RunupError  # noqa: F401  (re-exported: the run's error and its films' names)
-from .results import (STAT_NAMES, STATE_NAMES, RunupResult, load_table, load,  # noqa: F401
-                      make_result, state_unit)
+from .results import STAT_NAMES, STATE_NAMES, RunupResult, load, load_table, state_unit
+from .results import make_result  # noqa: F401  (re-exported)
 from .store import RunStore, fingerprint
 
 __all__ = ["runup", "load", "RunupResult", "RunupError", "STATE_NAMES", "STAT_NAMES"]

@@ -45,7 +45,7 @@ def test_no_module_uses_another_modules_private_names():
     found = []
     for name, text in _sources():
         tree = ast.parse(text)
-        modules = set()                     # names this file binds to a module of the package
+        modules = set()  # names this file binds to a module of the package
         for node in ast.walk(tree):
             if isinstance(node, ast.ImportFrom):
                 found += [f"{name}: from {node.module} import {a.name}" for a in node.names if _private(a.name)]
@@ -54,7 +54,51 @@ def test_no_module_uses_another_modules_private_names():
             elif isinstance(node, ast.Import):
                 modules |= {a.asname or a.name.split(".")[0] for a in node.names if a.name.startswith("frbfast")}
         for node in ast.walk(tree):
-            if (isinstance(node, ast.Attribute) and _private(node.attr) and isinstance(node.value, ast.Name)
-                    and node.value.id in modules):
+            if (
+                isinstance(node, ast.Attribute)
+                and _private(node.attr)
+                and isinstance(node.value, ast.Name)
+                and node.value.id in modules
+            ):
                 found.append(f"{name}:{node.lineno}: {node.value.id}.{node.attr}")
     assert not found, found
+
+
+def _format_excluded():
+    import tomllib
+
+    names = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["ruff"]["format"].get("exclude", [])
+    return [n for n in names if n.endswith(".py")]
+
+
+def _too_long(text):
+    """Whether a module's text breaks MODULE_MAX_LINES or FUNCTION_MAX_LINES."""
+    if text.count("\n") > MODULE_MAX_LINES:
+        return True
+    return any(
+        node.end_lineno - node.lineno + 1 > FUNCTION_MAX_LINES
+        for node in ast.walk(ast.parse(text))
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))
+    )
+
+
+def test_modules_left_unformatted_would_outgrow_the_limits():
+    """pyproject.toml's ruff format exclusions are the modules that, formatted, would break the limits above;
+    one that would fit now fails the test until it is taken off the list (and formatted)."""
+    import shutil
+    import subprocess
+
+    ruff = shutil.which("ruff")
+    if ruff is None:  # the test extra installs it; CI runs ruff itself before the tests
+        import pytest
+
+        pytest.skip("ruff is not installed")
+    fits = []
+    for name in _format_excluded():
+        text = (ROOT / name).read_text()
+        formatted = subprocess.run(
+            [ruff, "format", "--stdin-filename", name, "-"], input=text, capture_output=True, text=True, check=True, cwd=ROOT
+        ).stdout
+        if not _too_long(formatted):
+            fits.append(name)
+    assert not fits, f"formatted, these fit the limits now: format them and take them off the exclusions: {fits}"

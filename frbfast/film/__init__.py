@@ -17,7 +17,7 @@ from . import dispatch
 from . import packing
 from . import table_kernel
 
-ATM = 101325.0   # Pa, default edge pressure and cavitation margin
+ATM = 101325.0  # Pa, default edge pressure and cavitation margin
 
 __all__ = ["FilmResult", "evaluate", "pressure_field"]
 
@@ -55,15 +55,30 @@ class FilmResult:
         return np.hypot(self.fx, self.fy)
 
 
-def _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge, shear,
-                 method, n_points, film_model="short", finite_offset=None, torque="full", seal_leakage=None):
+def _film_params(
+    clearance,
+    length,
+    radius,
+    viscosity,
+    cavitation_margin,
+    edge_pressure,
+    wedge,
+    shear,
+    method,
+    n_points,
+    film_model="short",
+    finite_offset=None,
+    torque="full",
+    seal_leakage=None,
+):
     pa = _params.check_real("edge_pressure", edge_pressure, unit="Pa", lo=0.0, lo_open=False)
-    dpc = _params.check_real("cavitation_margin", cavitation_margin, unit="Pa", lo=0.0, hi=pa,
-                             lo_open=False)
-    opts = _params.FilmOptions(wedge=wedge, shear=shear, edge_pressure=pa, cavitation_margin=dpc,
-                               film_model=film_model, torque=torque)
-    fp = packing.pack_film(clearance, length, radius, viscosity, opts, method, n_points,
-                           finite_offset=finite_offset, seal_leakage=seal_leakage)
+    dpc = _params.check_real("cavitation_margin", cavitation_margin, unit="Pa", lo=0.0, hi=pa, lo_open=False)
+    opts = _params.FilmOptions(
+        wedge=wedge, shear=shear, edge_pressure=pa, cavitation_margin=dpc, film_model=film_model, torque=torque
+    )
+    fp = packing.pack_film(
+        clearance, length, radius, viscosity, opts, method, n_points, finite_offset=finite_offset, seal_leakage=seal_leakage
+    )
     return fp, opts
 
 
@@ -82,19 +97,69 @@ def _state(clearance, dx, dy, vx, vy, w_inner, w_outer):
         arrs = np.broadcast_arrays(*arrs)
     except ValueError:
         shapes = ", ".join(f"{n} {np.shape(v)}" for n, v in named)
-        raise _params.ParameterError(f"dx, dy, vx, vy, w_inner, w_outer: shapes do not broadcast together "
-                                     f"({shapes}); give scalars or arrays of one shape") from None
+        raise _params.ParameterError(
+            f"dx, dy, vx, vy, w_inner, w_outer: shapes do not broadcast together ({shapes}); give scalars or arrays of one shape"
+        ) from None
     eps = np.hypot(arrs[0], arrs[1]) / clearance
     if np.any(eps >= 1.0):
         raise _params.ParameterError(
-            f"eccentricity ratio eps = hypot(dx, dy) / clearance = {eps.max():.6g}: allowed < 1 "
-            "(the bodies would touch)")
+            f"eccentricity ratio eps = hypot(dx, dy) / clearance = {eps.max():.6g}: allowed < 1 (the bodies would touch)"
+        )
     return arrs
 
 
-def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0, w_outer=0.0,
-             cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", shear="cavitated",
-             method="exact", n_points=100, table=None, film_model="short", torque="full", seal_leakage=None):
+def _check_evaluation(method, film_model, table):
+    """The evaluation method, the film model and the table of :func:`evaluate`: each allowed, and allowed
+    together (ParameterError naming the parameter, the value and what is allowed)."""
+    _params.check_choice("method", method, ("exact", "quadrature", "rectangle", "table"))
+    _params.check_choice("film_model", film_model, _params.FILM_MODELS)
+    if film_model == "finite" and method != "table":
+        raise _params.ParameterError(
+            f"method = {method!r} with film_model = 'finite': the finite film is "
+            'evaluated from its table (method "table"); its reference solver is '
+            "frbfast.builders.reynolds (film_outputs, solve)"
+        )
+    if film_model == "short_flux_continuous" and method != "rectangle":
+        raise _params.ParameterError(
+            f"method = {method!r} with film_model = 'short_flux_continuous': the "
+            "flux-continuous short film is evaluated by the rectangle rule (method "
+            '"rectangle"); its adaptive-quadrature reference is '
+            "frbfast.builders.reynolds.short_flux_continuous"
+        )
+    if table is not None:
+        from .tables import FilmTable
+
+        if not isinstance(table, FilmTable):
+            raise _params.ParameterError(
+                f"table = {table!r}: expected a FilmTable (frbfast.film.tables.load(path)), not {type(table).__name__}"
+            )
+        if method != "table":
+            raise _params.ParameterError(f'table given with method = {method!r}: a table serves method "table" only')
+
+
+def evaluate(
+    *,
+    clearance,
+    length,
+    radius,
+    viscosity,
+    dx,
+    dy,
+    vx=0.0,
+    vy=0.0,
+    w_inner=0.0,
+    w_outer=0.0,
+    cavitation_margin=ATM,
+    edge_pressure=ATM,
+    wedge="mean",
+    shear="cavitated",
+    method="exact",
+    n_points=100,
+    table=None,
+    film_model="short",
+    torque="full",
+    seal_leakage=None,
+):
     """Evaluate one film (docs/frb-model.md sections 2-4; the finite-length film: section 9).
 
     Parameters
@@ -140,48 +205,48 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
     -------
     FilmResult
     """
-    _params.check_choice("method", method, ("exact", "quadrature", "rectangle", "table"))
-    _params.check_choice("film_model", film_model, _params.FILM_MODELS)
-    if film_model == "finite" and method != "table":
-        raise _params.ParameterError(f"method = {method!r} with film_model = 'finite': the finite film is "
-                                     "evaluated from its table (method \"table\"); its reference solver is "
-                                     "frbfast.builders.reynolds (film_outputs, solve)")
-    if film_model == "short_flux_continuous" and method != "rectangle":
-        raise _params.ParameterError(f"method = {method!r} with film_model = 'short_flux_continuous': the "
-                                     "flux-continuous short film is evaluated by the rectangle rule (method "
-                                     "\"rectangle\"); its adaptive-quadrature reference is "
-                                     "frbfast.builders.reynolds.short_flux_continuous")
-    if table is not None:
-        from .tables import FilmTable
-        if not isinstance(table, FilmTable):
-            raise _params.ParameterError(f"table = {table!r}: expected a FilmTable (frbfast.film.tables.load(path)), "
-                                         f"not {type(table).__name__}")
-        if method != "table":
-            raise _params.ParameterError(f"table given with method = {method!r}: a table serves method \"table\" only")
+    _check_evaluation(method, film_model, table)
     kmethod = "exact" if method == "quadrature" else method
     finite_table = film_model == "finite" and method == "table"
-    fp, opts = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure,
-                            wedge, shear, kmethod, n_points, film_model,
-                            finite_offset=0.0 if finite_table else None, torque=torque,   # offset: below
-                            seal_leakage=seal_leakage)
+    fp, opts = _film_params(
+        clearance,
+        length,
+        radius,
+        viscosity,
+        cavitation_margin,
+        edge_pressure,
+        wedge,
+        shear,
+        kmethod,
+        n_points,
+        film_model,
+        finite_offset=0.0 if finite_table else None,
+        torque=torque,  # offset: below
+        seal_leakage=seal_leakage,
+    )
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
     if finite_table:
         from . import finite_tables, tables
+
         short = (table if table is not None else tables.load()).packed
         tab, offsets = finite_tables.pack(short, [packing.film_length_ratio(fp)], ["film"])
         fp[dispatch.P_FOFF] = offsets[0]
-        res = dispatch.film_outputs_batch(fp, tab[:table_kernel.N_META], tab[table_kernel.N_META:], *flat,
-                                          dispatch.method_of(fp))
+        res = dispatch.film_outputs_batch(
+            fp, tab[: table_kernel.N_META], tab[table_kernel.N_META :], *flat, dispatch.method_of(fp)
+        )
     elif method == "quadrature":
         from . import quadrature
+
         res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
         res = res.reshape(-1, dispatch.N_OUT)
-        res[:, dispatch.O_V:] = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *flat,
-                                                           dispatch.method_of(fp))[:, dispatch.O_V:]
+        res[:, dispatch.O_V :] = dispatch.film_outputs_batch(
+            fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *flat, dispatch.method_of(fp)
+        )[:, dispatch.O_V :]
     elif method == "table":
         from . import tables
+
         tab = table if table is not None else tables.load()
         res = dispatch.film_outputs_batch(fp, tab.meta, tab.data, *flat, dispatch.method_of(fp))
     else:
@@ -192,20 +257,60 @@ def evaluate(*, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_
     form = opts.describe()
     form["method"] = method
     form["film_model"] = film_model
-    return FilmResult(fx=cols[dispatch.O_FX], fy=cols[dispatch.O_FY], drag_x=cols[dispatch.O_DX], drag_y=cols[dispatch.O_DY],
-                      torque_inner=cols[dispatch.O_TIN], torque_outer=cols[dispatch.O_TOUT],
-                      peak_pressure=cols[dispatch.O_PMAX], min_pressure=cols[dispatch.O_PMIN], eps=cols[dispatch.O_EPS],
-                      V=cols[dispatch.O_V], lam=cols[dispatch.O_LAM], alpha=cols[dispatch.O_ALPHA], formulation=form)
+    return FilmResult(
+        fx=cols[dispatch.O_FX],
+        fy=cols[dispatch.O_FY],
+        drag_x=cols[dispatch.O_DX],
+        drag_y=cols[dispatch.O_DY],
+        torque_inner=cols[dispatch.O_TIN],
+        torque_outer=cols[dispatch.O_TOUT],
+        peak_pressure=cols[dispatch.O_PMAX],
+        min_pressure=cols[dispatch.O_PMIN],
+        eps=cols[dispatch.O_EPS],
+        V=cols[dispatch.O_V],
+        lam=cols[dispatch.O_LAM],
+        alpha=cols[dispatch.O_ALPHA],
+        formulation=form,
+    )
 
 
-def pressure_field(theta, z, *, clearance, length, radius, viscosity, dx, dy, vx=0.0, vy=0.0, w_inner=0.0,
-                   w_outer=0.0, cavitation_margin=ATM, edge_pressure=ATM, wedge="mean", seal_leakage=None):
+def pressure_field(
+    theta,
+    z,
+    *,
+    clearance,
+    length,
+    radius,
+    viscosity,
+    dx,
+    dy,
+    vx=0.0,
+    vy=0.0,
+    w_inner=0.0,
+    w_outer=0.0,
+    cavitation_margin=ATM,
+    edge_pressure=ATM,
+    wedge="mean",
+    seal_leakage=None,
+):
     """Absolute film pressure p(theta, z) (Pa) for plots; theta (rad) and z (m, |z| <= L/2) broadcast;
     ``seal_leakage`` as in :func:`evaluate`."""
-    fp, _ = _film_params(clearance, length, radius, viscosity, cavitation_margin, edge_pressure, wedge,
-                         "cavitated", "exact", 100, seal_leakage=seal_leakage)
+    fp, _ = _film_params(
+        clearance,
+        length,
+        radius,
+        viscosity,
+        cavitation_margin,
+        edge_pressure,
+        wedge,
+        "cavitated",
+        "exact",
+        100,
+        seal_leakage=seal_leakage,
+    )
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     if any(np.ndim(a) for a in state):
         raise _params.ParameterError("pressure_field takes one state (scalars dx, dy, vx, vy, w_inner, w_outer)")
     from . import quadrature
+
     return quadrature.pressure_field(fp, *[float(a) for a in state], theta, z)

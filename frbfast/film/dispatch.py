@@ -42,15 +42,16 @@ from . import exact, shape, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 
 # the packed film parameters' layout and codes (frbfast.film.layout), here for the models that read them
-from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE,  # noqa: F401
-                     N_FILM_PARAMS, P_C, P_DPC, P_FOFF, P_L, P_METHOD, P_MU, P_NRECT, P_PA, P_R, P_SEAL, P_SHEAR, P_TORQUE,
-                     P_WEDGE, SHEAR_CAVITATED, SHEAR_FULL, TORQUE_COUETTE, TORQUE_FULL, WEDGE_MEAN, WEDGE_THESIS)
+from .layout import METHOD_FINITE, METHOD_TABLE, P_C, P_DPC, P_L, P_METHOD, P_MU, P_PA, P_R, P_SHEAR, P_TORQUE, P_WEDGE
+from .layout import SHEAR_FULL, TORQUE_FULL, WEDGE_THESIS
+from .layout import METHOD_EXACT, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, N_FILM_PARAMS, P_FOFF, P_NRECT, P_SEAL  # noqa: F401
+from .layout import SHEAR_CAVITATED, TORQUE_COUETTE, WEDGE_MEAN  # noqa: F401
 from .kernels import integrals_of, table_integrals_of
 
 # outputs
 (O_FX, O_FY, O_DX, O_DY, O_TIN, O_TOUT, O_PMAX, O_PMIN, O_EPS, O_V, O_LAM, O_ALPHA) = range(12)
 N_OUT = 12
-NO_TABLE = np.zeros(1)      # tmeta / tdata placeholder for the exact and rectangle methods
+NO_TABLE = np.zeros(1)  # tmeta / tdata placeholder for the exact and rectangle methods
 
 
 def method_of(fp):
@@ -106,7 +107,7 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     J = I[IDX_J]
     Kn = I[IDX_KN]
     Kt = I[IDX_KT]
-    kp = mu * R * L ** 3 * V / C ** 2
+    kp = mu * R * L**3 * V / C**2
     fr = kp * gn
     ft = kp * gt
     out[O_FX] = fr * cph - ft * sph
@@ -120,7 +121,7 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_TIN] = -mu * du * r_in * r_in * L * J / C
     out[O_TOUT] = mu * du * r_out * r_out * L * J / C
     if int(fp[P_TORQUE]) == TORQUE_FULL:
-        tp = -0.5 * eps * C * ft / (R * R)          # pressure-gradient torque per r^2
+        tp = -0.5 * eps * C * ft / (R * R)  # pressure-gradient torque per r^2
         out[O_TIN] += tp * r_in * r_in
         out[O_TOUT] += tp * r_out * r_out
     kd = -mu * du * R * L / C
@@ -129,7 +130,7 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_DX] = dr * cph - dt * sph
     out[O_DY] = dr * sph + dt * cph
     P0 = 1.5 * mu * L * L * V / (C * C)
-    if math.isnan(gmin):               # pressures not asked for (a right-hand side's call)
+    if math.isnan(gmin):  # pressures not asked for (a right-hand side's call)
         out[O_PMAX] = np.nan
         out[O_PMIN] = np.nan
     else:
@@ -157,7 +158,7 @@ def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures
         out[O_EPS] = eps
         return
     lam = film_lambda(fp, V)
-    I = out[N_OUT - N_INTEGRALS:]          # scratch: assemble reads it before writing out
+    I = out[N_OUT - N_INTEGRALS :]  # scratch: assemble reads it before writing out
     gmax, gmin = integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, I, pressures)
     if not pressures:
         gmin = np.nan
@@ -238,8 +239,7 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     ux = (vx + dy * wbar) / C
     uy = (vy - dx * wbar) / C
     V = math.sqrt(ux * ux + uy * uy)
-    if ((method != METHOD_TABLE and method != METHOD_FINITE) or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP])
-            or not V > 0.0):
+    if (method != METHOD_TABLE and method != METHOD_FINITE) or not (1e-6 < eps <= tmeta[table_kernel.M_EPSTOP]) or not V > 0.0:
         z6 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
         return JAC_NONE, z6, (z6, z6, z6, z6, z6, z6)
     iC = 1.0 / C
@@ -249,20 +249,20 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     s = dy * ie
     cu = ux * iV
     su = uy * iV
-    ca = (ux * c + uy * s) * iV          # cos alpha, sin alpha from the vectors (film_state's
-    sa = (uy * c - ux * s) * iV          # trigonometric ones agree to rounding)
+    ca = (ux * c + uy * s) * iV  # cos alpha, sin alpha from the vectors (film_state's
+    sa = (uy * c - ux * s) * iV  # trigonometric ones agree to rounding)
     alpha = math.atan2(sa, ca)
     L = fp[o + P_L]
     R = fp[o + P_R]
     mu = fp[o + P_MU]
     dpc = fp[o + P_DPC]
-    lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0      # film_lambda
+    lam = dpc / (1.5 * mu * L * L * V * iC * iC) if dpc > 0.0 else 0.0  # film_lambda
     exact_cell = table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
     k0 = mu * R * L * L * L * iC * iC
     kp = k0 * V
     gn = I[IDX_GN]
     gt = I[IDX_GT]
-    lam_v = -lam * iV                    # d lambda / d V
+    lam_v = -lam * iV  # d lambda / d V
     # integrals' partials in eps, alpha and V (through lambda)
     gn_e, gn_a, gn_v = dI[IDX_GN, 0], dI[IDX_GN, 1], dI[IDX_GN, 2] * lam_v
     gt_e, gt_a, gt_v = dI[IDX_GT, 0], dI[IDX_GT, 1], dI[IDX_GT, 2] * lam_v
@@ -281,23 +281,19 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     r_in = R - 0.5 * C
     r_out = R + 0.5 * C
     du = w_inner * r_in - w_outer * r_out
-    kd_du = -mu * R * L * iC             # d kd / d du
+    kd_du = -mu * R * L * iC  # d kd / d du
     kd = kd_du * du
     kt_in = -mu * r_in * r_in * L * iC
     kt_out = mu * r_out * r_out * L * iC
-    fr0 = gn * c - gt * s            # Rot(phi) (G_n, G_t), and its phi-derivative Rot(phi) (-G_t, G_n)
+    fr0 = gn * c - gt * s  # Rot(phi) (G_n, G_t), and its phi-derivative Rot(phi) (-G_t, G_n)
     ft0 = gn * s + gt * c
     dr0 = kn * c - kt * s
     dt0 = kn * s + kt * c
     # partial derivatives of the outputs in (eps, alpha, V), in phi and in du: P[k] = (e, a, v, phi, du)
-    fx = (kp * (gn_e * c - gt_e * s), kp * (gn_a * c - gt_a * s), k0 * fr0 + kp * (gn_v * c - gt_v * s),
-          -kp * ft0, 0.0)
-    fy = (kp * (gn_e * s + gt_e * c), kp * (gn_a * s + gt_a * c), k0 * ft0 + kp * (gn_v * s + gt_v * c),
-          kp * fr0, 0.0)
-    gx = (kd * (kn_e * c - kt_e * s), kd * (kn_a * c - kt_a * s), kd * (kn_v * c - kt_v * s), -kd * dt0,
-          kd_du * dr0)
-    gy = (kd * (kn_e * s + kt_e * c), kd * (kn_a * s + kt_a * c), kd * (kn_v * s + kt_v * c), kd * dr0,
-          kd_du * dt0)
+    fx = (kp * (gn_e * c - gt_e * s), kp * (gn_a * c - gt_a * s), k0 * fr0 + kp * (gn_v * c - gt_v * s), -kp * ft0, 0.0)
+    fy = (kp * (gn_e * s + gt_e * c), kp * (gn_a * s + gt_a * c), k0 * ft0 + kp * (gn_v * s + gt_v * c), kp * fr0, 0.0)
+    gx = (kd * (kn_e * c - kt_e * s), kd * (kn_a * c - kt_a * s), kd * (kn_v * c - kt_v * s), -kd * dt0, kd_du * dr0)
+    gy = (kd * (kn_e * s + kt_e * c), kd * (kn_a * s + kt_a * c), kd * (kn_v * s + kt_v * c), kd * dr0, kd_du * dt0)
     ti = (kt_in * du * j_e, kt_in * du * j_a, kt_in * du * j_v, 0.0, kt_in * Jv)
     to = (kt_out * du * j_e, kt_out * du * j_a, kt_out * du * j_v, 0.0, kt_out * Jv)
     tp_in = tp_out = 0.0
@@ -313,14 +309,22 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
         to = (to[0] + tp_out * pe, to[1] + tp_out * pa, to[2] + tp_out * pv, 0.0, to[4])
     # d z / d q: (d eps, d phi, d ux, d uy, d du) for q = (dx, dy, vx, vy, w_inner, w_outer)
     dwb_out = -0.5 if mode == WEDGE_THESIS else 0.5
-    zq = ((c * iC, -s * ie, 0.0, -wbar * iC, 0.0),
-          (s * iC, c * ie, wbar * iC, 0.0, 0.0),
-          (0.0, 0.0, iC, 0.0, 0.0),
-          (0.0, 0.0, 0.0, iC, 0.0),
-          (0.0, 0.0, 0.5 * dy * iC, -0.5 * dx * iC, r_in),
-          (0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out))
-    d = (_output_row(fx, zq, cu, su, iV), _output_row(fy, zq, cu, su, iV), _output_row(gx, zq, cu, su, iV),
-         _output_row(gy, zq, cu, su, iV), _output_row(ti, zq, cu, su, iV), _output_row(to, zq, cu, su, iV))
+    zq = (
+        (c * iC, -s * ie, 0.0, -wbar * iC, 0.0),
+        (s * iC, c * ie, wbar * iC, 0.0, 0.0),
+        (0.0, 0.0, iC, 0.0, 0.0),
+        (0.0, 0.0, 0.0, iC, 0.0),
+        (0.0, 0.0, 0.5 * dy * iC, -0.5 * dx * iC, r_in),
+        (0.0, 0.0, dwb_out * dy * iC, -dwb_out * dx * iC, -r_out),
+    )
+    d = (
+        _output_row(fx, zq, cu, su, iV),
+        _output_row(fy, zq, cu, su, iV),
+        _output_row(gx, zq, cu, su, iV),
+        _output_row(gy, zq, cu, su, iV),
+        _output_row(ti, zq, cu, su, iV),
+        _output_row(to, zq, cu, su, iV),
+    )
     tq = eps * kp * gt
     out = (kp * fr0, kp * ft0, kd * dr0, kd * dt0, kt_in * du * Jv + tp_in * tq, kt_out * du * Jv + tp_out * tq)
     return (JAC_TABLE_SPLINE_VALUES if exact_cell else JAC_TABLE), out, d
@@ -330,9 +334,14 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
 def _output_row(P, zq, cu, su, iV):
     """d out / d q_j (j = 0..5) of one output from its partials P = (e, a, v, phi, du) and the
     d z / d q columns zq (see :func:`film_jacobian_core`)."""
-    return (_output_column(P, zq[0], cu, su, iV), _output_column(P, zq[1], cu, su, iV),
-            _output_column(P, zq[2], cu, su, iV), _output_column(P, zq[3], cu, su, iV),
-            _output_column(P, zq[4], cu, su, iV), _output_column(P, zq[5], cu, su, iV))
+    return (
+        _output_column(P, zq[0], cu, su, iV),
+        _output_column(P, zq[1], cu, su, iV),
+        _output_column(P, zq[2], cu, su, iV),
+        _output_column(P, zq[3], cu, su, iV),
+        _output_column(P, zq[4], cu, su, iV),
+        _output_column(P, zq[5], cu, su, iV),
+    )
 
 
 @njit(cache=True, fastmath=False)

@@ -47,27 +47,116 @@ import math
 from numba import njit, types
 from numba.core.dispatcher import Dispatcher
 
-from .common import (JAC_SIG, JAC_TYPE, MONITOR_SIG, MONITOR_TYPE, RHS_SIG, RHS_TYPE, S_ACCEPTED, S_JUMP_STEPS,
-                     S_JUMPS, S_LU, S_MARGIN_INDEX, S_NEWTON_FAIL, S_REJECTED, S_STATUS, S_STEPS, ST_DONE,
-                     ST_MARGIN, ST_MAX_STEPS, ST_NONFINITE, arr, f64)
-from .radau_constants import (CAP_AFTER_FAIL, CAP_GROWTH, JAC_REUSE_RATE, NEWTON_FULL, NEWTON_MAXITER,
-                              NEWTON_MAXITER_FULL, NEWTON_SIMPLIFIED, SAFETY, USE_JAC_FUSED, USE_JAC_MODEL)
+from .common import (
+    JAC_SIG,
+    JAC_TYPE,
+    MONITOR_SIG,
+    MONITOR_TYPE,
+    RHS_SIG,
+    RHS_TYPE,
+    S_ACCEPTED,
+    S_JUMP_STEPS,
+    S_JUMPS,
+    S_LU,
+    S_MARGIN_INDEX,
+    S_NEWTON_FAIL,
+    S_REJECTED,
+    S_STATUS,
+    S_STEPS,
+    ST_DONE,
+    ST_MARGIN,
+    ST_MAX_STEPS,
+    ST_NONFINITE,
+    arr,
+    f64,
+)
+from .radau_constants import (
+    CAP_AFTER_FAIL,
+    CAP_GROWTH,
+    JAC_REUSE_RATE,
+    NEWTON_FULL,
+    NEWTON_MAXITER,
+    NEWTON_MAXITER_FULL,
+    NEWTON_SIMPLIFIED,
+    SAFETY,
+    USE_JAC_FUSED,
+    USE_JAC_MODEL,
+)
 from .radau_linalg import factor_real, factor_systems, refresh_jacobian
 from .radau_newton import newton_tolerance, solve_collocation
-from .radau_settings import (F_MAX_STEPS, F_N_KIN, F_N_MARGIN, F_N_PAIRS, F_N_SLOW, F_NEWTON, F_USE_JAC, O_DT_OUT,
-                             O_H_JUMP, O_H_MAX, O_H_MIN, O_NEWTON_TOL, O_RTOL, new_state, new_stats, no_step_record,
-                             settings)
-from .radau_step import (SHORTER, accept_step, error_norm, first_step, monitor_check, next_derivative, next_factor,
-                         plan_step, predict_stages, rejection_factor, start_check, trial_reversed)
+from .radau_settings import (
+    F_MAX_STEPS,
+    F_N_KIN,
+    F_N_MARGIN,
+    F_N_PAIRS,
+    F_N_SLOW,
+    F_NEWTON,
+    F_USE_JAC,
+    O_DT_OUT,
+    O_H_JUMP,
+    O_H_MAX,
+    O_H_MIN,
+    O_NEWTON_TOL,
+    O_RTOL,
+    new_state,
+    new_stats,
+    no_step_record,
+    settings,
+)
+from .radau_step import (
+    SHORTER,
+    accept_step,
+    error_norm,
+    first_step,
+    monitor_check,
+    next_derivative,
+    next_factor,
+    plan_step,
+    predict_stages,
+    rejection_factor,
+    start_check,
+    trial_reversed,
+)
 from .radau_workspace import workspace
 
-__all__ = ["NEWTON_FULL", "NEWTON_SIMPLIFIED", "USE_JAC_FUSED", "USE_JAC_MODEL", "compile_chunk_aside",
-           "compile_model_functions", "compiled_chunk", "new_state", "new_stats", "newton_tolerance",
-           "no_step_record", "radau_chunk", "radau_chunk_kernel", "settings"]
+__all__ = [
+    "NEWTON_FULL",
+    "NEWTON_SIMPLIFIED",
+    "USE_JAC_FUSED",
+    "USE_JAC_MODEL",
+    "compile_chunk_aside",
+    "compile_model_functions",
+    "compiled_chunk",
+    "new_state",
+    "new_stats",
+    "newton_tolerance",
+    "no_step_record",
+    "radau_chunk",
+    "radau_chunk_kernel",
+    "settings",
+]
 
-CHUNK_SIG = types.int64(RHS_TYPE, JAC_TYPE, MONITOR_TYPE, types.int64[::1], arr, arr, arr, f64, arr, arr, arr, arr,
-                        types.int64, types.float64[:, ::1], arr, types.float64[:, ::1], arr, types.int64[::1],
-                        types.int64[::1])
+CHUNK_SIG = types.int64(
+    RHS_TYPE,
+    JAC_TYPE,
+    MONITOR_TYPE,
+    types.int64[::1],
+    arr,
+    arr,
+    arr,
+    f64,
+    arr,
+    arr,
+    arr,
+    arr,
+    types.int64,
+    types.float64[:, ::1],
+    arr,
+    types.float64[:, ::1],
+    arr,
+    types.int64[::1],
+    types.int64[::1],
+)
 
 
 def radau_chunk(fun, jac, monitor, *args):
@@ -98,11 +187,16 @@ def compile_chunk_aside():
     import os
     import subprocess
     import sys
+
     if os.environ.get("FRBFAST_COMPILE_ASIDE", "1").strip() == "0":
         return None
     try:
-        return subprocess.Popen([sys.executable, "-c", "from frbfast.integrate import radau; radau.compiled_chunk()"],
-                                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        return subprocess.Popen(
+            [sys.executable, "-c", "from frbfast.integrate import radau; radau.compiled_chunk()"],
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
+        )
     except OSError:
         return None
 
@@ -116,8 +210,9 @@ def compile_model_functions(fun, jac, monitor):
 
 
 @njit(cache=True, fastmath=False, nogil=True)
-def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, atol, k_out, out_y, out_t,
-                       step_y, step_t, n_step_out, stats):
+def radau_chunk_kernel(
+    fun, jac, monitor, flags, opts, state, y, t_stop, p, tab, work, atol, k_out, out_y, out_t, step_y, step_t, n_step_out, stats
+):
     """Advance y from t = state[0] towards t_stop, writing y at t = k dt_out (k >= k_out).
 
     Parameters
@@ -156,17 +251,17 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
     n_written, n_steps_written = 0, 0
     n_step_out[0] = 0
     full = newton == NEWTON_FULL
-    m_el = n_kin if not full else 0    # kinematic rows eliminated (full Newton: in its own coupled system)
-    fused = full and use_jac == USE_JAC_FUSED      # stage derivatives and Jacobians from one call
+    m_el = n_kin if not full else 0  # kinematic rows eliminated (full Newton: in its own coupled system)
+    fused = full and use_jac == USE_JAC_FUSED  # stage derivatives and Jacobians from one call
     f0, scale, y_new, err, Z, W, F, Q, Q_prev, mon, mon_old, factors, full_work, scratch = workspace(
-        n, m_el, n_kin, n_slow, full, n_margin + 2 * n_pairs)
+        n, m_el, n_kin, n_slow, full, n_margin + 2 * n_pairs
+    )
     LUr, piv_r, LUc, piv_c, J, _ = factors
     Js, z_ev = full_work[0], full_work[6]
     ystage, fstage, ytmp, ftmp = scratch[0], scratch[1], scratch[2], scratch[3]
     maxiter = NEWTON_MAXITER_FULL if full else NEWTON_MAXITER
     newton_tol = newton_tolerance(rtol, newton) if newton_tol <= 0.0 else newton_tol
-    status = start_check(fun, monitor, t, y, p, tab, work, f0, scale, atol, rtol, mon, mon_old, n_margin, n_pairs,
-                         stats)
+    status = start_check(fun, monitor, t, y, p, tab, work, f0, scale, atol, rtol, mon, mon_old, n_margin, n_pairs, stats)
     if status != ST_DONE:
         stats[S_STATUS] = status
         return 0
@@ -177,8 +272,7 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
         if steps >= max_steps:
             status = ST_MAX_STEPS
             break
-        h, n_pending, status = plan_step(t, h, t_stop, h_max, h_min, k_out, dt_out, n_written, m_out,
-                                         n_steps_written, m_step)
+        h, n_pending, status = plan_step(t, h, t_stop, h_max, h_min, k_out, dt_out, n_written, m_out, n_steps_written, m_step)
         if status == SHORTER:
             status = ST_DONE
             continue
@@ -186,8 +280,9 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
             break
         predict_stages(Z, Q_prev, h / h_old if have_prev else 0.0, have_prev)
         if jac_due and not full:
-            refresh_jacobian(fun, jac, use_jac, have_prev, t, h, y, Z, f0, p, tab, work, scale, J, ystage, fstage,
-                             ytmp, ftmp, stats)
+            refresh_jacobian(
+                fun, jac, use_jac, have_prev, t, h, y, Z, f0, p, tab, work, scale, J, ystage, fstage, ytmp, ftmp, stats
+            )
             jac_fresh, jac_due, h_lu = True, False, -1.0
         if h != h_lu and not full:
             if not factor_systems(J, h, LUr, piv_r, LUc, piv_c, m_el):
@@ -197,20 +292,19 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
             stats[S_LU] += 1
         converged, n_iter, rate, finite = solve_collocation(
             fun, jac, use_jac, fused, full, n_kin, maxiter, newton_tol, t, h, y, Z, W, F, p, tab, work, scale,
-            factors, full_work, scratch, stats)
+            factors, full_work, scratch, stats)  # fmt: skip
         steps += 1
         stats[S_STEPS] += 1
         # a jump of the right-hand side inside a step already as short as h_jump: step over it
         over_jump = False
         if n_pairs > 0 and h <= h_jump and finite:
-            over_jump = trial_reversed(monitor, t + h, y, Z[2], p, tab, work, ytmp, mon, mon_old,
-                                        n_margin, n_pairs)
+            over_jump = trial_reversed(monitor, t + h, y, Z[2], p, tab, work, ytmp, mon, mon_old, n_margin, n_pairs)
         if not converged and not over_jump:
             stats[S_NEWTON_FAIL] += 1
-            if jac_fresh or full:          # a fresh Jacobian did not help: a shorter, capped step
+            if jac_fresh or full:  # a fresh Jacobian did not help: a shorter, capped step
                 h_cap = CAP_AFTER_FAIL * h
                 h *= 0.5
-            jac_due = True                 # (again) at the predicted end of the step
+            jac_due = True  # (again) at the predicted end of the step
             rejected = True
             continue
         # error estimate
@@ -221,8 +315,9 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
                 rejected = True
                 continue
             stats[S_LU] += 1
-        err_norm = error_norm(fun, t, h, y, Z, f0, y_new, scale, err, ytmp, ftmp, LUr, piv_r, J, m_el,
-                               atol, rtol, rejected, p, tab, work, stats)
+        err_norm = error_norm(
+            fun, t, h, y, Z, f0, y_new, scale, err, ytmp, ftmp, LUr, piv_r, J, m_el, atol, rtol, rejected, p, tab, work, stats
+        )
         fac = min(SAFETY, SAFETY * (2 * NEWTON_MAXITER + 1) / (2 * NEWTON_MAXITER + n_iter))
         if over_jump:
             stats[S_JUMP_STEPS] += 1
@@ -234,8 +329,7 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
             continue
         # accepted
         stats[S_ACCEPTED] += 1
-        t = accept_step(Z, Q, y, y_new, t, h, n_pending, out_y, out_t, n_written, k_out, dt_out, step_y, step_t,
-                        n_steps_written)
+        t = accept_step(Z, Q, y, y_new, t, h, n_pending, out_y, out_t, n_written, k_out, dt_out, step_y, step_t, n_steps_written)
         n_written += n_pending
         k_out += n_pending
         n_steps_written += 1 if m_step > 0 else 0
@@ -244,18 +338,16 @@ def radau_chunk_kernel(fun, jac, monitor, flags, opts, state, y, t_stop, p, tab,
             stats[S_MARGIN_INDEX] = bad
             status = ST_MARGIN
             break
-        factor = next_factor(fac, err_norm, err_old, h, h_old, (not first) and (not rejected), jumps, over_jump,
-                             jac_fresh)
+        factor = next_factor(fac, err_norm, err_old, h, h_old, (not first) and (not rejected), jumps, over_jump, jac_fresh)
         stats[S_JUMPS] += jumps
-        err_old = 0.0 if jumps > 0 else err_norm   # a jump of the right-hand side: the controller restarts
+        err_old = 0.0 if jumps > 0 else err_norm  # a jump of the right-hand side: the controller restarts
         for k in range(3):
             for i in range(n):
                 Q_prev[k, i] = Q[k, i]
         have_prev, h_old, first, rejected = True, h, False, False
         h_next = min(h * factor, h_cap)
         h_cap = min(h_max, h_cap * CAP_GROWTH)
-        if not next_derivative(fun, fused and jumps == 0, t, y, p, tab, work, F, Js, Z, z_ev, f0, scale, atol, rtol,
-                               stats):
+        if not next_derivative(fun, fused and jumps == 0, t, y, p, tab, work, F, Js, Z, z_ev, f0, scale, atol, rtol, stats):
             status = ST_NONFINITE
             break
         jac_fresh = False
