@@ -12,12 +12,29 @@ import platform
 import sys
 import time
 
-from . import (coldstart_bench, film_eval, finite_bench, memory_bench, runup_bench, sfrb_bench, sweep_bench,
-               thermal_bench, turbo_bench)
+from . import (
+    coldstart_bench,
+    film_eval,
+    finite_bench,
+    memory_bench,
+    runup_bench,
+    sfrb_bench,
+    sweep_bench,
+    thermal_bench,
+    turbo_bench,
+)
 
-SECTIONS = {"film": film_eval, "runup": runup_bench, "finite": finite_bench, "turbocharger": turbo_bench,
-            "sfrb": sfrb_bench,
-            "thermal": thermal_bench, "memory": memory_bench, "sweep": sweep_bench, "coldstart": coldstart_bench}
+SECTIONS = {
+    "film": film_eval,
+    "runup": runup_bench,
+    "finite": finite_bench,
+    "turbocharger": turbo_bench,
+    "sfrb": sfrb_bench,
+    "thermal": thermal_bench,
+    "memory": memory_bench,
+    "sweep": sweep_bench,
+    "coldstart": coldstart_bench,
+}
 
 
 def environment():
@@ -25,35 +42,43 @@ def environment():
     import numpy
     import scipy
     import frbfast  # noqa: F401
+
     cpu = ""
     try:
         with open("/proc/cpuinfo") as f:
             cpu = next(l.split(":", 1)[1].strip() for l in f if l.startswith("model name"))
     except (OSError, StopIteration):
         pass
-    return {"date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-            "command": "python -m benchmarks " + " ".join(sys.argv[1:]),
-            "machine": f"{platform.machine()}, {os.cpu_count()} cores, {cpu}",
-            "python": platform.python_version(), "numpy": numpy.__version__, "scipy": scipy.__version__,
-            "numba": numba.__version__}
+    return {
+        "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
+        "command": "python -m benchmarks " + " ".join(sys.argv[1:]),
+        "machine": f"{platform.machine()}, {os.cpu_count()} cores, {cpu}",
+        "python": platform.python_version(),
+        "numpy": numpy.__version__,
+        "scipy": scipy.__version__,
+        "numba": numba.__version__,
+    }
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(prog="python -m benchmarks")
     ap.add_argument("sections", nargs="*", default=list(SECTIONS), help=f"any of {', '.join(SECTIONS)}")
     ap.add_argument("--quick", action="store_true", help="small sizes (well under a minute)")
-    ap.add_argument("--out", default=None,
-                    help="where RESULTS.md and results.json go (default: this directory; with --quick a "
-                         "temporary one, so that a quick run never overwrites the full results)")
+    ap.add_argument(
+        "--out",
+        default=None,
+        help="where RESULTS.md and results.json go (default: this directory; with --quick a "
+        "temporary one, so that a quick run never overwrites the full results)",
+    )
     ap.add_argument("--report", action="store_true", help="only rewrite RESULTS.md from results.json")
     args = ap.parse_args(argv)
     if args.out is None:
         import tempfile
+
         here = os.path.dirname(os.path.abspath(__file__))
         args.out = os.path.join(tempfile.gettempdir(), "frbfast-benchmarks-quick") if args.quick else here
         if args.quick:
-            print(f"[benchmarks] --quick: results go to {args.out} (the full results stay as they are)",
-                  file=sys.stderr)
+            print(f"[benchmarks] --quick: results go to {args.out} (the full results stay as they are)", file=sys.stderr)
     if args.report:
         args.sections = []
     for s in args.sections:
@@ -86,13 +111,17 @@ def main(argv=None):
     os.makedirs(args.out, exist_ok=True)
     with open(os.path.join(args.out, "results.json"), "w") as f:
         json.dump(results, f, indent=2)
-    head = ["# Benchmark results", "",
-            f"- latest command: `{env['command']}` ({env['date']}); each section says when it was measured",
-            f"- machine: {env['machine']}",
-            f"- python {env['python']}, numpy {env['numpy']}, scipy {env['scipy']}, numba {env['numba']}",
-            "- timings are medians of repetitions in one process; these machines are shared and noisy, "
-            "so compare ratios within one run",
-            "- how these figures came about, and what was tried and dropped: benchmarks/HISTORY.md", ""]
+    head = [
+        "# Benchmark results",
+        "",
+        f"- latest command: `{env['command']}` ({env['date']}); each section says when it was measured",
+        f"- machine: {env['machine']}",
+        f"- python {env['python']}, numpy {env['numpy']}, scipy {env['scipy']}, numba {env['numba']}",
+        "- timings are medians of repetitions in one process; these machines are shared and noisy, "
+        "so compare ratios within one run",
+        "- how these figures came about, and what was tried and dropped: benchmarks/HISTORY.md",
+        "",
+    ]
     tail = []
     with open(os.path.join(args.out, "RESULTS.md"), "w") as f:
         f.write("\n".join(head + parts + tail) + "\n")

@@ -13,9 +13,9 @@ import subprocess
 import sys
 import tempfile
 
-from frbfast.cli import COMPILE_MODELS as MODELS     # model -> (case, overrides), as `frbfast compile` runs them
+from frbfast.cli import COMPILE_MODELS as MODELS  # model -> (case, overrides), as `frbfast compile` runs them
 
-_CHILD = r'''
+_CHILD = r"""
 import collections, json, os, sys, tempfile, time
 from numba.core import event
 case_name, overrides = sys.argv[1], json.loads(sys.argv[2])
@@ -42,14 +42,20 @@ ru.runup(load_case(case_name, overrides or None), t_end=0.01, out=os.path.join(t
 wall = time.perf_counter() - t0
 hwm = [l.split()[1] for l in open("/proc/self/status") if l.startswith("VmHWM")] if os.path.exists("/proc/self/status") else ["0"]
 print(json.dumps({"wall_s": wall, "peak_rss_mb": int(hwm[0]) / 1024, "events": events}))
-'''
+"""
 
 
 def _child(case, overrides, cache):
     """One first run in a fresh interpreter; cache None: the environment's own (warm) cache."""
     env = dict(os.environ) if cache is None else dict(os.environ, NUMBA_CACHE_DIR=cache)
-    r = subprocess.run([sys.executable, "-c", _CHILD, case, json.dumps(overrides)], env=env, capture_output=True,
-                       text=True, check=True, cwd=tempfile.gettempdir())
+    r = subprocess.run(
+        [sys.executable, "-c", _CHILD, case, json.dumps(overrides)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+        cwd=tempfile.gettempdir(),
+    )
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
@@ -62,9 +68,13 @@ def breakdown(events, top=15):
         d["signatures"] += 1
         d["literal_signatures"] += "Literal" in sig
     rows = sorted(per.values(), key=lambda d: -d["compile_s"])
-    return {"functions": len(rows), "compiles": len(events), "top": rows[:top],
-            "total_compile_s": sum(d["compile_s"] for d in rows),
-            "repeated": [d for d in rows if d["signatures"] > 1 and d["compile_s"] > 0.5]}
+    return {
+        "functions": len(rows),
+        "compiles": len(events),
+        "top": rows[:top],
+        "total_compile_s": sum(d["compile_s"] for d in rows),
+        "repeated": [d for d in rows if d["signatures"] > 1 and d["compile_s"] > 0.5],
+    }
 
 
 def run(quick=False):
@@ -72,7 +82,7 @@ def run(quick=False):
     models = {"point_mass": MODELS["point_mass"]} if quick else MODELS
     pm = []
     with tempfile.TemporaryDirectory() as root:
-        for i in range(repeats):      # --quick checks the harness only: the warm cache, no compiling
+        for i in range(repeats):  # --quick checks the harness only: the warm cache, no compiling
             cache = None if quick else os.path.join(root, f"cache{i}")
             pm.append(_child(*MODELS["point_mass"], cache))
         further = {}
@@ -81,32 +91,50 @@ def run(quick=False):
                 further[label] = _child(case, over, os.path.join(root, "cache0"))
     walls = [r["wall_s"] for r in pm]
     med = sorted(range(len(pm)), key=lambda i: walls[i])[len(pm) // 2]
-    return {"quick_warm_cache": quick, "point_mass_cold_s": walls, "point_mass_cold_median_s": statistics.median(walls),
-            "point_mass_peak_rss_mb": [r["peak_rss_mb"] for r in pm],
-            "breakdown": breakdown(pm[med]["events"]),
-            "further": {k: {"first_run_s": v["wall_s"], "peak_rss_mb": v["peak_rss_mb"],
-                            "breakdown": breakdown(v["events"], top=6)} for k, v in further.items()}}
+    return {
+        "quick_warm_cache": quick,
+        "point_mass_cold_s": walls,
+        "point_mass_cold_median_s": statistics.median(walls),
+        "point_mass_peak_rss_mb": [r["peak_rss_mb"] for r in pm],
+        "breakdown": breakdown(pm[med]["events"]),
+        "further": {
+            k: {"first_run_s": v["wall_s"], "peak_rss_mb": v["peak_rss_mb"], "breakdown": breakdown(v["events"], top=6)}
+            for k, v in further.items()
+        },
+    }
 
 
 def markdown(res):
     walls = ", ".join(f"{w:.1f}" for w in res["point_mass_cold_s"])
-    out = ["## Cold start", "",
-           "First run of `point_mass` (import, tables, a 0.01 s run-up) in a fresh process from an empty numba "
-           f"cache: **{res['point_mass_cold_median_s']:.1f} s** median ({walls} s), peak resident memory "
-           f"{max(res['point_mass_peak_rss_mb']):.0f} MB (the run's own process; the integrator compiles meanwhile in "
-           "a child process of its own on the second core, about 320 MB more while it lasts).", ""]
+    out = [
+        "## Cold start",
+        "",
+        "First run of `point_mass` (import, tables, a 0.01 s run-up) in a fresh process from an empty numba "
+        f"cache: **{res['point_mass_cold_median_s']:.1f} s** median ({walls} s), peak resident memory "
+        f"{max(res['point_mass_peak_rss_mb']):.0f} MB (the run's own process; the integrator compiles meanwhile in "
+        "a child process of its own on the second core, about 320 MB more while it lasts).",
+        "",
+    ]
     if res["further"]:
-        out += ["The first run of each further model, one after the other in the cache the runs above it left (a row "
-                "is what its model adds; the rotor runs finite films, whose kernels the finite row compiled):", "",
-                "| model | first run (s) | peak memory (MB) | compiled functions |", "|---|---:|---:|---:|"]
+        out += [
+            "The first run of each further model, one after the other in the cache the runs above it left (a row "
+            "is what its model adds; the rotor runs finite films, whose kernels the finite row compiled):",
+            "",
+            "| model | first run (s) | peak memory (MB) | compiled functions |",
+            "|---|---:|---:|---:|",
+        ]
         for k, v in res["further"].items():
             out.append(f"| {k} | {v['first_run_s']:.1f} | {v['peak_rss_mb']:.0f} | {v['breakdown']['functions']} |")
         out.append("")
     b = res["breakdown"]
-    out += [f"Where the point mass's compile time goes ({b['compiles']} compilations of {b['functions']} functions, "
-            f"{b['total_compile_s']:.1f} s; exclusive time: a function's own typing, lowering and LLVM work, its "
-            "callees' counted with them; a function inlined into its callers is compiled again in each):", "",
-            "| function | compile (s) | signatures | of them literal |", "|---|---:|---:|---:|"]
+    out += [
+        f"Where the point mass's compile time goes ({b['compiles']} compilations of {b['functions']} functions, "
+        f"{b['total_compile_s']:.1f} s; exclusive time: a function's own typing, lowering and LLVM work, its "
+        "callees' counted with them; a function inlined into its callers is compiled again in each):",
+        "",
+        "| function | compile (s) | signatures | of them literal |",
+        "|---|---:|---:|---:|",
+    ]
     for d in b["top"]:
         out.append(f"| `{d['function']}` | {d['compile_s']:.2f} | {d['signatures']} | {d['literal_signatures']} |")
     out.append("")

@@ -27,12 +27,13 @@ from frbfast.analysis import summary
 from frbfast.cases import load_case
 
 
-QUICK_T_END_S = 0.1     # --quick: the first 0.1 s of each run-up, few states (the harness, not the figures)
+QUICK_T_END_S = 0.1  # --quick: the first 0.1 s of each run-up, few states (the harness, not the figures)
 
 
 def _accuracy(quick):
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables
+
     n = 12 if quick else 1000
     t0 = time.perf_counter()
     rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026)
@@ -40,19 +41,33 @@ def _accuracy(quick):
     out = {"samples": n, "wall_s": wall}
     for k in ("force", "J", "drag", "peak"):
         e = np.asarray(rep[k])
-        out[k] = {"p50": float(np.percentile(e, 50)), "p99": float(np.percentile(e, 99)),
-                  "p99.9": float(np.percentile(e, 99.9)), "max": float(e.max()),
-                  "worst_state": {c: float(rep[c][int(np.argmax(e))]) for c in ("length_ratio", "eps", "alpha", "v")}}
+        out[k] = {
+            "p50": float(np.percentile(e, 50)),
+            "p99": float(np.percentile(e, 99)),
+            "p99.9": float(np.percentile(e, 99.9)),
+            "max": float(e.max()),
+            "worst_state": {c: float(rep[c][int(np.argmax(e))]) for c in ("length_ratio", "eps", "alpha", "v")},
+        }
     # the L/D range's ends: the states in its lowest and highest fifth
     ld = np.asarray(rep["length_ratio"])
     lo, hi = float(ld.min()), float(ld.max())
     out["ends"] = []
     for a, b in ((lo, lo + 0.2 * (hi - lo)), (hi - 0.2 * (hi - lo), hi)):
         sel = (ld >= a) & (ld <= b)
-        out["ends"].append({"length_ratio": [a, b], "samples": int(sel.sum()),
-                            **{k: {"p50": float(np.median(np.asarray(rep[k])[sel])),
-                                   "p99": float(np.percentile(np.asarray(rep[k])[sel], 99)),
-                                   "max": float(np.max(np.asarray(rep[k])[sel]))} for k in ("force", "J", "drag")}})
+        out["ends"].append(
+            {
+                "length_ratio": [a, b],
+                "samples": int(sel.sum()),
+                **{
+                    k: {
+                        "p50": float(np.median(np.asarray(rep[k])[sel])),
+                        "p99": float(np.percentile(np.asarray(rep[k])[sel], 99)),
+                        "max": float(np.max(np.asarray(rep[k])[sel])),
+                    }
+                    for k in ("force", "J", "drag")
+                },
+            }
+        )
     return out
 
 
@@ -61,12 +76,12 @@ def _visited(quick):
     through: n accepted steps per film drawn at random (seed 5), each film at its own L/D."""
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables, packing
+
     n = 8 if quick else 300
     case = load_case("point_mass", {"film_model": "finite"})
     with tempfile.TemporaryDirectory() as d:
         r = ru.runup(case, t_end=QUICK_T_END_S if quick else None, out=os.path.join(d, "r"), progress=False)
-        films = {name: np.column_stack([r.film(name, q) for q in ("eps", "alpha_rad", "lam")])
-                 for name in ("inner", "outer")}
+        films = {name: np.column_stack([r.film(name, q) for q in ("eps", "alpha_rad", "lam")]) for name in ("inner", "outer")}
         lds = packing.length_ratios(r.geometry)
     rng = np.random.default_rng(5)
     out = {"samples_per_film": n}
@@ -74,9 +89,14 @@ def _visited(quick):
         rows = films[name][rng.choice(films[name].shape[0], n, replace=False)]
         states = np.column_stack([np.full(n, lds[f]), rows])
         rep = builder.check_states(finite_tables.shipped_path(), states)
-        out[name] = {"length_ratio": float(lds[f]), "eps_range": [float(states[:, 1].min()), float(states[:, 1].max())],
-                     **{k: {"p50": float(np.median(rep[k])), "p99": float(np.percentile(rep[k], 99)),
-                            "max": float(np.max(rep[k]))} for k in ("force", "J", "drag")}}
+        out[name] = {
+            "length_ratio": float(lds[f]),
+            "eps_range": [float(states[:, 1].min()), float(states[:, 1].max())],
+            **{
+                k: {"p50": float(np.median(rep[k])), "p99": float(np.percentile(rep[k], 99)), "max": float(np.max(rep[k]))}
+                for k in ("force", "J", "drag")
+            },
+        }
     return out
 
 
@@ -93,11 +113,20 @@ def _run(overrides, t_end, analyse=True):
     m = s["maxima"]
     w = s["whirl_ratios"][0]
     val = lambda k: m[k]["value"] if k in m and m[k] is not None else None
-    return wall, {"whirl_ratio_ring": w["ring_in_housing"], "whirl_ratio_shaft": w["shaft_in_ring"],
-                  "jump_speeds_rpm": list(s["jump_speeds_rpm"]),
-                  "ring_speed_ratio": [s["ring_speed_ratio"]["min"], s["ring_speed_ratio"]["max"]],
-                  "eps_s": val("eps_s"), "eps_r": val("eps_r"), "peak_pressure_inner_pa": val("peak_pressure_inner_pa"),
-                  "peak_pressure_outer_pa": val("peak_pressure_outer_pa")}, r.stats
+    return (
+        wall,
+        {
+            "whirl_ratio_ring": w["ring_in_housing"],
+            "whirl_ratio_shaft": w["shaft_in_ring"],
+            "jump_speeds_rpm": list(s["jump_speeds_rpm"]),
+            "ring_speed_ratio": [s["ring_speed_ratio"]["min"], s["ring_speed_ratio"]["max"]],
+            "eps_s": val("eps_s"),
+            "eps_r": val("eps_r"),
+            "peak_pressure_inner_pa": val("peak_pressure_inner_pa"),
+            "peak_pressure_outer_pa": val("peak_pressure_outer_pa"),
+        },
+        r.stats,
+    )
 
 
 def _cost(quick):
@@ -110,8 +139,13 @@ def _cost(quick):
             walls[label].append(w)
             stats[label] = st
     med = {k: float(np.median(v)) for k, v in walls.items()}
-    return {"t_end_s": t_end, "walls_s": walls, "median_s": med, "ratio_finite_to_short": med["finite"] / med["short"],
-            "steps": {k: v["accepted"] for k, v in stats.items()}}
+    return {
+        "t_end_s": t_end,
+        "walls_s": walls,
+        "median_s": med,
+        "ratio_finite_to_short": med["finite"] / med["short"],
+        "steps": {k: v["accepted"] for k, v in stats.items()},
+    }
 
 
 def _results(quick):
@@ -119,14 +153,18 @@ def _results(quick):
     rows = []
     both = (1e-3,) if quick else (1e-3, 1e-4)
     fc = {"film_model": "short_flux_continuous", "film": "rectangle"}
-    for label, ov, rtols in (("short (thesis film, Couette torques)", {}, both),
-                             ("short, full torques", {"torque": "full"}, both),
-                             ("finite (Couette torques)", {"film_model": "finite"}, both),
-                             ("finite, full torques", {"film_model": "finite", "torque": "full"}, both),
-                             ("short, flux-continuous profile (rectangle rule, 400 points; Couette torques)",
-                              dict(fc, rectangle_points=400), both),
-                             ("short, flux-continuous profile (rectangle rule, 800 points; Couette torques)",
-                              dict(fc, rectangle_points=800), () if quick else (1e-3,))):
+    for label, ov, rtols in (
+        ("short (thesis film, Couette torques)", {}, both),
+        ("short, full torques", {"torque": "full"}, both),
+        ("finite (Couette torques)", {"film_model": "finite"}, both),
+        ("finite, full torques", {"film_model": "finite", "torque": "full"}, both),
+        ("short, flux-continuous profile (rectangle rule, 400 points; Couette torques)", dict(fc, rectangle_points=400), both),
+        (
+            "short, flux-continuous profile (rectangle rule, 800 points; Couette torques)",
+            dict(fc, rectangle_points=800),
+            () if quick else (1e-3,),
+        ),
+    ):
         for rtol in rtols:
             w, s, st = _run(dict(ov, rtol=rtol, atol=1e-10 * rtol / 1e-3), t_end)
             rows.append({"label": label, "rtol": rtol, "wall_s": w, "steps": st["accepted"], **s})
@@ -135,6 +173,7 @@ def _results(quick):
 
 def _sensitivity(quick):
     from frbfast.sweep import load_spec
+
     spec = load_spec("sensitivity")
     runs = spec.runs[:2] if quick else spec.runs
     t_end = QUICK_T_END_S if quick else None
@@ -150,8 +189,12 @@ def _sensitivity(quick):
 
 # states of the shear integrals' grid study: (eps, alpha, lambda, L/D): no margin small and large eps, the
 # film just past its thinnest point (cavitated at the edges, full at the mid-plane), and one with a margin
-SHEAR_STATES = ((0.3, math.pi / 2, 0.0, 0.5), (0.6, math.pi / 2, 0.0, 0.667), (0.9, math.pi / 2, 0.0, 1.0),
-                (0.6, math.pi / 2, 0.5, 0.667))
+SHEAR_STATES = (
+    (0.3, math.pi / 2, 0.0, 0.5),
+    (0.6, math.pi / 2, 0.0, 0.667),
+    (0.9, math.pi / 2, 0.0, 1.0),
+    (0.6, math.pi / 2, 0.5, 0.667),
+)
 
 
 def _shear_convergence(quick):
@@ -159,6 +202,7 @@ def _shear_convergence(quick):
     observed order, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest
     (conservative where the order observed is higher)."""
     from frbfast.builders import reynolds
+
     ns = (64, 128, 256) if quick else (256, 512, 1024)
     rows = []
     for st in SHEAR_STATES[:1] if quick else SHEAR_STATES:
@@ -166,18 +210,32 @@ def _shear_convergence(quick):
         d1, d2 = vals[1] - vals[0], vals[2] - vals[1]
         with np.errstate(divide="ignore", invalid="ignore"):
             order = np.log2(np.abs(d1 / d2))
-        ref = vals[2] + d2                                     # first order: fine + (fine - coarse)
+        ref = vals[2] + d2  # first order: fine + (fine - coarse)
         at_table = reynolds.solve(*st, grid=reynolds.Grid(256, 32)).integrals[2:5]
-        rows.append({"state": dict(zip(("eps", "alpha", "lam", "length_ratio"), st)), "grids": [f"{n} x {n // 8}" for n in ns],
-                     "J": vals[:, 0].tolist(), "K_n": vals[:, 1].tolist(), "K_t": vals[:, 2].tolist(),
-                     "order": order.tolist(), "reference": ref.tolist(),
-                     "table_grid_error": ((at_table - ref) / np.abs(ref[0])).tolist()})
+        rows.append(
+            {
+                "state": dict(zip(("eps", "alpha", "lam", "length_ratio"), st)),
+                "grids": [f"{n} x {n // 8}" for n in ns],
+                "J": vals[:, 0].tolist(),
+                "K_n": vals[:, 1].tolist(),
+                "K_t": vals[:, 2].tolist(),
+                "order": order.tolist(),
+                "reference": ref.tolist(),
+                "table_grid_error": ((at_table - ref) / np.abs(ref[0])).tolist(),
+            }
+        )
     return {"rows": rows}
 
 
 def run(quick=False):
-    return {"accuracy": _accuracy(quick), "visited": _visited(quick), "cost": _cost(quick), "results": _results(quick),
-            "sensitivity": _sensitivity(quick), "shear_convergence": _shear_convergence(quick)}
+    return {
+        "accuracy": _accuracy(quick),
+        "visited": _visited(quick),
+        "cost": _cost(quick),
+        "results": _results(quick),
+        "sensitivity": _sensitivity(quick),
+        "shear_convergence": _shear_convergence(quick),
+    }
 
 
 def _g(v, fmt=".4f"):
@@ -201,69 +259,108 @@ def _rsr(s):
 
 def markdown(res):
     a = res["accuracy"]
-    lines = ["## Finite-length films", "",
-             f"Table accuracy against the finite solver (as the nodes hold it: forces Richardson-extrapolated "
-             f"from 256 x 32 and 128 x 16, shear from 256 x 32), {a['samples']} random states "
-             f"(`frbfast build-tables --film-model finite --check --samples {a['samples']}`), relative errors:", "",
-             "| quantity | median | 99th pct | 99.9th pct | worst | worst at (L/D, eps, alpha, v) |",
-             "|---|---:|---:|---:|---:|---|"]
+    lines = [
+        "## Finite-length films",
+        "",
+        f"Table accuracy against the finite solver (as the nodes hold it: forces Richardson-extrapolated "
+        f"from 256 x 32 and 128 x 16, shear from 256 x 32), {a['samples']} random states "
+        f"(`frbfast build-tables --film-model finite --check --samples {a['samples']}`), relative errors:",
+        "",
+        "| quantity | median | 99th pct | 99.9th pct | worst | worst at (L/D, eps, alpha, v) |",
+        "|---|---:|---:|---:|---:|---|",
+    ]
     for k in ("force", "J", "drag", "peak"):
         e = a[k]
         ws = e["worst_state"]
-        lines.append(f"| {k} | {e['p50']:.1e} | {e['p99']:.1e} | {e['p99.9']:.1e} | {e['max']:.1e} | "
-                     f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |")
+        lines.append(
+            f"| {k} | {e['p50']:.1e} | {e['p99']:.1e} | {e['p99.9']:.1e} | {e['max']:.1e} | "
+            f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |"
+        )
     if "ends" in a:
-        lines += ["", "At the ends of the table's L/D range (the states of the sample in its lowest and highest fifth):",
-                  "", "| L/D | samples | force median / 99th pct / worst | J | drag |", "|---|---:|---|---|---|"]
+        lines += [
+            "",
+            "At the ends of the table's L/D range (the states of the sample in its lowest and highest fifth):",
+            "",
+            "| L/D | samples | force median / 99th pct / worst | J | drag |",
+            "|---|---:|---|---|---|",
+        ]
         for e in a["ends"]:
             cell = lambda k: f"{e[k]['p50']:.1e} / {e[k]['p99']:.1e} / {e[k]['max']:.1e}"
-            lines.append(f"| {e['length_ratio'][0]:.2f} .. {e['length_ratio'][1]:.2f} | {e['samples']} | "
-                         f"{cell('force')} | {cell('J')} | {cell('drag')} |")
+            lines.append(
+                f"| {e['length_ratio'][0]:.2f} .. {e['length_ratio'][1]:.2f} | {e['samples']} | "
+                f"{cell('force')} | {cell('J')} | {cell('drag')} |"
+            )
     if "visited" in res:
         v = res["visited"]
-        lines += ["", f"The same on the states the finite `point_mass` run-up's films pass through ({v['samples_per_film']} "
-                  "accepted steps per film at random, each film at its own L/D), relative errors:", "",
-                  "| film | L/D | eps range | force median / 99th pct / worst | J | drag |", "|---|---:|---|---|---|---|"]
+        lines += [
+            "",
+            f"The same on the states the finite `point_mass` run-up's films pass through ({v['samples_per_film']} "
+            "accepted steps per film at random, each film at its own L/D), relative errors:",
+            "",
+            "| film | L/D | eps range | force median / 99th pct / worst | J | drag |",
+            "|---|---:|---|---|---|---|",
+        ]
         for name in ("inner", "outer"):
             f = v[name]
             cell = lambda k: f"{f[k]['p50']:.1e} / {f[k]['p99']:.1e} / {f[k]['max']:.1e}"
-            lines.append(f"| {name} | {f['length_ratio']:.4f} | {f['eps_range'][0]:.3f} .. {f['eps_range'][1]:.3f} | "
-                         f"{cell('force')} | {cell('J')} | {cell('drag')} |")
+            lines.append(
+                f"| {name} | {f['length_ratio']:.4f} | {f['eps_range'][0]:.3f} .. {f['eps_range'][1]:.3f} | "
+                f"{cell('force')} | {cell('J')} | {cell('drag')} |"
+            )
     c = res["cost"]
-    lines += ["", f"Cost: full `point_mass` run-up{'' if c['t_end_s'] is None else ' (%g s)' % c['t_end_s']}, "
-              f"short vs finite films interleaved in one process: median {c['median_s']['short']:.2f} s vs "
-              f"{c['median_s']['finite']:.2f} s, **ratio {c['ratio_finite_to_short']:.2f}** "
-              f"(walls {', '.join(f'{w:.2f}' for w in c['walls_s']['short'])} / "
-              f"{', '.join(f'{w:.2f}' for w in c['walls_s']['finite'])}; steps {c['steps']['short']:,} / "
-              f"{c['steps']['finite']:,}).", "",
-              "What the approximation costs: the `point_mass` run-up's headline numbers (rtol 1e-3 is the thesis's; "
-              "where rtol 1e-4 moves a figure, the digits it moves are not the physics):", "",
-              "| films | rtol | whirl ratios at 1 kHz (ring in housing / shaft in ring) | jump speeds (RPM) | "
-              "ring speed ratio | max eps_s / eps_r | "
-              "max peak pressure in / out (MPa) | steps |", "|---|---:|---|---|---|---|---|---:|"]
+    lines += [
+        "",
+        f"Cost: full `point_mass` run-up{'' if c['t_end_s'] is None else ' (%g s)' % c['t_end_s']}, "
+        f"short vs finite films interleaved in one process: median {c['median_s']['short']:.2f} s vs "
+        f"{c['median_s']['finite']:.2f} s, **ratio {c['ratio_finite_to_short']:.2f}** "
+        f"(walls {', '.join(f'{w:.2f}' for w in c['walls_s']['short'])} / "
+        f"{', '.join(f'{w:.2f}' for w in c['walls_s']['finite'])}; steps {c['steps']['short']:,} / "
+        f"{c['steps']['finite']:,}).",
+        "",
+        "What the approximation costs: the `point_mass` run-up's headline numbers (rtol 1e-3 is the thesis's; "
+        "where rtol 1e-4 moves a figure, the digits it moves are not the physics):",
+        "",
+        "| films | rtol | whirl ratios at 1 kHz (ring in housing / shaft in ring) | jump speeds (RPM) | "
+        "ring speed ratio | max eps_s / eps_r | "
+        "max peak pressure in / out (MPa) | steps |",
+        "|---|---:|---|---|---|---|---|---:|",
+    ]
     mpa = lambda v: "-" if v is None else f"{v / 1e6:.2f}"
     for r in res["results"]["rows"]:
-        lines.append(f"| {r['label']} | {r['rtol']:g} | {_wr(r)} | {_jumps(r)} | {_rsr(r)} | "
-                     f"{_g(r['eps_s'], '.3f')} / {_g(r['eps_r'], '.3f')} | "
-                     f"{mpa(r['peak_pressure_inner_pa'])} / {mpa(r['peak_pressure_outer_pa'])} | {r['steps']:,} |")
-    lines += ["", "The thesis's sensitivity study (`point_mass`, one change at a time), short vs finite films:", "",
-              "| variant | short: whirl ratios at 1 kHz | finite | short: jumps (RPM) | finite | short: ring speed "
-              "ratio | finite |", "|---|---|---|---|---|---|---|"]
+        lines.append(
+            f"| {r['label']} | {r['rtol']:g} | {_wr(r)} | {_jumps(r)} | {_rsr(r)} | "
+            f"{_g(r['eps_s'], '.3f')} / {_g(r['eps_r'], '.3f')} | "
+            f"{mpa(r['peak_pressure_inner_pa'])} / {mpa(r['peak_pressure_outer_pa'])} | {r['steps']:,} |"
+        )
+    lines += [
+        "",
+        "The thesis's sensitivity study (`point_mass`, one change at a time), short vs finite films:",
+        "",
+        "| variant | short: whirl ratios at 1 kHz | finite | short: jumps (RPM) | finite | short: ring speed ratio | finite |",
+        "|---|---|---|---|---|---|---|",
+    ]
     for r in res["sensitivity"]["rows"]:
         s, f = r["short"], r["finite"]
         lines.append(f"| {r['name']} | {_wr(s)} | {_wr(f)} | {_jumps(s)} | {_jumps(f)} | {_rsr(s)} | {_rsr(f)} |")
     if "shear_convergence" in res:
-        lines += ["", "The shear integrals' grid study (the finite solver, each grid twice the last; the full-film "
-                  "region of each psi line measured whatever its shape): J, K_n, K_t at three grids, the order "
-                  "observed, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest "
-                  "(relative to J):", "",
-                  "| eps, alpha, lambda, L/D | grids | J | K_n | K_t | order (J, K_n, K_t) | 256 x 32 against the "
-                  "extrapolation (J, K_n, K_t) |", "|---|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "The shear integrals' grid study (the finite solver, each grid twice the last; the full-film "
+            "region of each psi line measured whatever its shape): J, K_n, K_t at three grids, the order "
+            "observed, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest "
+            "(relative to J):",
+            "",
+            "| eps, alpha, lambda, L/D | grids | J | K_n | K_t | order (J, K_n, K_t) | 256 x 32 against the "
+            "extrapolation (J, K_n, K_t) |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for r in res["shear_convergence"]["rows"]:
             st = r["state"]
             f3 = lambda v: " / ".join(f"{x:.5f}" for x in v)
-            lines.append(f"| {st['eps']:g}, {st['alpha']:.3f}, {st['lam']:g}, {st['length_ratio']:g} | "
-                         f"{' / '.join(r['grids'])} | {f3(r['J'])} | {f3(r['K_n'])} | {f3(r['K_t'])} | "
-                         f"{' / '.join(f'{x:.2f}' for x in r['order'])} | "
-                         f"{' / '.join(f'{x:+.1e}' for x in r['table_grid_error'])} |")
+            lines.append(
+                f"| {st['eps']:g}, {st['alpha']:.3f}, {st['lam']:g}, {st['length_ratio']:g} | "
+                f"{' / '.join(r['grids'])} | {f3(r['J'])} | {f3(r['K_n'])} | {f3(r['K_t'])} | "
+                f"{' / '.join(f'{x:.2f}' for x in r['order'])} | "
+                f"{' / '.join(f'{x:+.1e}' for x in r['table_grid_error'])} |"
+            )
     return "\n".join(lines)

@@ -30,13 +30,20 @@ from pathlib import Path
 import numpy as np
 
 from frbfast.film.splines import coefficients as spline_coefficients
-from frbfast.film.table_format import (BUILDER_VERSION, DEFAULT_NAME, QUANTITIES, STORE_DTYPE,  # noqa: F401
-                                       Grid, checksum)
+from frbfast.film.table_format import (
+    BUILDER_VERSION,
+    DEFAULT_NAME,
+    QUANTITIES,
+    STORE_DTYPE,  # noqa: F401
+    Grid,
+    checksum,
+)
 
 
 def _gamma_max_row(args):
     """gamma_max at every a for one theta (worker)."""
     from frbfast.film import shape
+
     th, a_nodes = args
     eps = math.cos(th)
     out = np.empty(a_nodes.size)
@@ -59,6 +66,7 @@ def _continuous_in_a(gm):
 def _main_row(args):
     """Raw gamma-form integrals at every (a, t) for one theta (worker)."""
     from frbfast.film import exact, shape
+
     th, a_nodes, u_nodes = args
     eps = math.cos(th)
     s = math.sqrt((1 - eps) * (1 + eps))
@@ -69,16 +77,17 @@ def _main_row(args):
         for k, u in enumerate(u_nodes):
             lam = u * gmax if u < 1.0 else gmax
             exact.integrals(eps, a, lam, out)
-            res[j, k] = (-out[0] * s ** 5, -out[1] * s ** 4, out[2] * s, out[3], -out[4] * s)
+            res[j, k] = (-out[0] * s**5, -out[1] * s**4, out[2] * s, out[3], -out[4] * s)
     return res
 
 
-_FLAG_TABLE = None      # (meta, data) of the table being checked, inherited by forked workers
+_FLAG_TABLE = None  # (meta, data) of the table being checked, inherited by forked workers
 
 
 def _flag_row(args):
     """Validity map of one theta cell row: 1 where the table misses tol (worker)."""
     from frbfast.film import exact, shape, table_kernel
+
     i, th_nodes, a_nodes, u_mid, tol = args
     meta, data = _FLAG_TABLE
     na = a_nodes.size
@@ -107,6 +116,7 @@ def validity_map(grid, arrays, workers=None, progress=True):
     """(n_theta - 1, n_a - 1, n_w - 1) uint8: 1 where the table misses flag_tol."""
     global _FLAG_TABLE
     from frbfast.film import tables
+
     th, a, w, _ = grid.axes()
     trial = dict(arrays, validity=np.zeros((grid.n_theta - 1, grid.n_a - 1, grid.n_t - 1), np.uint8))
     t = tables.pack("<build>", grid, trial, {})
@@ -133,8 +143,9 @@ def _progress(it, total, label):
         return it
     try:
         from tqdm import tqdm
+
         return tqdm(it, total=total, desc=label, unit="row")
-    except ImportError:      # pragma: no cover
+    except ImportError:  # pragma: no cover
         return it
 
 
@@ -144,35 +155,42 @@ def compute(grid: Grid, workers=None, progress=True):
     workers = workers or min(2, os.cpu_count() or 1)
     gm = np.array(_map(_gamma_max_row, [(x, a) for x in th], workers, "gamma_max" if progress else ""))
     gm = _continuous_in_a(gm)
-    main = np.array(_map(_main_row, [(x, a, u) for x in th], workers,
-                         "film integrals" if progress else ""))
-    arrays = {"gamma_max_coef": spline_coefficients(gm).astype(STORE_DTYPE["gamma_max_coef"]),
-              "main_coef": spline_coefficients(main, axes=(0, 1, 2)).astype(STORE_DTYPE["main_coef"])}
+    main = np.array(_map(_main_row, [(x, a, u) for x in th], workers, "film integrals" if progress else ""))
+    arrays = {
+        "gamma_max_coef": spline_coefficients(gm).astype(STORE_DTYPE["gamma_max_coef"]),
+        "main_coef": spline_coefficients(main, axes=(0, 1, 2)).astype(STORE_DTYPE["main_coef"]),
+    }
     arrays["validity"] = validity_map(grid, arrays, workers=workers, progress=progress)
     return arrays
 
 
 def metadata(grid: Grid, arrays):
     from frbfast.film import exact, shape, table_kernel
+
     return {
         "kind": "frbfast film tables",
         "layout_version": table_kernel.LAYOUT_VERSION,
         "builder_version": BUILDER_VERSION,
         "solver": {"module": "frbfast.film.exact", "quad_tol": exact.QUAD_TOL, "n_samples": shape.N_SAMPLES},
         "grid": asdict(grid),
-        "axes": {"theta": "arccos(eps), uniform", "a": "|alpha| (rad), uniform on [0, pi]",
-                 "w": "log(u) + kappa u, u = lambda / lambda*, uniform on [w(u_min), kappa]"},
+        "axes": {
+            "theta": "arccos(eps), uniform",
+            "a": "|alpha| (rad), uniform on [0, pi]",
+            "w": "log(u) + kappa u, u = lambda / lambda*, uniform on [w(u_min), kappa]",
+        },
         "quantities": QUANTITIES,
         "scaling": "s = sqrt(1 - eps^2); G_n = -T0 / s^5, G_t = -T1 / s^4 (odd in alpha), J = T2 / s, "
-                   "K_n = T3 (odd in alpha), K_t = -T4 / s",
+        "K_n = T3 (odd in alpha), K_t = -T4 / s",
         "interpolant": "uniform cubic B-spline, not-a-knot ends, C2",
         "validity_map": "per (theta, a, w) cell 1 where the table misses flag_tol (force vector or J, "
-                        "relative) against the exact solver at three points of the cell; the kernel uses "
-                        "the exact solver there",
-        "options": {"cavitation": "short-bearing film, cavitated band |zeta| < sqrt(1 - lambda/g), no shear "
-                                  "in it; valid for every cavitation margin (the lambda axis, lambda = 0 "
-                                  "from the closed form) and both wedge options",
-                    "shear": "cavitated (tabulated); full_film uses closed forms"},
+        "relative) against the exact solver at three points of the cell; the kernel uses "
+        "the exact solver there",
+        "options": {
+            "cavitation": "short-bearing film, cavitated band |zeta| < sqrt(1 - lambda/g), no shear "
+            "in it; valid for every cavitation margin (the lambda axis, lambda = 0 "
+            "from the closed form) and both wedge options",
+            "shear": "cavitated (tabulated); full_film uses closed forms",
+        },
         "checksum_sha256": checksum(arrays),
     }
 
@@ -180,6 +198,7 @@ def metadata(grid: Grid, arrays):
 def write_store(path, arrays, dtypes, attrs):
     """A zarr v3 store of ``arrays`` (each one chunk, in its dtype from ``dtypes``) and ``attrs``."""
     import zarr
+
     g = zarr.open_group(str(path), mode="w", zarr_format=3)
     for name, arr in sorted(arrays.items()):
         z = g.create_array(name, shape=arr.shape, dtype=dtypes[name], chunks=arr.shape)

@@ -35,15 +35,31 @@ from pathlib import Path
 
 import numpy as np
 
-from frbfast.film.finite_format import (AUX, AUX_SPLINE, BUILDER_VERSION, DEFAULT_NAME, DRAG_POWER, FORCE_POWER,
-                                        grid_checksum,
-                                        J_POWER, MAIN, MAIN_SPLINE, N_AUX, N_MAIN, STORE_DTYPE, FiniteGrid, checksum,
-                                        grid_of)
+from frbfast.film.finite_format import (
+    AUX,
+    AUX_SPLINE,
+    BUILDER_VERSION,
+    DEFAULT_NAME,
+    DRAG_POWER,
+    FORCE_POWER,
+    grid_checksum,
+    J_POWER,
+    MAIN,
+    MAIN_SPLINE,
+    N_AUX,
+    N_MAIN,
+    STORE_DTYPE,
+    FiniteGrid,
+    checksum,
+    grid_of,
+)
 
 WORK_SUFFIX = ".work.zarr"
-V_MAP_TEXT = {"asinh": "nodes uniform in y = [asinh(v / c0) + asinh((v - 1) / c1) + asinh(1 / c1)] / "
-                       "[asinh(1 / c0) + asinh(1 / c1)], c0 = grid.v_end0, c1 = grid.v_end1",
-              "quadratic": "nodes uniform in y, v = c y + (1 - c) y^2, c = grid.v_slope0"}
+V_MAP_TEXT = {
+    "asinh": "nodes uniform in y = [asinh(v / c0) + asinh((v - 1) / c1) + asinh(1 / c1)] / "
+    "[asinh(1 / c0) + asinh(1 / c1)], c0 = grid.v_end0, c1 = grid.v_end1",
+    "quadratic": "nodes uniform in y, v = c y + (1 - c) y^2, c = grid.v_slope0",
+}
 
 
 def _richardson(fine, coarse):
@@ -68,6 +84,7 @@ def row(grid: FiniteGrid, i_ld: int, i_theta: int):
     (n_a, n_v) relative. A worker's task."""
     from frbfast.builders import reynolds
     from frbfast.film import exact
+
     ld_nodes, th_nodes, a_nodes, v_nodes = grid.axes()
     ld, eps = float(ld_nodes[i_ld]), math.cos(float(th_nodes[i_theta]))
     fine_grid = reynolds.Grid(grid.n_psi, grid.n_zeta)
@@ -85,13 +102,13 @@ def row(grid: FiniteGrid, i_ld: int, i_theta: int):
         g_full = _richardson(_complex(uf.integrals, 0, 1), _complex(uc.integrals, 0, 1))
         r_full = g_full / _complex(short, 0, 1)
         aux[j] = (math.log(onset), r_full.real, r_full.imag)
-        for k in range(v_nodes.size - 1, -1, -1):        # from the onset down: the cavitated set grows
+        for k in range(v_nodes.size - 1, -1, -1):  # from the onset down: the cavitated set grows
             lam = float(v_nodes[k]) ** 2 * onset
-            if k == v_nodes.size - 1:                    # at the onset the film is full: its own solution
-                sf, sc = uf, uc                          # (continuous with the full-film branch above it)
-            else:           # warm starts (the same solutions, fewer active-set steps): the half grid from
-                sc = reynolds.solve(eps, a, lam, ld, coarse_grid, warm=sc)     # the last v's, the grid
-                sf = reynolds.solve(eps, a, lam, ld, fine_grid, warm=sc)       # from the half grid's
+            if k == v_nodes.size - 1:  # at the onset the film is full: its own solution
+                sf, sc = uf, uc  # (continuous with the full-film branch above it)
+            else:  # warm starts (the same solutions, fewer active-set steps): the half grid from
+                sc = reynolds.solve(eps, a, lam, ld, coarse_grid, warm=sc)  # the last v's, the grid
+                sf = reynolds.solve(eps, a, lam, ld, fine_grid, warm=sc)  # from the half grid's
             g, J, K, peak, rich[j, k] = _finite_integrals(sf, sc)
             _, gmin = exact.integrals(eps, a, lam, short)
             rg = g / _complex(short, 0, 1)
@@ -102,21 +119,21 @@ def row(grid: FiniteGrid, i_ld: int, i_theta: int):
 
 def _open_work(path, grid):
     import zarr
+
     shape_row = (grid.n_ld, grid.n_theta)
     if path.exists():
         g = zarr.open_group(str(path), mode="r+")
         if g.attrs.get("grid") == asdict(grid) and g.attrs.get("builder_version") == BUILDER_VERSION:
             return g
-        shutil.rmtree(path)                      # another grid or builder: start again
+        shutil.rmtree(path)  # another grid or builder: start again
     g = zarr.open_group(str(path), mode="w", zarr_format=3)
     g.attrs.update({"grid": asdict(grid), "builder_version": BUILDER_VERSION})
     na, nv = grid.n_a, grid.n_v
-    g.create_array("main_nodes", shape=shape_row + (na, nv, N_MAIN), dtype="float64", chunks=(1, 1, na, nv, N_MAIN),
-                   fill_value=np.nan)
-    g.create_array("aux_nodes", shape=shape_row + (na, N_AUX), dtype="float64", chunks=(1, 1, na, N_AUX),
-                   fill_value=np.nan)
-    g.create_array("richardson_force", shape=shape_row + (na, nv), dtype="float64", chunks=(1, 1, na, nv),
-                   fill_value=np.nan)
+    g.create_array(
+        "main_nodes", shape=shape_row + (na, nv, N_MAIN), dtype="float64", chunks=(1, 1, na, nv, N_MAIN), fill_value=np.nan
+    )
+    g.create_array("aux_nodes", shape=shape_row + (na, N_AUX), dtype="float64", chunks=(1, 1, na, N_AUX), fill_value=np.nan)
+    g.create_array("richardson_force", shape=shape_row + (na, nv), dtype="float64", chunks=(1, 1, na, nv), fill_value=np.nan)
     g.create_array("done", shape=shape_row, dtype="uint8", chunks=shape_row, fill_value=0)
     return g
 
@@ -126,7 +143,7 @@ def _store_row(work, i, k, result):
     work["main_nodes"][i, k] = main
     work["aux_nodes"][i, k] = aux
     work["richardson_force"][i, k] = rich
-    done = work["done"][...]                     # the flag last, after the row's values
+    done = work["done"][...]  # the flag last, after the row's values
     done[i, k] = 1
     work["done"][...] = done
 
@@ -149,9 +166,11 @@ def _locked(work_path):
         except FileExistsError:
             pid = _lock_owner(lock)
             if pid is not None and _alive(pid):
-                raise WorkStoreBusy(f"work store {str(work_path)!r}: another build (process {pid}) is writing it; "
-                                    f"wait for it to finish or stop it (its lock: {str(lock)!r})") from None
-            lock.unlink(missing_ok=True)             # stale: its process is gone
+                raise WorkStoreBusy(
+                    f"work store {str(work_path)!r}: another build (process {pid}) is writing it; "
+                    f"wait for it to finish or stop it (its lock: {str(lock)!r})"
+                ) from None
+            lock.unlink(missing_ok=True)  # stale: its process is gone
     else:
         raise WorkStoreBusy(f"work store {str(work_path)!r}: could not take its lock {str(lock)!r}")
     with os.fdopen(fd, "w") as f:
@@ -193,11 +212,14 @@ def _compute(grid, work_path, scheduler, n_workers, progress):
     if pending:
         from dask.distributed import as_completed
         from frbfast import cluster
+
         bar = _bar(len(pending), grid.n_ld * grid.n_theta - len(pending), progress)
         try:
             with cluster.client(scheduler, min(n_workers, len(pending))) as client:
-                futs = {client.submit(row, grid, i, k, key=f"frbfast-finite-{i}-{k}", pure=False, retries=1): (i, k)
-                        for i, k in pending}
+                futs = {
+                    client.submit(row, grid, i, k, key=f"frbfast-finite-{i}-{k}", pure=False, retries=1): (i, k)
+                    for i, k in pending
+                }
                 for fut, result in as_completed(futs, with_results=True):
                     i, k = futs[fut]
                     _store_row(work, i, k, result)
@@ -213,6 +235,7 @@ def _bar(total, initial, progress):
     if not progress:
         return None
     from tqdm import tqdm
+
     return tqdm(total=total + initial, initial=initial, desc="finite film rows", unit="row")
 
 
@@ -220,6 +243,7 @@ def spline_values(grid: FiniteGrid, main, aux, force_power=FORCE_POWER, drag_pow
     """What the splines interpolate (finite_format.MAIN_SPLINE, AUX_SPLINE) from the node values: the
     force, J and drag ratios times the short film's values at each node's state, scaled by s^power."""
     from frbfast.film import exact
+
     _, th_nodes, a_nodes, v_nodes = grid.axes()
     m, x = main.copy(), aux.copy()
     short = np.empty(5)
@@ -229,45 +253,60 @@ def spline_values(grid: FiniteGrid, main, aux, force_power=FORCE_POWER, drag_pow
         for k, a in enumerate(a_nodes):
             exact.full_film(eps, float(a), short)
             for i in range(grid.n_ld):
-                g = complex(aux[i, j, k, 1], aux[i, j, k, 2]) * _complex(short, 0, 1) * s ** force_power
+                g = complex(aux[i, j, k, 1], aux[i, j, k, 2]) * _complex(short, 0, 1) * s**force_power
                 x[i, j, k, 1], x[i, j, k, 2] = g.real, g.imag
             for i in range(grid.n_ld):
                 onset = math.exp(aux[i, j, k, 0])
                 for n, v in enumerate(v_nodes):
                     exact.integrals(eps, float(a), float(v) ** 2 * onset, short)
-                    g = complex(main[i, j, k, n, 0], main[i, j, k, n, 1]) * _complex(short, 0, 1) * s ** force_power
-                    d = complex(main[i, j, k, n, 3], main[i, j, k, n, 4]) * _complex(short, 3, 4) * s ** drag_power
+                    g = complex(main[i, j, k, n, 0], main[i, j, k, n, 1]) * _complex(short, 0, 1) * s**force_power
+                    d = complex(main[i, j, k, n, 3], main[i, j, k, n, 4]) * _complex(short, 3, 4) * s**drag_power
                     m[i, j, k, n, 0], m[i, j, k, n, 1], m[i, j, k, n, 3], m[i, j, k, n, 4] = g.real, g.imag, d.real, d.imag
-                    m[i, j, k, n, 2] = main[i, j, k, n, 2] * short[2] * s ** j_power
+                    m[i, j, k, n, 2] = main[i, j, k, n, 2] * short[2] * s**j_power
     return m, x
 
 
 def arrays_from(work, grid: FiniteGrid):
     """The table's arrays from a complete work store: spline coefficients and node values."""
     from frbfast.film.splines import coefficients as spline_coefficients
+
     main = work["main_nodes"][...]
     aux = work["aux_nodes"][...]
     m, x = spline_values(grid, main, aux)
-    return {"main_coef": spline_coefficients(m, axes=(0, 1, 2, 3)),
-            "aux_coef": spline_coefficients(x, axes=(0, 1, 2)),
-            "main_nodes": main, "aux_nodes": aux, "richardson_force": work["richardson_force"][...]}
+    return {
+        "main_coef": spline_coefficients(m, axes=(0, 1, 2, 3)),
+        "aux_coef": spline_coefficients(x, axes=(0, 1, 2)),
+        "main_nodes": main,
+        "aux_nodes": aux,
+        "richardson_force": work["richardson_force"][...],
+    }
 
 
 def metadata(grid: FiniteGrid, arrays):
     meta = {
         "kind": "frbfast finite film table",
         "builder_version": BUILDER_VERSION,
-        "solver": {"module": "frbfast.builders.reynolds", "grid": [grid.n_psi, grid.n_zeta],
-                   "richardson_against": [grid.n_psi // 2, grid.n_zeta // 2]},
+        "solver": {
+            "module": "frbfast.builders.reynolds",
+            "grid": [grid.n_psi, grid.n_zeta],
+            "richardson_against": [grid.n_psi // 2, grid.n_zeta // 2],
+        },
         "grid": asdict(grid),
-        "axes": {"length_ratio": "L/D, uniform", "theta": "arccos(eps), log(theta + theta0) uniform",
-                 "a": "|alpha| (rad), uniform on [0, pi]",
-                 "v": "sqrt(lambda / lambda*_f) on [0, 1], " + V_MAP_TEXT[grid.v_map]},
-        "v_nodes": [float(v) for v in grid.axes()[3]],     # the loader checks its map puts them here, bit for bit
-        "main_nodes": MAIN, "aux_nodes": AUX, "main_coef": MAIN_SPLINE, "aux_coef": AUX_SPLINE,
-        "force_power": FORCE_POWER, "drag_power": DRAG_POWER, "j_power": J_POWER,
-        "interpolant": "cubic B-spline uniform in each axis's node coordinate (L/D, log(theta + theta0), a, y), "
-                       "not-a-knot ends",
+        "axes": {
+            "length_ratio": "L/D, uniform",
+            "theta": "arccos(eps), log(theta + theta0) uniform",
+            "a": "|alpha| (rad), uniform on [0, pi]",
+            "v": "sqrt(lambda / lambda*_f) on [0, 1], " + V_MAP_TEXT[grid.v_map],
+        },
+        "v_nodes": [float(v) for v in grid.axes()[3]],  # the loader checks its map puts them here, bit for bit
+        "main_nodes": MAIN,
+        "aux_nodes": AUX,
+        "main_coef": MAIN_SPLINE,
+        "aux_coef": AUX_SPLINE,
+        "force_power": FORCE_POWER,
+        "drag_power": DRAG_POWER,
+        "j_power": J_POWER,
+        "interpolant": "cubic B-spline uniform in each axis's node coordinate (L/D, log(theta + theta0), a, y), not-a-knot ends",
         "largest_richardson_force_error": float(np.nanmax(arrays["richardson_force"])),
         "checksum_sha256": checksum(arrays),
     }
@@ -277,6 +316,7 @@ def metadata(grid: FiniteGrid, arrays):
 
 def write(path, grid, arrays):
     from frbfast.builders.film_tables import write_store
+
     return write_store(path, arrays, STORE_DTYPE, metadata(grid, arrays))
 
 
@@ -297,6 +337,7 @@ def repack(src, out_dir):
     ``src`` (any builder version with the same nodes: the finite solves are not repeated, only the
     spline values and coefficients recomputed); returns the new store's path in ``out_dir``."""
     import zarr
+
     g = zarr.open_group(str(src), mode="r")
     grid = grid_of(dict(g.attrs))
     nodes = {k: np.asarray(g[k][...]) for k in ("main_nodes", "aux_nodes", "richardson_force")}
@@ -310,6 +351,7 @@ def reference(eps, alpha, lam, length_ratio, grid: FiniteGrid):
     extrapolated from the builder's solver grid and its half, J and K from the solver grid.
     Returns (G_n, G_t, J, K_n, K_t, peak)."""
     from frbfast.builders import reynolds
+
     sc = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi // 2, grid.n_zeta // 2))
     sf = reynolds.solve(eps, alpha, lam, length_ratio, reynolds.Grid(grid.n_psi, grid.n_zeta), warm=sc)
     g, J, K, peak, _ = _finite_integrals(sf, sc)
@@ -322,6 +364,7 @@ def _check_one(args):
     vector, J, drag vector and peak."""
     path, ld, eps, alpha, x, by_v = args
     from frbfast.film import exact, finite_kernel, finite_tables
+
     table = finite_tables.load(path)
     sec = table.section(ld)
     if by_v:
@@ -330,8 +373,9 @@ def _check_one(args):
         lam = x
     I = np.empty(5)
     _, gmin = exact.integrals(eps, alpha, lam, I)
-    _, gmin_f = finite_kernel.integrals(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I,
-                                        np.zeros((5, 3)), False, gmin)
+    _, gmin_f = finite_kernel.integrals(
+        sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I, np.zeros((5, 3)), False, gmin
+    )
     ref = reference(eps, alpha, lam, ld, table.grid)
     e_force = math.hypot(I[0] - ref[0], I[1] - ref[1]) / math.hypot(ref[0], ref[1])
     e_j = abs(I[2] - ref[2]) / abs(ref[2])
@@ -343,8 +387,10 @@ def _check_one(args):
 def _onset(sec, eps, alpha):
     """lambda*_f of the table at (eps, alpha) (the aux spline), to place random states in v."""
     from frbfast.film import finite_kernel
-    return finite_kernel.integrals(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), 0.0, np.zeros(5),
-                                   np.zeros((5, 3)), False, -1.0)[0]
+
+    return finite_kernel.integrals(
+        sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), 0.0, np.zeros(5), np.zeros((5, 3)), False, -1.0
+    )[0]
 
 
 def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, progress=False):
@@ -353,16 +399,30 @@ def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, 
     uniform on [0, 1.1] (a tenth of them full films), L/D uniform over the table's range (or drawn
     from ``length_ratios``). Returns a dict of arrays: the states and the four relative errors."""
     from frbfast.film import finite_tables
+
     table = finite_tables.load(path)
     g = table.grid
     rng = np.random.default_rng(seed)
     th = rng.uniform(math.acos(g.eps_top), 0.5 * math.pi, n)
-    states = np.column_stack([
-        rng.choice(length_ratios, n) if length_ratios is not None else rng.uniform(g.ld_min, g.ld_max, n),
-        np.cos(th), rng.uniform(-math.pi, math.pi, n), rng.uniform(0.0, 1.1, n)])
+    states = np.column_stack(
+        [
+            rng.choice(length_ratios, n) if length_ratios is not None else rng.uniform(g.ld_min, g.ld_max, n),
+            np.cos(th),
+            rng.uniform(-math.pi, math.pi, n),
+            rng.uniform(0.0, 1.1, n),
+        ]
+    )
     e = _errors(path, states, True, scheduler, n_workers, progress)
-    return {"length_ratio": states[:, 0], "eps": states[:, 1], "alpha": states[:, 2], "v": states[:, 3],
-            "force": e[:, 0], "J": e[:, 1], "drag": e[:, 2], "peak": e[:, 3]}
+    return {
+        "length_ratio": states[:, 0],
+        "eps": states[:, 1],
+        "alpha": states[:, 2],
+        "v": states[:, 3],
+        "force": e[:, 0],
+        "J": e[:, 1],
+        "drag": e[:, 2],
+        "peak": e[:, 3],
+    }
 
 
 def check_states(path, states, scheduler=None, n_workers=2, progress=False):
@@ -376,6 +436,7 @@ def check_states(path, states, scheduler=None, n_workers=2, progress=False):
 def _errors(path, states, by_v, scheduler, n_workers, progress):
     jobs = [(str(path), *map(float, s[:4]), by_v) for s in states]
     from frbfast import cluster
+
     with cluster.client(scheduler, n_workers) as client:
         futs = client.map(_check_one, jobs, pure=False)
         bar = _bar(len(futs), 0, progress)

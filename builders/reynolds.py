@@ -74,7 +74,7 @@ class Grid:
 
     n_psi: int = DEFAULT_N_PSI
     n_zeta: int = DEFAULT_N_ZETA
-    stretch: float | None = None     # b in psi = xi + b sin(xi); None: chosen from eps
+    stretch: float | None = None  # b in psi = xi + b sin(xi); None: chosen from eps
 
     def refined(self, factor=2):
         """The grid with every spacing divided by factor (for convergence studies)."""
@@ -89,19 +89,19 @@ class FiniteFilm:
     alpha: float
     lam: float
     length_ratio: float
-    psi: np.ndarray           # (n_psi,) rad
-    zeta: np.ndarray          # (n_zeta + 1,) from 0 (mid-plane) to 1 (edge)
-    pressure: np.ndarray      # (n_psi, n_zeta + 1) pi = (p - p_a) / P0
+    psi: np.ndarray  # (n_psi,) rad
+    zeta: np.ndarray  # (n_zeta + 1,) from 0 (mid-plane) to 1 (edge)
+    pressure: np.ndarray  # (n_psi, n_zeta + 1) pi = (p - p_a) / P0
     full_fraction: np.ndarray  # (n_psi,) full-film fraction of the half width on each psi line (1: no cavitation)
     G_n: float
     G_t: float
     J: float
     K_n: float
     K_t: float
-    peak: float               # max pi
-    Q: float                  # int int H d pi/d psi dpsi dzeta (zeta over -1..1): the pressure-gradient shear
+    peak: float  # max pi
+    Q: float  # int int H d pi/d psi dpsi dzeta (zeta over -1..1): the pressure-gradient shear
     active_set_steps: int
-    cavitated: np.ndarray     # (n_psi, n_zeta) bool, the active set (pi = -lam) at the unknown nodes
+    cavitated: np.ndarray  # (n_psi, n_zeta) bool, the active set (pi = -lam) at the unknown nodes
 
     @property
     def integrals(self):
@@ -135,16 +135,16 @@ def _assemble(eps, alpha, length_ratio, grid, supply_line):
     dxi = 2.0 * math.pi / n
     xi = dxi * np.arange(n)
     psi = xi + b * np.sin(xi)
-    dpsi = 1.0 + b * np.cos(xi)                     # d psi / d xi at the nodes
-    xi_f = xi + 0.5 * dxi                           # faces j + 1/2
+    dpsi = 1.0 + b * np.cos(xi)  # d psi / d xi at the nodes
+    xi_f = xi + 0.5 * dxi  # faces j + 1/2
     psi_f = xi_f + b * np.sin(xi_f)
     H_f = 1.0 + eps * np.cos(psi_f)
-    a_f = length_ratio ** 2 * H_f ** 3 / (1.0 + b * np.cos(xi_f))
+    a_f = length_ratio**2 * H_f**3 / (1.0 + b * np.cos(xi_f))
     H3 = (1.0 + eps * np.cos(psi)) ** 3
     dz = 1.0 / m
     # unknowns: zeta nodes k = 0 .. m-1 (k = m is the edge, pi = 0); index j * m + k
     h_k = np.full(m, dz)
-    h_k[0] = 0.5 * dz                               # half cell at the symmetry plane
+    h_k[0] = 0.5 * dz  # half cell at the symmetry plane
     J_idx = np.repeat(np.arange(n), m)
     K_idx = np.tile(np.arange(m), n)
     idx = np.arange(n * m)
@@ -174,7 +174,7 @@ def _assemble(eps, alpha, length_ratio, grid, supply_line):
     f = -2.0 * dpsi[J_idx] * np.cos(psi[J_idx] - alpha) * dxi * h_k[K_idx]
     fixed = np.zeros(n * m, dtype=bool)
     if supply_line:
-        fixed[J_idx == 0] = True                    # pi = 0 along psi = 0 (an axial groove at the widest gap)
+        fixed[J_idx == 0] = True  # pi = 0 along psi = 0 (an axial groove at the widest gap)
     return A, f, fixed, psi, dpsi, dxi
 
 
@@ -232,7 +232,7 @@ def _pressure_gradient_integral(P, H, m):
     -eps sin psi, pi periodic) gives Q = eps int sin(psi) int pi dzeta dpsi = (4/3) eps G_t: the load
     couple e W sin(phi). Computed here from the field, independently of G_t, as a check.
     """
-    dpi = 0.5 * (np.roll(P, -1, axis=0) - np.roll(P, 1, axis=0))      # d pi / d xi * dxi
+    dpi = 0.5 * (np.roll(P, -1, axis=0) - np.roll(P, 1, axis=0))  # d pi / d xi * dxi
     return float(2.0 * np.sum(H * _simpson(dpi, m)))
 
 
@@ -281,21 +281,31 @@ def solve(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, warm=No
     P = np.zeros((n, m + 1))
     P[:, :m] = pi.reshape(n, m)
     if math.isfinite(lam):
-        full = np.sum(free_boundary.full_film_weights(P + lam, zeta[1] - zeta[0]), axis=1)    # the active nodes hold -lam
+        full = np.sum(free_boundary.full_film_weights(P + lam, zeta[1] - zeta[0]), axis=1)  # the active nodes hold -lam
     else:
         full = np.ones(n)
-    width = 2.0 * _simpson(P, m)                                            # int_{-1}^{1} pi dzeta
-    wq = dpsi * dxi                                                         # d psi weights (periodic)
+    width = 2.0 * _simpson(P, m)  # int_{-1}^{1} pi dzeta
+    wq = dpsi * dxi  # d psi weights (periodic)
     H = 1.0 + eps * np.cos(psi)
-    return FiniteFilm(eps=eps, alpha=alpha, lam=lam, length_ratio=length_ratio, psi=psi, zeta=zeta, pressure=P,
-                      full_fraction=full,
-                      G_n=0.75 * float(np.sum(np.cos(psi) * width * wq)),
-                      G_t=0.75 * float(np.sum(np.sin(psi) * width * wq)),
-                      J=float(np.sum(full / H * wq)),
-                      K_n=float(np.sum(full * np.sin(psi) / H * wq)),
-                      K_t=-float(np.sum(full * np.cos(psi) / H * wq)),
-                      peak=float(P.max()), Q=_pressure_gradient_integral(P, H, m), active_set_steps=steps,
-                      cavitated=active.reshape(n, m))
+    return FiniteFilm(
+        eps=eps,
+        alpha=alpha,
+        lam=lam,
+        length_ratio=length_ratio,
+        psi=psi,
+        zeta=zeta,
+        pressure=P,
+        full_fraction=full,
+        G_n=0.75 * float(np.sum(np.cos(psi) * width * wq)),
+        G_t=0.75 * float(np.sum(np.sin(psi) * width * wq)),
+        J=float(np.sum(full / H * wq)),
+        K_n=float(np.sum(full * np.sin(psi) / H * wq)),
+        K_t=-float(np.sum(full * np.cos(psi) / H * wq)),
+        peak=float(P.max()),
+        Q=_pressure_gradient_integral(P, H, m),
+        active_set_steps=steps,
+        cavitated=active.reshape(n, m),
+    )
 
 
 def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, order=2):
@@ -303,7 +313,7 @@ def richardson(eps, alpha, lam, length_ratio, grid=Grid(), supply_line=False, or
     finer one: (fine - coarse) / (2^order - 1). Returns (fine, error), arrays of five."""
     coarse = solve(eps, alpha, lam, length_ratio, grid, supply_line).integrals
     fine = solve(eps, alpha, lam, length_ratio, grid.refined(), supply_line).integrals
-    return fine, (fine - coarse) / (2.0 ** order - 1.0)
+    return fine, (fine - coarse) / (2.0**order - 1.0)
 
 
 def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
@@ -312,8 +322,11 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
     fp is a short film's packed parameters (:func:`frbfast.film.packing.pack_film`, method "exact");
     the states are equal-length 1-D arrays. Returns (n, N_OUT)."""
     from frbfast.film import dispatch, packing
-    state = [np.ascontiguousarray(a) for a in np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, float))
-                                                                     for a in (dx, dy, vx, vy, w_inner, w_outer)))]
+
+    state = [
+        np.ascontiguousarray(a)
+        for a in np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, float)) for a in (dx, dy, vx, vy, w_inner, w_outer)))
+    ]
     short = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, dispatch.method_of(fp))
     res = np.empty_like(short)
     ld = packing.film_length_ratio(fp)
@@ -322,8 +335,21 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
         sol = solve(eps, alpha, lam, ld, grid)
         lowest = lam if sol.cavitated.any() else -float(sol.pressure.min())
         phi = math.atan2(state[1][i], state[0][i])
-        dispatch.assemble(fp, eps, math.cos(phi), math.sin(phi), V, alpha, lam, sol.integrals, lowest, -sol.peak,
-                          state[4][i], state[5][i], res[i])
+        dispatch.assemble(
+            fp,
+            eps,
+            math.cos(phi),
+            math.sin(phi),
+            V,
+            alpha,
+            lam,
+            sol.integrals,
+            lowest,
+            -sol.peak,
+            state[4][i],
+            state[5][i],
+            res[i],
+        )
     return res
 
 
@@ -359,20 +385,27 @@ def short_flux_continuous(eps, alpha, lam):
     _check(eps, alpha, lam, 1.0, Grid())
     grid = np.linspace(-math.pi, math.pi, 2049)
     d = _g(grid, eps, alpha) - lam
-    breaks = [so.brentq(lambda x: _g(x, eps, alpha) - lam, grid[i], grid[i + 1], xtol=1e-15)
-              for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)]
+    breaks = [
+        so.brentq(lambda x: _g(x, eps, alpha) - lam, grid[i], grid[i + 1], xtol=1e-15)
+        for i in np.flatnonzero(np.sign(d[:-1]) * np.sign(d[1:]) < 0)
+    ]
 
     def width(psi):
         g = _g(psi, eps, alpha)
         if g <= lam:
             return -(4.0 / 3.0) * g, 1.0
-        return -2.0 * lam + (2.0 / 3.0) * lam ** 1.5 / math.sqrt(g), math.sqrt(lam / g)
+        return -2.0 * lam + (2.0 / 3.0) * lam**1.5 / math.sqrt(g), math.sqrt(lam / g)
 
     def H(psi):
         return 1.0 + eps * math.cos(psi)
 
-    kernels = [lambda x: 0.75 * math.cos(x) * width(x)[0], lambda x: 0.75 * math.sin(x) * width(x)[0],
-               lambda x: width(x)[1] / H(x), lambda x: width(x)[1] * math.sin(x) / H(x),
-               lambda x: -width(x)[1] * math.cos(x) / H(x)]
-    return np.array([si.quad(k, -math.pi, math.pi, points=breaks or None, limit=400, epsabs=1e-13,
-                             epsrel=1e-12)[0] for k in kernels])
+    kernels = [
+        lambda x: 0.75 * math.cos(x) * width(x)[0],
+        lambda x: 0.75 * math.sin(x) * width(x)[0],
+        lambda x: width(x)[1] / H(x),
+        lambda x: width(x)[1] * math.sin(x) / H(x),
+        lambda x: -width(x)[1] * math.cos(x) / H(x),
+    ]
+    return np.array(
+        [si.quad(k, -math.pi, math.pi, points=breaks or None, limit=400, epsabs=1e-13, epsrel=1e-12)[0] for k in kernels]
+    )

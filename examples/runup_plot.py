@@ -11,7 +11,7 @@ from pathlib import Path
 
 import matplotlib
 
-matplotlib.use("Agg")            # a script without a display (frbfast itself never sets the backend)
+matplotlib.use("Agg")  # a script without a display (frbfast itself never sets the backend)
 import matplotlib.pyplot as plt  # noqa: E402
 
 import frbfast.runup as ru  # noqa: E402
@@ -26,8 +26,9 @@ fig, ax = plt.subplots(3, 1, figsize=(8, 9), sharex=True)
 plots.eccentricity(r, ax=ax[0])
 plots.ring_speed_ratio(r, ax=ax[1])
 plots.peak_pressure(r, ax=ax[2])
-fig.suptitle(f"frbfast run-up of '{case.name}' (thesis wedge, cavitation margin 1 atm, tables): "
-             f"{r.stats['accepted']:,} steps", fontsize=10)
+fig.suptitle(
+    f"frbfast run-up of '{case.name}' (thesis wedge, cavitation margin 1 atm, tables): {r.stats['accepted']:,} steps", fontsize=10
+)
 fig.tight_layout()
 fig.savefig(out / "runup_example.png", dpi=110)
 print(f"wrote {out / 'runup_example.png'} ({r.meta['wall_time_s']:.1f} s of integration)")

@@ -17,8 +17,10 @@ __all__ = ["load_case", "film", "equilibrium", "runup"]
 def __getattr__(name):
     if name == "load_case":
         from .cases import load_case
+
         return load_case
     if name in ("film", "equilibrium", "runup", "cases", "params", "store"):
         import importlib
+
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module 'frbfast' has no attribute {name!r}")

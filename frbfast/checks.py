@@ -32,8 +32,7 @@ def check_real(name, value, *, unit="", lo=None, hi=None, lo_open=True, hi_open=
     """
     value = _plain(value)
     if not is_number(value):
-        raise ParameterError(f"{name} = {value!r}: must be a number{_unit(unit)}, "
-                             f"not {type(value).__name__}")
+        raise ParameterError(f"{name} = {value!r}: must be a number{_unit(unit)}, not {type(value).__name__}")
     v = float(value)
     rng = _range_text(lo, hi, lo_open, hi_open, unit)
     if not math.isfinite(v):
@@ -52,8 +51,7 @@ def check_int(name, value, *, lo=None, hi=None):
     """
     value = _plain(value)
     if not is_number(value) or not math.isfinite(float(value)) or float(value) != math.floor(float(value)):
-        raise ParameterError(f"{name} = {value!r}: must be a whole number"
-                             + _range_text(lo, hi, False, False, ""))
+        raise ParameterError(f"{name} = {value!r}: must be a whole number" + _range_text(lo, hi, False, False, ""))
     v = int(value)
     if (lo is not None and v < lo) or (hi is not None and v > hi):
         raise ParameterError(f"{name} = {v!r}: allowed{_range_text(lo, hi, False, False, '')}")
@@ -73,6 +71,7 @@ def make_directory(name, value, *, parent_only=False):
     cannot be created."""
     import os
     from pathlib import Path
+
     if not isinstance(value, (str, os.PathLike)) or not str(value).strip():
         raise ParameterError(f"{name} = {value!r}: give a directory path")
     p = Path(value)
@@ -87,8 +86,7 @@ def make_directory(name, value, *, parent_only=False):
         raise ParameterError(f"{name} = {str(value)!r}: cannot create the directory ({exc.strerror})") from None
     target = p.parent if parent_only else p
     if not os.access(target, os.W_OK | os.X_OK):
-        raise ParameterError(f"{name} = {str(value)!r}: {str(target)!r} is not writable (give a directory you can "
-                             "write to)")
+        raise ParameterError(f"{name} = {str(value)!r}: {str(target)!r} is not writable (give a directory you can write to)")
     return p
 
 
@@ -96,14 +94,17 @@ def read_text(path, what, give):
     """The text of the file at ``path`` (UTF-8; a byte-order mark is read, not kept); ParameterError naming
     ``what`` and the file where it is a directory (``give``: what to give instead), not UTF-8 or unreadable."""
     from pathlib import Path
+
     p = Path(path)
     if p.is_dir():
         raise ParameterError(f"{what} {str(path)!r} is a directory; give {give}")
     try:
         return p.read_text(encoding="utf-8-sig")
     except UnicodeDecodeError as exc:
-        raise ParameterError(f"{what} {str(path)!r}: not UTF-8 text (byte {exc.start}: "
-                             f"{exc.object[exc.start:exc.start + 1]!r}); save it as UTF-8") from None
+        raise ParameterError(
+            f"{what} {str(path)!r}: not UTF-8 text (byte {exc.start}: "
+            f"{exc.object[exc.start : exc.start + 1]!r}); save it as UTF-8"
+        ) from None
     except OSError as exc:
         raise ParameterError(f"{what} {str(path)!r}: cannot be read ({exc.strerror or exc})") from None
 
@@ -112,6 +113,7 @@ def safe_file_name(text):
     """``text`` with every character but letters, digits, "-", "_" and "." replaced by "_" (a case
     name such as "file:section/part" as part of a file name)."""
     import re
+
     return re.sub(r"[^A-Za-z0-9._-]", "_", str(text))
 
 

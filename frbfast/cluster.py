@@ -20,21 +20,26 @@ def check_scheduler_address(address):
     """Refuse a scheduler address that is not ``protocol://host:port`` (ParameterError)."""
     m = re.fullmatch(r"([a-z]+)://(\[[0-9a-fA-F:]+\]|[A-Za-z0-9_.\-]+):(\d{1,5})", str(address))
     if not m or m.group(1) not in SCHEDULER_PROTOCOLS or not 0 < int(m.group(3)) < 65536:
-        raise params.ParameterError(f"scheduler = {address!r}: expected PROTOCOL://HOST:PORT with PROTOCOL one of "
-                                    f"{', '.join(SCHEDULER_PROTOCOLS)} and PORT 1 .. 65535 (e.g. tcp://10.0.0.5:8786)")
+        raise params.ParameterError(
+            f"scheduler = {address!r}: expected PROTOCOL://HOST:PORT with PROTOCOL one of "
+            f"{', '.join(SCHEDULER_PROTOCOLS)} and PORT 1 .. 65535 (e.g. tcp://10.0.0.5:8786)"
+        )
     return address
 
 
 def connect(address):
     """A client of the scheduler at ``address`` (SchedulerError if none answers)."""
     from dask.distributed import Client
+
     check_scheduler_address(address)
     try:
         return Client(address, timeout=SCHEDULER_TIMEOUT_S)
     except (OSError, TimeoutError) as exc:
-        raise SchedulerError(f"no Dask scheduler answered at {address} within {SCHEDULER_TIMEOUT_S:g} s "
-                             f"({type(exc).__name__}); start one with `dask scheduler` or leave out --scheduler "
-                             "for a local cluster") from None
+        raise SchedulerError(
+            f"no Dask scheduler answered at {address} within {SCHEDULER_TIMEOUT_S:g} s "
+            f"({type(exc).__name__}); start one with `dask scheduler` or leave out --scheduler "
+            "for a local cluster"
+        ) from None
 
 
 @contextlib.contextmanager
@@ -42,12 +47,14 @@ def client(scheduler=None, n_workers=2):
     """A client of the cluster at ``scheduler``, or of a LocalCluster of ``n_workers`` single-threaded
     processes started (and closed) here."""
     from dask.distributed import Client, LocalCluster
+
     cluster = None
     if scheduler:
         c = connect(scheduler)
     else:
-        cluster = LocalCluster(n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1",
-                               dashboard_address=None)
+        cluster = LocalCluster(
+            n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+        )
         c = Client(cluster)
     try:
         yield c

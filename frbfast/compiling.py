@@ -35,9 +35,9 @@ LABELS = (
     ("frbfast.film", "the film kernels"),
     ("frbfast", "frbfast's kernels"),
 )
-TICK_S = 0.5                # terminal: the line is rewritten this often
-DOT_S = 2.0                 # elsewhere: a dot this often
-SHOW_AFTER_S = 1.0          # a compilation shorter than this is not announced
+TICK_S = 0.5  # terminal: the line is rewritten this often
+DOT_S = 2.0  # elsewhere: a dot this often
+SHOW_AFTER_S = 1.0  # a compilation shorter than this is not announced
 
 
 def label_of(module):
@@ -53,12 +53,12 @@ class _Announcer(event.Listener):
 
     def __init__(self):
         self.lock = threading.Lock()
-        self.streams = []           # the open notices' streams; the innermost writes
-        self.stages = []            # labels of the open stages; the innermost names what compiles
-        self.depth = 0              # nesting of the compilations in progress
-        self.line = None            # the open line: [label, start s, functions, dots written, shown]
+        self.streams = []  # the open notices' streams; the innermost writes
+        self.stages = []  # labels of the open stages; the innermost names what compiles
+        self.depth = 0  # nesting of the compilations in progress
+        self.line = None  # the open line: [label, start s, functions, dots written, shown]
         self.thread = None
-        self.hooks = []             # [callback, called] of the open when_compiling blocks
+        self.hooks = []  # [callback, called] of the open when_compiling blocks
 
     # ---- numba's events (on the compiling thread)
     def on_start(self, ev):
@@ -83,7 +83,7 @@ class _Announcer(event.Listener):
                     label = label_of(getattr(fn, "__module__", "") or "")
                 if self.line is not None and self.line[0] != label:
                     self._close()
-                if self.line is None:       # written once it has lasted SHOW_AFTER_S (a blink says nothing)
+                if self.line is None:  # written once it has lasted SHOW_AFTER_S (a blink says nothing)
                     self.line = [label, time.perf_counter(), 0, 0, False]
                     self._ensure_thread()
             if self.line is not None:
@@ -113,8 +113,11 @@ class _Announcer(event.Listener):
                 if not self.line[4]:
                     if now - self.line[1] >= SHOW_AFTER_S:
                         self.line[4] = True
-                        self._write(self._text(now) if self._tty() else
-                                    f"compiling {self.line[0]} (first run only; cached for later runs) ...")
+                        self._write(
+                            self._text(now)
+                            if self._tty()
+                            else f"compiling {self.line[0]} (first run only; cached for later runs) ..."
+                        )
                 elif self._tty():
                     self._write("\r" + self._text(now))
                 elif now - self.line[1] >= DOT_S * (self.line[3] + 1):
@@ -123,18 +126,20 @@ class _Announcer(event.Listener):
 
     def _text(self, now):
         label, t0, n = self.line[0], self.line[1], self.line[2]
-        return (f"compiling {label} (first run only; cached for later runs) ... {now - t0:.0f} s, "
-                f"{n} function{'s' if n != 1 else ''}")
+        return (
+            f"compiling {label} (first run only; cached for later runs) ... {now - t0:.0f} s, {n} function{'s' if n != 1 else ''}"
+        )
 
     def _close(self):
-        if not self.line[4]:            # over before it was shown: nothing to say
+        if not self.line[4]:  # over before it was shown: nothing to say
             self.line = None
             return
         label, t0, n = self.line[0], self.line[1], self.line[2]
         took = time.perf_counter() - t0
         what = f"{n} function{'s' if n != 1 else ''}"
-        self._write(f"\rcompiled {label} in {took:.1f} s ({what})\033[K\n" if self._tty()
-                    else f" done in {took:.1f} s ({what})\n")
+        self._write(
+            f"\rcompiled {label} in {took:.1f} s ({what})\033[K\n" if self._tty() else f" done in {took:.1f} s ({what})\n"
+        )
         self.line = None
 
     def _stream(self):
@@ -151,7 +156,7 @@ class _Announcer(event.Listener):
         try:
             s.write(text)
             s.flush()
-        except (OSError, ValueError):       # a closed stream never stops the run
+        except (OSError, ValueError):  # a closed stream never stops the run
             pass
 
     def close_line(self):
@@ -212,8 +217,10 @@ def when_compiling(callback):
 
 def announced(fn):
     """Decorate a function whose keyword ``progress`` (default True) also announces what it compiles."""
+
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         with notice(enabled=bool(kwargs.get("progress", True))):
             return fn(*args, **kwargs)
+
     return wrapper

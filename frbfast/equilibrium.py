@@ -50,9 +50,9 @@ class Equilibrium:
     attitude_outer_deg: float
     ring_speed_rpm: float
     ring_speed_ratio: float
-    force_inner_n: float              # pressure force (as in run-up summaries and RunupResult.film)
+    force_inner_n: float  # pressure force (as in run-up summaries and RunupResult.film)
     force_outer_n: float
-    load_inner_n: float               # pressure + drag force: what carries the shaft's weight
+    load_inner_n: float  # pressure + drag force: what carries the shaft's weight
     load_outer_n: float
     peak_pressure_inner_pa: float
     peak_pressure_outer_pa: float
@@ -100,7 +100,7 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     g = case.gravity
     fscale = max((case.shaft.m_shaft + case.ring.m_ring) * g, 1e-12)
     geo = case.geometry
-    tscale = 2 * math.pi * geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner * w_s * geo.R_shaft / geo.C_inner
+    tscale = 2 * math.pi * geo.mu_inner * geo.R_ring_inner**2 * geo.L_inner * w_s * geo.R_shaft / geo.C_inner
     tscale = max(tscale, 1e-30)
     ld = np.empty(frb.N_LOADS)
     oi = np.empty(dispatch.N_OUT)
@@ -109,16 +109,21 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
 
     def loads(x):
         xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
-        st = frb.BearingState(float(xs), float(ys), 0.0, 0.0, float(w_s), float(xr), float(yr), 0.0, 0.0,
-                              float(rho * w_s))
+        st = frb.BearingState(float(xs), float(ys), 0.0, 0.0, float(w_s), float(xr), float(yr), 0.0, 0.0, float(rho * w_s))
         frb.frb_loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, bool(True), dispatch.method_of(fi))
         return ld, oi, oo
 
     def res(x):
         ld, _, _ = loads(x)
-        return np.array([(ld[frb.L_FXS] + case.shaft.m_shaft * g) / fscale, ld[frb.L_FYS] / fscale,
-                         (ld[frb.L_FXR] + case.ring.m_ring * g) / fscale, ld[frb.L_FYR] / fscale,
-                         ld[frb.L_TR] / tscale])
+        return np.array(
+            [
+                (ld[frb.L_FXS] + case.shaft.m_shaft * g) / fscale,
+                ld[frb.L_FYS] / fscale,
+                (ld[frb.L_FXR] + case.ring.m_ring * g) / fscale,
+                ld[frb.L_FYR] / fscale,
+                ld[frb.L_TR] / tscale,
+            ]
+        )
 
     return res, loads
 
@@ -129,8 +134,9 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
     C = fp[dispatch.P_C]
 
     def force(eps, phi):
-        dispatch.film_outputs(fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi),
-                              0.0, 0.0, w_in, w_out, out, dispatch.method_of(fp))
+        dispatch.film_outputs(
+            fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi), 0.0, 0.0, w_in, w_out, out, dispatch.method_of(fp)
+        )
         return out[dispatch.O_FX], out[dispatch.O_FY]
 
     def mag(eps):
@@ -145,14 +151,14 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
     else:
         eps = optimize.brentq(mag, lo, hi, xtol=1e-12)
     fx, fy = force(eps, 0.0)
-    phi = math.pi - math.atan2(fy, fx)     # rotate so the film force points to -x
+    phi = math.pi - math.atan2(fy, fx)  # rotate so the film force points to -x
     return eps, phi
 
 
 def _initial_guess(case, w_s, fi, fo, tmeta, tdata):
     geo = case.geometry
-    ki = geo.mu_inner * geo.R_ring_inner ** 2 * geo.L_inner / geo.C_inner
-    ko = geo.mu_outer * geo.R_ring_outer ** 3 * geo.L_outer / geo.C_outer
+    ki = geo.mu_inner * geo.R_ring_inner**2 * geo.L_inner / geo.C_inner
+    ko = geo.mu_outer * geo.R_ring_outer**3 * geo.L_outer / geo.C_outer
     rho = ki * geo.R_shaft / (ki * geo.R_ring_inner + ko)
     g = case.gravity
     ei, pi_ = _guess_film(fi, tmeta, tdata, case.shaft.m_shaft * g, w_s, rho * w_s)
@@ -196,12 +202,16 @@ def solve(case, rpm, x0=None, tables=None):
     """
     rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0)
     if not isinstance(case, params.PointMassCase):
-        raise params.ParameterError(f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case; "
-                                    "for a rotor, `frbfast campbell CASE` solves each FRB's operating point and "
-                                    "writes its coefficients")
+        raise params.ParameterError(
+            f"case {getattr(case, 'name', case)!r}: equilibrium needs a point-mass case; "
+            "for a rotor, `frbfast campbell CASE` solves each FRB's operating point and "
+            "writes its coefficients"
+        )
     if case.thermal is not None:
-        raise params.ParameterError(f"case {case.name!r} has an oil (thermal films): its steady state is "
-                                    "frbfast.thermal.steady_state's (frbfast equilibrium solves it)")
+        raise params.ParameterError(
+            f"case {case.name!r} has an oil (thermal films): its steady state is "
+            "frbfast.thermal.steady_state's (frbfast equilibrium solves it)"
+        )
     w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
     if tables is None and case.film_method == "table":
@@ -209,7 +219,7 @@ def solve(case, rpm, x0=None, tables=None):
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)
-    if case.ring.locked:            # the ring centred and still: only the inner film's two unknowns
+    if case.ring.locked:  # the ring centred and still: only the inner film's two unknowns
         full, res = _locked(res, x)
         x = full[:2]
     sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})
@@ -217,7 +227,7 @@ def solve(case, rpm, x0=None, tables=None):
     if not np.all(np.isfinite(res(x))) or np.max(np.abs(res(x))) > 1e-6:
         sol = optimize.root(res, x, method="lm", options={"xtol": 1e-14, "ftol": 1e-14, "maxiter": 4000})
         x = sol.x
-    for _ in range(8):                      # Newton polish
+    for _ in range(8):  # Newton polish
         f0, J = _jacobian(res, x)
         if np.max(np.abs(f0)) < 1e-14:
             break
@@ -232,15 +242,17 @@ def solve(case, rpm, x0=None, tables=None):
             break
     r = float(np.max(np.abs(res(x))))
     if not math.isfinite(r) or r > 1e-8:
-        raise EquilibriumError(f"no steady operating point found for case {case.name!r} at {rpm:g} RPM "
-                               f"(largest scaled residual {r:.3g}); the films may not carry the load "
-                               "at this speed")
+        raise EquilibriumError(
+            f"no steady operating point found for case {case.name!r} at {rpm:g} RPM "
+            f"(largest scaled residual {r:.3g}); the films may not carry the load "
+            "at this speed"
+        )
     if case.ring.locked:
         x = np.concatenate([x, full[2:]])
     return _report(case, rpm, w_s, x, loads, fi, fo, r)
 
 
-RING_CENTRED_Z = -800.0      # eps = sigmoid(z) = 0 exactly (see _sigmoid): the ring at the housing's centre
+RING_CENTRED_Z = -800.0  # eps = sigmoid(z) = 0 exactly (see _sigmoid): the ring at the housing's centre
 
 
 def _locked(res, x):
@@ -263,19 +275,37 @@ def _report(case, rpm, w_s, x, loads, fi, fo, r):
     t_ro = oo[dispatch.O_TIN]
     p_in = -(t_shaft * w_s + t_ri * w_r)
     p_out = -(t_ro * w_r)
-    lin = math.hypot(oi[dispatch.O_FX] + (oi[dispatch.O_DX] if case.drag else 0.0),
-                     oi[dispatch.O_FY] + (oi[dispatch.O_DY] if case.drag else 0.0))
-    lout = math.hypot(oo[dispatch.O_FX] + (oo[dispatch.O_DX] if case.drag else 0.0),
-                      oo[dispatch.O_FY] + (oo[dispatch.O_DY] if case.drag else 0.0))
+    lin = math.hypot(
+        oi[dispatch.O_FX] + (oi[dispatch.O_DX] if case.drag else 0.0),
+        oi[dispatch.O_FY] + (oi[dispatch.O_DY] if case.drag else 0.0),
+    )
+    lout = math.hypot(
+        oo[dispatch.O_FX] + (oo[dispatch.O_DX] if case.drag else 0.0),
+        oo[dispatch.O_FY] + (oo[dispatch.O_DY] if case.drag else 0.0),
+    )
     fin, fout = math.hypot(oi[dispatch.O_FX], oi[dispatch.O_FY]), math.hypot(oo[dispatch.O_FX], oo[dispatch.O_FY])
     return Equilibrium(
-        shaft_speed_rpm=rpm, eps_inner=float(oi[dispatch.O_EPS]), eps_outer=float(oo[dispatch.O_EPS]),
+        shaft_speed_rpm=rpm,
+        eps_inner=float(oi[dispatch.O_EPS]),
+        eps_outer=float(oo[dispatch.O_EPS]),
         attitude_inner_deg=math.degrees(math.atan2(ys - yr, xs - xr)),
         attitude_outer_deg=math.degrees(math.atan2(yr, xr)),
-        ring_speed_rpm=w_r / params.RPM, ring_speed_ratio=rho, force_inner_n=fin, force_outer_n=fout,
-        load_inner_n=lin, load_outer_n=lout,
-        peak_pressure_inner_pa=float(oi[dispatch.O_PMAX]), peak_pressure_outer_pa=float(oo[dispatch.O_PMAX]),
-        torque_shaft_nm=float(t_shaft), torque_ring_inner_film_nm=float(t_ri),
-        torque_ring_outer_film_nm=float(t_ro), power_loss_inner_w=float(p_in),
-        power_loss_outer_w=float(p_out), power_loss_w=float(p_in + p_out),
-        shaft_position_m=(xs, ys), ring_position_m=(xr, yr), residual=r, formulation=case.describe())
+        ring_speed_rpm=w_r / params.RPM,
+        ring_speed_ratio=rho,
+        force_inner_n=fin,
+        force_outer_n=fout,
+        load_inner_n=lin,
+        load_outer_n=lout,
+        peak_pressure_inner_pa=float(oi[dispatch.O_PMAX]),
+        peak_pressure_outer_pa=float(oo[dispatch.O_PMAX]),
+        torque_shaft_nm=float(t_shaft),
+        torque_ring_inner_film_nm=float(t_ri),
+        torque_ring_outer_film_nm=float(t_ro),
+        power_loss_inner_w=float(p_in),
+        power_loss_outer_w=float(p_out),
+        power_loss_w=float(p_in + p_out),
+        shaft_position_m=(xs, ys),
+        ring_position_m=(xr, yr),
+        residual=r,
+        formulation=case.describe(),
+    )

@@ -66,10 +66,19 @@ def linearised(case, rpm, tables=None):
                 D[i, j] -= dL[r, cv]
     rings = [f"ring{k + 1 if nf > 1 else ''}.{a}" for k in range(nf) for a in ("x", "y")]
     z2 = np.zeros(2 * nf)
-    lin = beam.Rotor(M=M, D=D, K=K, G=G, dof=list(rot.dof) + rings, bearings=rot.bearings,
-                     gravity=np.concatenate([rot.gravity, z2]), unbalance_x=np.concatenate([rot.unbalance_x, z2]),
-                     unbalance_y=np.concatenate([rot.unbalance_y, z2]), z=rot.z,
-                     description=f"{rot.description}, FRBs linearised at {rpm:g} RPM")
+    lin = beam.Rotor(
+        M=M,
+        D=D,
+        K=K,
+        G=G,
+        dof=list(rot.dof) + rings,
+        bearings=rot.bearings,
+        gravity=np.concatenate([rot.gravity, z2]),
+        unbalance_x=np.concatenate([rot.unbalance_x, z2]),
+        unbalance_y=np.concatenate([rot.unbalance_y, z2]),
+        z=rot.z,
+        description=f"{rot.description}, FRBs linearised at {rpm:g} RPM",
+    )
     return lin, tuple(eqs)
 
 
@@ -85,43 +94,50 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     films is linearised at its steady thermal state (:func:`frbfast.thermal.steady_state`: the films'
     viscosities and clearances at their temperatures; the Equilibrium is that state's ``mechanics``)."""
     from dataclasses import replace as dc_replace
+
     rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0, lo_open=False)
     rot = case.rotor
     load = bearing_static_loads(rot, case.gravity)[k]
     c = case.frbs[k]
     if not load > 0:
-        raise params.ParameterError(f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
-                                    "analysis needs a positive static load along +x (gravity)")
-    pm_case = dc_replace(c, shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
-                         film_method=case.film_method, options=case.options, drag=case.drag,
-                         gravity=case.gravity)       # the rotor's shared run options
-    if tables is None and case.film_method == "table":       # this FRB's films (finite: their sections)
+        raise params.ParameterError(
+            f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
+            "analysis needs a positive static load along +x (gravity)"
+        )
+    pm_case = dc_replace(
+        c,
+        shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
+        film_method=case.film_method,
+        options=case.options,
+        drag=case.drag,
+        gravity=case.gravity,
+    )  # the rotor's shared run options
+    if tables is None and case.film_method == "table":  # this FRB's films (finite: their sections)
         tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.film_method))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     geo = c.geometry
-    if rpm > 0 and c.thermal is not None:     # thermal films: at their steady temperatures (frbfast.thermal)
+    if rpm > 0 and c.thermal is not None:  # thermal films: at their steady temperatures (frbfast.thermal)
         from . import thermal
+
         ss = thermal.steady_state(pm_case, rpm, tables=tables)
         eq = ss.mechanics
-        geo = thermal.case_at(pm_case, c.thermal, ss.temperature_inner_c, ss.temperature_outer_c,
-                              ss.temperature_ring_c).geometry
+        geo = thermal.case_at(pm_case, c.thermal, ss.temperature_inner_c, ss.temperature_outer_c, ss.temperature_ring_c).geometry
     else:
         eq = equilibrium.solve(pm_case, rpm, tables=tables) if rpm > 0 else None
     y = eq.state() if eq is not None else np.zeros(9)
     ws = rpm * params.RPM
     offsets = packing.finite_offsets([geo], case.options, case.film_method)[0]
-    fi, fo = packing.frb_films(geo, case.options, method=case.film_method, n_points=case.rectangle_points,
-                               finite_offsets=offsets)
+    fi, fo = packing.frb_films(geo, case.options, method=case.film_method, n_points=case.rectangle_points, finite_offsets=offsets)
     steps = np.empty(frb.N_INPUTS)
     C = c.geometry.C_inner
     steps[:] = 1e-7 * C
     steps[[frb.I_VXS, frb.I_VYS, frb.I_VXR, frb.I_VYR]] = 1e-7 * C * max(ws, 1.0)
     steps[frb.I_WR] = 1e-7 * max(abs(y[pm.W_R]), 1.0)
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    st = frb.BearingState(float(y[pm.X_S]), float(y[pm.Y_S]), 0.0, 0.0, float(ws), float(y[pm.X_R]), float(y[pm.Y_R]),
-                          0.0, 0.0, float(y[pm.W_R]))
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, st, steps, dL, np.empty(frb.N_LOADS), False,
-                          dispatch.method_of(fi))
+    st = frb.BearingState(
+        float(y[pm.X_S]), float(y[pm.Y_S]), 0.0, 0.0, float(ws), float(y[pm.X_R]), float(y[pm.Y_R]), 0.0, 0.0, float(y[pm.W_R])
+    )
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, st, steps, dL, np.empty(frb.N_LOADS), False, dispatch.method_of(fi))
     return eq, dL
 
 
@@ -179,8 +195,8 @@ def to_ross(coefficients, k=0, film="inner"):
     return d
 
 
-OVERDAMPED_ZETA = 0.9          # a mode this damped is a film's overdamped mode, not a natural frequency
-MAC_MIN = 0.5                  # a mode continues a branch only if their shapes agree this well
+OVERDAMPED_ZETA = 0.9  # a mode this damped is a film's overdamped mode, not a natural frequency
+MAC_MIN = 0.5  # a mode continues a branch only if their shapes agree this well
 
 
 def campbell(case, rpms, f_max_hz=None, tables=None):
@@ -205,6 +221,7 @@ def campbell(case, rpms, f_max_hz=None, tables=None):
         lin, _ = linearised(case, rpm, tables)
         f, z, d, vec = lin.modes(rpm * params.RPM)
         return f, z, d, physical_shapes(case, vec)
+
     return {"rpm": rpms, "f_max_hz": f_max, "branches": track_branches(rpms, modes_at, f_max)}
 
 
@@ -213,23 +230,38 @@ def campbell_record(case, cb, coefficients):
     (:func:`bearing_coefficients`) of a rotor case as plain JSON values (null where a branch or a
     coefficient is absent): what ``frbfast campbell`` writes as campbell.json."""
     nan = lambda a: [float(x) if np.isfinite(x) else None for x in a]
-    return {"rpm": cb["rpm"].tolist(), "f_max_hz": cb["f_max_hz"], "overdamped_zeta": OVERDAMPED_ZETA,
-            "branches": [{"freq_hz": nan(b["freq_hz"]), "zeta": nan(b["zeta"]), "log_dec": nan(b["log_dec"]),
-                          "direction": b["direction"], "overdamped": b["overdamped"].tolist()}
-                         for b in cb["branches"]],
-            "bearing_coefficients": {"rpm": coefficients["rpm"].tolist(), "units": "N/m, N s/m; x along gravity",
-                                     "frbs": [{f: {c: nan(v) for c, v in film.items()} for f, film in b.items()}
-                                              for b in coefficients["frbs"]]},
-            "ring_rotation": [c.ring.ring_rotation for c in case.frbs],
-            "rotor": case.rotor.description, "notes": list(case.notes)}
+    return {
+        "rpm": cb["rpm"].tolist(),
+        "f_max_hz": cb["f_max_hz"],
+        "overdamped_zeta": OVERDAMPED_ZETA,
+        "branches": [
+            {
+                "freq_hz": nan(b["freq_hz"]),
+                "zeta": nan(b["zeta"]),
+                "log_dec": nan(b["log_dec"]),
+                "direction": b["direction"],
+                "overdamped": b["overdamped"].tolist(),
+            }
+            for b in cb["branches"]
+        ],
+        "bearing_coefficients": {
+            "rpm": coefficients["rpm"].tolist(),
+            "units": "N/m, N s/m; x along gravity",
+            "frbs": [{f: {c: nan(v) for c, v in film.items()} for f, film in b.items()} for b in coefficients["frbs"]],
+        },
+        "ring_rotation": [c.ring.ring_rotation for c in case.frbs],
+        "rotor": case.rotor.description,
+        "notes": list(case.notes),
+    }
 
 
 def track_branches(rpms, modes_at, f_max_hz):
     """Branches of modes across speeds (see :func:`campbell`): ``modes_at(rpm)`` gives (freq_hz,
     zeta, directions, shapes (dof, modes)) at one speed; modes above ``f_max_hz`` are left out."""
     from scipy.optimize import linear_sum_assignment
+
     m = len(rpms)
-    branches, last = [], []          # last: per branch (shape, index of the speed it was last seen at)
+    branches, last = [], []  # last: per branch (shape, index of the speed it was last seen at)
     for i, rpm in enumerate(rpms):
         f, z, d, vec = modes_at(rpm)
         keep = f <= f_max_hz
@@ -243,8 +275,7 @@ def track_branches(rpms, modes_at, f_max_hz):
             taken = {j: live[r] for r, j in zip(rows, cols) if mac[r, j] >= MAC_MIN}
         for j in range(f.size):
             if j not in taken:
-                branches.append({"freq_hz": np.full(m, np.nan), "zeta": np.full(m, np.nan),
-                                 "direction": [""] * m})
+                branches.append({"freq_hz": np.full(m, np.nan), "zeta": np.full(m, np.nan), "direction": [""] * m})
                 last.append(None)
                 taken[j] = len(branches) - 1
             b = branches[taken[j]]
@@ -252,7 +283,7 @@ def track_branches(rpms, modes_at, f_max_hz):
             last[taken[j]] = (vec[:, j], i)
     for b in branches:
         zeta = b["zeta"]
-        b["log_dec"] = 2 * np.pi * zeta / np.sqrt(np.maximum(1 - zeta ** 2, 1e-300))
+        b["log_dec"] = 2 * np.pi * zeta / np.sqrt(np.maximum(1 - zeta**2, 1e-300))
         b["overdamped"] = np.nan_to_num(zeta, nan=0.0) >= OVERDAMPED_ZETA
     branches.sort(key=lambda b: np.nanmin(b["freq_hz"]))
     return branches

@@ -30,10 +30,10 @@ from dataclasses import dataclass
 from .params import ParameterError, check_real
 
 C_TO_K = 273.15
-BETA_DEFAULT = 6.5e-4          # 1/K: volumetric expansion of mineral and synthetic engine oils [A]
-CP_DEFAULT = 2000.0            # J/(kg K): specific heat of engine oil near 100 C [A]
-POUR_POINT_DEFAULT_C = -30.0   # C: for an oil given by its points without a pour point [A]
-T_MAX_DEFAULT_C = 200.0        # C: beyond this the two-point Walther line is extrapolated too far [A]
+BETA_DEFAULT = 6.5e-4  # 1/K: volumetric expansion of mineral and synthetic engine oils [A]
+CP_DEFAULT = 2000.0  # J/(kg K): specific heat of engine oil near 100 C [A]
+POUR_POINT_DEFAULT_C = -30.0  # C: for an oil given by its points without a pour point [A]
+T_MAX_DEFAULT_C = 200.0  # C: beyond this the two-point Walther line is extrapolated too far [A]
 
 
 def walther_z(nu_mm2s):
@@ -81,16 +81,18 @@ class Oil:
         if not kv100 < kv40:
             raise ParameterError(
                 f"oil {self.name!r}: kv100_mm2s = {kv100!r} mm^2/s against kv40_mm2s = {kv40!r} mm^2/s: an oil's "
-                "viscosity falls with temperature; allowed kv100_mm2s < kv40_mm2s")
-        check_real(f"oil {self.name!r}: density_15c_kg_m3", self.density_15c_kg_m3, unit="kg/m^3", lo=500.0,
-                   hi=1500.0)
+                "viscosity falls with temperature; allowed kv100_mm2s < kv40_mm2s"
+            )
+        check_real(f"oil {self.name!r}: density_15c_kg_m3", self.density_15c_kg_m3, unit="kg/m^3", lo=500.0, hi=1500.0)
         check_real(f"oil {self.name!r}: beta_per_k", self.beta_per_k, unit="1/K", lo=0.0, hi=2e-3, lo_open=False)
         check_real(f"oil {self.name!r}: cp_j_kgk", self.cp_j_kgk, unit="J/(kg K)", lo=500.0, hi=5000.0)
         check_real(f"oil {self.name!r}: pour_point_c", self.pour_point_c, unit="C", lo=-80.0, hi=39.0)
         check_real(f"oil {self.name!r}: t_max_c", self.t_max_c, unit="C", lo=100.0, hi=300.0, lo_open=False)
         if self.density_at(self.t_max_c) <= 0.0:
-            raise ParameterError(f"oil {self.name!r}: beta_per_k = {self.beta_per_k!r} 1/K leaves no density at "
-                                 f"t_max_c = {self.t_max_c!r} C; allowed beta_per_k < 1 / (t_max_c - 15 C)")
+            raise ParameterError(
+                f"oil {self.name!r}: beta_per_k = {self.beta_per_k!r} 1/K leaves no density at "
+                f"t_max_c = {self.t_max_c!r} C; allowed beta_per_k < 1 / (t_max_c - 15 C)"
+            )
 
     @classmethod
     def from_points(cls, kv40_mm2s, kv100_mm2s, density_15c_kg_m3, name="user oil", **kw):
@@ -108,8 +110,7 @@ class Oil:
 
     def check_temperature(self, t_c, what="temperature"):
         """t_c (C) if the oil stands for it, else a ParameterError naming ``what``."""
-        return check_real(f"{what} (oil {self.name!r})", t_c, unit="C", lo=self.pour_point_c, hi=self.t_max_c,
-                          lo_open=False)
+        return check_real(f"{what} (oil {self.name!r})", t_c, unit="C", lo=self.pour_point_c, hi=self.t_max_c, lo_open=False)
 
     def kinematic_viscosity(self, t_c):
         """nu (m^2/s) at t_c (C) from the Walther line (module docstring)."""
@@ -142,10 +143,18 @@ class Oil:
         return 0.5 * (lo + hi)
 
     def describe(self):
-        return {"name": self.name, "kv40_mm2s": self.kv40_mm2s, "kv100_mm2s": self.kv100_mm2s,
-                "density_15c_kg_m3": self.density_15c_kg_m3, "beta_per_k": self.beta_per_k,
-                "cp_j_kgk": self.cp_j_kgk, "pour_point_c": self.pour_point_c, "t_max_c": self.t_max_c,
-                "source": self.source, "hths_150c_mpas": self.hths_150c_mpas}
+        return {
+            "name": self.name,
+            "kv40_mm2s": self.kv40_mm2s,
+            "kv100_mm2s": self.kv100_mm2s,
+            "density_15c_kg_m3": self.density_15c_kg_m3,
+            "beta_per_k": self.beta_per_k,
+            "cp_j_kgk": self.cp_j_kgk,
+            "pour_point_c": self.pour_point_c,
+            "t_max_c": self.t_max_c,
+            "source": self.source,
+            "hths_150c_mpas": self.hths_150c_mpas,
+        }
 
 
 # The catalogue: only oils whose numbers have a named source; any other oil is given by its points. The
@@ -164,35 +173,89 @@ def _at_15c(rho_kg_m3, t_c):
 
 
 CATALOGUE = {
-    "0W-20": Oil("0W-20", 44.8, 8.7, _at_15c(841.0, 15.6), pour_point_c=-40.0, hths_150c_mpas=2.7,
-                 source="Mobil 1 0W-20 product page (2015-07-01): 44.8 mm^2/s at 40 C, 8.7 mm^2/s at 100 C, "
-                        "VI 173, 0.841 g/ml at 15.6 C, HTHS 2.7 mPa s; " + _MOBIL +
-                        "AP-English-LCW/carengineoils_au_products_mobil-1-0W-20.aspx"),
-    "5W-30": Oil("5W-30", 61.7, 11.0, _at_15c(855.0, 15.6), pour_point_c=-35.0, hths_150c_mpas=3.1,
-                 source="Mobil 1 5W-30 product page (2010-01-01), the thesis's oil: 61.7 mm^2/s at 40 C, "
-                        "11.0 mm^2/s at 100 C, VI 172, 0.855 g/ml at 15.6 C, HTHS 3.1 mPa s; " + _MOBIL +
-                        "Canada-English-LCW/carengineoils_products_mobil-1_5w30.aspx"),
-    "5W-30-thesis": Oil("5W-30-thesis", 60.0, 11.0, 850.0, pour_point_c=-35.0,
-                        source="the thesis's oil (Mobil 1 5W-30) with the thesis's rounded values, as "
-                               "docs/frb-model.md section 7 gives them: 'about 60 mm^2/s at 40 C, about 11 mm^2/s "
-                               "at 100 C, density about 850 kg/m^3'; the product page's values are oil 5W-30"),
-    "10W-40": Oil("10W-40", 96.0, 14.4, 877.0, pour_point_c=-30.0, hths_150c_mpas=3.8,
-                  source="Mobil Super 2000 X2 10W-40 product page (2012-08-01): 96 mm^2/s at 40 C, 14.4 mm^2/s at "
-                         "100 C, VI 155, 0.877 g/ml at 15 C, HTHS 3.8 mPa s; " + _MOBIL +
-                         "AP-English-LCW/carengineoils_au_products_mobil-super-2000-x2-10w40.aspx"),
-    "15W-40": Oil("15W-40", 110.0, 14.65, 876.0, pour_point_c=-25.0, hths_150c_mpas=4.3,
-                  source="Mobil Delvac 1300 Super 15W-40 product page (2010-01-01): 110 mm^2/s at 40 C, "
-                         "14.65 mm^2/s at 100 C, VI 137, 0.876 g/ml at 15 C, HTHS 4.3 mPa s; " + _MOBIL +
-                         "Canada-English-LCW/heavydutyengineoils_products_engine-oils_mobil-delvac-1300-super-"
-                         "15w40.aspx"),
+    "0W-20": Oil(
+        "0W-20",
+        44.8,
+        8.7,
+        _at_15c(841.0, 15.6),
+        pour_point_c=-40.0,
+        hths_150c_mpas=2.7,
+        source="Mobil 1 0W-20 product page (2015-07-01): 44.8 mm^2/s at 40 C, 8.7 mm^2/s at 100 C, "
+        "VI 173, 0.841 g/ml at 15.6 C, HTHS 2.7 mPa s; " + _MOBIL + "AP-English-LCW/carengineoils_au_products_mobil-1-0W-20.aspx",
+    ),
+    "5W-30": Oil(
+        "5W-30",
+        61.7,
+        11.0,
+        _at_15c(855.0, 15.6),
+        pour_point_c=-35.0,
+        hths_150c_mpas=3.1,
+        source="Mobil 1 5W-30 product page (2010-01-01), the thesis's oil: 61.7 mm^2/s at 40 C, "
+        "11.0 mm^2/s at 100 C, VI 172, 0.855 g/ml at 15.6 C, HTHS 3.1 mPa s; "
+        + _MOBIL
+        + "Canada-English-LCW/carengineoils_products_mobil-1_5w30.aspx",
+    ),
+    "5W-30-thesis": Oil(
+        "5W-30-thesis",
+        60.0,
+        11.0,
+        850.0,
+        pour_point_c=-35.0,
+        source="the thesis's oil (Mobil 1 5W-30) with the thesis's rounded values, as "
+        "docs/frb-model.md section 7 gives them: 'about 60 mm^2/s at 40 C, about 11 mm^2/s "
+        "at 100 C, density about 850 kg/m^3'; the product page's values are oil 5W-30",
+    ),
+    "10W-40": Oil(
+        "10W-40",
+        96.0,
+        14.4,
+        877.0,
+        pour_point_c=-30.0,
+        hths_150c_mpas=3.8,
+        source="Mobil Super 2000 X2 10W-40 product page (2012-08-01): 96 mm^2/s at 40 C, 14.4 mm^2/s at "
+        "100 C, VI 155, 0.877 g/ml at 15 C, HTHS 3.8 mPa s; "
+        + _MOBIL
+        + "AP-English-LCW/carengineoils_au_products_mobil-super-2000-x2-10w40.aspx",
+    ),
+    "15W-40": Oil(
+        "15W-40",
+        110.0,
+        14.65,
+        876.0,
+        pour_point_c=-25.0,
+        hths_150c_mpas=4.3,
+        source="Mobil Delvac 1300 Super 15W-40 product page (2010-01-01): 110 mm^2/s at 40 C, "
+        "14.65 mm^2/s at 100 C, VI 137, 0.876 g/ml at 15 C, HTHS 4.3 mPa s; "
+        + _MOBIL
+        + "Canada-English-LCW/heavydutyengineoils_products_engine-oils_mobil-delvac-1300-super-"
+        "15w40.aspx",
+    ),
 }
 
 # SAE J300 kinematic viscosity at 100 C (mm^2/s) of each high-temperature grade: [min, max)
-J300_KV100 = {"8": (4.0, 6.1), "12": (5.0, 7.1), "16": (6.1, 8.2), "20": (6.9, 9.3), "30": (9.3, 12.5),
-              "40": (12.5, 16.3), "50": (16.3, 21.9), "60": (21.9, 26.1)}
+J300_KV100 = {
+    "8": (4.0, 6.1),
+    "12": (5.0, 7.1),
+    "16": (6.1, 8.2),
+    "20": (6.9, 9.3),
+    "30": (9.3, 12.5),
+    "40": (12.5, 16.3),
+    "50": (16.3, 21.9),
+    "60": (21.9, 26.1),
+}
 
-OIL_KEYS = ("name", "kv40_mm2s", "kv100_mm2s", "density_15c_kg_m3", "beta_per_k", "cp_j_kgk", "pour_point_c",
-            "t_max_c", "source", "hths_150c_mpas")
+OIL_KEYS = (
+    "name",
+    "kv40_mm2s",
+    "kv100_mm2s",
+    "density_15c_kg_m3",
+    "beta_per_k",
+    "cp_j_kgk",
+    "pour_point_c",
+    "t_max_c",
+    "source",
+    "hths_150c_mpas",
+)
 
 
 def oil(spec):
@@ -201,8 +264,10 @@ def oil(spec):
         return spec
     if isinstance(spec, str):
         if spec not in CATALOGUE:
-            raise ParameterError(f"oil = {spec!r}: not in the catalogue; allowed {sorted(CATALOGUE)} or a table "
-                                 "{kv40_mm2s = ..., kv100_mm2s = ..., density_15c_kg_m3 = ...}")
+            raise ParameterError(
+                f"oil = {spec!r}: not in the catalogue; allowed {sorted(CATALOGUE)} or a table "
+                "{kv40_mm2s = ..., kv100_mm2s = ..., density_15c_kg_m3 = ...}"
+            )
         return CATALOGUE[spec]
     if isinstance(spec, dict):
         unknown = sorted(set(spec) - set(OIL_KEYS))
@@ -210,8 +275,9 @@ def oil(spec):
             raise ParameterError(f"oil: unknown key(s) {unknown}; allowed {list(OIL_KEYS)}")
         missing = [k for k in ("kv40_mm2s", "kv100_mm2s", "density_15c_kg_m3") if k not in spec]
         if missing:
-            raise ParameterError(f"oil: missing {missing}; an oil needs kv40_mm2s, kv100_mm2s and "
-                                 "density_15c_kg_m3 (its data sheet's points)")
+            raise ParameterError(
+                f"oil: missing {missing}; an oil needs kv40_mm2s, kv100_mm2s and density_15c_kg_m3 (its data sheet's points)"
+            )
         kw = dict(spec)
         return Oil(kw.pop("name", "user oil"), **kw)
     raise ParameterError(f"oil = {spec!r}: expected a catalogue name {sorted(CATALOGUE)} or a table of points")

@@ -19,6 +19,7 @@ def comparison(runs, axes=None):
         raise ValueError(f"comparison: two runs, got {len(runs)}")
     if axes is None:
         import matplotlib.pyplot as plt
+
         fig, grid = plt.subplots(3, 2, figsize=(13.0, 13.0))
         axes = grid.ravel()
     axes = list(np.ravel(axes))
@@ -47,10 +48,12 @@ def comparison(runs, axes=None):
             kind = " (ring locked)" if rb.ring_locked else ""
             xe, ve = envelope(r.shaft_speed_rpm, rb.ring_speed_ratio)
             low[3].plot(krpm(xe), ve, lw=0.8, ls=("-", "--")[k % 2], label=f"{label}{tag}{kind}")
-    for ax, ylabel, title in ((low[0], "frequency (Hz)", "subsynchronous whirl lines"),
-                              (low[1], "amplitude (um)", "whirl line amplitudes"),
-                              (low[2], "eps_s* (-)", "largest shaft-in-ring eccentricity"),
-                              (low[3], "ring speed ratio w_r / w_s (-)", "ring speed ratio")):
+    for ax, ylabel, title in (
+        (low[0], "frequency (Hz)", "subsynchronous whirl lines"),
+        (low[1], "amplitude (um)", "whirl line amplitudes"),
+        (low[2], "eps_s* (-)", "largest shaft-in-ring eccentricity"),
+        (low[3], "ring speed ratio w_r / w_s (-)", "ring speed ratio"),
+    ):
         ax.set_xlabel("shaft speed (1000 RPM)")
         ax.set_ylabel(ylabel)
         ax.set_title(title)

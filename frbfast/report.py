@@ -21,6 +21,7 @@ def save(fig, path):
     import gc
 
     import matplotlib.pyplot as plt
+
     fig.tight_layout()
     fig.savefig(path, dpi=DPI)
     plt.close(fig)
@@ -54,27 +55,25 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=
             on_figure(written)
         return written
 
-    tracked = "probe" if "probe" in analysis.waterfalls else "shaft"      # the lines were tracked on it
+    tracked = "probe" if "probe" in analysis.waterfalls else "shaft"  # the lines were tracked on it
     several = len(getattr(r.case, "frbs", ())) > 1
-    for body, wf in analysis.waterfalls.items():   # none where the run is too short (summary's not_analysed)
+    for body, wf in analysis.waterfalls.items():  # none where the run is too short (summary's not_analysed)
         # one naming scheme for a rotor on several FRBs: every FRB's signals end in _frbK, the first's too
         name = f"{body}_frb{r.bearing + 1}" if several and body in ("shaft", "ring", "relative") else body
-        paths.append(put(plots.waterfall_map(wf, analysis.lines if body == tracked else None),
-                          out / f"waterfall_{name}.png"))
+        paths.append(put(plots.waterfall_map(wf, analysis.lines if body == tracked else None), out / f"waterfall_{name}.png"))
         paths.append(put(plots.waterfall_3d(wf), out / f"waterfall3d_{name}.png"))
     if analysis.waterfalls:
         wf = analysis.waterfalls["shaft"]
         ring_hz = np.interp(wf.t_centre, r.t, r.ring_speed) / (2 * np.pi)
         paths.append(put(plots.order_map(wf), out / "orders_shaft.png"))
-        if not r.ring_locked:                 # a locked ring has no speed to take orders of
-            paths.append(put(plots.order_map(wf, reference_hz=ring_hz, reference="ring", max_order=4.0),
-                              out / "orders_ring.png"))
+        if not r.ring_locked:  # a locked ring has no speed to take orders of
+            paths.append(put(plots.order_map(wf, reference_hz=ring_hz, reference="ring", max_order=4.0), out / "orders_ring.png"))
     snaps = snapshot_rpm or plots.default_snapshots(analysis)
     n = len(getattr(r.case, "frbs", ())) or 1
-    for k in range(n):                 # a rotor on several FRBs: each FRB's figures, suffixed _frb1, _frb2, ...
+    for k in range(n):  # a rotor on several FRBs: each FRB's figures, suffixed _frb1, _frb2, ...
         rk = r.at_bearing(k) if n > 1 else r
         tag = f"_frb{k + 1}" if n > 1 else ""
-        spin = "pin_torque" if rk.ring_locked else "ring_speed_ratio"     # a locked ring: what holds it
+        spin = "pin_torque" if rk.ring_locked else "ring_speed_ratio"  # a locked ring: what holds it
         for name in ("eccentricity", spin, "velocities", "peak_pressure", "film_force"):
             paths.append(put(getattr(plots, name)(rk), out / f"{name}{tag}.png"))
         paths.append(put(plots.orbits(rk, snaps), out / f"orbits{tag}.png"))
@@ -100,13 +99,16 @@ def write_campbell(cb, dof, z, freq, dirs, vec, out_dir):
     """``campbell.png`` and ``mode_shapes.png`` of a Campbell analysis (shapes over the physical
     DOF ``dof`` at node positions ``z``, m)."""
     out = Path(out_dir)
-    return [save(plots.campbell(cb), out / "campbell.png"),
-            save(plots.mode_shapes(dof, z, freq, dirs, vec), out / "mode_shapes.png")]
+    return [
+        save(plots.campbell(cb), out / "campbell.png"),
+        save(plots.mode_shapes(dof, z, freq, dirs, vec), out / "mode_shapes.png"),
+    ]
 
 
 def write_tornado(sweep_result, path, outputs=None):
     """The tornado plot of a one-at-a-time sweep as PNG."""
     from .sweep import tornado_panels
+
     return save(plots.tornado(tornado_panels(sweep_result, outputs)), path)
 
 
@@ -115,8 +117,12 @@ def write_comparison(runs, out_dir, figures=True):
     whole summary) and ``compare.png`` (:func:`frbfast.plots.comparison`) of two run-ups, ``runs`` =
     [(label, result, analysis), ...], into ``out_dir``; the paths written."""
     out = Path(out_dir)
-    doc = {"runs": [{"label": label, "case": r.case.name, "store": r.store, "headline": summary.headline(a.summary),
-                     "summary": a.summary} for label, r, a in runs]}
+    doc = {
+        "runs": [
+            {"label": label, "case": r.case.name, "store": r.store, "headline": summary.headline(a.summary), "summary": a.summary}
+            for label, r, a in runs
+        ]
+    }
     (out / "compare.json").write_text(json.dumps(doc, indent=2, default=float))
     paths = [str(out / "compare.json")]
     if figures:

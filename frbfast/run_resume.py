@@ -25,26 +25,35 @@ def extension_start(out, meta, settings, case, p, fp):
     same = dict(stored, t_end=settings["t_end"])
     if _default_h_max(stored) and _default_h_max(settings):
         same["h_max"] = settings["h_max"]
-    if (fingerprint(p, stored) != meta.get("fingerprint") or fingerprint(p, same) != fp
-            or not isinstance(old_end, (int, float))):
-        raise StoreError(f"store {str(out)!r} holds a different run: {differences(meta, settings, case)}; "
-                         "resume with the run's own settings, or start it afresh without --resume")
+    if fingerprint(p, stored) != meta.get("fingerprint") or fingerprint(p, same) != fp or not isinstance(old_end, (int, float)):
+        raise StoreError(
+            f"store {str(out)!r} holds a different run: {differences(meta, settings, case)}; "
+            "resume with the run's own settings, or start it afresh without --resume"
+        )
     if meta.get("status") not in ("complete", "interrupted"):
-        raise StoreError(f"t_end = {settings['t_end']!r} s: store {str(out)!r} holds a run that is "
-                         f"{meta.get('status')!r} ({meta.get('message') or 'no message'}); resume extends a complete "
-                         "or interrupted run only")
+        raise StoreError(
+            f"t_end = {settings['t_end']!r} s: store {str(out)!r} holds a run that is "
+            f"{meta.get('status')!r} ({meta.get('message') or 'no message'}); resume extends a complete "
+            "or interrupted run only"
+        )
     if settings["t_end"] < old_end:
-        raise StoreError(f"t_end = {settings['t_end']!r} s: store {str(out)!r} holds a run to t_end = {old_end!r} s; "
-                         "resume extends a run to a later t_end only (read the stored run's first rows instead)")
-    record = dict(resume=meta["resume"], stats=meta["stats"]) if meta["status"] == "interrupted" else \
-        meta.get("extend_from")
+        raise StoreError(
+            f"t_end = {settings['t_end']!r} s: store {str(out)!r} holds a run to t_end = {old_end!r} s; "
+            "resume extends a run to a later t_end only (read the stored run's first rows instead)"
+        )
+    record = dict(resume=meta["resume"], stats=meta["stats"]) if meta["status"] == "interrupted" else meta.get("extend_from")
     # with h_max the default (the old t_end), a step size at the start as large as it may have been capped by it
     capped = record is not None and _default_h_max(stored) and float(record["resume"]["state"][1]) >= old_end
     if record is None or capped:
-        raise StoreError(f"store {str(out)!r}: its run to t_end = {old_end!r} s cannot be extended bit for bit "
-                         + ("(it was written by an older frbfast)" if record is None else
-                            "(its last chunk began with a step as long as the run)")
-                         + f"; run to t_end = {settings['t_end']!r} s afresh without --resume")
+        raise StoreError(
+            f"store {str(out)!r}: its run to t_end = {old_end!r} s cannot be extended bit for bit "
+            + (
+                "(it was written by an older frbfast)"
+                if record is None
+                else "(its last chunk began with a step as long as the run)"
+            )
+            + f"; run to t_end = {settings['t_end']!r} s afresh without --resume"
+        )
     return record
 
 
@@ -52,8 +61,11 @@ def differences(meta, settings, case):
     """What makes a resumed run differ from its store's: the settings by name, else the case."""
     stored = meta.get("settings") or {}
     defaulted = _default_h_max(stored) and _default_h_max(settings)
-    diff = [f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})" for k in settings
-            if jsonable(settings[k]) != stored.get(k) and not (k == "h_max" and defaulted)]
+    diff = [
+        f"{k} = {settings[k]!r} (the store's run: {stored.get(k)!r})"
+        for k in settings
+        if jsonable(settings[k]) != stored.get(k) and not (k == "h_max" and defaulted)
+    ]
     if diff:
         return ", ".join(diff)
     toml = registry.case_record(case).get("case_toml")

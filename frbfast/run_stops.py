@@ -29,7 +29,6 @@ class RunupError(RuntimeError):
         self.t, self.rpm, self.film, self.eps, self.store = t, rpm, film, eps, store
 
 
-
 def rpm_at(model, p, t):
     return point_mass.shaft_speed(model.speed_profile(p), float(t))[0] / params.RPM
 
@@ -40,8 +39,10 @@ def failure(st, state, y, p, case, store, stats, model, layout):
     if why is not None:
         t = float(state[0])
         rpm = rpm_at(model, p, t)
-        msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
-               f"partial results in {str(store.path)!r}")
+        msg = (
+            f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
+            f"partial results in {str(store.path)!r}"
+        )
         return RunupError(msg, t=t, rpm=rpm, film=None, eps=(float("nan"), float("nan")), store=str(store.path))
     frbs = getattr(case, "frbs", (case,))
     eps_all = eccentricities(case, layout, y)
@@ -56,12 +57,16 @@ def failure(st, state, y, p, case, store, stats, model, layout):
     if st == common.ST_MARGIN:
         why = f"eccentricity reached {eps[k]:.4f} >= 1 (contact; no rub model)"
     else:
-        why = {common.ST_STEP_UNDERFLOW: "step size underflow",
-               common.ST_NONFINITE: "non-finite right-hand side",
-               common.ST_MAX_STEPS: "step budget exhausted"}.get(st, f"integrator status {st}")
-    msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
-           f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
-           f"partial results in {str(store.path)!r}")
+        why = {
+            common.ST_STEP_UNDERFLOW: "step size underflow",
+            common.ST_NONFINITE: "non-finite right-hand side",
+            common.ST_MAX_STEPS: "step budget exhausted",
+        }.get(st, f"integrator status {st}")
+    msg = (
+        f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm:,.0f} RPM: {why}; "
+        f"{film} at eps = {eps[k]:.4f} (eps_inner = {eps[0]:.4f}, eps_outer = {eps[1]:.4f}); "
+        f"partial results in {str(store.path)!r}"
+    )
     return RunupError(msg, t=t, rpm=rpm, film=film, eps=eps, store=str(store.path))
 
 
@@ -76,9 +81,9 @@ def eccentricities(case, layout, y):
     return eps
 
 
-S_ACCEPTED, S_REJECTED = STAT_NAMES.index("accepted"), STAT_NAMES.index("rejected")   # in the stats array
-SLOW_AFTER_S = 60.0            # wall time (s) before a run's pace is judged
-SLOW_PROJECTION_S = 3600.0     # a run whose remaining wall time projects beyond this (s) says so, once
+S_ACCEPTED, S_REJECTED = STAT_NAMES.index("accepted"), STAT_NAMES.index("rejected")  # in the stats array
+SLOW_AFTER_S = 60.0  # wall time (s) before a run's pace is judged
+SLOW_PROJECTION_S = 3600.0  # a run whose remaining wall time projects beyond this (s) says so, once
 
 
 class Pace:
@@ -101,19 +106,25 @@ class Pace:
         self.said = True
         steps = max(int(stats[S_ACCEPTED]) - self.accepted0, 1)
         eps = eccentricities(case, layout, y)
-        warnings.warn(f"run-up of {case.name!r} advances slowly: {done:.4g} s simulated in {elapsed:,.0f} s, about "
-                      f"{remaining / 3600.0:,.1f} h more at this pace; its steps average {done / steps:.2g} s "
-                      f"({int(stats[S_REJECTED]):,} rejected, {int(stats[S_ACCEPTED]):,} accepted), "
-                      f"now at t = {float(state[0]):.4g} s, "
-                      f"{rpm_at(float(state[0])):,.0f} RPM, largest eccentricity {max(eps):.4f}: a film near contact "
-                      "or a fast whirl forces small steps; Ctrl-C keeps what is done (resume with --resume)",
-                      params.PaceWarning, stacklevel=5)
+        warnings.warn(
+            f"run-up of {case.name!r} advances slowly: {done:.4g} s simulated in {elapsed:,.0f} s, about "
+            f"{remaining / 3600.0:,.1f} h more at this pace; its steps average {done / steps:.2g} s "
+            f"({int(stats[S_REJECTED]):,} rejected, {int(stats[S_ACCEPTED]):,} accepted), "
+            f"now at t = {float(state[0]):.4g} s, "
+            f"{rpm_at(float(state[0])):,.0f} RPM, largest eccentricity {max(eps):.4f}: a film near contact "
+            "or a fast whirl forces small steps; Ctrl-C keeps what is done (resume with --resume)",
+            params.PaceWarning,
+            stacklevel=5,
+        )
 
 
 def outside(finding, state, case, store, model, p):
     t = float(state[0])
-    msg = (f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm_at(model, p, t):,.0f} RPM: "
-           f"{finding['message']}; partial results in {str(store.path)!r} (outside_validity=\"warn\", "
-           "frbfast runup --outside-validity warn, goes on and says so)")
-    return RunupError(msg, t=t, rpm=rpm_at(model, p, t), film=finding["film"], eps=(float("nan"), float("nan")),
-                      store=str(store.path))
+    msg = (
+        f"run-up of {case.name!r} stopped at t = {t:.6g} s, shaft speed {rpm_at(model, p, t):,.0f} RPM: "
+        f'{finding["message"]}; partial results in {str(store.path)!r} (outside_validity="warn", '
+        "frbfast runup --outside-validity warn, goes on and says so)"
+    )
+    return RunupError(
+        msg, t=t, rpm=rpm_at(model, p, t), film=finding["film"], eps=(float("nan"), float("nan")), store=str(store.path)
+    )

@@ -24,8 +24,9 @@ def one_writer(out):
         raise StoreError(str(exc)) from None
     try:
         if lock.took_over:
-            warnings.warn(f"{str(out)!r}: took over the store from a writer that is gone ({lock.took_over})",
-                          StoreWarning, stacklevel=5)
+            warnings.warn(
+                f"{str(out)!r}: took over the store from a writer that is gone ({lock.took_over})", StoreWarning, stacklevel=5
+            )
         yield
     finally:
         lock.release()
@@ -37,6 +38,7 @@ def sigterm_as_interrupt():
     store says "interrupted" and where; only in the main thread (a Dask worker's run keeps its own)."""
     import signal
     import threading
+
     if threading.current_thread() is not threading.main_thread():
         yield
         return
@@ -46,7 +48,7 @@ def sigterm_as_interrupt():
 
     try:
         previous = signal.signal(signal.SIGTERM, _raise)
-    except (ValueError, OSError):           # no signals here (an embedded interpreter)
+    except (ValueError, OSError):  # no signals here (an embedded interpreter)
         yield
         return
     try:
@@ -62,6 +64,7 @@ class ChunkWriter:
 
     def __init__(self, store, guard=None):
         from concurrent.futures import ThreadPoolExecutor
+
         self._store = store
         self._guard = guard
         self._pool = ThreadPoolExecutor(max_workers=1, thread_name_prefix="frbfast-store")
@@ -69,13 +72,13 @@ class ChunkWriter:
         self._failed = False
 
     def _write(self, t, y, ts, ys, fields):
-        if self._failed:               # never store a chunk after one that was not stored
+        if self._failed:  # never store a chunk after one that was not stored
             return
         try:
             self._store.append(t, y)
             self._store.append_steps(ts, ys)
             self._store.update(**fields)
-            if self._guard is not None:        # the validity checks overlap the next chunk's integration
+            if self._guard is not None:  # the validity checks overlap the next chunk's integration
                 self._guard.check(ts, ys)
         except BaseException:
             self._failed = True
@@ -118,13 +121,13 @@ class OutputBuffers:
             self.all_t, self.all_y = np.empty(self.n_cap), np.empty((self.n_cap, n_state))
             self.step_parts = []
             if start.k_out > 0:
-                self.all_t[:start.k_out], self.all_y[:start.k_out] = store.read(0, start.k_out)
+                self.all_t[: start.k_out], self.all_y[: start.k_out] = store.read(0, start.k_out)
             if start.k_step > 0:
                 self.step_parts.append(store.read_steps())
         else:
             self.bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
         if resume and not self.keep:
-            store.verify()      # every recorded chunk intact before the run goes on (kept rows: read, so checked)
+            store.verify()  # every recorded chunk intact before the run goes on (kept rows: read, so checked)
         self.step_bufs = [(np.empty(chunk), np.empty((chunk, n_state))) for _ in range(2)]
         self.chunk = chunk
 
@@ -132,7 +135,7 @@ class OutputBuffers:
         """The (t, y) buffers the next chunk's outputs go into."""
         if self.keep:
             m = min(self.chunk, self.n_cap - k_out)
-            return self.all_t[k_out:k_out + m], self.all_y[k_out:k_out + m]
+            return self.all_t[k_out : k_out + m], self.all_y[k_out : k_out + m]
         return self.bufs[i_buf]
 
     def kept_steps(self, ts, ys):

@@ -51,10 +51,15 @@ def stack_empty(typingctx, shape):
         for d in reversed(dims):
             strides.insert(0, step)
             step *= d
-        intp = lambda v: context.get_constant(types.intp, v)      # noqa: E731
-        context.populate_array(array, data=data, shape=cgutils.pack_array(builder, [intp(d) for d in dims]),
-                               strides=cgutils.pack_array(builder, [intp(v) for v in strides]),
-                               itemsize=intp(8), meminfo=None)
+        intp = lambda v: context.get_constant(types.intp, v)  # noqa: E731
+        context.populate_array(
+            array,
+            data=data,
+            shape=cgutils.pack_array(builder, [intp(d) for d in dims]),
+            strides=cgutils.pack_array(builder, [intp(v) for v in strides]),
+            itemsize=intp(8),
+            meminfo=None,
+        )
         return array._getvalue()
 
     return array_type(shape), codegen

@@ -45,7 +45,7 @@ import numpy as np
 from .store_lock import utc_now, writer_alive
 
 ATTR = "frbfast_run"
-FORMAT_VERSION = 4              # 3: checksummed chunks; 4: the packed films hold the end seal (older fingerprints differ)
+FORMAT_VERSION = 4  # 3: checksummed chunks; 4: the packed films hold the end seal (older fingerprints differ)
 ROW_ARRAYS = (("time", "y"), ("step_time", "y_step"))
 ARRAYS = ("time", "y", "state", "state_units", "step_time", "y_step")
 
@@ -61,11 +61,13 @@ class StoreWarning(UserWarning):
 
 def _checksummed():
     import zarr
+
     return [zarr.codecs.Crc32cCodec()]
 
 
 def _zarr_open(path, mode):
     import zarr
+
     # never from consolidated metadata: it lags the arrays by one chunk while a run is written
     return zarr.open_group(str(path), mode=mode, zarr_format=3, use_consolidated=False)
 
@@ -88,30 +90,52 @@ class RunStore:
         # uncompressed: zarr's default zstd shrank run-up states by 3 % (their mantissas are
         # noise) for 40 % more write time, in a thread that shares the machine with the integrator;
         # a CRC-32C checksum per chunk instead
-        a = g.create_array("time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(),
-                           dimension_names=["time"])
+        a = g.create_array(
+            "time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(), dimension_names=["time"]
+        )
         a.attrs.update(units="s", long_name="output time", standard_name="time")
-        a = g.create_array("y", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64",
-                           compressors=_checksummed(),
-                           dimension_names=["time", "state"])
-        a.attrs.update(long_name="state at the output times (dense output of the integrator)",
-                       units_by_state="state_units", coordinates="state_units")
-        a = g.create_array("step_time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(),
-                           dimension_names=["step"])
+        a = g.create_array(
+            "y",
+            shape=(0, n_state),
+            chunks=(chunk, n_state),
+            dtype="float64",
+            compressors=_checksummed(),
+            dimension_names=["time", "state"],
+        )
+        a.attrs.update(
+            long_name="state at the output times (dense output of the integrator)",
+            units_by_state="state_units",
+            coordinates="state_units",
+        )
+        a = g.create_array(
+            "step_time", shape=(0,), chunks=(chunk,), dtype="float64", compressors=_checksummed(), dimension_names=["step"]
+        )
         a.attrs.update(units="s", long_name="time of an accepted integrator step")
-        a = g.create_array("y_step", shape=(0, n_state), chunks=(chunk, n_state), dtype="float64",
-                           compressors=_checksummed(), dimension_names=["step", "state"])
-        a.attrs.update(long_name="state at the accepted integrator steps", units_by_state="state_units",
-                       coordinates="state_units step_time")
+        a = g.create_array(
+            "y_step",
+            shape=(0, n_state),
+            chunks=(chunk, n_state),
+            dtype="float64",
+            compressors=_checksummed(),
+            dimension_names=["step", "state"],
+        )
+        a.attrs.update(
+            long_name="state at the accepted integrator steps", units_by_state="state_units", coordinates="state_units step_time"
+        )
         a = g.create_array("state", shape=(n_state,), dtype=str, dimension_names=["state"])
         a[:] = np.array(list(state_names), dtype=str)
         a.attrs.update(long_name="state component")
         a = g.create_array("state_units", shape=(n_state,), dtype=str, dimension_names=["state"])
         a[:] = np.array(list(state_units), dtype=str)
         a.attrs.update(long_name="unit of each state component")
-        g.attrs.update({"Conventions": "CF-1.10", "title": f"frbfast {meta.get('kind', 'run')} of "
-                        f"{meta.get('case', '?')!r}", "source": f"frbfast {meta.get('frbfast_version', '?')}",
-                        ATTR: jsonable(dict(meta, format_version=FORMAT_VERSION, updated_utc=utc_now()))})
+        g.attrs.update(
+            {
+                "Conventions": "CF-1.10",
+                "title": f"frbfast {meta.get('kind', 'run')} of {meta.get('case', '?')!r}",
+                "source": f"frbfast {meta.get('frbfast_version', '?')}",
+                ATTR: jsonable(dict(meta, format_version=FORMAT_VERSION, updated_utc=utc_now())),
+            }
+        )
         store = cls(g, p)
         store._consolidate()
         return store
@@ -123,24 +147,27 @@ class RunStore:
             raise StoreError(f"no result store at {str(p)!r}")
         try:
             g = _zarr_open(p, mode)
-        except Exception as exc:              # noqa: BLE001 - any unreadable store is reported the same way
+        except Exception as exc:  # noqa: BLE001 - any unreadable store is reported the same way
             raise StoreError(f"{str(p)!r}: not a readable zarr v3 store ({type(exc).__name__}: {exc})") from None
         if ATTR not in g.attrs:
             raise StoreError(f"{str(p)!r} is a zarr store but not a frbfast run")
         m = dict(g.attrs[ATTR])
         if m.get("format_version") != FORMAT_VERSION:
-            raise StoreError(f"{str(p)!r} was written by an older frbfast (store format "
-                             f"{m.get('format_version', 1)}, this frbfast reads {FORMAT_VERSION}); "
-                             "run it again to read it here")
+            raise StoreError(
+                f"{str(p)!r} was written by an older frbfast (store format "
+                f"{m.get('format_version', 1)}, this frbfast reads {FORMAT_VERSION}); "
+                "run it again to read it here"
+            )
         for a in ARRAYS:
             try:
                 g[a]
             except KeyError:
-                raise StoreError(f"{str(p)!r}: its array {a!r} is missing; the store is damaged: run the case "
-                                 "again") from None
-            except Exception as exc:          # noqa: BLE001 - unreadable array metadata (zarr.json)
-                raise StoreError(f"{str(p)!r}: its array {a!r} cannot be read ({type(exc).__name__}: {exc}); "
-                                 "the store is damaged: run the case again") from None
+                raise StoreError(f"{str(p)!r}: its array {a!r} is missing; the store is damaged: run the case again") from None
+            except Exception as exc:  # noqa: BLE001 - unreadable array metadata (zarr.json)
+                raise StoreError(
+                    f"{str(p)!r}: its array {a!r} cannot be read ({type(exc).__name__}: {exc}); "
+                    "the store is damaged: run the case again"
+                ) from None
         store = cls(g, p)
         if mode == "r" and m.get("status") == "running":
             store._writer_gone = not writer_alive(p)
@@ -154,9 +181,11 @@ class RunStore:
         m = dict(self._g.attrs[ATTR])
         if self._writer_gone:
             m["status"] = "interrupted"
-            m["message"] = (f"its writer stopped without a word (killed, or its machine went down) after the last "
-                            f"record, at {m.get('updated_utc', '?')}, t = {float(m.get('t_reached', 0.0)):.6g} s; "
-                            "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
+            m["message"] = (
+                f"its writer stopped without a word (killed, or its machine went down) after the last "
+                f"record, at {m.get('updated_utc', '?')}, t = {float(m.get('t_reached', 0.0)):.6g} s; "
+                "resume with runup(case, out=..., resume=True) or frbfast runup --resume"
+            )
         return m
 
     def update(self, **fields):
@@ -170,7 +199,8 @@ class RunStore:
         import warnings
 
         import zarr
-        with warnings.catch_warnings():        # zarr says consolidated metadata is not in the v3 spec yet
+
+        with warnings.catch_warnings():  # zarr says consolidated metadata is not in the v3 spec yet
             warnings.simplefilter("ignore")
             zarr.consolidate_metadata(str(self.path), zarr_format=3)
 
@@ -241,15 +271,19 @@ class RunStore:
         for i in range(start // c, (stop - 1) // c + 1):
             key = arr.metadata.encode_chunk_key((i,) + (0,) * (arr.ndim - 1))
             if not (self.path / name / key).is_file():
-                raise StoreError(f"store {str(self.path)!r}: array {name!r} rows {i * c}-{(i + 1) * c - 1} are "
-                                 f"missing (chunk file {name}/{key} is gone); the store is damaged: run the case "
-                                 "again, or resume it from an intact copy")
+                raise StoreError(
+                    f"store {str(self.path)!r}: array {name!r} rows {i * c}-{(i + 1) * c - 1} are "
+                    f"missing (chunk file {name}/{key} is gone); the store is damaged: run the case "
+                    "again, or resume it from an intact copy"
+                )
         try:
             return np.asarray(arr[start:stop])
         except (ValueError, OSError) as exc:
-            raise StoreError(f"store {str(self.path)!r}: array {name!r}, rows {start}-{stop - 1}: "
-                             f"{self._damage(name, start, stop) or exc}; the store is damaged: run the case "
-                             "again, or resume it from an intact copy") from None
+            raise StoreError(
+                f"store {str(self.path)!r}: array {name!r}, rows {start}-{stop - 1}: "
+                f"{self._damage(name, start, stop) or exc}; the store is damaged: run the case "
+                "again, or resume it from an intact copy"
+            ) from None
 
     def _damage(self, name, start, stop):
         """Which chunk of rows [start, stop) fails its checksum (or cannot be decoded), as words."""
@@ -257,7 +291,7 @@ class RunStore:
         c = arr.chunks[0]
         for i in range(start // c, (stop - 1) // c + 1):
             try:
-                arr[i * c:min((i + 1) * c, arr.shape[0])]
+                arr[i * c : min((i + 1) * c, arr.shape[0])]
             except (ValueError, OSError):
                 return f"chunk {i} (rows {i * c}-{(i + 1) * c - 1}) fails its checksum or is cut short"
         return None
@@ -266,6 +300,7 @@ class RunStore:
 def fingerprint(p, settings):
     """SHA-256 of a run's packed parameters and integrator settings: what makes two runs the same."""
     import hashlib
+
     h = hashlib.sha256(np.ascontiguousarray(p).tobytes())
     h.update(repr(sorted(settings.items())).encode())
     return h.hexdigest()

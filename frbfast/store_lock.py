@@ -19,7 +19,7 @@ import socket
 import time
 from pathlib import Path
 
-LOCK_WAIT_S = 1.0          # a writer waits this long for a lock that a reader holds for a moment
+LOCK_WAIT_S = 1.0  # a writer waits this long for a lock that a reader holds for a moment
 
 
 class LockError(RuntimeError):
@@ -45,8 +45,7 @@ def holder_path(store_path):
 
 
 def _describe(info):
-    return (f"process {info.get('pid', '?')} on host {info.get('host', '?')}, writing since "
-            f"{info.get('started_utc', '?')}")
+    return f"process {info.get('pid', '?')} on host {info.get('host', '?')}, writing since {info.get('started_utc', '?')}"
 
 
 def _read_holder(store_path):
@@ -70,23 +69,27 @@ class WriterLock:
 
     def acquire(self):
         from filelock import FileLock, Timeout
+
         self.store_path.parent.mkdir(parents=True, exist_ok=True)
         lock = FileLock(str(lock_path(self.store_path)), timeout=LOCK_WAIT_S, thread_local=False)
         try:
             lock.acquire()
         except Timeout:
-            raise LockError(f"{str(self.store_path)!r} is being written by {_describe(_read_holder(self.store_path))}"
-                             f" (lock {str(lock_path(self.store_path))!r}): wait for that run to end, or give "
-                             "another output directory") from None
+            raise LockError(
+                f"{str(self.store_path)!r} is being written by {_describe(_read_holder(self.store_path))}"
+                f" (lock {str(lock_path(self.store_path))!r}): wait for that run to end, or give "
+                "another output directory"
+            ) from None
         except OSError as exc:
-            raise LockError(f"{str(self.store_path)!r}: cannot create its lock file "
-                             f"{str(lock_path(self.store_path))!r} ({exc.strerror or exc})") from None
+            raise LockError(
+                f"{str(self.store_path)!r}: cannot create its lock file "
+                f"{str(lock_path(self.store_path))!r} ({exc.strerror or exc})"
+            ) from None
         self._lock = lock
         left = _read_holder(self.store_path)
         if left:
             self.took_over = _describe(left)
-        info = dict(host=socket.gethostname(), pid=os.getpid(),
-                    started_utc=utc_now())
+        info = dict(host=socket.gethostname(), pid=os.getpid(), started_utc=utc_now())
         holder_path(self.store_path).write_text(json.dumps(info), encoding="utf-8")
         return self
 
@@ -109,6 +112,7 @@ class WriterLock:
 def writer_alive(store_path):
     """True while a process holds the store's writer lock (a run writes it now), else False."""
     from filelock import FileLock, Timeout
+
     lp = lock_path(store_path)
     if not lp.exists():
         return False
@@ -117,7 +121,7 @@ def writer_alive(store_path):
         lock.acquire()
     except Timeout:
         return True
-    except OSError:             # a read-only run directory: nobody can be writing there
+    except OSError:  # a read-only run directory: nobody can be writing there
         return False
     lock.release()
     return False

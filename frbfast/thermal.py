@@ -54,6 +54,7 @@ from .film import dispatch, packing
 from .params import ParameterError, check_real
 from .thermal_params import H_DEFAULT, ThermalModel  # noqa: F401  (the thermal data, re-exported)
 
+
 @dataclass
 class ThermalEquilibrium:
     """A steady thermal operating point: temperatures (C), viscosities (Pa s), flows (m^3/s), heat (W),
@@ -92,20 +93,29 @@ class ThermalEquilibrium:
 
 # ------------------------------------------------------------------------------- the pieces
 
+
 def clearances(case, th, t_ring_c):
     """(C_inner, C_outer) (m) of the case's FRB at ring temperature t_ring_c (C) (module docstring)."""
     g = case.geometry
     if not th.thermal_growth:
         return g.C_inner, g.C_outer
     dt_r = t_ring_c - th.reference_temperature_c
-    ci = g.C_inner + th.alpha_ring_per_k * g.R_ring_inner * dt_r \
+    ci = (
+        g.C_inner
+        + th.alpha_ring_per_k * g.R_ring_inner * dt_r
         - th.alpha_shaft_per_k * g.R_shaft * (th.t_shaft_c - th.reference_temperature_c)
-    co = g.C_outer + th.alpha_housing_per_k * g.R_bore * (th.t_housing_c - th.reference_temperature_c) \
+    )
+    co = (
+        g.C_outer
+        + th.alpha_housing_per_k * g.R_bore * (th.t_housing_c - th.reference_temperature_c)
         - th.alpha_ring_per_k * g.R_ring_outer * dt_r
+    )
     for name, c in (("C_inner", ci), ("C_outer", co)):
         if not c > 0.0:
-            raise ParameterError(f"thermal growth closes the {name} clearance ({c:.3g} m at a ring temperature of "
-                                 f"{t_ring_c:.1f} C); check the alpha_*_per_k and the temperatures")
+            raise ParameterError(
+                f"thermal growth closes the {name} clearance ({c:.3g} m at a ring temperature of "
+                f"{t_ring_c:.1f} C); check the alpha_*_per_k and the temperatures"
+            )
     return ci, co
 
 
@@ -113,8 +123,7 @@ def case_at(case, th, t_inner_c, t_outer_c, t_ring_c):
     """The case with the films' viscosities (and, with thermal growth, clearances) at these temperatures.
     The ring's outer radius stays; with growth the shaft, bore and ring move as the clearances say."""
     ci, co = clearances(case, th, t_ring_c)
-    g = replace(case.geometry, mu_inner=th.oil.viscosity(t_inner_c), mu_outer=th.oil.viscosity(t_outer_c),
-                C_inner=ci, C_outer=co)
+    g = replace(case.geometry, mu_inner=th.oil.viscosity(t_inner_c), mu_outer=th.oil.viscosity(t_outer_c), C_inner=ci, C_outer=co)
     return replace(case, geometry=g, thermal=None)
 
 
@@ -123,15 +132,19 @@ def film_flows(fp, eps, V, dp_supply):
     squeeze-and-wedge speed V (1/s) (module docstring)."""
     C, L, R, mu = fp[dispatch.P_C], fp[dispatch.P_L], fp[dispatch.P_R], fp[dispatch.P_MU]
     q_side = 2.0 * R * L * C * abs(V)
-    q_supply = 2.0 * math.pi * R * C ** 3 * dp_supply * (1.0 + 1.5 * eps * eps) / (3.0 * mu * L)
+    q_supply = 2.0 * math.pi * R * C**3 * dp_supply * (1.0 + 1.5 * eps * eps) / (3.0 * mu * L)
     return q_side, q_supply
 
 
 def _areas(case):
     """Wetted areas (m^2): shaft, ring bore, ring outside, housing bore."""
     g = case.geometry
-    return (2 * math.pi * g.R_shaft * g.L_inner, 2 * math.pi * g.R_ring_inner * g.L_inner,
-            2 * math.pi * g.R_ring_outer * g.L_outer, 2 * math.pi * g.R_bore * g.L_outer)
+    return (
+        2 * math.pi * g.R_shaft * g.L_inner,
+        2 * math.pi * g.R_ring_inner * g.L_inner,
+        2 * math.pi * g.R_ring_outer * g.L_outer,
+        2 * math.pi * g.R_bore * g.L_outer,
+    )
 
 
 def _balance(case, case_t, th, eq, t_inner_c, t_outer_c):
@@ -150,16 +163,14 @@ def _balance(case, case_t, th, eq, t_inner_c, t_outer_c):
     k = th.hot_oil_carryover
     mix = 2.0 * (1.0 - k) / (1.0 + k)
     Gi, Go = mix * rho_cp_i * sum(qi), mix * rho_cp_o * sum(qo)
-    a_s, a_ri, a_ro, a_h = _areas(case)           # the wetted areas of the parts as given (cold)
+    a_s, a_ri, a_ro, a_h = _areas(case)  # the wetted areas of the parts as given (cold)
     hs, hri, hro, hh = th.h_shaft_w_m2k * a_s, th.h_ring_w_m2k * a_ri, th.h_ring_w_m2k * a_ro, th.h_housing_w_m2k * a_h
     Ts, Tsh, Th = th.oil_supply_temperature_c, th.t_shaft_c, th.t_housing_c
     Pi, Po = eq.power_loss_inner_w, eq.power_loss_outer_w
     # unknowns (T_i, T_o, T_r): the inner film, the outer film, the ring
-    A = np.array([[Gi + hs + hri, 0.0, -hri],
-                  [0.0, Go + hro + hh, -hro],
-                  [hri, hro, -(hri + hro)]])
+    A = np.array([[Gi + hs + hri, 0.0, -hri], [0.0, Go + hro + hh, -hro], [hri, hro, -(hri + hro)]])
     b = np.array([Pi + Gi * Ts + hs * Tsh, Po + Go * Ts + hh * Th, 0.0])
-    if hri + hro == 0.0:                         # an insulated ring: its temperature is the films' mean
+    if hri + hro == 0.0:  # an insulated ring: its temperature is the films' mean
         A[2] = [0.5, 0.5, -1.0]
     T = np.linalg.solve(A, b)
     parts = dict(qi=qi, qo=qo, Gi=Gi, Go=Go, hs=hs, hri=hri, hro=hro, hh=hh, rho_cp_i=rho_cp_i, rho_cp_o=rho_cp_o)
@@ -169,12 +180,19 @@ def _balance(case, case_t, th, eq, t_inner_c, t_outer_c):
 def _x0_of(eq, case_t):
     """equilibrium.solve's starting vector from an operating point."""
     clip = lambda e: min(max(e, 1e-6), 1 - 1e-9)
-    return np.array([equilibrium.logit(clip(eq.eps_inner)), math.radians(eq.attitude_inner_deg),
-                     equilibrium.logit(clip(eq.eps_outer)), math.radians(eq.attitude_outer_deg),
-                     eq.ring_speed_ratio])
+    return np.array(
+        [
+            equilibrium.logit(clip(eq.eps_inner)),
+            math.radians(eq.attitude_inner_deg),
+            equilibrium.logit(clip(eq.eps_outer)),
+            math.radians(eq.attitude_outer_deg),
+            eq.ring_speed_ratio,
+        ]
+    )
 
 
 # -------------------------------------------------------------------------------- the solve
+
 
 def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
     """The steady thermal operating point of a point-mass FRB ``case`` at ``rpm`` (module docstring).
@@ -193,12 +211,13 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
     ThermalEquilibrium
     """
     if not isinstance(case, params.PointMassCase):
-        raise ParameterError(f"case {getattr(case, 'name', case)!r}: the steady thermal state needs a point-mass "
-                             "case (one FRB)")
+        raise ParameterError(f"case {getattr(case, 'name', case)!r}: the steady thermal state needs a point-mass case (one FRB)")
     th = case.thermal if thermal is None else thermal
     if not isinstance(th, ThermalModel):
-        raise ParameterError(f"case {case.name!r}: no thermal data (thermal = {th!r}); give the case an oil "
-                             "(oil = \"5W-30\", oil_supply_temperature_c = 90) or pass a ThermalModel")
+        raise ParameterError(
+            f"case {case.name!r}: no thermal data (thermal = {th!r}); give the case an oil "
+            '(oil = "5W-30", oil_supply_temperature_c = 90) or pass a ThermalModel'
+        )
     rpm = check_real("rpm", rpm, unit="RPM", lo=0.0)
     if tables is None and case.film_method == "table":
         tables = equilibrium.split_table(packing.run_tables([case.geometry], case.options, case.film_method))
@@ -233,13 +252,15 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
         if not lo <= t <= hi:
             raise equilibrium.EquilibriumError(
                 f"case {case.name!r} at {rpm:g} RPM: the {where} would run at {t:.1f} C, outside the oil's range "
-                f"[{lo:g}, {hi:g}] C: more oil flow, heat transfer or a cooler supply would be needed")
+                f"[{lo:g}, {hi:g}] C: more oil flow, heat transfer or a cooler supply would be needed"
+            )
     case_t, eq, _ = solve_at(T)
     T_new, parts = _balance(case, case_t, th, eq, T[0], T[1])
     err = float(np.max(np.abs(T_new - T)))
     if err > 1e3 * max(xtol_c, 1e-9):
-        raise equilibrium.EquilibriumError(f"case {case.name!r} at {rpm:g} RPM: the film temperatures did not "
-                                           f"converge (last change {err:.3g} K)")
+        raise equilibrium.EquilibriumError(
+            f"case {case.name!r} at {rpm:g} RPM: the film temperatures did not converge (last change {err:.3g} K)"
+        )
     return _report(case, th, rpm, T, case_t, eq, parts)
 
 
@@ -267,16 +288,31 @@ def _report(case, th, rpm, T, case_t, eq, parts):
     inner_to_ring = parts["hri"] * (t_i - t_r)
     p = eq.power_loss_inner_w + eq.power_loss_outer_w
     return ThermalEquilibrium(
-        shaft_speed_rpm=float(rpm), temperature_inner_c=t_i, temperature_outer_c=t_o,
-        temperature_inner_outlet_c=tout_i, temperature_outer_outlet_c=tout_o, temperature_ring_c=t_r,
-        mu_inner_pa_s=case_t.geometry.mu_inner, mu_outer_pa_s=case_t.geometry.mu_outer,
-        power_loss_inner_w=eq.power_loss_inner_w, power_loss_outer_w=eq.power_loss_outer_w,
-        flow_inner_m3_s=qi, flow_outer_m3_s=qo, flow_inner_supply_pressure_m3_s=parts["qi"][1],
-        flow_outer_supply_pressure_m3_s=parts["qo"][1], heat_to_oil_w=to_oil, heat_to_shaft_w=to_shaft,
-        heat_to_housing_w=to_housing, heat_inner_to_ring_w=inner_to_ring,
-        C_inner_m=case_t.geometry.C_inner, C_outer_m=case_t.geometry.C_outer,
+        shaft_speed_rpm=float(rpm),
+        temperature_inner_c=t_i,
+        temperature_outer_c=t_o,
+        temperature_inner_outlet_c=tout_i,
+        temperature_outer_outlet_c=tout_o,
+        temperature_ring_c=t_r,
+        mu_inner_pa_s=case_t.geometry.mu_inner,
+        mu_outer_pa_s=case_t.geometry.mu_outer,
+        power_loss_inner_w=eq.power_loss_inner_w,
+        power_loss_outer_w=eq.power_loss_outer_w,
+        flow_inner_m3_s=qi,
+        flow_outer_m3_s=qo,
+        flow_inner_supply_pressure_m3_s=parts["qi"][1],
+        flow_outer_supply_pressure_m3_s=parts["qo"][1],
+        heat_to_oil_w=to_oil,
+        heat_to_shaft_w=to_shaft,
+        heat_to_housing_w=to_housing,
+        heat_inner_to_ring_w=inner_to_ring,
+        C_inner_m=case_t.geometry.C_inner,
+        C_outer_m=case_t.geometry.C_outer,
         energy_balance_residual_w=p - (to_oil + to_shaft + to_housing),
-        ring_speed_ratio=eq.ring_speed_ratio, mechanics=eq, thermal=th.describe())
+        ring_speed_ratio=eq.ring_speed_ratio,
+        mechanics=eq,
+        thermal=th.describe(),
+    )
 
 
 def sweep(case, rpms, tables=None, thermal=None):
@@ -307,7 +343,9 @@ def sweep_record(case, points, isothermal):
     """A thermal sweep as plain JSON values: the case, its thermal data, each point with the isothermal
     ring speed ratio beside it (what ``frbfast equilibrium --rpm-max`` writes as thermal.json)."""
     th = case.thermal
-    return {"case": case.name, "thermal": th.describe(),
-            "isothermal_mu_pa_s": th.oil.viscosity(th.oil_supply_temperature_c),
-            "points": [dict(p.as_dict(), isothermal_ring_speed_ratio=e.ring_speed_ratio)
-                       for p, e in zip(points, isothermal)]}
+    return {
+        "case": case.name,
+        "thermal": th.describe(),
+        "isothermal_mu_pa_s": th.oil.viscosity(th.oil_supply_temperature_c),
+        "points": [dict(p.as_dict(), isothermal_ring_speed_ratio=e.ring_speed_ratio) for p, e in zip(points, isothermal)],
+    }

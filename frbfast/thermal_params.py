@@ -12,7 +12,7 @@ from dataclasses import asdict, dataclass
 from . import oils, params
 from .params import check_real
 
-H_DEFAULT = 1000.0       # W/(m^2 K): film-to-surface heat transfer coefficient [A]
+H_DEFAULT = 1000.0  # W/(m^2 K): film-to-surface heat transfer coefficient [A]
 DP_SUPPLY_DEFAULT = 3e5  # Pa: oil feed pressure above the film edges [A] (passenger-car turbochargers: 2-4 bar)
 
 
@@ -42,11 +42,11 @@ class ThermalModel:
     h_housing_w_m2k: float = H_DEFAULT
     hot_oil_carryover: float = 0.0
     thermal_growth: bool = False
-    alpha_shaft_per_k: float = 11.5e-6      # steel [A]
-    alpha_ring_per_k: float = 18.0e-6       # bronze or brass [A]
-    alpha_housing_per_k: float = 10.5e-6    # cast iron [A]
+    alpha_shaft_per_k: float = 11.5e-6  # steel [A]
+    alpha_ring_per_k: float = 18.0e-6  # bronze or brass [A]
+    alpha_housing_per_k: float = 10.5e-6  # cast iron [A]
     reference_temperature_c: float = 20.0
-    c_ring_j_kgk: float = 380.0             # bronze [A]
+    c_ring_j_kgk: float = 380.0  # bronze [A]
 
     def __post_init__(self):
         object.__setattr__(self, "oil", oils.oil(self.oil))
@@ -61,8 +61,7 @@ class ThermalModel:
         params.check_bool("thermal_growth", self.thermal_growth)
         for k in ("alpha_shaft_per_k", "alpha_ring_per_k", "alpha_housing_per_k"):
             check_real(k, getattr(self, k), unit="1/K", lo=0.0, hi=1e-4, lo_open=False)
-        check_real("reference_temperature_c", self.reference_temperature_c, unit="C", lo=-50.0, hi=100.0,
-                   lo_open=False)
+        check_real("reference_temperature_c", self.reference_temperature_c, unit="C", lo=-50.0, hi=100.0, lo_open=False)
         check_real("c_ring_j_kgk", self.c_ring_j_kgk, unit="J/(kg K)", lo=50.0, hi=5000.0)
 
     @property
@@ -88,7 +87,7 @@ class ThermalModel:
 
 THERMAL_KEYS = {
     "oil": 'catalogue name ("5W-30") or {kv40_mm2s = ..., kv100_mm2s = ..., density_15c_kg_m3 = ...}: turns the '
-           "thermal model on (mu_inner and mu_outer then follow the films' temperatures)",
+    "thermal model on (mu_inner and mu_outer then follow the films' temperatures)",
     "oil_supply_temperature_c": "oil supply temperature (C)",
     "oil_supply_pressure_pa": "oil feed pressure above the film edges (Pa), default 3e5",
     "shaft_temperature_c": "shaft surface temperature (C), default: the supply's",
@@ -98,7 +97,8 @@ THERMAL_KEYS = {
     "h_housing_w_m2k": "outer film to housing heat transfer coefficient (W/(m^2 K))",
     "hot_oil_carryover": "fraction of leaving oil that re-enters the film, in [0, 1)",
     "thermal_growth": "clearances follow the parts' temperatures (bool)",
-    "alpha_shaft_per_k": "shaft thermal expansion (1/K)", "alpha_ring_per_k": "ring thermal expansion (1/K)",
+    "alpha_shaft_per_k": "shaft thermal expansion (1/K)",
+    "alpha_ring_per_k": "ring thermal expansion (1/K)",
     "alpha_housing_per_k": "housing thermal expansion (1/K)",
     "reference_temperature_c": "temperature (C) at which the clearances are as given",
     "c_ring_j_kgk": "ring specific heat (J/(kg K))",
@@ -111,8 +111,7 @@ def from_keys(label, raw):
     if not given:
         return None
     if "oil" not in given:
-        raise params.ParameterError(f"case {label!r}: {sorted(given)} need the oil: give oil = \"5W-30\" or a "
-                                    "table of its points")
+        raise params.ParameterError(f'case {label!r}: {sorted(given)} need the oil: give oil = "5W-30" or a table of its points')
     if "oil_supply_temperature_c" not in given:
         raise params.ParameterError(f"case {label!r}: oil = {given['oil']!r} needs oil_supply_temperature_c (C)")
     oil = given.pop("oil")
@@ -120,5 +119,3 @@ def from_keys(label, raw):
     if "thermal_growth" in given:
         given["thermal_growth"] = params.check_bool(f"case {label!r}: thermal_growth", given["thermal_growth"])
     return ThermalModel(oil, temp, **given)
-
-

@@ -25,9 +25,9 @@ import threading
 
 import numpy as np
 
-CONTACT_MARGIN = 0.01          # a film within 1 % of contact (eps >= 0.99) ...
-NEAR_CONTACT_S = 0.01          # ... for longer than this (s, simulated) is outside the model
-PEAK_PRESSURE_LIMIT_PA = 2e8   # a peak film pressure above this (Pa) is outside the model
+CONTACT_MARGIN = 0.01  # a film within 1 % of contact (eps >= 0.99) ...
+NEAR_CONTACT_S = 0.01  # ... for longer than this (s, simulated) is outside the model
+PEAK_PRESSURE_LIMIT_PA = 2e8  # a peak film pressure above this (Pa) is outside the model
 POLICIES = ("stop", "warn")
 
 
@@ -38,9 +38,9 @@ class Guard:
     def __init__(self, model, p, tab, n_frbs, film_names, rpm_at):
         self._model, self._p, self._tab = model, p, tab
         self._n_frbs = n_frbs
-        self._names = film_names           # film_names(k, j): "FRB 1 inner film (shaft in ring)", ...
-        self._rpm_at = rpm_at              # rpm_at(t): shaft speed (RPM) at time t
-        self._since = {}                   # (k, j): time the film entered the near-contact band
+        self._names = film_names  # film_names(k, j): "FRB 1 inner film (shaft in ring)", ...
+        self._rpm_at = rpm_at  # rpm_at(t): shaft speed (RPM) at time t
+        self._since = {}  # (k, j): time the film entered the near-contact band
         self._seen = set()
         self._lock = threading.Lock()
         self.findings = []
@@ -50,6 +50,7 @@ class Guard:
         if len(t) == 0:
             return
         from .film import dispatch
+
         t = np.ascontiguousarray(t)
         y = np.ascontiguousarray(y)
         for k in range(self._n_frbs):
@@ -60,36 +61,56 @@ class Guard:
 
     def _contact(self, k, j, t, eps):
         near = np.concatenate([[False], eps >= 1.0 - CONTACT_MARGIN, [False]]).astype(np.int8)
-        edges = np.flatnonzero(np.diff(near))          # each run of near-contact steps: [start, end)
-        carried = self._since.get((k, j))               # a run that began in an earlier chunk
+        edges = np.flatnonzero(np.diff(near))  # each run of near-contact steps: [start, end)
+        carried = self._since.get((k, j))  # a run that began in an earlier chunk
         start = None
         for a, b in zip(edges[::2], edges[1::2]):
             start = carried if (a == 0 and carried is not None) else float(t[a])
             if float(t[b - 1]) - start > NEAR_CONTACT_S:
-                self._found("near_contact", k, j, start, float(np.max(eps[a:b])),
-                            f"the {self._names(k, j)} is within {CONTACT_MARGIN:.0%} of contact (eps >= "
-                            f"{1 - CONTACT_MARGIN:g}) from t = {start:.6g} s, {self._rpm_at(start):,.0f} RPM, for "
-                            f"more than {NEAR_CONTACT_S:g} s: the film model does not hold there (no asperity "
-                            "contact, no rub)")
+                self._found(
+                    "near_contact",
+                    k,
+                    j,
+                    start,
+                    float(np.max(eps[a:b])),
+                    f"the {self._names(k, j)} is within {CONTACT_MARGIN:.0%} of contact (eps >= "
+                    f"{1 - CONTACT_MARGIN:g}) from t = {start:.6g} s, {self._rpm_at(start):,.0f} RPM, for "
+                    f"more than {NEAR_CONTACT_S:g} s: the film model does not hold there (no asperity "
+                    "contact, no rub)",
+                )
         self._since[(k, j)] = start if near[-2] else None
 
     def _pressure(self, k, j, t, peak):
         over = np.flatnonzero(peak > PEAK_PRESSURE_LIMIT_PA)
         if over.size:
             i = int(over[0])
-            self._found("peak_pressure", k, j, float(t[i]), float(peak[i]),
-                        f"the {self._names(k, j)}'s peak pressure reaches {peak[i] / 1e6:,.1f} MPa at t = "
-                        f"{t[i]:.6g} s, {self._rpm_at(float(t[i])):,.0f} RPM, above "
-                        f"{PEAK_PRESSURE_LIMIT_PA / 1e6:g} MPa: the isoviscous rigid film does not hold there "
-                        "(the oil's viscosity rises with pressure)")
+            self._found(
+                "peak_pressure",
+                k,
+                j,
+                float(t[i]),
+                float(peak[i]),
+                f"the {self._names(k, j)}'s peak pressure reaches {peak[i] / 1e6:,.1f} MPa at t = "
+                f"{t[i]:.6g} s, {self._rpm_at(float(t[i])):,.0f} RPM, above "
+                f"{PEAK_PRESSURE_LIMIT_PA / 1e6:g} MPa: the isoviscous rigid film does not hold there "
+                "(the oil's viscosity rises with pressure)",
+            )
 
     def _found(self, kind, k, j, t, value, message):
         with self._lock:
             if (kind, k, j) in self._seen:
                 return
             self._seen.add((kind, k, j))
-            self.findings.append(dict(kind=kind, film=self._names(k, j), t_s=t, rpm=self._rpm_at(t),
-                                      value=value if math.isfinite(value) else None, message=message))
+            self.findings.append(
+                dict(
+                    kind=kind,
+                    film=self._names(k, j),
+                    t_s=t,
+                    rpm=self._rpm_at(t),
+                    value=value if math.isfinite(value) else None,
+                    message=message,
+                )
+            )
 
     def first(self):
         """The earliest finding (or None)."""

@@ -22,18 +22,19 @@ os.environ["FRBFAST_COMPILE_ASIDE"] = "0"
 
 
 def pytest_collection_modifyitems(session, config, items):
-    items.sort(key=lambda item: item.nodeid.startswith("tests/test_benchmarks.py"))     # stable: order kept
+    items.sort(key=lambda item: item.nodeid.startswith("tests/test_benchmarks.py"))  # stable: order kept
 
 
 @pytest.fixture(scope="session", autouse=True)
 def _compile_ahead():
-    if os.environ.get("PYTEST_XDIST_WORKER", "gw0") != "gw0":     # one background compile, not one per worker
+    if os.environ.get("PYTEST_XDIST_WORKER", "gw0") != "gw0":  # one background compile, not one per worker
         yield
         return
-    proc = subprocess.Popen([sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"],
-                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     yield
-    if proc.poll() is None:         # a short session ends before it: what it compiled so far stays cached
+    if proc.poll() is None:  # a short session ends before it: what it compiled so far stays cached
         proc.kill()
     proc.wait()
 

@@ -48,8 +48,15 @@ def two_mass_rotor_case(pm1, pm2):
     pm2's, gravity and unbalance on both: run by the rotor model, each must move as its point mass."""
     from frbfast.models import beam as B
     from frbfast.models import rotor_frb
+
     m = pm1.shaft.m_shaft
-    rot = B.from_matrices(np.diag([m, m, m, m]), np.zeros((4, 4)), bearing_dof=[("a.x", "a.y"), ("b.x", "b.y")],
-                          dof=["a.x", "a.y", "b.x", "b.y"], gravity=[m, 0, m, 0], unbalance_x=[1.0, 0, 1.0, 0],
-                          unbalance_y=[0, 1.0, 0, 1.0])
+    rot = B.from_matrices(
+        np.diag([m, m, m, m]),
+        np.zeros((4, 4)),
+        bearing_dof=[("a.x", "a.y"), ("b.x", "b.y")],
+        dof=["a.x", "a.y", "b.x", "b.y"],
+        gravity=[m, 0, m, 0],
+        unbalance_x=[1.0, 0, 1.0, 0],
+        unbalance_y=[0, 1.0, 0, 1.0],
+    )
     return rotor_frb.RotorCase(name="two", rotor=rot, frb=pm1, more_frbs=(pm2,), unbalance_scale=pm1.shaft.unbalance_kgm)

@@ -7,16 +7,16 @@ from frbfast.analysis import measured, spectra, tracking
 from frbfast.params import ParameterError
 
 DT = 1.0 / 2000.0
-T_BLOCK = 0.2                    # 5 Hz resolution
+T_BLOCK = 0.2  # 5 Hz resolution
 D_RPM = 300.0
-JUMP_RPM = 9000.0                # the whirl jumps from WR 0.45 to 0.30 here (t = 4 s)
+JUMP_RPM = 9000.0  # the whirl jumps from WR 0.45 to 0.30 here (t = 4 s)
 
 
 def _runup_signals(seed=1, noise=0.05):
     """Shaft speed 50 + 25 t Hz over 8 s (3,000 to 15,000 RPM): 1x (2.0), 2x (0.3), a whirl of
     ratio 0.45 (1.0) that jumps to ratio 0.30 (1.5) at 9,000 RPM, Gaussian noise."""
     t = np.arange(0, 8.0, DT)
-    phase = 2 * np.pi * (50 * t + 12.5 * t * t)          # integral of the shaft speed
+    phase = 2 * np.pi * (50 * t + 12.5 * t * t)  # integral of the shaft speed
     rpm = (50 + 25 * t) * 60
     whirl_a = np.where(t < 4.0, 1.0 * np.cos(0.45 * phase), 0.0)
     whirl_b = np.where(t >= 4.0, 1.5 * np.cos(0.30 * phase + 0.3), 0.0)
@@ -29,9 +29,9 @@ def test_constant_tone_amplitude_and_frequency():
     t = np.arange(0, 2.0, DT)
     x = 3.0 * np.cos(2 * np.pi * 123.4 * t + 0.7)
     wf = spectra.waterfall(t, x, 6000.0 + 100.0 * t, t_block=T_BLOCK, d_rpm=1.0, rpm_range=(6100.0, 6100.0))
-    (f, a), = tracking.find_peaks(wf.freq_hz, wf.amplitude[0], 0.5)
+    ((f, a),) = tracking.find_peaks(wf.freq_hz, wf.amplitude[0], 0.5)
     assert abs(f - 123.4) < 0.01 * wf.resolution_hz
-    assert abs(a - 3.0) < 0.003 * 3.0                  # single-sided peak amplitude
+    assert abs(a - 3.0) < 0.003 * 3.0  # single-sided peak amplitude
 
 
 def test_tracker_recovers_orders_whirl_ratios_and_the_jump():
@@ -85,8 +85,7 @@ def test_order_spectra_put_fixed_orders_at_fixed_orders():
 def test_measured_csv_and_its_errors(tmp_path):
     t, rpm, sync, wa, wb, noise = _runup_signals()
     f = tmp_path / "m.csv"
-    np.savetxt(f, np.column_stack([t, sync + wa + wb + noise, rpm]), delimiter=",", header="t,disp,speed",
-               comments="")
+    np.savetxt(f, np.column_stack([t, sync + wa + wb + noise, rpm]), delimiter=",", header="t,disp,speed", comments="")
     res = measured.analyse_csv(f, "disp", speed_col="speed", t_block=T_BLOCK, d_rpm=D_RPM, whirl_hz=(100.0,))
     s = res["summary"]
     assert len(s["jump_speeds_rpm"]) == 1 and abs(s["jump_speeds_rpm"][0] - JUMP_RPM) <= D_RPM
@@ -94,6 +93,7 @@ def test_measured_csv_and_its_errors(tmp_path):
     same = measured.analyse_csv(f, "disp", rpm_range=(3000.0, rpm[-1]), t_block=T_BLOCK, d_rpm=D_RPM)
     assert same["summary"]["jump_speeds_rpm"] == s["jump_speeds_rpm"]
     from frbfast import report
+
     report.write_measured(res, tmp_path)
     assert (tmp_path / "waterfall_summary.json").exists() and (tmp_path / "waterfall.png").stat().st_size > 10000
     with pytest.raises(ParameterError, match="no column 'dsp'; columns are t, disp, speed"):
@@ -112,11 +112,32 @@ def test_measured_csv_and_its_errors(tmp_path):
 
 def test_waterfall_cli_on_a_csv(tmp_path, capsys):
     from frbfast.cli import main
+
     t, rpm, sync, wa, wb, noise = _runup_signals()
     f = tmp_path / "m.csv"
     np.savetxt(f, np.column_stack([t, sync + wa + wb + noise]), delimiter=",", header="t,disp", comments="")
-    assert main(["waterfall", str(f), "--signal", "disp", "--rpm-range", "3000", "15000", "--t-block", "0.2",
-                 "--d-rpm", "300", "--out", str(tmp_path / "o"), "--whirl-hz", "100"]) == 0
+    assert (
+        main(
+            [
+                "waterfall",
+                str(f),
+                "--signal",
+                "disp",
+                "--rpm-range",
+                "3000",
+                "15000",
+                "--t-block",
+                "0.2",
+                "--d-rpm",
+                "300",
+                "--out",
+                str(tmp_path / "o"),
+                "--whirl-hz",
+                "100",
+            ]
+        )
+        == 0
+    )
     assert "jump speeds (RPM)   9,000" in capsys.readouterr().out
     assert main(["waterfall", str(f), "--signal", "x", "--rpm-range", "3000", "15000"]) == 2
     assert "no column 'x'" in capsys.readouterr().err
@@ -126,7 +147,7 @@ def test_a_line_below_the_resolution_limit_is_no_line():
     """A tone 1.4 bins above 0 Hz (a slow whirl at low speed) is not resolved: no line; the same
     tone 4 bins up is one."""
     t = np.arange(0, 4.0, DT)
-    rpm = 3000.0 + 1500.0 * t                       # 50 .. 150 Hz shaft
+    rpm = 3000.0 + 1500.0 * t  # 50 .. 150 Hz shaft
     phase = 2 * np.pi * (50 * t + 12.5 * t * t)
     res = 1.0 / T_BLOCK
     slow = 1.0 * np.cos(2 * np.pi * 1.4 * res * t)  # 7 Hz: 1.4 bins
@@ -151,12 +172,12 @@ def test_a_whirl_that_only_becomes_resolvable_is_no_jump():
     phase = 2 * np.pi * (50 * t + 12.5 * t * t)
     rpm = (50 + 25 * t) * 60
     sync = 2.0 * np.cos(phase)
-    slow = 1.0 * np.cos(0.1 * phase)                     # 5 .. 25 Hz: 1 .. 5 bins of 5 Hz
+    slow = 1.0 * np.cos(0.1 * phase)  # 5 .. 25 Hz: 1 .. 5 bins of 5 Hz
     wf = spectra.waterfall(t, sync + slow, rpm, t_block=T_BLOCK, d_rpm=D_RPM)
     sub = [ln for ln in tracking.track(wf) if ln.kind == "subsynchronous"]
     assert len(sub) == 1 and sub[0].blocks[0] > 0 and tracking.onset_at_resolution_limit(sub[0], wf)
     assert tracking.jumps(sub, wf) == []
-    late = np.where(t >= 4.0, 1.0 * np.cos(0.45 * phase), 0.0)   # appears at 9,000 RPM, 67 Hz
+    late = np.where(t >= 4.0, 1.0 * np.cos(0.45 * phase), 0.0)  # appears at 9,000 RPM, 67 Hz
     wf = spectra.waterfall(t, sync + late, rpm, t_block=T_BLOCK, d_rpm=D_RPM)
     js = tracking.jumps(tracking.track(wf), wf)
     assert len(js) == 1 and abs(js[0]["rpm"] - JUMP_RPM) <= D_RPM and "appears" in js[0]["events"][0]

@@ -8,8 +8,8 @@ import pytest
 from frbfast.models import beam as B
 from frbfast.params import ParameterError
 
-E, RHO, R, L = 210e9, 7800.0, 5e-3, 0.5                 # slender steel shaft (L / R = 100)
-A, I = math.pi * R ** 2, math.pi * R ** 4 / 4
+E, RHO, R, L = 210e9, 7800.0, 5e-3, 0.5  # slender steel shaft (L / R = 100)
+A, I = math.pi * R**2, math.pi * R**4 / 4
 
 
 def _planar(freq):
@@ -38,7 +38,7 @@ def test_pinned_pinned_frequencies_converge_at_fourth_order():
 
 def test_clamped_free_frequencies():
     beta_l = (1.8751040687, 4.6940911330, 7.8547574382)
-    exact = [b ** 2 * math.sqrt(E * I / (RHO * A * L ** 4)) / (2 * math.pi) for b in beta_l]
+    exact = [b**2 * math.sqrt(E * I / (RHO * A * L**4)) / (2 * math.pi) for b in beta_l]
     errs = []
     for n in (5, 10, 20):
         rot = _uniform(n, [B.Support(0, "clamp")])
@@ -52,13 +52,13 @@ def test_timoshenko_option_matches_timoshenko_theory_on_a_thick_beam():
     """Pinned-pinned thick beam (L / R = 5): frequency equation with shear and rotary inertia,
     EI k^4 - w^2 (rho A + rho I k^2 (1 + E / (kappa G))) + w^4 rho^2 I / (kappa G) = 0, k = n pi / L."""
     r, length, nu = 0.02, 0.1, 0.3
-    a, i = math.pi * r ** 2, math.pi * r ** 4 / 4
+    a, i = math.pi * r**2, math.pi * r**4 / 4
     G = E / (2 * (1 + nu))
     kap = 6 * (1 + nu) / (7 + 6 * nu)
     exact = []
     for n in (1, 2):
         k = n * math.pi / length
-        c2, c1, c0 = RHO ** 2 * i / (kap * G), -(RHO * a + RHO * i * k * k * (1 + E / (kap * G))), E * i * k ** 4
+        c2, c1, c0 = RHO**2 * i / (kap * G), -(RHO * a + RHO * i * k * k * (1 + E / (kap * G))), E * i * k**4
         w2 = (-c1 - math.sqrt(c1 * c1 - 4 * c2 * c0)) / (2 * c2)
         exact.append(math.sqrt(w2) / (2 * math.pi))
     errs = []
@@ -66,10 +66,10 @@ def test_timoshenko_option_matches_timoshenko_theory_on_a_thick_beam():
         rot = _uniform(n, [B.Support(0, "hinge"), B.Support(n, "hinge")], shear=True, rotary=True, r=r, length=length)
         f = _planar(rot.modes()[0])[:2]
         errs.append(np.abs(f - exact) / exact)
-    assert errs[-1].max() < 2e-4                  # converges to the theory, at second order (static shape functions)
+    assert errs[-1].max() < 2e-4  # converges to the theory, at second order (static shape functions)
     assert all(1.8 < math.log2(errs[k][1] / errs[k + 1][1]) < 2.2 for k in range(2))
     eb = _planar(_uniform(40, [B.Support(0, "hinge"), B.Support(40, "hinge")], r=r, length=length).modes()[0])[:2]
-    assert np.all(eb > 1.05 * f)                  # shear and rotary inertia lower a thick beam's frequencies
+    assert np.all(eb > 1.05 * f)  # shear and rotary inertia lower a thick beam's frequencies
 
 
 def test_disk_on_a_cantilever_splits_into_forward_and_backward_whirl():
@@ -78,9 +78,9 @@ def test_disk_on_a_cantilever_splits_into_forward_and_backward_whirl():
     length, m, Ip, Id = 0.2, 2.0, 4e-3, 2.2e-3
     s = B.Section(length=length, r_outer=R, density=1e-9, youngs_modulus=E)
     rot = B.assemble([s], disks=[B.Disk(1, m, Ip, Id)], supports=[B.Support(0, "clamp")])
-    k11, k12, k22 = 12 * E * I / length ** 3, -6 * E * I / length ** 2, 4 * E * I / length
+    k11, k12, k22 = 12 * E * I / length**3, -6 * E * I / length**2, 4 * E * I / length
     for speed in (0.0, 500.0, 3000.0):
-        poly = np.polymul([-m, 0, k11], [-Id, Ip * speed, k22]) - np.array([0, 0, 0, 0, k12 ** 2])
+        poly = np.polymul([-m, 0, k11], [-Id, Ip * speed, k22]) - np.array([0, 0, 0, 0, k12**2])
         roots = np.sort(np.roots(poly).real)
         fwd = roots[roots > 0] / (2 * math.pi)
         bwd = np.sort(-roots[roots < 0]) / (2 * math.pi)
@@ -91,14 +91,14 @@ def test_disk_on_a_cantilever_splits_into_forward_and_backward_whirl():
         got_f = np.sort([x for x, d in zip(f, dirs) if d == "forward"])
         got_b = np.sort([x for x, d in zip(f, dirs) if d == "backward"])
         assert np.allclose(got_f, fwd, rtol=1e-6) and np.allclose(got_b, bwd, rtol=1e-6)
-        assert got_f[-1] > got_b[-1]                 # gyroscopic stiffening of the forward tilt mode
+        assert got_f[-1] > got_b[-1]  # gyroscopic stiffening of the forward tilt mode
 
 
 def _demonstrator_like(n_modes=None):
-    secs = [B.Section(0.06, 4e-3, n_elements=4), B.Section(0.006, 6e-3, n_elements=1),
-            B.Section(0.045, 3e-3, n_elements=4)]
-    rot = B.assemble(secs, supports=[B.Support(0, "hinge"), B.Support(7, "spring", k=2e6, c=50.0)],
-                     bearing_nodes=[7], unbalance_kgm=2e-8)
+    secs = [B.Section(0.06, 4e-3, n_elements=4), B.Section(0.006, 6e-3, n_elements=1), B.Section(0.045, 3e-3, n_elements=4)]
+    rot = B.assemble(
+        secs, supports=[B.Support(0, "hinge"), B.Support(7, "spring", k=2e6, c=50.0)], bearing_nodes=[7], unbalance_kgm=2e-8
+    )
     return rot if n_modes is None else rot.reduce(n_modes)
 
 

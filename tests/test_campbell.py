@@ -41,11 +41,11 @@ def test_branches_cross_without_swapping():
     crossed = False
     for b in branches:
         err = [np.max(np.abs(b["freq_hz"] - c) / c) for c in curves]
-        assert min(err) < 1e-6, err                   # the whole branch is one closed form
-        assert len(set(b["direction"][1:])) == 1      # and keeps its whirl direction
+        assert min(err) < 1e-6, err  # the whole branch is one closed form
+        assert len(set(b["direction"][1:])) == 1  # and keeps its whirl direction
     a_down, b_up = curves[1], curves[2]
     crossed = np.any(np.diff(np.sign(a_down - b_up)) != 0)
-    assert crossed                                    # the test does go through a crossing
+    assert crossed  # the test does go through a crossing
 
 
 @pytest.fixture(scope="module")
@@ -57,8 +57,12 @@ def _frb_state(case, k, rpm):
     eq, dL = linear.frb_jacobian(case, rpm, k)
     c = case.frbs[k]
     tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.film_method))
-    fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method,
-                               finite_offsets=packing.finite_offsets([c.geometry], case.options, case.film_method)[0])
+    fi, fo = packing.frb_films(
+        c.geometry,
+        case.options,
+        method=case.film_method,
+        finite_offsets=packing.finite_offsets([c.geometry], case.options, case.film_method)[0],
+    )
     return eq, dL, (fi, fo, tables)
 
 
@@ -67,8 +71,19 @@ def loads_tuple(films, case, inputs, ws):
     out = np.empty(frb.N_LOADS)
     xs, ys, vxs, vys, xr, yr, vxr, vyr, wr = inputs
     st = frb.BearingState(*(float(v) for v in (xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr)))
-    frb.frb_loads(fi, fo, tmeta, tdata, case.drag, st, out, np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False,
-                  dispatch.method_of(fi))
+    frb.frb_loads(
+        fi,
+        fo,
+        tmeta,
+        tdata,
+        case.drag,
+        st,
+        out,
+        np.empty(dispatch.N_OUT),
+        np.empty(dispatch.N_OUT),
+        False,
+        dispatch.method_of(fi),
+    )
     return out
 
 
@@ -83,8 +98,10 @@ def test_exported_coefficients_reproduce_the_film_forces_of_small_motions(turbo,
         y = eq.state()
         base = np.array([y[0], y[1], 0.0, 0.0, y[2], y[3], 0.0, 0.0, y[8]])
         C = turbo.frbs[k].geometry.C_inner
-        for film, (qx, qy, vx, vy) in (("inner", (frb.I_XS, frb.I_YS, frb.I_VXS, frb.I_VYS)),
-                                       ("outer", (frb.I_XR, frb.I_YR, frb.I_VXR, frb.I_VYR))):
+        for film, (qx, qy, vx, vy) in (
+            ("inner", (frb.I_XS, frb.I_YS, frb.I_VXS, frb.I_VYS)),
+            ("outer", (frb.I_XR, frb.I_YR, frb.I_VXR, frb.I_VYR)),
+        ):
             scale = max(abs(v) for name, v in co[film].items() if name[0] == "k")
             cscale = max(abs(v) for name, v in co[film].items() if name[0] == "c")
             for j, (inp, step) in enumerate(((qx, 1e-5 * C), (qy, 1e-5 * C), (vx, 1e-5 * C * ws), (vy, 1e-5 * C * ws))):
@@ -94,7 +111,7 @@ def test_exported_coefficients_reproduce_the_film_forces_of_small_motions(turbo,
                 dF = (loads_tuple(films, turbo, up, ws) - loads_tuple(films, turbo, dn, ws)) / (2 * step)
                 if film == "inner":
                     fx, fy = dF[frb.L_FXS], dF[frb.L_FYS]
-                else:                                  # the outer film's force on the ring: F_r + F_s
+                else:  # the outer film's force on the ring: F_r + F_s
                     fx, fy = dF[frb.L_FXR] + dF[frb.L_FXS], dF[frb.L_FYR] + dF[frb.L_FYS]
                 kind, ref = ("k", scale) if j < 2 else ("c", cscale)
                 b = "x" if j % 2 == 0 else "y"
@@ -136,7 +153,7 @@ def test_the_campbell_diagram_of_the_turbocharger_flags_overdamped_modes_and_exp
     lin, _ = linear.linearised(turbo, 100000.0)
     _, _, _, v = lin.modes(100000.0 * params.RPM)
     shapes = linear.physical_shapes(turbo, v)
-    assert shapes.shape[0] == len(turbo.rotor.physical_dof()) + 4        # every node's DOF, then the rings
+    assert shapes.shape[0] == len(turbo.rotor.physical_dof()) + 4  # every node's DOF, then the rings
     assert np.count_nonzero(np.abs(shapes[:-4, 0]) > 1e-12 * np.abs(shapes[:, 0]).max()) > 20
 
 
@@ -156,14 +173,18 @@ def test_at_0_rpm_the_films_are_squeeze_film_dampers_about_the_centre(turbo):
     c = 12 pi mu R^3 / C^3 (L - 2 R tanh(L / 2R)); its short limit (L / R -> 0), pi mu R L^3 / C^3, against the
     same rotor with short films."""
     short = rotor_case.build(load_case("turbocharger", ["film_model=short"]))
-    for case, damping in ((turbo, lambda mu, R, L, C: 12 * math.pi * mu * R ** 3 / C ** 3 * (L - 2 * R * math.tanh(L / (2 * R)))),
-                          (short, lambda mu, R, L, C: math.pi * mu * R * L ** 3 / C ** 3)):
+    for case, damping in (
+        (turbo, lambda mu, R, L, C: 12 * math.pi * mu * R**3 / C**3 * (L - 2 * R * math.tanh(L / (2 * R)))),
+        (short, lambda mu, R, L, C: math.pi * mu * R * L**3 / C**3),
+    ):
         eq, dL = linear.frb_jacobian(case, 0.0, 0)
         assert eq is None
         co = linear.film_coefficients(dL)
         g = case.frbs[0].geometry
-        for film, (mu, R, L, C) in (("inner", (g.mu_inner, g.R_shaft + g.C_inner / 2, g.L_inner, g.C_inner)),
-                                    ("outer", (g.mu_outer, g.R_ring_outer + g.C_outer / 2, g.L_outer, g.C_outer))):
+        for film, (mu, R, L, C) in (
+            ("inner", (g.mu_inner, g.R_shaft + g.C_inner / 2, g.L_inner, g.C_inner)),
+            ("outer", (g.mu_outer, g.R_ring_outer + g.C_outer / 2, g.L_outer, g.C_outer)),
+        ):
             c = damping(mu, R, L, C)
             assert co[film]["cxx"] == pytest.approx(c, rel=2e-3) and co[film]["cyy"] == pytest.approx(c, rel=2e-3)
             assert all(abs(co[film][k]) <= 1e-9 * c for k in ("kxx", "kxy", "kyx", "kyy", "cxy", "cyx"))

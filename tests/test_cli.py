@@ -6,13 +6,21 @@ from frbfast.cli import main
 
 
 def test_equilibrium_json(capsys):
-    assert main(["equilibrium", "verification", "--rpm", "120", "--json", "--set", "film=\"exact\""]) == 0
+    assert main(["equilibrium", "verification", "--rpm", "120", "--json", "--set", 'film="exact"']) == 0
     d = json.loads(capsys.readouterr().out)
-    for key in ("eps_inner", "eps_outer", "attitude_inner_deg", "ring_speed_ratio", "force_inner_n",
-                "peak_pressure_outer_pa", "power_loss_w", "formulation"):
+    for key in (
+        "eps_inner",
+        "eps_outer",
+        "attitude_inner_deg",
+        "ring_speed_ratio",
+        "force_inner_n",
+        "peak_pressure_outer_pa",
+        "power_loss_w",
+        "formulation",
+    ):
         assert key in d
-    assert abs(d["load_inner_n"] - 0.2 * 9.81) < 1e-6 * 0.2 * 9.81          # pressure + drag carry the weight
-    assert d["force_inner_n"] > 0 and d["load_outer_n"] > 0                   # pressure force; pressure + drag
+    assert abs(d["load_inner_n"] - 0.2 * 9.81) < 1e-6 * 0.2 * 9.81  # pressure + drag carry the weight
+    assert d["force_inner_n"] > 0 and d["load_outer_n"] > 0  # pressure force; pressure + drag
 
 
 def test_equilibrium_bad_key(capsys):
@@ -20,30 +28,74 @@ def test_equilibrium_bad_key(capsys):
     assert "did you mean 'C_inner'" in capsys.readouterr().err
 
 
-EXPECTED_PLOTS = ["waterfall_shaft", "waterfall_ring", "waterfall_relative", "waterfall3d_shaft", "waterfall3d_ring",
-                  "waterfall3d_relative", "orders_shaft", "orders_ring", "eccentricity", "ring_speed_ratio",
-                  "velocities", "peak_pressure", "film_force", "orbits", "pressure_profiles"]
+EXPECTED_PLOTS = [
+    "waterfall_shaft",
+    "waterfall_ring",
+    "waterfall_relative",
+    "waterfall3d_shaft",
+    "waterfall3d_ring",
+    "waterfall3d_relative",
+    "orders_shaft",
+    "orders_ring",
+    "eccentricity",
+    "ring_speed_ratio",
+    "velocities",
+    "peak_pressure",
+    "film_force",
+    "orbits",
+    "pressure_profiles",
+]
 
 
 def test_runup_command_writes_store_summary_and_plots(tmp_path, capsys):
     import matplotlib.image as mpimg
+
     out_dir = tmp_path / "r"
-    assert main(["runup", "point_mass", "--t-end", "1.0", "--out", str(out_dir), "--quiet",
-                 "--whirl-hz", "300", "--snapshot-rpm", "10000", "--snapshot-rpm", "20000"]) == 0
+    assert (
+        main(
+            [
+                "runup",
+                "point_mass",
+                "--t-end",
+                "1.0",
+                "--out",
+                str(out_dir),
+                "--quiet",
+                "--whirl-hz",
+                "300",
+                "--snapshot-rpm",
+                "10000",
+                "--snapshot-rpm",
+                "20000",
+            ]
+        )
+        == 0
+    )
     out = capsys.readouterr().out
     assert "25,000 RPM reached" in out and "ring speed ratio" in out and "jump speeds" in out
     assert (out_dir / "run.zarr" / "zarr.json").exists()
     s = json.loads((out_dir / "summary.json").read_text())
-    for key in ("case", "film", "rpm_range", "waterfall", "lines", "jumps", "jump_speeds_rpm", "whirl_ratios",
-                "ring_speed_ratio", "maxima", "stats"):
+    for key in (
+        "case",
+        "film",
+        "rpm_range",
+        "waterfall",
+        "lines",
+        "jumps",
+        "jump_speeds_rpm",
+        "whirl_ratios",
+        "ring_speed_ratio",
+        "maxima",
+        "stats",
+    ):
         assert key in s
     assert s["whirl_ratios"][0]["shaft_hz"] == 300.0 and 24000.0 <= s["rpm_range"][1] <= 25000.0
     assert 0.0 < s["ring_speed_ratio"]["min"] <= s["ring_speed_ratio"]["max"] < 0.5
     assert any(ln["kind"] == "subsynchronous" and ln["body"] for ln in s["lines"])
     for name in EXPECTED_PLOTS:
         img = mpimg.imread(out_dir / f"{name}.png")
-        assert img.shape[0] >= 380 and img.shape[1] >= 780, (name, img.shape)   # 8 x 5 in (or wider) at 100 dpi
-        assert img[..., :3].std() > 0.02, name                                 # not a blank canvas
+        assert img.shape[0] >= 380 and img.shape[1] >= 780, (name, img.shape)  # 8 x 5 in (or wider) at 100 dpi
+        assert img[..., :3].std() > 0.02, name  # not a blank canvas
 
 
 def test_runup_bad_analysis_option(tmp_path, capsys):
@@ -73,6 +125,7 @@ def test_version(capsys):
     import pytest
 
     import frbfast
+
     with pytest.raises(SystemExit) as exc:
         main(["--version"])
     assert exc.value.code == 0 and capsys.readouterr().out.strip() == f"frbfast {frbfast.__version__}"
@@ -93,15 +146,19 @@ def test_short_runs_succeed_and_say_what_was_not_analysed(tmp_path, capsys):
 def test_constant_speed_run_gets_a_summary(tmp_path, capsys):
     out = tmp_path / "v"
     assert main(["runup", "verification", "--t-end", "0.5", "--out", str(out), "--quiet", "--json"]) == 0
-    s = json.loads(capsys.readouterr().out)            # --json: the summary on standard output
+    s = json.loads(capsys.readouterr().out)  # --json: the summary on standard output
     assert s == json.loads((out / "summary.json").read_text())
     assert s["waterfall"] is None and s["not_analysed"] and s["rpm_range"] == [120.0, 120.0]
 
 
 def test_verify_reports_how_far_the_headline_numbers_move(tmp_path, capsys):
     out = tmp_path / "r"
-    assert main(["runup", "point_mass", "--t-end", "0.8", "--out", str(out), "--quiet", "--no-plots",
-                 "--whirl-hz", "250", "--verify"]) == 0
+    assert (
+        main(
+            ["runup", "point_mass", "--t-end", "0.8", "--out", str(out), "--quiet", "--no-plots", "--whirl-hz", "250", "--verify"]
+        )
+        == 0
+    )
     text = capsys.readouterr().out
     v = json.loads((out / "summary.json").read_text())["verification"]
     assert v["rtol"] == 1e-3 and v["rtol_tight"] == 1e-4 and (out / "run_verify.zarr").exists()
@@ -116,6 +173,7 @@ def test_a_reader_that_leaves_early_gets_no_traceback(monkeypatch, capsys):
     import os
     import sys
     from frbfast.cli import main
+
     r, w = os.pipe()
     os.close(r)
     out = os.fdopen(w, "w", buffering=1)

@@ -25,6 +25,7 @@ def test_generated_pages_match_the_parser_and_the_key_tables():
 
 def test_the_command_reference_names_every_option_of_every_command():
     from frbfast.cli import build_parser
+
     page = (ROOT / "docs" / "cli.md").read_text()
     ap = build_parser()
     sub = next(a for a in ap._actions if isinstance(a, argparse._SubParsersAction))

@@ -54,6 +54,6 @@ def test_point_mass_equilibrium_across_speeds():
         assert math.isclose(eq.load_inner_n, 35e-3 * G, rel_tol=1e-6)
         assert math.isclose(eq.load_outer_n, (35e-3 + 3.47e-3) * G, rel_tol=1e-6)
         if prev is not None:
-            assert eq.eps_inner < prev.eps_inner          # faster shaft, stiffer film
+            assert eq.eps_inner < prev.eps_inner  # faster shaft, stiffer film
             assert eq.power_loss_w > prev.power_loss_w
         prev = eq

@@ -19,14 +19,15 @@ def _near_zero_V(delta, direction, margin):
     dx, dy = EPS * C * math.cos(PHI), EPS * C * math.sin(PHI)
     vx = -dy * wbar + delta * math.cos(direction)
     vy = dx * wbar + delta * math.sin(direction)
-    return film.evaluate(**GEO, dx=dx, dy=dy, vx=vx, vy=vy, w_inner=W_IN, w_outer=W_OUT,
-                         cavitation_margin=margin, torque="couette")      # the shear's own torque
+    return film.evaluate(
+        **GEO, dx=dx, dy=dy, vx=vx, vy=vy, w_inner=W_IN, w_outer=W_OUT, cavitation_margin=margin, torque="couette"
+    )  # the shear's own torque
 
 
 def test_margin_makes_every_output_continuous_at_V_zero():
-    s = math.sqrt(1 - EPS ** 2)
+    s = math.sqrt(1 - EPS**2)
     r_out = R + C / 2
-    full_torque = MU * (W_IN * (R - C / 2) - W_OUT * r_out) * r_out ** 2 * L * 2 * math.pi / (s * C)
+    full_torque = MU * (W_IN * (R - C / 2) - W_OUT * r_out) * r_out**2 * L * 2 * math.pi / (s * C)
     zero = _near_zero_V(0.0, 0.0, 101325.0)
     assert zero.V == 0.0 and zero.fx == 0.0 and zero.fy == 0.0
     assert math.isclose(zero.torque_outer, full_torque, rel_tol=1e-13)
@@ -42,7 +43,7 @@ def test_margin_makes_every_output_continuous_at_V_zero():
             prev = dev
         # forces vanish linearly with V: once uncavitated, exactly the full-film stiffness
         assert math.isclose(slopes[-1], slopes[-2], rel_tol=1e-12)
-        assert prev < 1e-9          # below the onset nothing cavitates: exactly the full film
+        assert prev < 1e-9  # below the onset nothing cavitates: exactly the full film
 
 
 def test_literal_thesis_shear_jumps_at_V_zero():
@@ -58,9 +59,9 @@ def test_literal_thesis_shear_jumps_at_V_zero():
     k = MU * (W_IN * (R - C / 2) - W_OUT * (R + C / 2)) * (R + C / 2) ** 2 * L / C
     assert math.isclose(a.torque_outer, k * Ja[2], rel_tol=1e-12)
     assert math.isclose(b.torque_outer, k * Jb[2], rel_tol=1e-12)
-    assert math.isclose(Ja[2] + Jb[2], 2 * math.pi / math.sqrt(1 - EPS ** 2), rel_tol=1e-13)
+    assert math.isclose(Ja[2] + Jb[2], 2 * math.pi / math.sqrt(1 - EPS**2), rel_tol=1e-13)
     jump = abs(a.torque_outer - b.torque_outer) / abs(a.torque_outer + b.torque_outer)
-    assert jump > 0.05               # a finite jump, not a continuous change
+    assert jump > 0.05  # a finite jump, not a continuous change
     # and it does not shrink as V -> 0
     a2, b2 = _near_zero_V(1e-12, d, 0.0), _near_zero_V(1e-12, d + math.pi, 0.0)
     assert math.isclose(abs(a2.torque_outer - b2.torque_outer), abs(a.torque_outer - b.torque_outer), rel_tol=1e-6)

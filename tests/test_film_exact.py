@@ -23,14 +23,19 @@ def _random_state(rng, eps_max=0.995):
     eps = rng.uniform(0.0, eps_max)
     ph = rng.uniform(-math.pi, math.pi)
     vx, vy = rng.normal(0.0, 2e-3, 2)
-    return dict(dx=eps * C * math.cos(ph), dy=eps * C * math.sin(ph), vx=vx, vy=vy,
-                w_inner=rng.uniform(0, 3000.0), w_outer=rng.uniform(0, 1000.0))
+    return dict(
+        dx=eps * C * math.cos(ph),
+        dy=eps * C * math.sin(ph),
+        vx=vx,
+        vy=vy,
+        w_inner=rng.uniform(0, 3000.0),
+        w_outer=rng.uniform(0, 1000.0),
+    )
 
 
 def _rel(a, b):
     """Component-wise error relative to the size of each physical group (forces, drags, torques, p)."""
-    scale = np.array([np.hypot(b[0], b[1])] * 2 + [np.hypot(b[2], b[3])] * 2 + [abs(b[4])] + [abs(b[5])]
-                     + [abs(b[6])] * 2)
+    scale = np.array([np.hypot(b[0], b[1])] * 2 + [np.hypot(b[2], b[3])] * 2 + [abs(b[4])] + [abs(b[5])] + [abs(b[6])] * 2)
     return np.abs(a - b) / np.maximum(scale, 1e-300)
 
 
@@ -65,24 +70,30 @@ def test_cavitation_margin_matches_quadrature_of_pressure_field(seed):
 
 def _psi_truth(eps, alpha, lam):
     """1-D adaptive quadrature in psi of the integrals' definitions (no gamma substitution)."""
+
     def parts(psi):
         g = math.cos(psi - alpha) / (1 + eps * math.cos(psi)) ** 3
         if g <= lam:
             return -g, 1.0
         zc = math.sqrt(1 - lam / g) if lam > 0 else 1.0
-        return -g * (1 - zc ** 3), 1 - zc
+        return -g * (1 - zc**3), 1 - zc
+
     one = lambda p: 1 + eps * math.cos(p)
-    fs = [lambda p: math.cos(p) * parts(p)[0], lambda p: math.sin(p) * parts(p)[0],
-          lambda p: parts(p)[1] / one(p), lambda p: parts(p)[1] * math.sin(p) / one(p),
-          lambda p: -parts(p)[1] * math.cos(p) / one(p)]
+    fs = [
+        lambda p: math.cos(p) * parts(p)[0],
+        lambda p: math.sin(p) * parts(p)[0],
+        lambda p: parts(p)[1] / one(p),
+        lambda p: parts(p)[1] * math.sin(p) / one(p),
+        lambda p: -parts(p)[1] * math.cos(p) / one(p),
+    ]
     # break points where g = lambda, from a dense scan
     grid = np.linspace(0, 2 * math.pi, 4001)
     gv = np.cos(grid - alpha) / (1 + eps * np.cos(grid)) ** 3 - lam
     gl = lambda p: math.cos(p - alpha) / (1 + eps * math.cos(p)) ** 3 - lam
-    pts = [optimize.brentq(gl, grid[i], grid[i + 1], xtol=1e-15)
-           for i in np.nonzero(np.sign(gv[1:]) != np.sign(gv[:-1]))[0]] + [math.pi]
-    return np.array([integrate.quad(f, 0, 2 * math.pi, points=pts, limit=4000, epsabs=1e-14,
-                                    epsrel=1e-12)[0] for f in fs])
+    pts = [optimize.brentq(gl, grid[i], grid[i + 1], xtol=1e-15) for i in np.nonzero(np.sign(gv[1:]) != np.sign(gv[:-1]))[0]] + [
+        math.pi
+    ]
+    return np.array([integrate.quad(f, 0, 2 * math.pi, points=pts, limit=4000, epsabs=1e-14, epsrel=1e-12)[0] for f in fs])
 
 
 @pytest.mark.filterwarnings("ignore::scipy.integrate.IntegrationWarning")
@@ -107,18 +118,18 @@ def test_large_margin_is_the_uncavitated_film():
     """lambda -> infinity: the full Sommerfeld short bearing, F_t = mu U L^3 pi eps / (2 C^2 s^3)."""
     w = 2000.0
     for eps in (0.1, 0.5, 0.9, 0.99):
-        r = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, edge_pressure=1e12, cavitation_margin=1e12,
-                          torque="couette")          # the Petroff (Couette) torque below
-        s = math.sqrt(1 - eps ** 2)
+        r = film.evaluate(
+            **GEO, dx=eps * C, dy=0.0, w_inner=w, edge_pressure=1e12, cavitation_margin=1e12, torque="couette"
+        )  # the Petroff (Couette) torque below
+        s = math.sqrt(1 - eps**2)
         U = R * w
-        ft = MU * U * L ** 3 * math.pi * eps / (2 * C ** 2 * s ** 3)
+        ft = MU * U * L**3 * math.pi * eps / (2 * C**2 * s**3)
         assert math.isclose(r.fy, ft, rel_tol=1e-12)
         assert abs(r.fx) < 1e-12 * ft
         # shear: Petroff over the whole film, J = 2 pi / s
         r_in = R - C / 2
-        assert math.isclose(r.torque_inner, -MU * w * r_in * r_in ** 2 * L * 2 * math.pi / (s * C), rel_tol=1e-12)
-        full = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, shear="full_film", cavitation_margin=0.0,
-                             torque="couette")
+        assert math.isclose(r.torque_inner, -MU * w * r_in * r_in**2 * L * 2 * math.pi / (s * C), rel_tol=1e-12)
+        full = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, shear="full_film", cavitation_margin=0.0, torque="couette")
         assert math.isclose(full.torque_inner, r.torque_inner, rel_tol=1e-12)
 
 
@@ -128,8 +139,8 @@ def test_ocvirk_half_sommerfeld_journal_bearing(eps):
     w = 1500.0
     r = film.evaluate(**GEO, dx=eps * C, dy=0.0, w_inner=w, w_outer=0.0, cavitation_margin=0.0)
     U = R * w
-    s2 = 1 - eps ** 2
-    W = MU * U * L ** 3 / (4 * C ** 2) * eps / s2 ** 2 * math.sqrt(math.pi ** 2 * s2 + 16 * eps ** 2)
+    s2 = 1 - eps**2
+    W = MU * U * L**3 / (4 * C**2) * eps / s2**2 * math.sqrt(math.pi**2 * s2 + 16 * eps**2)
     assert math.isclose(r.force, W, rel_tol=1e-6 * 1e-3)
     # attitude: angle between the load (-film force) and the line of centres (+x here)
     attitude = math.atan2(-r.fy, -r.fx)
@@ -144,7 +155,7 @@ def test_half_films_complement_each_other():
         exact.half_film(eps, alpha, out1)
         exact.half_film(eps, alpha + math.pi, out2)
         exact.full_film(eps, alpha, full)
-        s = math.sqrt(1 - eps ** 2)
+        s = math.sqrt(1 - eps**2)
         assert math.isclose(out1[2] + out2[2], 2 * math.pi / s, rel_tol=1e-13)
         # G at alpha + pi is the G of -g: forces of the two halves sum to the full film
         assert np.allclose(out1[:2] - out2[:2], full[:2], rtol=1e-12, atol=1e-12 * abs(full).max())
@@ -164,8 +175,9 @@ def test_pure_squeeze_opposes_motion():
     for margin in (0.0, 101325.0):
         for ph in (0.0, 1.0, -2.5):
             v = 1e-3 * np.array([math.cos(ph), math.sin(ph)])
-            r = film.evaluate(**GEO, dx=0.5 * C * math.cos(ph), dy=0.5 * C * math.sin(ph), vx=v[0], vy=v[1],
-                              cavitation_margin=margin)
+            r = film.evaluate(
+                **GEO, dx=0.5 * C * math.cos(ph), dy=0.5 * C * math.sin(ph), vx=v[0], vy=v[1], cavitation_margin=margin
+            )
             f = np.array([r.fx, r.fy])
             assert f @ v < 0
             assert abs(f[0] * v[1] - f[1] * v[0]) < 1e-9 * np.linalg.norm(f) * np.linalg.norm(v)  # along v
@@ -175,8 +187,7 @@ def test_literal_thesis_forces_scale_with_viscosity_and_speed():
     st = dict(dx=0.6 * C, dy=0.2 * C, vx=1e-3, vy=-2e-3, w_inner=1200.0, w_outer=300.0)
     base = film.evaluate(**GEO, **st, cavitation_margin=0.0)
     visc = film.evaluate(**dict(GEO, viscosity=3 * MU), **st, cavitation_margin=0.0)
-    fast = film.evaluate(**GEO, **dict(st, vx=2e-3, vy=-4e-3, w_inner=2400.0, w_outer=600.0),
-                         cavitation_margin=0.0)
+    fast = film.evaluate(**GEO, **dict(st, vx=2e-3, vy=-4e-3, w_inner=2400.0, w_outer=600.0), cavitation_margin=0.0)
     for other in (visc, fast):
         assert math.isclose(other.fx, 3 * base.fx if other is visc else 2 * base.fx, rel_tol=1e-12)
         assert math.isclose(other.fy, 3 * base.fy if other is visc else 2 * base.fy, rel_tol=1e-12)

@@ -27,8 +27,9 @@ def _states(n, seed):
     w_out = rng.uniform(0.0, 0.5, n) * w_in
     vmag = C * w_in * 10.0 ** rng.uniform(-4.0, 0.0, n)
     vang = rng.uniform(-np.pi, np.pi, n)
-    return np.column_stack([eps * C * np.cos(phi), eps * C * np.sin(phi), vmag * np.cos(vang),
-                            vmag * np.sin(vang), w_in, w_out]), C
+    return np.column_stack(
+        [eps * C * np.cos(phi), eps * C * np.sin(phi), vmag * np.cos(vang), vmag * np.sin(vang), w_in, w_out]
+    ), C
 
 
 def _steps(fp, q):
@@ -53,11 +54,15 @@ def _central(fp, table, q, j, h):
     return (op - om) / (2 * h)
 
 
-@pytest.mark.parametrize("options", [
-    FilmOptions(),                                                  # mean wedge, margin, cavitated shear
-    FilmOptions(wedge="thesis", shear="full_film"),
-    FilmOptions(wedge="thesis", edge_pressure=ATM, cavitation_margin=0.0),   # literal thesis, lambda = 0
-], ids=["mean-margin", "thesis-fullshear", "literal"])
+@pytest.mark.parametrize(
+    "options",
+    [
+        FilmOptions(),  # mean wedge, margin, cavitated shear
+        FilmOptions(wedge="thesis", shear="full_film"),
+        FilmOptions(wedge="thesis", edge_pressure=ATM, cavitation_margin=0.0),  # literal thesis, lambda = 0
+    ],
+    ids=["mean-margin", "thesis-fullshear", "literal"],
+)
 def test_film_jacobian_matches_central_differences(table, options):
     fp = pack_film(30e-6, 5e-3, 4e-3, 0.01, options, method="table")
     Q, C = _states(300, seed=3)
@@ -96,10 +101,11 @@ def test_film_jacobian_declines_where_it_does_not_apply(table):
 
     def declines(f, *q):
         return not dispatch.film_jacobian(f, table.meta, table.data, *q, out, d, dispatch.method_of(f))
-    assert declines(fp, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0)          # centred
-    assert declines(fp, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0)            # V = 0
-    assert declines(fp, 29.99e-6, 0.0, 0.0, 0.0, 1e3, 0.0)        # eps > top
-    assert declines(fe, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0)            # not a table
+
+    assert declines(fp, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0)  # centred
+    assert declines(fp, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0)  # V = 0
+    assert declines(fp, 29.99e-6, 0.0, 0.0, 0.0, 1e3, 0.0)  # eps > top
+    assert declines(fe, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0)  # not a table
     assert not d.any()
 
 
@@ -108,6 +114,7 @@ def test_film_state_angles_and_their_cosines():
     and alpha the wrapped difference of the velocity's and the displacement's directions (module
     docstring of frbfast.film.dispatch)."""
     from frbfast.film import shape
+
     q, C = _states(500, 7)
     for dx, dy, vx, vy, w_in, w_out in q:
         wbar = dispatch.wedge_speed(w_in, w_out, dispatch.WEDGE_MEAN)
@@ -125,8 +132,9 @@ def test_film_state_angles_and_their_cosines():
     assert dispatch.film_state(C, 1e-6, 0.0, 0.0, 0.0, 0.0)[4:] == (0.0, 1.0, 0.0)
 
 
-@pytest.mark.parametrize("options", [FilmOptions(), FilmOptions(wedge="thesis", shear="full_film")],
-                         ids=["mean-margin", "thesis-fullshear"])
+@pytest.mark.parametrize(
+    "options", [FilmOptions(), FilmOptions(wedge="thesis", shear="full_film")], ids=["mean-margin", "thesis-fullshear"]
+)
 def test_film_loads_are_film_outputs_without_the_pressures(table, options):
     """The right-hand side's film_loads gives the same load outputs as film_outputs, bit for bit
     (the same arithmetic; only the peak-pressure look-up is skipped), and NaN pressures."""

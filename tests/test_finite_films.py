@@ -16,12 +16,11 @@ from frbfast import film, params
 from frbfast.builders import finite_tables as builder
 from frbfast.builders import reynolds
 from frbfast.cases import load_case
-from frbfast.film import (dispatch, exact, finite_format, finite_kernel, finite_tables, packing, quadrature, splines,
-                          table_kernel)
+from frbfast.film import dispatch, exact, finite_format, finite_kernel, finite_tables, packing, quadrature, splines, table_kernel
 from frbfast.film.tables import TableError
 
 TINY = "n_ld=4,n_theta=5,n_a=6,n_v=4,n_psi=64,n_zeta=8,ld_min=0.4,ld_max=0.9"
-GEOM = dict(clearance=15e-6, length=4e-3, radius=3.0075e-3, viscosity=0.01)       # the thesis's inner film
+GEOM = dict(clearance=15e-6, length=4e-3, radius=3.0075e-3, viscosity=0.01)  # the thesis's inner film
 STATES = [  # dx, dy, vx, vy, w_inner, w_outer: loaded, squeezing, whirling, nearly centred
     (7e-6, 3e-6, 0.01, 0.0, 2000.0, 500.0),
     (-9e-6, 6e-6, -0.02, 0.03, 15000.0, 4000.0),
@@ -51,10 +50,10 @@ def test_pressure_gradient_torque_against_the_field(state, dpc):
     for k in (dispatch.O_TIN, dispatch.O_TOUT):
         p_closed, p_field = out[k] - cou[k], q[k] - qc[k]
         assert abs(p_closed - p_field) <= 1e-7 * abs(p_field) + 1e-12 * abs(cou[k]), (k, p_closed, p_field)
-    couple = -(state[0] * q[dispatch.O_FY] - state[1] * q[dispatch.O_FX])          # -e F_t
+    couple = -(state[0] * q[dispatch.O_FY] - state[1] * q[dispatch.O_FX])  # -e F_t
     p_sum = (q[dispatch.O_TIN] - qc[dispatch.O_TIN]) + (q[dispatch.O_TOUT] - qc[dispatch.O_TOUT])
     assert abs(p_sum - couple) <= 2.0 * (GEOM["clearance"] / GEOM["radius"]) ** 2 * abs(couple) + 1e-15
-    assert abs(couple) > 1e-3 * abs(cou[dispatch.O_TIN])      # the term matters at these states
+    assert abs(couple) > 1e-3 * abs(cou[dispatch.O_TIN])  # the term matters at these states
 
 
 def test_couette_option_is_the_thesis_torque():
@@ -63,7 +62,7 @@ def test_couette_option_is_the_thesis_torque():
     dispatch.film_outputs(_pack("couette"), dispatch.NO_TABLE, dispatch.NO_TABLE, *STATES[0], out, dispatch.METHOD_EXACT)
     r_in = GEOM["radius"] - 0.5 * GEOM["clearance"]
     r_out = GEOM["radius"] + 0.5 * GEOM["clearance"]
-    assert out[dispatch.O_TOUT] / out[dispatch.O_TIN] == pytest.approx(-(r_out / r_in) ** 2, rel=1e-14)
+    assert out[dispatch.O_TOUT] / out[dispatch.O_TIN] == pytest.approx(-((r_out / r_in) ** 2), rel=1e-14)
 
 
 def test_thesis_cases_state_the_thesis_torque_and_the_default_is_physical():
@@ -74,8 +73,7 @@ def test_thesis_cases_state_the_thesis_torque_and_the_default_is_physical():
     assert params.FilmOptions().film_model == "short"
 
 
-@pytest.mark.parametrize("key,value,name", [("torque", "poiseuille", "torque"),
-                                            ("film_model", "long", "film_model")])
+@pytest.mark.parametrize("key,value,name", [("torque", "poiseuille", "torque"), ("film_model", "long", "film_model")])
 def test_bad_formulation_names_are_refused(key, value, name):
     with pytest.raises(params.ParameterError, match=name):
         load_case("point_mass", {key: value})
@@ -101,6 +99,7 @@ def test_tiny_table_reproduces_its_nodes(tiny):
     """At every node the kernel returns the builder's finite value (ratio x short film, to rounding),
     for alpha and -alpha (the parity), cavitated and at the onset."""
     import zarr
+
     t = finite_tables.load(tiny)
     z = zarr.open_group(str(tiny), mode="r")
     main, aux = z["main_nodes"][...], z["aux_nodes"][...]
@@ -110,7 +109,7 @@ def test_tiny_table_reproduces_its_nodes(tiny):
         sec = t.section(ld[il])
         for i in range(th.size):
             for j in range(a.size):
-                for k in range(v.size - 1):           # cavitated nodes (v = 1 is the full film: next test)
+                for k in range(v.size - 1):  # cavitated nodes (v = 1 is the full film: next test)
                     eps, lam_f = math.cos(th[i]), math.exp(aux[il, i, j, 0])
                     lam = v[k] ** 2 * lam_f
                     for sg in (1.0, -1.0):
@@ -118,13 +117,19 @@ def test_tiny_table_reproduces_its_nodes(tiny):
                         I = np.empty(5)
                         _, gmin = exact.integrals(eps, al, lam, I)
                         s = I.copy()
-                        _, gmin_f = finite_kernel.integrals(sec, 0, eps, al, math.cos(al), math.sin(al), lam, I,
-                                                          np.zeros((5, 3)), False, gmin)
+                        _, gmin_f = finite_kernel.integrals(
+                            sec, 0, eps, al, math.cos(al), math.sin(al), lam, I, np.zeros((5, 3)), False, gmin
+                        )
                         R = main[il, i, j, k]
                         G = complex(R[0], sg * R[1]) * complex(s[0], s[1])
                         K = complex(R[3], sg * R[4]) * complex(s[3], s[4])
-                        worst = max(worst, abs(complex(I[0], I[1]) - G) / abs(G), abs(I[2] - R[2] * s[2]) / s[2],
-                                    abs(complex(I[3], I[4]) - K) / abs(K), abs(gmin_f - R[5] * gmin) / abs(gmin))
+                        worst = max(
+                            worst,
+                            abs(complex(I[0], I[1]) - G) / abs(G),
+                            abs(I[2] - R[2] * s[2]) / s[2],
+                            abs(complex(I[3], I[4]) - K) / abs(K),
+                            abs(gmin_f - R[5] * gmin) / abs(gmin),
+                        )
     # Rounding only: the node's state goes back through the kernel's coordinate maps (acos, log, asinh) and
     # the spline's coefficients, whose last bits differ between CPUs and code generators (1.0e-11 on one,
     # 1.3e-11 with numba's generic x86-64 code); the condition of acos near theta = 0 amplifies them. A node
@@ -146,7 +151,7 @@ def test_tiny_table_full_film_branch_and_continuity_at_the_onset(tiny):
         exact.full_film(eps, al, full)
         assert above[2] == full[2] and above[3] == full[3] and above[4] == full[4]
         assert abs(complex(*above[:2]) - complex(*below[:2])) < 1e-7 * abs(complex(*above[:2]))
-        assert abs(complex(*above[3:]) - complex(*below[3:])) < 1e-7 * above[2]      # K ~ eps J
+        assert abs(complex(*above[3:]) - complex(*below[3:])) < 1e-7 * above[2]  # K ~ eps J
         assert abs(above[2] - below[2]) < 1e-7 * above[2]
 
 
@@ -229,7 +234,7 @@ def test_section_at_a_length_node_is_the_stored_spline(tiny):
         aux = sum(w[p] * t.aux_coef[i + p] for p in range(4))
         sec = t.section(ld[il])
         stored = np.concatenate([aux.ravel(), main.ravel()])
-        assert np.allclose(sec[finite_kernel.N_HEADER:], stored, rtol=1e-12, atol=1e-12 * np.abs(stored).max())
+        assert np.allclose(sec[finite_kernel.N_HEADER :], stored, rtol=1e-12, atol=1e-12 * np.abs(stored).max())
 
 
 def test_length_interpolant_is_exact_for_the_inverse_force_law():
@@ -238,7 +243,7 @@ def test_length_interpolant_is_exact_for_the_inverse_force_law():
     other quantities are interpolated as they are (a cubic comes back exactly)."""
     ld = np.linspace(0.4, 1.2, 5)
     F0, c = 3.0 - 1.5j, 0.8 + 0.3j
-    cubic = lambda x: 0.2 - x + 0.7 * x ** 3
+    cubic = lambda x: 0.2 - x + 0.7 * x**3
     values = np.zeros((5, 2, 3))
     for i, x in enumerate(ld):
         F = F0 / (1.0 + c * x * x)
@@ -266,6 +271,7 @@ def test_repack_from_nodes_gives_the_built_bytes(tiny, tmp_path):
     """A table re-packed from a built table's node values (no finite solves) is the built table,
     byte for byte: the way the shipped table moved to builder version 2 from its version-1 nodes."""
     import zarr
+
     old = tmp_path / "old.zarr"
     shutil.copytree(tiny, old)
     zarr.open_group(str(old), mode="r+").attrs["builder_version"] = "1"
@@ -277,9 +283,17 @@ def test_repack_from_nodes_gives_the_built_bytes(tiny, tmp_path):
     assert np.array_equal(a.main_coef, b.main_coef) and np.array_equal(a.aux_coef, b.aux_coef)
 
 
-@pytest.mark.parametrize("fields", ["v_map=asinh,v_end0=0.001,v_end1=0.015", "v_map=asinh,v_end0=0.01,v_end1=0.003",
-                                    "v_map=asinh,v_end0=0.5,v_end1=1.0", "v_map=quadratic,v_slope0=0.05",
-                                    "v_map=quadratic,v_slope0=0.1", "v_map=quadratic,v_slope0=1.0"])
+@pytest.mark.parametrize(
+    "fields",
+    [
+        "v_map=asinh,v_end0=0.001,v_end1=0.015",
+        "v_map=asinh,v_end0=0.01,v_end1=0.003",
+        "v_map=asinh,v_end0=0.5,v_end1=1.0",
+        "v_map=quadratic,v_slope0=0.05",
+        "v_map=quadratic,v_slope0=0.1",
+        "v_map=quadratic,v_slope0=1.0",
+    ],
+)
 def test_v_node_maps(fields):
     """The run-time kernel's v coordinate (compiled) maps the builder's v nodes back to the uniform
     y = k / (n_v - 1) within rounding, its dy/dv matches central differences of its y, y is increasing;
@@ -289,13 +303,12 @@ def test_v_node_maps(fields):
     nodes = g.axes()[3]
     assert nodes[0] == 0.0 and nodes[-1] == 1.0 and np.all(np.diff(nodes) > 0)
     y = np.array([finite_kernel.v_coordinate(float(v), *p)[0] for v in nodes[:-1]])
-    assert np.allclose(y, np.linspace(0.0, 1.0, 21)[:-1], rtol=0, atol=2e-15)      # dy/dv up to ~1 / c: a few ulps
+    assert np.allclose(y, np.linspace(0.0, 1.0, 21)[:-1], rtol=0, atol=2e-15)  # dy/dv up to ~1 / c: a few ulps
     v = np.linspace(1e-3, 1 - 1e-3, 199)
     yv = np.array([finite_kernel.v_coordinate(float(x), *p) for x in v])
     assert np.all(np.diff(yv[:, 0]) > 0)
     h = 1e-6
-    fd = np.array([(finite_kernel.v_coordinate(x + h, *p)[0] - finite_kernel.v_coordinate(x - h, *p)[0])
-                   / (2 * h) for x in v])
+    fd = np.array([(finite_kernel.v_coordinate(x + h, *p)[0] - finite_kernel.v_coordinate(x - h, *p)[0]) / (2 * h) for x in v])
     assert np.allclose(yv[:, 1], fd, rtol=1e-7, atol=0)
     if fields.endswith("v_slope0=1.0"):
         assert all(finite_kernel.v_coordinate(float(x), *p)[0] == x for x in v)
@@ -308,6 +321,7 @@ def test_older_tables_read_with_their_own_v_nodes(tiny, tmp_path, version):
     the v the store's grid gives node k (the tiny table's value there: its ratio times the short film
     at the state it was built at)."""
     import zarr
+
     assert finite_tables.load(tiny).grid.v_map == "asinh"
     old = tmp_path / f"v{version}.zarr"
     shutil.copytree(tiny, old)
@@ -316,8 +330,8 @@ def test_older_tables_read_with_their_own_v_nodes(tiny, tmp_path, version):
     if version == "3":
         grid["v_slope0"] = 0.1
     attrs.update({"builder_version": version, "grid": grid})
-    del attrs["v_nodes"]                        # versions 2 and 3 did not record their nodes
-    del attrs["grid_sha256"]                    # nor their grid's checksum
+    del attrs["v_nodes"]  # versions 2 and 3 did not record their nodes
+    del attrs["grid_sha256"]  # nor their grid's checksum
     t = finite_tables.load(old)
     assert t.grid.v_map == "quadratic" and t.grid.v_slope0 == (0.1 if version == "3" else 1.0)
     z = zarr.open_group(str(old), mode="r")
@@ -332,8 +346,9 @@ def test_older_tables_read_with_their_own_v_nodes(tiny, tmp_path, version):
         s = np.empty(5)
         exact.integrals(eps, al, built_at[k] ** 2 * lam_f, s)
         I = np.empty(5)
-        finite_kernel.integrals(sec, 0, eps, al, math.cos(al), math.sin(al), read_at[k] ** 2 * lam_f, I,
-                                np.zeros((5, 3)), False, np.nan)
+        finite_kernel.integrals(
+            sec, 0, eps, al, math.cos(al), math.sin(al), read_at[k] ** 2 * lam_f, I, np.zeros((5, 3)), False, np.nan
+        )
         G = complex(*main[1, 2, 3, k, :2]) * complex(s[0], s[1])
         assert abs(complex(I[0], I[1]) - G) < 1e-11 * abs(G), k
 
@@ -342,8 +357,8 @@ def test_loader_refuses_a_table_whose_v_nodes_its_map_misplaces(tiny, tmp_path):
     """The builder records the v nodes; a loader whose v map puts them elsewhere (by one part in 1e12
     here; in the field: a changed map or its constants) would read the values at the wrong lambda, and refuses."""
     import zarr
-    assert zarr.open_group(str(tiny), mode="r").attrs["v_nodes"] == [float(v) for v in
-                                                                     finite_tables.load(tiny).grid.axes()[3]]
+
+    assert zarr.open_group(str(tiny), mode="r").attrs["v_nodes"] == [float(v) for v in finite_tables.load(tiny).grid.axes()[3]]
     moved = tmp_path / "moved.zarr"
     shutil.copytree(tiny, moved)
     attrs = zarr.open_group(str(moved), mode="r+").attrs
@@ -351,8 +366,8 @@ def test_loader_refuses_a_table_whose_v_nodes_its_map_misplaces(tiny, tmp_path):
     nodes[1] *= 1.0 + 1e-12
     attrs["v_nodes"] = nodes
     with pytest.raises(TableError, match="grid attributes do not match their checksum"):
-        finite_tables.load(moved)               # an edit is caught by the grid's checksum first
-    attrs["grid_sha256"] = finite_format.grid_checksum(dict(attrs))      # a builder whose map differs
+        finite_tables.load(moved)  # an edit is caught by the grid's checksum first
+    attrs["grid_sha256"] = finite_format.grid_checksum(dict(attrs))  # a builder whose map differs
     with pytest.raises(TableError, match="v nodes"):
         finite_tables.load(moved)
 
@@ -362,6 +377,7 @@ def test_loader_refuses_a_table_whose_grid_attributes_were_edited(tiny, tmp_path
     """The grid places every value (its L/D range, its maps): an edited grid attribute outside the content
     checksum would move the values to other states, and is refused by the grid's own checksum."""
     import zarr
+
     edited = tmp_path / "edited.zarr"
     shutil.copytree(tiny, edited)
     attrs = zarr.open_group(str(edited), mode="r+").attrs
@@ -372,6 +388,7 @@ def test_loader_refuses_a_table_whose_grid_attributes_were_edited(tiny, tmp_path
 
 def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, monkeypatch):
     import zarr
+
     bad = tmp_path / "bad.zarr"
     shutil.copytree(tiny, bad)
     g = zarr.open_group(str(bad), mode="r+")
@@ -410,8 +427,12 @@ def test_shipped_table_against_the_solver_on_random_states():
 # States where the version-3 table (v nodes at 0.1 y + 0.9 y^2, 15 of them) was worst, (L/D, eps, alpha (rad),
 # v = sqrt(lambda / lambda*_f)): in its last cell before the onset it was off by 4.1e-3, 3.7e-3, 3.1e-3 and
 # 2.1e-3 (version 4: 4e-5 and below); below its first node (v = 0.0117) by 0.17 (version 4: 1.2e-2).
-NEAR_ONSET = [(1.14, 0.9319, 2.47, 0.9522), (0.70, 0.9651, -2.99, 0.9487), (0.60, 0.8791, -1.58, 0.9801),
-              (1.09, 0.3059, 2.72, 0.9622)]
+NEAR_ONSET = [
+    (1.14, 0.9319, 2.47, 0.9522),
+    (0.70, 0.9651, -2.99, 0.9487),
+    (0.60, 0.8791, -1.58, 0.9801),
+    (1.09, 0.3059, 2.72, 0.9622),
+]
 NEAR_ZERO = [(0.72, 0.9881, 2.83, 0.0017)]
 
 
@@ -419,8 +440,10 @@ def test_shipped_table_near_both_ends_of_v():
     """The v nodes crowd toward both ends (builder version 4, docs/frb-model.md section 9), where the
     force is not smooth in v: near the onset within 2e-4, at v = 0.0017 in the steepest film the table
     covers (eps 0.988, a separating film) within 2e-2, where the nodes of version 3 gave 2e-3 .. 4e-3 and 0.17."""
-    rows = [(ld, eps, al, v * v * builder._onset(finite_tables.table_for(ld).section(ld), eps, al))
-            for ld, eps, al, v in NEAR_ONSET + NEAR_ZERO]
+    rows = [
+        (ld, eps, al, v * v * builder._onset(finite_tables.table_for(ld).section(ld), eps, al))
+        for ld, eps, al, v in NEAR_ONSET + NEAR_ZERO
+    ]
     rep = builder.check_states(finite_tables.shipped_path(), np.array(rows), n_workers=1)
     n = len(NEAR_ONSET)
     assert np.max(rep["force"][:n]) < 2e-4, rep
@@ -443,15 +466,15 @@ def test_evaluate_finite_against_the_solver():
     the reference solver on physical states of the thesis's inner film."""
     fp = _pack("full")
     for st in STATES[:3]:
-        r = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5],
-                          method="table", film_model="finite")
+        r = film.evaluate(
+            **GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5], method="table", film_model="finite"
+        )
         ref = reynolds.film_outputs(fp, *[np.array([x]) for x in st], grid=reynolds.Grid(256, 32))[0]
         f_ref = math.hypot(ref[dispatch.O_FX], ref[dispatch.O_FY])
         assert math.hypot(r.fx - ref[dispatch.O_FX], r.fy - ref[dispatch.O_FY]) < SHIPPED_FORCE_TOL * f_ref
         assert abs(r.torque_inner - ref[dispatch.O_TIN]) < SHIPPED_J_TOL * abs(ref[dispatch.O_TIN])
-        short = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5],
-                              method="table")
-        assert short.force > 1.1 * r.force            # the short film is the stiffer one at L/D 0.67
+        short = film.evaluate(**GEOM, dx=st[0], dy=st[1], vx=st[2], vy=st[3], w_inner=st[4], w_outer=st[5], method="table")
+        assert short.force > 1.1 * r.force  # the short film is the stiffer one at L/D 0.67
 
 
 @pytest.mark.slow
@@ -462,8 +485,8 @@ def test_runup_window_films_against_the_solver(tmp_path):
     trajectory checks the table where the run goes.)"""
     import frbfast.runup as ru
     from dataclasses import replace
-    case = load_case("point_mass", {"film_model": "finite", "torque": "full", "shaft_speed_rpm": 60000.0,
-                                    "t_end": 0.02})
+
+    case = load_case("point_mass", {"film_model": "finite", "torque": "full", "shaft_speed_rpm": 60000.0, "t_end": 0.02})
     r = ru.runup(case, out=tmp_path / "w", progress=False)
     assert r.status == "complete"
     g = case.geometry
@@ -472,11 +495,26 @@ def test_runup_window_films_against_the_solver(tmp_path):
     Y = {k: r.state(k, at="steps") for k in names}
     ws = r.step_shaft_speed_rpm * 2 * math.pi / 60
     idx = np.linspace(len(ws) // 2, len(ws) - 1, 4).astype(int)
-    inner = reynolds.film_outputs(fi, Y["x_s"][idx] - Y["x_r"][idx], Y["y_s"][idx] - Y["y_r"][idx],
-                                  Y["vx_s"][idx] - Y["vx_r"][idx], Y["vy_s"][idx] - Y["vy_r"][idx], ws[idx],
-                                  Y["w_r"][idx], grid=reynolds.Grid(256, 32))
-    outer = reynolds.film_outputs(fo, Y["x_r"][idx], Y["y_r"][idx], Y["vx_r"][idx], Y["vy_r"][idx], Y["w_r"][idx],
-                                  np.zeros(idx.size), grid=reynolds.Grid(256, 32))
+    inner = reynolds.film_outputs(
+        fi,
+        Y["x_s"][idx] - Y["x_r"][idx],
+        Y["y_s"][idx] - Y["y_r"][idx],
+        Y["vx_s"][idx] - Y["vx_r"][idx],
+        Y["vy_s"][idx] - Y["vy_r"][idx],
+        ws[idx],
+        Y["w_r"][idx],
+        grid=reynolds.Grid(256, 32),
+    )
+    outer = reynolds.film_outputs(
+        fo,
+        Y["x_r"][idx],
+        Y["y_r"][idx],
+        Y["vx_r"][idx],
+        Y["vy_r"][idx],
+        Y["w_r"][idx],
+        np.zeros(idx.size),
+        grid=reynolds.Grid(256, 32),
+    )
     for which, ref in (("inner", inner), ("outer", outer)):
         f_ref = np.hypot(ref[:, dispatch.O_FX], ref[:, dispatch.O_FY])
         assert np.allclose(r.film(which, "force_n")[idx], f_ref, rtol=SHIPPED_FORCE_TOL), which
@@ -490,6 +528,7 @@ def test_rotor_runs_with_finite_films(tmp_path):
     section (the record names each film's L/D and table), and its films are softer than short ones."""
     import frbfast.runup as ru
     from frbfast.models import beam_case
+
     runs = {}
     for model in ("short", "finite"):
         case = beam_case.from_spec(load_case("demonstrator", {"film_model": model}), n_modes=4)
@@ -508,6 +547,7 @@ def test_a_second_build_of_the_same_work_store_is_refused_and_a_stale_lock_taken
     import os
     import subprocess
     import sys
+
     grid = finite_format.FiniteGrid.parse(TINY)
     work_path = tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX)
     lock = tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX + ".lock")
@@ -520,14 +560,14 @@ def test_a_second_build_of_the_same_work_store_is_refused_and_a_stale_lock_taken
     finally:
         live.kill()
         live.wait()
-    lock.write_text(str(live.pid))                     # its process is gone now: a stale lock
+    lock.write_text(str(live.pid))  # its process is gone now: a stale lock
     work = builder._open_work(work_path, grid)
     done = work["done"][...]
-    done[...] = True                                   # nothing left to compute: no Dask needed here
+    done[...] = True  # nothing left to compute: no Dask needed here
     work["done"][...] = done
     held = []
     real = builder._compute
     monkeypatch.setattr(builder, "_compute", lambda *a: held.append(lock.read_text()) or real(*a))
     builder.compute(grid, work_path, n_workers=1, progress=False)
-    assert held == [str(os.getpid())]                  # held by this build while it ran
+    assert held == [str(os.getpid())]  # held by this build while it ran
     assert not lock.exists()

@@ -20,10 +20,10 @@ def test_a_compilation_is_announced_with_its_label_and_time():
     def fresh(x):
         return x * 2.0 + 1.0
 
-    out = io.StringIO()          # not a terminal: one line, dots, then "done in"
+    out = io.StringIO()  # not a terminal: one line, dots, then "done in"
     with compiling.notice(out), compiling.stage("the test kernel"):
         assert fresh(1.0) == 3.0
-        time.sleep(compiling.SHOW_AFTER_S + 2 * compiling.TICK_S)     # a compilation shorter than that is not shown
+        time.sleep(compiling.SHOW_AFTER_S + 2 * compiling.TICK_S)  # a compilation shorter than that is not shown
     text = out.getvalue()
     assert text.startswith("compiling the test kernel (first run only; cached for later runs) ...")
     assert " done in " in text and text.endswith(")\n") and "1 function" in text
@@ -34,7 +34,7 @@ def test_nothing_is_said_when_nothing_compiles():
     def twice(x):
         return 2.0 * x
 
-    twice(1.0)                    # compiled before the notice opens
+    twice(1.0)  # compiled before the notice opens
     out = io.StringIO()
     with compiling.notice(out):
         twice(2.0)
@@ -52,12 +52,13 @@ def test_labels_name_the_model_a_function_belongs_to():
 def test_a_point_mass_run_does_not_load_the_rotor_models():
     """Each model's kernels compile when a run needs them; choosing the point mass must not import (and
     so never compiles) a rotor model, and no model kernel is compiled before the run asks for it."""
-    code = ("import sys; import frbfast.runup as ru; from frbfast.cases import load_case; "
-            "from frbfast.models import registry; m = registry.model_for(load_case('point_mass')); "
-            "print(m.name, 'frbfast.models.rotor_frb' in sys.modules, 'frbfast.models.point_mass_thermal' in "
-            "sys.modules, len(m.rhs.signatures), len(m.jac.signatures))")
-    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
-                       cwd=tempfile.gettempdir())
+    code = (
+        "import sys; import frbfast.runup as ru; from frbfast.cases import load_case; "
+        "from frbfast.models import registry; m = registry.model_for(load_case('point_mass')); "
+        "print(m.name, 'frbfast.models.rotor_frb' in sys.modules, 'frbfast.models.point_mass_thermal' in "
+        "sys.modules, len(m.rhs.signatures), len(m.jac.signatures))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=tempfile.gettempdir())
     assert r.stdout.split() == ["point_mass", "False", "False", "0", "0"]
 
 
@@ -86,11 +87,18 @@ def test_each_film_method_compiles_its_own_kernel_alone():
     kernel; by the rectangle rule, the rectangle rule alone (a fresh process with an empty cache each, so
     that what is compiled is seen, not loaded)."""
     import json
+
     seen = {}
     for method in ("exact", "rectangle"):
         with tempfile.TemporaryDirectory() as cache:
-            r = subprocess.run([sys.executable, "-c", _KERNELS_COMPILED, method], capture_output=True, text=True,
-                               check=True, cwd=tempfile.gettempdir(), env=dict(os.environ, NUMBA_CACHE_DIR=cache))
+            r = subprocess.run(
+                [sys.executable, "-c", _KERNELS_COMPILED, method],
+                capture_output=True,
+                text=True,
+                check=True,
+                cwd=tempfile.gettempdir(),
+                env=dict(os.environ, NUMBA_CACHE_DIR=cache),
+            )
         seen[method] = json.loads(r.stdout.strip().splitlines()[-1])
     assert seen["exact"] == {"exact": 1, "rectangle": 0, "table": 0, "finite": 0}
     assert seen["rectangle"] == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
@@ -105,17 +113,37 @@ def test_a_refused_input_leaves_no_directory(capsys):
 
 def test_a_rotor_summary_names_each_frbs_maxima_and_the_film_model():
     from frbfast.analysis.summary_text import format_summary
+
     peak = lambda v: {"value": v, "rpm": 1000.0}
-    maxima = {"eps_s": peak(0.5), "eps_r": peak(0.4), "eps_s_star": peak(0.6), "peak_pressure_inner_pa": peak(2e6),
-              "peak_pressure_outer_pa": peak(1e6)}
-    frb = lambda k, e: {"frb": k, "name": f"bearing {k}", "ring_speed_ratio": {"min": 0.2, "max": 0.3},
-                        "maxima": dict(maxima, eps_s=peak(e))}
-    s = {"case": "tc", "film": "table", "film_model": "finite", "rpm_range": [0.0, 1000.0], "jump_speeds_rpm": [],
-         "whirl_ratios": [], "ring_speed_ratio": {"min": 0.2, "max": 0.3}, "maxima": maxima, "lines": [],
-         "jumps": [], "bearings": [frb(1, 0.5), frb(2, 0.7)]}
+    maxima = {
+        "eps_s": peak(0.5),
+        "eps_r": peak(0.4),
+        "eps_s_star": peak(0.6),
+        "peak_pressure_inner_pa": peak(2e6),
+        "peak_pressure_outer_pa": peak(1e6),
+    }
+    frb = lambda k, e: {
+        "frb": k,
+        "name": f"bearing {k}",
+        "ring_speed_ratio": {"min": 0.2, "max": 0.3},
+        "maxima": dict(maxima, eps_s=peak(e)),
+    }
+    s = {
+        "case": "tc",
+        "film": "table",
+        "film_model": "finite",
+        "rpm_range": [0.0, 1000.0],
+        "jump_speeds_rpm": [],
+        "whirl_ratios": [],
+        "ring_speed_ratio": {"min": 0.2, "max": 0.3},
+        "maxima": maxima,
+        "lines": [],
+        "jumps": [],
+        "bearings": [frb(1, 0.5), frb(2, 0.7)],
+    }
     text = format_summary(s)
     assert "(floating ring bearing; finite-length films, by table)" in text
-    assert "max eps_s / eps_r / eps_s*   " not in text          # no unnamed FRB's maxima at the top
+    assert "max eps_s / eps_r / eps_s*   " not in text  # no unnamed FRB's maxima at the top
     assert "FRB 1 (bearing 1)" in text and "FRB 2 (bearing 2)" in text and "0.700" in text
 
 
@@ -123,9 +151,22 @@ def test_the_sweep_table_shows_a_dash_for_no_value():
     from types import SimpleNamespace
 
     from frbfast.sweep.table import format_table
-    res = SimpleNamespace(spec=SimpleNamespace(whirl_hz=(1000.0,)),
-                          rows=[{"name": "a", "status": "complete", "jump_speed_rpm": np.nan, "wr1_at_1000hz": 0.1,
-                                 "wr2_at_1000hz": None, "frsr_min": 0.1, "frsr_max": 0.2, "wall_time_s": 1.0}])
+
+    res = SimpleNamespace(
+        spec=SimpleNamespace(whirl_hz=(1000.0,)),
+        rows=[
+            {
+                "name": "a",
+                "status": "complete",
+                "jump_speed_rpm": np.nan,
+                "wr1_at_1000hz": 0.1,
+                "wr2_at_1000hz": None,
+                "frsr_min": 0.1,
+                "frsr_max": 0.2,
+                "wall_time_s": 1.0,
+            }
+        ],
+    )
     text = format_table(res)
     assert "nan" not in text.lower() and "None" not in text and " - " in text
 
@@ -145,7 +186,7 @@ def test_the_first_compilation_inside_a_block_calls_its_hook_once():
         b(1.0)
     assert calls == [1]
     with compiling.when_compiling(lambda: calls.append(2)):
-        a(2.0)                          # compiled already: no hook
+        a(2.0)  # compiled already: no hook
     assert calls == [1]
 
 
@@ -153,9 +194,10 @@ def test_the_integrator_compiles_aside_into_the_shared_cache(monkeypatch):
     """The child that compiles the integrator on a first run fills (or finds) numba's cache and exits 0;
     FRBFAST_COMPILE_ASIDE=0 starts none."""
     from frbfast.integrate import radau
+
     monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "0")
     assert radau.compile_chunk_aside() is None
     monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "1")
     child = radau.compile_chunk_aside()
     assert child is not None and child.wait(timeout=600) == 0
-    assert radau.compiled_chunk().signatures         # and this process has it, compiled or from the cache
+    assert radau.compiled_chunk().signatures  # and this process has it, compiled or from the cache

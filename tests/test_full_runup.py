@@ -29,7 +29,7 @@ def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path, request):
     late = r.shaft_speed_rpm > 5000.0
     assert np.all(r.eps_s[late] < 1.0) and np.all(r.eps_r[late] < 1.0)
     rsr = r.ring_speed_ratio[late]
-    assert np.all((rsr > 0.05) & (rsr < 0.5))           # the ring turns slower than half the shaft
+    assert np.all((rsr > 0.05) & (rsr < 0.5))  # the ring turns slower than half the shaft
     if cavitation == "literal_thesis":
         # the shear jumps where a film's squeeze-wedge velocity reverses: counted and stepped over
         assert r.stats["rhs_jumps"] > 1000 and r.stats["jump_steps"] > 0
@@ -48,8 +48,8 @@ def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path, literal_thesis_r
     tight = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / "tight", progress=False, h_jump=1e-7)
     assert tight.stats["rhs_jumps"] > 5000 and tight.stats["jump_steps"] > 0
     ref = tight.ring_speed_ratio[10000:]
-    default = literal_thesis_run.ring_speed_ratio[10000:10000 + ref.size]
-    assert np.allclose(literal_thesis_run.t[10000:10000 + ref.size], tight.t[10000:])
+    default = literal_thesis_run.ring_speed_ratio[10000 : 10000 + ref.size]
+    assert np.allclose(literal_thesis_run.t[10000 : 10000 + ref.size], tight.t[10000:])
     assert np.max(np.abs(default - ref)) < 1e-3 * np.nanmax(ref)
 
 
@@ -68,12 +68,13 @@ def test_default_runup_maxima_are_converged_and_pinned(tmp_path):
     """The maximum inner peak pressure and pressure force of the default run-up agree with the
     same run at rtol 1e-5 within 1 %, and with their golden values."""
     from frbfast.analysis.summary import film_maxima
+
     default = film_maxima(ru.runup(load_case("point_mass"), out=tmp_path / "d", progress=False))
     tight_case = load_case("point_mass", {"rtol": 1e-5, "atol": 1e-12})
     tight = film_maxima(ru.runup(tight_case, out=tmp_path / "t", progress=False))
     for key in ("peak_pressure_inner_pa", "force_inner_n", "peak_pressure_outer_pa", "force_outer_n"):
         assert default[key]["value"] == pytest.approx(tight[key]["value"], rel=0.01), key
-        assert default[key]["rpm"] > 200000.0, key             # at the top speed, not a spike on the way
+        assert default[key]["rpm"] > 200000.0, key  # at the top speed, not a spike on the way
     assert default["peak_pressure_inner_pa"]["value"] == pytest.approx(GOLDEN_MAX_PEAK_INNER_PA, rel=0.005)
     assert default["force_inner_n"]["value"] == pytest.approx(GOLDEN_MAX_FORCE_INNER_N, rel=0.005)
 
@@ -94,6 +95,7 @@ GOLDEN_FINITE_JUMPS_RPM = [126500.0, 139500.0]
 @pytest.mark.slow
 def test_finite_film_runup_is_pinned(tmp_path):
     from frbfast.analysis import summary
+
     r = ru.runup(load_case("point_mass", {"film_model": "finite"}), out=tmp_path / "f", progress=False)
     s = summary.analyse(r).summary
     assert s["maxima"]["peak_pressure_inner_pa"]["value"] == pytest.approx(GOLDEN_FINITE_MAX_PEAK_INNER_PA, rel=0.005)
@@ -124,9 +126,10 @@ GOLDEN_TC_COMPRESSOR_RSR_MAX = 0.44793
 @pytest.mark.slow
 def test_turbocharger_runup_is_pinned(tmp_path):
     from frbfast.analysis import summary
+
     r = ru.runup(load_case("turbocharger"), out=tmp_path / "tc", progress=False)
     s = summary.analyse(r).summary
-    assert s["film_model"] == "finite"                              # a rotor case's default
+    assert s["film_model"] == "finite"  # a rotor case's default
     assert s["jump_speeds_rpm"][:3] == GOLDEN_TC_JUMPS_RPM
     last = next(j for j in s["jumps"] if j["kind"] == "jump" and j["rpm"] == GOLDEN_TC_JUMPS_RPM[-1])
     assert "outer-film whirl vanishes" in last["events"][0]
@@ -135,8 +138,9 @@ def test_turbocharger_runup_is_pinned(tmp_path):
     assert turb["maxima"]["eps_s"]["value"] == pytest.approx(GOLDEN_TC_TURBINE_EPS_S, abs=5e-5)
     assert turb["maxima"]["peak_pressure_inner_pa"]["value"] == pytest.approx(GOLDEN_TC_TURBINE_PEAK_INNER_PA, rel=1e-4)
     assert comp["ring_speed_ratio"]["max"] == pytest.approx(GOLDEN_TC_COMPRESSOR_RSR_MAX, abs=5e-5)
-    conical = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous" and ln["mode"] == "conical"
-               and ln["body"] == "shaft in ring"]
+    conical = [
+        ln for ln in s["lines"] if ln["kind"] == "subsynchronous" and ln["mode"] == "conical" and ln["body"] == "shaft in ring"
+    ]
     assert conical and conical[0]["rpm_start"] <= 8000.0 and conical[0]["rpm_end"] >= 155000.0
     takeover = [j["rpm"] for j in s["jumps"] if j["kind"] == "jump" and j["rpm"] > 100000.0]
     assert len(takeover) <= 1 and all(155000.0 <= x <= 170000.0 for x in takeover)
@@ -160,8 +164,8 @@ GOLDEN_THERMAL_JUMPS_RPM = [98500.0, 113500.0]
 @pytest.mark.slow
 def test_thermal_runup_is_pinned(tmp_path):
     from frbfast.analysis import summary
-    r = ru.runup(load_case("point_mass", ["oil=5W-30-thesis", "oil_supply_temperature_c=90"]), out=tmp_path / "t",
-                 progress=False)
+
+    r = ru.runup(load_case("point_mass", ["oil=5W-30-thesis", "oil_supply_temperature_c=90"]), out=tmp_path / "t", progress=False)
     s = summary.analyse(r).summary
     th = s["thermal"]
     assert th["inner"]["temperature_c"]["max"] == pytest.approx(GOLDEN_THERMAL_INNER_MAX_C, abs=0.02)

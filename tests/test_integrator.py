@@ -12,21 +12,61 @@ from frbfast.integrate import radau as R
 from frbfast.integrate import radau_constants as RC
 from frbfast.integrate import radau_linalg as RL
 from frbfast.integrate import radau_newton as RN
-from stiff_problems import (heated_oscillator, linear_oscillator, no_jac, no_monitor, robertson, van_der_pol,
-                            van_der_pol_jac)
+from stiff_problems import heated_oscillator, linear_oscillator, no_jac, no_monitor, robertson, van_der_pol, van_der_pol_jac
 
 
-def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None, newton=R.NEWTON_SIMPLIFIED, n_kin=0,
-         n_slow=0, newton_tol=0.0):
+def _run(
+    fun,
+    y0,
+    t_end,
+    p,
+    rtol,
+    atol,
+    dt_out,
+    h0=0.0,
+    h_max=1e300,
+    jac=None,
+    newton=R.NEWTON_SIMPLIFIED,
+    n_kin=0,
+    n_slow=0,
+    newton_tol=0.0,
+):
     y = np.array(y0, float)
     st = R.new_state(0.0, h0)
     stats = R.new_stats()
     m = int(round(t_end / dt_out)) + 2 if dt_out > 0 else 1
     oy, ot = np.empty((m, y.size)), np.empty(m)
-    flags, opts = R.settings(rtol, dt_out, h_min=1e-14, h_max=h_max, use_jac=0 if jac is None else 1, newton=newton,
-                             n_kin=n_kin, max_steps=10 ** 7, n_slow=n_slow, newton_tol=newton_tol)
-    nw = R.radau_chunk(fun, jac or no_jac, no_monitor, flags, opts, st, y, t_end, np.array(p, float), np.zeros(1),
-                       np.zeros(1), np.full(y.size, atol), 0, oy, ot, *R.no_step_record(y.size), stats)
+    flags, opts = R.settings(
+        rtol,
+        dt_out,
+        h_min=1e-14,
+        h_max=h_max,
+        use_jac=0 if jac is None else 1,
+        newton=newton,
+        n_kin=n_kin,
+        max_steps=10**7,
+        n_slow=n_slow,
+        newton_tol=newton_tol,
+    )
+    nw = R.radau_chunk(
+        fun,
+        jac or no_jac,
+        no_monitor,
+        flags,
+        opts,
+        st,
+        y,
+        t_end,
+        np.array(p, float),
+        np.zeros(1),
+        np.zeros(1),
+        np.full(y.size, atol),
+        0,
+        oy,
+        ot,
+        *R.no_step_record(y.size),
+        stats,
+    )
     assert stats[common.S_STATUS] == common.ST_DONE
     return y, stats, ot[:nw], oy[:nw]
 
@@ -34,8 +74,11 @@ def _run(fun, y0, t_end, p, rtol, atol, dt_out, h0=0.0, h_max=1e300, jac=None, n
 def test_method_constants():
     """TI A^-1 T is block diagonal: the real eigenvalue and the complex pair of A^-1."""
     L = RC.TI @ RC.A_INV @ RC.T
-    assert np.allclose(L, [[RC.MU_REAL, 0, 0], [0, RC.MU_COMPLEX.real, RC.MU_COMPLEX.imag],
-                           [0, -RC.MU_COMPLEX.imag, RC.MU_COMPLEX.real]], atol=1e-12)
+    assert np.allclose(
+        L,
+        [[RC.MU_REAL, 0, 0], [0, RC.MU_COMPLEX.real, RC.MU_COMPLEX.imag], [0, -RC.MU_COMPLEX.imag, RC.MU_COMPLEX.real]],
+        atol=1e-12,
+    )
     assert np.allclose(RC.C, [(4 - math.sqrt(6)) / 10, (4 + math.sqrt(6)) / 10, 1.0])
     # the embedded error weights: E (times z) annihilates the stage values of polynomials of degree <= 2
     assert np.allclose(RC.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
@@ -49,8 +92,7 @@ def _scipy_radau(problem, rtol, atol, dense=False):
         mu = 1000.0
         f, t_end, y0 = (lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]), 3000.0, [2.0, 0.0]
     else:
-        f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2,
-                          3e7 * y[1] ** 2]
+        f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2, 3e7 * y[1] ** 2]
         t_end, y0 = 1e5, [1, 0, 0]
     return solve_ivp(f, (0, t_end), y0, method="Radau", rtol=rtol, atol=atol, dense_output=dense)
 
@@ -67,9 +109,9 @@ def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
     y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0, newton=newton, n_kin=n_kin)
     yr = ref.sol(ot).T
     err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
-    assert err.max() < 2.0             # global error within what the tolerances promise
+    assert err.max() < 2.0  # global error within what the tolerances promise
     ours = _scipy_radau("van der Pol", rtol, rtol)
-    assert stats[common.S_ACCEPTED] < 2 * ours.t.size      # no more steps than scipy's Radau
+    assert stats[common.S_ACCEPTED] < 2 * ours.t.size  # no more steps than scipy's Radau
 
 
 @pytest.mark.parametrize("newton", [R.NEWTON_SIMPLIFIED, R.NEWTON_FULL])
@@ -80,7 +122,7 @@ def test_robertson_against_scipy(rtol, newton):
     y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3, newton=newton)
     yr = ref.sol(ot).T
     assert (np.abs(oy - yr) / (atol + rtol * np.abs(yr))).max() < 2.0
-    assert abs(y.sum() - 1.0) < 1e-12          # conservation of y0 + y1 + y2
+    assert abs(y.sum() - 1.0) < 1e-12  # conservation of y0 + y1 + y2
 
 
 @pytest.mark.parametrize("newton,n_kin", NEWTONS)
@@ -89,15 +131,14 @@ def test_convergence_order_is_five(newton, n_kin):
     wd = w * math.sqrt(1 - z * z)
     exact = math.exp(-z * w * 2.0) * (math.cos(wd * 2.0) + z * w / wd * math.sin(wd * 2.0))
     errs = []
-    for h in (0.1, 0.05, 0.025, 0.0125):           # fixed steps: loose tolerance, step capped at h
-        y, *_ = _run(linear_oscillator, [1.0, 0.0], 2.0, [w, z], 1e3, 1e3, 0.0, h0=h, h_max=h, newton=newton,
-                     n_kin=n_kin)
+    for h in (0.1, 0.05, 0.025, 0.0125):  # fixed steps: loose tolerance, step capped at h
+        y, *_ = _run(linear_oscillator, [1.0, 0.0], 2.0, [w, z], 1e3, 1e3, 0.0, h0=h, h_max=h, newton=newton, n_kin=n_kin)
         errs.append(abs(y[0] - exact))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(np.abs(orders - 5.0) < 0.15), orders
 
 
-HEATED = [2 * math.pi, 0.02, 2.0, 1e5, 5e4]         # w, z, b, k (stiff: 1e5 /s), c
+HEATED = [2 * math.pi, 0.02, 2.0, 1e5, 5e4]  # w, z, b, k (stiff: 1e5 /s), c
 
 
 @pytest.mark.parametrize("n_kin", [0, 1])
@@ -113,12 +154,13 @@ def test_slow_tail_states_against_scipy(n_kin):
     rtol = 1e-6
     errs, steps = [], []
     for n_slow in (0, 1):
-        y, stats, ot, oy = _run(heated_oscillator, [1.0, 0.0, 0.0], 5.0, HEATED, rtol, rtol, 0.05,
-                                newton=R.NEWTON_FULL, n_kin=n_kin, n_slow=n_slow)
+        y, stats, ot, oy = _run(
+            heated_oscillator, [1.0, 0.0, 0.0], 5.0, HEATED, rtol, rtol, 0.05, newton=R.NEWTON_FULL, n_kin=n_kin, n_slow=n_slow
+        )
         yr = ref.sol(ot).T
         errs.append((np.abs(oy - yr) / (rtol + rtol * np.abs(yr))).max(axis=0))
         steps.append(stats[common.S_ACCEPTED])
-    assert np.abs(yr[:, 2]).max() > 0.5                 # the tail state matters: it doubles the damping and more
+    assert np.abs(yr[:, 2]).max() > 0.5  # the tail state matters: it doubles the damping and more
     coupled, slow = errs
     assert np.all(slow[:2] < 1.0) and slow[2] < 1.5 * coupled[2]
     assert steps[1] <= 1.2 * steps[0]
@@ -132,8 +174,20 @@ def test_slow_tail_keeps_the_order_five():
     ref, *_ = _run(heated_oscillator, [1.0, 0.0, 0.0], 2.0, p, 1e-13, 1e-13, 0.0, newton=R.NEWTON_FULL)
     errs = []
     for h in (0.1, 0.05, 0.025):
-        y, *_ = _run(heated_oscillator, [1.0, 0.0, 0.0], 2.0, p, 1e3, 1e3, 0.0, h0=h, h_max=h, newton=R.NEWTON_FULL,
-                     n_slow=1, newton_tol=1e-13)
+        y, *_ = _run(
+            heated_oscillator,
+            [1.0, 0.0, 0.0],
+            2.0,
+            p,
+            1e3,
+            1e3,
+            0.0,
+            h0=h,
+            h_max=h,
+            newton=R.NEWTON_FULL,
+            n_slow=1,
+            newton_tol=1e-13,
+        )
         errs.append(abs(y[0] - ref[0]))
     orders = np.log2(np.array(errs[:-1]) / np.array(errs[1:]))
     assert np.all(np.abs(orders - 5.0) < 0.3), orders
@@ -146,7 +200,7 @@ def test_dense_output_at_constant_interval():
     wd = w * math.sqrt(1 - z * z)
     ex = np.exp(-z * w * ot) * (np.cos(wd * ot) + z * w / wd * np.sin(wd * ot))
     assert np.abs(oy[:, 0] - ex).max() < 1e-6
-    assert stats[common.S_ACCEPTED] < len(ot) / 3      # far fewer steps than outputs
+    assert stats[common.S_ACCEPTED] < len(ot) / 3  # far fewer steps than outputs
 
 
 def test_lightly_damped_oscillation_keeps_its_amplitude():
@@ -175,6 +229,7 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     import frbfast.runup as ru
     from frbfast.cases import load_case
     from frbfast.models import contract, point_mass
+
     case = load_case("point_mass", {})
     p = point_mass.pack_params(case)
     tab = ru.load_table(case, "table")
@@ -197,8 +252,9 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
         F = stage_rhs(Z)
         m3 = 3 * (n - n_kin)
         Js = np.empty((3, n, n))
-        RN.stage_jacobians(rhs_packed, jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js,
-                           np.empty(n), np.empty(n), np.empty(n), np.empty(n))
+        RN.stage_jacobians(
+            rhs_packed, jac_packed, 1, t, h, y, Z, F, p, tab, work, scale, Js, np.empty(n), np.empty(n), np.empty(n), np.empty(n)
+        )
         M3, piv3 = np.empty((m3, m3)), np.empty(m3, np.int64)
         assert RN.full_newton_factor(n_kin, h, Js, M3, piv3)
         dw = RN.full_newton_update(n_kin, h, Z, F, Js, M3, piv3, np.empty(m3), np.empty((3, max(n_kin, 1))), scale)
@@ -208,13 +264,14 @@ def test_full_newton_step_with_kinematic_rows_eliminated_is_the_full_systems_ste
     _, Js = update(Z, point_mass.N_KINEMATIC)
     F = stage_rhs(Z0)
     M = np.eye(3 * n) - h * np.kron(RC.A_RK, np.eye(n)) @ np.block(
-        [[Js[k] if k == i else np.zeros((n, n)) for k in range(3)] for i in range(3)])
+        [[Js[k] if k == i else np.zeros((n, n)) for k in range(3)] for i in range(3)]
+    )
     G = (Z0 - h * RC.A_RK @ F).ravel()
     S = np.tile(scale, 3)
     dz = S * np.linalg.solve(M * S[None, :] / S[:, None], -G / S)
     assert np.abs((Z - Z0).ravel() - dz).max() / np.abs(dz).max() < 1e-8
     dws = [update(Z, point_mass.N_KINEMATIC)[0] for _ in range(4)]
-    assert dws[0] < 0.1, dws            # in Newton's quadratic regime: a linear rate would show
+    assert dws[0] < 0.1, dws  # in Newton's quadratic regime: a linear rate would show
     for a, b in zip(dws, dws[1:]):
         assert b < max(a * a, 1e-9), dws
 

@@ -8,23 +8,34 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 LAYERS = [
-    ["frbfast.stack", "frbfast.store_lock", "frbfast.store", "frbfast.integrate",   # tools that know no physics
-     "frbfast.compiling", "frbfast.checks"],
-    ["frbfast.params", "frbfast.cluster", "frbfast.oils", "frbfast.thermal_params"],   # parameters; Dask clients; oils
-    ["frbfast.cases"],                                         # TOML cases -> parameters
-    ["frbfast.film"],                                          # one oil film
-    ["frbfast.builders"],                                      # offline table builders (use the films)
-    ["frbfast.models"],                                        # equations of motion
-    ["frbfast.equilibrium", "frbfast.thermal"],                # steady operating point (and its thermal state)
-    ["frbfast.linear"],                                        # linearised FRBs, Campbell
-    ["frbfast.results"],                                       # a run's record as objects
-    ["frbfast.runup", "frbfast.validity", "frbfast.run_writer", "frbfast.run_resume",  # the driver: model -> integrator -> store
-     "frbfast.run_stops"],
-    ["frbfast.analysis"],                                      # spectra, whirl lines, summaries
-    ["frbfast.plots", "frbfast.plots_compare"],                                         # Figures
-    ["frbfast.sweep"],                                         # many run-ups on Dask
-    ["frbfast.report"],                                        # files for people
-    ["frbfast.cli", "frbfast"],                                # the command and the package's API
+    [
+        "frbfast.stack",
+        "frbfast.store_lock",
+        "frbfast.store",
+        "frbfast.integrate",  # tools that know no physics
+        "frbfast.compiling",
+        "frbfast.checks",
+    ],
+    ["frbfast.params", "frbfast.cluster", "frbfast.oils", "frbfast.thermal_params"],  # parameters; Dask clients; oils
+    ["frbfast.cases"],  # TOML cases -> parameters
+    ["frbfast.film"],  # one oil film
+    ["frbfast.builders"],  # offline table builders (use the films)
+    ["frbfast.models"],  # equations of motion
+    ["frbfast.equilibrium", "frbfast.thermal"],  # steady operating point (and its thermal state)
+    ["frbfast.linear"],  # linearised FRBs, Campbell
+    ["frbfast.results"],  # a run's record as objects
+    [
+        "frbfast.runup",
+        "frbfast.validity",
+        "frbfast.run_writer",
+        "frbfast.run_resume",  # the driver: model -> integrator -> store
+        "frbfast.run_stops",
+    ],
+    ["frbfast.analysis"],  # spectra, whirl lines, summaries
+    ["frbfast.plots", "frbfast.plots_compare"],  # Figures
+    ["frbfast.sweep"],  # many run-ups on Dask
+    ["frbfast.report"],  # files for people
+    ["frbfast.cli", "frbfast"],  # the command and the package's API
 ]
 
 
@@ -51,7 +62,7 @@ def _imports(name, path, modules):
         elif isinstance(node, ast.ImportFrom):
             if node.level:
                 base = name.split(".") if is_pkg else name.split(".")[:-1]
-                base = base[:len(base) - node.level + 1]
+                base = base[: len(base) - node.level + 1]
                 mod = ".".join(base + ([node.module] if node.module else []))
             else:
                 mod = node.module
@@ -82,7 +93,7 @@ def test_no_module_imports_from_a_layer_above_it():
     for name, path in sorted(modules.items()):
         for dep in sorted(_imports(name, path, modules)):
             if dep == "frbfast" and name != "frbfast":
-                continue                     # the package itself only for its __version__
+                continue  # the package itself only for its __version__
             if _layer(dep) > _layer(name):
                 upward.append(f"{name} (layer {_layer(name)}) imports {dep} (layer {_layer(dep)})")
     assert not upward, "\n".join(upward)
@@ -97,7 +108,7 @@ def test_no_import_cycles():
         state[n] = 1
         for d in sorted(graph.get(n, ())):
             if state.get(d) == 1:
-                cycles.append(" -> ".join(stack[stack.index(d):] + [d]) if d in stack else f"{n} -> {d}")
+                cycles.append(" -> ".join(stack[stack.index(d) :] + [d]) if d in stack else f"{n} -> {d}")
             elif d not in state:
                 visit(d, stack + [d])
         state[n] = 2
@@ -112,18 +123,19 @@ def test_the_layer_walk_sees_the_imports():
     """The walker itself: it finds a relative, an absolute and a lazy import."""
     modules = _modules()
     assert "frbfast.params" in _imports("frbfast.cases", modules["frbfast.cases"], modules)
-    assert "frbfast.film.exact" in _imports("frbfast.builders.film_tables", modules["frbfast.builders.film_tables"],
-                                            modules)
-    assert "frbfast.analysis.verify" in _imports("frbfast.analysis.summary", modules["frbfast.analysis.summary"],
-                                                 modules)
+    assert "frbfast.film.exact" in _imports("frbfast.builders.film_tables", modules["frbfast.builders.film_tables"], modules)
+    assert "frbfast.analysis.verify" in _imports("frbfast.analysis.summary", modules["frbfast.analysis.summary"], modules)
 
 
 def test_every_package_directory_is_installed():
     """pyproject.toml lists each package explicitly: a new subpackage left out would be missing
     from a plain install (the editable one would hide it)."""
     import tomllib
+
     listed = set(tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["packages"])
-    found = {".".join(("frbfast",) + p.parent.relative_to(ROOT / "frbfast").parts).rstrip(".")
-             for p in (ROOT / "frbfast").rglob("__init__.py")}
+    found = {
+        ".".join(("frbfast",) + p.parent.relative_to(ROOT / "frbfast").parts).rstrip(".")
+        for p in (ROOT / "frbfast").rglob("__init__.py")
+    }
     found = {f[:-1] if f.endswith(".") else f for f in found} | {"frbfast.builders", "frbfast.tables"}
     assert found <= listed, sorted(found - listed)

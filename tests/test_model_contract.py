@@ -23,7 +23,7 @@ CASES = {
     "rotor_frb_thermal": ("turbocharger", THERMAL),
     "rotor_frb, finite-element spec": ("demonstrator", []),
 }
-T = 1.0         # s: 25,000 RPM on every bundled run-up's profile
+T = 1.0  # s: 25,000 RPM on every bundled run-up's profile
 
 
 def _state(model):
@@ -65,7 +65,7 @@ def test_the_record_names_and_sizes_every_state(built):
     assert m.thermal == (m.thermal_along is not None) == m.name.endswith("_thermal")
     prof = m.speed_profile(p)
     assert prof.shape[0] == 3 and np.all(np.diff(prof[0]) > 0)
-    if m.name.startswith("point_mass"):           # its states are FRB_STATES in order, by name
+    if m.name.startswith("point_mass"):  # its states are FRB_STATES in order, by name
         assert m.state_names[:9] == contract.FRB_STATES and m.layout == tuple(range(9))
 
 
@@ -94,12 +94,12 @@ def test_the_jacobian_is_the_derivative_of_the_right_hand_side(built):
         fd[:, j] = (fp - fm) / (yp[j] - ym[j])
     scale = np.abs(fd).max(axis=1, keepdims=True) + 1e-300
     err = np.abs(J - fd) / scale
-    slow = [i for i, name in enumerate(m.state_names) if name.startswith("dT_")]     # the temperatures
+    slow = [i for i, name in enumerate(m.state_names) if name.startswith("dT_")]  # the temperatures
     mech = [i for i in range(n) if i not in slow]
     assert np.max(err[mech]) < 2e-3, label
-    if slow:        # their rows: the derivative in the temperatures (the contract lets them leave out
-        assert np.max(err[np.ix_(slow, slow)]) < 2e-3, label     # the flows' dependence on the motion)
-    for i in range(m.kinematic_full):             # the kinematic rows are exact
+    if slow:  # their rows: the derivative in the temperatures (the contract lets them leave out
+        assert np.max(err[np.ix_(slow, slow)]) < 2e-3, label  # the flows' dependence on the motion)
+    for i in range(m.kinematic_full):  # the kinematic rows are exact
         assert J[i].sum() == 1.0 and np.count_nonzero(J[i]) == 1
 
 
@@ -114,12 +114,12 @@ def test_the_monitor_writes_each_films_margin_first(built):
         L = case.layout_of(k) if len(frbs) > 1 else m.layout
         eps_i = math.hypot(y[L[0]] - y[L[2]], y[L[1]] - y[L[3]]) / c.geometry.C_inner
         eps_o = math.hypot(y[L[2]], y[L[3]]) / c.geometry.C_outer
-        margins = out[2 * k:2 * k + 2]
-        if not m.thermal:                # thermal films' clearances grow with their temperatures
+        margins = out[2 * k : 2 * k + 2]
+        if not m.thermal:  # thermal films' clearances grow with their temperatures
             assert margins == pytest.approx([1 - eps_i, 1 - eps_o], rel=1e-12)
         else:
             assert np.all((margins > 0) & (margins < 1))
-    assert np.all(np.isfinite(out[:m.n_margin(p)]))
+    assert np.all(np.isfinite(out[: m.n_margin(p)]))
 
 
 def test_the_film_outputs_follow_a_trajectory(built):
@@ -138,4 +138,4 @@ def test_the_registry_restores_the_case_from_its_record(built):
     back = registry.case_from_record(rec["case_kind"], from_toml(m.case.name, rec["case_toml"]))
     again = registry.model_for(back)
     assert again.name == m.name and again.state_names == m.state_names
-    assert np.array_equal(again.pack_params(), p)       # the same packed parameters: the same fingerprint
+    assert np.array_equal(again.pack_params(), p)  # the same packed parameters: the same fingerprint

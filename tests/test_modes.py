@@ -16,17 +16,33 @@ T_BLOCK = 0.05
 
 def _line_and_wf(t, f_hz, n_blocks=5):
     centres = np.linspace(0.1, t[-1] - 0.1, n_blocks)
-    wf = spectra.Waterfall(rpm=np.arange(n_blocks) * 1000.0, t_centre=centres, shaft_hz=np.full(n_blocks, 3 * f_hz),
-                           freq_hz=np.zeros(1), amplitude=np.zeros((n_blocks, 1)), t_block=T_BLOCK)
+    wf = spectra.Waterfall(
+        rpm=np.arange(n_blocks) * 1000.0,
+        t_centre=centres,
+        shaft_hz=np.full(n_blocks, 3 * f_hz),
+        freq_hz=np.zeros(1),
+        amplitude=np.zeros((n_blocks, 1)),
+        t_block=T_BLOCK,
+    )
     ln = tracking.Line(kind="subsynchronous")
     for b in range(n_blocks):
         ln.add(b, wf.rpm[b], f_hz, 1 / 3, 1.0)
     return ln, wf
 
 
-@pytest.mark.parametrize("phase_deg, mode", [(0.0, "cylindrical"), (25.0, "cylindrical"), (-40.0, "cylindrical"),
-                                             (180.0, "conical"), (-150.0, "conical"), (135.0, "conical"),
-                                             (90.0, "mixed"), (-100.0, "mixed")])
+@pytest.mark.parametrize(
+    "phase_deg, mode",
+    [
+        (0.0, "cylindrical"),
+        (25.0, "cylindrical"),
+        (-40.0, "cylindrical"),
+        (180.0, "conical"),
+        (-150.0, "conical"),
+        (135.0, "conical"),
+        (90.0, "mixed"),
+        (-100.0, "mixed"),
+    ],
+)
 @pytest.mark.parametrize("film", ["inner", "outer"])
 def test_synthetic_orbits_of_known_phase_get_their_mode_and_film(phase_deg, mode, film):
     """Journals whirl forward at 300 Hz, journal 2 ``phase_deg`` ahead of journal 1, unequal in size,
@@ -45,7 +61,7 @@ def test_synthetic_orbits_of_known_phase_get_their_mode_and_film(phase_deg, mode
     modes.label_lines([ln], wf, t, [j1 + noise(), j2 + noise()], [r1 + noise(), r2 + noise()])
     assert ln.mode == mode
     assert modes.FILM_OF_BODY[ln.body] == film
-    off = (ln.journal_phase_deg - phase_deg + 180.0) % 360.0 - 180.0      # on the circle: 180 = -180
+    off = (ln.journal_phase_deg - phase_deg + 180.0) % 360.0 - 180.0  # on the circle: 180 = -180
     assert abs(off) < 1.0
     assert modes.describe(ln) == f"{mode} {film}-film"
 
@@ -59,18 +75,17 @@ def test_the_known_modes_of_a_symmetric_rotor_on_two_equal_springs():
     cylindrical bounce (journals in phase), the next the conical rock (in anti-phase), by symmetry;
     their shapes, whirled forward, are classified so."""
     keys = case_keys(load_case("turbocharger"))
-    keys.update(shaft=[[0.1, 4e-3]], disks=[], frbs=[{"name": "a", "z": 0.02}, {"name": "b", "z": 0.08}],
-                n_modes=0)
+    keys.update(shaft=[[0.1, 4e-3]], disks=[], frbs=[{"name": "a", "z": 0.02}, {"name": "b", "z": 0.08}], n_modes=0)
     spec = build("symmetric", keys)
     rot = rotor_case.assemble(spec)
     k = np.zeros((rot.n, rot.n))
     for ix, iy in rot.bearings:
-        k[ix, ix] = k[iy, iy] = 2e5                    # soft springs: the rigid-body modes come first
+        k[ix, ix] = k[iy, iy] = 2e5  # soft springs: the rigid-body modes come first
     f, _, _, vec = rot.modes(0.0, K_extra=k)
     (a1, _), (a2, _) = rot.bearings
     t = np.arange(0.0, 0.6, DT)
     found = []
-    for m in range(0, 4, 2):                           # x and y planes pair up: one of each pair
+    for m in range(0, 4, 2):  # x and y planes pair up: one of each pair
         v = vec[:, m]
         v = v / v[np.argmax(np.abs(v))]
         shape = (v[a1].real + v[rot.bearings[0][1]].real, v[a2].real + v[rot.bearings[1][1]].real)
@@ -97,7 +112,7 @@ def test_a_line_whose_phase_turns_through_90_degrees_is_split_where_its_mode_cha
     assert [s.mode for s in lines] == ["cylindrical", "mixed", "conical"]
     assert all(modes.FILM_OF_BODY[s.body] == "inner" for s in lines)
     assert sum(len(s.blocks) for s in lines) == n_blocks and all(s.track == 0 for s in lines)
-    for s in lines:                       # each block's own phase lies in its segment's band (one block of slack)
+    for s in lines:  # each block's own phase lies in its segment's band (one block of slack)
         ph = np.degrees(np.interp(wf.t_centre[s.blocks], t, phase))
         assert {modes.mode_of_phase(p) for p in ph[1:-1]} <= {s.mode}
     assert [s.follows for s in lines] == ["", "cylindrical inner-film", "mixed inner-film"]
@@ -115,7 +130,7 @@ def test_a_phase_wandering_for_fewer_blocks_than_a_segment_needs_does_not_split_
     assert modes._runs([A, A, A, B, A, A, A]) == [(A, 0, 7)]
     assert modes._runs([B, A, A, A, A]) == [(A, 0, 5)]
     assert modes._runs([A, A, A, B, B, B]) == [(A, 0, 3), (B, 3, 6)]
-    assert modes._runs([A, B]) == [(B, 0, 2)]          # too short for either: one run, the later label
+    assert modes._runs([A, B]) == [(B, 0, 2)]  # too short for either: one run, the later label
 
 
 def test_a_single_frb_line_says_why_it_has_no_mode():

@@ -8,8 +8,9 @@ from frbfast import film
 from frbfast.cases import BeamCaseSpec, SensitivityStudy, load_case, parse_override
 from frbfast.params import FRBGeometry, ParameterError, PointMassCase, SpeedProfile
 
-GEO = dict(R_shaft=3e-3, R_ring_outer=5.5e-3, C_inner=15e-6, C_outer=36e-6, L_inner=4e-3, L_outer=7e-3,
-           mu_inner=12e-3, mu_outer=12e-3)
+GEO = dict(
+    R_shaft=3e-3, R_ring_outer=5.5e-3, C_inner=15e-6, C_outer=36e-6, L_inner=4e-3, L_outer=7e-3, mu_inner=12e-3, mu_outer=12e-3
+)
 FILM = dict(clearance=15e-6, length=4e-3, radius=3e-3, viscosity=12e-3, dx=1e-6, dy=0.0)
 
 
@@ -17,7 +18,7 @@ def test_bundled_cases_load():
     pm = load_case("point_mass")
     assert isinstance(pm, PointMassCase)
     assert pm.options.wedge == "thesis" and pm.options.cavitation_margin == 101325.0
-    assert math.isclose(pm.speed.t_end, 9.0)                       # 0..225,000 RPM at 25,000 RPM/s
+    assert math.isclose(pm.speed.t_end, 9.0)  # 0..225,000 RPM at 25,000 RPM/s
     assert math.isclose(pm.speed.w_rad_s[-1], 3750 * 2 * math.pi)
     v = load_case("verification")
     assert v.speed.w_rad_s == (4 * math.pi,) and v.duration == 4.0
@@ -42,16 +43,19 @@ def test_user_file_with_base(tmp_path):
     assert c.geometry.C_outer == 40e-6 and c.options.wedge == "mean" and c.shaft.m_shaft == 35e-3
 
 
-@pytest.mark.parametrize("key,value,words", [
-    ("C_iner", 1e-5, ["unknown key 'C_iner'", "did you mean 'C_inner'"]),
-    ("C_inner", -1e-5, ["C_inner = -1e-05", "> 0"]),
-    ("C_inner", 0.0, ["C_inner = 0.0", "> 0"]),
-    ("L_outer", float("nan"), ["L_outer = nan", "finite"]),
-    ("C_inner", 1e-3, ["C_inner = 0.001", "much smaller than the radius"]),
-    ("R_ring_outer", 3.01e-3, ["R_ring_outer", "R_ring_inner"]),
-    ("wedge", "average", ["wedge = 'average'", "'mean'", "'thesis'"]),
-    ("m_ring", "heavy", ["m_ring = 'heavy'", "number"]),
-])
+@pytest.mark.parametrize(
+    "key,value,words",
+    [
+        ("C_iner", 1e-5, ["unknown key 'C_iner'", "did you mean 'C_inner'"]),
+        ("C_inner", -1e-5, ["C_inner = -1e-05", "> 0"]),
+        ("C_inner", 0.0, ["C_inner = 0.0", "> 0"]),
+        ("L_outer", float("nan"), ["L_outer = nan", "finite"]),
+        ("C_inner", 1e-3, ["C_inner = 0.001", "much smaller than the radius"]),
+        ("R_ring_outer", 3.01e-3, ["R_ring_outer", "R_ring_inner"]),
+        ("wedge", "average", ["wedge = 'average'", "'mean'", "'thesis'"]),
+        ("m_ring", "heavy", ["m_ring = 'heavy'", "number"]),
+    ],
+)
 def test_bad_case_values_name_the_parameter(key, value, words):
     with pytest.raises(ParameterError) as exc:
         load_case("point_mass", {key: value})
@@ -74,7 +78,7 @@ def test_bad_film_input():
 
 def test_geometry_and_profile_checks():
     with pytest.raises(ParameterError, match="R_ring_outer"):
-        FRBGeometry(**dict(GEO, R_ring_outer=3.0e-3))        # ring inner radius 3.015 mm > outer
+        FRBGeometry(**dict(GEO, R_ring_outer=3.0e-3))  # ring inner radius 3.015 mm > outer
     with pytest.raises(ParameterError, match="times must increase"):
         SpeedProfile.table([0.0, 1.0, 1.0], [0, 100, 200])
     with pytest.raises(ParameterError, match="first time"):
@@ -84,6 +88,7 @@ def test_geometry_and_profile_checks():
 def test_speed_profile_angle_is_the_integral_of_speed():
     import numpy as np
     from frbfast.models.point_mass import shaft_speed
+
     prof = SpeedProfile.table([0.0, 1.0, 3.0], [0.0, 6000.0, 3000.0])
     packed = prof.packed()
     ts = np.linspace(0, 4.0, 4001)

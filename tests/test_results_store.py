@@ -42,9 +42,11 @@ def test_an_older_record_with_the_thesis_element_groups_still_reads():
 def test_overrides_survive_a_fresh_process(run, tmp_path):
     """The store records every parameter: a fresh process rebuilds the overridden case from it."""
     npz = tmp_path / "back.npz"
-    code = ("import numpy as np, frbfast.runup as ru; r = ru.load(%r); "
-            "np.savez(%r, eps=r.eps_s_star, f=r.film('inner', 'force_n'), pk=r.film('outer', 'peak_pressure_pa'), "
-            "c=r.case.geometry.C_inner)") % (run.store, str(npz))
+    code = (
+        "import numpy as np, frbfast.runup as ru; r = ru.load(%r); "
+        "np.savez(%r, eps=r.eps_s_star, f=r.film('inner', 'force_n'), pk=r.film('outer', 'peak_pressure_pa'), "
+        "c=r.case.geometry.C_inner)"
+    ) % (run.store, str(npz))
     subprocess.run([sys.executable, "-c", code], check=True)
     back = np.load(npz)
     assert float(back["c"]) == OVERRIDES["C_inner"]
@@ -63,6 +65,7 @@ def test_a_store_cut_off_mid_write_reads_only_the_recorded_rows(run, tmp_path):
     import shutil
 
     import zarr
+
     copy = tmp_path / "cut.zarr"
     shutil.copytree(run.store, copy)
     n, k = RunStore.open(copy).recorded()
@@ -70,17 +73,19 @@ def test_a_store_cut_off_mid_write_reads_only_the_recorded_rows(run, tmp_path):
     for a, b in (("time", "y"), ("step_time", "y_step")):
         m = g[a].shape[0]
         g[a].resize((m + 500,))
-        g[b].resize((m + 500, g[b].shape[1]))            # zeros past the recorded end, as after a kill
+        g[b].resize((m + 500, g[b].shape[1]))  # zeros past the recorded end, as after a kill
     back = ru.load(copy)
     assert len(back.t) == n == len(run.t) and len(back.t_step) == k == len(run.t_step)
     assert np.array_equal(back.y, run.y) and np.all(back.ring_speed_ratio[1:] > 0)
     import xarray as xr
-    with xr.open_zarr(copy) as ds:                         # consolidated metadata: the recorded shape
+
+    with xr.open_zarr(copy) as ds:  # consolidated metadata: the recorded shape
         assert ds.sizes["time"] == n
 
 
 def test_xarray_opens_the_store_with_units_and_the_case(run):
     import xarray as xr
+
     with xr.open_zarr(run.store) as ds:
         assert ds.time.attrs["units"] == "s" and list(ds.state.values) == list(ru.STATE_NAMES)
         units = dict(zip(ds.state.values, ds.state_units.values))
@@ -94,7 +99,7 @@ def test_xarray_opens_the_store_with_units_and_the_case(run):
 
 def test_result_pickles_and_exports_to_xarray(run):
     back = pickle.loads(pickle.dumps(run))
-    assert len(pickle.dumps(run)) < 20 * run.y.nbytes + 10 ** 6      # the 69 MB table stays behind
+    assert len(pickle.dumps(run)) < 20 * run.y.nbytes + 10**6  # the 69 MB table stays behind
     assert np.array_equal(back.film("inner", "peak_pressure_pa"), run.film("inner", "peak_pressure_pa"))
     ds = run.to_xarray()
     assert ds.x_s.attrs["units"] == "m" and ds.inner_force_n.attrs["units"] == "N"
@@ -105,6 +110,7 @@ def test_result_pickles_and_exports_to_xarray(run):
 def test_film_outputs_are_at_the_accepted_steps(run):
     """Film outputs come from the step points the integrator accepted, the maxima too."""
     from frbfast.analysis.summary import film_maxima
+
     assert np.all(np.diff(run.t_step) > 0) and run.t_step[-1] == pytest.approx(0.12)
     assert len(run.film("inner", "force_n")) == len(run.t_step) == run.stats["accepted"]
     m = film_maxima(run)
@@ -113,6 +119,7 @@ def test_film_outputs_are_at_the_accepted_steps(run):
 
 def test_an_older_or_foreign_store_is_refused_by_name(tmp_path):
     import zarr
+
     g = zarr.open_group(str(tmp_path / "x.zarr"), mode="w", zarr_format=3)
     g.attrs["frbfast_run"] = {"case": "point_mass"}
     with pytest.raises(StoreError, match="older frbfast"):

@@ -27,8 +27,8 @@ def _force_error(I, ref):
 
 
 def test_second_order_in_the_grid_and_richardson_error_below_1e_4():
-    eps, alpha, lam, ld = 0.5, 1.0, 0.5, 0.67          # a thesis inner film, cavitated band inside
-    grids = [R.Grid(128, 16), R.Grid(256, 32), R.Grid(512, 64)]     # the last: the default
+    eps, alpha, lam, ld = 0.5, 1.0, 0.5, 0.67  # a thesis inner film, cavitated band inside
+    grids = [R.Grid(128, 16), R.Grid(256, 32), R.Grid(512, 64)]  # the last: the default
     G = np.array([R.solve(eps, alpha, lam, ld, g).integrals[:2] for g in grids])
     d1, d2 = G[1] - G[0], G[2] - G[1]
     order = np.log2(np.abs(d1 / d2))
@@ -43,7 +43,7 @@ def test_short_bearing_limit_at_lam_0_is_the_exact_solver_with_error_of_order_ld
     ref = _exact(eps, alpha, 0.0)
     errs = [_force_error(R.solve(eps, alpha, 0.0, ld, R.Grid(512, 16)).integrals, ref) for ld in (0.1, 0.05)]
     assert errs[0] < 0.05
-    assert 3.0 < errs[0] / errs[1] < 5.0, errs       # halving L/D divides the error by about 4
+    assert 3.0 < errs[0] / errs[1] < 5.0, errs  # halving L/D divides the error by about 4
 
 
 @pytest.mark.parametrize("eps, alpha, lam", [(0.5, 1.0, 0.5), (0.8, 2.0, 2.0)])
@@ -62,25 +62,26 @@ def test_short_limit_with_a_margin_is_the_flux_continuous_form_not_the_clipped_o
 def test_flux_continuous_form_at_its_own_limits():
     """lam above max g: no cavitation (equal to the clipped rule's full film); lam -> 0: the half film."""
     eps, alpha = 0.6, 0.7
-    gmax = float(np.max(np.cos(np.linspace(-np.pi, np.pi, 20001) - alpha)
-                        / (1 + eps * np.cos(np.linspace(-np.pi, np.pi, 20001))) ** 3))
-    np.testing.assert_allclose(R.short_flux_continuous(eps, alpha, 1.01 * gmax), _exact(eps, alpha, 1.01 * gmax),
-                               rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(R.short_flux_continuous(eps, alpha, 1e-12)[:3], _exact(eps, alpha, 0.0)[:3],
-                               rtol=1e-5)
+    gmax = float(
+        np.max(np.cos(np.linspace(-np.pi, np.pi, 20001) - alpha) / (1 + eps * np.cos(np.linspace(-np.pi, np.pi, 20001))) ** 3)
+    )
+    np.testing.assert_allclose(
+        R.short_flux_continuous(eps, alpha, 1.01 * gmax), _exact(eps, alpha, 1.01 * gmax), rtol=1e-9, atol=1e-12
+    )
+    np.testing.assert_allclose(R.short_flux_continuous(eps, alpha, 1e-12)[:3], _exact(eps, alpha, 0.0)[:3], rtol=1e-5)
 
 
 def _full_sommerfeld(eps, alpha):
     """beta (G_n, G_t) of the infinitely long, uncavitated film, from the Sommerfeld integrals
     int H^-3, int cos/H^3, int cos^2/H^3, int sin^2/H^3 (H = 1 + eps cos psi), closed forms:
     the 1-D Reynolds equation d/dpsi (H^3 dpi/dpsi) = 2 cos(psi - alpha) integrated twice."""
-    s = math.sqrt(1 - eps ** 2)
-    I2 = 2 * math.pi / s ** 3
-    I3 = math.pi * (2 + eps ** 2) / s ** 5
-    C1 = (I2 - I3) / eps                      # int cos / H^3
-    C2 = (2 * math.pi / s - 2 * I2 + I3) / eps ** 2    # int cos^2 / H^3
-    S2 = math.pi / s ** 3                     # int sin^2 / H^3
-    c = 2 * C1 / I3                           # periodicity of the wedge part
+    s = math.sqrt(1 - eps**2)
+    I2 = 2 * math.pi / s**3
+    I3 = math.pi * (2 + eps**2) / s**5
+    C1 = (I2 - I3) / eps  # int cos / H^3
+    C2 = (2 * math.pi / s - 2 * I2 + I3) / eps**2  # int cos^2 / H^3
+    S2 = math.pi / s**3  # int sin^2 / H^3
+    c = 2 * C1 / I3  # periodicity of the wedge part
     return np.array([1.5 * math.cos(alpha) * (-2 * S2), 1.5 * math.sin(alpha) * (c * C1 - 2 * C2)])
 
 
@@ -89,19 +90,19 @@ def test_sommerfeld_integrals_are_right():
     psi = np.linspace(0, 2 * np.pi, 4096, endpoint=False)
     H = 1 + eps * np.cos(psi)
     w = 2 * np.pi / psi.size
-    s = math.sqrt(1 - eps ** 2)
-    assert np.sum(H ** -3) * w == pytest.approx(math.pi * (2 + eps ** 2) / s ** 5, rel=1e-12)
-    assert np.sum(np.sin(psi) ** 2 / H ** 3) * w == pytest.approx(math.pi / s ** 3, rel=1e-12)
-    C2 = (2 * math.pi / s - 2 * 2 * math.pi / s ** 3 + math.pi * (2 + eps ** 2) / s ** 5) / eps ** 2
-    assert np.sum(np.cos(psi) ** 2 / H ** 3) * w == pytest.approx(C2, rel=1e-12)
+    s = math.sqrt(1 - eps**2)
+    assert np.sum(H**-3) * w == pytest.approx(math.pi * (2 + eps**2) / s**5, rel=1e-12)
+    assert np.sum(np.sin(psi) ** 2 / H**3) * w == pytest.approx(math.pi / s**3, rel=1e-12)
+    C2 = (2 * math.pi / s - 2 * 2 * math.pi / s**3 + math.pi * (2 + eps**2) / s**5) / eps**2
+    assert np.sum(np.cos(psi) ** 2 / H**3) * w == pytest.approx(C2, rel=1e-12)
 
 
 @pytest.mark.parametrize("eps, alpha", [(0.4, -math.pi / 2), (0.6, 0.0), (0.5, 1.0)])
 def test_long_bearing_limit_is_the_full_sommerfeld_solution(eps, alpha):
     ref = _full_sommerfeld(eps, alpha)
-    G = {ld: R.solve(eps, alpha, math.inf, ld, R.Grid(256, 128)).integrals[:2] * ld ** 2 for ld in (4.0, 8.0)}
+    G = {ld: R.solve(eps, alpha, math.inf, ld, R.Grid(256, 128)).integrals[:2] * ld**2 for ld in (4.0, 8.0)}
     errs = [_force_error(G[ld], ref) for ld in (4.0, 8.0)]
-    assert 1.9 < errs[0] / errs[1] < 2.1, errs        # edge losses of order D / L
+    assert 1.9 < errs[0] / errs[1] < 2.1, errs  # edge losses of order D / L
     # extrapolated in D / L, the edge loss goes: what is left is the grid and O((D/L)^2)
     assert _force_error(2.0 * G[8.0] - G[4.0], ref) < 2e-3
 
@@ -113,9 +114,11 @@ def test_long_bearing_limit_is_the_full_sommerfeld_solution(eps, alpha):
 # 12-3 there, and transcribed in ibell/pdsim, PDSim/core/bearings.py) and the attitude angle for
 # L/D = 1 (same table). Printed to three significant figures (attitude to 0.01 degree).
 RB_EPS = [0.1, 0.2, 0.4, 0.6, 0.8, 0.9]
-RB_S = {1.0: [1.33, 0.631, 0.264, 0.121, 0.0446, 0.0188],
-        0.5: [4.31, 2.03, 0.779, 0.319, 0.0923, 0.0313],
-        0.25: [16.2, 7.57, 2.83, 1.07, 0.261, 0.0736]}
+RB_S = {
+    1.0: [1.33, 0.631, 0.264, 0.121, 0.0446, 0.0188],
+    0.5: [4.31, 2.03, 0.779, 0.319, 0.0923, 0.0313],
+    0.25: [16.2, 7.57, 2.83, 1.07, 0.261, 0.0736],
+}
 RB_PHI_LD1 = [79.5, 74.02, 63.10, 50.58, 36.24, 26.45]
 
 
@@ -124,7 +127,7 @@ def _sommerfeld_and_attitude(eps, ld):
     V = eps w / 2, alpha = -pi/2, W = mu R L^3 V |G| / C^2, and S = 1 / (2 pi (L/D)^2 eps |G|)."""
     s = R.solve(eps, -math.pi / 2, 0.0, ld, R.Grid(256, 32), supply_line=True)
     G = math.hypot(s.G_n, s.G_t)
-    return 1.0 / (2 * math.pi * ld ** 2 * eps * G), math.degrees(math.atan2(abs(s.G_t), abs(s.G_n)))
+    return 1.0 / (2 * math.pi * ld**2 * eps * G), math.degrees(math.atan2(abs(s.G_t), abs(s.G_n)))
 
 
 @pytest.mark.parametrize("ld", [1.0, 0.5, 0.25])
@@ -158,7 +161,7 @@ def test_pressure_gradient_torque_difference_is_the_load_couple(eps, alpha, lam,
     coarse, fine = (R.solve(eps, alpha, lam, ld, g) for g in (R.Grid(128, 16), R.Grid(256, 32)))
     gap = [abs(s.Q / (4.0 / 3.0 * eps * s.G_t) - 1.0) for s in (coarse, fine)]
     assert gap[1] < 2e-4, gap
-    assert 3.5 < gap[0] / gap[1] < 4.5, gap           # second order
+    assert 3.5 < gap[0] / gap[1] < 4.5, gap  # second order
 
 
 @pytest.mark.parametrize("eps, alpha, lam", [(0.6, 0.4, 0.3), (0.9, 2.2, 2.0), (0.3, -1.7, 0.05)])
@@ -188,17 +191,18 @@ def test_prolonged_cavitated_set():
     assert f.shape == (8, 6)
     assert np.array_equal(f[0::2, 0::2], c)
     assert np.array_equal(f[3, 0::2], c[1] & c[2]) and np.array_equal(f[7, 0::2], c[3] & c[0])
-    assert f[2, 1] and f[2, 3] and not f[2, 5]          # between zeta nodes 0-1 and 1-2; next to the edge
+    assert f[2, 1] and f[2, 3] and not f[2, 5]  # between zeta nodes 0-1 and 1-2; next to the edge
 
 
 # ---------------------------------------------------------------- the shear integrals' full-film region
+
 
 @pytest.mark.parametrize("eps", [0.2, 0.6, 0.9])
 def test_a_full_film_has_petroffs_shear_integrals(eps):
     """No cavitation (lam huge): J = int dpsi / H = 2 pi / sqrt(1 - eps^2), K_n = 0 and
     K_t = -int cos(psi) / H = (2 pi / eps) (1 / sqrt(1 - eps^2) - 1), to rounding (closed forms)."""
     f = R.solve(eps, 1.0, 1e6, 0.7, R.Grid(256, 32))
-    s = math.sqrt(1.0 - eps ** 2)
+    s = math.sqrt(1.0 - eps**2)
     assert f.J == pytest.approx(2 * math.pi / s, rel=1e-10)
     assert abs(f.K_n) < 1e-10 and f.K_t == pytest.approx(2 * math.pi / eps * (1 / s - 1), rel=1e-9)
 
@@ -210,8 +214,7 @@ def test_the_shear_integrals_tend_to_the_short_films_at_lam_0(eps, alpha):
     finite film's free boundary bends over an axial length, L/D of the circumference; the forces, which
     that zone does not carry, converge at second order)."""
     ref = _exact(eps, alpha, 0.0)[2:5]
-    errs = [np.max(np.abs(R.solve(eps, alpha, 0.0, ld, R.Grid(512, 32)).integrals[2:5] - ref)) / ref[0]
-            for ld in (0.2, 0.1)]
+    errs = [np.max(np.abs(R.solve(eps, alpha, 0.0, ld, R.Grid(512, 32)).integrals[2:5] - ref)) / ref[0] for ld in (0.2, 0.1)]
     assert 1.6 < errs[0] / errs[1] < 2.5 and errs[1] < 0.07, errs
 
 
@@ -232,7 +235,7 @@ def test_a_cavitated_zone_off_the_mid_plane_still_counts_its_full_film():
         full = (w > 0).astype(float)
         full[:, m] = np.maximum(full[:, m], full[:, m - 1])
         H = 1.0 + eps * np.cos(f.psi)
-        xi = 2 * math.pi * np.arange(n) / n                   # psi = xi + b sin(xi): the solver's stretched grid
+        xi = 2 * math.pi * np.arange(n) / n  # psi = xi + b sin(xi): the solver's stretched grid
         dpsi = (1.0 + R.default_stretch(eps) * np.cos(xi)) * 2 * math.pi / n
         return f, float(np.sum((full @ vol) / H * dpsi))
 
@@ -240,9 +243,9 @@ def test_a_cavitated_zone_off_the_mid_plane_still_counts_its_full_film():
     w = f.pressure + lam
     m = w.shape[1] - 1
     edge_lines = [j for j in range(w.shape[0]) if w[j, 0] > 0 and np.any(w[j, :m] <= 0)]
-    assert len(edge_lines) >= 5                               # the mid-plane full, cavitated nearer the edge
+    assert len(edge_lines) >= 5  # the mid-plane full, cavitated nearer the edge
     f2, count2 = both(512)
-    assert abs(f2.J - count2) < abs(f.J - count)             # the two estimates approach each other
+    assert abs(f2.J - count2) < abs(f.J - count)  # the two estimates approach each other
     assert abs(f.J / f2.J - 1.0) < 5e-3 and abs(f.J / 4.561 - 1.0) > 0.06
 
 

@@ -19,8 +19,15 @@ from runup_helpers import central_differences, two_mass_rotor_case
 def _jeffcott_as_matrices(pm_case):
     """The point-mass shaft written as a 2-DOF matrix rotor (mass only, journal = the mass)."""
     m = pm_case.shaft.m_shaft
-    rot = B.from_matrices(np.diag([m, m]), np.zeros((2, 2)), bearing_dof=[("x", "y")], dof=["x", "y"],
-                          gravity=[m, 0.0], unbalance_x=[1.0, 0.0], unbalance_y=[0.0, 1.0])
+    rot = B.from_matrices(
+        np.diag([m, m]),
+        np.zeros((2, 2)),
+        bearing_dof=[("x", "y")],
+        dof=["x", "y"],
+        gravity=[m, 0.0],
+        unbalance_x=[1.0, 0.0],
+        unbalance_y=[0.0, 1.0],
+    )
     return rotor_frb.RotorCase(name=pm_case.name, rotor=rot, frb=pm_case, unbalance_scale=pm_case.shaft.unbalance_kgm)
 
 
@@ -43,7 +50,7 @@ def test_rotor_jacobian_matches_central_differences(tmp_path):
     p = rotor_frb.pack_params(case)
     tab = ru.load_table(case, "table")
     work = np.empty(rotor_frb.N_WORK)
-    model = registry.model_for(case)            # the compiled functions of its film method
+    model = registry.model_for(case)  # the compiled functions of its film method
     N = case.n_state
     for k in (60, 199):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
@@ -91,8 +98,24 @@ def test_linearised_bearing_carries_the_static_load_and_whirl_is_unstable():
 
 def test_demonstrator_cli_runup_and_campbell(tmp_path, capsys):
     from frbfast.cli import main
-    assert main(["runup", "demonstrator", "--t-end", "0.4", "--out", str(tmp_path / "d"), "--quiet", "--no-plots",
-                 "--whirl-hz", "150"]) == 0
+
+    assert (
+        main(
+            [
+                "runup",
+                "demonstrator",
+                "--t-end",
+                "0.4",
+                "--out",
+                str(tmp_path / "d"),
+                "--quiet",
+                "--no-plots",
+                "--whirl-hz",
+                "150",
+            ]
+        )
+        == 0
+    )
     s = json.loads((tmp_path / "d" / "summary.json").read_text())
     assert s["case"] == "demonstrator" and s["rpm_range"][1] >= 9000
     assert main(["campbell", "demonstrator", "--points", "3", "--rpm-max", "30000", "--out", str(tmp_path / "c")]) == 0
@@ -119,9 +142,10 @@ def test_two_frbs_on_two_independent_masses_are_two_point_mass_runs(tmp_path):
         for name in ru.STATE_NAMES:
             u, v = ref.state(name), rk.state(name)
             assert np.abs(u - v).max() <= 1e-5 * np.abs(u).max() + 1e-15, (k, name)
-        assert np.allclose(rk.film("inner", "force_n", at="outputs"), ref.film("inner", "force_n", at="outputs"),
-                           rtol=1e-4, atol=1e-9)
-    assert np.abs(r.at_bearing(0).eps_s_star - r.at_bearing(1).eps_s_star).max() > 0.01   # different FRBs
+        assert np.allclose(
+            rk.film("inner", "force_n", at="outputs"), ref.film("inner", "force_n", at="outputs"), rtol=1e-4, atol=1e-9
+        )
+    assert np.abs(r.at_bearing(0).eps_s_star - r.at_bearing(1).eps_s_star).max() > 0.01  # different FRBs
     lin, eqs = linear.linearised(case, 30000.0)
     assert len(eqs) == 2 and lin.n == 4 + 4 and lin.dof[-4:] == ["ring1.x", "ring1.y", "ring2.x", "ring2.y"]
 
@@ -133,7 +157,7 @@ def test_a_rotor_case_has_its_own_run_options():
     case = beam_case.from_spec(spec)
     assert case.rtol == spec.bearing.rtol and case.options == spec.bearing.options and case.speed == spec.bearing.speed
     with pytest.raises(AttributeError):
-        _ = case.geometry                                 # an FRB's, not the rotor's: case.frbs[k].geometry
+        _ = case.geometry  # an FRB's, not the rotor's: case.frbs[k].geometry
     tight = case.with_options(rtol=1e-5, drag=False)
     assert tight.rtol == 1e-5 and not tight.drag
     assert all(c.rtol == 1e-5 and not c.drag for c in tight.frbs) and tight.spec.bearing.rtol == 1e-5
@@ -142,8 +166,12 @@ def test_a_rotor_case_has_its_own_run_options():
     own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, rtol=1e-4)
     assert own.rtol == 1e-4 and own.atol == spec.bearing.atol
     # one check for the run options of both kinds of case (params.check_run_options), the same limits
-    for bad, words in (({"rectangle_points": 10 ** 6}, "rectangle_points = 1000000"), ({"rtol": 0.5}, "rtol = 0.5"),
-                       ({"drag": "yes"}, "drag = 'yes'"), ({"output_dt": -1.0}, "output_dt = -1")):
+    for bad, words in (
+        ({"rectangle_points": 10**6}, "rectangle_points = 1000000"),
+        ({"rtol": 0.5}, "rtol = 0.5"),
+        ({"drag": "yes"}, "drag = 'yes'"),
+        ({"output_dt": -1.0}, "output_dt = -1"),
+    ):
         with pytest.raises(params.ParameterError, match=words):
             rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, **bad)
         with pytest.raises(params.ParameterError, match=words):
@@ -158,10 +186,10 @@ def test_a_users_three_segment_shaft_is_not_given_the_demonstrators_split(tmp_pa
     with pytest.raises(params.ParameterError, match="bearing_node"):
         beam_case.from_spec(load_case("demonstrator", {"segments": segs}))
     case = beam_case.from_spec(load_case("demonstrator", {"segments": segs, "bearing_node": 9}))
-    assert len(case.rotor.z) - 1 == 6 + 1 + 3                      # 6 x 10 mm, 1 x 6 mm, 3 x 10 mm
+    assert len(case.rotor.z) - 1 == 6 + 1 + 3  # 6 x 10 mm, 1 x 6 mm, 3 x 10 mm
     assert np.allclose(np.diff(case.rotor.z), [0.01] * 6 + [0.006] + [0.01] * 3)
     assert case.rotor.z[9] == pytest.approx(0.086) and "finite-element shaft" in case.rotor.description
     r = ru.runup(case, t_end=0.02, out=tmp_path / "u.zarr", progress=False)
     assert r.status == "complete"
-    demo = beam_case.from_spec(load_case("demonstrator"))          # the demonstrator keeps the thesis's split
+    demo = beam_case.from_spec(load_case("demonstrator"))  # the demonstrator keeps the thesis's split
     assert np.allclose(np.diff(demo.rotor.z) * 1e3, [15.425] * 4 + [6.0] + [17.5, 5.0, 5.0, 17.5])

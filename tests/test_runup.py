@@ -20,9 +20,9 @@ def point_mass():
 
 def test_store_holds_the_run_and_derived_outputs(point_mass, tmp_path):
     r = ru.runup(point_mass, t_end=0.2, out=tmp_path / "a", progress=False, chunk=5000)
-    assert r.status == "complete" and len(r.t) == 20001          # 0 .. 0.2 s inclusive
+    assert r.status == "complete" and len(r.t) == 20001  # 0 .. 0.2 s inclusive
     assert np.allclose(r.t, np.arange(20001) * 1e-5, atol=1e-15)
-    assert np.allclose(r.shaft_speed, 2618.0 * r.t, rtol=1e-3)       # 25,000 RPM/s
+    assert np.allclose(r.shaft_speed, 2618.0 * r.t, rtol=1e-3)  # 25,000 RPM/s
     assert np.nanmax(r.ring_speed_ratio) < 0.5 and np.all(r.eps_s_star < 1)
     back = ru.load(tmp_path / "a")
     assert np.array_equal(back.y, r.y) and back.meta["formulation"]["wedge"] == "thesis"
@@ -45,7 +45,7 @@ def test_interrupted_run_resumes_to_the_same_end(point_mass, tmp_path, monkeypat
     assert partial.status == "interrupted" and "resume" in partial.meta["message"]
     # the chunk in flight may be on disk beyond the recorded resume point; resume truncates it
     assert 0 < partial.meta["resume"]["k_out"] <= len(partial.t) < len(full.t)
-    assert np.array_equal(partial.y, full.y[:len(partial.t)])
+    assert np.array_equal(partial.y, full.y[: len(partial.t)])
     resumed = ru.runup(point_mass, t_end=0.15, out=tmp_path / "cut", progress=False, chunk=3000, resume=True)
     assert np.array_equal(resumed.y, full.y) and np.array_equal(resumed.t, full.t)
 
@@ -71,7 +71,7 @@ def test_a_failed_write_stops_all_later_writes(point_mass, tmp_path, monkeypatch
     with pytest.raises(OSError, match="No space left"):
         ru.runup(point_mass, t_end=0.1, out=tmp_path / "cut", progress=False, chunk=2000)
     monkeypatch.setattr(RunStore, "append", real)
-    assert calls["n"] == 3                                   # nothing was written after the failure
+    assert calls["n"] == 3  # nothing was written after the failure
     partial = ru.load(tmp_path / "cut")
     assert partial.status == "failed" and "No space left" in partial.meta["message"]
     n = partial.meta["resume"]["k_out"]
@@ -113,6 +113,7 @@ def test_verification_case_settles_to_the_equilibrium(tmp_path):
 
 def test_bad_runup_input(point_mass):
     from frbfast.params import ParameterError
+
     with pytest.raises(ParameterError, match="dt = -1"):
         ru.runup(point_mass, dt=-1.0, progress=False)
     with pytest.raises(ParameterError, match="film = 'fast'"):
@@ -130,6 +131,7 @@ def test_full_newton_follows_the_same_run_up(point_mass):
     full Newton here (point mass, tables, margin) and the simplified iteration with the exact
     film, the literal-thesis mode and the finite-element rotors."""
     from frbfast.cases import load_case
+
     point_mass_model = registry.model_for(point_mass)
     rotor_frb = registry.model_for(load_case("demonstrator"))
     a = ru.runup(point_mass, t_end=1.5, progress=False, newton="simplified")
@@ -149,11 +151,9 @@ def test_table_and_exact_films_give_the_same_ring_speed_ratio_curve(point_mass, 
     """Over a longer span (0 to 25,000 RPM) the ring speed ratio curves agree within what rtol 1e-3
     allows on a ratio of ~0.3 (measured: 4e-5), both integrated the same way (the simplified
     iteration: newton="auto" would take full Newton with the table only)."""
-    a = ru.runup(point_mass, film="table", t_end=1.0, dt=1e-3, out=tmp_path / "t", progress=False,
-                 newton="simplified")
-    b = ru.runup(point_mass, film="exact", t_end=1.0, dt=1e-3, out=tmp_path / "e", progress=False,
-                 newton="simplified")
-    sl = slice(50, None)                                 # from 1,250 RPM on (the ratio is 0/0 at rest)
+    a = ru.runup(point_mass, film="table", t_end=1.0, dt=1e-3, out=tmp_path / "t", progress=False, newton="simplified")
+    b = ru.runup(point_mass, film="exact", t_end=1.0, dt=1e-3, out=tmp_path / "e", progress=False, newton="simplified")
+    sl = slice(50, None)  # from 1,250 RPM on (the ratio is 0/0 at rest)
     diff = np.abs(a.ring_speed_ratio[sl] - b.ring_speed_ratio[sl])
     assert diff.max() < 3e-4
 
@@ -163,11 +163,12 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
     differences of the whole right-hand side, on states along a run-up; the right-hand side it
     writes as well (the fused evaluation) against rhs_packed."""
     from frbfast.models import point_mass as point_mass_model
+
     r = ru.runup(point_mass, t_end=0.3, dt=1e-3, out=tmp_path / "j", progress=False)
     p = point_mass_model.pack_params(point_mass)
     tab = ru.load_table(point_mass, "table")
     work = np.empty(point_mass_model.N_WORK)
-    model = registry.model_for(point_mass)            # the compiled functions of its film method
+    model = registry.model_for(point_mass)  # the compiled functions of its film method
     for k in (50, 150, 299):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
         f0 = np.empty(9)
@@ -179,7 +180,7 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
         # the fused evaluation's right-hand side (point_mass_model.JAC_WRITES_RHS) is rhs_packed's to rounding
         assert np.allclose(f_fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
         Jc = central_differences(model.rhs, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9))
-        for i in range(4, 9):                       # each row to 1e-4 of its largest entry
+        for i in range(4, 9):  # each row to 1e-4 of its largest entry
             assert np.abs(J[i] - Jc[i]).max() < 1e-4 * np.abs(Jc[i]).max(), (k, i)
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
 
@@ -193,7 +194,7 @@ def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monk
     assert len(kept.t) == 5001 and np.array_equal(kept.t, read.t) and np.array_equal(kept.y, read.y)
     back = ru.load(tmp_path / "kept")
     assert np.array_equal(back.t, kept.t) and np.array_equal(back.y, kept.y)
-    assert np.array_equal(kept._speeds(kept.t_step), back._film_outputs()[1])   # the profile's w_s at the steps
+    assert np.array_equal(kept._speeds(kept.t_step), back._film_outputs()[1])  # the profile's w_s at the steps
 
 
 def test_every_compiled_function_states_its_fastmath_flags():
@@ -207,9 +208,10 @@ def test_every_compiled_function_states_its_fastmath_flags():
 
     import frbfast
     from numba.core.registry import CPUDispatcher
+
     missing = []
     for info in pkgutil.walk_packages(frbfast.__path__, "frbfast."):
-        if info.name.endswith(".__main__"):          # a program (python -m frbfast.cli), not a module to import
+        if info.name.endswith(".__main__"):  # a program (python -m frbfast.cli), not a module to import
             continue
         mod = importlib.import_module(info.name)
         for name, obj in vars(mod).items():
@@ -223,6 +225,7 @@ def test_the_tolerances_can_be_given_as_the_case_keys_or_to_runup(point_mass, tm
     """Every run setting the two ways: runup(case, rtol=...) is the run of the case with that rtol, bit for
     bit, and records it; --rtol outside its range is refused by name."""
     from frbfast.cli import main
+
     a = ru.runup(point_mass, t_end=0.05, rtol=1e-4, atol=1e-11, out=tmp_path / "a.zarr", progress=False)
     b = ru.runup(point_mass.with_options(rtol=1e-4, atol=1e-11), t_end=0.05, out=tmp_path / "b.zarr", progress=False)
     assert np.array_equal(a.y, b.y) and a.meta["settings"]["rtol"] == 1e-4 and a.meta["settings"]["atol"] == 1e-11
@@ -249,6 +252,7 @@ def test_resume_extends_a_finished_run_bit_identical_to_one_run_at_once(point_ma
     assert back.meta["settings"] == at_once.meta["settings"]
     # and again from the extended store, through an interrupted one
     from runup_helpers import interrupted_run
+
     interrupted_run(monkeypatch, point_mass, after=2, out=tmp_path / "cut", t_end=0.0075, chunk=300)
     cut = ru.runup(point_mass, t_end=0.012, out=tmp_path / "cut", progress=False, chunk=300, resume=True)
     assert np.array_equal(cut.y, at_once.y) and np.array_equal(cut.y_step, at_once.y_step)
@@ -256,10 +260,16 @@ def test_resume_extends_a_finished_run_bit_identical_to_one_run_at_once(point_ma
 
 def test_resume_to_an_earlier_end_or_with_another_setting_is_refused_by_name(point_mass, tmp_path):
     ru.runup(point_mass, t_end=0.006, out=tmp_path / "a", progress=False, chunk=300)
-    with pytest.raises(StoreError, match=r"t_end = 0.004 s: store .* holds a run to t_end = 0.006 s; resume "
-                                            r"extends a run to a later t_end only"):
+    with pytest.raises(
+        StoreError,
+        match=r"t_end = 0.004 s: store .* holds a run to t_end = 0.006 s; resume "
+        r"extends a run to a later t_end only",
+    ):
         ru.runup(point_mass, t_end=0.004, out=tmp_path / "a", progress=False, chunk=300, resume=True)
-    with pytest.raises(StoreError, match=r"different run: t_end = 0.008 \(the store's run: 0.006\), chunk = 200 "
-                                            r"\(the store's run: 300\); resume"):
+    with pytest.raises(
+        StoreError,
+        match=r"different run: t_end = 0.008 \(the store's run: 0.006\), chunk = 200 "
+        r"\(the store's run: 300\); resume",
+    ):
         ru.runup(point_mass, t_end=0.008, out=tmp_path / "a", progress=False, chunk=200, resume=True)
-    assert ru.load(tmp_path / "a").status == "complete"        # a refused extension leaves the store as it was
+    assert ru.load(tmp_path / "a").status == "complete"  # a refused extension leaves the store as it was

@@ -11,16 +11,15 @@ import frbfast.runup as ru
 from frbfast import equilibrium, film, params, thermal
 from frbfast.cases import case_keys, from_toml, load_case, to_toml
 
-MU, R, C = 0.012, 5.5e-3, 36e-6          # the thesis's outer film (table 4.3)
-W_WHIRL = 2 * math.pi * 300.0             # rad/s, a centred circular orbit's whirl speed
+MU, R, C = 0.012, 5.5e-3, 36e-6  # the thesis's outer film (table 4.3)
+W_WHIRL = 2 * math.pi * 300.0  # rad/s, a centred circular orbit's whirl speed
 EPS = (0.1, 0.3, 0.5, 0.7, 0.9)
 
 
 def _orbit(eps, L, **kw):
     """The film with the inner body on a centred circular orbit, radius eps C, whirling at W_WHIRL, neither
     surface turning: at (eps C, 0) moving along +y (F_r = fx, F_t = fy)."""
-    r = film.evaluate(clearance=C, length=L, radius=R, viscosity=MU, dx=eps * C, dy=0.0, vx=0.0,
-                      vy=eps * C * W_WHIRL, **kw)
+    r = film.evaluate(clearance=C, length=L, radius=R, viscosity=MU, dx=eps * C, dy=0.0, vx=0.0, vy=eps * C * W_WHIRL, **kw)
     return float(r.fx), float(r.fy)
 
 
@@ -28,8 +27,8 @@ def _closed_forms(eps, L):
     """The short squeeze-film damper on a centred circular orbit (San Andres; Vance, Rotordynamics of
     Turbomachinery, 1988, ch. 5): full film F_r = 0, F_t = -pi mu R L^3 eps w / (C^2 (1 - eps^2)^1.5);
     half (pi) film F_r = -2 mu R L^3 eps^2 w / (C^2 (1 - eps^2)^2), F_t half the full film's."""
-    ft_full = -math.pi * MU * R * L ** 3 * eps * W_WHIRL / (C ** 2 * (1 - eps ** 2) ** 1.5)
-    fr_half = -2 * MU * R * L ** 3 * eps ** 2 * W_WHIRL / (C ** 2 * (1 - eps ** 2) ** 2)
+    ft_full = -math.pi * MU * R * L**3 * eps * W_WHIRL / (C**2 * (1 - eps**2) ** 1.5)
+    fr_half = -2 * MU * R * L**3 * eps**2 * W_WHIRL / (C**2 * (1 - eps**2) ** 2)
     return ft_full, fr_half
 
 
@@ -59,7 +58,7 @@ def test_the_finite_squeeze_film_approaches_the_short_one_as_l_over_d_falls():
         ratios = np.array(ratios)
         assert np.all(ratios < 1.0) and np.all(ratios > 0.3)
         assert np.all(np.diff(ratios, axis=0) > 0), ratios
-        assert ratios[-1].min() > 0.8           # at L/D 0.4 within 20 % of the short film
+        assert ratios[-1].min() > 0.8  # at L/D 0.4 within 20 % of the short film
 
 
 @pytest.fixture(scope="module")
@@ -73,7 +72,7 @@ def test_a_locked_rings_spin_stays_exactly_zero(locked_run):
     assert r.status == "complete" and r.t[-1] == pytest.approx(0.6)
     assert np.all(r.state("w_r") == 0.0) and np.all(r.state("w_r", at="steps") == 0.0)
     assert np.all(r.ring_speed_ratio[r.shaft_speed > 0] == 0.0)
-    assert r.state("x_r").max() > 0.1 * r.case.geometry.C_outer          # while the ring moves in its plane
+    assert r.state("x_r").max() > 0.1 * r.case.geometry.C_outer  # while the ring moves in its plane
 
 
 def test_the_pin_torque_equals_the_films_torque_on_the_ring(locked_run):
@@ -84,19 +83,45 @@ def test_the_pin_torque_equals_the_films_torque_on_the_ring(locked_run):
     k = np.linspace(len(r.t_step) // 10, len(r.t_step) - 1, 7).astype(int)
     s = {n: r.state(n, at="steps")[k] for n in ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r")}
     ws = r.step_shaft_speed_rpm[k] * params.RPM
-    kw = dict(cavitation_margin=o.cavitation_margin, edge_pressure=o.edge_pressure, wedge=o.wedge, shear=o.shear,
-              torque=o.torque, method="exact")
-    inner = film.evaluate(clearance=g.C_inner, length=g.L_inner, radius=g.R_shaft + g.C_inner / 2,
-                          viscosity=g.mu_inner, dx=s["x_s"] - s["x_r"], dy=s["y_s"] - s["y_r"],
-                          vx=s["vx_s"] - s["vx_r"], vy=s["vy_s"] - s["vy_r"], w_inner=ws, w_outer=0.0, **kw)
-    outer = film.evaluate(clearance=g.C_outer, length=g.L_outer, radius=g.R_ring_outer + g.C_outer / 2,
-                          viscosity=g.mu_outer, dx=s["x_r"], dy=s["y_r"], vx=s["vx_r"], vy=s["vy_r"],
-                          w_inner=0.0, w_outer=0.0, **kw)
+    kw = dict(
+        cavitation_margin=o.cavitation_margin,
+        edge_pressure=o.edge_pressure,
+        wedge=o.wedge,
+        shear=o.shear,
+        torque=o.torque,
+        method="exact",
+    )
+    inner = film.evaluate(
+        clearance=g.C_inner,
+        length=g.L_inner,
+        radius=g.R_shaft + g.C_inner / 2,
+        viscosity=g.mu_inner,
+        dx=s["x_s"] - s["x_r"],
+        dy=s["y_s"] - s["y_r"],
+        vx=s["vx_s"] - s["vx_r"],
+        vy=s["vy_s"] - s["vy_r"],
+        w_inner=ws,
+        w_outer=0.0,
+        **kw,
+    )
+    outer = film.evaluate(
+        clearance=g.C_outer,
+        length=g.L_outer,
+        radius=g.R_ring_outer + g.C_outer / 2,
+        viscosity=g.mu_outer,
+        dx=s["x_r"],
+        dy=s["y_r"],
+        vx=s["vx_r"],
+        vy=s["vy_r"],
+        w_inner=0.0,
+        w_outer=0.0,
+        **kw,
+    )
     films_on_ring = inner.torque_outer + outer.torque_inner
     # the outer film's torque is its pressure-gradient shear alone (no surface turns there): small, not zero
     assert np.all(np.abs(outer.torque_inner) < 0.01 * np.abs(inner.torque_outer))
     assert np.allclose(r.pin_torque_nm[k], -films_on_ring, rtol=1e-3, atol=0.0)
-    assert np.all(r.pin_torque_nm[k] < 0.0)      # the shaft drags the ring along +z: the pin holds it back
+    assert np.all(r.pin_torque_nm[k] < 0.0)  # the shaft drags the ring along +z: the pin holds it back
 
 
 def test_a_floating_ring_has_no_pin_torque(locked_run, tmp_path):
@@ -114,10 +139,22 @@ def test_the_locked_rings_operating_point_centres_the_ring_and_balances_the_shaf
         assert eq.ring_speed_ratio == 0.0 and eq.eps_outer == 0.0 and eq.ring_position_m == (0.0, 0.0)
         g, o = case.geometry, case.options
         (xs, ys) = eq.shaft_position_m
-        f = film.evaluate(clearance=g.C_inner, length=g.L_inner, radius=g.R_shaft + g.C_inner / 2,
-                          viscosity=g.mu_inner, dx=xs, dy=ys, w_inner=rpm * params.RPM, w_outer=0.0,
-                          cavitation_margin=o.cavitation_margin, edge_pressure=o.edge_pressure, wedge=o.wedge,
-                          shear=o.shear, torque=o.torque, method="exact")
+        f = film.evaluate(
+            clearance=g.C_inner,
+            length=g.L_inner,
+            radius=g.R_shaft + g.C_inner / 2,
+            viscosity=g.mu_inner,
+            dx=xs,
+            dy=ys,
+            w_inner=rpm * params.RPM,
+            w_outer=0.0,
+            cavitation_margin=o.cavitation_margin,
+            edge_pressure=o.edge_pressure,
+            wedge=o.wedge,
+            shear=o.shear,
+            torque=o.torque,
+            method="exact",
+        )
         weight = case.shaft.m_shaft * case.gravity
         fx = float(f.fx) + (float(f.drag_x) if case.drag else 0.0)
         fy = float(f.fy) + (float(f.drag_y) if case.drag else 0.0)
@@ -150,11 +187,10 @@ def test_ring_rotation_is_a_checked_case_key_that_round_trips():
     assert case.ring.locked and case.ring.spin_inertia == math.inf and case.describe()["ring_rotation"] == "locked"
     back = from_toml(case.name, to_toml(case_keys(case)))
     assert back == case
-    assert "ring_rotation" not in case_keys(load_case("point_mass"))       # the default is not written
+    assert "ring_rotation" not in case_keys(load_case("point_mass"))  # the default is not written
     with pytest.raises(params.ParameterError, match="ring_rotation.*floating.*locked"):
         load_case("point_mass", ["ring_rotation=pinned"])
-    spec = load_case("turbocharger", ["frbs=[{name = \"a\", z = 36e-3, ring_rotation = \"locked\"}, "
-                                      "{name = \"b\", z = 64e-3}]"])
+    spec = load_case("turbocharger", ['frbs=[{name = "a", z = 36e-3, ring_rotation = "locked"}, {name = "b", z = 64e-3}]'])
     assert [c.ring.ring_rotation for c in spec.frb_cases()] == ["locked", "floating"]
 
 
@@ -162,8 +198,8 @@ def test_compare_runs_both_cases_and_writes_their_headlines(tmp_path, capsys):
     import json
 
     from frbfast.cli import main
-    assert main(["compare", "point_mass", "semi_floating_point_mass", "--t-end", "0.3", "--out", str(tmp_path),
-                 "--quiet"]) == 0
+
+    assert main(["compare", "point_mass", "semi_floating_point_mass", "--t-end", "0.3", "--out", str(tmp_path), "--quiet"]) == 0
     text = capsys.readouterr().out
     assert "point_mass: (floating ring bearing" in text and "semi_floating_point_mass: (semi-floating" in text
     doc = json.loads((tmp_path / "compare.json").read_text())
@@ -172,14 +208,15 @@ def test_compare_runs_both_cases_and_writes_their_headlines(tmp_path, capsys):
     assert b["bearing_kind"] == "semi-floating ring bearing" and b["pin_torque_max_nm"] > 0
     assert (tmp_path / "a" / "run.zarr").exists() and (tmp_path / "b" / "summary.json").exists()
     assert (tmp_path / "compare.png").stat().st_size > 10_000
-    assert main(["compare", "point_mass", "point_mass", "--set-b", "ring_rotation=pinned", "--out",
-                 str(tmp_path / "x")]) == 2
+    assert main(["compare", "point_mass", "point_mass", "--set-b", "ring_rotation=pinned", "--out", str(tmp_path / "x")]) == 2
     assert "ring_rotation" in capsys.readouterr().err and not (tmp_path / "x").exists()
 
 
-@pytest.mark.parametrize("sets", [["film=exact"], ["film=rectangle"], ["film_model=finite"],
-                                  ["film_model=short_flux_continuous", "film=rectangle"]],
-                         ids=["exact", "rectangle", "finite", "short flux-continuous"])
+@pytest.mark.parametrize(
+    "sets",
+    [["film=exact"], ["film=rectangle"], ["film_model=finite"], ["film_model=short_flux_continuous", "film=rectangle"]],
+    ids=["exact", "rectangle", "finite", "short flux-continuous"],
+)
 def test_every_film_model_and_method_keeps_a_locked_ring_still(sets, tmp_path):
     r = ru.runup(load_case("semi_floating_point_mass", sets), t_end=0.01, out=tmp_path / "r.zarr", progress=False)
     assert r.status == "complete" and np.all(r.state("w_r") == 0.0) and np.all(r.state("w_r", at="steps") == 0.0)

@@ -14,7 +14,7 @@ from frbfast.film import splines
 
 @pytest.mark.parametrize("n", [4, 5, 11])
 def test_cubics_come_back_exactly(n):
-    p = lambda x: 1.5 - 2.0 * x + 0.3 * x ** 2 - 0.05 * x ** 3
+    p = lambda x: 1.5 - 2.0 * x + 0.3 * x**2 - 0.05 * x**3
     nodes = p(np.arange(n, dtype=float))
     for x in np.linspace(0.0, n - 1.0, 23):
         assert splines.node_weights(x, n) @ nodes == pytest.approx(p(x), rel=1e-12, abs=1e-12)

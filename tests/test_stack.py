@@ -40,7 +40,7 @@ def _nested_sums(n):
     return s
 
 
-_JAC_TABLE = point_mass.compiled(dispatch.METHOD_TABLE)[1]      # the table films' Jacobian
+_JAC_TABLE = point_mass.compiled(dispatch.METHOD_TABLE)[1]  # the table films' Jacobian
 
 
 @njit(cache=True, fastmath=False)
@@ -59,6 +59,7 @@ def _jacobians(t, Y, p, tab, work, n):
 @pytest.fixture
 def nrt_stats():
     from numba.core.runtime import _nrt_python
+
     _nrt_python.memsys_enable_stats()
     yield lambda: rtsys.get_allocation_stats().alloc
     _nrt_python.memsys_disable_stats()
@@ -76,6 +77,7 @@ def test_non_literal_sizes_are_refused():
     @njit
     def bad(n):
         return stack_empty(n)[0]
+
     with pytest.raises(Exception, match="stack_empty"):
         bad(3)
 
@@ -84,17 +86,17 @@ def test_no_heap_allocation(nrt_stats, tmp_path):
     _fill(1.0)
     before = nrt_stats()
     _fill(1.0)
-    assert nrt_stats() - before == 2          # the two returned copies, nothing else
+    assert nrt_stats() - before == 2  # the two returned copies, nothing else
     before = nrt_stats()
     _nested_sums(1000)
-    assert nrt_stats() - before == 2000       # the inner calls' returned copies only
+    assert nrt_stats() - before == 2000  # the inner calls' returned copies only
     # the fused point-mass Jacobian on run-up states where the table's spline serves both films
     case = load_case("point_mass")
     r = ru.runup(case, t_end=0.05, dt=1e-3, out=tmp_path / "r", progress=False)
     t, Y = np.ascontiguousarray(r.t[10:]), np.ascontiguousarray(r.y[10:])
     p, tab, work = point_mass.pack_params(case), ru.load_table(case, "table"), np.empty(point_mass.N_WORK)
     counts = []
-    for n in (1, 1, 20):                      # the same allocations (the call's own) however many calls
+    for n in (1, 1, 20):  # the same allocations (the call's own) however many calls
         before = nrt_stats()
         _jacobians(t, Y, p, tab, work, n)
         counts.append(nrt_stats() - before)

@@ -48,7 +48,7 @@ def test_near_lambda_zero(table):
     for _ in range(200):
         eps, alpha = rng.uniform(0, 0.99), rng.uniform(-math.pi, math.pi)
         gmax, _ = shape.g_extremes(eps, alpha)
-        u = 10 ** rng.uniform(-16, -6)          # includes u below the table's u_min
+        u = 10 ** rng.uniform(-16, -6)  # includes u below the table's u_min
         ef, ej = _rel(*_table_and_exact(table, eps, alpha, u * gmax))
         assert ef < 1e-5 and ej < 1e-5
     # lambda = 0 is the closed form itself
@@ -106,22 +106,31 @@ def test_derivatives_match_finite_differences_of_exact(table):
             fd = (p - m) / (2 * h)
             x_scale = (1 - eps, 1.0, lam)[k]
             force = math.hypot(out[0], out[1])
-            scale = np.array([max(math.hypot(fd[0], fd[1]), force / x_scale)] * 2
-                             + [max(abs(fd[2]), out[2] / x_scale)])
+            scale = np.array([max(math.hypot(fd[0], fd[1]), force / x_scale)] * 2 + [max(abs(fd[2]), out[2] / x_scale)])
             assert np.all(np.abs(d[:3, k] - fd[:3]) <= 1e-3 * scale), (eps, alpha, lam, k, d[:, k], fd)
         checked += 1
 
 
 def test_full_film_and_top_fallbacks(table):
-    a, b = _table_and_exact(table, 0.5, 0.4, 1e9)           # lambda above the onset: closed form
+    a, b = _table_and_exact(table, 0.5, 0.4, 1e9)  # lambda above the onset: closed form
     assert np.array_equal(a, b)
-    a, b = _table_and_exact(table, 0.999, -1.0, 3.0)          # above eps_top: the exact solver
+    a, b = _table_and_exact(table, 0.999, -1.0, 3.0)  # above eps_top: the exact solver
     assert np.array_equal(a, b)
 
 
 def test_evaluate_with_table_matches_exact():
-    kw = dict(clearance=15e-6, length=4e-3, radius=3e-3, viscosity=12e-3, dx=8e-6, dy=-3e-6,
-              vx=2e-3, vy=1e-3, w_inner=3000.0, w_outer=900.0)
+    kw = dict(
+        clearance=15e-6,
+        length=4e-3,
+        radius=3e-3,
+        viscosity=12e-3,
+        dx=8e-6,
+        dy=-3e-6,
+        vx=2e-3,
+        vy=1e-3,
+        w_inner=3000.0,
+        w_outer=900.0,
+    )
     a = film.evaluate(**kw, method="table")
     b = film.evaluate(**kw, method="exact")
     assert math.isclose(a.fx, b.fx, rel_tol=1e-5) and math.isclose(a.fy, b.fy, rel_tol=1e-5)
@@ -144,6 +153,7 @@ def test_missing_and_corrupted_stores_are_refused(tmp_path, table):
 
 def test_mismatched_version_is_refused(tmp_path, table):
     import zarr
+
     old = tmp_path / "old.zarr"
     shutil.copytree(table.path, old)
     g = zarr.open_group(str(old), mode="r+")
@@ -162,8 +172,8 @@ def test_rebuild_is_bit_identical(tmp_path):
     for f in files_a:
         assert (a / f).read_bytes() == (b / f).read_bytes(), f
     with pytest.raises(tables.TableError, match="accuracy check"):
-        tables.load(a)              # so coarse a grid fails the accuracy check against the exact solver
-    small = tables.load(a, accept_inaccurate=True)     # and passes its structural checks
+        tables.load(a)  # so coarse a grid fails the accuracy check against the exact solver
+    small = tables.load(a, accept_inaccurate=True)  # and passes its structural checks
     assert small.meta[table_kernel.M_NTH] == 8
 
 
@@ -172,6 +182,7 @@ def test_a_perturbed_table_with_its_checksum_recomputed_is_refused(tmp_path, tab
     import zarr
 
     from frbfast.cli import main
+
     bad = tmp_path / film_tables.DEFAULT_NAME
     shutil.copytree(table.path, bad)
     g = zarr.open_group(str(bad), mode="r+")
@@ -181,7 +192,7 @@ def test_a_perturbed_table_with_its_checksum_recomputed_is_refused(tmp_path, tab
         tables.load(bad)
     assert main(["build-tables", "--check", "--out", str(tmp_path), "--samples", "300"]) == 1
     assert "verdict: FAIL" in capsys.readouterr().out
-    assert main(["build-tables", "--check", "--samples", "300"]) == 0          # the shipped one passes
+    assert main(["build-tables", "--check", "--samples", "300"]) == 0  # the shipped one passes
     assert "verdict: PASS" in capsys.readouterr().out
 
 
@@ -197,8 +208,8 @@ def _bspline_weights(x, n):
     recurrence definition of the uniform cubic B-spline, not the kernel's closed forms)."""
     i = min(max(int(math.floor(x)), 0), n - 2)
     t = x - i
-    w = np.array([(1 - t) ** 3, 3 * t ** 3 - 6 * t ** 2 + 4, -3 * t ** 3 + 3 * t ** 2 + 3 * t + 1, t ** 3]) / 6
-    d = np.array([-3 * (1 - t) ** 2, 9 * t ** 2 - 12 * t, -9 * t ** 2 + 6 * t + 3, 3 * t ** 2]) / 6
+    w = np.array([(1 - t) ** 3, 3 * t**3 - 6 * t**2 + 4, -3 * t**3 + 3 * t**2 + 3 * t + 1, t**3]) / 6
+    d = np.array([-3 * (1 - t) ** 2, 9 * t**2 - 12 * t, -9 * t**2 + 6 * t + 3, 3 * t**2]) / 6
     return i, w, d
 
 
@@ -207,15 +218,16 @@ def test_tricubic_contraction_matches_a_tensor_contraction(table):
     4 x 4 x 4 x 5 coefficient block; the values-only path gives the same values bit for bit."""
     meta, data = table.meta, table.data
     nth, na, nw = int(meta[table_kernel.M_NTH]), int(meta[table_kernel.M_NA]), int(meta[table_kernel.M_NT])
-    coef = data[int(meta[table_kernel.M_OFFMAIN]):int(meta[table_kernel.M_OFFMAIN]) + (nth + 2) * (na + 2) * (nw + 2) * 5]
+    coef = data[int(meta[table_kernel.M_OFFMAIN]) : int(meta[table_kernel.M_OFFMAIN]) + (nth + 2) * (na + 2) * (nw + 2) * 5]
     coef = coef.reshape(nth + 2, na + 2, nw + 2, 5)
     rng = np.random.default_rng(21)
     for _ in range(300):
         x = (rng.uniform(0, nth - 1), rng.uniform(0, na - 1), rng.uniform(0, nw - 1))
         (i, wx, dx), (j, wy, dy), (k, wz, dz) = (_bspline_weights(x[a], n) for a, n in enumerate((nth, na, nw)))
-        block = coef[i:i + 4, j:j + 4, k:k + 4]
-        want = np.concatenate([np.einsum("p,r,m,prmq->q", *w, block)
-                               for w in ((wx, wy, wz), (dx, wy, wz), (wx, dy, wz), (wx, wy, dz))])
+        block = coef[i : i + 4, j : j + 4, k : k + 4]
+        want = np.concatenate(
+            [np.einsum("p,r,m,prmq->q", *w, block) for w in ((wx, wy, wz), (dx, wy, wz), (wx, dy, wz), (wx, wy, dz))]
+        )
         got = np.array(table_kernel._tricubic_grad(meta, data, *x))
         scale = np.abs(block).reshape(-1, 5).max(axis=0)
         assert np.all(np.abs(got - want) <= 1e-13 * np.tile(scale, 4))

@@ -29,6 +29,7 @@ def _isothermal(case, mu):
 
 # ------------------------------------------------------------------------------------ oils
 
+
 def test_walther_line_passes_through_the_data_sheet_points():
     o = oils.Oil.from_points(68.0, 10.5, 860.0)
     assert o.kinematic_viscosity(40.0) * 1e6 == pytest.approx(68.0, rel=1e-12)
@@ -65,7 +66,7 @@ def test_d341_low_viscosity_terms_invert():
 
 
 def test_density_and_dynamic_viscosity():
-    o = oils.oil("5W-30-thesis")                 # the thesis's rounded values
+    o = oils.oil("5W-30-thesis")  # the thesis's rounded values
     assert o.density_at(15.0) == 850.0
     assert o.density_at(115.0) == pytest.approx(850.0 * (1 - 6.5e-4 * 100.0), rel=1e-15)
     assert o.viscosity(100.0) == pytest.approx(o.density_at(100.0) * 11.0e-6, rel=1e-12)
@@ -76,8 +77,12 @@ def test_density_and_dynamic_viscosity():
 
 def test_catalogue_entries_hold_their_product_pages():
     """Each SAE grade's entry is its named page's numbers; a density given at 15.6 C is met there."""
-    pages = {"0W-20": (44.8, 8.7, 841.0), "5W-30": (61.7, 11.0, 855.0), "10W-40": (96.0, 14.4, 877.0),
-             "15W-40": (110.0, 14.65, 876.0)}
+    pages = {
+        "0W-20": (44.8, 8.7, 841.0),
+        "5W-30": (61.7, 11.0, 855.0),
+        "10W-40": (96.0, 14.4, 877.0),
+        "15W-40": (110.0, 14.65, 876.0),
+    }
     for name, (kv40, kv100, rho) in pages.items():
         o = oils.oil(name)
         assert (o.kv40_mm2s, o.kv100_mm2s) == (kv40, kv100) and "product page" in o.source, name
@@ -110,13 +115,16 @@ def test_catalogue_entries_sit_in_their_sae_j300_grade():
         assert o.source
 
 
-@pytest.mark.parametrize("kw, word", [
-    (dict(kv40_mm2s=11.0, kv100_mm2s=60.0, density_15c_kg_m3=850.0), "falls with temperature"),
-    (dict(kv40_mm2s=60.0, kv100_mm2s=60.0, density_15c_kg_m3=850.0), "falls with temperature"),
-    (dict(kv40_mm2s=-1.0, kv100_mm2s=10.0, density_15c_kg_m3=850.0), "kv40_mm2s"),
-    (dict(kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=85.0), "density_15c_kg_m3"),
-    (dict(kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=850.0, pour_point_c=50.0), "pour_point_c"),
-])
+@pytest.mark.parametrize(
+    "kw, word",
+    [
+        (dict(kv40_mm2s=11.0, kv100_mm2s=60.0, density_15c_kg_m3=850.0), "falls with temperature"),
+        (dict(kv40_mm2s=60.0, kv100_mm2s=60.0, density_15c_kg_m3=850.0), "falls with temperature"),
+        (dict(kv40_mm2s=-1.0, kv100_mm2s=10.0, density_15c_kg_m3=850.0), "kv40_mm2s"),
+        (dict(kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=85.0), "density_15c_kg_m3"),
+        (dict(kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=850.0, pour_point_c=50.0), "pour_point_c"),
+    ],
+)
 def test_unphysical_oils_are_refused(kw, word):
     with pytest.raises(params.ParameterError, match=word):
         oils.oil(kw)
@@ -144,11 +152,13 @@ def test_temperatures_outside_the_oil_are_refused():
 
 # ---------------------------------------------------------------------------- flows
 
+
 def test_side_leakage_is_the_circumferential_flow_difference(case):
     """A steady journal turning at w in a fixed bearing: the short film's side leakage from its edge flow,
     2 R L C V with V = eps w / 2, equals the classical continuity result (U L / 2)(h_max - h_min)
     = eps w R C L (the Couette flow entering at the widest gap minus that leaving at the narrowest)."""
     from frbfast.film import dispatch, packing
+
     fi, _ = packing.frb_films(case.geometry, params.FilmOptions(), method="exact")
     C, L, R = fi[dispatch.P_C], fi[dispatch.P_L], fi[dispatch.P_R]
     eps, w = 0.6, 2000.0
@@ -161,11 +171,12 @@ def test_side_leakage_is_the_circumferential_flow_difference(case):
     # each in a centred film, and (1 + 1.5 eps^2) times that when eccentric
     mu = fi[dispatch.P_MU]
     q0 = thermal.film_flows(fi, 0.0, 0.0, 3e5)[1]
-    assert q0 == pytest.approx(2 * (2 * math.pi * R * C ** 3 * 3e5 / (12 * mu * L / 2)), rel=1e-14)
+    assert q0 == pytest.approx(2 * (2 * math.pi * R * C**3 * 3e5 / (12 * mu * L / 2)), rel=1e-14)
     assert thermal.film_flows(fi, 0.5, 0.0, 3e5)[1] == pytest.approx(q0 * 1.375, rel=1e-14)
 
 
 # ------------------------------------------------------------------------ steady states
+
 
 def test_energy_balance_closes_at_a_steady_state(case, th):
     """Dissipated power = heat carried off by the supply oil + heat conducted to shaft and housing, each
@@ -173,14 +184,14 @@ def test_energy_balance_closes_at_a_steady_state(case, th):
     are the film torques' at the reported viscosities (solved again independently)."""
     r = thermal.steady_state(case, 120000.0, thermal=th)
     g = case.geometry
-    eq = equilibrium.solve(replace(case, geometry=replace(g, mu_inner=r.mu_inner_pa_s, mu_outer=r.mu_outer_pa_s)),
-                           120000.0)
+    eq = equilibrium.solve(replace(case, geometry=replace(g, mu_inner=r.mu_inner_pa_s, mu_outer=r.mu_outer_pa_s)), 120000.0)
     assert eq.power_loss_inner_w == pytest.approx(r.power_loss_inner_w, rel=1e-8)
     assert eq.power_loss_outer_w == pytest.approx(r.power_loss_outer_w, rel=1e-8)
     o, ts = th.oil, th.oil_supply_temperature_c
-    carried = o.cp_j_kgk * (o.density_at(r.temperature_inner_c) * r.flow_inner_m3_s * (r.temperature_inner_outlet_c - ts)
-                            + o.density_at(r.temperature_outer_c) * r.flow_outer_m3_s
-                            * (r.temperature_outer_outlet_c - ts))
+    carried = o.cp_j_kgk * (
+        o.density_at(r.temperature_inner_c) * r.flow_inner_m3_s * (r.temperature_inner_outlet_c - ts)
+        + o.density_at(r.temperature_outer_c) * r.flow_outer_m3_s * (r.temperature_outer_outlet_c - ts)
+    )
     h = thermal.H_DEFAULT
     to_shaft = h * 2 * math.pi * g.R_shaft * g.L_inner * (r.temperature_inner_c - ts)
     to_housing = h * 2 * math.pi * g.R_bore * g.L_outer * (r.temperature_outer_c - ts)
@@ -196,8 +207,9 @@ def test_energy_balance_closes_at_a_steady_state(case, th):
     assert r.temperature_inner_c == pytest.approx(0.5 * (ts + r.temperature_inner_outlet_c), abs=1e-12)
 
 
-@pytest.mark.parametrize("limit", [dict(oil_supply_pressure_pa=1e13),
-                                   dict(h_shaft_w_m2k=1e12, h_ring_w_m2k=1e12, h_housing_w_m2k=1e12)])
+@pytest.mark.parametrize(
+    "limit", [dict(oil_supply_pressure_pa=1e13), dict(h_shaft_w_m2k=1e12, h_ring_w_m2k=1e12, h_housing_w_m2k=1e12)]
+)
 def test_isothermal_limit(case, limit):
     """With (nearly) unlimited oil flow, or heat transfer to surfaces held at the supply temperature,
     the films stay at the supply temperature and the operating point is the isothermal one."""
@@ -242,21 +254,38 @@ def test_thermal_growth_moves_the_clearances_by_the_expansions(case):
     assert ci == pytest.approx(g.C_inner + 18e-6 * g.R_ring_inner * 90.0 - 11.5e-6 * g.R_shaft * 70.0, rel=1e-14)
     assert co == pytest.approx(g.C_outer + 10.5e-6 * g.R_bore * 70.0 - 18e-6 * g.R_ring_outer * 90.0, rel=1e-14)
     r = thermal.steady_state(case, 100000.0, thermal=th)
-    assert r.C_inner_m > g.C_inner and r.C_outer_m < g.C_outer       # a ring hotter than shaft and housing
-    hot = thermal.ThermalModel("5W-30", 90.0, thermal_growth=True, alpha_ring_per_k=1e-4,
-                               housing_temperature_c=-30.0)
+    assert r.C_inner_m > g.C_inner and r.C_outer_m < g.C_outer  # a ring hotter than shaft and housing
+    hot = thermal.ThermalModel("5W-30", 90.0, thermal_growth=True, alpha_ring_per_k=1e-4, housing_temperature_c=-30.0)
     with pytest.raises(params.ParameterError, match="closes the C_outer clearance"):
         thermal.clearances(case, hot, 200.0)
 
 
 # ------------------------------------------------------------------------------------- CLI
 
+
 def test_cli_sweep_writes_json_and_figure(tmp_path, capsys):
     out = tmp_path / "th"
-    rc = cli_main(["equilibrium", "point_mass", "--rpm", "20000", "--rpm-max", "60000", "--points", "3",
-                   "--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=90", "--out", str(out)])
+    rc = cli_main(
+        [
+            "equilibrium",
+            "point_mass",
+            "--rpm",
+            "20000",
+            "--rpm-max",
+            "60000",
+            "--points",
+            "3",
+            "--set",
+            'oil="5W-30"',
+            "--set",
+            "oil_supply_temperature_c=90",
+            "--out",
+            str(out),
+        ]
+    )
     assert rc == 0
     import json
+
     doc = json.loads((out / "thermal.json").read_text())
     assert [p["shaft_speed_rpm"] for p in doc["points"]] == [20000.0, 40000.0, 60000.0]
     assert doc["thermal"]["oil"]["source"]
@@ -264,14 +293,17 @@ def test_cli_sweep_writes_json_and_figure(tmp_path, capsys):
     assert "RSR iso" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("argv, word", [
-    (["--set", 'oil="20W-50"', "--set", "oil_supply_temperature_c=90"], "not in the catalogue"),
-    (["--set", "oil={kv40_mm2s=60.0,kv100_mm2s=11.0}", "--set", "oil_supply_temperature_c=90"], "missing"),
-    (["--set", 'oil="5W-30"'], "oil_supply_temperature_c"),
-    (["--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=-60"], "allowed >= -35"),
-    (["--rpm-max", "9e4"], "--rpm-max"),
-    (["--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=90", "--out", "x"], "only a sweep"),
-])
+@pytest.mark.parametrize(
+    "argv, word",
+    [
+        (["--set", 'oil="20W-50"', "--set", "oil_supply_temperature_c=90"], "not in the catalogue"),
+        (["--set", "oil={kv40_mm2s=60.0,kv100_mm2s=11.0}", "--set", "oil_supply_temperature_c=90"], "missing"),
+        (["--set", 'oil="5W-30"'], "oil_supply_temperature_c"),
+        (["--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=-60"], "allowed >= -35"),
+        (["--rpm-max", "9e4"], "--rpm-max"),
+        (["--set", 'oil="5W-30"', "--set", "oil_supply_temperature_c=90", "--out", "x"], "only a sweep"),
+    ],
+)
 def test_cli_bad_thermal_input_is_said_plainly(argv, word, capsys):
     rc = cli_main(["equilibrium", "point_mass", "--rpm", "50000", *argv])
     err = capsys.readouterr().err
@@ -280,6 +312,7 @@ def test_cli_bad_thermal_input_is_said_plainly(argv, word, capsys):
 
 def test_case_keys_round_trip_with_an_oil():
     from frbfast.cases import build, case_keys
+
     for oil in ('"5W-30"', "{kv40_mm2s=68.0,kv100_mm2s=10.5,density_15c_kg_m3=860.0}"):
         c = load_case("point_mass", [f"oil={oil}", "oil_supply_temperature_c=80", "thermal_growth=true"])
         assert build(c.name, case_keys(c)) == c
@@ -294,29 +327,36 @@ def test_linear_coefficients_of_thermal_films_are_those_at_their_steady_temperat
     from dataclasses import replace as dc_replace
     from frbfast import linear
     from frbfast.models import rotor_case
+
     case = rotor_case.build(load_case("turbocharger", OIL_KEYS))
     rpm = 150000.0
     eq, dL = linear.frb_jacobian(case, rpm, 0)
     c = case.frbs[0]
     load = linear.bearing_static_loads(case.rotor, case.gravity)[0]
-    pm_case = dc_replace(c, shaft=dc_replace(c.shaft, m_shaft=load / case.gravity), film_method=case.film_method,
-                         options=case.options, drag=case.drag, gravity=case.gravity)
+    pm_case = dc_replace(
+        c,
+        shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
+        film_method=case.film_method,
+        options=case.options,
+        drag=case.drag,
+        gravity=case.gravity,
+    )
     ss = thermal.steady_state(pm_case, rpm)
     assert ss.temperature_inner_c > 100.0 and eq.ring_speed_ratio == ss.ring_speed_ratio
-    twin_frb = dc_replace(c, geometry=dc_replace(c.geometry, mu_inner=ss.mu_inner_pa_s, mu_outer=ss.mu_outer_pa_s),
-                          thermal=None)
+    twin_frb = dc_replace(c, geometry=dc_replace(c.geometry, mu_inner=ss.mu_inner_pa_s, mu_outer=ss.mu_outer_pa_s), thermal=None)
     twin = dc_replace(case, frb=twin_frb, more_frbs=tuple(dc_replace(f, thermal=None) for f in case.more_frbs))
     eq2, dL2 = linear.frb_jacobian(twin, rpm, 0)
     assert eq2.ring_speed_ratio == pytest.approx(ss.ring_speed_ratio, rel=1e-8)
     assert np.allclose(dL, dL2, rtol=1e-6, atol=1e-9 * np.abs(dL).max())
     iso = linear.frb_jacobian(rotor_case.build(load_case("turbocharger")), rpm, 0)[1]
-    assert not np.allclose(dL, iso, rtol=1e-2)          # the hot films are another bearing
+    assert not np.allclose(dL, iso, rtol=1e-2)  # the hot films are another bearing
 
 
 def test_a_rotor_frb_entry_has_its_own_surroundings():
     """Under a shared oil, each FRB of a rotor case may have its own shaft and housing temperatures and heat
     transfer (the turbine side's hotter shaft); without an oil those keys are refused by name."""
     from frbfast.models import rotor_case
+
     frbs = [{"name": "compressor side", "z": 0.036}, {"name": "turbine side", "z": 0.064, "shaft_temperature_c": 150.0}]
     spec = load_case("turbocharger", {"oil": "5W-30", "oil_supply_temperature_c": 90.0, "frbs": frbs})
     case = rotor_case.build(spec)

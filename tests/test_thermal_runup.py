@@ -28,16 +28,27 @@ def test_a_settled_run_is_the_steady_thermal_state(tmp_path, extra):
     operating point (20 kg, no unbalance) settles to what thermal.steady_state solves (hybrid Powell on
     the algebraic balance) at that speed; the ring is made fast (tau = m_r c_r / (h A) = 0.13 s) so that
     1.5 s settle it to 1e-5 K. With short films, with thermal growth of the clearances, with finite films."""
-    case = load_case("point_mass", OIL + ["shaft_speed_rpm=100000", "t_end=1.5", "output_dt=1e-3",
-                                          "unbalance_kgm=0.0", "m_shaft=20.0", "c_ring_j_kgk=60",
-                                          "h_ring_w_m2k=5000"] + extra)
+    case = load_case(
+        "point_mass",
+        OIL
+        + [
+            "shaft_speed_rpm=100000",
+            "t_end=1.5",
+            "output_dt=1e-3",
+            "unbalance_kgm=0.0",
+            "m_shaft=20.0",
+            "c_ring_j_kgk=60",
+            "h_ring_w_m2k=5000",
+        ]
+        + extra,
+    )
     # the heavy shaft set down at full speed passes 200 MPa for a moment (its start-up transient, outside
     # the isoviscous film's validity); the balance it settles to is what this test compares
     with pytest.warns(params.AccuracyWarning, match="peak pressure reaches"):
         r = ru.runup(case, out=tmp_path / "s", progress=False, outside_validity="warn")
     ss = thermal.steady_state(case, 100000.0)
     end = lambda w: r.thermal(w, "temperature_c")[-1]
-    assert end("inner") - 90.0 > 3.0                      # a real rise, not the supply temperature
+    assert end("inner") - 90.0 > 3.0  # a real rise, not the supply temperature
     assert abs(end("inner") - ss.temperature_inner_c) < 1e-4
     assert abs(end("outer") - ss.temperature_outer_c) < 1e-4
     assert abs(end("ring") - ss.temperature_ring_c) < 1e-4
@@ -54,10 +65,16 @@ def test_a_settled_run_is_the_steady_thermal_state(tmp_path, extra):
 def test_isothermal_limit_of_a_run_up(hot, tmp_path):
     """With an unlimited supply flow the films stay at the supply temperature and the run-up is the
     isothermal one at the oil's viscosity there (the same trajectory within the tolerance)."""
-    lim = load_case("point_mass", OIL + ["shaft_speed_rpm=[0, 60000]", "output_dt=1e-4",
-                                         "oil_supply_pressure_pa=1e13"])
-    iso = load_case("point_mass", ["shaft_speed_rpm=[0, 60000]", "output_dt=1e-4",
-                                   f"mu_inner={hot.geometry.mu_inner!r}", f"mu_outer={hot.geometry.mu_outer!r}"])
+    lim = load_case("point_mass", OIL + ["shaft_speed_rpm=[0, 60000]", "output_dt=1e-4", "oil_supply_pressure_pa=1e13"])
+    iso = load_case(
+        "point_mass",
+        [
+            "shaft_speed_rpm=[0, 60000]",
+            "output_dt=1e-4",
+            f"mu_inner={hot.geometry.mu_inner!r}",
+            f"mu_outer={hot.geometry.mu_outer!r}",
+        ],
+    )
     a = ru.runup(lim, t_end=1.0, out=tmp_path / "a", progress=False)
     b = ru.runup(iso, t_end=1.0, out=tmp_path / "b", progress=False)
     assert np.max(np.abs(a.y[:, 9:11])) < 1e-3
@@ -79,6 +96,7 @@ def test_temperatures_rise_with_speed_and_the_ring_lags(hot, tmp_path):
     ds = r.to_xarray(films=False)
     assert ds["inner_temperature_c"].attrs["units"] == "degC" and ds["dT_ring"].attrs["units"] == "K"
     from frbfast.analysis.summary import analyse
+
     th = analyse(r).summary["thermal"]
     assert th["inner"]["temperature_c"]["end"] == pytest.approx(ti[-1])
     assert th["oil"]["name"] == "5W-30"
@@ -94,9 +112,15 @@ def test_identical_input_gives_identical_output_and_resume(hot, tmp_path, monkey
 
 
 def test_a_film_past_the_oils_range_stops_the_run_by_name(tmp_path):
-    case = load_case("point_mass", ["oil={kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=850.0, t_max_c=100.0}",
-                                    "oil_supply_temperature_c=90", "shaft_speed_rpm=[0, 100000]",
-                                    "output_dt=1e-4"])
+    case = load_case(
+        "point_mass",
+        [
+            "oil={kv40_mm2s=60.0, kv100_mm2s=11.0, density_15c_kg_m3=850.0, t_max_c=100.0}",
+            "oil_supply_temperature_c=90",
+            "shaft_speed_rpm=[0, 100000]",
+            "output_dt=1e-4",
+        ],
+    )
     with pytest.raises(ru.RunupError, match=r"inner film \(shaft in ring\) reached \d+\.\d C.*t_max_c = 100") as e:
         ru.runup(case, out=tmp_path / "f", progress=False)
     reached_c = float(re.search(r"reached (\d+\.\d) C", str(e.value)).group(1))
@@ -114,11 +138,12 @@ def test_thermal_jacobian(hot, tmp_path):
     balances' own entries (the balances without their motion terms, the flow's viscosity dependence
     left out) within 10 % (measured: 3 %); the ring's, exact."""
     from frbfast.models import point_mass_thermal as pmt
+
     r = ru.runup(hot, t_end=0.8, out=tmp_path / "j", progress=False)
     p = pmt.pack_params(hot)
     tab = ru.load_table(hot, "table")
     work = np.empty(pmt.N_WORK)
-    model = registry.model_for(hot)            # the compiled functions of its film method
+    model = registry.model_for(hot)  # the compiled functions of its film method
     n = pmt.N_STATE
     for k in (4000, 7999):
         t, y = float(r.t[k]), np.ascontiguousarray(r.y[k])
@@ -128,8 +153,7 @@ def test_thermal_jacobian(hot, tmp_path):
         J, fused = np.empty((n, n)), np.full(n, np.nan)
         model.jac(t, y, fused, steps, p, tab, work, J)
         assert np.allclose(fused, f0, rtol=1e-12, atol=1e-12 * np.abs(f0).max())
-        Jc = central_differences(model.rhs, t, y, p, tab, work,
-                                 lambda j: 1e-5 * max(abs(y[j]), 1e-9) if j < 9 else 1e-3)
+        Jc = central_differences(model.rhs, t, y, p, tab, work, lambda j: 1e-5 * max(abs(y[j]), 1e-9) if j < 9 else 1e-3)
         for i in range(4, 9):
             assert np.abs(J[i, :9] - Jc[i, :9]).max() < 1e-4 * np.abs(Jc[i, :9]).max(), (k, i)
         for j in (9, 10):
@@ -142,13 +166,29 @@ def test_thermal_jacobian(hot, tmp_path):
 
 def test_cli_thermal_runup_writes_its_figure(tmp_path, capsys):
     from frbfast.cli import main
-    rc = main(["runup", "point_mass", "--set", "oil=5W-30", "--set", "oil_supply_temperature_c=90",
-               "--set", "shaft_speed_rpm=[0, 30000]", "--set", "output_dt=1e-4", "--quiet", "--out",
-               str(tmp_path / "c")])
+
+    rc = main(
+        [
+            "runup",
+            "point_mass",
+            "--set",
+            "oil=5W-30",
+            "--set",
+            "oil_supply_temperature_c=90",
+            "--set",
+            "shaft_speed_rpm=[0, 30000]",
+            "--set",
+            "output_dt=1e-4",
+            "--quiet",
+            "--out",
+            str(tmp_path / "c"),
+        ]
+    )
     assert rc == 0
     assert (tmp_path / "c" / "thermal.png").stat().st_size > 10000
     assert "temperatures (C), end / max" in capsys.readouterr().out
     import json
+
     s = json.loads((tmp_path / "c" / "summary.json").read_text())
     assert s["thermal"]["ring"]["temperature_c"]["end"] > 90.0
 
@@ -173,9 +213,9 @@ def test_a_thermal_rotor_of_two_masses_is_two_thermal_point_masses(tmp_path):
         for w in ("inner", "outer", "ring"):
             u, v = ref.thermal(w, "temperature_c"), rk.thermal(w, "temperature_c")
             assert np.abs(u - v).max() <= 1e-5 * (np.abs(u - 90.0).max() + 1e-3), (k, w)
-        assert rk.thermal("inner", "temperature_c")[-1] > 90.2             # a rise the comparison sees
+        assert rk.thermal("inner", "temperature_c")[-1] > 90.2  # a rise the comparison sees
     d = r.at_bearing(0).thermal("inner", "temperature_c") - r.at_bearing(1).thermal("inner", "temperature_c")
-    assert np.abs(d).max() > 0.1                                              # different FRBs, different heat
+    assert np.abs(d).max() > 0.1  # different FRBs, different heat
 
 
 def test_the_turbocharger_with_an_oil(tmp_path, capsys):
@@ -183,13 +223,34 @@ def test_the_turbocharger_with_an_oil(tmp_path, capsys):
     summary block and figure; an FRB entry that sets a viscosity under an oil is refused by name."""
     from frbfast import params
     from frbfast.cli import main
-    rc = main(["runup", "turbocharger", "--set", "oil=5W-30", "--set", "oil_supply_temperature_c=90", "--t-end", "0.3",
-               "--quiet", "--out", str(tmp_path / "tc")])
+
+    rc = main(
+        [
+            "runup",
+            "turbocharger",
+            "--set",
+            "oil=5W-30",
+            "--set",
+            "oil_supply_temperature_c=90",
+            "--t-end",
+            "0.3",
+            "--quiet",
+            "--out",
+            str(tmp_path / "tc"),
+        ]
+    )
     assert rc == 0
     import json
+
     s = json.loads((tmp_path / "tc" / "summary.json").read_text())
     assert [b["thermal"]["inner"]["temperature_c"]["end"] > 90.0 for b in s["bearings"]] == [True, True]
     assert (tmp_path / "tc" / "thermal_frb2.png").stat().st_size > 10000
     with pytest.raises(params.ParameterError, match="sets a viscosity, but the case has an oil"):
-        load_case("turbocharger", {"oil": "5W-30", "oil_supply_temperature_c": 90.0,
-                                   "frbs": [{"name": "a", "z": 0.01, "mu_inner": 0.01}, {"name": "b", "z": 0.03}]})
+        load_case(
+            "turbocharger",
+            {
+                "oil": "5W-30",
+                "oil_supply_temperature_c": 90.0,
+                "frbs": [{"name": "a", "z": 0.01, "mu_inner": 0.01}, {"name": "b", "z": 0.03}],
+            },
+        )

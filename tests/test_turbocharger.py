@@ -52,7 +52,7 @@ def test_the_turbocharger_mass_centre_and_inertia_match_a_hand_calculation():
     # transverse inertia about the centre: tilt about zc = tilt - zc * translation
     about_c = tilt - zc * tx
     assert about_c @ rot.M @ about_c == pytest.approx(i_t, rel=1e-10)
-    assert 0.060 < m < 0.075            # the thesis's rotor: twice its 35 g point mass (table 4.3)
+    assert 0.060 < m < 0.075  # the thesis's rotor: twice its 35 g point mass (table 4.3)
 
 
 def test_the_static_bearing_loads_match_the_lever_rule():
@@ -70,8 +70,9 @@ def test_the_static_bearing_loads_match_the_lever_rule():
 
 def _uniform(length, radius, frbs, n_el_max):
     keys = case_keys(load_case("turbocharger"))
-    keys.update(shaft=[[length, radius]], disks=[], frbs=frbs, probe={"name": "end", "z": 0.0},
-                element_length_max=n_el_max, n_modes=0)
+    keys.update(
+        shaft=[[length, radius]], disks=[], frbs=frbs, probe={"name": "end", "z": 0.0}, element_length_max=n_el_max, n_modes=0
+    )
     return build("uniform", keys)
 
 
@@ -82,29 +83,29 @@ def test_free_free_and_pinned_pinned_frequencies_of_a_uniform_shaft_match_the_cl
     length, r = 0.5, 3e-3
     spec = _uniform(length, r, [{"name": "a", "z": 0.0}, {"name": "b", "z": length}], length / 40)
     E, rho = spec.youngs_modulus, spec.density
-    scale = math.sqrt(E * (math.pi * r ** 4 / 4) / (rho * math.pi * r * r * length ** 4)) / (2 * math.pi)
+    scale = math.sqrt(E * (math.pi * r**4 / 4) / (rho * math.pi * r * r * length**4)) / (2 * math.pi)
     free = rotor_case.assemble(spec)
     f, _, _, _ = free.modes(0.0)
-    elastic = np.unique(np.round(f[f > 1.0], 6))        # the rigid modes sit at 0 Hz; x and y planes pair
-    assert elastic[:2] == pytest.approx([4.730040745 ** 2 * scale, 7.853204624 ** 2 * scale], rel=1e-3)
+    elastic = np.unique(np.round(f[f > 1.0], 6))  # the rigid modes sit at 0 Hz; x and y planes pair
+    assert elastic[:2] == pytest.approx([4.730040745**2 * scale, 7.853204624**2 * scale], rel=1e-3)
     pinned = rotor_case.assemble(spec, rigid_bearings=True)
     f, _, _, _ = pinned.modes(0.0)
-    assert np.unique(np.round(f, 6))[:3] == pytest.approx([(n * math.pi) ** 2 * scale for n in (1, 2, 3)],
-                                                         rel=1e-3)
+    assert np.unique(np.round(f, 6))[:3] == pytest.approx([(n * math.pi) ** 2 * scale for n in (1, 2, 3)], rel=1e-3)
 
 
 def test_the_wheels_unbalance_loads_carry_their_phases():
     spec = load_case("turbocharger")
     rot = rotor_case.assemble(spec)
     w, beta = 1000.0, 0.3
-    cx, cy = w * w * math.cos(beta), w * w * math.sin(beta)           # no run-up term (w' = 0)
+    cx, cy = w * w * math.cos(beta), w * w * math.sin(beta)  # no run-up term (w' = 0)
     load = rot.unbalance_x * cx + rot.unbalance_y * cy
     nodes = [rotor_case.mesh(spec)[2](d["z"]) for d in spec.disks]
     for d, node in zip(spec.disks, nodes):
         ix, iy = rot.dof.index(f"n{node}.x"), rot.dof.index(f"n{node}.y")
         a = beta + math.radians(d["unbalance_phase_deg"])
-        assert (load[ix], load[iy]) == pytest.approx((d["unbalance_kgm"] * w * w * math.cos(a),
-                                                      d["unbalance_kgm"] * w * w * math.sin(a)), rel=1e-12)
+        assert (load[ix], load[iy]) == pytest.approx(
+            (d["unbalance_kgm"] * w * w * math.cos(a), d["unbalance_kgm"] * w * w * math.sin(a)), rel=1e-12
+        )
     assert np.count_nonzero(load) == 4
 
 
@@ -134,22 +135,26 @@ def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
     assert (sealed.options.film_model, sealed.film_method) == ("short", "exact")
     assert from_toml("turbocharger", to_toml(case_keys(short))).bearing.options.film_model == "short"
     import frbfast.runup as ru
-    with pytest.raises(params.ParameterError, match="film_model = \"short\" for short-bearing films"):
+
+    with pytest.raises(params.ParameterError, match='film_model = "short" for short-bearing films'):
         ru.runup(spec, film="exact", out=tmp_path / "x.zarr", progress=False)
     assert not (tmp_path / "x.zarr").exists()
 
 
-@pytest.mark.parametrize("change, words", [
-    ({"disks": [{"name": "c", "z": 0.01, "mass": 0.01, "Iq": 1e-6}]}, "unknown key 'Iq'"),
-    ({"frbs": [{"name": "a", "z": 0.2}]}, "frbs[0] z"),
-    ({"frbs": [{"name": "a", "z": 0.03}, {"name": "b", "z": 0.03}]}, "same z"),
-    ({"frbs": [{"name": "a", "z": 0.03, "C_iner": 1e-5}]}, "unknown key 'C_iner'"),
-    ({"frbs": [{"name": "a", "z": 0.03, "rtol": 1e-4}]}, "'rtol' is a run option every FRB shares"),
-    ({"frbs": [{"name": "a", "z": 0.03, "oil": "5W-30"}]}, "unknown key 'oil'"),
-    ({"shaft": [[0.05, -3e-3]]}, "shaft[0] r_outer"),
-    ({"probe": {"z": 1.0}}, "probe z"),
-    ({"disks": [{"name": "c", "z": 0.01, "mass": 0.01, "unbalance_phase_deg": 400}]}, "unbalance_phase_deg"),
-])
+@pytest.mark.parametrize(
+    "change, words",
+    [
+        ({"disks": [{"name": "c", "z": 0.01, "mass": 0.01, "Iq": 1e-6}]}, "unknown key 'Iq'"),
+        ({"frbs": [{"name": "a", "z": 0.2}]}, "frbs[0] z"),
+        ({"frbs": [{"name": "a", "z": 0.03}, {"name": "b", "z": 0.03}]}, "same z"),
+        ({"frbs": [{"name": "a", "z": 0.03, "C_iner": 1e-5}]}, "unknown key 'C_iner'"),
+        ({"frbs": [{"name": "a", "z": 0.03, "rtol": 1e-4}]}, "'rtol' is a run option every FRB shares"),
+        ({"frbs": [{"name": "a", "z": 0.03, "oil": "5W-30"}]}, "unknown key 'oil'"),
+        ({"shaft": [[0.05, -3e-3]]}, "shaft[0] r_outer"),
+        ({"probe": {"z": 1.0}}, "probe z"),
+        ({"disks": [{"name": "c", "z": 0.01, "mass": 0.01, "unbalance_phase_deg": 400}]}, "unbalance_phase_deg"),
+    ],
+)
 def test_bad_rotor_input_is_refused_naming_the_key(change, words):
     with pytest.raises(params.ParameterError, match=None) as e:
         load_case("turbocharger", change)
@@ -159,6 +164,7 @@ def test_bad_rotor_input_is_refused_naming_the_key(change, words):
 def test_a_turbocharger_run_reads_back_from_its_store(tmp_path):
     import frbfast.runup as ru
     from frbfast import results
+
     r = ru.runup(load_case("turbocharger"), t_end=0.01, out=tmp_path / "tc.zarr", progress=False)
     back = results.load(tmp_path / "tc.zarr")
     assert back.case.spec == r.case.spec and np.array_equal(back.y, r.y)
@@ -192,6 +198,7 @@ def test_a_store_whose_states_are_ordered_otherwise_is_refused(tmp_path):
     is refused by name, not misread."""
     import frbfast.runup as ru
     from frbfast import results, store
+
     ru.runup(load_case("turbocharger"), t_end=0.002, out=tmp_path / "tc.zarr", progress=False)
     s = store.RunStore.open(tmp_path / "tc.zarr", mode="r+")
     m = s.meta
@@ -207,6 +214,7 @@ def test_a_rotor_summary_has_each_frbs_own_whirl_lines_and_waterfalls(tmp_path):
     body), its waterfalls among the analysis's, the probe's lines labelled by mode."""
     import frbfast.runup as ru
     from frbfast.analysis import summary
+
     r = ru.runup(load_case("turbocharger"), t_end=0.6, out=tmp_path / "tc.zarr", progress=False)
     a = summary.analyse(r)
     s = a.summary
@@ -214,7 +222,8 @@ def test_a_rotor_summary_has_each_frbs_own_whirl_lines_and_waterfalls(tmp_path):
     assert {"probe", "shaft", "ring", "relative", "shaft_frb2", "ring_frb2", "relative_frb2"} <= set(a.waterfalls)
     for b in s["bearings"]:
         sub = [ln for ln in b["lines"] if ln["kind"] == "subsynchronous"]
-        assert sub and all(ln["body"] in ("ring in housing", "shaft in ring") and ln["mode"] is None and ln["mode_note"]
-                           for ln in sub)
+        assert sub and all(
+            ln["body"] in ("ring in housing", "shaft in ring") and ln["mode"] is None and ln["mode_note"] for ln in sub
+        )
     top = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous"]
     assert top and all(ln["mode"] in ("cylindrical", "conical", "mixed") for ln in top)

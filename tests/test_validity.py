@@ -25,8 +25,7 @@ class _Films:
 
 
 def _guard(eps, peak):
-    return validity.Guard(_Films(eps, peak), None, None, 1, lambda k, j: ("inner film", "outer film")[j],
-                          lambda t: 1000.0 * t)
+    return validity.Guard(_Films(eps, peak), None, None, 1, lambda k, j: ("inner film", "outer film")[j], lambda t: 1000.0 * t)
 
 
 def _feed(g, t, chunks):
@@ -35,13 +34,14 @@ def _feed(g, t, chunks):
         g.check(t[a:b], y[a:b])
 
 
-@pytest.mark.parametrize("chunks", [[(0, 400)], [(0, 150), (150, 260), (260, 400)], [(0, 1)] + [(i, i + 1)
-                                                                                             for i in range(1, 400)]])
+@pytest.mark.parametrize(
+    "chunks", [[(0, 400)], [(0, 150), (150, 260), (260, 400)], [(0, 1)] + [(i, i + 1) for i in range(1, 400)]]
+)
 def test_near_contact_counts_its_duration_across_chunks(chunks):
-    t = np.linspace(0.0, 0.04, 400)                  # steps 1e-4 s apart
+    t = np.linspace(0.0, 0.04, 400)  # steps 1e-4 s apart
     eps = np.full(400, 0.5)
-    eps[100:190] = 0.995                             # 8.9e-3 s near contact: inside the model
-    eps[200:320] = 0.995                             # 1.19e-2 s: outside, from t[200]
+    eps[100:190] = 0.995  # 8.9e-3 s near contact: inside the model
+    eps[200:320] = 0.995  # 1.19e-2 s: outside, from t[200]
     g = _guard(eps, np.zeros(400))
     _feed(g, t, chunks)
     assert len(g.findings) == 1
@@ -54,7 +54,7 @@ def test_a_peak_pressure_above_the_limit_is_found_once_at_its_first_step():
     t = np.linspace(0.0, 1.0, 50)
     peak = np.full(50, 1e6)
     peak[[20, 30]] = validity.PEAK_PRESSURE_LIMIT_PA * 1.5
-    peak[25] = validity.PEAK_PRESSURE_LIMIT_PA           # at the limit: inside
+    peak[25] = validity.PEAK_PRESSURE_LIMIT_PA  # at the limit: inside
     g = _guard(np.zeros(50), peak)
     _feed(g, t, [(0, 22), (22, 50)])
     assert [(f["kind"], f["film"], f["t_s"]) for f in g.findings] == [("peak_pressure", "outer film", t[20])]
@@ -72,6 +72,7 @@ def test_a_run_outside_the_model_stops_by_name_and_keeps_its_partial_results(tmp
 def test_going_on_outside_the_model_says_so_in_record_summary_and_warning(tmp_path):
     from frbfast.analysis.summary import analyse
     from frbfast.analysis.summary_text import format_summary
+
     case = load_case("point_mass", {"gravity": 1e9})
     with pytest.warns(params.AccuracyWarning, match="outside the model's validity"):
         r = ru.runup(case, out=tmp_path / "r.zarr", t_end=0.002, dt=5e-4, progress=False, outside_validity="warn")
@@ -90,6 +91,7 @@ def test_a_run_that_would_take_hours_says_so_once_and_why(tmp_path, monkeypatch)
     first chunk, once, naming the pace, the projection, the mean step and where the run is."""
     import warnings
     from frbfast import run_stops
+
     monkeypatch.setattr(run_stops, "SLOW_AFTER_S", 0.0)
     monkeypatch.setattr(run_stops, "SLOW_PROJECTION_S", 0.0)
     with warnings.catch_warnings(record=True) as caught:
@@ -104,6 +106,7 @@ def test_a_run_that_would_take_hours_says_so_once_and_why(tmp_path, monkeypatch)
 
 def test_the_pace_check_keeps_quiet_within_its_budget(tmp_path):
     import warnings
+
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         ru.runup(load_case("point_mass"), out=tmp_path / "r.zarr", t_end=0.04, chunk=1024, progress=False)

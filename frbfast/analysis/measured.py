@@ -25,7 +25,7 @@ from . import spectra, tracking
 TO_RPM = {"rpm": 1.0, "hz": 60.0, "rad/s": 60.0 / (2.0 * np.pi)}
 
 
-JITTER_FRACTION = 0.02      # a measured speed may dip below its running maximum by 2 % of the run-up's range
+JITTER_FRACTION = 0.02  # a measured speed may dip below its running maximum by 2 % of the run-up's range
 
 
 def read_columns(path, names):
@@ -54,8 +54,17 @@ def read_columns(path, names):
     return out
 
 
-def analyse_csv(path, signal, time_col="t", speed_col=None, rpm_range=None, t_block=spectra.DEFAULT_T_BLOCK_S,
-                d_rpm=spectra.DEFAULT_D_RPM, whirl_hz=(1000.0,), speed_unit="rpm"):
+def analyse_csv(
+    path,
+    signal,
+    time_col="t",
+    speed_col=None,
+    rpm_range=None,
+    t_block=spectra.DEFAULT_T_BLOCK_S,
+    d_rpm=spectra.DEFAULT_D_RPM,
+    whirl_hz=(1000.0,),
+    speed_unit="rpm",
+):
     """Waterfall, order spectra, lines, jumps and whirl ratios of one measured signal."""
     if (speed_col is None) == (rpm_range is None):
         raise ParameterError("give exactly one of --speed COLUMN and --rpm-range A B")
@@ -65,14 +74,15 @@ def analyse_csv(path, signal, time_col="t", speed_col=None, rpm_range=None, t_bl
     t = cols[time_col]
     dt = spectra.check_time_base(t, name=f"column {time_col!r}")
     if t.size * dt < t_block:
-        raise ParameterError(f"signal too short: {t.size * dt:.4g} s of data, one block needs "
-                             f"t_block = {t_block:g} s")
+        raise ParameterError(f"signal too short: {t.size * dt:.4g} s of data, one block needs t_block = {t_block:g} s")
     if speed_col:
         rpm = cols[speed_col] * TO_RPM[speed_unit]
         if np.any(rpm < 0):
             k = int(np.argmin(rpm))
-            raise ParameterError(f"column {speed_col!r}: shaft speed {cols[speed_col][k]:g} {speed_unit} at "
-                                 f"t = {t[k]:g} s: allowed >= 0 (a run-up's speed, not signed)")
+            raise ParameterError(
+                f"column {speed_col!r}: shaft speed {cols[speed_col][k]:g} {speed_unit} at "
+                f"t = {t[k]:g} s: allowed >= 0 (a run-up's speed, not signed)"
+            )
     else:
         a, b = float(rpm_range[0]), float(rpm_range[1])
         if not (0 <= a < b):
@@ -85,27 +95,45 @@ def analyse_csv(path, signal, time_col="t", speed_col=None, rpm_range=None, t_bl
         k = int(np.argmax(top - rpm))
         span = float(top[-1] - rpm[0])
         if top[k] - rpm[k] > JITTER_FRACTION * max(span, 0.0) or span <= 0.0:
-            raise ParameterError(f"column {speed_col!r}: the shaft speed falls from {top[k] / TO_RPM[speed_unit]:g} "
-                                 f"to {rpm[k] / TO_RPM[speed_unit]:g} {speed_unit} (by t = {t[k]:g} s): the "
-                                 "waterfall needs a run-up, a speed that rises; analyse a run-down with its rows "
-                                 "in reverse order, or the rising part alone")
+            raise ParameterError(
+                f"column {speed_col!r}: the shaft speed falls from {top[k] / TO_RPM[speed_unit]:g} "
+                f"to {rpm[k] / TO_RPM[speed_unit]:g} {speed_unit} (by t = {t[k]:g} s): the "
+                "waterfall needs a run-up, a speed that rises; analyse a run-down with its rows "
+                "in reverse order, or the rising part alone"
+            )
         rpm = top
-    wf = spectra.waterfall(t, cols[signal], rpm, t_block=t_block, d_rpm=d_rpm, label=signal,
-                           rpm_range=spectra.resolvable_range(rpm, t_block))
+    wf = spectra.waterfall(
+        t, cols[signal], rpm, t_block=t_block, d_rpm=d_rpm, label=signal, rpm_range=spectra.resolvable_range(rpm, t_block)
+    )
     lines = tracking.track(wf)
     jl = tracking.jumps(lines, wf)
     ratios = []
     for hz in whirl_hz:
         r = 60.0 * hz
-        present = sorted(((float(np.interp(r, ln.rpm, ln.amplitude)), ln.ratio_at(r)) for ln in lines
-                          if ln.kind == "subsynchronous" and ln.ratio_at(r) is not None), reverse=True)
+        present = sorted(
+            (
+                (float(np.interp(r, ln.rpm, ln.amplitude)), ln.ratio_at(r))
+                for ln in lines
+                if ln.kind == "subsynchronous" and ln.ratio_at(r) is not None
+            ),
+            reverse=True,
+        )
         ratios.append({"shaft_hz": float(hz), "rpm": r, "subsynchronous": [q for _, q in present]})
-    summary = {"file": str(path), "signal": signal, "rpm_range": [float(wf.rpm[0]), float(wf.rpm[-1])],
-               "waterfall": {"t_block_s": wf.t_block, "d_rpm": d_rpm, "resolution_hz": wf.resolution_hz,
-                             "amplitude": "single-sided peak amplitude in the signal's unit, Hann window, "
-                                          "mean removed"},
-               "lines": [ln.as_dict() for ln in lines], "jumps": jl, "jump_speeds_rpm": [j["rpm"] for j in jl],
-               "whirl_ratios": ratios}
+    summary = {
+        "file": str(path),
+        "signal": signal,
+        "rpm_range": [float(wf.rpm[0]), float(wf.rpm[-1])],
+        "waterfall": {
+            "t_block_s": wf.t_block,
+            "d_rpm": d_rpm,
+            "resolution_hz": wf.resolution_hz,
+            "amplitude": "single-sided peak amplitude in the signal's unit, Hann window, mean removed",
+        },
+        "lines": [ln.as_dict() for ln in lines],
+        "jumps": jl,
+        "jump_speeds_rpm": [j["rpm"] for j in jl],
+        "whirl_ratios": ratios,
+    }
     return {"waterfall": wf, "lines": lines, "summary": summary}
 
 
@@ -124,6 +152,8 @@ def format_summary(s):
     for w in s["whirl_ratios"]:
         out.append(f"  whirl ratios at {w['shaft_hz']:g} Hz   {', '.join(f'{q:.3f}' for q in w['subsynchronous']) or '-'}")
     for ln in s["lines"]:
-        out.append(f"  {ln['kind']:<15s} {ln['rpm_start']:>9,.0f} .. {ln['rpm_end']:>9,.0f} RPM, "
-                   f"ratio {ln['whirl_ratio_median']:.3f}, max {ln['amplitude_max']:.3g}")
+        out.append(
+            f"  {ln['kind']:<15s} {ln['rpm_start']:>9,.0f} .. {ln['rpm_end']:>9,.0f} RPM, "
+            f"ratio {ln['whirl_ratio_median']:.3f}, max {ln['amplitude_max']:.3g}"
+        )
     return "\n".join(out)

@@ -34,9 +34,9 @@ CYLINDRICAL = "cylindrical"
 CONICAL = "conical"
 MIXED = "mixed"
 FILM_OF_BODY = tracking.FILM_OF_BODY
-MIN_SEGMENT_BLOCKS = 3         # a mode or film must hold this many blocks to start a segment of a line
-IN_PHASE_DEG = 60.0            # |phase| up to this: cylindrical
-ANTI_PHASE_DEG = 120.0         # |phase| from this: conical
+MIN_SEGMENT_BLOCKS = 3  # a mode or film must hold this many blocks to start a segment of a line
+IN_PHASE_DEG = 60.0  # |phase| up to this: cylindrical
+ANTI_PHASE_DEG = 120.0  # |phase| from this: conical
 
 
 def coefficient(t, z, t_centre, f_hz, t_block):
@@ -45,14 +45,14 @@ def coefficient(t, z, t_centre, f_hz, t_block):
     dt = t[1] - t[0]
     n = int(round(t_block / dt))
     i0 = max(0, min(int(np.searchsorted(t, t_centre)) - n // 2, t.size - n))
-    b = z[i0:i0 + n]
+    b = z[i0 : i0 + n]
     w = np.hanning(n + 2)[1:-1]
-    e = np.exp(-2j * np.pi * f_hz * t[i0:i0 + n])
+    e = np.exp(-2j * np.pi * f_hz * t[i0 : i0 + n])
     return complex(np.sum(w * (b - b.mean()) * e) / w.sum())
 
 
 def mode_of_phase(phase_deg):
-    """"cylindrical", "conical" or "mixed" for the phase (degrees) of journal 2 against journal 1."""
+    """ "cylindrical", "conical" or "mixed" for the phase (degrees) of journal 2 against journal 1."""
     a = abs((phase_deg + 180.0) % 360.0 - 180.0)
     if a <= IN_PHASE_DEG:
         return CYLINDRICAL
@@ -112,7 +112,7 @@ def _runs(keys):
         lo, hi = min(runs[j][1], runs[into][1]), max(runs[j][2], runs[into][2])
         runs[into] = [runs[into][0], lo, hi]
         del runs[j]
-        merged = [runs[0]]                  # neighbours that now carry the same key are one run
+        merged = [runs[0]]  # neighbours that now carry the same key are one run
         for r in runs[1:]:
             if r[0] == merged[-1][0]:
                 merged[-1][2] = r[2]
@@ -127,15 +127,16 @@ def _segments(ln, k, blocks):
     runs = _runs([(m, b) for m, b, _, _ in blocks])
     segs = []
     for (mode, body), i0, i1 in runs:
-        if len(runs) == 1:                  # one segment: the line itself, labelled
+        if len(runs) == 1:  # one segment: the line itself, labelled
             s = ln
             s.mode, s.body = mode, body
         else:
             s = tracking.Line(kind=ln.kind, body=body, mode=mode, track=k)
             for i in range(i0, i1):
                 s.add(ln.blocks[i], ln.rpm[i], ln.freq_hz[i], ln.ratio[i], ln.amplitude[i])
-        s.journal_phase_deg = _circular_mean_deg(np.array([blocks[i][2] for i in range(i0, i1)]),
-                                                 np.array([blocks[i][3] for i in range(i0, i1)]))
+        s.journal_phase_deg = _circular_mean_deg(
+            np.array([blocks[i][2] for i in range(i0, i1)]), np.array([blocks[i][3] for i in range(i0, i1)])
+        )
         if segs:
             s.follows = describe(segs[-1])
             segs[-1].continues = True
@@ -144,7 +145,7 @@ def _segments(ln, k, blocks):
 
 
 def describe(line):
-    """"conical inner-film" etc.: what a labelled line is, for jumps and summaries."""
+    """ "conical inner-film" etc.: what a labelled line is, for jumps and summaries."""
     film = FILM_OF_BODY.get(line.body, "")
     return " ".join(x for x in (line.mode, f"{film}-film" if film else "") if x) or line.body
 

@@ -58,8 +58,10 @@ def resolvable_range(shaft_rpm, t_block):
     ParameterError where the shaft never gets there."""
     lo, hi = max(4.0 * 60.0 / t_block, float(shaft_rpm[0])), float(shaft_rpm[-1])
     if hi < lo:
-        raise ParameterError(f"the shaft reaches {hi:,.0f} RPM; whirl ratios resolve from {lo:,.0f} RPM up (four "
-                             f"frequency resolutions 1 / t_block at t_block = {t_block:g} s)")
+        raise ParameterError(
+            f"the shaft reaches {hi:,.0f} RPM; whirl ratios resolve from {lo:,.0f} RPM up (four "
+            f"frequency resolutions 1 / t_block at t_block = {t_block:g} s)"
+        )
     return lo, hi
 
 
@@ -75,13 +77,14 @@ def check_time_base(t, name="t", rtol=1e-6):
     bad = np.abs(d - dt) > rtol * dt + 1e-12 * abs(t[-1])
     if np.any(bad):
         i = int(np.argmax(bad))
-        raise ParameterError(f"{name}: non-uniform time base: step {d[i]:.6g} s at t = {t[i]:.6g} s, "
-                             f"the median step is {dt:.6g} s (resample the signal to a constant interval)")
+        raise ParameterError(
+            f"{name}: non-uniform time base: step {d[i]:.6g} s at t = {t[i]:.6g} s, "
+            f"the median step is {dt:.6g} s (resample the signal to a constant interval)"
+        )
     return dt
 
 
-def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_RPM, rpm_range=None,
-              unit="", label="", pad=1):
+def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_RPM, rpm_range=None, unit="", label="", pad=1):
     """Waterfall of ``signal`` (real or complex, sampled at the uniform times ``t``, s) against
     the shaft speed ``shaft_rpm`` (RPM at each sample, increasing).
 
@@ -94,8 +97,7 @@ def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_R
     s = np.asarray(shaft_rpm, float)
     dt = check_time_base(t)
     if x.shape != t.shape or s.shape != t.shape:
-        raise ParameterError(f"signal and shaft speed need one value per time sample ({t.size}); "
-                             f"got {x.shape} and {s.shape}")
+        raise ParameterError(f"signal and shaft speed need one value per time sample ({t.size}); got {x.shape} and {s.shape}")
     if not (t_block > 0 and np.isfinite(t_block)):
         raise ParameterError(f"t_block = {t_block!r} s: must be a positive duration")
     if not (d_rpm > 0 and np.isfinite(d_rpm)):
@@ -106,13 +108,12 @@ def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_R
     if n > t.size:
         raise ParameterError(f"signal too short: {t.size * dt:.4g} s of data, one block needs t_block = {t_block:g} s")
     if np.any(np.diff(s) < 0):
-        raise ParameterError("shaft speed must not decrease along the signal (a run-up); "
-                             "give a monotone speed or a --rpm-range")
+        raise ParameterError("shaft speed must not decrease along the signal (a run-up); give a monotone speed or a --rpm-range")
     half = n // 2
     lo_rpm = s[half] if rpm_range is None else float(rpm_range[0])
     hi_rpm = s[t.size - n + half] if rpm_range is None else float(rpm_range[1])
     grid = np.arange(np.ceil(lo_rpm / d_rpm) * d_rpm, hi_rpm + 1e-9 * d_rpm, d_rpm)
-    win = np.hanning(n + 2)[1:-1]               # Hann without the zero end points
+    win = np.hanning(n + 2)[1:-1]  # Hann without the zero end points
     nfft = n * max(1, int(pad))
     cplx = np.iscomplexobj(x)
     rows, centres, rpms, hz = [], [], [], []
@@ -121,7 +122,7 @@ def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_R
         i0 = i - half
         if i >= t.size or i0 < 0 or i0 + n > t.size:
             continue
-        b = x[i0:i0 + n]
+        b = x[i0 : i0 + n]
         b = (b - b.mean()) * win
         if cplx:
             X = np.fft.fftshift(np.fft.fft(b, nfft))
@@ -135,11 +136,20 @@ def waterfall(t, signal, shaft_rpm, t_block=DEFAULT_T_BLOCK_S, d_rpm=DEFAULT_D_R
         rpms.append(r)
         hz.append(s[i] / 60.0)
     if not rows:
-        raise ParameterError(f"no block of t_block = {t_block:g} s fits in the speed range "
-                             f"{lo_rpm:,.0f} .. {hi_rpm:,.0f} RPM of the signal")
+        raise ParameterError(
+            f"no block of t_block = {t_block:g} s fits in the speed range {lo_rpm:,.0f} .. {hi_rpm:,.0f} RPM of the signal"
+        )
     freq = np.fft.fftshift(np.fft.fftfreq(nfft, dt)) if cplx else np.fft.rfftfreq(nfft, dt)
-    return Waterfall(rpm=np.array(rpms), t_centre=np.array(centres), shaft_hz=np.array(hz), freq_hz=freq,
-                     amplitude=np.array(rows), t_block=n * dt, unit=unit, label=label)
+    return Waterfall(
+        rpm=np.array(rpms),
+        t_centre=np.array(centres),
+        shaft_hz=np.array(hz),
+        freq_hz=freq,
+        amplitude=np.array(rows),
+        t_block=n * dt,
+        unit=unit,
+        label=label,
+    )
 
 
 def order_spectra(wf, reference_hz=None, max_order=2.5, n_orders=501):

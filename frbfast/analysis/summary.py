@@ -120,11 +120,13 @@ def n_frbs(result):
 def probe_x(result):
     """The probe's x displacement (m) along a rotor case's run, or None (no probe in the case)."""
     from ..cases import RotorSpec
+
     if not isinstance(getattr(result.case, "spec", None), RotorSpec):
         return None
     from ..models import rotor_case
+
     rows = rotor_case.probe_rows(result.case)
-    return result.y[:, :rows.shape[1]] @ rows[0]
+    return result.y[:, : rows.shape[1]] @ rows[0]
 
 
 def orbits(result):
@@ -148,14 +150,18 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
     skipped = []
     try:
         span = spectra.resolvable_range(rpm, t_block)
-        wfs = {k: spectra.waterfall(result.t, s, rpm, t_block=t_block, d_rpm=d_rpm, unit="um", label=_label(result, k),
-                                    rpm_range=span) for k, s in signals(result).items()}
+        wfs = {
+            k: spectra.waterfall(
+                result.t, s, rpm, t_block=t_block, d_rpm=d_rpm, unit="um", label=_label(result, k), rpm_range=span
+            )
+            for k, s in signals(result).items()
+        }
     except ParameterError as exc:
         wfs = {}
         skipped.append({"analysis": "waterfalls, whirl lines, jumps and whirl ratios", "why": str(exc)})
     if wfs:
         wf = wfs.get("probe", wfs["shaft"])
-        if n_frbs(result) > 1:                          # a rotor on several FRBs: lines by mode and film
+        if n_frbs(result) > 1:  # a rotor on several FRBs: lines by mode and film
             lines = modes.label_lines(tracking.track(wf), wf, result.t, *orbits(result))
             jl = tracking.jumps(lines, wf, name=modes.describe)
         else:
@@ -164,31 +170,47 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
                 ln.mode_note = "one FRB: a rotor mode needs the phase of two FRB journals"
             jl = tracking.jumps(lines, wf)
         lo, hi = float(wf.rpm[0]), float(wf.rpm[-1])
-        waterfall = {"t_block_s": wf.t_block, "d_rpm": d_rpm, "resolution_hz": wf.resolution_hz,
-                     "min_line_bins": tracking.RESOLUTION_BINS,
-                     "min_line_hz": tracking.RESOLUTION_BINS * wf.resolution_hz,
-                     "smear_rpm": _smear_rpm(result, wf.t_block),
-                     "signal": (f"x displacement (vertical) at the probe, {_label(result, 'probe')}; shaft, "
-                                f"ring and relative at FRB {result.bearing + 1}" if "probe" in wfs else
-                                "x displacement (vertical) of shaft, ring and shaft relative to ring"),
-                     "amplitude": "single-sided peak amplitude, um, Hann window, mean removed",
-                     "lines_resolved": f"a line is a peak at least {tracking.RESOLUTION_BINS:g} bins "
-                                       f"({tracking.RESOLUTION_BINS * wf.resolution_hz:g} Hz) from 0 Hz and "
-                                       "from every stronger peak"}
+        waterfall = {
+            "t_block_s": wf.t_block,
+            "d_rpm": d_rpm,
+            "resolution_hz": wf.resolution_hz,
+            "min_line_bins": tracking.RESOLUTION_BINS,
+            "min_line_hz": tracking.RESOLUTION_BINS * wf.resolution_hz,
+            "smear_rpm": _smear_rpm(result, wf.t_block),
+            "signal": (
+                f"x displacement (vertical) at the probe, {_label(result, 'probe')}; shaft, "
+                f"ring and relative at FRB {result.bearing + 1}"
+                if "probe" in wfs
+                else "x displacement (vertical) of shaft, ring and shaft relative to ring"
+            ),
+            "amplitude": "single-sided peak amplitude, um, Hann window, mean removed",
+            "lines_resolved": f"a line is a peak at least {tracking.RESOLUTION_BINS:g} bins "
+            f"({tracking.RESOLUTION_BINS * wf.resolution_hz:g} Hz) from 0 Hz and "
+            "from every stronger peak",
+        }
     else:
         lines, jl, waterfall = [], [], None
         lo, hi = float(np.min(rpm)), float(np.max(rpm))
     ratios = []
     for hz in whirl_hz:
         r = tracking.whirl_ratios_at(lines, 60.0 * hz)
-        ratios.append({"shaft_hz": float(hz), "rpm": 60.0 * hz, "ring_in_housing": r[tracking.RING_IN_HOUSING],
-                       "shaft_in_ring": r[tracking.SHAFT_IN_RING]})
+        ratios.append(
+            {
+                "shaft_hz": float(hz),
+                "rpm": 60.0 * hz,
+                "ring_in_housing": r[tracking.RING_IN_HOUSING],
+                "shaft_in_ring": r[tracking.SHAFT_IN_RING],
+            }
+        )
     sel = (rpm >= lo) & (rpm <= hi)
     everywhere = np.ones(rpm.size, bool)
     summary = {
-        "case": result.case.name, "film": result.meta["settings"]["film"],
-        "film_model": _film_model(result), "bearing_kind": bearing_kind(result),
-        "outer_ends": result.meta.get("formulation", {}).get("outer_ends", "open"), "status": result.status,
+        "case": result.case.name,
+        "film": result.meta["settings"]["film"],
+        "film_model": _film_model(result),
+        "bearing_kind": bearing_kind(result),
+        "outer_ends": result.meta.get("formulation", {}).get("outer_ends", "open"),
+        "status": result.status,
         "rpm_range": [lo, hi],
         "waterfall": waterfall,
         "lines": [ln.as_dict() for ln in lines],
@@ -197,14 +219,16 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
         "whirl_ratios": ratios,
         "ring_speed_ratio": _range(result.ring_speed_ratio, rpm, sel),
         "maxima": {
-            "eps_s": _peak(result.eps_s, rpm, everywhere), "eps_r": _peak(result.eps_r, rpm, everywhere),
+            "eps_s": _peak(result.eps_s, rpm, everywhere),
+            "eps_r": _peak(result.eps_r, rpm, everywhere),
             "eps_s_star": _peak(result.eps_s_star, rpm, everywhere),
-            **film_maxima(result)},
-        "maxima_where": "over the whole run: eccentricities at the output times, film outputs at the "
-                        "integrator's accepted steps",
+            **film_maxima(result),
+        },
+        "maxima_where": "over the whole run: eccentricities at the output times, film outputs at the integrator's accepted steps",
         "not_analysed": skipped,
         "outside_validity": list(result.meta.get("outside_validity") or []),
-        "stats": result.stats, "wall_time_s": result.meta.get("wall_time_s"),
+        "stats": result.stats,
+        "wall_time_s": result.meta.get("wall_time_s"),
     }
     if result.ring_locked:
         summary["pin_torque_nm"] = pin_torque(result)
@@ -214,9 +238,9 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
         summary["bearings"] = [_bearing_block(result, k, wfs, lo, hi, t_block, d_rpm) for k in range(n_frbs(result))]
     if getattr(result, "verification", None) is not None:
         from . import verify
+
         tight = analyse(result.verification, t_block=t_block, d_rpm=d_rpm, whirl_hz=whirl_hz)
-        summary["verification"] = verify.compare(summary, tight.summary, result.case.rtol,
-                                                 result.verification.case.rtol)
+        summary["verification"] = verify.compare(summary, tight.summary, result.case.rtol, result.verification.case.rtol)
     return RunupAnalysis(waterfalls=wfs, lines=lines, jumps=jl, whirl_ratios=ratios, summary=summary)
 
 
@@ -230,8 +254,12 @@ def _bearing_block(result, k, wfs, lo, hi, t_block, d_rpm):
         if k == result.bearing:
             own = {b: wfs[b] for b in ("shaft", "ring", "relative")}
         else:
-            own = {b: spectra.waterfall(rk.t, s, rk.shaft_speed_rpm, t_block=t_block, d_rpm=d_rpm, unit="um",
-                                        label=_label(rk, b), rpm_range=(lo, hi)) for b, s in body_signals(rk).items()}
+            own = {
+                b: spectra.waterfall(
+                    rk.t, s, rk.shaft_speed_rpm, t_block=t_block, d_rpm=d_rpm, unit="um", label=_label(rk, b), rpm_range=(lo, hi)
+                )
+                for b, s in body_signals(rk).items()
+            }
             wfs.update({f"{b}_frb{k + 1}": w for b, w in own.items()})
         lines = tracking.label_bodies(tracking.track(own["shaft"]), own["ring"], own["relative"])
         for ln in lines:
@@ -244,11 +272,18 @@ def bearing_summary(result, lo, hi):
     """One FRB's ring speed ratio range (over lo..hi RPM) and maxima (over the run), for a rotor on several."""
     rpm = result.shaft_speed_rpm
     every = np.ones(rpm.size, bool)
-    block = {"frb": result.bearing + 1, "name": _frb_name(result),
-             "ring_speed_ratio": _range(result.ring_speed_ratio, rpm, (rpm >= lo) & (rpm <= hi)),
-             "maxima": {"eps_s": _peak(result.eps_s, rpm, every), "eps_r": _peak(result.eps_r, rpm, every),
-                        "eps_s_star": _peak(result.eps_s_star, rpm, every), **film_maxima(result)},
-             "bearing_kind": BEARING_KINDS[result.ring_locked]}
+    block = {
+        "frb": result.bearing + 1,
+        "name": _frb_name(result),
+        "ring_speed_ratio": _range(result.ring_speed_ratio, rpm, (rpm >= lo) & (rpm <= hi)),
+        "maxima": {
+            "eps_s": _peak(result.eps_s, rpm, every),
+            "eps_r": _peak(result.eps_r, rpm, every),
+            "eps_s_star": _peak(result.eps_s_star, rpm, every),
+            **film_maxima(result),
+        },
+        "bearing_kind": BEARING_KINDS[result.ring_locked],
+    }
     if result.ring_locked:
         block["pin_torque_nm"] = pin_torque(result)
     if getattr(result, "is_thermal", False):
@@ -286,9 +321,11 @@ def _frb_name(result):
 def film_maxima(result, lo_rpm=-np.inf, hi_rpm=np.inf):
     """Maxima of the film outputs (peak pressures in Pa, pressure forces in N) over the
     integrator's accepted steps between two shaft speeds: {name: {value, rpm}}."""
-    if result.t_step is None or len(result.t_step) == 0:      # a result made without step points
-        return {k: {"value": None, "rpm": None} for k in ("peak_pressure_inner_pa", "peak_pressure_outer_pa",
-                                                          "force_inner_n", "force_outer_n")}
+    if result.t_step is None or len(result.t_step) == 0:  # a result made without step points
+        return {
+            k: {"value": None, "rpm": None}
+            for k in ("peak_pressure_inner_pa", "peak_pressure_outer_pa", "force_inner_n", "force_outer_n")
+        }
     rpm = result.step_shaft_speed_rpm
     sel = (rpm >= lo_rpm) & (rpm <= hi_rpm)
     out = {}
@@ -308,15 +345,16 @@ def thermal_summary(result):
         j = int(np.argmax(v))
         return {"start": float(v[0]), "end": float(v[-1]), "max": float(v[j]), "rpm_of_max": float(rpm[j])}
 
-    out = {"oil": {"name": th.oil.name, "source": th.oil.source},
-           "oil_supply_temperature_c": th.oil_supply_temperature_c}
+    out = {"oil": {"name": th.oil.name, "source": th.oil.source}, "oil_supply_temperature_c": th.oil_supply_temperature_c}
     for which in ("inner", "outer"):
         pw = result.thermal(which, "power_loss_w")
         j = int(np.argmax(pw))
-        out[which] = {"temperature_c": temps(result.thermal(which, "temperature_c")),
-                      "power_loss_w": {"max": float(pw[j]), "rpm_of_max": float(rpm[j]), "end": float(pw[-1])},
-                      "mu_pa_s_end": float(result.thermal(which, "mu_pa_s")[-1]),
-                      "oil_flow_m3_s_end": float(result.thermal(which, "oil_flow_m3_s")[-1])}
+        out[which] = {
+            "temperature_c": temps(result.thermal(which, "temperature_c")),
+            "power_loss_w": {"max": float(pw[j]), "rpm_of_max": float(rpm[j]), "end": float(pw[-1])},
+            "mu_pa_s_end": float(result.thermal(which, "mu_pa_s")[-1]),
+            "oil_flow_m3_s_end": float(result.thermal(which, "oil_flow_m3_s")[-1]),
+        }
     out["ring"] = {"temperature_c": temps(result.thermal("ring", "temperature_c"))}
     return out
 
@@ -348,21 +386,32 @@ def headline(s):
     each subsynchronous whirl line (body, mode, speed range, whirl ratios, largest amplitude), the largest
     eccentricities and peak pressures, and the ring speed ratio range or, for a locked ring, its pin torque
     (per FRB for a rotor on several)."""
+
     def one(b):
         m = b["maxima"]
-        d = {"eps_s_star_max": m["eps_s_star"]["value"], "eps_r_max": m["eps_r"]["value"],
-             "peak_pressure_inner_pa": m["peak_pressure_inner_pa"]["value"],
-             "peak_pressure_outer_pa": m["peak_pressure_outer_pa"]["value"]}
+        d = {
+            "eps_s_star_max": m["eps_s_star"]["value"],
+            "eps_r_max": m["eps_r"]["value"],
+            "peak_pressure_inner_pa": m["peak_pressure_inner_pa"]["value"],
+            "peak_pressure_outer_pa": m["peak_pressure_outer_pa"]["value"],
+        }
         if "pin_torque_nm" in b:
             d["pin_torque_max_nm"] = b["pin_torque_nm"]["max_abs"]["value"]
         else:
             d["ring_speed_ratio"] = [b["ring_speed_ratio"]["min"], b["ring_speed_ratio"]["max"]]
         return d
 
-    lines = [{k: ln.get(k) for k in ("body", "mode", "rpm_start", "rpm_end", "whirl_ratio_min", "whirl_ratio_max",
-                                     "amplitude_max")} for ln in s["lines"] if ln["kind"] == "subsynchronous"]
-    out = {"bearing_kind": s.get("bearing_kind"), "outer_ends": s.get("outer_ends", "open"),
-           "jump_speeds_rpm": s["jump_speeds_rpm"], "whirl_lines": lines}
+    lines = [
+        {k: ln.get(k) for k in ("body", "mode", "rpm_start", "rpm_end", "whirl_ratio_min", "whirl_ratio_max", "amplitude_max")}
+        for ln in s["lines"]
+        if ln["kind"] == "subsynchronous"
+    ]
+    out = {
+        "bearing_kind": s.get("bearing_kind"),
+        "outer_ends": s.get("outer_ends", "open"),
+        "jump_speeds_rpm": s["jump_speeds_rpm"],
+        "whirl_lines": lines,
+    }
     if s.get("bearings"):
         out["bearings"] = [dict(name=b["name"], **one(b)) for b in s["bearings"]]
     else:

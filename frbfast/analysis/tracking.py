@@ -36,10 +36,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-RESOLUTION_BINS = 2.0          # a peak is a line only this many bins from 0 Hz and from stronger peaks
+RESOLUTION_BINS = 2.0  # a peak is a line only this many bins from 0 Hz and from stronger peaks
 RING_IN_HOUSING = "ring in housing"
 SHAFT_IN_RING = "shaft in ring"
-FILM_OF_BODY = {RING_IN_HOUSING: "outer", SHAFT_IN_RING: "inner"}     # the film whose whirl a body's line is
+FILM_OF_BODY = {RING_IN_HOUSING: "outer", SHAFT_IN_RING: "inner"}  # the film whose whirl a body's line is
 
 
 @dataclass
@@ -54,12 +54,12 @@ class Line:
     amplitude: list = field(default_factory=list)
     kind: str = ""
     body: str = ""
-    mode: str = ""                  # rotor on several FRBs: cylindrical, conical, mixed (analysis.modes)
+    mode: str = ""  # rotor on several FRBs: cylindrical, conical, mixed (analysis.modes)
     journal_phase_deg: float = None
-    track: int = -1                 # a segment of a tracked line split where its mode or film changes: the line's
-    follows: str = ""               # index, what the segment before it was ("cylindrical outer-film"), and
-    continues: bool = False         # whether another segment follows it
-    mode_note: str = ""             # why a subsynchronous line has no mode
+    track: int = -1  # a segment of a tracked line split where its mode or film changes: the line's
+    follows: str = ""  # index, what the segment before it was ("cylindrical outer-film"), and
+    continues: bool = False  # whether another segment follows it
+    mode_note: str = ""  # why a subsynchronous line has no mode
 
     def add(self, i, rpm, f, r, a):
         self.blocks.append(i)
@@ -75,16 +75,22 @@ class Line:
         return float(np.interp(rpm, self.rpm, self.ratio))
 
     def as_dict(self):
-        d = {"kind": self.kind, "body": self.body, "rpm_start": float(self.rpm[0]),
-             "rpm_end": float(self.rpm[-1]), "n_blocks": len(self.blocks),
-             "whirl_ratio_min": float(np.min(self.ratio)), "whirl_ratio_max": float(np.max(self.ratio)),
-             "whirl_ratio_median": float(np.median(self.ratio)),
-             "amplitude_max": float(np.max(self.amplitude))}
-        if self.kind == "subsynchronous":     # its film, and its mode or why it has none
+        d = {
+            "kind": self.kind,
+            "body": self.body,
+            "rpm_start": float(self.rpm[0]),
+            "rpm_end": float(self.rpm[-1]),
+            "n_blocks": len(self.blocks),
+            "whirl_ratio_min": float(np.min(self.ratio)),
+            "whirl_ratio_max": float(np.max(self.ratio)),
+            "whirl_ratio_median": float(np.median(self.ratio)),
+            "amplitude_max": float(np.max(self.amplitude)),
+        }
+        if self.kind == "subsynchronous":  # its film, and its mode or why it has none
             d.update(film=FILM_OF_BODY.get(self.body), mode=self.mode or None, journal_phase_deg=self.journal_phase_deg)
             if not self.mode:
                 d["mode_note"] = self.mode_note or "no mode: a rotor mode needs the phase of two FRB journals"
-            if self.track >= 0:           # one segment of tracked line number `track`
+            if self.track >= 0:  # one segment of tracked line number `track`
                 d["segment_of_line"] = self.track
             if self.follows:
                 d["follows"] = self.follows
@@ -121,8 +127,17 @@ def resolved(peaks, df, min_bins=RESOLUTION_BINS):
     return out
 
 
-def track(wf, rel_threshold=0.02, floor_factor=8.0, ratio_tol=None, max_gap=2, min_blocks=3,
-          max_ratio=3.2, sync_tol=0.03, min_bins=RESOLUTION_BINS):
+def track(
+    wf,
+    rel_threshold=0.02,
+    floor_factor=8.0,
+    ratio_tol=None,
+    max_gap=2,
+    min_blocks=3,
+    max_ratio=3.2,
+    sync_tol=0.03,
+    min_bins=RESOLUTION_BINS,
+):
     """Lines of a waterfall (:class:`frbfast.analysis.spectra.Waterfall`, real signal); only
     peaks the spectrum resolves (:func:`resolved`) take part."""
     top = float(wf.amplitude[:, 1:].max()) if wf.amplitude.size else 0.0
@@ -134,8 +149,9 @@ def track(wf, rel_threshold=0.02, floor_factor=8.0, ratio_tol=None, max_gap=2, m
         a = wf.amplitude[i]
         thr = max(rel_threshold * top, floor_factor * float(np.median(a[1:])))
         tol = ratio_tol if ratio_tol is not None else max(0.03, 1.5 * wf.resolution_hz / fs)
-        peaks = [(f, amp) for f, amp in resolved(find_peaks(wf.freq_hz, a, thr), wf.resolution_hz, min_bins)
-                 if 0 < f <= max_ratio * fs]
+        peaks = [
+            (f, amp) for f, amp in resolved(find_peaks(wf.freq_hz, a, thr), wf.resolution_hz, min_bins) if 0 < f <= max_ratio * fs
+        ]
         taken = set()
         for f, amp in peaks:
             r = f / fs
@@ -192,12 +208,17 @@ def jumps(lines, wf, merge_rpm=None, min_rel_amplitude=0.1, name=None):
     top = max((max(ln.amplitude) for ln in sub), default=0.0)
     sub = [ln for ln in sub if max(ln.amplitude) >= min_rel_amplitude * top]
     first, last = wf.rpm[0], wf.rpm[-1]
-    ev = []                         # (rpm, words, a frequency jump (True) or a line's mode changing)
+    ev = []  # (rpm, words, a frequency jump (True) or a line's mode changing)
     for k, ln in enumerate(sub):
         what = name(ln) or f"line {k}"
-        if ln.follows:                  # a segment of a line whose mode or film changed: the line goes on
-            ev.append((ln.rpm[0] - 0.5 * d, f"{ln.follows} whirl -> {what} whirl (WR {ln.ratio[0]:.3f}, journal "
-                                            f"phase {ln.journal_phase_deg:+.0f} deg)", False))
+        if ln.follows:  # a segment of a line whose mode or film changed: the line goes on
+            ev.append(
+                (
+                    ln.rpm[0] - 0.5 * d,
+                    f"{ln.follows} whirl -> {what} whirl (WR {ln.ratio[0]:.3f}, journal phase {ln.journal_phase_deg:+.0f} deg)",
+                    False,
+                )
+            )
         elif ln.blocks[0] > 0 and not onset_at_resolution_limit(ln, wf):
             ev.append((ln.rpm[0] - 0.5 * d, f"{what} whirl appears (WR {ln.ratio[0]:.3f})", True))
         if ln.rpm[-1] < last - 0.5 * d and not ln.continues:
@@ -215,7 +236,7 @@ def jumps(lines, wf, merge_rpm=None, min_rel_amplitude=0.1, name=None):
             # not where the new strongest line only now becomes resolvable: which one was
             # stronger before cannot be seen
             unseen_before = i == best.blocks[0] and onset_at_resolution_limit(best, wf)
-            same_line = best.track >= 0 and best.track == prev_track      # its own segments: the "->" above
+            same_line = best.track >= 0 and best.track == prev_track  # its own segments: the "->" above
             if prev is not None and name(best) != prev and not unseen_before and not same_line:
                 ev.append((wf.rpm[i] - 0.5 * d, f"dominant whirl changes from {prev} to {name(best)}", True))
             prev, prev_track = name(best), best.track
@@ -230,8 +251,9 @@ def jumps(lines, wf, merge_rpm=None, min_rel_amplitude=0.1, name=None):
             out[-1]["_jump"] = out[-1]["_jump"] or jump
         else:
             out.append({"_rpms": [rpm], "_last": rpm, "events": [what], "_jump": jump})
-    return [{"rpm": float(np.mean(j["_rpms"])), "events": j["events"], "kind": "jump" if j["_jump"] else "mode change"}
-            for j in out]
+    return [
+        {"rpm": float(np.mean(j["_rpms"])), "events": j["events"], "kind": "jump" if j["_jump"] else "mode change"} for j in out
+    ]
 
 
 def onset_at_resolution_limit(line, wf, min_bins=RESOLUTION_BINS):

@@ -19,7 +19,7 @@ tolerance; the summary table prints each with its movement (``value +- moved``).
 
 from __future__ import annotations
 
-MATCH_RPM = 10_000.0           # a jump of the tight run this close is taken as the same jump
+MATCH_RPM = 10_000.0  # a jump of the tight run this close is taken as the same jump
 
 
 def _moved(a, b, relative=False):
@@ -47,21 +47,39 @@ def compare(summary, tight, rtol, rtol_tight):
         for body in ("ring_in_housing", "shaft_in_ring"):
             row[body] = {"value": w[body], "tight": wt[body], "moved": _moved(w[body], wt[body])}
         ratios.append(row)
-    frsr = {k: {"value": summary["ring_speed_ratio"][k], "tight": tight["ring_speed_ratio"][k],
-                "moved": _moved(summary["ring_speed_ratio"][k], tight["ring_speed_ratio"][k])} for k in ("min", "max")}
+    frsr = {
+        k: {
+            "value": summary["ring_speed_ratio"][k],
+            "tight": tight["ring_speed_ratio"][k],
+            "moved": _moved(summary["ring_speed_ratio"][k], tight["ring_speed_ratio"][k]),
+        }
+        for k in ("min", "max")
+    }
     maxima = {}
     for k, v in summary["maxima"].items():
         t = tight["maxima"].get(k, {}).get("value")
         maxima[k] = {"value": v["value"], "tight": t, "moved_relative": _moved(v["value"], t, relative=True)}
-    out = {"rtol": rtol, "rtol_tight": rtol_tight, "jump_speeds_rpm": jumps,
-           "tight_jumps_not_in_run_rpm": unmatched, "whirl_ratios": ratios, "ring_speed_ratio": frsr,
-           "maxima": maxima}
+    out = {
+        "rtol": rtol,
+        "rtol_tight": rtol_tight,
+        "jump_speeds_rpm": jumps,
+        "tight_jumps_not_in_run_rpm": unmatched,
+        "whirl_ratios": ratios,
+        "ring_speed_ratio": frsr,
+        "maxima": maxima,
+    }
     if summary.get("thermal") and tight.get("thermal"):
-        out["thermal"] = {b: {k: {"value": summary["thermal"][b]["temperature_c"][k],
-                                  "tight": tight["thermal"][b]["temperature_c"][k],
-                                  "moved_k": _moved(summary["thermal"][b]["temperature_c"][k],
-                                                    tight["thermal"][b]["temperature_c"][k])} for k in ("end", "max")}
-                          for b in ("inner", "outer", "ring")}
+        out["thermal"] = {
+            b: {
+                k: {
+                    "value": summary["thermal"][b]["temperature_c"][k],
+                    "tight": tight["thermal"][b]["temperature_c"][k],
+                    "moved_k": _moved(summary["thermal"][b]["temperature_c"][k], tight["thermal"][b]["temperature_c"][k]),
+                }
+                for k in ("end", "max")
+            }
+            for b in ("inner", "outer", "ring")
+        }
     return out
 
 
@@ -69,8 +87,14 @@ def format_verification(v):
     """The verification block as lines of text."""
     out = [f"  verification: the same run at rtol {v['rtol_tight']:.1e} (run: {v['rtol']:.1e}); how far each moves"]
     for j in v["jump_speeds_rpm"]:
-        out.append(f"    jump {j['rpm']:>9,.0f} RPM   " + ("not in the tight run" if j["tight_rpm"] is None else
-                                                         f"+- {j['moved_rpm']:,.0f} RPM (tight {j['tight_rpm']:,.0f})"))
+        out.append(
+            f"    jump {j['rpm']:>9,.0f} RPM   "
+            + (
+                "not in the tight run"
+                if j["tight_rpm"] is None
+                else f"+- {j['moved_rpm']:,.0f} RPM (tight {j['tight_rpm']:,.0f})"
+            )
+        )
     for x in v["tight_jumps_not_in_run_rpm"]:
         out.append(f"    jump {x:>9,.0f} RPM   only in the tight run")
     for w in v["whirl_ratios"]:
@@ -87,6 +111,8 @@ def format_verification(v):
         if m["moved_relative"] is not None:
             out.append(f"    max {k}: {m['value']:.4g} +- {100 * m['moved_relative']:.2g} % (tight {m['tight']:.4g})")
     for b, t in v.get("thermal", {}).items():
-        out.append(f"    {b} temperature end / max: {t['end']['value']:.2f} +- {t['end']['moved_k']:.2f} / "
-                   f"{t['max']['value']:.2f} +- {t['max']['moved_k']:.2f} C")
+        out.append(
+            f"    {b} temperature end / max: {t['end']['value']:.2f} +- {t['end']['moved_k']:.2f} / "
+            f"{t['max']['value']:.2f} +- {t['max']['moved_k']:.2f} C"
+        )
     return "\n".join(out)

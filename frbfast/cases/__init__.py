@@ -21,17 +21,29 @@ from . import point_mass, rotor
 from .point_mass import NOT_USED, POINT_MASS_KEYS, SPEED_KEYS, THESIS_RUN_UP_RPM_PER_S  # noqa: F401
 from .rotor import RotorSpec
 
-BUNDLED = ("thesis.toml", "turbocharger.toml", "semi_floating.toml")   # a section's base: one in an earlier file
-BEAM_KEYS = dict({k: v for k, v in POINT_MASS_KEYS.items() if k != "m_shaft"},     # the shaft's mass: its elements'
-                 **thermal_params.THERMAL_KEYS, density="shaft density (kg/m^3)", youngs_modulus="Young's modulus (Pa)",
-                 segments="[[length, radius], ...] (m)",
-                 n_modes="Craig-Bampton modes of the shaft (0: full model)", timoshenko="shear deformation (bool)",
-                 bearing_node="node of the FRB journal",
-                 assumptions="[text, ...]: values assumed where the source is silent (recorded with runs)")
-ROTOR_KEYS = dict({k: v for k, v in POINT_MASS_KEYS.items() if k not in ("m_shaft", "unbalance_kgm")},
-                  **rotor.ROTOR_ONLY_KEYS, **thermal_params.THERMAL_KEYS)
-SWEEP_KEYS = {"description": "free text", "reference": "base case", "outputs": "reported outputs",
-              "variants": "list of {name = ..., key = value, ...}"}
+BUNDLED = ("thesis.toml", "turbocharger.toml", "semi_floating.toml")  # a section's base: one in an earlier file
+BEAM_KEYS = dict(
+    {k: v for k, v in POINT_MASS_KEYS.items() if k != "m_shaft"},  # the shaft's mass: its elements'
+    **thermal_params.THERMAL_KEYS,
+    density="shaft density (kg/m^3)",
+    youngs_modulus="Young's modulus (Pa)",
+    segments="[[length, radius], ...] (m)",
+    n_modes="Craig-Bampton modes of the shaft (0: full model)",
+    timoshenko="shear deformation (bool)",
+    bearing_node="node of the FRB journal",
+    assumptions="[text, ...]: values assumed where the source is silent (recorded with runs)",
+)
+ROTOR_KEYS = dict(
+    {k: v for k, v in POINT_MASS_KEYS.items() if k not in ("m_shaft", "unbalance_kgm")},
+    **rotor.ROTOR_ONLY_KEYS,
+    **thermal_params.THERMAL_KEYS,
+)
+SWEEP_KEYS = {
+    "description": "free text",
+    "reference": "base case",
+    "outputs": "reported outputs",
+    "variants": "list of {name = ..., key = value, ...}",
+}
 
 
 @dataclass(frozen=True)
@@ -42,7 +54,7 @@ class BeamCaseSpec:
     """
 
     name: str
-    bearing: params.PointMassCase        # the FRB, ring, speed and options (m_shaft unused)
+    bearing: params.PointMassCase  # the FRB, ring, speed and options (m_shaft unused)
     density: float
     youngs_modulus: float
     segments: tuple
@@ -58,7 +70,7 @@ class SensitivityStudy:
 
     name: str
     reference: params.PointMassCase
-    variants: tuple                 # ((name, PointMassCase), ...)
+    variants: tuple  # ((name, PointMassCase), ...)
     outputs: tuple = ()
 
 
@@ -79,7 +91,7 @@ def bundled_sections():
     out = {}
     for name in BUNDLED:
         for section, raw in tomllib.loads(resources.files(__package__).joinpath(name).read_text()).items():
-            if "base" in raw:         # a bundled case built on one before it: its keys, then this section's
+            if "base" in raw:  # a bundled case built on one before it: its keys, then this section's
                 raw = dict(out[raw["base"]], **{k: v for k, v in raw.items() if k != "base"})
             out[section] = raw
     return out
@@ -113,19 +125,20 @@ def load_case(name, overrides=None):
     if isinstance(overrides, (list, tuple)):
         overrides = dict(parse_override(o) for o in overrides)
     if overrides is not None and not isinstance(overrides, dict):
-        raise params.ParameterError(f"overrides = {overrides!r}: expected a dict {{key: value}} or a list of "
-                               "'key=value' texts")
+        raise params.ParameterError(f"overrides = {overrides!r}: expected a dict {{key: value}} or a list of 'key=value' texts")
     overrides = dict(overrides or {})
     if "base" in overrides:
-        raise params.ParameterError(f"--set base = {overrides['base']!r}: base is read from a case file only (the "
-                                    "bundled case the file builds on); run that case instead: frbfast runup "
-                                    f"{overrides['base']}")
+        raise params.ParameterError(
+            f"--set base = {overrides['base']!r}: base is read from a case file only (the "
+            "bundled case the file builds on); run that case instead: frbfast runup "
+            f"{overrides['base']}"
+        )
     raw, label = raw_case(str(name))
     _one_viscosity(label, overrides, "--set")
     if "oil" not in overrides and any(k in overrides for k in ("mu_inner", "mu_outer")):
         _one_viscosity(label, dict(raw, **overrides), "the case and --set")
     raw = dict(raw)
-    if any(k in SPEED_KEYS for k in overrides):        # a new speed replaces the case's own
+    if any(k in SPEED_KEYS for k in overrides):  # a new speed replaces the case's own
         for k in SPEED_KEYS:
             raw.pop(k, None)
     raw.update(overrides)
@@ -181,9 +194,11 @@ def _one_viscosity(label, keys, where):
     mu_inner or mu_outer beside it would be dropped without a word."""
     mus = [k for k in ("mu_inner", "mu_outer") if keys.get(k) is not None]
     if "oil" in keys and mus:
-        raise params.ParameterError(f"case {label!r}: {where} gives oil = {keys['oil']!r} and {', '.join(mus)}: with an "
-                                    "oil the viscosities follow the films' temperatures; give the oil (a thermal "
-                                    f"run) or {' and '.join(mus)} (an isothermal run), not both")
+        raise params.ParameterError(
+            f"case {label!r}: {where} gives oil = {keys['oil']!r} and {', '.join(mus)}: with an "
+            "oil the viscosities follow the films' temperatures; give the oil (a thermal "
+            f"run) or {' and '.join(mus)} (an isothermal run), not both"
+        )
 
 
 def build(label, raw):
@@ -212,18 +227,19 @@ def _beam(label, raw):
     raw = dict(raw)
     if "R_shaft" not in raw:
         raw["R_shaft"] = float(segs[-1][1])
-        assumptions.append(f"R_shaft = {raw['R_shaft']:g} m: the radius of the last segment, the journal "
-                           "the FRB rides on")
-    bearing = point_mass.from_keys(label, raw, m_shaft=1.0)          # unused: the elements carry the shaft's mass
-    return BeamCaseSpec(name=label, bearing=bearing,
-                        density=params.positive("density", point_mass.need(label, raw, "density"), "kg/m^3"),
-                        youngs_modulus=params.positive("youngs_modulus", point_mass.need(label, raw, "youngs_modulus"), "Pa"),
-                        segments=tuple(tuple(s) for s in segs),
-                        assumptions=tuple(assumptions),
-                        n_modes=params.check_int("n_modes", raw.get("n_modes", 8), lo=0),
-                        timoshenko=point_mass.flag(label, raw, "timoshenko", False),
-                        bearing_node=(None if raw.get("bearing_node") is None
-                                      else params.check_int("bearing_node", raw["bearing_node"], lo=0)))
+        assumptions.append(f"R_shaft = {raw['R_shaft']:g} m: the radius of the last segment, the journal the FRB rides on")
+    bearing = point_mass.from_keys(label, raw, m_shaft=1.0)  # unused: the elements carry the shaft's mass
+    return BeamCaseSpec(
+        name=label,
+        bearing=bearing,
+        density=params.positive("density", point_mass.need(label, raw, "density"), "kg/m^3"),
+        youngs_modulus=params.positive("youngs_modulus", point_mass.need(label, raw, "youngs_modulus"), "Pa"),
+        segments=tuple(tuple(s) for s in segs),
+        assumptions=tuple(assumptions),
+        n_modes=params.check_int("n_modes", raw.get("n_modes", 8), lo=0),
+        timoshenko=point_mass.flag(label, raw, "timoshenko", False),
+        bearing_node=(None if raw.get("bearing_node") is None else params.check_int("bearing_node", raw["bearing_node"], lo=0)),
+    )
 
 
 def _sensitivity(label, raw):
@@ -240,11 +256,11 @@ def _sensitivity(label, raw):
         merged = dict(ref_raw)
         merged.update(v)
         variants.append((vname, build(f"{label}:{vname}", merged)))
-    return SensitivityStudy(name=label, reference=reference, variants=tuple(variants),
-                            outputs=tuple(raw.get("outputs", ())))
+    return SensitivityStudy(name=label, reference=reference, variants=tuple(variants), outputs=tuple(raw.get("outputs", ())))
 
 
 # ------------------------------------------------------------------- a case as keys and TOML
+
 
 def case_keys(case):
     """The flat case keys (SI values) that rebuild ``case`` exactly: ``build(case.name, case_keys(case))``
@@ -255,16 +271,23 @@ def case_keys(case):
     if isinstance(case, BeamCaseSpec):
         d = case_keys(case.bearing)
         d.pop("m_shaft")
-        d.update(density=case.density, youngs_modulus=case.youngs_modulus,
-                 segments=[list(s) for s in case.segments], n_modes=case.n_modes, timoshenko=case.timoshenko)
+        d.update(
+            density=case.density,
+            youngs_modulus=case.youngs_modulus,
+            segments=[list(s) for s in case.segments],
+            n_modes=case.n_modes,
+            timoshenko=case.timoshenko,
+        )
         if case.bearing_node is not None:
             d["bearing_node"] = case.bearing_node
         if case.assumptions:
             d["assumptions"] = list(case.assumptions)
         return d
     if not isinstance(case, params.PointMassCase):
-        raise params.ParameterError(f"case {getattr(case, 'name', case)!r}: only point-mass and bundled-style "
-                               f"finite-element cases can be written as case keys, not {type(case).__name__}")
+        raise params.ParameterError(
+            f"case {getattr(case, 'name', case)!r}: only point-mass and bundled-style "
+            f"finite-element cases can be written as case keys, not {type(case).__name__}"
+        )
     return point_mass.case_keys(case)
 
 

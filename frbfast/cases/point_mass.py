@@ -8,7 +8,7 @@ import math
 
 from .. import params, thermal_params
 
-THESIS_RUN_UP_RPM_PER_S = 25000.0     # thesis eq. 2.15 default
+THESIS_RUN_UP_RPM_PER_S = 25000.0  # thesis eq. 2.15 default
 SPEED_KEYS = ("shaft_speed_hz", "shaft_speed_rpm", "speed_table", "speed_profile_rad_s")
 
 # key -> description (the allowed keys of a point-mass case)
@@ -22,38 +22,48 @@ POINT_MASS_KEYS = {
     "speed_profile_rad_s": "user profile [[t_s, w_rad_s], ...], piecewise linear (SI; what run stores record)",
     "unbalance_kgm": "unbalance m r (kg m)",
     "unbalance_tangential": "include the run-up term (m r) w_s' (bool)",
-    "m_shaft": "shaft mass at the bearing (kg)", "m_ring": "ring mass (kg)",
+    "m_shaft": "shaft mass at the bearing (kg)",
+    "m_ring": "ring mass (kg)",
     "I_ring": "ring polar moment of inertia (kg m^2)",
     "ring_rotation": '"floating" (a floating ring bearing, default) or "locked" (a semi-floating ring bearing: '
-                     'the ring held against rotation by a pin, its outer film a squeeze-film damper)',
-    "L_inner": "inner film length (m)", "L_outer": "outer film length (m)",
-    "C_inner": "inner radial clearance (m)", "C_outer": "outer radial clearance (m)",
-    "R_shaft": "journal radius (m)", "R_ring_outer": "ring outer radius (m)",
-    "mu_inner": "inner oil viscosity (Pa s)", "mu_outer": "outer oil viscosity (Pa s)",
-    "t_end": "simulated time (s)", "rtol": "relative tolerance", "atol": "absolute tolerance (m)",
+    "the ring held against rotation by a pin, its outer film a squeeze-film damper)",
+    "L_inner": "inner film length (m)",
+    "L_outer": "outer film length (m)",
+    "C_inner": "inner radial clearance (m)",
+    "C_outer": "outer radial clearance (m)",
+    "R_shaft": "journal radius (m)",
+    "R_ring_outer": "ring outer radius (m)",
+    "mu_inner": "inner oil viscosity (Pa s)",
+    "mu_outer": "outer oil viscosity (Pa s)",
+    "t_end": "simulated time (s)",
+    "rtol": "relative tolerance",
+    "atol": "absolute tolerance (m)",
     "output_dt": "output interval (s)",
-    "wedge": '"mean" or "thesis"', "shear": '"cavitated" or "full_film"',
+    "wedge": '"mean" or "thesis"',
+    "shear": '"cavitated" or "full_film"',
     "edge_pressure": "film edge pressure (Pa abs)",
     "outer_seal_leakage": "end seals on the outer film (a sealed squeeze-film damper): their leakage c_s "
-                          "(m^2/(Pa s)), the flow per metre of circumference and pascal across a seal; unset: open "
-                          "ends (default); needs film = \"exact\" or \"rectangle\"",
-    "cavitation_margin": "dp_c (Pa): edge pressure minus cavitation pressure; default 101325; 0 = the thesis's "
-                         "literal rule",
-    "drag": "include the film drag forces (bool)", "gravity": "gravity (m/s^2)",
+    "(m^2/(Pa s)), the flow per metre of circumference and pascal across a seal; unset: open "
+    'ends (default); needs film = "exact" or "rectangle"',
+    "cavitation_margin": "dp_c (Pa): edge pressure minus cavitation pressure; default 101325; 0 = the thesis's literal rule",
+    "drag": "include the film drag forces (bool)",
+    "gravity": "gravity (m/s^2)",
     "film": '"table", "exact" or "rectangle"; default "table" ("exact" for a case with outer_seal_leakage: the '
-            'tables carry open ends only)',
-    "rectangle_points": "samples of the rectangle rule around each film (film = \"rectangle\"; default 100)",
+    "tables carry open ends only)",
+    "rectangle_points": 'samples of the rectangle rule around each film (film = "rectangle"; default 100)',
     "torque": '"full" (with the pressure-gradient shear, physical; default) or "couette" (the thesis\'s)',
     "film_model": '"short" (short-bearing films, the thesis\'s), "finite" (finite-length films at each film\'s '
-                  'L/D, from the finite table; needs film = "table") or "short_flux_continuous" (short films with '
-                  'the Swift-Stieber profile across the width; needs film = "rectangle"); default "finite" for a '
-                  'rotor case with open ends, else "short"',
+    'L/D, from the finite table; needs film = "table") or "short_flux_continuous" (short films with '
+    'the Swift-Stieber profile across the width; needs film = "rectangle"); default "finite" for a '
+    'rotor case with open ends, else "short"',
 }
-NOT_USED = {"m_shaft": "a rotor's or finite-element shaft's mass comes from its elements and disks",
-            "unbalance_kgm": "a rotor's unbalance is given per disk or node",
-            "element_groups": "frbfast meshes a shaft itself, from its segments (and bearing_node); the thesis's "
-                              "element groups (its table 4.5) are quoted in the bundled thesis.toml, and "
-                              "docs/rotors.md gives the mesh they led to"}
+NOT_USED = {
+    "m_shaft": "a rotor's or finite-element shaft's mass comes from its elements and disks",
+    "unbalance_kgm": "a rotor's unbalance is given per disk or node",
+    "element_groups": "frbfast meshes a shaft itself, from its segments (and bearing_node); the thesis's "
+    "element groups (its table 4.5) are quoted in the bundled thesis.toml, and "
+    "docs/rotors.md gives the mesh they led to",
+}
 
 
 def check_keys(label, raw, allowed):
@@ -65,8 +75,7 @@ def check_keys(label, raw, allowed):
             same = [k for k in allowed if k.lower() == str(key).lower()]
             near = same or difflib.get_close_matches(key, list(allowed), n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise params.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: "
-                                   f"{', '.join(sorted(allowed))}")
+            raise params.ParameterError(f"case {label!r}: unknown key {key!r}{hint}; allowed keys: {', '.join(sorted(allowed))}")
 
 
 def build(label, raw):
@@ -84,21 +93,31 @@ def need(label, raw, key):
 def _speed(label, raw):
     has = [k for k in SPEED_KEYS if k in raw]
     if len(has) != 1:
-        raise params.ParameterError(f"case {label!r}: give exactly one of {', '.join(SPEED_KEYS)} "
-                               f"(got {has or 'none'})")
+        raise params.ParameterError(f"case {label!r}: give exactly one of {', '.join(SPEED_KEYS)} (got {has or 'none'})")
     key = has[0]
     v = raw[key]
     if key == "speed_profile_rad_s":
         if not isinstance(v, (list, tuple)) or not all(isinstance(r, (list, tuple)) and len(r) == 2 for r in v):
             raise params.ParameterError(f"case {label!r}: speed_profile_rad_s = {v!r}: expected [[t_s, w_rad_s], ...]")
-        t = tuple(params.check_real(f"speed_profile_rad_s[{i}] time", r[0], unit="s") if i else
-                  params.check_real("speed_profile_rad_s[0] time", r[0], unit="s", lo=0.0, lo_open=False)
-                  for i, r in enumerate(v))
-        return params.SpeedProfile(t, tuple(params.check_real(f"speed_profile_rad_s[{i}] speed", r[1], unit="rad/s", lo=0.0,
-                                                    lo_open=False) for i, r in enumerate(v)))
+        t = tuple(
+            params.check_real(f"speed_profile_rad_s[{i}] time", r[0], unit="s")
+            if i
+            else params.check_real("speed_profile_rad_s[0] time", r[0], unit="s", lo=0.0, lo_open=False)
+            for i, r in enumerate(v)
+        )
+        return params.SpeedProfile(
+            t,
+            tuple(
+                params.check_real(f"speed_profile_rad_s[{i}] speed", r[1], unit="rad/s", lo=0.0, lo_open=False)
+                for i, r in enumerate(v)
+            ),
+        )
     if key == "speed_table":
-        if not isinstance(v, (list, tuple)) or not v or not all(
-                isinstance(r, (list, tuple)) and len(r) == 2 and all(params.is_number(x) for x in r) for r in v):
+        if (
+            not isinstance(v, (list, tuple))
+            or not v
+            or not all(isinstance(r, (list, tuple)) and len(r) == 2 and all(params.is_number(x) for x in r) for r in v)
+        ):
             raise params.ParameterError(f"case {label!r}: speed_table = {v!r}: expected [[t_s, rpm], ...] of numbers")
         t, rpm = zip(*[(float(a), float(b)) for a, b in v])
         return params.SpeedProfile.table(t, rpm)
@@ -106,15 +125,19 @@ def _speed(label, raw):
     if isinstance(v, (list, tuple)):
         if len(v) != 2:
             raise params.ParameterError(f"case {label!r}: {key} = {v!r}: expected a number or [start, end]")
-        rate = params.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S),
-                            unit="RPM/s", lo=0.0)
+        rate = params.check_real("run_up_rpm_per_s", raw.get("run_up_rpm_per_s", THESIS_RUN_UP_RPM_PER_S), unit="RPM/s", lo=0.0)
         unit = "Hz" if key == "shaft_speed_hz" else "RPM"
         if all(params.is_number(x) for x in v) and not float(v[1]) > float(v[0]):
-            raise params.ParameterError(f"case {label!r}: {key} = {list(v)!r}: a run-up's end speed must exceed its "
-                                        f"start ({float(v[1]):g} {unit} <= {float(v[0]):g} {unit}); for a falling or "
-                                        "any other profile give speed_table = [[t_s, rpm], ...]")
-        return params.SpeedProfile.linear(params.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
-                                     params.check_real(key, v[1], lo=0.0) * to_rad, rate * params.RPM)
+            raise params.ParameterError(
+                f"case {label!r}: {key} = {list(v)!r}: a run-up's end speed must exceed its "
+                f"start ({float(v[1]):g} {unit} <= {float(v[0]):g} {unit}); for a falling or "
+                "any other profile give speed_table = [[t_s, rpm], ...]"
+            )
+        return params.SpeedProfile.linear(
+            params.check_real(key, v[0], lo=0.0, lo_open=False) * to_rad,
+            params.check_real(key, v[1], lo=0.0) * to_rad,
+            rate * params.RPM,
+        )
     return params.SpeedProfile.constant(params.check_real(key, v, lo=0.0, lo_open=False) * to_rad)
 
 
@@ -129,62 +152,95 @@ def film_model_of(raw, rotor=False):
 
 
 def _options(label, raw, rotor=False):
-    return params.FilmOptions(wedge=raw.get("wedge", "mean"), shear=raw.get("shear", "cavitated"),
-                         edge_pressure=raw.get("edge_pressure", params.ATM),
-                         cavitation_margin=raw.get("cavitation_margin", params.ATM),
-                         film_model=film_model_of(raw, rotor), torque=raw.get("torque", "full"),
-                         outer_seal_leakage=raw.get("outer_seal_leakage"))
+    return params.FilmOptions(
+        wedge=raw.get("wedge", "mean"),
+        shear=raw.get("shear", "cavitated"),
+        edge_pressure=raw.get("edge_pressure", params.ATM),
+        cavitation_margin=raw.get("cavitation_margin", params.ATM),
+        film_model=film_model_of(raw, rotor),
+        torque=raw.get("torque", "full"),
+        outer_seal_leakage=raw.get("outer_seal_leakage"),
+    )
 
 
 def flag(label, raw, key, default):
     return params.check_bool(f"case {label!r}: {key}", raw.get(key, default))
 
 
-PM = params.PointMassCase       # its fields' defaults are the case keys' (one place for each)
+PM = params.PointMassCase  # its fields' defaults are the case keys' (one place for each)
 
 
 def from_keys(label, raw, m_shaft=None, rotor=False):
     """The :class:`frbfast.params.PointMassCase` of checked keys (``m_shaft``: given by a rotor, else the key's;
     ``rotor``: the keys are a rotor case's shared FRB keys, whose film model defaults to the finite film)."""
     thermal = thermal_params.from_keys(label, raw)
-    if thermal is not None:         # the films start at the oil's viscosity at the supply temperature
+    if thermal is not None:  # the films start at the oil's viscosity at the supply temperature
         mu = thermal.oil.viscosity(thermal.oil_supply_temperature_c)
         raw = dict(raw, mu_inner=mu, mu_outer=mu)
-    geo = params.FRBGeometry(**{k: need(label, raw, k) for k in
-                           ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer",
-                            "mu_inner", "mu_outer")})
-    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"),
-                       raw.get("ring_rotation", "floating"))
-    shaft = params.PointMassShaft(m_shaft if m_shaft is not None else need(label, raw, "m_shaft"),
-                             raw.get("unbalance_kgm", 0.0), flag(label, raw, "unbalance_tangential", True))
+    geo = params.FRBGeometry(
+        **{
+            k: need(label, raw, k)
+            for k in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
+        }
+    )
+    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"), raw.get("ring_rotation", "floating"))
+    shaft = params.PointMassShaft(
+        m_shaft if m_shaft is not None else need(label, raw, "m_shaft"),
+        raw.get("unbalance_kgm", 0.0),
+        flag(label, raw, "unbalance_tangential", True),
+    )
     return params.PointMassCase(
-        name=label, geometry=geo, ring=ring, shaft=shaft, speed=_speed(label, raw),
-        options=_options(label, raw, rotor), drag=flag(label, raw, "drag", PM.drag),
-        gravity=raw.get("gravity", PM.gravity), t_end=raw.get("t_end"), rtol=raw.get("rtol", PM.rtol),
-        atol=raw.get("atol", PM.atol), output_dt=raw.get("output_dt", PM.output_dt),
+        name=label,
+        geometry=geo,
+        ring=ring,
+        shaft=shaft,
+        speed=_speed(label, raw),
+        options=_options(label, raw, rotor),
+        drag=flag(label, raw, "drag", PM.drag),
+        gravity=raw.get("gravity", PM.gravity),
+        t_end=raw.get("t_end"),
+        rtol=raw.get("rtol", PM.rtol),
+        atol=raw.get("atol", PM.atol),
+        output_dt=raw.get("output_dt", PM.output_dt),
         film_method=raw.get("film", PM.film_method if raw.get("outer_seal_leakage") is None else "exact"),
-        thermal=thermal, rectangle_points=raw.get("rectangle_points", PM.rectangle_points))
+        thermal=thermal,
+        rectangle_points=raw.get("rectangle_points", PM.rectangle_points),
+    )
 
 
 def case_keys(case):
     """The flat case keys (SI values) that rebuild a point-mass case exactly (:func:`build`)."""
     g, o = case.geometry, case.options
-    d = {f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer",
-                                    "mu_inner", "mu_outer")}
-    d.update(m_shaft=case.shaft.m_shaft, m_ring=case.ring.m_ring, I_ring=case.ring.I_ring,
-             unbalance_kgm=case.shaft.unbalance_kgm, unbalance_tangential=case.shaft.unbalance_tangential,
-             speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(case.speed.t_s, case.speed.w_rad_s)],
-             wedge=o.wedge, shear=o.shear, edge_pressure=o.edge_pressure,
-             cavitation_margin=o.cavitation_margin, film_model=o.film_model, torque=o.torque, drag=case.drag,
-             gravity=case.gravity,
-             rtol=case.rtol, atol=case.atol, output_dt=case.output_dt, film=case.film_method)
+    d = {
+        f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
+    }
+    d.update(
+        m_shaft=case.shaft.m_shaft,
+        m_ring=case.ring.m_ring,
+        I_ring=case.ring.I_ring,
+        unbalance_kgm=case.shaft.unbalance_kgm,
+        unbalance_tangential=case.shaft.unbalance_tangential,
+        speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(case.speed.t_s, case.speed.w_rad_s)],
+        wedge=o.wedge,
+        shear=o.shear,
+        edge_pressure=o.edge_pressure,
+        cavitation_margin=o.cavitation_margin,
+        film_model=o.film_model,
+        torque=o.torque,
+        drag=case.drag,
+        gravity=case.gravity,
+        rtol=case.rtol,
+        atol=case.atol,
+        output_dt=case.output_dt,
+        film=case.film_method,
+    )
     if case.rectangle_points != params.PointMassCase.rectangle_points:
         d["rectangle_points"] = case.rectangle_points
     if case.t_end is not None:
         d["t_end"] = case.t_end
     if o.outer_seal_leakage is not None:  # written only where it is not the default (open ends)
         d["outer_seal_leakage"] = o.outer_seal_leakage
-    if case.ring.locked:                  # written only where it is not the default (floating)
+    if case.ring.locked:  # written only where it is not the default (floating)
         d["ring_rotation"] = case.ring.ring_rotation
     if case.thermal is not None:
         d.update(case.thermal.case_keys())

@@ -28,14 +28,16 @@ from dataclasses import dataclass
 from .. import params
 from . import point_mass
 
-MAX_ELEMENTS = 2000           # shaft elements of a rotor model (8,004 degrees of freedom)
+MAX_ELEMENTS = 2000  # shaft elements of a rotor model (8,004 degrees of freedom)
 ROTOR_ONLY_KEYS = {
     "shaft": "[[length, r_outer(, r_inner)], ...] shaft sections from the left end (m)",
-    "density": "shaft density (kg/m^3)", "youngs_modulus": "shaft Young's modulus (Pa)",
+    "density": "shaft density (kg/m^3)",
+    "youngs_modulus": "shaft Young's modulus (Pa)",
     "disks": "[{name, z, mass, Ip, Id, unbalance_kgm, unbalance_phase_deg}, ...] rigid wheels",
     "frbs": "[{name, z, <FRB keys that differ>}, ...] the FRBs at their journal centres (m)",
     "probe": "{name, z}: the measurement point of the waterfall (m)",
-    "n_modes": "Craig-Bampton modes (0: the full model)", "timoshenko": "shear deformation (bool)",
+    "n_modes": "Craig-Bampton modes (0: the full model)",
+    "timoshenko": "shear deformation (bool)",
     "element_length_max": "longest shaft element (m)",
     "assumptions": "[text, ...]: values assumed where the sources are silent",
     "sources": "[text, ...]: where the numbers come from",
@@ -101,9 +103,11 @@ def parse(label, raw, point_mass):
         if "R_shaft" not in f and "R_shaft" not in raw:
             f["R_shaft"] = radius_at(shaft, f["z"])
         if "oil" in raw and ("mu_inner" in f or "mu_outer" in f):
-            raise params.ParameterError(f"case {label!r}: frbs[{k}] sets a viscosity, but the case has an oil "
-                                        f"(oil = {raw['oil']!r}): its films' viscosities follow their temperatures; "
-                                        "remove mu_inner / mu_outer from the FRB entry")
+            raise params.ParameterError(
+                f"case {label!r}: frbs[{k}] sets a viscosity, but the case has an oil "
+                f"(oil = {raw['oil']!r}): its films' viscosities follow their temperatures; "
+                "remove mu_inner / mu_outer from the FRB entry"
+            )
         frbs.append(f)
     zs = [f["z"] for f in frbs]
     if len(set(zs)) != len(zs):
@@ -112,32 +116,42 @@ def parse(label, raw, point_mass):
     for k in ROTOR_ONLY_KEYS:
         shared.pop(k, None)
     if "R_shaft" not in shared:
-        shared["R_shaft"] = frbs[0]["R_shaft"]          # set above: its own or the shaft's radius at z
+        shared["R_shaft"] = frbs[0]["R_shaft"]  # set above: its own or the shaft's radius at z
     bearing = point_mass(label, shared, 1.0, rotor=True)
     probe = raw.get("probe", {"name": "left end", "z": 0.0})
     if not isinstance(probe, dict) or set(probe) - {"name", "z"} or "z" not in probe:
         raise params.ParameterError(f"case {label!r}: probe = {probe!r}: expected {{name = ..., z = <m>}}")
-    probe = {"name": str(probe.get("name", "probe")),
-             "z": params.check_real("probe z", probe["z"], unit="m", lo=0.0, hi=length, lo_open=False)}
+    probe = {
+        "name": str(probe.get("name", "probe")),
+        "z": params.check_real("probe z", probe["z"], unit="m", lo=0.0, hi=length, lo_open=False),
+    }
     el = params.positive("element_length_max", raw.get("element_length_max", DEFAULT_ELEMENT_LENGTH_M), "m")
     n_el = length / el
     if n_el > MAX_ELEMENTS:
         n_dof = 4 * (n_el + 1)
-        raise params.ParameterError(f"case {label!r}: element_length_max = {el:g} m cuts the {length:g} m shaft into "
-                                    f"about {n_el:,.0f} elements ({n_dof:,.0f} degrees of freedom, dense matrices of "
-                                    f"about {3 * n_dof ** 2 * 8 / 2 ** 30:,.3g} GiB); allowed at most {MAX_ELEMENTS:,} "
-                                    f"elements: element_length_max >= {length / MAX_ELEMENTS:.3g} m")
+        raise params.ParameterError(
+            f"case {label!r}: element_length_max = {el:g} m cuts the {length:g} m shaft into "
+            f"about {n_el:,.0f} elements ({n_dof:,.0f} degrees of freedom, dense matrices of "
+            f"about {3 * n_dof**2 * 8 / 2**30:,.3g} GiB); allowed at most {MAX_ELEMENTS:,} "
+            f"elements: element_length_max >= {length / MAX_ELEMENTS:.3g} m"
+        )
     spec = RotorSpec(
-        name=label, bearing=bearing, shaft=shaft,
+        name=label,
+        bearing=bearing,
+        shaft=shaft,
         density=params.positive("density", raw.get("density"), "kg/m^3"),
         youngs_modulus=params.positive("youngs_modulus", raw.get("youngs_modulus"), "Pa"),
-        disks=disks, frbs=tuple(frbs), probe=probe,
+        disks=disks,
+        frbs=tuple(frbs),
+        probe=probe,
         n_modes=params.check_int("n_modes", raw.get("n_modes", DEFAULT_N_MODES), lo=0),
         timoshenko=params.check_bool("timoshenko", raw.get("timoshenko", False)),
         element_length_max=el,
-        assumptions=check_texts(label, raw, "assumptions"), sources=check_texts(label, raw, "sources"),
-        description=str(raw.get("description", "")))
-    spec.frb_cases()                 # every FRB's own keys validated now, not when the rotor is built
+        assumptions=check_texts(label, raw, "assumptions"),
+        sources=check_texts(label, raw, "sources"),
+        description=str(raw.get("description", "")),
+    )
+    spec.frb_cases()  # every FRB's own keys validated now, not when the rotor is built
     return spec
 
 
@@ -146,9 +160,17 @@ def keys_of(spec, bearing_keys):
     d = dict(bearing_keys)
     for k in ("m_shaft", "unbalance_kgm"):
         d.pop(k, None)
-    d.update(shaft=[list(s) for s in spec.shaft], density=spec.density, youngs_modulus=spec.youngs_modulus,
-             disks=[dict(x) for x in spec.disks], frbs=[dict(f) for f in spec.frbs], probe=dict(spec.probe),
-             n_modes=spec.n_modes, timoshenko=spec.timoshenko, element_length_max=spec.element_length_max)
+    d.update(
+        shaft=[list(s) for s in spec.shaft],
+        density=spec.density,
+        youngs_modulus=spec.youngs_modulus,
+        disks=[dict(x) for x in spec.disks],
+        frbs=[dict(f) for f in spec.frbs],
+        probe=dict(spec.probe),
+        n_modes=spec.n_modes,
+        timoshenko=spec.timoshenko,
+        element_length_max=spec.element_length_max,
+    )
     if spec.description:
         d["description"] = spec.description
     if spec.assumptions:
@@ -195,12 +217,16 @@ def _shaft(label, segs):
     out = []
     for k, seg in enumerate(segs):
         if not isinstance(seg, (list, tuple)) or len(seg) not in (2, 3):
-            raise params.ParameterError(f"case {label!r}: shaft[{k}] = {seg!r}: expected [length, r_outer] or "
-                                        "[length, r_outer, r_inner] in m")
+            raise params.ParameterError(
+                f"case {label!r}: shaft[{k}] = {seg!r}: expected [length, r_outer] or [length, r_outer, r_inner] in m"
+            )
         length = params.positive(f"shaft[{k}] length", seg[0], "m")
         r_out = params.positive(f"shaft[{k}] r_outer", seg[1], "m")
-        r_in = 0.0 if len(seg) == 2 else params.check_real(f"shaft[{k}] r_inner", seg[2], unit="m", lo=0.0,
-                                                             hi=r_out, lo_open=False, hi_open=True)
+        r_in = (
+            0.0
+            if len(seg) == 2
+            else params.check_real(f"shaft[{k}] r_inner", seg[2], unit="m", lo=0.0, hi=r_out, lo_open=False, hi_open=True)
+        )
         out.append((float(length), float(r_out)) if len(seg) == 2 else (float(length), float(r_out), float(r_in)))
     return tuple(out)
 
@@ -215,20 +241,38 @@ def _disk(label, k, d, length):
     for need in ("z", "mass"):
         if need not in d:
             raise params.ParameterError(f"case {label!r}: {what}: missing key {need!r}")
-    out = {"name": str(d.get("name", f"disk {k + 1}")),
-           "z": params.check_real(f"{what} z", d["z"], unit="m", lo=0.0, hi=length, lo_open=False),
-           "mass": params.positive(f"{what} mass", d["mass"], "kg")}
+    out = {
+        "name": str(d.get("name", f"disk {k + 1}")),
+        "z": params.check_real(f"{what} z", d["z"], unit="m", lo=0.0, hi=length, lo_open=False),
+        "mass": params.positive(f"{what} mass", d["mass"], "kg"),
+    }
     for key, unit in (("Ip", "kg m^2"), ("Id", "kg m^2"), ("unbalance_kgm", "kg m")):
         out[key] = params.check_real(f"{what} {key}", d.get(key, 0.0), unit=unit, lo=0.0, lo_open=False)
-    out["unbalance_phase_deg"] = params.check_real(f"{what} unbalance_phase_deg", d.get("unbalance_phase_deg", 0.0),
-                                                   unit="deg", lo=-360.0, hi=360.0, lo_open=False)
+    out["unbalance_phase_deg"] = params.check_real(
+        f"{what} unbalance_phase_deg", d.get("unbalance_phase_deg", 0.0), unit="deg", lo=-360.0, hi=360.0, lo_open=False
+    )
     return out
 
 
-FRB_OWN_KEYS = ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer",
-                "m_ring", "I_ring", "ring_rotation",    # what an FRB entry may set for itself (the rest is shared by the run)
-                "shaft_temperature_c", "housing_temperature_c", "h_shaft_w_m2k", "h_ring_w_m2k", "h_housing_w_m2k",
-                "c_ring_j_kgk")        # its surroundings' temperatures and heat transfer, under a shared oil
+FRB_OWN_KEYS = (
+    "R_shaft",
+    "R_ring_outer",
+    "C_inner",
+    "C_outer",
+    "L_inner",
+    "L_outer",
+    "mu_inner",
+    "mu_outer",
+    "m_ring",
+    "I_ring",
+    "ring_rotation",  # what an FRB entry may set for itself (the rest is shared by the run)
+    "shaft_temperature_c",
+    "housing_temperature_c",
+    "h_shaft_w_m2k",
+    "h_ring_w_m2k",
+    "h_housing_w_m2k",
+    "c_ring_j_kgk",
+)  # its surroundings' temperatures and heat transfer, under a shared oil
 
 
 def _frb_entry(label, k, f, length):
@@ -238,9 +282,15 @@ def _frb_entry(label, k, f, length):
     if bad:
         shared = bad[0] in point_mass.POINT_MASS_KEYS
         raise params.ParameterError(
-            f"case {label!r}: frbs[{k}]: " + (f"{bad[0]!r} " if shared else f"unknown key {bad[0]!r}; ") + (
-                "is a run option every FRB shares (speed, formulation, tolerances, ...); set it at the case's top "
-                "level; " if shared else "") + f"an FRB entry takes name, z and {', '.join(FRB_OWN_KEYS)}")
+            f"case {label!r}: frbs[{k}]: "
+            + (f"{bad[0]!r} " if shared else f"unknown key {bad[0]!r}; ")
+            + (
+                "is a run option every FRB shares (speed, formulation, tolerances, ...); set it at the case's top level; "
+                if shared
+                else ""
+            )
+            + f"an FRB entry takes name, z and {', '.join(FRB_OWN_KEYS)}"
+        )
     out = dict(f)
     out["name"] = str(f.get("name", f"FRB {k + 1}"))
     out["z"] = params.check_real(f"frbs[{k}] z", f["z"], unit="m", lo=0.0, hi=length, lo_open=False)

@@ -16,6 +16,7 @@ COMMANDS = (equilibrium, runup, compare, waterfall, tables, sweep, campbell, cas
 
 def build_parser():
     from .. import __version__
+
     ap = argparse.ArgumentParser(prog="frbfast", description="Floating ring bearing run-up simulation")
     ap.add_argument("--version", action="version", version=f"frbfast {__version__}")
     sub = ap.add_subparsers(dest="command", required=True)
@@ -31,10 +32,11 @@ def _return_freed_memory():
     process, so it may; the library never changes the allocator. No effect off glibc."""
     import ctypes
     import ctypes.util
+
     try:
         libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6")
-        libc.mallopt(-3, 256 * 1024)       # M_MMAP_THRESHOLD (fixed: no dynamic growth)
-        libc.mallopt(-1, 1024 * 1024)      # M_TRIM_THRESHOLD
+        libc.mallopt(-3, 256 * 1024)  # M_MMAP_THRESHOLD (fixed: no dynamic growth)
+        libc.mallopt(-1, 1024 * 1024)  # M_TRIM_THRESHOLD
     except (OSError, AttributeError):
         pass
 
@@ -44,12 +46,17 @@ def _negative_values_attached(argv):
     negative decimal for an option, and would answer "expected one argument"; attached, the value reaches
     the check that names what is allowed."""
     import re
+
     out = []
     i = 0
     while i < len(argv):
         a = argv[i]
-        if (a.startswith("--") and "=" not in a and i + 1 < len(argv)
-                and re.fullmatch(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf|-nan", argv[i + 1], flags=re.I)):
+        if (
+            a.startswith("--")
+            and "=" not in a
+            and i + 1 < len(argv)
+            and re.fullmatch(r"-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?|-inf|-nan", argv[i + 1], flags=re.I)
+        ):
             out.append(f"{a}={argv[i + 1]}")
             i += 2
             continue
@@ -65,6 +72,7 @@ def _warnings_said_plainly():
     instead of Python's file-and-line form."""
     import warnings
     from ..store import StoreWarning
+
     shown = warnings.showwarning
 
     def show(message, category, filename, lineno, file=None, line=None):
@@ -81,27 +89,28 @@ def _warnings_said_plainly():
 
 
 def main(argv=None):
-    if argv is None:                       # a process of its own (the frbfast command), not a call
+    if argv is None:  # a process of its own (the frbfast command), not a call
         _return_freed_memory()
     args = build_parser().parse_args(_negative_values_attached(sys.argv[1:] if argv is None else list(argv)))
     if getattr(args, "whirl_hz", 0) is None:
         args.whirl_hz = [1000.0]
     try:
         from ..compiling import notice
+
         with notice(sys.stderr, enabled=not getattr(args, "quiet", False)), _warnings_said_plainly():
-            return args.func(args)        # (a first run says it compiles)
+            return args.func(args)  # (a first run says it compiles)
     except params.ParameterError as exc:
         common.remove_empty_created()
         print(f"frbfast: error: {exc}", file=sys.stderr)
         return 2
-    except RuntimeError as exc:           # RunupError, StoreError, TableError, SchedulerError: said plainly
+    except RuntimeError as exc:  # RunupError, StoreError, TableError, SchedulerError: said plainly
         print(f"frbfast: {type(exc).__name__}: {exc}", file=sys.stderr)
         return 1
-    except BrokenPipeError:               # `frbfast ... | head`: the reader left; no traceback for that
+    except BrokenPipeError:  # `frbfast ... | head`: the reader left; no traceback for that
         import os
+
         devnull = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(devnull, sys.stdout.fileno())      # Python's own flush at exit would raise again
+        os.dup2(devnull, sys.stdout.fileno())  # Python's own flush at exit would raise again
         return 141
     finally:
         common.CREATED.clear()
-

@@ -16,6 +16,7 @@ def register(sub):
 
 def run(args):
     from ..cases import bundled_descriptions
+
     d = bundled_descriptions()
     if args.json:
         print(json.dumps(d, indent=2))

@@ -9,7 +9,7 @@ from .. import params
 
 
 STORE_NAME = "run.zarr"
-CREATED = []       # temporary output directories this command made (removed again if a refusal leaves them empty)
+CREATED = []  # temporary output directories this command made (removed again if a refusal leaves them empty)
 
 
 def out_dir(value, prefix):
@@ -24,7 +24,7 @@ def out_dir(value, prefix):
 def remove_empty_created():
     while CREATED:
         try:
-            CREATED.pop().rmdir()          # only an empty directory: nothing the user asked for is lost
+            CREATED.pop().rmdir()  # only an empty directory: nothing the user asked for is lost
         except OSError:
             pass
 
@@ -37,13 +37,19 @@ def analysis_args(args):
 
 
 def add_json(p):
-    p.add_argument("--json", action="store_true",
-                   help="print the command's result as JSON on standard output (instead of the text table)")
+    p.add_argument(
+        "--json", action="store_true", help="print the command's result as JSON on standard output (instead of the text table)"
+    )
 
 
 def add_analysis_options(p):
     p.add_argument("--t-block", type=float, default=0.05, help="FFT block length (s), default 0.05")
     p.add_argument("--d-rpm", type=float, default=1000.0, help="speed step of the waterfall (RPM), default 1000")
-    p.add_argument("--whirl-hz", type=float, action="append", default=None,
-                   help="shaft speed (Hz) at which to report whirl ratios (repeatable; default 1000)")
+    p.add_argument(
+        "--whirl-hz",
+        type=float,
+        action="append",
+        default=None,
+        help="shaft speed (Hz) at which to report whirl ratios (repeatable; default 1000)",
+    )
     p.add_argument("--no-plots", action="store_true", help="skip the PNG plots")

@@ -10,16 +10,22 @@ from . import common
 
 def register(sub):
     """Add the command's parser to the subparsers ``sub``."""
-    p = sub.add_parser("compare", help="run two cases (e.g. turbocharger and turbocharger_sfrb) and draw their "
-                                       "waterfalls, whirl lines and eccentricities side by side")
+    p = sub.add_parser(
+        "compare",
+        help="run two cases (e.g. turbocharger and turbocharger_sfrb) and draw their "
+        "waterfalls, whirl lines and eccentricities side by side",
+    )
     p.add_argument("case_a", help="bundled case name or TOML file (path.toml[:section])")
     p.add_argument("case_b", help="the case to compare it with")
     p.add_argument("--set-a", action="append", default=[], metavar="KEY=VALUE", help="override a value of case A")
     p.add_argument("--set-b", action="append", default=[], metavar="KEY=VALUE", help="override a value of case B")
     p.add_argument("--film", choices=["table", "exact", "rectangle"], help="film method of both (default: each case's)")
     p.add_argument("--t-end", type=float, help="simulated time of both (s), default: each case's whole profile")
-    p.add_argument("--out", help="output directory: a/ and b/ (each run's store and summary.json), compare.json, "
-                                 "compare.png (default: a new temporary one)")
+    p.add_argument(
+        "--out",
+        help="output directory: a/ and b/ (each run's store and summary.json), compare.json, "
+        "compare.png (default: a new temporary one)",
+    )
     p.add_argument("--quiet", action="store_true", help="no progress bars")
     common.add_analysis_options(p)
     common.add_json(p)
@@ -31,8 +37,9 @@ def run(args):
     from .. import runup as ru
     from ..analysis import summary, summary_text
     from ..cases import load_case
+
     common.analysis_args(args)
-    cases = [load_case(args.case_a, args.set_a), load_case(args.case_b, args.set_b)]   # both checked first
+    cases = [load_case(args.case_a, args.set_a), load_case(args.case_b, args.set_b)]  # both checked first
     if args.t_end is not None:
         params.positive("--t-end", args.t_end, "s")
     same = cases[0].name == cases[1].name

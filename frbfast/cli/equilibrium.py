@@ -27,30 +27,39 @@ def register(sub):
 def run(args):
     from .. import equilibrium
     from ..cases import load_case
+
     case = load_case(args.case, args.set)
     if getattr(case, "thermal", None) is not None:
         return _thermal(args, case, case.thermal)
     if args.rpm_max is not None or args.out:
-        raise params.ParameterError("--rpm-max, --out: a sweep is of the thermal state; give the case an oil "
-                                    "(--set oil=5W-30 --set oil_supply_temperature_c=90)")
+        raise params.ParameterError(
+            "--rpm-max, --out: a sweep is of the thermal state; give the case an oil "
+            "(--set oil=5W-30 --set oil_supply_temperature_c=90)"
+        )
     eq = equilibrium.solve(case, args.rpm)
     if args.json:
         print(json.dumps(eq.as_dict(), indent=2))
         return 0
     d = eq.as_dict()
-    print(f"steady operating point of {case.name!r} at {args.rpm:g} RPM "
-          f"(wedge {d['formulation']['wedge']}, cavitation margin {d['formulation']['cavitation_margin_pa']:g} Pa)")
-    rows = [("eps_inner (shaft in ring)", f"{eq.eps_inner:.6f}"),
-            ("eps_outer (ring in housing)", f"{eq.eps_outer:.6f}"),
-            ("attitude inner / outer", f"{eq.attitude_inner_deg:.2f} / {eq.attitude_outer_deg:.2f} deg"),
-            ("ring speed", f"{eq.ring_speed_rpm:.1f} RPM"),
-            ("ring speed ratio", f"{eq.ring_speed_ratio:.5f}"),
-            ("pressure force inner / outer", f"{eq.force_inner_n:.5g} / {eq.force_outer_n:.5g} N"),
-            ("film load (pressure + drag)", f"{eq.load_inner_n:.5g} / {eq.load_outer_n:.5g} N"),
-            ("peak pressure inner / outer", f"{eq.peak_pressure_inner_pa:.4g} / {eq.peak_pressure_outer_pa:.4g} Pa"),
-            ("friction torque on shaft", f"{eq.torque_shaft_nm:.4g} N m"),
-            ("power loss inner / outer / total", f"{eq.power_loss_inner_w:.4g} / {eq.power_loss_outer_w:.4g} / "
-                                                 f"{eq.power_loss_w:.4g} W")]
+    print(
+        f"steady operating point of {case.name!r} at {args.rpm:g} RPM "
+        f"(wedge {d['formulation']['wedge']}, cavitation margin {d['formulation']['cavitation_margin_pa']:g} Pa)"
+    )
+    rows = [
+        ("eps_inner (shaft in ring)", f"{eq.eps_inner:.6f}"),
+        ("eps_outer (ring in housing)", f"{eq.eps_outer:.6f}"),
+        ("attitude inner / outer", f"{eq.attitude_inner_deg:.2f} / {eq.attitude_outer_deg:.2f} deg"),
+        ("ring speed", f"{eq.ring_speed_rpm:.1f} RPM"),
+        ("ring speed ratio", f"{eq.ring_speed_ratio:.5f}"),
+        ("pressure force inner / outer", f"{eq.force_inner_n:.5g} / {eq.force_outer_n:.5g} N"),
+        ("film load (pressure + drag)", f"{eq.load_inner_n:.5g} / {eq.load_outer_n:.5g} N"),
+        ("peak pressure inner / outer", f"{eq.peak_pressure_inner_pa:.4g} / {eq.peak_pressure_outer_pa:.4g} Pa"),
+        ("friction torque on shaft", f"{eq.torque_shaft_nm:.4g} N m"),
+        (
+            "power loss inner / outer / total",
+            f"{eq.power_loss_inner_w:.4g} / {eq.power_loss_outer_w:.4g} / {eq.power_loss_w:.4g} W",
+        ),
+    ]
     for k, v in rows:
         print(f"  {k:<34s} {v}")
     return 0
@@ -60,6 +69,7 @@ def _thermal(args, case, th):
     """`frbfast equilibrium` with the thermal state: one speed, or a sweep written to --out."""
     from pathlib import Path
     from .. import thermal
+
     if args.rpm_max is None:
         if args.out:
             raise params.ParameterError("--out: only a sweep (--rpm-max) writes files")
@@ -74,20 +84,27 @@ def _thermal(args, case, th):
         out = params.make_directory("--out", args.out)
         (Path(out) / "thermal.json").write_text(json.dumps(doc, indent=2))
         from .. import plots
+
         fig = plots.thermal_sweep(pts, iso)
         fig.savefig(Path(out) / "thermal.png", dpi=110)
     if args.json:
         print(json.dumps(doc, indent=2))
         return 0
-    print(f"steady thermal state of {case.name!r}: oil {th.oil.name} ({th.oil.source}), supply "
-          f"{th.oil_supply_temperature_c:g} C at {th.oil_supply_pressure_pa:g} Pa")
-    print(f"  {'RPM':>9s} {'RSR':>8s} {'RSR iso':>8s} {'T_inner':>8s} {'T_outer':>8s} {'T_ring':>8s} "
-          f"{'mu_in mPa s':>11s} {'mu_out':>7s} {'P_in W':>8s} {'P_out W':>8s} {'Q_in ml/s':>9s} {'Q_out':>7s}")
+    print(
+        f"steady thermal state of {case.name!r}: oil {th.oil.name} ({th.oil.source}), supply "
+        f"{th.oil_supply_temperature_c:g} C at {th.oil_supply_pressure_pa:g} Pa"
+    )
+    print(
+        f"  {'RPM':>9s} {'RSR':>8s} {'RSR iso':>8s} {'T_inner':>8s} {'T_outer':>8s} {'T_ring':>8s} "
+        f"{'mu_in mPa s':>11s} {'mu_out':>7s} {'P_in W':>8s} {'P_out W':>8s} {'Q_in ml/s':>9s} {'Q_out':>7s}"
+    )
     for p, e in zip(pts, iso):
-        print(f"  {p.shaft_speed_rpm:9.0f} {p.ring_speed_ratio:8.4f} {e.ring_speed_ratio:8.4f} "
-              f"{p.temperature_inner_c:8.2f} {p.temperature_outer_c:8.2f} {p.temperature_ring_c:8.2f} "
-              f"{p.mu_inner_pa_s * 1e3:11.3f} {p.mu_outer_pa_s * 1e3:7.3f} {p.power_loss_inner_w:8.3f} "
-              f"{p.power_loss_outer_w:8.3f} {p.flow_inner_m3_s * 1e6:9.4f} {p.flow_outer_m3_s * 1e6:7.4f}")
+        print(
+            f"  {p.shaft_speed_rpm:9.0f} {p.ring_speed_ratio:8.4f} {e.ring_speed_ratio:8.4f} "
+            f"{p.temperature_inner_c:8.2f} {p.temperature_outer_c:8.2f} {p.temperature_ring_c:8.2f} "
+            f"{p.mu_inner_pa_s * 1e3:11.3f} {p.mu_outer_pa_s * 1e3:7.3f} {p.power_loss_inner_w:8.3f} "
+            f"{p.power_loss_outer_w:8.3f} {p.flow_inner_m3_s * 1e6:9.4f} {p.flow_outer_m3_s * 1e6:7.4f}"
+        )
     if args.out:
         print(f"written: {Path(out) / 'thermal.json'}, {Path(out) / 'thermal.png'}")
     return 0

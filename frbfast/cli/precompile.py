@@ -17,10 +17,18 @@ COMPILE_MODELS = {
 
 def register(sub):
     """Add the command's parser to the subparsers ``sub``."""
-    p = sub.add_parser("compile", help="compile the kernels of models ahead of their first run (into numba's cache: "
-                                       "NUMBA_CACHE_DIR, or __pycache__ beside the package)")
-    p.add_argument("models", nargs="*", default=["point_mass"], metavar="MODEL",
-                   help=f"any of {', '.join(COMPILE_MODELS)}, or all (default: point_mass)")
+    p = sub.add_parser(
+        "compile",
+        help="compile the kernels of models ahead of their first run (into numba's cache: "
+        "NUMBA_CACHE_DIR, or __pycache__ beside the package)",
+    )
+    p.add_argument(
+        "models",
+        nargs="*",
+        default=["point_mass"],
+        metavar="MODEL",
+        help=f"any of {', '.join(COMPILE_MODELS)}, or all (default: point_mass)",
+    )
     p.add_argument("--quiet", action="store_true", help="say nothing, not even what compiles")
     p.set_defaults(func=run)
 
@@ -32,6 +40,7 @@ def run(args):
 
     from .. import runup as ru
     from ..cases import load_case
+
     models = list(COMPILE_MODELS) if "all" in args.models else args.models
     for m in models:
         params.check_choice("model", m, tuple(COMPILE_MODELS) + ("all",))

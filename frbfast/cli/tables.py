@@ -13,19 +13,36 @@ from . import common
 def register(sub):
     """Add the command's parser to the subparsers ``sub``."""
     p = sub.add_parser("build-tables", help="build (or --check) the film look-up tables")
-    p.add_argument("--film-model", choices=["short", "finite"], default="short",
-                   help="the film model whose table to build (the case key film_model): the short-film table "
-                        "(default) or the finite-length film table (on Dask, resumable)")
-    p.add_argument("--length-ratio", type=float, default=None,
-                   help="--film-model finite: a table around this L/D (0.9x .. 1.1x) instead of the default range")
-    p.add_argument("--scheduler", help="--film-model finite: address of a running Dask scheduler (tcp://host:port); "
-                                       "default: a local cluster of --workers processes")
-    p.add_argument("--out", help="directory of the store (default: the package's shipped tables; --film-model finite: "
-                                 "the user cache directory, $FRBFAST_CACHE or ~/.cache/frbfast)")
-    p.add_argument("--grid", help="grid, e.g. n_theta=96,n_a=128,n_t=112,eps_top=0.998,u_min=1e-14,"
-                                  "kappa=5,theta0=0.2,flag_tol=8e-6 (any subset); --film-model finite: "
-                                  "ld_min=0.4,ld_max=1.2,n_ld=5,n_theta=16,n_a=33,n_v=21,v_map=asinh,v_end0=0.001,"
-                                  "v_end1=0.015,eps_top=0.99,n_psi=256,n_zeta=32")
+    p.add_argument(
+        "--film-model",
+        choices=["short", "finite"],
+        default="short",
+        help="the film model whose table to build (the case key film_model): the short-film table "
+        "(default) or the finite-length film table (on Dask, resumable)",
+    )
+    p.add_argument(
+        "--length-ratio",
+        type=float,
+        default=None,
+        help="--film-model finite: a table around this L/D (0.9x .. 1.1x) instead of the default range",
+    )
+    p.add_argument(
+        "--scheduler",
+        help="--film-model finite: address of a running Dask scheduler (tcp://host:port); "
+        "default: a local cluster of --workers processes",
+    )
+    p.add_argument(
+        "--out",
+        help="directory of the store (default: the package's shipped tables; --film-model finite: "
+        "the user cache directory, $FRBFAST_CACHE or ~/.cache/frbfast)",
+    )
+    p.add_argument(
+        "--grid",
+        help="grid, e.g. n_theta=96,n_a=128,n_t=112,eps_top=0.998,u_min=1e-14,"
+        "kappa=5,theta0=0.2,flag_tol=8e-6 (any subset); --film-model finite: "
+        "ld_min=0.4,ld_max=1.2,n_ld=5,n_theta=16,n_a=33,n_v=21,v_map=asinh,v_end0=0.001,"
+        "v_end1=0.015,eps_top=0.99,n_psi=256,n_zeta=32",
+    )
     p.add_argument("--check", action="store_true", help="verify the tables against the exact solver")
     p.add_argument("--samples", type=int, default=100_000, help="random states for --check")
     p.add_argument("--seed", type=int, default=0, help="random seed for --check")
@@ -38,11 +55,14 @@ def register(sub):
 def run(args):
     from ..builders import film_tables
     from ..film import tables
+
     if args.film_model == "finite":
         return _finite(args)
     if args.length_ratio is not None or args.scheduler:
-        raise params.ParameterError("--length-ratio and --scheduler are options of --film-model finite (the short-film "
-                                    "table has no L/D and builds in worker processes)")
+        raise params.ParameterError(
+            "--length-ratio and --scheduler are options of --film-model finite (the short-film "
+            "table has no L/D and builds in worker processes)"
+        )
     if args.check:
         n = params.check_int("--samples", args.samples, lo=1)
         path = None if args.out is None else f"{args.out}/{film_tables.DEFAULT_NAME}"
@@ -50,13 +70,25 @@ def run(args):
         report = tables.check(t, n=n, seed=args.seed)
         ok, worst = tables.verdict(report)
         if args.json:
-            print(json.dumps({"table": t.path, "samples": n, "report": report, "pass": ok,
-                              "tolerance": tables.ACCURACY_TOL, "worst": worst}, indent=2))
+            print(
+                json.dumps(
+                    {
+                        "table": t.path,
+                        "samples": n,
+                        "report": report,
+                        "pass": ok,
+                        "tolerance": tables.ACCURACY_TOL,
+                        "worst": worst,
+                    },
+                    indent=2,
+                )
+            )
         else:
             print(f"checking {t.path} against the exact solver ({n} random states per band)")
             print(tables.format_report(report))
-            print(f"verdict: {'PASS' if ok else 'FAIL'}: largest relative error {worst:.2e} "
-                  f"(tolerance {tables.ACCURACY_TOL:.0e})")
+            print(
+                f"verdict: {'PASS' if ok else 'FAIL'}: largest relative error {worst:.2e} (tolerance {tables.ACCURACY_TOL:.0e})"
+            )
         return 0 if ok else 1
     try:
         grid = film_tables.Grid.parse(args.grid) if args.grid else film_tables.Grid()
@@ -73,26 +105,34 @@ def run(args):
 def _finite(args):
     from ..builders import finite_tables as builder
     from ..film import finite_format, finite_tables
+
     try:
         grid = finite_format.FiniteGrid.parse(args.grid) if args.grid else finite_format.FiniteGrid()
     except ValueError as exc:
         raise params.ParameterError(str(exc)) from None
     if args.length_ratio is not None:
         ld = params.check_real("--length-ratio", args.length_ratio, lo=0.06, hi=3.5)
-        if not args.grid:                     # a narrow table around that L/D (four nodes: the cubic's least)
+        if not args.grid:  # a narrow table around that L/D (four nodes: the cubic's least)
             from dataclasses import replace
+
             grid = replace(grid, ld_min=round(0.9 * ld, 4), ld_max=round(1.1 * ld, 4), n_ld=4)
     if args.scheduler:
         from ..cluster import check_scheduler_address
+
         check_scheduler_address(args.scheduler)
     workers = params.check_int("--workers", args.workers, lo=1) if args.workers is not None else 2
     if args.check:
         n = params.check_int("--samples", args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
-        rep = builder.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers,
-                            progress=not args.quiet)
-        summary = {k: {"p50": float(np.percentile(rep[k], 50)), "p99.9": float(np.percentile(rep[k], 99.9)),
-                       "max": float(np.max(rep[k]))} for k in ("force", "J", "drag", "peak")}
+        rep = builder.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
+        summary = {
+            k: {
+                "p50": float(np.percentile(rep[k], 50)),
+                "p99.9": float(np.percentile(rep[k], 99.9)),
+                "max": float(np.max(rep[k])),
+            }
+            for k in ("force", "J", "drag", "peak")
+        }
         if args.json:
             print(json.dumps({"table": path, "samples": n, "relative_errors": summary}, indent=2))
         else:

@@ -41,7 +41,7 @@ from numba import njit
 
 from .shape import MAX_STATIONARY, TWO_PI, H, coeffs, extremes, stationary_points
 
-QUAD_TOL = 1e-13        # relative tolerance of the adaptive quadrature (cavitated arcs)
+QUAD_TOL = 1e-13  # relative tolerance of the adaptive quadrature (cavitated arcs)
 N_INTEGRALS = 5
 IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT = 0, 1, 2, 3, 4
 
@@ -49,6 +49,7 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 
 
 # ---------------------------------------------------------------- closed forms over arcs
+
 
 @njit(cache=True, fastmath=False)
 def _psi_minus_gamma_over_eps(gam, eps, s):
@@ -73,8 +74,13 @@ def _arc_integrals(a, b, eps, s, A, B, out):
     cb, sb = math.cos(b), math.sin(b)
     dg = b - a
     # int N (cos - eps) = A(g/2 + sin2g/4) + B sin^2/2 - 2 eps A sin + eps B cos + eps^2 A g
-    F1 = (A * (0.5 * dg + 0.5 * (sb * cb - sa * ca)) + 0.5 * B * (sb * sb - sa * sa)
-          - 2.0 * eps * A * (sb - sa) + eps * B * (cb - ca) + eps * eps * A * dg)
+    F1 = (
+        A * (0.5 * dg + 0.5 * (sb * cb - sa * ca))
+        + 0.5 * B * (sb * sb - sa * sa)
+        - 2.0 * eps * A * (sb - sa)
+        + eps * B * (cb - ca)
+        + eps * eps * A * dg
+    )
     # int N sin = A sin^2/2 + B(g/2 - sin2g/4) + eps A cos
     F2 = 0.5 * A * (sb * sb - sa * sa) + B * (0.5 * dg - 0.5 * (sb * cb - sa * ca)) + eps * A * (cb - ca)
     # int sin/D = ln(D(b)/D(a)) / eps
@@ -84,8 +90,7 @@ def _arc_integrals(a, b, eps, s, A, B, out):
     else:
         F4 = math.log1p(eps * x) / eps
     # int (cos - eps)/D = s * [ (psi - gamma) / eps ]_a^b - eps dg / (1 + s)
-    F5 = s * (_psi_minus_gamma_over_eps(b, eps, s) - _psi_minus_gamma_over_eps(a, eps, s)) \
-        - eps * dg / (1.0 + s)
+    F5 = s * (_psi_minus_gamma_over_eps(b, eps, s) - _psi_minus_gamma_over_eps(a, eps, s)) - eps * dg / (1.0 + s)
     out[0] += F1
     out[1] += F2
     out[2] += dg
@@ -96,8 +101,8 @@ def _arc_integrals(a, b, eps, s, A, B, out):
 @njit(cache=True, fastmath=False)
 def _scale(raw, eps, s, out):
     """Film-region raw integrals -> (G_n, G_t, J, K_n, K_t)."""
-    out[IDX_GN] = -raw[0] / s ** 5
-    out[IDX_GT] = -raw[1] / s ** 4
+    out[IDX_GN] = -raw[0] / s**5
+    out[IDX_GT] = -raw[1] / s**4
     out[IDX_J] = raw[2] / s
     out[IDX_KN] = raw[3]
     out[IDX_KT] = -raw[4] / s
@@ -117,8 +122,8 @@ def full_film(eps, alpha, out):
 def full_film_cs(eps, cos_alpha, sin_alpha, out):
     """:func:`full_film` with cos(alpha), sin(alpha) given."""
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
-    out[IDX_GN] = -math.pi * cos_alpha * (1.0 + 2.0 * eps * eps) / s ** 5
-    out[IDX_GT] = -math.pi * sin_alpha / s ** 3
+    out[IDX_GN] = -math.pi * cos_alpha * (1.0 + 2.0 * eps * eps) / s**5
+    out[IDX_GT] = -math.pi * sin_alpha / s**3
     out[IDX_J], out[IDX_KT] = full_film_shear(eps, s)
     out[IDX_KN] = 0.0
 
@@ -156,6 +161,7 @@ def half_film(eps, alpha, out):
 
 
 # ---------------------------------------------------------------- cavitated arcs (lambda > 0)
+
 
 @njit(cache=True, fastmath=False)
 def _cav_integrand(gam, eps, A, B, lam_s6, f):
@@ -210,7 +216,7 @@ def _cavitated_arc(a, b, eps, A, B, lam_s6, out):
     """
     stack0 = np.empty(200)
     stack1 = np.empty(200)
-    stackw = np.empty((200, N_INTEGRALS))     # each pending panel's whole-panel sum
+    stackw = np.empty((200, N_INTEGRALS))  # each pending panel's whole-panel sum
     whole = np.empty(N_INTEGRALS)
     aw = np.empty(N_INTEGRALS)
     left = np.empty(N_INTEGRALS)
@@ -287,12 +293,12 @@ def _arcs(eps, alpha, lam, gam, gs):
     """:func:`cavitated_arcs` from the stationary points gam and the turn's start gs
     (:func:`stationary_points`)."""
     s, A, B = coeffs(eps, alpha)
-    lam_s6 = lam * s ** 6
+    lam_s6 = lam * s**6
     m = gam.size
     # monotone pieces between consecutive stationary points, over the turn [gs, gs + 2 pi]
     knots = np.empty(m + 2)
     knots[0] = gs
-    knots[1:m + 1] = gam
+    knots[1 : m + 1] = gam
     knots[m + 1] = gs + TWO_PI
     arcs = np.empty((MAX_STATIONARY, 2))
     na = 0
@@ -324,7 +330,7 @@ def integrals(eps, alpha, lam, out):
     Otherwise: full-film closed form plus adaptive quadrature of the cavitated arcs.
     Returns (max g, min g): the cavitation onset lambda* and minus the peak-pressure factor Pi.
     """
-    gam, hval, gs = stationary_points(eps, alpha)      # once, for the onset and the arcs
+    gam, hval, gs = stationary_points(eps, alpha)  # once, for the onset and the arcs
     gmax, gmin = extremes(eps, alpha, hval, gs)
     if lam <= 0.0:
         half_film(eps, alpha, out)
@@ -333,14 +339,14 @@ def integrals(eps, alpha, lam, out):
         full_film(eps, alpha, out)
         return gmax, gmin
     s, A, B = coeffs(eps, alpha)
-    lam_s6 = lam * s ** 6
+    lam_s6 = lam * s**6
     arcs = _arcs(eps, alpha, lam, gam, gs)
     corr = np.zeros(N_INTEGRALS)
     for i in range(arcs.shape[0]):
         _cavitated_arc(arcs[i, 0], arcs[i, 1], eps, A, B, lam_s6, corr)
     full_film(eps, alpha, out)
-    out[IDX_GN] += corr[0] / s ** 5
-    out[IDX_GT] += corr[1] / s ** 4
+    out[IDX_GN] += corr[0] / s**5
+    out[IDX_GT] += corr[1] / s**4
     out[IDX_J] -= corr[2] / s
     out[IDX_KN] -= corr[3]
     out[IDX_KT] += corr[4] / s
@@ -361,15 +367,16 @@ def integrals_batch(eps, alpha, lam):
 
 # ---------------------------------------------------------------- derivatives
 
+
 @njit(cache=True, fastmath=False, inline="always")
 def full_film_grad_cs(eps, ca, sa, s, dout):
     """d/d(eps, alpha) of the full-film closed forms (d/d lambda = 0); ca, sa = cos(alpha),
     sin(alpha)."""
     f = 1.0 + 2.0 * eps * eps
-    dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s ** 5 + 5.0 * eps * f / s ** 7)
-    dout[IDX_GN, 1] = math.pi * sa * f / s ** 5
-    dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s ** 5
-    dout[IDX_GT, 1] = -math.pi * ca / s ** 3
+    dout[IDX_GN, 0] = -math.pi * ca * (4.0 * eps / s**5 + 5.0 * eps * f / s**7)
+    dout[IDX_GN, 1] = math.pi * sa * f / s**5
+    dout[IDX_GT, 0] = -3.0 * math.pi * sa * eps / s**5
+    dout[IDX_GT, 1] = -math.pi * ca / s**3
     dout[IDX_J, 0], dout[IDX_KT, 0] = full_film_shear_grad(eps, s)
     dout[IDX_J, 1] = 0.0
     dout[IDX_KN, 0] = 0.0

@@ -18,29 +18,35 @@ import numpy as np
 from . import table_format
 
 BUILDER_VERSION = "5"
-READS = ("2", "3", "4", "5")    # builder versions the loader reads: 2 and 3 have the quadratic v map (2: uniform);
+READS = ("2", "3", "4", "5")  # builder versions the loader reads: 2 and 3 have the quadratic v map (2: uniform);
 # 5: the shear integrals over the full-film region wherever it lies (4 and older: a band about the mid-plane)
 DEFAULT_NAME = "finite_film_tables.zarr"
-MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]         # node values at (L/D, theta, a, v)
-AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]                    # node values at (L/D, theta, a)
+MAIN = ["Re R_G", "Im R_G", "R_J", "Re R_K", "Im R_K", "R_peak"]  # node values at (L/D, theta, a, v)
+AUX = ["log lambda*_f", "Re R_G_full", "Im R_G_full"]  # node values at (L/D, theta, a)
 # what the splines interpolate: the peak as the ratio above; the force, J and the drag as the finite film's
 # own values scaled by s^FORCE_POWER, s^J_POWER and s^DRAG_POWER (s = sqrt(1 - eps^2)): near eps -> 1 the
 # short film's force varies with alpha far faster than the finite film's, so their ratio is not smooth
 # there; J_f ~ 1/s there (measured on the nodes: local slopes -0.85 .. -1.05 in log s)
 MAIN_SPLINE = ["Re s^p G_f", "Im s^p G_f", "s J_f", "Re s K_f", "Im s K_f", "R_peak"]
 AUX_SPLINE = ["log lambda*_f", "Re s^p G_f,full", "Im s^p G_f,full"]
-MAIN_FORCE = (0, 1)       # the force's columns in MAIN_SPLINE and AUX_SPLINE (the L/D interpolant takes
-AUX_FORCE = (1, 2)        # its inverse: frbfast.film.finite_tables)
+MAIN_FORCE = (0, 1)  # the force's columns in MAIN_SPLINE and AUX_SPLINE (the L/D interpolant takes
+AUX_FORCE = (1, 2)  # its inverse: frbfast.film.finite_tables)
 FORCE_POWER = 4.0
 DRAG_POWER = 1.0
 J_POWER = 1.0
 N_MAIN = len(MAIN)
 N_AUX = len(AUX)
-STORE_DTYPE = {"main_coef": "float64", "aux_coef": "float64", "main_nodes": "float64",
-               "aux_nodes": "float64", "richardson_force": "float64", "done": "uint8"}
+STORE_DTYPE = {
+    "main_coef": "float64",
+    "aux_coef": "float64",
+    "main_nodes": "float64",
+    "aux_nodes": "float64",
+    "richardson_force": "float64",
+    "done": "uint8",
+}
 
 
-V_MAPS = ("asinh", "quadratic")     # the v axis's node maps: finite_kernel.V_ASINH, V_QUADRATIC
+V_MAPS = ("asinh", "quadratic")  # the v axis's node maps: finite_kernel.V_ASINH, V_QUADRATIC
 
 
 # what the shipped table's build took: (its film states, minutes, worker processes on a 2-core machine)
@@ -51,14 +57,17 @@ def build_estimate(grid, workers):
     """What a build of ``grid`` costs, in words: its film states and the time the shipped table's build
     scales to (in proportion to the states, inversely to the workers up to the machine's cores)."""
     import os
+
     n = grid.n_ld * grid.n_theta * grid.n_a * grid.n_v
     n0, minutes0, workers0 = SHIPPED_BUILD
     cores = min(workers, os.cpu_count() or 1)
     est = minutes0 * n / n0 * workers0 / max(cores, 1)
-    return (f"finite table: {n:,} film states (L/D {grid.ld_min:g} .. {grid.ld_max:g}, {grid.n_ld} nodes), each solved "
-            f"on two grids; the shipped table's {n0:,} took {minutes0:.0f} minutes on {workers0} workers of 2 cores, so "
-            f"about {est:.0f} minutes with {workers} worker{'s' if workers > 1 else ''} here (resumable: an "
-            "interrupted build goes on where it stopped)")
+    return (
+        f"finite table: {n:,} film states (L/D {grid.ld_min:g} .. {grid.ld_max:g}, {grid.n_ld} nodes), each solved "
+        f"on two grids; the shipped table's {n0:,} took {minutes0:.0f} minutes on {workers0} workers of 2 cores, so "
+        f"about {est:.0f} minutes with {workers} worker{'s' if workers > 1 else ''} here (resumable: an "
+        "interrupted build goes on where it stopped)"
+    )
 
 
 @dataclass(frozen=True)
@@ -87,13 +96,17 @@ class FiniteGrid:
 
     def axes(self):
         """Node coordinates (L/D, theta, a, v)."""
-        return (np.linspace(self.ld_min, self.ld_max, self.n_ld),
-                table_format.theta_nodes(self.eps_top, self.theta0, self.n_theta),
-                np.linspace(0.0, math.pi, self.n_a), v_nodes(self))
+        return (
+            np.linspace(self.ld_min, self.ld_max, self.n_ld),
+            table_format.theta_nodes(self.eps_top, self.theta0, self.n_theta),
+            np.linspace(0.0, math.pi, self.n_a),
+            v_nodes(self),
+        )
 
     def v_map_parameters(self):
         """(kind, a, b, c, d) of :func:`frbfast.film.finite_kernel.v_coordinate` for this grid's v map."""
         from . import finite_kernel
+
         if self.v_map == "asinh":
             d = math.asinh(1.0 / self.v_end1)
             return finite_kernel.V_ASINH, self.v_end0, self.v_end1, math.asinh(1.0 / self.v_end0) + d, d
@@ -102,18 +115,22 @@ class FiniteGrid:
     @classmethod
     def parse(cls, text):
         """'n_ld=7,n_theta=12,...' (any subset of the fields)."""
-        g = table_format.parse_fields(cls, text, ("ld_min", "ld_max", "eps_top", "theta0", "v_slope0", "v_end0",
-                                                  "v_end1"))
-        rules = [(min(g.n_ld, g.n_theta, g.n_a, g.n_v) >= 4, "n_ld, n_theta, n_a, n_v", ">= 4 nodes per axis"),
-                 (0.05 <= g.ld_min < g.ld_max <= 4.0, "ld_min, ld_max", "0.05 <= ld_min < ld_max <= 4"),
-                 (0.5 < g.eps_top <= 0.995, "eps_top", "0.5 < eps_top <= 0.995"),
-                 (g.n_psi >= 32 and g.n_psi % 2 == 0, "n_psi", "n_psi >= 32, even"),
-                 (g.n_zeta >= 4 and g.n_zeta % 4 == 0, "n_zeta", "n_zeta >= 4, a multiple of 4"),
-                 (g.v_map in V_MAPS, "v_map", f"one of {', '.join(V_MAPS)}"),
-                 (0.01 <= g.v_slope0 <= 1.0, "v_slope0", "0.01 <= v_slope0 <= 1"),
-                 (1e-4 <= g.v_end0 <= 1.0 and 1e-4 <= g.v_end1 <= 1.0, "v_end0, v_end1", "each in [1e-4, 1]")]
-        bad = [f"{names} ({', '.join(f'{n} = {getattr(g, n)!r}' for n in names.split(', '))}): need {need}"
-               for ok, names, need in rules if not ok]
+        g = table_format.parse_fields(cls, text, ("ld_min", "ld_max", "eps_top", "theta0", "v_slope0", "v_end0", "v_end1"))
+        rules = [
+            (min(g.n_ld, g.n_theta, g.n_a, g.n_v) >= 4, "n_ld, n_theta, n_a, n_v", ">= 4 nodes per axis"),
+            (0.05 <= g.ld_min < g.ld_max <= 4.0, "ld_min, ld_max", "0.05 <= ld_min < ld_max <= 4"),
+            (0.5 < g.eps_top <= 0.995, "eps_top", "0.5 < eps_top <= 0.995"),
+            (g.n_psi >= 32 and g.n_psi % 2 == 0, "n_psi", "n_psi >= 32, even"),
+            (g.n_zeta >= 4 and g.n_zeta % 4 == 0, "n_zeta", "n_zeta >= 4, a multiple of 4"),
+            (g.v_map in V_MAPS, "v_map", f"one of {', '.join(V_MAPS)}"),
+            (0.01 <= g.v_slope0 <= 1.0, "v_slope0", "0.01 <= v_slope0 <= 1"),
+            (1e-4 <= g.v_end0 <= 1.0 and 1e-4 <= g.v_end1 <= 1.0, "v_end0, v_end1", "each in [1e-4, 1]"),
+        ]
+        bad = [
+            f"{names} ({', '.join(f'{n} = {getattr(g, n)!r}' for n in names.split(', '))}): need {need}"
+            for ok, names, need in rules
+            if not ok
+        ]
         if bad:
             raise ValueError(f"--grid {text!r}: " + "; ".join(bad))
         return g
@@ -128,6 +145,7 @@ def v_nodes(grid):
     if grid.v_map == "quadratic":
         return grid.v_slope0 * y + (1.0 - grid.v_slope0) * y * y
     from . import finite_kernel
+
     p = grid.v_map_parameters()
     coord = finite_kernel.v_coordinate.py_func
     out = y.copy()
@@ -163,5 +181,6 @@ def grid_checksum(attrs):
     its maps) is refused as a damaged table instead of moving every value to another state."""
     import hashlib
     import json
+
     placing = {"grid": attrs.get("grid"), "v_nodes": attrs.get("v_nodes")}
     return hashlib.sha256(json.dumps(placing, sort_keys=True).encode()).hexdigest()

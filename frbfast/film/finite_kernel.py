@@ -29,13 +29,12 @@ from ..stack import stack_empty
 from . import exact, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT
 
-(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_INV_HA, H_PG, H_PK, H_PJ,
- H_VMAP, H_VA, H_VB, H_VC, H_VD) = range(16)
+(H_NTH, H_NA, H_NV, H_X0TH, H_INV_HTH, H_TH0, H_THMIN, H_INV_HA, H_PG, H_PK, H_PJ, H_VMAP, H_VA, H_VB, H_VC, H_VD) = range(16)
 N_HEADER = 16
-V_ASINH, V_QUADRATIC = 0, 1       # the v axis's node maps (finite_format.V_MAPS; v_coordinate)
+V_ASINH, V_QUADRATIC = 0, 1  # the v axis's node maps (finite_format.V_MAPS; v_coordinate)
 N_AUX = 3
 N_MAIN = 6
-RE_G, IM_G, S_J, RE_K, IM_K, R_PEAK = range(6)       # main entries (G, J, K: scaled values; peak: ratio)
+RE_G, IM_G, S_J, RE_K, IM_K, R_PEAK = range(6)  # main entries (G, J, K: scaled values; peak: ratio)
 
 
 def section_size(n_theta, n_a, n_v):
@@ -81,11 +80,20 @@ def _main_cell(tdata, off, xth, xa, xv):
     j, y0, y1, y2, y3, f0, f1, f2, f3 = table_kernel.spline_basis(xa, na)
     k, z0, z1, z2, z3, g0, g1, g2, g3 = table_kernel.spline_basis(xv, nv)
     base = off + N_HEADER + (nth + 2) * (na + 2) * N_AUX + ((i * (na + 2) + j) * (nv + 2) + k) * N_MAIN
-    return (base, (nv + 2) * N_MAIN, (na + 2) * (nv + 2) * N_MAIN, (x0, x1, x2, x3), (y0, y1, y2, y3),
-            (z0, z1, z2, z3), (e0, e1, e2, e3), (f0, f1, f2, f3), (g0, g1, g2, g3))
+    return (
+        base,
+        (nv + 2) * N_MAIN,
+        (na + 2) * (nv + 2) * N_MAIN,
+        (x0, x1, x2, x3),
+        (y0, y1, y2, y3),
+        (z0, z1, z2, z3),
+        (e0, e1, e2, e3),
+        (f0, f1, f2, f3),
+        (g0, g1, g2, g3),
+    )
 
 
-N_PAIR = 4 * N_MAIN     # contiguous coefficients of one (theta, a) node pair: 4 v nodes x 6 entries
+N_PAIR = 4 * N_MAIN  # contiguous coefficients of one (theta, a) node pair: 4 v nodes x 6 entries
 N_PAIR_GRAD = 3 * N_PAIR
 
 
@@ -94,8 +102,7 @@ def _v_contract(acc, o, wz, val):
     """val[q] = sum_m wz[m] acc[o + 6 m + q]: the v axis contracted last."""
     z0, z1, z2, z3 = wz
     for q in range(N_MAIN):
-        val[q] = (z0 * acc[o + q] + z1 * acc[o + N_MAIN + q] + z2 * acc[o + 2 * N_MAIN + q]
-                  + z3 * acc[o + 3 * N_MAIN + q])
+        val[q] = z0 * acc[o + q] + z1 * acc[o + N_MAIN + q] + z2 * acc[o + 2 * N_MAIN + q] + z3 * acc[o + 3 * N_MAIN + q]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -182,8 +189,9 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
         v = 1.0
     else:
         v = math.sqrt(lam / lam_f)
-        y, dy_dv = v_coordinate(v, int(tdata[off + H_VMAP]), tdata[off + H_VA], tdata[off + H_VB],
-                                tdata[off + H_VC], tdata[off + H_VD])
+        y, dy_dv = v_coordinate(
+            v, int(tdata[off + H_VMAP]), tdata[off + H_VA], tdata[off + H_VB], tdata[off + H_VC], tdata[off + H_VD]
+        )
         xv = y * (nv - 1.0)
     mv = stack_empty(N_MAIN)
     mx = stack_empty(N_MAIN)
@@ -193,7 +201,7 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
     if want_grad and not full:
         _main(tdata, off, xth, xa, xv, mv, mx, ma, mvv)
         gmin_f = mv[R_PEAK] * gmin_short
-    elif not full or not math.isnan(gmin_short):     # a full film reads the main table only for its peak
+    elif not full or not math.isnan(gmin_short):  # a full film reads the main table only for its peak
         _main_values(tdata, off, xth, xa, xv, mv)
         for q in range(N_MAIN):
             mx[q] = ma[q] = mvv[q] = 0.0
@@ -211,17 +219,16 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
         _scaled(I, dI, int(IDX_GN), R, dR, int(RE_G), tdata[off + H_PG], eps, s, want_grad)
         _scaled(I, dI, int(IDX_GT), R, dR, int(IM_G), tdata[off + H_PG], eps, s, want_grad)
         return lam_f, gmin_f
-    hv = (nv - 1.0) * dy_dv                   # d xv / d v
+    hv = (nv - 1.0) * dy_dv  # d xv / d v
     dv_dlam = 0.5 / (v * lam_f) if v > 0.0 else 0.0
     for q in range(N_MAIN):
-        sq = sg if (q == IM_G or q == RE_K) else 1.0     # odd in alpha: G_t, and K_n (K is held as its value)
-        tv = mvv[q] * hv                      # d R / d v
+        sq = sg if (q == IM_G or q == RE_K) else 1.0  # odd in alpha: G_t, and K_n (K is held as its value)
+        tv = mvv[q] * hv  # d R / d v
         R[q] = sq * mv[q]
         dR[q, 0] = sq * (mx[q] * dxth_de - tv * 0.5 * v * dL_de)
         dR[q, 1] = sq * (ma[q] * dxa_dal - tv * 0.5 * v * dL_da)
         dR[q, 2] = sq * tv * dv_dlam
-    for k, r, h in ((IDX_GN, RE_G, H_PG), (IDX_GT, IM_G, H_PG), (IDX_KN, RE_K, H_PK), (IDX_KT, IM_K, H_PK),
-                    (IDX_J, S_J, H_PJ)):
+    for k, r, h in ((IDX_GN, RE_G, H_PG), (IDX_GT, IM_G, H_PG), (IDX_KN, RE_K, H_PK), (IDX_KT, IM_K, H_PK), (IDX_J, S_J, H_PJ)):
         _scaled(I, dI, k, R, dR, r, tdata[off + h], eps, s, want_grad)
     return lam_f, gmin_f
 
@@ -230,11 +237,11 @@ def integrals(tdata, off, eps, alpha, ca, sa, lam, I, dI, want_grad, gmin_short)
 def _scaled(I, dI, k, R, dR, r, power, eps, s, want_grad):
     """I[k] = s^-power R[r]: a quantity the table holds as its scaled value, with d/d(eps, alpha,
     lambda) into dI[k] if want_grad (d s^-p / d eps = p eps s^-(p+2))."""
-    n = int(power)                  # the tables' powers are whole numbers: no pow() call
+    n = int(power)  # the tables' powers are whole numbers: no pow() call
     sp = 1.0
     for _ in range(n):
         sp *= s
-    sp = 1.0 / sp if n == power else s ** -power
+    sp = 1.0 / sp if n == power else s**-power
     I[k] = sp * R[r]
     if want_grad:
         for j in range(3):

@@ -38,11 +38,11 @@ class FiniteTable:
 
     path: str
     grid: ff.FiniteGrid
-    main_coef: np.ndarray       # (n_ld+2, n_theta+2, n_a+2, n_v+2, 6)
-    aux_coef: np.ndarray        # (n_ld+2, n_theta+2, n_a+2, 3)
+    main_coef: np.ndarray  # (n_ld+2, n_theta+2, n_a+2, n_v+2, 6)
+    aux_coef: np.ndarray  # (n_ld+2, n_theta+2, n_a+2, 3)
     attrs: dict
-    main_values: np.ndarray     # (n_ld, n_theta, n_a, n_v, 6) the main spline's node values
-    aux_values: np.ndarray      # (n_ld, n_theta, n_a, 3) the aux spline's node values
+    main_values: np.ndarray  # (n_ld, n_theta, n_a, n_v, 6) the main spline's node values
+    aux_values: np.ndarray  # (n_ld, n_theta, n_a, 3) the aux spline's node values
 
     def covers(self, length_ratio):
         return self.grid.ld_min <= length_ratio <= self.grid.ld_max
@@ -65,9 +65,8 @@ class FiniteTable:
         head[finite_kernel.H_TH0] = g.theta0
         head[finite_kernel.H_THMIN] = th[0]
         head[finite_kernel.H_INV_HA] = (g.n_a - 1) / math.pi
-        head[finite_kernel.H_VMAP:finite_kernel.H_VD + 1] = g.v_map_parameters()
-        head[finite_kernel.H_PG], head[finite_kernel.H_PK], head[finite_kernel.H_PJ] = (ff.FORCE_POWER, ff.DRAG_POWER,
-                                                                                  ff.J_POWER)
+        head[finite_kernel.H_VMAP : finite_kernel.H_VD + 1] = g.v_map_parameters()
+        head[finite_kernel.H_PG], head[finite_kernel.H_PK], head[finite_kernel.H_PJ] = (ff.FORCE_POWER, ff.DRAG_POWER, ff.J_POWER)
         return np.concatenate([head, aux.ravel(), main.ravel()])
 
     @property
@@ -102,39 +101,56 @@ def load(path):
 
 def _load(p):
     import zarr
+
     if not p.exists():
         raise TableError(f"finite film table {p} not found; build it with `{BUILD}`")
     try:
         g = zarr.open_group(str(p), mode="r")
         attrs = dict(g.attrs)
         arrays = {name: np.asarray(g[name][...]) for name in ff.STORE_DTYPE if name != "done"}
-    except Exception as exc:       # a damaged store: say which and how to rebuild
-        raise TableError(f"finite film table {p} cannot be read ({type(exc).__name__}: {exc}); rebuild it with "
-                         f"`{BUILD}`") from None
+    except Exception as exc:  # a damaged store: say which and how to rebuild
+        raise TableError(
+            f"finite film table {p} cannot be read ({type(exc).__name__}: {exc}); rebuild it with `{BUILD}`"
+        ) from None
     if attrs.get("kind") != "frbfast finite film table" or attrs.get("builder_version") not in ff.READS:
         older = attrs.get("kind") == "frbfast finite film table" and attrs.get("builder_version") == "1"
-        raise TableError(f"{p} is not a finite film table of builder version {ff.BUILDER_VERSION}; "
-                         + ("it is version 1, whose nodes re-pack in seconds: `python -c \"from frbfast.builders."
-                            f"finite_tables import repack; repack('{p}', 'NEW_DIR')\"` (or rebuild it with `{BUILD}`)"
-                            if older else f"rebuild it with `{BUILD}`"))
+        raise TableError(
+            f"{p} is not a finite film table of builder version {ff.BUILDER_VERSION}; "
+            + (
+                'it is version 1, whose nodes re-pack in seconds: `python -c "from frbfast.builders.'
+                f"finite_tables import repack; repack('{p}', 'NEW_DIR')\"` (or rebuild it with `{BUILD}`)"
+                if older
+                else f"rebuild it with `{BUILD}`"
+            )
+        )
     grid = ff.grid_of(attrs)
     want = (grid.n_ld + 2, grid.n_theta + 2, grid.n_a + 2, grid.n_v + 2, ff.N_MAIN)
     if arrays["main_coef"].shape != want or arrays["aux_coef"].shape != want[:3] + (ff.N_AUX,):
         raise TableError(f"{p}: array shapes do not match the recorded grid; rebuild it with `{BUILD}`")
     if ff.checksum(arrays) != attrs.get("checksum_sha256"):
-        raise TableError(f"{p}: content checksum mismatch (the table was changed or damaged); rebuild it with "
-                         f"`{BUILD}`")
+        raise TableError(f"{p}: content checksum mismatch (the table was changed or damaged); rebuild it with `{BUILD}`")
     # (a table of an older builder version, which did not record it, is read without this check)
-    if (attrs.get("builder_version") == ff.BUILDER_VERSION or "grid_sha256" in attrs) and \
-            ff.grid_checksum(attrs) != attrs.get("grid_sha256"):
-        raise TableError(f"{p}: its grid attributes do not match their checksum (the grid or v nodes were changed, "
-                         f"or the table predates the grid checksum); rebuild it with `{BUILD}`")
+    if (attrs.get("builder_version") == ff.BUILDER_VERSION or "grid_sha256" in attrs) and ff.grid_checksum(attrs) != attrs.get(
+        "grid_sha256"
+    ):
+        raise TableError(
+            f"{p}: its grid attributes do not match their checksum (the grid or v nodes were changed, "
+            f"or the table predates the grid checksum); rebuild it with `{BUILD}`"
+        )
     if "v_nodes" in attrs and not np.array_equal(np.asarray(attrs["v_nodes"], dtype=float), grid.axes()[3]):
-        raise TableError(f"{p}: its v nodes (recorded when it was built) are not where this frbfast's v map puts "
-                         f"them; its values belong to other nodes. Rebuild it with `{BUILD}`")
-    return FiniteTable(path=str(p), grid=grid, main_coef=arrays["main_coef"], aux_coef=arrays["aux_coef"],
-                       attrs=attrs, main_values=splines.node_values(arrays["main_coef"], axes=(0, 1, 2, 3)),
-                       aux_values=splines.node_values(arrays["aux_coef"], axes=(0, 1, 2)))
+        raise TableError(
+            f"{p}: its v nodes (recorded when it was built) are not where this frbfast's v map puts "
+            f"them; its values belong to other nodes. Rebuild it with `{BUILD}`"
+        )
+    return FiniteTable(
+        path=str(p),
+        grid=grid,
+        main_coef=arrays["main_coef"],
+        aux_coef=arrays["aux_coef"],
+        attrs=attrs,
+        main_values=splines.node_values(arrays["main_coef"], axes=(0, 1, 2, 3)),
+        aux_values=splines.node_values(arrays["aux_coef"], axes=(0, 1, 2)),
+    )
 
 
 def _values_at(w, values, force):
@@ -165,9 +181,11 @@ def table_for(length_ratio, name="film"):
         tried.append(f"{p} (L/D {t.grid.ld_min:g} .. {t.grid.ld_max:g})")
     lo = max(0.05, round(0.8 * length_ratio, 2))
     hi = round(1.25 * length_ratio + 0.05, 2)
-    raise TableError(f"{name}: L/D = {length_ratio:.6g} is outside every finite film table "
-                     f"({'; '.join(tried) or 'none found'}); build one that covers it with "
-                     f"`{BUILD} --grid ld_min={lo:g},ld_max={hi:g}` (it goes to {user_dir()})")
+    raise TableError(
+        f"{name}: L/D = {length_ratio:.6g} is outside every finite film table "
+        f"({'; '.join(tried) or 'none found'}); build one that covers it with "
+        f"`{BUILD} --grid ld_min={lo:g},ld_max={hi:g}` (it goes to {user_dir()})"
+    )
 
 
 def offsets(short_data_size, length_ratios, names):
@@ -184,5 +202,4 @@ def pack(short_packed, length_ratios, names):
     """[short table | one section per film]: the array a run with finite films passes to compiled
     code, and each film's section offset (:func:`offsets`)."""
     sections = [table_for(ld, name).section(ld) for ld, name in zip(length_ratios, names)]
-    return (np.concatenate([short_packed] + sections),
-            offsets(short_packed.size - table_kernel.N_META, length_ratios, names))
+    return (np.concatenate([short_packed] + sections), offsets(short_packed.size - table_kernel.N_META, length_ratios, names))

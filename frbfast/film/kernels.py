@@ -15,8 +15,19 @@ from numba.extending import overload
 
 from ..stack import stack_empty
 from . import exact, finite_kernel, rectangle, sealed, table_kernel
-from .layout import (METHOD_EXACT, METHOD_FINITE, METHOD_RECTANGLE, METHOD_RECTANGLE_FC, METHOD_TABLE, P_C, P_FOFF, P_L,
-                     P_MU, P_NRECT, P_SEAL)
+from .layout import (
+    METHOD_EXACT,
+    METHOD_FINITE,
+    METHOD_RECTANGLE,
+    METHOD_RECTANGLE_FC,
+    METHOD_TABLE,
+    P_C,
+    P_FOFF,
+    P_L,
+    P_MU,
+    P_NRECT,
+    P_SEAL,
+)
 
 
 def integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
@@ -43,28 +54,30 @@ def _integrals_of(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, o
         def rect(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
             # sealed ends: sigma > 0 (the flux-continuous profile is refused with them)
             sigma = sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]) if fp[P_SEAL] > 0.0 else 0.0
-            return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out, flux_continuous,
-                                       sigma)
+            return rectangle.integrals(eps, alpha, lam, math.atan2(sph, cph), int(fp[P_NRECT]), out, flux_continuous, sigma)
+
         return rect
     if m == METHOD_TABLE:
+
         def table(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
             return table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(want_gmin))
+
         return table
-    if m == METHOD_FINITE:           # the short table only for min g (the peak), where it is wanted
+    if m == METHOD_FINITE:  # the short table only for min g (the peak), where it is wanted
         # want_grad a constant (False here, True in table_integrals_of): the finite kernel compiled for a
         # run-time flag took 8 times as long per call where no derivatives are wanted (a right-hand side's)
         def finite(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
-            gmin = (table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin
-                    else np.nan)
-            return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)),
-                                           False, gmin)
+            gmin = table_kernel.integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, bool(True))[1] if want_gmin else np.nan
+            return finite_kernel.integrals(tdata, int(fp[P_FOFF]), eps, alpha, ca, sa, lam, out, stack_empty((1, 3)), False, gmin)
+
         return finite
     if m == METHOD_EXACT:
+
         def exact_(method, fp, tmeta, tdata, eps, alpha, ca, sa, lam, cph, sph, out, want_gmin):
-            if fp[P_SEAL] > 0.0:        # sealed ends: frbfast.film.sealed
-                return sealed.integrals(eps, alpha, lam, sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]),
-                                        out)
+            if fp[P_SEAL] > 0.0:  # sealed ends: frbfast.film.sealed
+                return sealed.integrals(eps, alpha, lam, sealed.seal_sigma(fp[P_C], fp[P_L], fp[P_MU], fp[P_SEAL]), out)
             return exact.integrals(eps, alpha, lam, out)
+
         return exact_
     if isinstance(method, types.Integer):
         return _any_method
@@ -98,25 +111,34 @@ def table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, 
 def _table_integrals_of(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
     m = _literal_method(method)
     if m == METHOD_FINITE:
+
         def finite(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
             finite_kernel.integrals(tdata, int(fp[o + P_FOFF]), eps, alpha, ca, sa, lam, I, dI, True, np.nan)
             return False
+
         return finite
     if m == METHOD_TABLE:
+
         def table(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
-            return table_kernel.integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, bool(True), bool(False),
-                                               bool(False))[2]
+            return table_kernel.integrals_core(
+                tmeta, tdata, eps, alpha, ca, sa, lam, I, dI, bool(True), bool(False), bool(False)
+            )[2]
+
         return table
     if m is not None:
+
         def none(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
             return False
+
         return none
     if isinstance(method, types.Integer):
+
         def any_method(method, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI):
             if method == METHOD_FINITE:
                 return table_integrals_of(METHOD_FINITE, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
             if method == METHOD_TABLE:
                 return table_integrals_of(METHOD_TABLE, fp, o, tmeta, tdata, eps, alpha, ca, sa, lam, I, dI)
             return False
+
         return any_method
     return None

@@ -13,5 +13,5 @@ N_FILM_PARAMS = 13
 WEDGE_MEAN, WEDGE_THESIS = 0, 1
 SHEAR_CAVITATED, SHEAR_FULL = 0, 1
 TORQUE_FULL, TORQUE_COUETTE = 0, 1
-METHOD_EXACT, METHOD_TABLE, METHOD_RECTANGLE, METHOD_FINITE = 0, 1, 2, 3     # FINITE: the finite table
-METHOD_RECTANGLE_FC = 4     # the rectangle rule with the flux-continuous width profile (film_model "short_flux_continuous")
+METHOD_EXACT, METHOD_TABLE, METHOD_RECTANGLE, METHOD_FINITE = 0, 1, 2, 3  # FINITE: the finite table
+METHOD_RECTANGLE_FC = 4  # the rectangle rule with the flux-continuous width profile (film_model "short_flux_continuous")

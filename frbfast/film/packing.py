@@ -32,8 +32,18 @@ def method_code(options: params.FilmOptions, method):
     return METHOD_CODES[method]
 
 
-def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions, method="exact",
-              n_points=100, name="film", finite_offset=None, seal_leakage=None):
+def pack_film(
+    clearance,
+    length,
+    radius,
+    viscosity,
+    options: params.FilmOptions,
+    method="exact",
+    n_points=100,
+    name="film",
+    finite_offset=None,
+    seal_leakage=None,
+):
     """Validated packed parameter vector of one film (layout of :mod:`frbfast.film.dispatch`).
 
     clearance C, length L and mean radius R of the film (m; the surfaces are at R -+ C/2),
@@ -48,8 +58,10 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     R = params.positive(f"{name}.radius", radius, "m")
     mu = params.positive(f"{name}.viscosity", viscosity, "Pa s")
     if C > 0.05 * R:
-        raise params.ParameterError(f"{name}.clearance = {C!r} m: the thin-film model needs a clearance much "
-                               f"smaller than the radius; allowed <= 0.05 * radius = {0.05 * R:g} m")
+        raise params.ParameterError(
+            f"{name}.clearance = {C!r} m: the thin-film model needs a clearance much "
+            f"smaller than the radius; allowed <= 0.05 * radius = {0.05 * R:g} m"
+        )
     params.check_choice("method", method, params.METHODS)
     n = params.check_int("n_points", n_points, lo=3)
     fp = np.zeros(dispatch.N_FILM_PARAMS)
@@ -64,8 +76,10 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     if seal_leakage is not None:
         fp[dispatch.P_SEAL] = 1.0 / params.positive(f"{name}.seal_leakage", seal_leakage, "m^2/(Pa s)")
         if options.film_model != "short" or method not in ("exact", "rectangle"):
-            raise params.ParameterError(f"{name}.seal_leakage = {seal_leakage!r} m^2/(Pa s): sealed ends need a short "
-                                        "film (film_model \"short\") evaluated by method \"exact\" or \"rectangle\"")
+            raise params.ParameterError(
+                f"{name}.seal_leakage = {seal_leakage!r} m^2/(Pa s): sealed ends need a short "
+                'film (film_model "short") evaluated by method "exact" or "rectangle"'
+            )
     if options.film_model != "short":
         params.check_film_model(options, method)
     fp[dispatch.P_METHOD] = method_code(options, method)
@@ -76,15 +90,35 @@ def pack_film(clearance, length, radius, viscosity, options: params.FilmOptions,
     return fp
 
 
-def frb_films(geometry: params.FRBGeometry, options: params.FilmOptions, method="exact", n_points=100,
-              finite_offsets=(None, None)):
+def frb_films(
+    geometry: params.FRBGeometry, options: params.FilmOptions, method="exact", n_points=100, finite_offsets=(None, None)
+):
     """Packed parameters of the inner film (shaft in ring) and the outer film (ring in housing) of
     an FRB; each film's mean radius carries its force (docs/frb-model.md section 1)."""
     g = geometry
-    inner = pack_film(g.C_inner, g.L_inner, g.R_shaft + 0.5 * g.C_inner, g.mu_inner, options, method, n_points,
-                      name="inner", finite_offset=finite_offsets[0])
-    outer = pack_film(g.C_outer, g.L_outer, g.R_ring_outer + 0.5 * g.C_outer, g.mu_outer, options, method,
-                      n_points, name="outer", finite_offset=finite_offsets[1], seal_leakage=options.outer_seal_leakage)
+    inner = pack_film(
+        g.C_inner,
+        g.L_inner,
+        g.R_shaft + 0.5 * g.C_inner,
+        g.mu_inner,
+        options,
+        method,
+        n_points,
+        name="inner",
+        finite_offset=finite_offsets[0],
+    )
+    outer = pack_film(
+        g.C_outer,
+        g.L_outer,
+        g.R_ring_outer + 0.5 * g.C_outer,
+        g.mu_outer,
+        options,
+        method,
+        n_points,
+        name="outer",
+        finite_offset=finite_offsets[1],
+        seal_leakage=options.outer_seal_leakage,
+    )
     return inner, outer
 
 
@@ -102,8 +136,7 @@ def film_length_ratio(fp):
 def _films(geometries):
     """Every film's L/D and name, FRB by FRB (inner, then outer): the order of the finite sections."""
     many = len(geometries) > 1
-    names = [f"{'FRB %d ' % (k + 1) if many else ''}{side} film" for k in range(len(geometries))
-             for side in ("inner", "outer")]
+    names = [f"{'FRB %d ' % (k + 1) if many else ''}{side} film" for k in range(len(geometries)) for side in ("inner", "outer")]
     return [x for g in geometries for x in length_ratios(g)], names
 
 
@@ -113,6 +146,7 @@ def finite_offsets(geometries, options: params.FilmOptions, method):
     if options.film_model != "finite" or method != "table":
         return [(None, None)] * len(geometries)
     from . import finite_tables, tables
+
     offs = [float(o) for o in finite_tables.offsets(tables.load().data.size, *_films(geometries))]
     return list(zip(offs[0::2], offs[1::2]))
 
@@ -122,11 +156,14 @@ def run_tables(geometries, options: params.FilmOptions, method, accept_inaccurat
     and rectangle methods) and, for finite films, every film's finite section after it, at the
     offsets :func:`finite_offsets` gives."""
     from . import table_kernel
+
     if method != "table":
         return np.zeros(table_kernel.N_META + 1)
     from . import tables
+
     short = tables.load(accept_inaccurate=accept_inaccurate).packed
     if options.film_model != "finite":
         return short
     from . import finite_tables
+
     return finite_tables.pack(short, *_films(geometries))[0]

@@ -18,7 +18,7 @@ from . import dispatch
 def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
     C, L, R, mu = fp[dispatch.P_C], fp[dispatch.P_L], fp[dispatch.P_R], fp[dispatch.P_MU]
     pa = fp[dispatch.P_PA]
-    pcav = pa - fp[dispatch.P_DPC]            # the cavitation pressure this truth clips at
+    pcav = pa - fp[dispatch.P_DPC]  # the cavitation pressure this truth clips at
     wbar = 0.5 * (w_inner - w_outer) if int(fp[dispatch.P_WEDGE]) == dispatch.WEDGE_THESIS else 0.5 * (w_inner + w_outer)
 
     def h(th):
@@ -27,7 +27,7 @@ def _film(fp, dx, dy, vx, vy, w_inner, w_outer):
     def numer(th):
         return (vx + dy * wbar) * math.cos(th) + (vy - dx * wbar) * math.sin(th)
 
-    seal = 0.5 * L * fp[dispatch.P_SEAL]      # L / (2 c_s): the end seals' pressure per unit source (0: open)
+    seal = 0.5 * L * fp[dispatch.P_SEAL]  # L / (2 c_s): the end seals' pressure per unit source (0: open)
 
     def p(th, z):
         """Absolute pressure [B.8] (with the end seals' uniform part, docs/frb-model.md section 12) clipped at
@@ -70,8 +70,8 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
         zc = z_cav(th, side)
         f = lambda z: p(th, z) - pa
         if zc <= 0.0:
-            if dpc <= 0.0:   # the uncavitated branch of the panel: the parabola in z, unclipped
-                return -6.0 * mu * numer(th) / h(th) ** 3 * L ** 3 / 6.0 - seal * numer(th) * L
+            if dpc <= 0.0:  # the uncavitated branch of the panel: the parabola in z, unclipped
+                return -6.0 * mu * numer(th) / h(th) ** 3 * L**3 / 6.0 - seal * numer(th) * L
             return integrate.quad(f, -0.5 * L, 0.5 * L, epsabs=0.0, epsrel=1e-13)[0]
         if zc >= 0.5 * L:
             return (pcav - pa) * L
@@ -91,18 +91,23 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
         hh = h(th)
         d_numer = -(vx + dy * wbar) * sn + (vy - dx * wbar) * c
         d_h = -dx * sn + dy * c
-        d_ratio = d_numer / hh ** 3 - 3.0 * numer(th) * d_h / hh ** 4
-        return (6.0 * mu * d_ratio * 2.0 * (-L ** 3 / 12.0 - zc ** 3 / 3.0 + L * L * zc / 4.0)
-                - seal * d_numer * (L - 2.0 * zc))
+        d_ratio = d_numer / hh**3 - 3.0 * numer(th) * d_h / hh**4
+        return 6.0 * mu * d_ratio * 2.0 * (-(L**3) / 12.0 - zc**3 / 3.0 + L * L * zc / 4.0) - seal * d_numer * (L - 2.0 * zc)
 
     def integrand(th, side):
         wp = width_pressure(th, side)
         film_width = L if full_shear else L - 2.0 * z_cav(th, side)
-        tau = mu * du / h(th)          # shear stress on the outer surface, along +theta
-        return np.array([wp * R * math.cos(th), wp * R * math.sin(th),
-                         tau * film_width,
-                         -tau * film_width * R * math.sin(th), tau * film_width * R * math.cos(th),
-                         h(th) * dp_dtheta_width(th, side)])
+        tau = mu * du / h(th)  # shear stress on the outer surface, along +theta
+        return np.array(
+            [
+                wp * R * math.cos(th),
+                wp * R * math.sin(th),
+                tau * film_width,
+                -tau * film_width * R * math.sin(th),
+                tau * film_width * R * math.cos(th),
+                h(th) * dp_dtheta_width(th, side),
+            ]
+        )
 
     # break points: the cavitation boundary at z = 0 and the smallest gap
     grid = np.linspace(0.0, 2.0 * math.pi, 2049)
@@ -120,7 +125,7 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
             pts.append(optimize.brentq(g, a, b, xtol=1e-15))
         except ValueError:
             pts.append(0.5 * (a + b))
-    if seal > 0.0 and dpc > 0.0:          # where the band reaches the seals (the whole width cavitated)
+    if seal > 0.0 and dpc > 0.0:  # where the band reaches the seals (the whole width cavitated)
         across = np.array([seal * numer(t) - dpc for t in grid])
         for i in np.nonzero((across[1:] > 0) != (across[:-1] > 0))[0]:
             pts.append(optimize.brentq(lambda t: seal * numer(t) - dpc, grid[i], grid[i + 1], xtol=1e-15))
@@ -129,8 +134,7 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     total = np.zeros(6)
     for a, b in zip(edges[:-1], edges[1:]):
         side = math.copysign(1.0, numer(0.5 * (a + b)))
-        total += integrate.quad_vec(lambda t: integrand(t, side), a, b, epsabs=0.0, epsrel=epsrel,
-                                    limit=2000)[0]
+        total += integrate.quad_vec(lambda t: integrand(t, side), a, b, epsabs=0.0, epsrel=epsrel, limit=2000)[0]
     fx, fy, shear, dgx, dgy, h_dp = total
     out = np.full(dispatch.N_OUT, np.nan)
     out[dispatch.O_FX], out[dispatch.O_FY] = fx, fy
@@ -147,10 +151,12 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, epsrel=1e-12):
     k_hi, k_lo = int(np.argmax(pmid)), int(np.argmin(pmid))
     hi = (grid[max(k_hi - 1, 0)], grid[min(k_hi + 1, 2048)])
     lo = (grid[max(k_lo - 1, 0)], grid[min(k_lo + 1, 2048)])
-    out[dispatch.O_PMAX] = -optimize.minimize_scalar(lambda t: -p(t, 0.0), bounds=hi, method="bounded",
-                                                     options={"xatol": 1e-13}).fun
-    out[dispatch.O_PMIN] = optimize.minimize_scalar(lambda t: p(t, 0.0), bounds=lo, method="bounded",
-                                                    options={"xatol": 1e-13}).fun
+    out[dispatch.O_PMAX] = -optimize.minimize_scalar(
+        lambda t: -p(t, 0.0), bounds=hi, method="bounded", options={"xatol": 1e-13}
+    ).fun
+    out[dispatch.O_PMIN] = optimize.minimize_scalar(
+        lambda t: p(t, 0.0), bounds=lo, method="bounded", options={"xatol": 1e-13}
+    ).fun
     out[dispatch.O_PMAX] = max(out[dispatch.O_PMAX], pmid.max())
     out[dispatch.O_PMIN] = min(out[dispatch.O_PMIN], pmid.min())
     out[dispatch.O_EPS] = math.hypot(dx, dy) / C

@@ -57,14 +57,14 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False, sigma=0.0):
         if sigma > 0.0:
             w, f, g = sealed.weights(psi, eps, alpha, lam, sigma)
         else:
-            g = math.cos(psi - alpha) / one ** 3
+            g = math.cos(psi - alpha) / one**3
             if g > lam and flux_continuous:
                 r = math.sqrt(lam / g)
-                w = -1.5 * lam + 0.5 * lam * r           # (3/4) of the width integral
+                w = -1.5 * lam + 0.5 * lam * r  # (3/4) of the width integral
                 f = r
             elif g > lam:
                 zc = math.sqrt(1.0 - lam / g) if lam > 0.0 else 1.0
-                w = -g * (1.0 - zc * zc * zc)      # (3/4) of the width integral
+                w = -g * (1.0 - zc * zc * zc)  # (3/4) of the width integral
                 f = 1.0 - zc
             else:
                 w = -g
@@ -77,4 +77,3 @@ def integrals(eps, alpha, lam, phi, n, out, flux_continuous=False, sigma=0.0):
         out[IDX_KN] += f * sp / one * dth
         out[IDX_KT] -= f * cp / one * dth
     return gmax, gmin
-

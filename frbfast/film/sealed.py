@@ -40,9 +40,9 @@ from . import exact
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
 from .shape import TWO_PI
 
-N_SAMPLES = 192         # samples of g + q around the circle when bracketing the break points
-MAX_EXTREMA = 16        # refined extrema of g + q (it has a few)
-QUAD_TOL = 1e-12        # relative tolerance of the adaptive quadrature
+N_SAMPLES = 192  # samples of g + q around the circle when bracketing the break points
+MAX_EXTREMA = 16  # refined extrema of g + q (it has a few)
+QUAD_TOL = 1e-12  # relative tolerance of the adaptive quadrature
 MAX_BREAKS = 64
 
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
@@ -51,7 +51,7 @@ _GL_X, _GL_W = np.polynomial.legendre.leggauss(10)
 @njit(cache=True, fastmath=False)
 def seal_sigma(C, L, mu, seal_resistance):
     """sigma = (3/2) kappa = C^3 / (2 mu L c_s) of a film, from its end-seal resistance 1 / c_s (Pa s/m^2)."""
-    return C ** 3 * seal_resistance / (2.0 * mu * L)
+    return C**3 * seal_resistance / (2.0 * mu * L)
 
 
 @njit(cache=True, fastmath=False)
@@ -168,7 +168,7 @@ def _breaks(eps, alpha, lam, sigma, pts, vals, n):
             out[m] = _bisect(ps[i], b, vs[i], eps, alpha, lam, sigma) % TWO_PI
             m += 1
     c = 1.5 * lam / sigma
-    if c < 1.0:                         # q = lambda: psi = alpha -+ acos(3 lambda / (2 sigma))
+    if c < 1.0:  # q = lambda: psi = alpha -+ acos(3 lambda / (2 sigma))
         d = math.acos(c)
         out[m] = (alpha - d) % TWO_PI
         out[m + 1] = (alpha + d) % TWO_PI

@@ -15,8 +15,8 @@ import numpy as np
 from numba import njit
 
 TWO_PI = 2.0 * math.pi
-N_SAMPLES = 96          # samples of H' around the circle when bracketing its roots
-MAX_STATIONARY = 8      # H' is a degree-3 trigonometric polynomial: at most 6 roots
+N_SAMPLES = 96  # samples of H' around the circle when bracketing its roots
+MAX_STATIONARY = 8  # H' is a degree-3 trigonometric polynomial: at most 6 roots
 
 
 @njit(cache=True, fastmath=False)
@@ -149,6 +149,5 @@ def extremes(eps, alpha, hval, gs):
     # the start point is the centre of the N < 0 arc; include it for safety
     h0 = H(gs, eps, A, B)[0]
     hmin = min(hmin, h0)
-    s6 = s ** 6
+    s6 = s**6
     return hmax / s6, hmin / s6
-

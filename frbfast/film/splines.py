@@ -20,7 +20,7 @@ def _collocation(n):
     """(n, n+2) matrix taking coefficients to the spline's values at its n nodes."""
     B = np.zeros((n, n + 2))
     for j in range(n):
-        B[j, j:j + 3] = [1 / 6, 4 / 6, 1 / 6]
+        B[j, j : j + 3] = [1 / 6, 4 / 6, 1 / 6]
     return B
 
 
@@ -29,7 +29,7 @@ def notaknot_inverse(n):
     A = np.zeros((n + 2, n + 2))
     A[:n] = _collocation(n)
     A[n, 0:5] = [1, -4, 6, -4, 1]
-    A[n + 1, n - 3:n + 2] = [1, -4, 6, -4, 1]
+    A[n + 1, n - 3 : n + 2] = [1, -4, 6, -4, 1]
     rhs = np.zeros((n + 2, n))
     rhs[:n, :n] = np.eye(n)
     return np.linalg.solve(A, rhs)
@@ -43,7 +43,7 @@ def coefficients(values, axes=None):
     """B-spline coefficients of node values along the given axes (all by default): each axis of n
     nodes becomes n + 2 coefficients."""
     c = values
-    for ax in (range(values.ndim) if axes is None else axes):
+    for ax in range(values.ndim) if axes is None else axes:
         c = _along(notaknot_inverse(values.shape[ax]), c, ax)
     return c
 
@@ -52,7 +52,7 @@ def node_values(coef, axes=None):
     """The spline's values at its nodes from its coefficients (the inverse of :func:`coefficients`
     along the given axes, all by default): s(j) = (c_j + 4 c_{j+1} + c_{j+2}) / 6."""
     v = coef
-    for ax in (range(coef.ndim) if axes is None else axes):
+    for ax in range(coef.ndim) if axes is None else axes:
         v = _along(_collocation(coef.shape[ax] - 2), v, ax)
     return v
 
@@ -63,4 +63,4 @@ def node_weights(x, n):
     of x's cell (:func:`frbfast.film.table_kernel.spline_basis`, the kernels' own) times the coefficients'
     dependence on the node values."""
     i, w0, w1, w2, w3, *_ = table_kernel.spline_basis(x, n)
-    return np.array([w0, w1, w2, w3]) @ notaknot_inverse(n)[i:i + 4]
+    return np.array([w0, w1, w2, w3]) @ notaknot_inverse(n)[i : i + 4]

@@ -80,10 +80,8 @@ class Grid:
     def parse(cls, text):
         """'n_theta=64,n_a=64,n_t=128,eps_top=0.998,u_min=1e-14,kappa=5' (any subset)."""
         g = parse_fields(cls, text, ("eps_top", "u_min", "kappa", "theta0", "flag_tol"))
-        if (min(g.n_theta, g.n_a, g.n_t) < 6 or not 0.5 < g.eps_top < 0.9999 or not 0 < g.u_min < 1e-3
-                or g.kappa < 0):
-            raise ValueError(f"--grid {text!r}: need >= 6 nodes per axis, 0.5 < eps_top < 0.9999, "
-                             "0 < u_min < 1e-3, kappa >= 0")
+        if min(g.n_theta, g.n_a, g.n_t) < 6 or not 0.5 < g.eps_top < 0.9999 or not 0 < g.u_min < 1e-3 or g.kappa < 0:
+            raise ValueError(f"--grid {text!r}: need >= 6 nodes per axis, 0.5 < eps_top < 0.9999, 0 < u_min < 1e-3, kappa >= 0")
         return g
 
 
@@ -95,5 +93,5 @@ def checksum(arrays, dtypes=None):
     for name in sorted(arrays):
         h.update(name.encode())
         a = np.ascontiguousarray(arrays[name], dtype=np.dtype(dtypes[name]).newbyteorder("<"))
-        h.update(memoryview(a).cast("B"))          # no bytes copy of the array
+        h.update(memoryview(a).cast("B"))  # no bytes copy of the array
     return h.hexdigest()

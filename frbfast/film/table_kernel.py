@@ -46,8 +46,7 @@ from ..stack import stack_empty
 from . import exact
 from .exact import N_INTEGRALS
 
-(M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN,
- M_TH0, M_OFFFLAG) = range(13)
+(M_VERSION, M_NTH, M_NA, M_NT, M_THMIN, M_THMAX, M_UMIN, M_KAPPA, M_EPSTOP, M_OFFAUX, M_OFFMAIN, M_TH0, M_OFFFLAG) = range(13)
 # derived at load time (not stored): log(theta_min + theta0), 1 / (theta node spacing in that log),
 # 1 / (a node spacing), w(u_min), 1 / (w node spacing)
 M_X0TH, M_INV_HTH, M_INV_HA, M_WMIN, M_INV_HW = range(13, 18)
@@ -99,8 +98,9 @@ def w_coord(tmeta, w):
 def flagged(tmeta, tdata, th, a, u):
     """True where the validity map sends (theta, a, u) to the exact solver."""
     uu = max(u, tmeta[M_UMIN])
-    return _flag_at(tmeta, tdata, theta_coord(tmeta, th)[0], a_coord(tmeta, a)[0],
-                    w_coord(tmeta, w_of_u(uu, tmeta[M_KAPPA])[0])[0])
+    return _flag_at(
+        tmeta, tdata, theta_coord(tmeta, th)[0], a_coord(tmeta, a)[0], w_coord(tmeta, w_of_u(uu, tmeta[M_KAPPA])[0])[0]
+    )
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -147,8 +147,9 @@ def _gamma_max(tmeta, tdata, xth, xa):
     v = 0.0
     for p in range(4):
         base = _u(off + (i + p) * stride + j)
-        v += wa[p] * (wb[0] * tdata[base] + wb[1] * tdata[base + _u(1)] + wb[2] * tdata[base + _u(2)]
-                      + wb[3] * tdata[base + _u(3)])
+        v += wa[p] * (
+            wb[0] * tdata[base] + wb[1] * tdata[base + _u(1)] + wb[2] * tdata[base + _u(2)] + wb[3] * tdata[base + _u(3)]
+        )
     return v
 
 
@@ -180,11 +181,20 @@ def _main_cell(tmeta, xth, xa, xw):
     sa = (nt + 2) * N_INTEGRALS
     sth = (na + 2) * sa
     first = int(tmeta[M_OFFMAIN]) + i * sth + j * sa + k * N_INTEGRALS
-    return (first, sth, sa, (x0, x1, x2, x3), (y0, y1, y2, y3), (z0, z1, z2, z3),
-            (dx0, dx1, dx2, dx3), (dy0, dy1, dy2, dy3), (dz0, dz1, dz2, dz3))
+    return (
+        first,
+        sth,
+        sa,
+        (x0, x1, x2, x3),
+        (y0, y1, y2, y3),
+        (z0, z1, z2, z3),
+        (dx0, dx1, dx2, dx3),
+        (dy0, dy1, dy2, dy3),
+        (dz0, dz1, dz2, dz3),
+    )
 
 
-N_PAIR_COEFFS = 4 * N_INTEGRALS     # coefficients of one (theta, a) node pair: 4 w nodes x 5 quantities
+N_PAIR_COEFFS = 4 * N_INTEGRALS  # coefficients of one (theta, a) node pair: 4 w nodes x 5 quantities
 N_PAIR_SUMS_GRAD = 3 * N_PAIR_COEFFS
 
 
@@ -227,11 +237,13 @@ def pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc, n):
 def _w_contract(acc, o, wz):
     """The 5 quantities sum_m wz[m] acc[o + 5 m + q] (the w axis contracted last)."""
     z0, z1, z2, z3 = wz
-    return (z0 * acc[o] + z1 * acc[o + 5] + z2 * acc[o + 10] + z3 * acc[o + 15],
-            z0 * acc[o + 1] + z1 * acc[o + 6] + z2 * acc[o + 11] + z3 * acc[o + 16],
-            z0 * acc[o + 2] + z1 * acc[o + 7] + z2 * acc[o + 12] + z3 * acc[o + 17],
-            z0 * acc[o + 3] + z1 * acc[o + 8] + z2 * acc[o + 13] + z3 * acc[o + 18],
-            z0 * acc[o + 4] + z1 * acc[o + 9] + z2 * acc[o + 14] + z3 * acc[o + 19])
+    return (
+        z0 * acc[o] + z1 * acc[o + 5] + z2 * acc[o + 10] + z3 * acc[o + 15],
+        z0 * acc[o + 1] + z1 * acc[o + 6] + z2 * acc[o + 11] + z3 * acc[o + 16],
+        z0 * acc[o + 2] + z1 * acc[o + 7] + z2 * acc[o + 12] + z3 * acc[o + 17],
+        z0 * acc[o + 3] + z1 * acc[o + 8] + z2 * acc[o + 13] + z3 * acc[o + 18],
+        z0 * acc[o + 4] + z1 * acc[o + 9] + z2 * acc[o + 14] + z3 * acc[o + 19],
+    )
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -246,8 +258,12 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
     first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
     acc = stack_empty(N_PAIR_SUMS_GRAD)
     pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc, N_PAIR_COEFFS)
-    return (_w_contract(acc, int(0), wz) + _w_contract(acc, int(N_PAIR_COEFFS), wz)
-            + _w_contract(acc, int(2 * N_PAIR_COEFFS), wz) + _w_contract(acc, int(0), dwz))
+    return (
+        _w_contract(acc, int(0), wz)
+        + _w_contract(acc, int(N_PAIR_COEFFS), wz)
+        + _w_contract(acc, int(2 * N_PAIR_COEFFS), wz)
+        + _w_contract(acc, int(0), dwz)
+    )
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -282,16 +298,29 @@ def integrals_grad(tmeta, tdata, eps, alpha, lam, out, dout, want_grad, use_flag
     use_flags=False serves the cells that the validity map sends to the exact solver from the
     spline too (values and derivatives a little less accurate there: the Newton iteration's
     Jacobian uses this; a caller that needs the values too recomputes them where exact_cell)."""
-    return integrals_core(tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, dout, bool(want_grad),
-                          bool(use_flags), bool(True))
+    return integrals_core(
+        tmeta, tdata, eps, alpha, math.cos(alpha), math.sin(alpha), lam, out, dout, bool(want_grad), bool(use_flags), bool(True)
+    )
 
 
 @njit(cache=True, fastmath=False)
 def integrals_cs(tmeta, tdata, eps, alpha, ca, sa, lam, out, want_gmin):
     """:func:`integrals` with cos(alpha), sin(alpha) given (ca, sa); min g only if want_gmin
     (NaN otherwise)."""
-    gmax, gmin, _ = integrals_core(tmeta, tdata, eps, alpha, ca, sa, lam, out, out[None, :],      # dout unused
-                                   bool(False), bool(True), bool(want_gmin))
+    gmax, gmin, _ = integrals_core(
+        tmeta,
+        tdata,
+        eps,
+        alpha,
+        ca,
+        sa,
+        lam,
+        out,
+        out[None, :],  # dout unused
+        bool(False),
+        bool(True),
+        bool(want_gmin),
+    )
     return gmax, gmin
 
 
@@ -311,10 +340,10 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
         sgn = -1.0
     s = math.sqrt((1.0 - eps) * (1.0 + eps))
     th = math.acos(eps)
-    s6 = s ** 6
+    s6 = s**6
     xth, dxth = theta_coord(tmeta, th)
     xa, dxa = a_coord(tmeta, a)
-    ca = cos_alpha                   # cos |alpha| = cos alpha, sin |alpha| = |sin alpha|
+    ca = cos_alpha  # cos |alpha| = cos alpha, sin |alpha| = |sin alpha|
     sa = abs(sin_alpha)
     gm = _gamma_max(tmeta, tdata, xth, xa)
     hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, ca, sa)
@@ -343,7 +372,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
             exact.integrals_grad_fd(eps, alpha, lam, dout)
         return lam_star, gmin, True
     small = u < umin
-    scale = (-1.0 / s ** 5, -sgn / s ** 4, 1.0 / s, sgn, -1.0 / s)
+    scale = (-1.0 / s**5, -sgn / s**4, 1.0 / s, sgn, -1.0 / s)
     if not small and not want_grad:
         v = _tricubic_values(tmeta, tdata, xth, xa, xw)
         for q in range(N_INTEGRALS):
@@ -352,7 +381,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     r = _tricubic_grad(tmeta, tdata, xth, xa, xw)
     big_l = lu = 0.0
     if small:
-        exact.half_film(eps, alpha, out)       # Q0: read below, quantity by quantity, before out[q] is set
+        exact.half_film(eps, alpha, out)  # Q0: read below, quantity by quantity, before out[q] is set
         big_l = -math.log(umin)
         lu = -math.log(u) if u > 0.0 else 0.0
     dlam_de = dlam_da = du_dl = du_de = du_da = dth_de = 0.0
@@ -365,7 +394,7 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
         du_de = -u * dlam_de / lam_star
         du_da = -u * dlam_da / lam_star
         dth_de = -1.0 / s
-        dscale = (-5.0 * eps / s ** 7, -4.0 * sgn * eps / s ** 6, eps / s ** 3, 0.0, -eps / s ** 3)
+        dscale = (-5.0 * eps / s**7, -4.0 * sgn * eps / s**6, eps / s**3, 0.0, -eps / s**3)
     for q in range(N_INTEGRALS):
         val = r[q]
         g_th = r[5 + q] * dxth
@@ -382,8 +411,8 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
                 g_u = A * lu + B - A
                 out[q] = scale[q] * val
             else:
-                val = q0               # out[q] is Q0 already
-                g_u = 0.0              # d/d lambda is log-infinite at lambda = 0; unused there
+                val = q0  # out[q] is Q0 already
+                g_u = 0.0  # d/d lambda is log-infinite at lambda = 0; unused there
         else:
             out[q] = scale[q] * val
         if want_grad:

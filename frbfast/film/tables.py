@@ -19,8 +19,8 @@ from . import table_format as tf
 from . import table_kernel
 
 REBUILD = "frbfast build-tables"
-ACCURACY_TOL = 1e-4          # largest relative error of force and shear integral a table may have (every band)
-LOAD_CHECK_SAMPLES = 256     # random states checked against the exact solver when a table is first loaded
+ACCURACY_TOL = 1e-4  # largest relative error of force and shear integral a table may have (every band)
+LOAD_CHECK_SAMPLES = 256  # random states checked against the exact solver when a table is first loaded
 _CACHE = {}
 _CHECKED = {}
 
@@ -34,16 +34,16 @@ class FilmTable:
     """A loaded table: packed arrays for the compiled kernels and the store's metadata."""
 
     path: str
-    packed: np.ndarray          # [meta | data], what the models pass to compiled code as ``tab``
+    packed: np.ndarray  # [meta | data], what the models pass to compiled code as ``tab``
     attrs: dict
 
     @property
     def meta(self):
-        return self.packed[:table_kernel.N_META]
+        return self.packed[: table_kernel.N_META]
 
     @property
     def data(self):
-        return self.packed[table_kernel.N_META:]
+        return self.packed[table_kernel.N_META :]
 
     @property
     def eps_top(self):
@@ -79,10 +79,12 @@ def load(path=None, accept_inaccurate=False):
         _CHECKED[key] = verdict(check(t, n=LOAD_CHECK_SAMPLES, seed=1, near_top=LOAD_CHECK_SAMPLES // 4))
     ok, worst = _CHECKED[key]
     if not ok and not accept_inaccurate:
-        raise TableError(f"film table {str(p)!r}: fails its accuracy check against the exact solver (largest "
-                         f"relative error {worst:.2e}, tolerance {ACCURACY_TOL:.0e}); rebuild it with `{REBUILD}`, "
-                         "or accept it explicitly (runup(..., accept_inaccurate_table=True), "
-                         "frbfast runup --accept-inaccurate-table)")
+        raise TableError(
+            f"film table {str(p)!r}: fails its accuracy check against the exact solver (largest "
+            f"relative error {worst:.2e}, tolerance {ACCURACY_TOL:.0e}); rebuild it with `{REBUILD}`, "
+            "or accept it explicitly (runup(..., accept_inaccurate_table=True), "
+            "frbfast runup --accept-inaccurate-table)"
+        )
     return t
 
 
@@ -105,14 +107,16 @@ def verdict(report):
 
 
 def _fail(p, why):
-    raise TableError(f"film table {str(p)!r}: {why}; rebuild it with `{REBUILD}`"
-                     + ("" if p == default_path() else f" --out {p.parent}"))
+    raise TableError(
+        f"film table {str(p)!r}: {why}; rebuild it with `{REBUILD}`" + ("" if p == default_path() else f" --out {p.parent}")
+    )
 
 
 def _load(p):
     if not (p / "zarr.json").exists():
         _fail(p, "not found")
     import zarr
+
     try:
         g = zarr.open_group(str(p), mode="r")
         attrs = dict(g.attrs)
@@ -122,12 +126,14 @@ def _load(p):
     if attrs.get("kind") != "frbfast film tables":
         _fail(p, "not a frbfast film table store")
     if attrs.get("layout_version") != table_kernel.LAYOUT_VERSION or attrs.get("builder_version") != tf.BUILDER_VERSION:
-        _fail(p, f"built by layout {attrs.get('layout_version')} / builder {attrs.get('builder_version')}, "
-                 f"this frbfast needs {table_kernel.LAYOUT_VERSION} / {tf.BUILDER_VERSION}")
+        _fail(
+            p,
+            f"built by layout {attrs.get('layout_version')} / builder {attrs.get('builder_version')}, "
+            f"this frbfast needs {table_kernel.LAYOUT_VERSION} / {tf.BUILDER_VERSION}",
+        )
     grid = tf.Grid(**attrs["grid"])
     n1, n2, n3 = grid.n_theta, grid.n_a, grid.n_t
-    want = {"gamma_max_coef": (n1 + 2, n2 + 2), "main_coef": (n1 + 2, n2 + 2, n3 + 2, 5),
-            "validity": (n1 - 1, n2 - 1, n3 - 1)}
+    want = {"gamma_max_coef": (n1 + 2, n2 + 2), "main_coef": (n1 + 2, n2 + 2, n3 + 2, 5), "validity": (n1 - 1, n2 - 1, n3 - 1)}
     for name, shape in want.items():
         if arrays[name].shape != shape:
             _fail(p, f"array {name} has shape {arrays[name].shape}, the grid says {shape}")
@@ -154,10 +160,10 @@ def pack(p, grid, arrays, attrs):
     meta[table_kernel.M_OFFFLAG] = sizes[0] + sizes[1]
     # filled in place (float64), without a temporary copy of each part
     packed = np.empty(table_kernel.N_META + sum(sizes))
-    packed[:table_kernel.N_META] = meta
+    packed[: table_kernel.N_META] = meta
     o = table_kernel.N_META
     for a, n in zip(parts, sizes):
-        packed[o:o + n] = np.asarray(a).reshape(-1)
+        packed[o : o + n] = np.asarray(a).reshape(-1)
         o += n
     return FilmTable(path=str(p), packed=packed, attrs=attrs)
 
@@ -180,6 +186,7 @@ def errors(table, eps, alpha, u):
     (:func:`frbfast.film.exact.integrals`, :func:`frbfast.film.table_kernel.integrals_cs`), so that the
     check a first run makes when it loads the table compiles nothing a run would not."""
     from . import exact
+
     n = np.size(eps)
     ex, tb = np.empty((n, 5)), np.empty((n, 5))
     meta, data = table.meta, table.data
@@ -195,8 +202,13 @@ def errors(table, eps, alpha, u):
 
 def batch(table, eps, alpha, lam):
     """Table integrals at arrays of (eps, alpha, lambda): (n, 5)."""
-    return _batch(table.meta, table.data, np.ascontiguousarray(eps, float),
-                  np.ascontiguousarray(alpha, float), np.ascontiguousarray(lam, float))
+    return _batch(
+        table.meta,
+        table.data,
+        np.ascontiguousarray(eps, float),
+        np.ascontiguousarray(alpha, float),
+        np.ascontiguousarray(lam, float),
+    )
 
 
 def check(table=None, n=100_000, seed=0, near_top=None):
@@ -215,9 +227,11 @@ def check(table=None, n=100_000, seed=0, near_top=None):
             worst = int(np.argmax(np.maximum(ef, ej)))
             report[f"{label} {lam_label}"] = {
                 "n": m,
-                "force_max": float(ef.max()), "force_p999": float(np.quantile(ef, 0.999)),
+                "force_max": float(ef.max()),
+                "force_p999": float(np.quantile(ef, 0.999)),
                 "force_p99": float(np.quantile(ef, 0.99)),
-                "J_max": float(ej.max()), "J_p999": float(np.quantile(ej, 0.999)),
+                "J_max": float(ej.max()),
+                "J_p999": float(np.quantile(ej, 0.999)),
                 "J_p99": float(np.quantile(ej, 0.99)),
                 "worst_at": {"eps": float(eps[worst]), "alpha": float(alpha[worst]), "u": float(uu[worst])},
             }
@@ -226,13 +240,17 @@ def check(table=None, n=100_000, seed=0, near_top=None):
 
 def format_report(report):
     """The --check report as a text table."""
-    lines = [f"{'band':<28s} {'n':>7s} {'force max':>10s} {'p99.9':>9s} {'p99':>9s} {'J max':>9s} "
-             f"{'p99.9':>9s} {'p99':>9s}  worst at (eps, alpha, u)"]
+    lines = [
+        f"{'band':<28s} {'n':>7s} {'force max':>10s} {'p99.9':>9s} {'p99':>9s} {'J max':>9s} "
+        f"{'p99.9':>9s} {'p99':>9s}  worst at (eps, alpha, u)"
+    ]
     for k, v in report.items():
         w = v["worst_at"]
-        lines.append(f"{k:<28s} {v['n']:>7d} {v['force_max']:>10.2e} {v['force_p999']:>9.2e} "
-                     f"{v['force_p99']:>9.2e} {v['J_max']:>9.2e} {v['J_p999']:>9.2e} {v['J_p99']:>9.2e}  "
-                     f"({w['eps']:.4f}, {w['alpha']:+.4f}, {w['u']:.2e})")
+        lines.append(
+            f"{k:<28s} {v['n']:>7d} {v['force_max']:>10.2e} {v['force_p999']:>9.2e} "
+            f"{v['force_p99']:>9.2e} {v['J_max']:>9.2e} {v['J_p999']:>9.2e} {v['J_p99']:>9.2e}  "
+            f"({w['eps']:.4f}, {w['alpha']:+.4f}, {w['u']:.2e})"
+        )
     return "\n".join(lines)
 
 

@@ -35,8 +35,7 @@ JAC_SIG = types.void(f64, arr, arr, arr, arr, arr, arr, types.float64[:, ::1])
 JAC_TYPE = types.FunctionType(JAC_SIG)
 
 # integrator statistics (int64 array)
-(S_STEPS, S_ACCEPTED, S_REJECTED, S_FEV, S_JEV, S_LU, S_NEWTON_FAIL, S_JUMPS, S_STATUS,
- S_MARGIN_INDEX, S_JUMP_STEPS) = range(11)
+(S_STEPS, S_ACCEPTED, S_REJECTED, S_FEV, S_JEV, S_LU, S_NEWTON_FAIL, S_JUMPS, S_STATUS, S_MARGIN_INDEX, S_JUMP_STEPS) = range(11)
 N_STATS = 11
 # status codes
 ST_DONE, ST_BUFFER_FULL, ST_MAX_STEPS, ST_STEP_UNDERFLOW, ST_MARGIN, ST_NONFINITE = 0, 1, 2, -1, -2, -3

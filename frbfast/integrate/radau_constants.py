@@ -9,21 +9,25 @@ ORDER = 5
 NEWTON_MAXITER = 6
 NEWTON_MAXITER_FULL = 8
 NEWTON_SIMPLIFIED, NEWTON_FULL = 0, 1
-USE_JAC_DIFFERENCES, USE_JAC_MODEL, USE_JAC_FUSED = 0, 1, 2      # radau_chunk's use_jac
+USE_JAC_DIFFERENCES, USE_JAC_MODEL, USE_JAC_FUSED = 0, 1, 2  # radau_chunk's use_jac
 SAFETY = 0.9
 MIN_FACTOR = 0.2
 MAX_FACTOR = 10.0
-JAC_STAGE = 2                  # the Jacobian is taken at this stage's predicted state (c = 1)
-JAC_REUSE_RATE = 1e-3          # keep the Jacobian while the Newton contraction rate stays below
-CAP_AFTER_FAIL = 0.6           # after a Newton failure, steps are capped at this times the failed step
-CAP_GROWTH = 1.1               # and the cap grows by this factor per accepted step
+JAC_STAGE = 2  # the Jacobian is taken at this stage's predicted state (c = 1)
+JAC_REUSE_RATE = 1e-3  # keep the Jacobian while the Newton contraction rate stays below
+CAP_AFTER_FAIL = 0.6  # after a Newton failure, steps are capped at this times the failed step
+CAP_GROWTH = 1.1  # and the cap grows by this factor per accepted step
 
 
 def _method_constants():
     s6 = math.sqrt(6.0)
-    A = np.array([[(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225],
-                  [(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225],
-                  [(16 - s6) / 36, (16 + s6) / 36, 1 / 9]])
+    A = np.array(
+        [
+            [(88 - 7 * s6) / 360, (296 - 169 * s6) / 1800, (-2 + 3 * s6) / 225],
+            [(296 + 169 * s6) / 1800, (88 + 7 * s6) / 360, (-2 - 3 * s6) / 225],
+            [(16 - s6) / 36, (16 + s6) / 36, 1 / 9],
+        ]
+    )
     c = A.sum(axis=1)
     b = A[2].copy()
     Ai = np.linalg.inv(A)
@@ -36,11 +40,11 @@ def _method_constants():
     TI = np.linalg.inv(T)
     # embedded order-3 solution with weight gamma0 = 1/mu_r on f(t0, y0)
     g0 = 1.0 / mu_r
-    M = np.vstack([np.ones(3), c, c ** 2])
+    M = np.vstack([np.ones(3), c, c**2])
     b_hat = np.linalg.solve(M, [1 - g0, 0.5, 1 / 3])
     E = mu_r * (b_hat - b) @ Ai
     # collocation polynomial u(theta) = y0 + sum_k Q_k theta^(k+1), Q = VINV Z
-    VINV = np.linalg.inv(np.column_stack([c, c ** 2, c ** 3]))
+    VINV = np.linalg.inv(np.column_stack([c, c**2, c**3]))
     return c, E, mu_r, mu_c, T, TI, VINV, Ai, A
 
 

@@ -88,8 +88,7 @@ def factor_systems(J, h, LUr, piv_r, LUc, piv_c, m):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def refresh_jacobian(fun, jac, use_jac, have_prev, t, h, y, Z, f0, p, tab, work, scale, J, ystage, fstage, ytmp, ftmp,
-                     stats):
+def refresh_jacobian(fun, jac, use_jac, have_prev, t, h, y, Z, f0, p, tab, work, scale, J, ystage, fstage, ytmp, ftmp, stats):
     """A fresh Jacobian into J at the predicted end of the step (stage JAC_STAGE, c = 1, from the last
     step's collocation polynomial) rather than at its start (without a prediction, at the start), counting
     its model calls in stats. Measured on the full point-mass run-up: 2.06M right-hand sides at c = 1,

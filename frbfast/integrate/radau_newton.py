@@ -91,7 +91,7 @@ def full_newton_factor(n_kin, h, Js, M3, piv3):
     and far better conditioned: positions and velocities are not mixed in one pivoting
     (condition numbers ~1e15 -> ~3e5 measured on the point mass). Returns False if singular."""
     m = n_kin
-    nu = M3.shape[0] // 3            # n - n_kin, less the slow states left out of the matrix (radau_chunk's n_slow)
+    nu = M3.shape[0] // 3  # n - n_kin, less the slow states left out of the matrix (radau_chunk's n_slow)
     h2 = h * h
     J0, J1, J2 = Js[0], Js[1], Js[2]
     for bi in range(3):
@@ -103,7 +103,7 @@ def full_newton_factor(n_kin, h, Js, M3, piv3):
             Jm = Js[bm]
             for r in range(nu):
                 # 1-D row views and unsigned column offsets: no negative-index tests per element
-                row = M3[bi * nu + r, bm * nu:(bm + 1) * nu]
+                row = M3[bi * nu + r, bm * nu : (bm + 1) * nu]
                 jm = Jm[m + r, m:]
                 j0, j1, j2 = J0[m + r], J1[m + r], J2[m + r]
                 for c in range(np.uint64(nu)):
@@ -210,7 +210,7 @@ def full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
         for bi in range(3):
             d = -gx[bi, j] + h * (A_RK[bi, 0] * r3[j] + A_RK[bi, 1] * r3[nu + j] + A_RK[bi, 2] * r3[2 * nu + j])
             Z[bi, j] += d
-            gx[bi, j] = d                 # kept for the slow states' coupling below
+            gx[bi, j] = d  # kept for the slow states' coupling below
             v = d / scale[j]
             s += v * v
     if m + nu < n:
@@ -218,8 +218,8 @@ def full_newton_update(n_kin, h, Z, F, Js, M3, piv3, r3, gx, scale):
     return math.sqrt(s / (3 * n))
 
 
-NEWTON_TOL_SIMPLIFIED = 0.03   # Hairer and Wanner's fnewt = min(0.03, sqrt(rtol)), for the simplified iteration
-NEWTON_TOL_FULL = 1e-3         # full Newton (quadratic): see newton_tolerance
+NEWTON_TOL_SIMPLIFIED = 0.03  # Hairer and Wanner's fnewt = min(0.03, sqrt(rtol)), for the simplified iteration
+NEWTON_TOL_FULL = 1e-3  # full Newton (quadratic): see newton_tolerance
 
 
 @njit(cache=True, fastmath=False)
@@ -290,8 +290,30 @@ def newton_verdict(it, dw_norm, dw_old, rate, newton_tol, full):
 
 
 @njit(cache=True, fastmath=False)
-def solve_collocation(fun, jac, use_jac, fused, full, n_kin, maxiter, newton_tol, t, h, y, Z, W, F, p, tab, work,
-                       scale, factors, full_work, scratch, stats):
+def solve_collocation(
+    fun,
+    jac,
+    use_jac,
+    fused,
+    full,
+    n_kin,
+    maxiter,
+    newton_tol,
+    t,
+    h,
+    y,
+    Z,
+    W,
+    F,
+    p,
+    tab,
+    work,
+    scale,
+    factors,
+    full_work,
+    scratch,
+    stats,
+):
     """Solve the collocation system of one step for the stage increments Z (Hairer & Wanner IV.8).
 
     Z = h (A kron I) F(t + c h, y + Z), from the predicted Z, by simplified Newton (the stage system
@@ -322,15 +344,15 @@ def solve_collocation(fun, jac, use_jac, fused, full, n_kin, maxiter, newton_tol
     finite = True
     for it in range(maxiter):
         n_iter += 1
-        finite = evaluate_stages(fun, jac, fused, t, h, y, Z, F, p, tab, work, scale, Js, jsteps, ytmp, ftmp,
-                                  z_ev, stats)
+        finite = evaluate_stages(fun, jac, fused, t, h, y, Z, F, p, tab, work, scale, Js, jsteps, ytmp, ftmp, z_ev, stats)
         if not finite:
             break
         if full:
             # a Jacobian at every stage and iteration (fused: already taken with F)
             if not fused:
-                stats[S_FEV] += stage_jacobians(fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js,
-                                                 ystage, fstage, ytmp, ftmp)
+                stats[S_FEV] += stage_jacobians(
+                    fun, jac, use_jac, t, h, y, Z, F, p, tab, work, scale, Js, ystage, fstage, ytmp, ftmp
+                )
                 stats[S_JEV] += 3
             stats[S_LU] += 1
             if not full_newton_factor(n_kin, h, Js, M3, piv3):

@@ -12,8 +12,21 @@ N_OPTS = 6
 N_FLAGS = 7
 
 
-def settings(rtol, dt_out, h_min=1e-14, h_max=1e9, h_jump=0.0, newton_tol=0.0, use_jac=USE_JAC_MODEL,
-             newton=NEWTON_SIMPLIFIED, n_kin=0, n_margin=0, n_pairs=0, max_steps=10 ** 9, n_slow=0):
+def settings(
+    rtol,
+    dt_out,
+    h_min=1e-14,
+    h_max=1e9,
+    h_jump=0.0,
+    newton_tol=0.0,
+    use_jac=USE_JAC_MODEL,
+    newton=NEWTON_SIMPLIFIED,
+    n_kin=0,
+    n_margin=0,
+    n_pairs=0,
+    max_steps=10**9,
+    n_slow=0,
+):
     """(flags, opts): the settings record of :func:`frbfast.integrate.radau.radau_chunk`.
 
     Parameters

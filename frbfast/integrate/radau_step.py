@@ -5,8 +5,7 @@ import math
 
 from numba import njit
 
-from .common import (S_FEV, S_MARGIN_INDEX, ST_BUFFER_FULL, ST_DONE, ST_MARGIN, ST_NONFINITE, ST_STEP_UNDERFLOW,
-                     rms_norm)
+from .common import S_FEV, S_MARGIN_INDEX, ST_BUFFER_FULL, ST_DONE, ST_MARGIN, ST_NONFINITE, ST_STEP_UNDERFLOW, rms_norm
 from .radau_constants import C, E, MAX_FACTOR, MIN_FACTOR, MU_REAL, VINV
 from .radau_linalg import solve_shifted
 from .radau_newton import linearised_rhs
@@ -47,8 +46,7 @@ def trial_reversed(monitor, t, y, z, p, tab, work, ytmp, mon, mon_old, n_margin,
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def error_norm(fun, t, h, y, Z, f0, y_new, scale, err, ytmp, ftmp, LUr, piv_r, J, m, atol, rtol, rejected, p, tab,
-                work, stats):
+def error_norm(fun, t, h, y, Z, f0, y_new, scale, err, ytmp, ftmp, LUr, piv_r, J, m, atol, rtol, rejected, p, tab, work, stats):
     """The step's scaled error norm: the embedded order-3 estimate f0 + (E . Z) / h through the
     (mu_real / h - J)^-1 filter (LU in LUr, of J with its first m rows eliminated), in units of
     atol + rtol max(|y|, |y_new|); after a
@@ -85,8 +83,7 @@ def predict_stages(Z, Q_prev, r, have_prev):
         if have_prev:
             th = 1.0 + C[k] * r
             for i in range(n):
-                Z[k, i] = (Q_prev[0, i] * (th - 1.0) + Q_prev[1, i] * (th * th - 1.0)
-                           + Q_prev[2, i] * (th * th * th - 1.0))
+                Z[k, i] = Q_prev[0, i] * (th - 1.0) + Q_prev[1, i] * (th * th - 1.0) + Q_prev[2, i] * (th * th * th - 1.0)
         else:
             for i in range(n):
                 Z[k, i] = 0.0
@@ -95,7 +92,7 @@ def predict_stages(Z, Q_prev, r, have_prev):
 @njit(cache=True, fastmath=False, inline="always")
 def outputs_in_step(t, h, t_next_out, dt_out):
     """How many output times k dt_out, from t_next_out on, fall in (t, t + h] (0 if dt_out <= 0)."""
-    t_reach = t + h + 1e-12 * max(1.0, abs(t + h))     # k dt_out may round just past t + h
+    t_reach = t + h + 1e-12 * max(1.0, abs(t + h))  # k dt_out may round just past t + h
     if dt_out > 0.0 and t_reach >= t_next_out:
         return int(math.floor((t_reach - t_next_out) / dt_out)) + 1
     return 0
@@ -134,9 +131,9 @@ def record_step(step_y, step_t, k, t, y):
 def step_factor(fac, err_norm, err_old, h, h_old, predictive):
     """The next step's size factor (Gustafsson's predictive controller where ``predictive``: the
     step before was accepted too), within [MIN_FACTOR, MAX_FACTOR]."""
-    factor = fac * err_norm ** -0.25 if err_norm > 0.0 else MAX_FACTOR
+    factor = fac * err_norm**-0.25 if err_norm > 0.0 else MAX_FACTOR
     if predictive and h_old > 0.0 and err_old > 0.0 and err_norm > 0.0:
-        factor = min(factor, fac * err_norm ** -0.25 * (h / h_old) * (err_old / err_norm) ** 0.25)
+        factor = min(factor, fac * err_norm**-0.25 * (h / h_old) * (err_old / err_norm) ** 0.25)
     return min(MAX_FACTOR, max(MIN_FACTOR, factor))
 
 
@@ -189,7 +186,7 @@ def next_derivative(fun, linearised, t, y, p, tab, work, F, Js, Z, z_ev, f0, sca
     return True
 
 
-SHORTER = 1000      # plan_step's answer: a shorter step was set that fits the output buffer (not a status)
+SHORTER = 1000  # plan_step's answer: a shorter step was set that fits the output buffer (not a status)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -234,7 +231,7 @@ def accept_step(Z, Q, y, y_new, t, h, n_pending, out_y, out_t, n_written, k_out,
 @njit(cache=True, fastmath=False, inline="always")
 def rejection_factor(fac, err_norm):
     """The factor of a step rejected for its error estimate (MIN_FACTOR for a non-finite one)."""
-    return MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm ** -0.25)
+    return MIN_FACTOR if not math.isfinite(err_norm) else max(MIN_FACTOR, fac * err_norm**-0.25)
 
 
 @njit(cache=True, fastmath=False, inline="always")

@@ -20,9 +20,29 @@ def workspace(n, m_el, n_kin, n_slow, full, n_monitor):
     piv_c = np.empty(n - m_el, dtype=np.int64)
     n3 = 3 * (n - n_kin - n_slow) if full else 1
     Js = np.empty((3, n, n)) if full else np.empty((3, 1, 1))
-    full_work = (Js, np.empty((n3, n3)), np.empty(n3, dtype=np.int64), np.empty(n3), np.empty((3, max(n_kin, 1))),
-                 np.empty(n), np.empty(n))
+    full_work = (
+        Js,
+        np.empty((n3, n3)),
+        np.empty(n3, dtype=np.int64),
+        np.empty(n3),
+        np.empty((3, max(n_kin, 1))),
+        np.empty(n),
+        np.empty(n),
+    )
     scratch = (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.empty(n, dtype=np.complex128))
-    return (np.empty(n), np.empty(n), np.empty(n), np.empty(n), np.zeros((3, n)), np.zeros((3, n)),
-            np.empty((3, n)), np.zeros((3, n)), np.zeros((3, n)), np.empty(n_monitor), np.empty(n_monitor),
-            (LUr, piv_r, LUc, piv_c, J, m_el), full_work, scratch)
+    return (
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.empty(n),
+        np.zeros((3, n)),
+        np.zeros((3, n)),
+        np.empty((3, n)),
+        np.zeros((3, n)),
+        np.zeros((3, n)),
+        np.empty(n_monitor),
+        np.empty(n_monitor),
+        (LUr, piv_r, LUc, piv_c, J, m_el),
+        full_work,
+        scratch,
+    )

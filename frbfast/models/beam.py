@@ -35,25 +35,31 @@ DOF_NAMES = ("x", "y", "rx", "ry")
 
 # ------------------------------------------------------------------------------ elements
 
+
 def _plane_matrices(l, E, I, rho, A, phi, rotary=True):
     """(K, Mt, Mr) of one plane of a beam element, DOF (w1, w1', w2, w2') with w' = dw/dz."""
-    c = E * I / ((1.0 + phi) * l ** 3)
-    K = c * np.array([[12, 6 * l, -12, 6 * l],
-                      [6 * l, (4 + phi) * l * l, -6 * l, (2 - phi) * l * l],
-                      [-12, -6 * l, 12, -6 * l],
-                      [6 * l, (2 - phi) * l * l, -6 * l, (4 + phi) * l * l]], float)
+    c = E * I / ((1.0 + phi) * l**3)
+    K = c * np.array(
+        [
+            [12, 6 * l, -12, 6 * l],
+            [6 * l, (4 + phi) * l * l, -6 * l, (2 - phi) * l * l],
+            [-12, -6 * l, 12, -6 * l],
+            [6 * l, (2 - phi) * l * l, -6 * l, (4 + phi) * l * l],
+        ],
+        float,
+    )
     m = rho * A * l / (1.0 + phi) ** 2
-    a = 13 / 35 + 7 * phi / 10 + phi ** 2 / 3
-    b = (11 / 210 + 11 * phi / 120 + phi ** 2 / 24) * l
-    cc = 9 / 70 + 3 * phi / 10 + phi ** 2 / 6
-    d = (13 / 420 + 3 * phi / 40 + phi ** 2 / 24) * l
-    e = (1 / 105 + phi / 60 + phi ** 2 / 120) * l * l
-    f = (1 / 140 + phi / 60 + phi ** 2 / 120) * l * l
+    a = 13 / 35 + 7 * phi / 10 + phi**2 / 3
+    b = (11 / 210 + 11 * phi / 120 + phi**2 / 24) * l
+    cc = 9 / 70 + 3 * phi / 10 + phi**2 / 6
+    d = (13 / 420 + 3 * phi / 40 + phi**2 / 24) * l
+    e = (1 / 105 + phi / 60 + phi**2 / 120) * l * l
+    f = (1 / 140 + phi / 60 + phi**2 / 120) * l * l
     Mt = m * np.array([[a, b, cc, -d], [b, e, d, -f], [cc, d, a, -b], [-d, -f, -b, e]])
     r = rho * I / ((1.0 + phi) ** 2 * l) if rotary else 0.0
     g = (1 / 10 - phi / 2) * l
-    h = (2 / 15 + phi / 6 + phi ** 2 / 3) * l * l
-    k = (1 / 30 + phi / 6 - phi ** 2 / 6) * l * l
+    h = (2 / 15 + phi / 6 + phi**2 / 3) * l * l
+    k = (1 / 30 + phi / 6 - phi**2 / 6) * l * l
     Mr = r * np.array([[6 / 5, g, -6 / 5, g], [g, h, -g, -k], [-6 / 5, -g, 6 / 5, -g], [g, -k, -g, h]])
     return K, Mt, Mr
 
@@ -90,12 +96,13 @@ def disk_matrices(m, Ip, Id):
     """(M, G) of a rigid disk, 4 x 4 in the node's DOF (x, y, rx, ry)."""
     M = np.diag([m, m, Id, Id]).astype(float)
     G = np.zeros((4, 4))
-    G[2, 3] = Ip            # Mx = Id rx'' + Ip Omega ry'
-    G[3, 2] = -Ip           # My = Id ry'' - Ip Omega rx'
+    G[2, 3] = Ip  # Mx = Id rx'' + Ip Omega ry'
+    G[3, 2] = -Ip  # My = Id ry'' - Ip Omega rx'
     return M, G
 
 
 # ------------------------------------------------------------------------------ model description
+
 
 @dataclass(frozen=True)
 class Section:
@@ -160,8 +167,8 @@ class Rotor:
     unbalance_y: np.ndarray
     z: np.ndarray = field(default_factory=lambda: np.zeros(0))
     description: str = ""
-    expansion: np.ndarray = None      # (n_full, n): physical DOF = expansion @ q (a reduced rotor), else None
-    full_dof: list = None             # names of the physical DOF the expansion gives
+    expansion: np.ndarray = None  # (n_full, n): physical DOF = expansion @ q (a reduced rotor), else None
+    full_dof: list = None  # names of the physical DOF the expansion gives
 
     @property
     def n(self):
@@ -218,7 +225,7 @@ class Rotor:
         Kii = self.K[np.ix_(inner, inner)]
         Kib = self.K[np.ix_(inner, b)]
         Mii = self.M[np.ix_(inner, inner)]
-        psi = -np.linalg.solve(Kii, Kib)                     # constraint modes
+        psi = -np.linalg.solve(Kii, Kib)  # constraint modes
         w2, phi = _sym_eig(Kii, Mii)
         phi = phi[:, :n_modes]
         T = np.zeros((self.n, len(b) + n_modes))
@@ -228,11 +235,21 @@ class Rotor:
         red = lambda A: T.T @ A @ T
         dof = [self.dof[i] for i in b] + [f"mode{k + 1}" for k in range(n_modes)]
         bearings = [(2 * k, 2 * k + 1) for k in range(len(self.bearings))]
-        return Rotor(M=red(self.M), D=red(self.D), K=red(self.K), G=red(self.G), dof=dof, bearings=bearings,
-                     gravity=T.T @ self.gravity, unbalance_x=T.T @ self.unbalance_x,
-                     unbalance_y=T.T @ self.unbalance_y, z=self.z,
-                     description=f"{self.description}, Craig-Bampton with {n_modes} modes",
-                     expansion=self.physical() @ T, full_dof=self.physical_dof())
+        return Rotor(
+            M=red(self.M),
+            D=red(self.D),
+            K=red(self.K),
+            G=red(self.G),
+            dof=dof,
+            bearings=bearings,
+            gravity=T.T @ self.gravity,
+            unbalance_x=T.T @ self.unbalance_x,
+            unbalance_y=T.T @ self.unbalance_y,
+            z=self.z,
+            description=f"{self.description}, Craig-Bampton with {n_modes} modes",
+            expansion=self.physical() @ T,
+            full_dof=self.physical_dof(),
+        )
 
     def physical(self):
         """(n_phys, n) matrix giving the physical DOF from this rotor's coordinates (identity if
@@ -247,13 +264,16 @@ class Rotor:
 def _sym_eig(K, M):
     """Generalised symmetric eigenproblem K v = w^2 M v, ascending, M-normalised."""
     from scipy.linalg import eigh
+
     return eigh(K, M)
 
 
 # ------------------------------------------------------------------------------ assembly
 
-def assemble(sections, disks=(), supports=(), bearing_nodes=(), shear=False, rotary_inertia=True,
-             unbalance_kgm=0.0, description=""):
+
+def assemble(
+    sections, disks=(), supports=(), bearing_nodes=(), shear=False, rotary_inertia=True, unbalance_kgm=0.0, description=""
+):
     """A :class:`Rotor` from shaft sections (left to right), disks, supports and the nodes of
     the FRB journals. ``unbalance_kgm`` is distributed over the shaft by mass (a uniform mass
     eccentricity); disks carry their own. Nodes are numbered from 0 at the left end."""
@@ -261,13 +281,18 @@ def assemble(sections, disks=(), supports=(), bearing_nodes=(), shear=False, rot
         raise ParameterError("sections: need at least one shaft section")
     lengths, props = [], []
     for k, s in enumerate(sections):
-        for name, v in (("length", s.length), ("r_outer", s.r_outer), ("density", s.density),
-                        ("youngs_modulus", s.youngs_modulus)):
+        for name, v in (
+            ("length", s.length),
+            ("r_outer", s.r_outer),
+            ("density", s.density),
+            ("youngs_modulus", s.youngs_modulus),
+        ):
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ParameterError(f"section {k}: {name} = {v!r}: must be a positive number (SI units)")
         if not (0.0 <= s.r_inner < s.r_outer):
-            raise ParameterError(f"section {k}: r_inner = {s.r_inner!r} m with r_outer = {s.r_outer!r} m: "
-                                 "need 0 <= r_inner < r_outer")
+            raise ParameterError(
+                f"section {k}: r_inner = {s.r_inner!r} m with r_outer = {s.r_outer!r} m: need 0 <= r_inner < r_outer"
+            )
         if not (-1.0 < s.poisson < 0.5):
             raise ParameterError(f"section {k}: poisson = {s.poisson!r}: allowed (-1, 0.5)")
         if int(s.n_elements) < 1:
@@ -282,12 +307,12 @@ def assemble(sections, disks=(), supports=(), bearing_nodes=(), shear=False, rot
     G = np.zeros((nd, nd))
     D = np.zeros((nd, nd))
     for e, (l, s) in enumerate(zip(lengths, props)):
-        A = math.pi * (s.r_outer ** 2 - s.r_inner ** 2)
-        I = math.pi / 4.0 * (s.r_outer ** 4 - s.r_inner ** 4)
+        A = math.pi * (s.r_outer**2 - s.r_inner**2)
+        I = math.pi / 4.0 * (s.r_outer**4 - s.r_inner**4)
         phi = 0.0
         if shear:
             Gm = s.youngs_modulus / (2.0 * (1.0 + s.poisson))
-            kap = 6.0 * (1.0 + s.poisson) / (7.0 + 6.0 * s.poisson)     # Cowper, solid circle (used for tubes too)
+            kap = 6.0 * (1.0 + s.poisson) / (7.0 + 6.0 * s.poisson)  # Cowper, solid circle (used for tubes too)
             phi = 12.0 * s.youngs_modulus * I / (kap * Gm * A * l * l)
         ke, me, ge = element_matrices(l, s.youngs_modulus, I, s.density, A, phi, rotary_inertia)
         sl = slice(4 * e, 4 * e + 8)
@@ -345,10 +370,19 @@ def assemble(sections, disks=(), supports=(), bearing_nodes=(), shear=False, rot
     dof = [f"n{i // 4}.{DOF_NAMES[i % 4]}" for i in free]
     sub = lambda A: A[np.ix_(free, free)]
     z = np.concatenate([[0.0], np.cumsum(lengths)])
-    return Rotor(M=sub(M), D=sub(D), K=sub(K), G=sub(G), dof=dof,
-                 bearings=[(pos[4 * b], pos[4 * b + 1]) for b in bearing_nodes],
-                 gravity=gravity[free], unbalance_x=ux[free], unbalance_y=uy[free], z=z,
-                 description=description or f"{len(lengths)} elements, {n_nodes} nodes")
+    return Rotor(
+        M=sub(M),
+        D=sub(D),
+        K=sub(K),
+        G=sub(G),
+        dof=dof,
+        bearings=[(pos[4 * b], pos[4 * b + 1]) for b in bearing_nodes],
+        gravity=gravity[free],
+        unbalance_x=ux[free],
+        unbalance_y=uy[free],
+        z=z,
+        description=description or f"{len(lengths)} elements, {n_nodes} nodes",
+    )
 
 
 def _check_node(what, node, n_nodes):
@@ -356,8 +390,18 @@ def _check_node(what, node, n_nodes):
         raise ParameterError(f"{what} node = {node!r}: out of range; the shaft has nodes 0 .. {n_nodes - 1}")
 
 
-def from_matrices(M, K, D=None, G=None, bearing_dof=None, dof=None, gravity=None, unbalance_x=None,
-                  unbalance_y=None, description="rotor from matrices"):
+def from_matrices(
+    M,
+    K,
+    D=None,
+    G=None,
+    bearing_dof=None,
+    dof=None,
+    gravity=None,
+    unbalance_x=None,
+    unbalance_y=None,
+    description="rotor from matrices",
+):
     """A :class:`Rotor` given directly as matrices over free DOF, with the bearing DOF named:
     ``bearing_dof`` = [(ix, iy), ...] indices (or DOF names) of each FRB journal's x and y."""
     M = np.asarray(M, float)
@@ -383,9 +427,15 @@ def from_matrices(M, K, D=None, G=None, bearing_dof=None, dof=None, gravity=None
     if np.any(np.linalg.eigvalsh(0.5 * (M + M.T)) <= 0):
         raise ParameterError("M: must be symmetric positive definite")
     z = np.zeros(n)
-    return Rotor(M=M, K=np.asarray(K, float), D=np.zeros((n, n)) if D is None else np.asarray(D, float),
-                 G=np.zeros((n, n)) if G is None else np.asarray(G, float), dof=dof, bearings=pairs,
-                 gravity=z.copy() if gravity is None else np.asarray(gravity, float),
-                 unbalance_x=z.copy() if unbalance_x is None else np.asarray(unbalance_x, float),
-                 unbalance_y=z.copy() if unbalance_y is None else np.asarray(unbalance_y, float),
-                 description=description)
+    return Rotor(
+        M=M,
+        K=np.asarray(K, float),
+        D=np.zeros((n, n)) if D is None else np.asarray(D, float),
+        G=np.zeros((n, n)) if G is None else np.asarray(G, float),
+        dof=dof,
+        bearings=pairs,
+        gravity=z.copy() if gravity is None else np.asarray(gravity, float),
+        unbalance_x=z.copy() if unbalance_x is None else np.asarray(unbalance_x, float),
+        unbalance_y=z.copy() if unbalance_y is None else np.asarray(unbalance_y, float),
+        description=description,
+    )

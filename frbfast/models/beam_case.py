@@ -7,15 +7,16 @@ import math
 from dataclasses import replace
 
 from .. import params
-from ..cases.demonstrator import (BEAM_ELEMENT_MAX_M, DEMONSTRATOR_BEARING_NODE, DEMONSTRATOR_SEGMENT_LENGTHS,
-                                  DEMONSTRATOR_SPLIT)
+from ..cases.demonstrator import BEAM_ELEMENT_MAX_M, DEMONSTRATOR_BEARING_NODE, DEMONSTRATOR_SEGMENT_LENGTHS, DEMONSTRATOR_SPLIT
 from . import beam
 from .rotor_frb import RotorCase
+
 
 def _is_demonstrator(segments):
     """True for the thesis demonstrator's segment lengths (table 4.4), which the thesis's element split fits."""
     return len(segments) == len(DEMONSTRATOR_SEGMENT_LENGTHS) and all(
-        abs(float(s[0]) - d) < 1e-12 for s, d in zip(segments, DEMONSTRATOR_SEGMENT_LENGTHS))
+        abs(float(s[0]) - d) < 1e-12 for s, d in zip(segments, DEMONSTRATOR_SEGMENT_LENGTHS)
+    )
 
 
 def _sections(spec):
@@ -30,8 +31,7 @@ def _sections(spec):
             secs += [beam.Section(el, radius, density=spec.density, youngs_modulus=spec.youngs_modulus) for el in els]
             words.append(" + ".join(f"{el * 1e3:g}" for el in els) + f" mm (r {radius * 1e3:g} mm)")
         else:
-            secs.append(beam.Section(length, radius, density=spec.density, youngs_modulus=spec.youngs_modulus,
-                                     n_elements=n))
+            secs.append(beam.Section(length, radius, density=spec.density, youngs_modulus=spec.youngs_modulus, n_elements=n))
             words.append(f"{n} x {length / n * 1e3:g} mm (r {radius * 1e3:g} mm)")
     return secs, words
 
@@ -48,18 +48,31 @@ def from_spec(spec, n_modes=None, timoshenko=None, bearing_node=None):
     n_el = sum(s.n_elements for s in secs)
     demo = _is_demonstrator(spec.segments)
     if node is None and not demo:
-        raise params.ParameterError(f"case {spec.name!r}: bearing_node: give the node of the FRB journal (0 .. {n_el}; "
-                                    f"the shaft's {n_el} elements: {', '.join(words)})")
+        raise params.ParameterError(
+            f"case {spec.name!r}: bearing_node: give the node of the FRB journal (0 .. {n_el}; "
+            f"the shaft's {n_el} elements: {', '.join(words)})"
+        )
     node = DEMONSTRATOR_BEARING_NODE if node is None else int(node)
     what = "demonstrator shaft" if demo else "finite-element shaft"
-    rot = beam.assemble(secs, supports=[beam.Support(0, "hinge")], bearing_nodes=[node], shear=bool(timoshenko),
-                        unbalance_kgm=1.0, description=f"{what}, {n_el} elements, FRB at node {node}")
+    rot = beam.assemble(
+        secs,
+        supports=[beam.Support(0, "hinge")],
+        bearing_nodes=[node],
+        shear=bool(timoshenko),
+        unbalance_kgm=1.0,
+        description=f"{what}, {n_el} elements, FRB at node {node}",
+    )
     if n_modes:
         rot = rot.reduce(n_modes)
     notes = tuple(spec.assumptions) + (
-        f"elements: {', '.join(words)}; hinge at node 0, FRB at node {node}; unbalance distributed over the "
-        "shaft by mass",)
-    made_from = replace(spec, n_modes=int(n_modes or 0), timoshenko=bool(timoshenko),
-                        bearing_node=spec.bearing_node if bearing_node is None else int(bearing_node))
-    return RotorCase(name=spec.name, rotor=rot, frb=spec.bearing, notes=notes,
-                     unbalance_scale=spec.bearing.shaft.unbalance_kgm, spec=made_from)
+        f"elements: {', '.join(words)}; hinge at node 0, FRB at node {node}; unbalance distributed over the shaft by mass",
+    )
+    made_from = replace(
+        spec,
+        n_modes=int(n_modes or 0),
+        timoshenko=bool(timoshenko),
+        bearing_node=spec.bearing_node if bearing_node is None else int(bearing_node),
+    )
+    return RotorCase(
+        name=spec.name, rotor=rot, frb=spec.bearing, notes=notes, unbalance_scale=spec.bearing.shaft.unbalance_kgm, spec=made_from
+    )

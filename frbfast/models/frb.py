@@ -33,8 +33,7 @@ with :func:`state_at` (from a model's state vector) or directly; from Python wit
 def state_at(y, idx, w_s):
     """The :class:`BearingState` of a model's state vector y: idx the state indices of the journal's (x, y,
     vx, vy) and the ring's (x, y, vx, vy, w) in that order (N_INPUTS of them), w_s the shaft speed."""
-    return BearingState(y[idx[0]], y[idx[1]], y[idx[2]], y[idx[3]], w_s, y[idx[4]], y[idx[5]], y[idx[6]], y[idx[7]],
-                        y[idx[8]])
+    return BearingState(y[idx[0]], y[idx[1]], y[idx[2]], y[idx[3]], w_s, y[idx[4]], y[idx[5]], y[idx[6]], y[idx[7]], y[idx[8]])
 
 
 @njit(cache=True, fastmath=False)
@@ -47,8 +46,20 @@ def frb_loads(fi, fo, tmeta, tdata, drag, st, loads, oi, oo, pressures, method):
     (False). ``method``: the films' METHOD_* code (a model passes it as a compile-time constant:
     :func:`frbfast.film.dispatch.film_core`; both films of a run share it).
     """
-    dispatch.film_core(fi, tmeta, tdata, st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r,
-                       st.w_s, st.w_r, oi, pressures, method)
+    dispatch.film_core(
+        fi,
+        tmeta,
+        tdata,
+        st.x_s - st.x_r,
+        st.y_s - st.y_r,
+        st.vx_s - st.vx_r,
+        st.vy_s - st.vy_r,
+        st.w_s,
+        st.w_r,
+        oi,
+        pressures,
+        method,
+    )
     dispatch.film_core(fo, tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0, oo, pressures, method)
     loads_of_films(oi, oo, drag, loads)
 
@@ -97,7 +108,7 @@ def outputs_along(fi, fo, tmeta, tdata, drag, ws, y, idx, method):
 # inputs of frb_loads that the loads depend on, in argument order (ws is prescribed by the rotor)
 (I_XS, I_YS, I_VXS, I_VYS, I_XR, I_YR, I_VXR, I_VYR, I_WR) = range(9)
 N_INPUTS = 9
-_N_OUT = dispatch.N_OUT                       # (module constants: stack_empty needs literal sizes)
+_N_OUT = dispatch.N_OUT  # (module constants: stack_empty needs literal sizes)
 _N_SCRATCH = 2 * dispatch.N_OUT + 4 * 6
 
 
@@ -106,8 +117,8 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout, method):
     """Forward differences of one film's outputs in its inputs q = (dx, dy, vx, vy, w_in, w_out):
     dout[k, j] = d out_k / d q_j for the inputs j with steps[j] > 0 (others left untouched)."""
     sc = np.empty(dispatch.N_OUT + 6)
-    pert = sc[:dispatch.N_OUT]
-    qq = sc[dispatch.N_OUT:]
+    pert = sc[: dispatch.N_OUT]
+    qq = sc[dispatch.N_OUT :]
     for j in range(6):
         qq[j] = q[j]
     for j in range(6):
@@ -163,23 +174,27 @@ def load_rows(di, do, drag):
     c3, e3 = _film_load_columns(do, 3, drag)
     c4, e4 = _film_load_columns(do, 4, drag)
     ti, to = di[dispatch.O_TOUT], do[dispatch.O_TIN]
-    return ((a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
-            (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
-            (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
-            (-b0, -b1, -b2, -b3, e0 + b0, e1 + b1, e2 + b2, e3 + b3, e4 - b5),
-            (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]))
+    return (
+        (a0, a1, a2, a3, -a0, -a1, -a2, -a3, a5),
+        (b0, b1, b2, b3, -b0, -b1, -b2, -b3, b5),
+        (-a0, -a1, -a2, -a3, c0 + a0, c1 + a1, c2 + a2, c3 + a3, c4 - a5),
+        (-b0, -b1, -b2, -b3, e0 + b0, e1 + b1, e2 + b2, e3 + b3, e4 - b5),
+        (ti[0], ti[1], ti[2], ti[3], to[0] - ti[0], to[1] - ti[1], to[2] - ti[2], to[3] - ti[3], ti[5] + to[4]),
+    )
 
 
 @njit(cache=True, fastmath=False)
 def _derivative_rows(d):
     """The load-output rows k < N_LOAD_OUT of a film's derivative array d (N_OUT, 6) as tuples
     (the layout :func:`load_rows` takes)."""
-    return ((d[0, 0], d[0, 1], d[0, 2], d[0, 3], d[0, 4], d[0, 5]),
-            (d[1, 0], d[1, 1], d[1, 2], d[1, 3], d[1, 4], d[1, 5]),
-            (d[2, 0], d[2, 1], d[2, 2], d[2, 3], d[2, 4], d[2, 5]),
-            (d[3, 0], d[3, 1], d[3, 2], d[3, 3], d[3, 4], d[3, 5]),
-            (d[4, 0], d[4, 1], d[4, 2], d[4, 3], d[4, 4], d[4, 5]),
-            (d[5, 0], d[5, 1], d[5, 2], d[5, 3], d[5, 4], d[5, 5]))
+    return (
+        (d[0, 0], d[0, 1], d[0, 2], d[0, 3], d[0, 4], d[0, 5]),
+        (d[1, 0], d[1, 1], d[1, 2], d[1, 3], d[1, 4], d[1, 5]),
+        (d[2, 0], d[2, 1], d[2, 2], d[2, 3], d[2, 4], d[2, 5]),
+        (d[3, 0], d[3, 1], d[3, 2], d[3, 3], d[3, 4], d[3, 5]),
+        (d[4, 0], d[4, 1], d[4, 2], d[4, 3], d[4, 4], d[4, 5]),
+        (d[5, 0], d[5, 1], d[5, 2], d[5, 3], d[5, 4], d[5, 5]),
+    )
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -196,10 +211,24 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, st, I, dI, meth
     wr, 0): a relative input enters the shaft's inputs with +, the ring's with -. ``method``: the films'
     METHOD_* code (:func:`frb_loads`).
     """
-    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, st.x_s - st.x_r, st.y_s - st.y_r,
-                                             st.vx_s - st.vx_r, st.vy_s - st.vy_r, st.w_s, st.w_r, I, dI, method)
-    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0,
-                                             I, dI, method)
+    ci, oi, di = dispatch.film_jacobian_core(
+        fi,
+        int(o_i),
+        tmeta,
+        tdata,
+        st.x_s - st.x_r,
+        st.y_s - st.y_r,
+        st.vx_s - st.vx_r,
+        st.vy_s - st.vy_r,
+        st.w_s,
+        st.w_r,
+        I,
+        dI,
+        method,
+    )
+    co, oo, do = dispatch.film_jacobian_core(
+        fo, int(o_o), tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0, I, dI, method
+    )
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
@@ -232,9 +261,9 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, loads, want_loa
     dd = stack_empty((2, _N_OUT, 6))
     sc[:] = 0.0
     dd[:] = 0.0
-    oi = sc[0:dispatch.N_OUT]
-    oo = sc[dispatch.N_OUT:2 * dispatch.N_OUT]
-    v = sc[2 * dispatch.N_OUT:2 * dispatch.N_OUT + 24]
+    oi = sc[0 : dispatch.N_OUT]
+    oo = sc[dispatch.N_OUT : 2 * dispatch.N_OUT]
+    v = sc[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + 24]
     qi, qo, hi, ho = v[0:6], v[6:12], v[12:18], v[18:24]
     qi[0], qi[1], qi[2], qi[3] = st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r
     qi[4], qi[5] = st.w_s, st.w_r

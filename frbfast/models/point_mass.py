@@ -30,9 +30,9 @@ from ..stack import stack_empty
 from . import contract, frb
 
 N_STATE = 9
-X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = range(N_STATE)     # the state by name (contract.FRB_STATES)
-N_KINEMATIC = 4         # y[0:4]' = y[4:8] exactly (the integrator's full Newton eliminates these rows)
-JAC_WRITES_RHS = True   # jac_packed also writes dy/dt into its f0 argument (the integrator's use_jac = 2)
+X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = range(N_STATE)  # the state by name (contract.FRB_STATES)
+N_KINEMATIC = 4  # y[0:4]' = y[4:8] exactly (the integrator's full Newton eliminates these rows)
+JAC_WRITES_RHS = True  # jac_packed also writes dy/dt into its f0 argument (the integrator's use_jac = 2)
 # packed model parameters
 M_MS, M_MR, M_IR, M_G, M_UNB, M_UNBT, M_DRAG = range(7)
 N_MODEL_PARAMS = 7
@@ -49,7 +49,7 @@ def _speed_at(tk, ot, wk, ow, bk, ob, n, t):
         return w, 0.0, bk[ob + n - 1] + w * (t - t_last)
     if t <= 0.0:
         return wk[ow], 0.0, wk[ow] * t
-    lo = 0                             # the interval [tk[lo], tk[lo + 1]) that holds t
+    lo = 0  # the interval [tk[lo], tk[lo + 1]) that holds t
     hi = n - 1
     while hi - lo > 1:
         mid = (lo + hi) // 2
@@ -91,11 +91,10 @@ def rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method):
     """dy/dt of the point-mass model; ``work`` is a scratch array of length >= 2 N_OUT + N_LOADS;
     ``method`` the films' METHOD_* code (:func:`frbfast.models.frb.frb_loads`)."""
     ws, dws, beta = shaft_speed(prof, t)
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), ld, oi, oo,
-                  bool(False), method)
+    oi = work[0 : dispatch.N_OUT]
+    oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
+    frb.frb_loads(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), ld, oi, oo, bool(False), method)
     equations_of_motion(y, mp, ws, dws, beta, ld, dydt)
 
 
@@ -129,22 +128,28 @@ def pack(case):
     mp = np.zeros(N_MODEL_PARAMS)
     mp[M_MS] = case.shaft.m_shaft
     mp[M_MR] = case.ring.m_ring
-    mp[M_IR] = case.ring.spin_inertia     # infinite for a locked ring: w_r' = T_r / inf = 0 exactly
+    mp[M_IR] = case.ring.spin_inertia  # infinite for a locked ring: w_r' = T_r / inf = 0 exactly
     mp[M_G] = case.gravity
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
     offsets = packing.finite_offsets([case.geometry], case.options, case.film_method)[0]
-    fi, fo = packing.frb_films(case.geometry, case.options, method=case.film_method,
-                               n_points=case.rectangle_points, finite_offsets=offsets)
+    fi, fo = packing.frb_films(
+        case.geometry, case.options, method=case.film_method, n_points=case.rectangle_points, finite_offsets=offsets
+    )
     return mp, fi, fo, case.speed.packed()
 
 
 # ------------------------------------------------------------- integrator-facing functions
 # p = [model (7) | inner film (11) | outer film (11) | n_knots | profile t, w, beta (3 n_knots)]
-P_MP, P_FI, P_FO, P_NK, P_PROF = 0, N_MODEL_PARAMS, N_MODEL_PARAMS + dispatch.N_FILM_PARAMS, \
-    N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS, N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS + 1
-N_MARGIN = 2           # 1 - eps_inner, 1 - eps_outer
+P_MP, P_FI, P_FO, P_NK, P_PROF = (
+    0,
+    N_MODEL_PARAMS,
+    N_MODEL_PARAMS + dispatch.N_FILM_PARAMS,
+    N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS,
+    N_MODEL_PARAMS + 2 * dispatch.N_FILM_PARAMS + 1,
+)
+N_MARGIN = 2  # 1 - eps_inner, 1 - eps_outer
 
 
 def pack_params(case, film=None):
@@ -162,7 +167,7 @@ def profile_of(p):
     would call numba's reshape helper at every evaluation)."""
     nk = int(p[P_NK])
     a = P_PROF
-    return p[a:a + nk], p[a + nk:a + 2 * nk], p[a + 2 * nk:a + 3 * nk]
+    return p[a : a + nk], p[a + nk : a + 2 * nk], p[a + 2 * nk : a + 3 * nk]
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -183,8 +188,7 @@ def _jacobian_rows(p, dL, J):
         for j in range(N_STATE):
             Ji[j] = 0.0
         Ji[i + 4] = 1.0
-    inv = (1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MR], 1.0 / p[P_MP + M_MR],
-           1.0 / p[P_MP + M_IR])
+    inv = (1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MS], 1.0 / p[P_MP + M_MR], 1.0 / p[P_MP + M_MR], 1.0 / p[P_MP + M_IR])
     rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
     # state rows 4..8 (every column written: the FRB inputs cover all 9 states)
     for r in range(5):
@@ -204,9 +208,10 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
     for k in range(frb.N_INPUTS):
         st[k] = steps[FRB_INPUT_STATE[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), st, dL, ld,
-                          bool(True), method)
+    ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
+    frb.frb_load_jacobian(
+        fi, fo, tmeta, tdata, mp[M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), st, dL, ld, bool(True), method
+    )
     equations_of_motion(y, mp, ws, dws, beta, ld, f0)
     _jacobian_rows(p, dL, J)
 
@@ -258,14 +263,15 @@ def compiled(method):
         tmeta = tab[:tk_n_meta]
         tdata = tab[tk_n_meta:]
         ws, dws, beta = shaft_speed_packed(p, t)
-        I = stack_empty(N_INTEGRALS)          # the table's values and derivatives: stack scratch
+        I = stack_empty(N_INTEGRALS)  # the table's values and derivatives: stack scratch
         dI = stack_empty((N_INTEGRALS, 3))
-        ok, ld, dL = frb.frb_load_jacobian_core(p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0,
-                                                frb.state_at(y, FRB_INPUT_STATE, ws), I, dI, method)
+        ok, ld, dL = frb.frb_load_jacobian_core(
+            p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), I, dI, method
+        )
         if not ok:
             _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method)
             return
-        equations_of_motion(y, p, ws, dws, beta, ld, f0)       # the model parameters lead p (P_MP = 0)
+        equations_of_motion(y, p, ws, dws, beta, ld, f0)  # the model parameters lead p (P_MP = 0)
         _jacobian_rows(p, dL, J)
 
     @njit(cache=True, fastmath=False)
@@ -283,15 +289,30 @@ def compiled(method):
 def speed_profile(p):
     """The packed speed profile (3, n_knots) of a parameter vector (Python side)."""
     nk = int(p[P_NK])
-    return p[P_PROF:P_PROF + 3 * nk].reshape((3, nk))
+    return p[P_PROF : P_PROF + 3 * nk].reshape((3, nk))
 
 
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a point-mass case (isothermal films)."""
     rhs_packed, jac_packed, film_outputs_along = compiled(contract.method_code(case))
     return contract.Model(
-        name="point_mass", case=case, state_names=contract.FRB_STATES, layout=tuple(range(N_STATE)),
-        rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,
-        n_work=N_WORK, state_atol=np.full(N_STATE, case.atol), jac_writes_rhs=JAC_WRITES_RHS,
-        kinematic_full=N_KINEMATIC, kinematic_simplified=0, slow_states=0, n_frbs=1, thermal=False,
-        pack_params=lambda film=None: pack_params(case, film), n_margin=n_margin, speed_profile=speed_profile)
+        name="point_mass",
+        case=case,
+        state_names=contract.FRB_STATES,
+        layout=tuple(range(N_STATE)),
+        rhs=rhs_packed,
+        jac=jac_packed,
+        monitor=monitor_packed,
+        film_outputs_along=film_outputs_along,
+        n_work=N_WORK,
+        state_atol=np.full(N_STATE, case.atol),
+        jac_writes_rhs=JAC_WRITES_RHS,
+        kinematic_full=N_KINEMATIC,
+        kinematic_simplified=0,
+        slow_states=0,
+        n_frbs=1,
+        thermal=False,
+        pack_params=lambda film=None: pack_params(case, film),
+        n_margin=n_margin,
+        speed_profile=speed_profile,
+    )

@@ -63,21 +63,25 @@ def _is_rotor_case(case):
 
 def _rotor_spec_input(case):
     from ..cases import RotorSpec
+
     return isinstance(case, RotorSpec)
 
 
 def _beam_spec_input(case):
     from ..cases import BeamCaseSpec
+
     return isinstance(case, BeamCaseSpec)
 
 
 def _build_rotor_spec(spec, n_modes=None):
     from . import rotor_case
+
     return rotor_case.build(spec, n_modes=n_modes)
 
 
 def _build_beam_spec(spec, n_modes=None):
     from . import beam_case
+
     return beam_case.from_spec(spec, n_modes=n_modes)
 
 
@@ -90,34 +94,42 @@ def _identity(case, n_modes=None):
 
 
 CASE_KINDS = (
-    CaseKind("point_mass",
-             is_input=lambda c: isinstance(c, params.PointMassCase),
-             is_built=lambda c: isinstance(c, params.PointMassCase),
-             build=_identity,
-             model_name=lambda c: "point_mass_thermal" if c.thermal is not None else "point_mass",
-             record_spec=lambda c: c,
-             restore=_identity),
-    CaseKind("rotor",
-             is_input=lambda c: _rotor_spec_input(c),
-             is_built=lambda c: _is_rotor_case(c) and _rotor_spec_input(c.spec),
-             build=_build_rotor_spec,
-             model_name=_rotor_model,
-             record_spec=lambda c: c.spec,
-             restore=_build_rotor_spec),
-    CaseKind("rotor_spec",
-             is_input=lambda c: _beam_spec_input(c),
-             is_built=lambda c: _is_rotor_case(c) and _beam_spec_input(c.spec) and not c.more_frbs,
-             build=_build_beam_spec,
-             model_name=_rotor_model,
-             record_spec=lambda c: c.spec,
-             restore=_build_beam_spec),
-    CaseKind("rotor_matrices",
-             is_input=lambda c: _is_rotor_case(c),
-             is_built=lambda c: _is_rotor_case(c),
-             build=_identity,
-             model_name=_rotor_model,
-             record_spec=None,
-             restore=_identity),
+    CaseKind(
+        "point_mass",
+        is_input=lambda c: isinstance(c, params.PointMassCase),
+        is_built=lambda c: isinstance(c, params.PointMassCase),
+        build=_identity,
+        model_name=lambda c: "point_mass_thermal" if c.thermal is not None else "point_mass",
+        record_spec=lambda c: c,
+        restore=_identity,
+    ),
+    CaseKind(
+        "rotor",
+        is_input=lambda c: _rotor_spec_input(c),
+        is_built=lambda c: _is_rotor_case(c) and _rotor_spec_input(c.spec),
+        build=_build_rotor_spec,
+        model_name=_rotor_model,
+        record_spec=lambda c: c.spec,
+        restore=_build_rotor_spec,
+    ),
+    CaseKind(
+        "rotor_spec",
+        is_input=lambda c: _beam_spec_input(c),
+        is_built=lambda c: _is_rotor_case(c) and _beam_spec_input(c.spec) and not c.more_frbs,
+        build=_build_beam_spec,
+        model_name=_rotor_model,
+        record_spec=lambda c: c.spec,
+        restore=_build_beam_spec,
+    ),
+    CaseKind(
+        "rotor_matrices",
+        is_input=lambda c: _is_rotor_case(c),
+        is_built=lambda c: _is_rotor_case(c),
+        build=_identity,
+        model_name=_rotor_model,
+        record_spec=None,
+        restore=_identity,
+    ),
 )
 _BY_NAME = {k.name: k for k in CASE_KINDS}
 
@@ -126,8 +138,9 @@ def _kind_of_input(case):
     for kind in CASE_KINDS:
         if kind.is_input(case):
             return kind
-    raise params.ParameterError(f"case = {getattr(case, 'name', case)!r}: a run-up needs a point-mass or rotor case, "
-                                f"got {type(case).__name__}")
+    raise params.ParameterError(
+        f"case = {getattr(case, 'name', case)!r}: a run-up needs a point-mass or rotor case, got {type(case).__name__}"
+    )
 
 
 def built_case(case, n_modes=None):
@@ -141,8 +154,7 @@ def kind_of(case):
     for kind in CASE_KINDS:
         if kind.is_built(case):
             return kind
-    raise params.ParameterError(f"case = {getattr(case, 'name', case)!r}: not a run-up case "
-                                f"({type(case).__name__})")
+    raise params.ParameterError(f"case = {getattr(case, 'name', case)!r}: not a run-up case ({type(case).__name__})")
 
 
 def model_for(case, film=None):
@@ -160,6 +172,7 @@ def case_record(case):
     """What a store records of a built case: its kind and, where it has one, every parameter of its spec
     as TOML (None for a rotor given as matrices, which :func:`frbfast.results.load` then needs passed)."""
     from ..cases import case_keys, to_toml
+
     kind = kind_of(case)
     spec = kind.record_spec(case) if kind.record_spec is not None else None
     return dict(case_kind=kind.name, case_toml=None if spec is None else to_toml(case_keys(spec)))
@@ -169,6 +182,5 @@ def case_from_record(kind_name, spec):
     """The built case of a store's record: its kind's name and the spec read from its TOML."""
     kind = _BY_NAME.get(kind_name or "point_mass")
     if kind is None:
-        raise params.ParameterError(f"case_kind = {kind_name!r}: not a kind of case of this frbfast "
-                                    f"({', '.join(_BY_NAME)})")
+        raise params.ParameterError(f"case_kind = {kind_name!r}: not a kind of case of this frbfast ({', '.join(_BY_NAME)})")
     return kind.restore(spec)

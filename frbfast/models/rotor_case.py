@@ -40,13 +40,15 @@ def mesh(spec):
             continue
         mid = rotor_spec.radius_at_section(spec.shaft, 0.5 * (a + b))
         n_el = max(1, int(math.ceil((b - a) / spec.element_length_max - 1e-9)))
-        sections.append(beam.Section(b - a, mid[0], mid[1], density=spec.density,
-                                     youngs_modulus=spec.youngs_modulus, n_elements=n_el))
+        sections.append(
+            beam.Section(b - a, mid[0], mid[1], density=spec.density, youngs_modulus=spec.youngs_modulus, n_elements=n_el)
+        )
         z += [a + (b - a) * (k + 1) / n_el for k in range(n_el)]
     z = np.array(z)
 
     def node_at(pos):
         return int(np.argmin(np.abs(z - pos)))
+
     return sections, z, node_at
 
 
@@ -55,16 +57,20 @@ def assemble(spec, rigid_bearings=False):
     journals as its bearings, or with ``rigid_bearings`` pinned at the journals (x and y fixed;
     the rigid-bearing natural frequencies a rotordynamicist checks first)."""
     sections, z, node_at = mesh(spec)
-    disks = [beam.Disk(node_at(d["z"]), d["mass"], d["Ip"], d["Id"], d["unbalance_kgm"], rotor_spec.phase_rad(d))
-             for d in spec.disks]
+    disks = [
+        beam.Disk(node_at(d["z"]), d["mass"], d["Ip"], d["Id"], d["unbalance_kgm"], rotor_spec.phase_rad(d)) for d in spec.disks
+    ]
     frb_nodes = [node_at(f["z"]) for f in spec.frbs]
     n_el = len(z) - 1
     where = "pinned at the FRB journals" if rigid_bearings else "FRBs"
-    return beam.assemble(sections, disks=disks,
-                         supports=[beam.Support(n, "hinge") for n in frb_nodes] if rigid_bearings else (),
-                         bearing_nodes=() if rigid_bearings else frb_nodes, shear=spec.timoshenko,
-                         description=f"{spec.name}: {n_el} elements, {where} at nodes {frb_nodes}, "
-                                     f"wheels at nodes {[d.node for d in disks]}")
+    return beam.assemble(
+        sections,
+        disks=disks,
+        supports=[beam.Support(n, "hinge") for n in frb_nodes] if rigid_bearings else (),
+        bearing_nodes=() if rigid_bearings else frb_nodes,
+        shear=spec.timoshenko,
+        description=f"{spec.name}: {n_el} elements, {where} at nodes {frb_nodes}, wheels at nodes {[d.node for d in disks]}",
+    )
 
 
 def build(spec, n_modes=None):
@@ -77,16 +83,25 @@ def build(spec, n_modes=None):
     frbs = spec.frb_cases()
     notes = tuple(spec.assumptions) + (
         f"mesh: {n_el} elements (at most {spec.element_length_max * 1e3:g} mm), nodes at the section borders, "
-        f"wheels, FRBs and the probe ({spec.probe['name']} at z = {spec.probe['z'] * 1e3:g} mm); free-free on the FRBs",)
+        f"wheels, FRBs and the probe ({spec.probe['name']} at z = {spec.probe['z'] * 1e3:g} mm); free-free on the FRBs",
+    )
     # the run options are the shared FRB keys' (an FRB entry's own never reach the run)
-    return RotorCase(name=spec.name, rotor=rot, frb=frbs[0], more_frbs=frbs[1:], notes=notes,
-                     unbalance_scale=1.0, spec=replace(spec, n_modes=int(n_modes)), **run_options_of(spec.bearing))
+    return RotorCase(
+        name=spec.name,
+        rotor=rot,
+        frb=frbs[0],
+        more_frbs=frbs[1:],
+        notes=notes,
+        unbalance_scale=1.0,
+        spec=replace(spec, n_modes=int(n_modes)),
+        **run_options_of(spec.bearing),
+    )
 
 
 def probe_rows(case):
     """(2, n) rows giving the probe's x and y displacement (m) from the rotor coordinates q."""
     rot = case.rotor
-    node = int(np.argmin(np.abs(rot.z - case.spec.probe["z"])))     # rot.z: the mesh's node positions
+    node = int(np.argmin(np.abs(rot.z - case.spec.probe["z"])))  # rot.z: the mesh's node positions
     names = rot.physical_dof()
     P = rot.physical()
     return np.vstack([P[names.index(f"n{node}.x")], P[names.index(f"n{node}.y")]])

@@ -24,7 +24,7 @@ from . import rotor_frb as rf
 from .rotor_frb import F_FI, F_FO, F_IR, F_MR, N_FRB_PARAMS, frb_block, frb_states, block_offsets
 
 NFP = dispatch.N_FILM_PARAMS
-_NFL = 2 * dispatch.N_FILM_PARAMS      # a module constant: stack_empty needs a literal size
+_NFL = 2 * dispatch.N_FILM_PARAMS  # a module constant: stack_empty needs a literal size
 N_WORK = rf.N_WORK
 n_kinematic = rf.n_kinematic
 speed_profile = rf.speed_profile
@@ -58,9 +58,31 @@ def _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo):
     """FRB k's heat balances (pmt.heat_core's tuple) from its loads ld and film outputs oi, oo."""
     ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
     fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-    return pmt.heat_core(p, _thermal_offset(p, k), fl, y[ix], y[iy], y[m + ix], y[m + iy], y[xr], y[yr], y[vxr],
-                         y[vyr], y[wr], ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
-                         ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
+    return pmt.heat_core(
+        p,
+        _thermal_offset(p, k),
+        fl,
+        y[ix],
+        y[iy],
+        y[m + ix],
+        y[m + iy],
+        y[xr],
+        y[yr],
+        y[vxr],
+        y[vyr],
+        y[wr],
+        ws,
+        ti,
+        to,
+        tr,
+        fxi,
+        fyi,
+        oi[dispatch.O_TIN],
+        oi[dispatch.O_TOUT],
+        ld[frb.L_FXR] + fxi,
+        ld[frb.L_FYR] + fyi,
+        oo[dispatch.O_TIN],
+    )
 
 
 @njit(cache=True, fastmath=False)
@@ -103,8 +125,10 @@ def margin_failure(k, y, p):
     o = int(_thermal_offset(p, b))
     t = p[o + thermal_block.TH_TSUP] + y[int(_n_rotor_state(p)) + 3 * b + f]
     film = ("inner film (shaft in ring)", "outer film (ring in housing)")[f]
-    return (f"FRB {b + 1}'s {film} reached {t:.1f} C, the oil's highest temperature (t_max_c = "
-            f"{p[o + thermal_block.TH_TMAX]:g} C): more oil flow, heat transfer or a cooler supply would be needed")
+    return (
+        f"FRB {b + 1}'s {film} reached {t:.1f} C, the oil's highest temperature (t_max_c = "
+        f"{p[o + thermal_block.TH_TMAX]:g} C): more oil flow, heat transfer or a cooler supply would be needed"
+    )
 
 
 def state_names(case):
@@ -137,9 +161,9 @@ def compiled(method):
         """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
         tmeta = tab[:tk_n_meta]
         tdata = tab[tk_n_meta:]
-        oi = work[0:dispatch.N_OUT]
-        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-        ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
+        oi = work[0 : dispatch.N_OUT]
+        oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
+        ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
         ws = rf.rotor_rows(t, y, p, dydt)
         fl = stack_empty(_NFL)
         n0 = _n_rotor_state(p)
@@ -160,8 +184,8 @@ def compiled(method):
         dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
         ld = np.empty(frb.N_LOADS)
         idx = np.empty(frb.N_INPUTS, dtype=np.int64)
-        oi = work[0:dispatch.N_OUT]
-        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+        oi = work[0 : dispatch.N_OUT]
+        oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
         fl = stack_empty(_NFL)
         n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
         m = n + 2 * nf
@@ -179,7 +203,7 @@ def compiled(method):
             fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
             fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
             cxo = oc + 2 * k * n
-            for i in range(n):       # the journal's loads scale with the inner film's viscosity
+            for i in range(n):  # the journal's loads scale with the inner film's viscosity
                 J[m + i, it] += (fxi * p[cxo + i] + fyi * p[cxo + n + i]) * dli
             mr, ir = b[F_MR], b[F_IR]
             J[vxr, it] += -fxi * dli / mr
@@ -205,8 +229,7 @@ def compiled(method):
         for i in range(ws.size):
             yi = y[i]
             _films(p, yi, k, fl)
-            st = frb.BearingState(yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i], yi[xr], yi[yr], yi[vxr], yi[vyr],
-                                  yi[wr])
+            st = frb.BearingState(yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws[i], yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr])
             frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, st, ld, res[i, 0], res[i, 1], bool(True), method)
         return res, ws
 
@@ -245,9 +268,25 @@ def build(case):
     n_kin = n_kinematic(case)
     rhs_packed, jac_packed, film_outputs_along, thermal_along = compiled(contract.method_code(case))
     return contract.Model(
-        name="rotor_frb_thermal", case=case, state_names=state_names(case), layout=tuple(case.layout),
-        rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,
-        n_work=N_WORK, state_atol=state_atol(case), jac_writes_rhs=False,
-        kinematic_full=n_kin, kinematic_simplified=n_kin, slow_states=0, n_frbs=len(case.frbs), thermal=True,
-        pack_params=lambda film=None: pack_params(case, film), n_margin=n_margin, speed_profile=speed_profile,
-        margin_failure=margin_failure, thermal_along=thermal_along)
+        name="rotor_frb_thermal",
+        case=case,
+        state_names=state_names(case),
+        layout=tuple(case.layout),
+        rhs=rhs_packed,
+        jac=jac_packed,
+        monitor=monitor_packed,
+        film_outputs_along=film_outputs_along,
+        n_work=N_WORK,
+        state_atol=state_atol(case),
+        jac_writes_rhs=False,
+        kinematic_full=n_kin,
+        kinematic_simplified=n_kin,
+        slow_states=0,
+        n_frbs=len(case.frbs),
+        thermal=True,
+        pack_params=lambda film=None: pack_params(case, film),
+        n_margin=n_margin,
+        speed_profile=speed_profile,
+        margin_failure=margin_failure,
+        thermal_along=thermal_along,
+    )

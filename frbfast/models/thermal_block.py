@@ -13,15 +13,36 @@ from numba import njit
 from ..oils import C_TO_K
 
 # the thermal block, after the point mass's parameters (its offset: thermal_offset(p))
-(TH_A, TH_B, TH_RHO15, TH_BETA, TH_CP, TH_TSUP, TH_TSHAFT, TH_THOUS, TH_DPS, TH_KAPPA, TH_HAS, TH_HARI,
- TH_HARO, TH_HAH, TH_CRING, TH_GROWTH, TH_CI_SLOPE, TH_CI_OFF, TH_CO_SLOPE, TH_CO_OFF, TH_TREF,
- TH_TMAX) = range(22)
+(
+    TH_A,
+    TH_B,
+    TH_RHO15,
+    TH_BETA,
+    TH_CP,
+    TH_TSUP,
+    TH_TSHAFT,
+    TH_THOUS,
+    TH_DPS,
+    TH_KAPPA,
+    TH_HAS,
+    TH_HARI,
+    TH_HARO,
+    TH_HAH,
+    TH_CRING,
+    TH_GROWTH,
+    TH_CI_SLOPE,
+    TH_CI_OFF,
+    TH_CO_SLOPE,
+    TH_CO_OFF,
+    TH_TREF,
+    TH_TMAX,
+) = range(22)
 N_TH = 22
 LN10 = math.log(10.0)
 
-ATOL_TEMPERATURE_K = 1e-4     # the temperature states' absolute tolerance (the case's atol is in m)
-H_SLOW_S = 1e-4      # s: the longest steps the mechanics take (the point mass's run-ups: 1e-5 to 1e-4 s)
-SLOW_LIMIT = 0.5     # the temperatures are slow states while H_SLOW_S times their couplings' rate stays below
+ATOL_TEMPERATURE_K = 1e-4  # the temperature states' absolute tolerance (the case's atol is in m)
+H_SLOW_S = 1e-4  # s: the longest steps the mechanics take (the point mass's run-ups: 1e-5 to 1e-4 s)
+SLOW_LIMIT = 0.5  # the temperatures are slow states while H_SLOW_S times their couplings' rate stays below
 
 
 def thermal_coupling_rate(case):
@@ -30,9 +51,9 @@ def thermal_coupling_rate(case):
     integrator's diagonal correction of slow states, however stiff; the loads' dependence on them is
     weak: a few percent per kelvin of forces that change over the orbit's period)."""
     th, g = case.thermal, case.geometry
-    tb = pack(case)                                # the ring's conductances and heat capacity, as the run has them
+    tb = pack(case)  # the ring's conductances and heat capacity, as the run has them
     h_ri, h_ro = tb[TH_HARI], tb[TH_HARO]
-    rho_cp = th.oil.density_at(th.oil.t_max_c) * th.oil.cp_j_kgk          # the lightest oil: the smallest C
+    rho_cp = th.oil.density_at(th.oil.t_max_c) * th.oil.cp_j_kgk  # the lightest oil: the smallest C
     c_i = rho_cp * 2 * math.pi * (g.R_shaft + 0.5 * g.C_inner) * g.L_inner * g.C_inner
     c_o = rho_cp * 2 * math.pi * (g.R_ring_outer + 0.5 * g.C_outer) * g.L_outer * g.C_outer
     return max(h_ri / c_i, h_ro / c_o, (h_ri + h_ro) / tb[TH_CRING])
@@ -76,7 +97,7 @@ def oil_viscosity(p, o, t_c):
     linear density (frbfast.oils); the derivative leaves out D341's low-viscosity term (Jacobian only)."""
     tk = t_c + C_TO_K
     u = p[o + TH_A] - p[o + TH_B] * math.log10(tk)
-    pu = math.exp(LN10 * u)             # 10^u (exp is cheaper than pow)
+    pu = math.exp(LN10 * u)  # 10^u (exp is cheaper than pow)
     z = math.exp(LN10 * pu)
     a = z - 0.7
     nu = a - math.exp(-0.7487 - 3.295 * a + 0.6119 * a * a - 0.3193 * a * a * a)

@@ -49,7 +49,28 @@ from .spec import OUTPUTS, RUN_KEYS, RunSpec, SweepSpec, build_spec, load_spec
 from .surface import N_PERMUTATIONS, SIGNIFICANCE, ResponseSurface, response_surface
 from .table import format_table, read_table, tornado_bars, tornado_panels, write_table
 
-__all__ = ["sweep", "load_spec", "build_spec", "run_one", "primary_jump", "response_surface", "ResponseSurface",
-           "format_table", "read_table", "write_table", "tornado_bars", "tornado_panels", "check_scheduler_address",
-           "SchedulerError", "SweepSpec", "RunSpec", "SweepResult", "OUTPUTS", "RUN_KEYS", "SCHEDULER_PROTOCOLS",
-           "SCHEDULER_TIMEOUT_S", "N_PERMUTATIONS", "SIGNIFICANCE"]
+__all__ = [
+    "sweep",
+    "load_spec",
+    "build_spec",
+    "run_one",
+    "primary_jump",
+    "response_surface",
+    "ResponseSurface",
+    "format_table",
+    "read_table",
+    "write_table",
+    "tornado_bars",
+    "tornado_panels",
+    "check_scheduler_address",
+    "SchedulerError",
+    "SweepSpec",
+    "RunSpec",
+    "SweepResult",
+    "OUTPUTS",
+    "RUN_KEYS",
+    "SCHEDULER_PROTOCOLS",
+    "SCHEDULER_TIMEOUT_S",
+    "N_PERMUTATIONS",
+    "SIGNIFICANCE",
+]

@@ -12,6 +12,7 @@ from .run import run_one
 from .spec import SweepSpec, load_spec
 from .table import write_table
 
+
 @dataclass
 class SweepResult:
     spec: SweepSpec
@@ -29,6 +30,7 @@ def storage_bytes(runs):
     run whose case does not build is left out (it fails as its own row)."""
     from ..models import registry
     from ..runup import output_bytes
+
     total = 0.0
     for run in runs:
         try:
@@ -44,20 +46,24 @@ def storage_bytes(runs):
 def _check_room(runs, out):
     """Refuse a sweep whose stores would not fit on the disk of ``out`` (before any run starts)."""
     import shutil
+
     need = storage_bytes(runs)
     free = shutil.disk_usage(out).free
     if need > free:
-        raise params.ParameterError(f"sweep: its {len(runs)} runs' stores need about {need / 2 ** 30:,.1f} GiB, the "
-                                    f"disk of {str(out)!r} has {free / 2 ** 30:,.1f} GiB free; fewer runs, a larger "
-                                    "dt or a shorter t_end")
+        raise params.ParameterError(
+            f"sweep: its {len(runs)} runs' stores need about {need / 2**30:,.1f} GiB, the "
+            f"disk of {str(out)!r} has {free / 2**30:,.1f} GiB free; fewer runs, a larger "
+            "dt or a shorter t_end"
+        )
 
 
 def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
     """Run every pending run of ``spec`` on Dask; returns a :class:`SweepResult` (rows by index)."""
     from dask.distributed import as_completed
+
     if not isinstance(spec, SweepSpec):
         spec = load_spec(spec)
-    out = Path(out).resolve()                # absolute: a worker may run in another directory
+    out = Path(out).resolve()  # absolute: a worker may run in another directory
     out.mkdir(parents=True, exist_ok=True)
     n_workers = params.check_int("n_workers", n_workers, lo=1)
     done = _existing_rows(spec, out)
@@ -68,15 +74,29 @@ def sweep(spec, out, scheduler=None, n_workers=2, retries=2, progress=True):
         compile_first(pending, progress)
     if pending:
         with cluster.client(scheduler, min(n_workers, len(pending))) as client:
-            futs = [client.submit(run_one, r, str(out), spec.whirl_hz, spec.parameters, spec.base_values,
-                                  key=f"frbfast-{spec.name}-{r.run_id}", retries=retries, pure=False)
-                    for r in pending]
+            futs = [
+                client.submit(
+                    run_one,
+                    r,
+                    str(out),
+                    spec.whirl_hz,
+                    spec.parameters,
+                    spec.base_values,
+                    key=f"frbfast-{spec.name}-{r.run_id}",
+                    retries=retries,
+                    pure=False,
+                )
+                for r in pending
+            ]
             for _, row in as_completed(futs, with_results=True):
                 rows[row["run_id"]] = row
                 write_table(spec, [rows[r.run_id] for r in spec.runs if r.run_id in rows], out)
                 if progress:
-                    print(f"[{len(rows)}/{len(spec.runs)}] {row['name']}: {row['status']}"
-                          f"{' - ' + row['error'] if row['error'] else ''} ({row['wall_time_s']:.1f} s)", flush=True)
+                    print(
+                        f"[{len(rows)}/{len(spec.runs)}] {row['name']}: {row['status']}"
+                        f"{' - ' + row['error'] if row['error'] else ''} ({row['wall_time_s']:.1f} s)",
+                        flush=True,
+                    )
     ordered = [rows[r.run_id] for r in spec.runs]
     write_table(spec, ordered, out)
     return SweepResult(spec=spec, rows=ordered, out=str(out), executed=len(pending))
@@ -91,6 +111,7 @@ def compile_first(runs, progress=True):
     its cache by it). A run that fails here is left to fail, and be reported, as itself."""
     from .. import runup as ru
     from ..models import registry
+
     seen = set()
     for run in runs:
         try:
@@ -115,5 +136,5 @@ def _existing_rows(spec, out):
             try:
                 rows[r.run_id] = json.loads(f.read_text())
             except json.JSONDecodeError:
-                pass                        # a row being written when the sweep stopped: run again
+                pass  # a row being written when the sweep stopped: run again
     return rows

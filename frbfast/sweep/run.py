@@ -9,9 +9,11 @@ from pathlib import Path
 
 from .spec import OUTPUTS
 
+
 def run_one(run, out_dir, whirl_hz=(1000.0,), parameters=(), base_values=None):
     """Run and analyse one run; never raises: a failure is a row with status "failed"."""
     from .. import runup as ru
+
     d = Path(out_dir) / "runs" / run.run_id
     d.mkdir(parents=True, exist_ok=True)
     ov = dict(run.overrides)
@@ -23,16 +25,23 @@ def run_one(run, out_dir, whirl_hz=(1000.0,), parameters=(), base_values=None):
     result = None
     try:
         case = run.case()
-        result = ru.runup(case, film=run.film, out=d / "run.zarr", dt=run.dt, t_end=run.t_end, progress=False,
-                          **({"h_min": run.h_min} if run.h_min is not None else {}))
+        result = ru.runup(
+            case,
+            film=run.film,
+            out=d / "run.zarr",
+            dt=run.dt,
+            t_end=run.t_end,
+            progress=False,
+            **({"h_min": run.h_min} if run.h_min is not None else {}),
+        )
         row["status"] = "complete"
     except ru.RunupError as exc:
         row["error"] = str(exc)
         try:
             result = ru.load(exc.store, case)
-        except Exception:               # noqa: BLE001 - the partial store is optional here
+        except Exception:  # noqa: BLE001 - the partial store is optional here
             result = None
-    except Exception as exc:            # noqa: BLE001 - a run's failure is a row, not the sweep's end
+    except Exception as exc:  # noqa: BLE001 - a run's failure is a row, not the sweep's end
         row["error"] = f"{type(exc).__name__}: {exc}"
     row["wall_time_s"] = time.perf_counter() - t0
     row["t_reached_s"] = float(result.t[-1]) if result is not None and len(result.t) else 0.0
@@ -56,9 +65,10 @@ def _outputs(result, whirl_hz, row):
     if result is None or len(result.t) < 3:
         return out
     from ..analysis import summary as analysis_summary
+
     try:
         s = analysis_summary.analyse(result, whirl_hz=whirl_hz).summary
-    except Exception as exc:            # noqa: BLE001 - e.g. a run too short for one FFT block
+    except Exception as exc:  # noqa: BLE001 - e.g. a run too short for one FFT block
         row["analysis_error"] = f"{type(exc).__name__}: {exc}"
         return out
     out["jump_speed_rpm"] = primary_jump(s["jumps"])

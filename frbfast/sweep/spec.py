@@ -13,10 +13,18 @@ import numpy as np
 
 from .. import params
 
-OUTPUTS = ("jump_speed_rpm", "frsr_min", "frsr_max", "eps_s_max", "eps_r_max", "eps_s_star_max",
-           "peak_pressure_inner_pa", "peak_pressure_outer_pa")
+OUTPUTS = (
+    "jump_speed_rpm",
+    "frsr_min",
+    "frsr_max",
+    "eps_s_max",
+    "eps_r_max",
+    "eps_s_star_max",
+    "peak_pressure_inner_pa",
+    "peak_pressure_outer_pa",
+)
 RUN_KEYS = ("film", "t_end", "dt", "h_min")
-MAX_RUNS = 10_000      # runs in one sweep
+MAX_RUNS = 10_000  # runs in one sweep
 
 
 @dataclass(frozen=True)
@@ -34,12 +42,14 @@ class RunSpec:
 
     @property
     def run_id(self):
-        h = hashlib.sha256(json.dumps([self.base, self.overrides, self.film, self.t_end, self.dt, self.h_min],
-                                      sort_keys=True).encode()).hexdigest()[:10]
+        h = hashlib.sha256(
+            json.dumps([self.base, self.overrides, self.film, self.t_end, self.dt, self.h_min], sort_keys=True).encode()
+        ).hexdigest()[:10]
         return f"{self.index:04d}-{h}"
 
     def case(self):
         from ..cases import load_case
+
         return load_case(self.base, dict(self.overrides))
 
 
@@ -63,11 +73,11 @@ def _items(d):
 def load_spec(source):
     """A :class:`SweepSpec` from a TOML file or the name of the bundled study ``sensitivity``."""
     from .. import cases
+
     bundled = cases.bundled_sections()
     if str(source) in bundled and "variants" in bundled[str(source)]:
         raw = bundled[str(source)]
-        data = {"sweep": {"name": str(source), "base": raw["reference"]},
-                "variants": [dict(v) for v in raw["variants"]]}
+        data = {"sweep": {"name": str(source), "base": raw["reference"]}, "variants": [dict(v) for v in raw["variants"]]}
     else:
         p = Path(source)
         if not p.is_file():
@@ -83,35 +93,40 @@ def _absolute_base(base, root):
     the current directory), so that a Dask worker in another directory reads the same file; a bundled
     case name as it is."""
     from .. import cases
+
     if base in cases.bundled_sections():
         return base
     path, section = cases.file_and_section(base)
     for r in ((root,) if root is not None else ()) + (Path.cwd(),):
         if (r / path).exists():
             return str((r / path).resolve()) + (f":{section}" if section else "")
-    return base                               # not found: the case's own loader says so by name
+    return base  # not found: the case's own loader says so by name
 
 
 def build_spec(data, root=None):
     """A :class:`SweepSpec` from the parsed TOML (see the module doc); ``root`` the spec file's directory
     (a relative ``base`` path is looked for there first)."""
     from .. import cases
+
     sw = dict(data.get("sweep", {}))
     unknown = set(data) - {"sweep", "variants", "grid", "sample"}
     if unknown:
-        raise params.ParameterError(f"sweep spec: unknown table(s) {', '.join(sorted(unknown))}; "
-                               "allowed: sweep, variants, grid, sample")
+        raise params.ParameterError(
+            f"sweep spec: unknown table(s) {', '.join(sorted(unknown))}; allowed: sweep, variants, grid, sample"
+        )
     if "base" not in sw:
-        raise params.ParameterError("sweep spec: [sweep] needs base = \"CASE\" (a bundled case or a case file)")
+        raise params.ParameterError('sweep spec: [sweep] needs base = "CASE" (a bundled case or a case file)')
     allowed = {"name", "base", "set", "whirl_hz", *RUN_KEYS}
     bad = set(sw) - allowed
     if bad:
-        raise params.ParameterError(f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; "
-                               f"allowed: {', '.join(sorted(allowed))}")
+        raise params.ParameterError(
+            f"sweep spec: unknown key(s) {', '.join(sorted(bad))} in [sweep]; allowed: {', '.join(sorted(allowed))}"
+        )
     base = _absolute_base(str(sw["base"]), root)
     if not isinstance(sw.get("set", {}), dict):
-        raise params.ParameterError(f"sweep spec: [sweep] set = {sw['set']!r}: expected a table of case keys, "
-                                    "set = {C_inner = 2e-5, ...}")
+        raise params.ParameterError(
+            f"sweep spec: [sweep] set = {sw['set']!r}: expected a table of case keys, set = {{C_inner = 2e-5, ...}}"
+        )
     common = dict(sw.get("set", {}))
     run_opts = {k: sw.get(k) for k in RUN_KEYS}
     if run_opts["film"] is not None:
@@ -140,8 +155,12 @@ def build_spec(data, root=None):
             if not isinstance(g[k], list) or not g[k]:
                 raise params.ParameterError(f"sweep spec: grid {k} = {g[k]!r}: expected a non-empty list of values")
         for vals in product(*(g[k] for k in keys)):
-            combos.append((", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}"
-                                     for k, v in zip(keys, vals)), dict(zip(keys, vals))))
+            combos.append(
+                (
+                    ", ".join(f"{k}={v:g}" if isinstance(v, (int, float)) else f"{k}={v}" for k, v in zip(keys, vals)),
+                    dict(zip(keys, vals)),
+                )
+            )
     if "sample" in data:
         if not isinstance(data["sample"], dict):
             raise params.ParameterError(f"sweep spec: sample = {data['sample']!r}: expected a [sample] table")
@@ -154,8 +173,7 @@ def build_spec(data, root=None):
         lo, hi = [], []
         for k in keys:
             r = s[k]
-            if not (isinstance(r, list) and len(r) == 2 and all(params.is_number(x) for x in r)
-                    and float(r[0]) < float(r[1])):
+            if not (isinstance(r, list) and len(r) == 2 and all(params.is_number(x) for x in r) and float(r[0]) < float(r[1])):
                 raise params.ParameterError(f"sweep spec: sample {k} = {r!r}: expected a range [lo, hi] with lo < hi")
             lo.append(float(r[0]))
             hi.append(float(r[1]))
@@ -166,27 +184,38 @@ def build_spec(data, root=None):
     if not combos:
         raise params.ParameterError("sweep spec: no runs: give [[variants]], [grid] or [sample]")
     if len(combos) > MAX_RUNS:
-        raise params.ParameterError(f"sweep spec: {len(combos):,} runs; a sweep holds at most {MAX_RUNS:,} (split it, "
-                                    "or sample the space: [sample] n = ...)")
+        raise params.ParameterError(
+            f"sweep spec: {len(combos):,} runs; a sweep holds at most {MAX_RUNS:,} (split it, "
+            "or sample the space: [sample] n = ...)"
+        )
     runs = []
     for i, (name, ov) in enumerate(combos):
         opts = dict(run_opts)
         for k in RUN_KEYS:
             if k in ov:
-                opts[k] = (params.check_choice("film", ov.pop(k), params.METHODS) if k == "film"
-                           else params.positive(k, ov.pop(k), "s"))
+                opts[k] = (
+                    params.check_choice("film", ov.pop(k), params.METHODS) if k == "film" else params.positive(k, ov.pop(k), "s")
+                )
         runs.append(RunSpec(i, name, base, _items({**common, **ov}), **opts))
     varied = sorted({k for _, ov in combos for k in ov})
-    for r in runs:                            # every run's case must validate before anything runs
+    for r in runs:  # every run's case must validate before anything runs
         r.case()
     raw_base, _ = cases.raw_case(base)
     base_values = {k: ({**raw_base, **common}).get(k) for k in varied}
-    return SweepSpec(name=str(sw.get("name", "sweep")), base=base, runs=runs, parameters=varied,
-                     kind="+".join(kinds), whirl_hz=whirl_hz, base_values=base_values)
+    return SweepSpec(
+        name=str(sw.get("name", "sweep")),
+        base=base,
+        runs=runs,
+        parameters=varied,
+        kind="+".join(kinds),
+        whirl_hz=whirl_hz,
+        base_values=base_values,
+    )
 
 
 def _lhs(n, d, seed):
     """Latin hypercube in [0, 1)^d: one sample in each of n strata per dimension (scipy's
     ``scipy.stats.qmc.LatinHypercube``)."""
     from scipy.stats import qmc
+
     return qmc.LatinHypercube(d=d, seed=seed).random(n)

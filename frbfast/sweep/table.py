@@ -11,9 +11,11 @@ import numpy as np
 
 from .. import params
 
+
 def write_table(spec, rows, out):
     """The sweep table as ``sweep.csv`` and ``sweep.zarr`` (one array per column)."""
     import zarr
+
     out = Path(out)
     keys = list(rows[0]) if rows else []
     with open(out / "sweep.csv", "w", newline="") as f:
@@ -29,13 +31,20 @@ def write_table(spec, rows, out):
         else:
             a = g.create_array(k, shape=(len(vals),), dtype=str)
             a[:] = np.array(["" if v is None else str(v) for v in vals], dtype=object)
-    g.attrs["frbfast_sweep"] = {"name": spec.name, "base": spec.base, "kind": spec.kind,
-                                "parameters": spec.parameters, "n_runs": len(spec.runs), "n_rows": len(rows)}
+    g.attrs["frbfast_sweep"] = {
+        "name": spec.name,
+        "base": spec.base,
+        "kind": spec.kind,
+        "parameters": spec.parameters,
+        "n_runs": len(spec.runs),
+        "n_rows": len(rows),
+    }
 
 
 def read_table(out):
     """Rows of a sweep's table (from sweep.zarr) as a dict of column arrays."""
     import zarr
+
     g = zarr.open_group(str(Path(out) / "sweep.zarr"), mode="r")
     return {k: np.asarray(g[k][:]) for k in g.array_keys()}
 
@@ -53,7 +62,7 @@ def tornado_bars(result, output):
         if r is ref:
             continue
         v = r.get(output)
-        ok = (r.get("status") == "complete" and _finite(v) and _finite(base) and base != 0)
+        ok = r.get("status") == "complete" and _finite(v) and _finite(base) and base != 0
         bars.append((r["name"], 100.0 * (float(v) - float(base)) / float(base) if ok else None))
     return sorted(bars, key=lambda b: (b[1] is None, -abs(b[1]) if b[1] is not None else 0.0))
 
@@ -78,9 +87,16 @@ def tornado_panels(result, outputs=None):
 def format_table(result):
     """The sweep's rows as a short text table."""
     hz = result.spec.whirl_hz[0]
-    cols = [("name", "{:<22s}"), ("status", "{:<9s}"), ("jump_speed_rpm", "{:>10,.0f}"),
-            (f"wr1_at_{hz:g}hz", "{:>8.3f}"), (f"wr2_at_{hz:g}hz", "{:>8.3f}"), ("frsr_min", "{:>7.3f}"),
-            ("frsr_max", "{:>7.3f}"), ("wall_time_s", "{:>7.1f}")]
+    cols = [
+        ("name", "{:<22s}"),
+        ("status", "{:<9s}"),
+        ("jump_speed_rpm", "{:>10,.0f}"),
+        (f"wr1_at_{hz:g}hz", "{:>8.3f}"),
+        (f"wr2_at_{hz:g}hz", "{:>8.3f}"),
+        ("frsr_min", "{:>7.3f}"),
+        ("frsr_max", "{:>7.3f}"),
+        ("wall_time_s", "{:>7.1f}"),
+    ]
     head = ["run", "status", "jump RPM", "WR1", "WR2", "FRSR lo", "FRSR hi", "wall s"]
     lines = ["  ".join(f"{h:>{len(f.format('x' * 0) if 's' in f else f.format(0.0))}}" for h, (_, f) in zip(head, cols))]
     for r in result.rows:
@@ -89,7 +105,7 @@ def format_table(result):
             v = r.get(k)
             width = len(f.format("") if "s" in f else f.format(0.0))
             if v is None or (isinstance(v, float) and math.isnan(v)):
-                cells.append(f"{'-':>{width}}")           # no value (no jump, no whirl, a failed run)
+                cells.append(f"{'-':>{width}}")  # no value (no jump, no whirl, a failed run)
                 continue
             try:
                 cells.append(f.format(v))
