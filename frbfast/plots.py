@@ -20,27 +20,36 @@ from .analysis.modes import describe
 FIGSIZE = (8.0, 5.0)
 COLOURS = {"ring in housing": "tab:orange", "shaft in ring": "tab:blue", "synchronous": "k", "harmonic": "0.4"}
 # tracked whirl lines on a waterfall map: one colour per mode and film, bright on the dark map
-LINE_COLOURS = {"ring in housing": "#00e5ff", "shaft in ring": "#ff3df5",
-                "conical inner-film": "#ff3df5", "cylindrical inner-film": "#ffd400", "mixed inner-film": "#ff8c00",
-                "conical outer-film": "#00e5ff", "cylindrical outer-film": "#7cff00", "mixed outer-film": "#ffffff"}
+LINE_COLOURS = {
+    "ring in housing": "#00e5ff",
+    "shaft in ring": "#ff3df5",
+    "conical inner-film": "#ff3df5",
+    "cylindrical inner-film": "#ffd400",
+    "mixed inner-film": "#ff8c00",
+    "conical outer-film": "#00e5ff",
+    "cylindrical outer-film": "#7cff00",
+    "mixed outer-film": "#ffffff",
+}
 SPARE_COLOURS = ("#ff4d4d", "#b388ff", "#00ffa2", "#ffe082")
 
 
-def _axes(ax=None, figsize=FIGSIZE, **kw):
+def new_axes(ax=None, figsize=FIGSIZE, **kw):
     """(figure, axes): a new figure (pyplot's, whatever its backend) or the given axes' own."""
     if ax is not None:
         return ax.figure, ax
     import matplotlib.pyplot as plt
+
     fig = plt.figure(figsize=figsize)
     return fig, fig.add_subplot(**kw)
 
 
-def _axes_row(axes, n, figsize):
+def axes_row(axes, n, figsize):
     """(figure, list of n axes) for a row of panels, new or given."""
     if axes is not None:
         axes = list(np.ravel(axes))
         return axes[0].figure, axes
     import matplotlib.pyplot as plt
+
     fig, ax = plt.subplots(1, n, figsize=figsize, squeeze=False)
     return fig, list(ax[0])
 
@@ -55,19 +64,26 @@ def _map(ax, x, y, c, vmin, vmax):
     image: a mesh of this size would cost tens of MB of vertices); a non-uniform axis is drawn as
     a mesh."""
     x, y = np.asarray(x, float), np.asarray(y, float)
-    uniform = all(v.size > 1 and np.allclose(np.diff(v), (v[-1] - v[0]) / (v.size - 1), rtol=1e-6, atol=0)
-                  for v in (x, y))
+    uniform = all(v.size > 1 and np.allclose(np.diff(v), (v[-1] - v[0]) / (v.size - 1), rtol=1e-6, atol=0) for v in (x, y))
     if not uniform:
         return ax.pcolormesh(x, y, c, shading="nearest", cmap="viridis", vmin=vmin, vmax=vmax)
     dx, dy = (x[-1] - x[0]) / (x.size - 1), (y[-1] - y[0]) / (y.size - 1)
-    return ax.imshow(c, origin="lower", aspect="auto", interpolation="nearest", cmap="viridis", vmin=vmin,
-                     vmax=vmax, extent=(x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2))
+    return ax.imshow(
+        c,
+        origin="lower",
+        aspect="auto",
+        interpolation="nearest",
+        cmap="viridis",
+        vmin=vmin,
+        vmax=vmax,
+        extent=(x[0] - dx / 2, x[-1] + dx / 2, y[0] - dy / 2, y[-1] + dy / 2),
+    )
 
 
 def waterfall_map(wf, lines=None, ax=None, f_max_orders=1.25, title=None):
     """2-D colour map of a :class:`frbfast.analysis.spectra.Waterfall` (speed x frequency, dB re
     1 um) with the 0.5x and 1x order lines and the tracked subsynchronous ``lines``."""
-    fig, ax = _axes(ax)
+    fig, ax = new_axes(ax)
     fmax = f_max_orders * wf.shaft_hz.max()
     k = wf.freq_hz <= fmax
     amp = 20 * np.log10(np.maximum(wf.amplitude[:, k], 1e-6))
@@ -79,11 +95,10 @@ def waterfall_map(wf, lines=None, ax=None, f_max_orders=1.25, title=None):
     colours = dict(LINE_COLOURS)
     for ln in lines or []:
         if ln.kind == "subsynchronous":
-            name = describe(ln) if ln.mode else (ln.body or "whirl")       # a rotor's lines: mode and film
+            name = describe(ln) if ln.mode else (ln.body or "whirl")  # a rotor's lines: mode and film
             if name not in colours:
                 colours[name] = next(spare, "#ff4d4d")
-            ax.plot(krpm(ln.rpm), ln.freq_hz, "-o", lw=1.6, ms=3.5, mec="k", mew=0.4, color=colours[name],
-                    label=f"{name} whirl")
+            ax.plot(krpm(ln.rpm), ln.freq_hz, "-o", lw=1.6, ms=3.5, mec="k", mew=0.4, color=colours[name], label=f"{name} whirl")
     h, lab = ax.get_legend_handles_labels()
     uniq = dict(zip(lab, h))
     ax.legend(uniq.values(), uniq.keys(), loc="upper left", fontsize=8)
@@ -99,6 +114,7 @@ def waterfall(result, body="shaft", analysis=None, ax=None):
     its tracked lines; ``analysis`` (frbfast.analysis.summary.analyse) is made if not given."""
     from .analysis import summary
     from .params import check_choice
+
     check_choice("body", body, tuple(summary.BODIES))
     a = analysis if analysis is not None else summary.analyse(result)
     if body not in a.waterfalls:
@@ -108,7 +124,7 @@ def waterfall(result, body="shaft", analysis=None, ax=None):
 
 def waterfall_3d(wf, ax=None, f_max_orders=1.25, every=None, title=None):
     """3-D waterfall like the thesis's: one spectrum line per speed, amplitude up (``ax`` a 3-D axes)."""
-    fig, ax = _axes(ax, projection="3d")
+    fig, ax = new_axes(ax, projection="3d")
     fmax = f_max_orders * wf.shaft_hz.max()
     k = wf.freq_hz <= fmax
     step = every or max(1, len(wf.rpm) // 60)
@@ -125,8 +141,9 @@ def waterfall_3d(wf, ax=None, f_max_orders=1.25, every=None, title=None):
 def order_map(wf, reference_hz=None, reference="shaft", max_order=1.25, ax=None):
     """The waterfall against orders of the shaft speed (or of ``reference_hz`` per block: the ring's)."""
     from .analysis.spectra import order_spectra
+
     orders, amp = order_spectra(wf, reference_hz, max_order=max_order)
-    fig, ax = _axes(ax)
+    fig, ax = new_axes(ax)
     a = 20 * np.log10(np.maximum(amp, 1e-6))
     m = _map(ax, krpm(wf.rpm), orders, a.T, vmin=a.max() - 60, vmax=a.max())
     fig.colorbar(m, ax=ax, label=f"amplitude (dB re 1 {wf.unit})")
@@ -136,7 +153,7 @@ def order_map(wf, reference_hz=None, reference="shaft", max_order=1.25, ax=None)
     return fig
 
 
-ENVELOPE_BINS = 2000           # a curve is drawn as the min and max of each of these speed bins
+ENVELOPE_BINS = 2000  # a curve is drawn as the min and max of each of these speed bins
 
 
 def envelope(x, v, n_bins=ENVELOPE_BINS):
@@ -148,7 +165,7 @@ def envelope(x, v, n_bins=ENVELOPE_BINS):
     edges = np.linspace(0, x.size, n_bins + 1).astype(int)
     xs, vs = np.empty(2 * n_bins), np.empty(2 * n_bins)
     for k in range(n_bins):
-        seg = v[edges[k]:edges[k + 1]]
+        seg = v[edges[k] : edges[k + 1]]
         if np.all(np.isnan(seg)):
             i = j = 0
         else:
@@ -163,7 +180,7 @@ def curves(rpm, series, ylabel, title, ax=None):
     """Curves against shaft speed (RPM); each series is (label, values) or (label, a function
     giving them): a function is called only when its curve is drawn, so one full-length array
     lives at a time. Each curve is drawn as its :func:`envelope`."""
-    fig, ax = _axes(ax)
+    fig, ax = new_axes(ax)
     for label, v in series:
         xe, ve = envelope(rpm, v() if callable(v) else v)
         ax.plot(krpm(xe), ve, lw=0.6, label=label)
@@ -178,44 +195,77 @@ def curves(rpm, series, ylabel, title, ax=None):
 
 def eccentricity(r, ax=None):
     """eps_s, eps_r and eps_s* [4.3]-[4.5] against speed."""
-    return curves(r.shaft_speed_rpm, [("eps_s (shaft in housing)", lambda: r.eps_s),
-                                      ("eps_r (ring in housing)", lambda: r.eps_r),
-                                      ("eps_s* (shaft in ring)", lambda: r.eps_s_star)],
-                  "eccentricity ratio (-)", "eccentricities", ax)
+    return curves(
+        r.shaft_speed_rpm,
+        [
+            ("eps_s (shaft in housing)", lambda: r.eps_s),
+            ("eps_r (ring in housing)", lambda: r.eps_r),
+            ("eps_s* (shaft in ring)", lambda: r.eps_s_star),
+        ],
+        "eccentricity ratio (-)",
+        "eccentricities",
+        ax,
+    )
 
 
 def ring_speed_ratio(r, ax=None):
     """The floating ring speed ratio w_r / w_s [4.6] against speed."""
-    return curves(r.shaft_speed_rpm, [("FRSR", lambda: r.ring_speed_ratio)], "ring speed ratio w_r / w_s (-)",
-                  "floating ring speed ratio", ax)
+    return curves(
+        r.shaft_speed_rpm,
+        [("FRSR", lambda: r.ring_speed_ratio)],
+        "ring speed ratio w_r / w_s (-)",
+        "floating ring speed ratio",
+        ax,
+    )
 
 
 def pin_torque(r, ax=None):
     """A locked ring's pin torque (N m, :attr:`frbfast.results.RunupResult.pin_torque_nm`) against speed, at the
     integrator's steps."""
-    return curves(r.step_shaft_speed_rpm, [("pin torque", lambda: r.pin_torque_nm)], "pin torque on the ring (N m)",
-                  "anti-rotation pin torque (semi-floating ring)", ax)
+    return curves(
+        r.step_shaft_speed_rpm,
+        [("pin torque", lambda: r.pin_torque_nm)],
+        "pin torque on the ring (N m)",
+        "anti-rotation pin torque (semi-floating ring)",
+        ax,
+    )
 
 
 def velocities(r, ax=None):
     """Radial and tangential velocities of shaft and ring about the housing centre (m/s)."""
-    return curves(r.shaft_speed_rpm, [(f"{body} {comp}", lambda body=body, comp=comp: r.velocity(body, comp))
-                                      for body in ("shaft", "ring") for comp in ("radial", "tangential")],
-                  "velocity (m/s)", "radial and tangential velocities about the housing centre", ax)
+    return curves(
+        r.shaft_speed_rpm,
+        [
+            (f"{body} {comp}", lambda body=body, comp=comp: r.velocity(body, comp))
+            for body in ("shaft", "ring")
+            for comp in ("radial", "tangential")
+        ],
+        "velocity (m/s)",
+        "radial and tangential velocities about the housing centre",
+        ax,
+    )
 
 
 def peak_pressure(r, ax=None):
     """Peak pressures of both films (MPa abs) at the integrator's accepted steps."""
-    return curves(r.step_shaft_speed_rpm, [("inner film", r.film("inner", "peak_pressure_pa") / 1e6),
-                                           ("outer film", r.film("outer", "peak_pressure_pa") / 1e6)],
-                  "peak pressure (MPa abs)", "peak film pressures (at the integrator's steps)", ax)
+    return curves(
+        r.step_shaft_speed_rpm,
+        [("inner film", r.film("inner", "peak_pressure_pa") / 1e6), ("outer film", r.film("outer", "peak_pressure_pa") / 1e6)],
+        "peak pressure (MPa abs)",
+        "peak film pressures (at the integrator's steps)",
+        ax,
+    )
 
 
 def film_force(r, ax=None):
     """Pressure force magnitudes of both films (N) at the integrator's accepted steps."""
-    return curves(r.step_shaft_speed_rpm, [("inner film", r.film("inner", "force_n")),
-                                           ("outer film", r.film("outer", "force_n"))],
-                  "pressure force magnitude (N)", "film pressure forces (at the integrator's steps)", ax)
+    return curves(
+        r.step_shaft_speed_rpm,
+        [("inner film", r.film("inner", "force_n")), ("outer film", r.film("outer", "force_n"))],
+        "pressure force magnitude (N)",
+        "film pressure forces (at the integrator's steps)",
+        ax,
+    )
 
 
 def default_snapshots(analysis):
@@ -239,7 +289,7 @@ def _window(r, rpm, revs=10):
 def orbits(r, rpms, axes=None):
     """Orbits of the shaft and ring centres (um) over ~10 revolutions before each speed (RPM),
     with the clearance circles and the unbalance direction at the last instant."""
-    fig, axes = _axes_row(axes, len(rpms), (4.2 * len(rpms), 4.4))
+    fig, axes = axes_row(axes, len(rpms), (4.2 * len(rpms), 4.4))
     g = r.geometry
     for ax, rpm in zip(axes, rpms):
         sl, i = _window(r, rpm)
@@ -250,8 +300,7 @@ def orbits(r, rpms, axes=None):
             ax.plot(c * 1e6 * np.sin(th), c * 1e6 * np.cos(th), "k", ls=ls, lw=0.5)
         beta = r.unbalance_angle(r.t[i])
         R0 = 0.8 * (g.C_inner + g.C_outer) * 1e6
-        ax.annotate("", xy=(R0 * np.sin(beta), R0 * np.cos(beta)), xytext=(0, 0),
-                    arrowprops=dict(arrowstyle="->", color="r"))
+        ax.annotate("", xy=(R0 * np.sin(beta), R0 * np.cos(beta)), xytext=(0, 0), arrowprops=dict(arrowstyle="->", color="r"))
         ax.text(R0 * np.sin(beta), R0 * np.cos(beta), "unbalance", color="r", fontsize=7)
         ax.set_aspect("equal")
         ax.invert_yaxis()
@@ -266,6 +315,7 @@ def _finite_mid_plane(fp, state, theta):
     """Mid-plane pressure (Pa abs) of a finite film at one state, from its reference solver."""
     from .builders import reynolds
     from .film import dispatch, packing
+
     out = np.empty(dispatch.N_OUT)
     dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, out, dispatch.method_of(fp))
     eps, V, lam, alpha = (out[k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
@@ -282,7 +332,8 @@ def pressure_profiles(r, rpms, axes=None):
     short film's closed form, or for finite films their reference solver's field (section 8)."""
     from dataclasses import replace
     from .film import packing, quadrature
-    fig, axes = _axes_row(axes, len(rpms), (4.2 * len(rpms), 4.0))
+
+    fig, axes = axes_row(axes, len(rpms), (4.2 * len(rpms), 4.0))
     g = r.geometry
     finite = r.case.options.film_model == "finite"
     fi, fo = packing.frb_films(g, replace(r.case.options, film_model="short"))
@@ -307,120 +358,29 @@ def pressure_profiles(r, rpms, axes=None):
     return fig
 
 
-def campbell(cb, orders=(0.5, 1.0), ax=None):
-    """Campbell diagram (:func:`frbfast.linear.campbell`): each tracked branch as a line against
-    shaft speed, forward whirl solid, backward dashed, where it is unstable (negative damping)
-    red; overdamped film modes (zeta >= OVERDAMPED_ZETA) left out of the lines and listed in the
-    title; order lines; linear axes from 0."""
-    from .linear import OVERDAMPED_ZETA
-    fig, ax = _axes(ax)
-    rpm = cb["rpm"] / 1000
-    n_over = 0
-    for b in cb["branches"]:
-        f = np.where(b["overdamped"], np.nan, b["freq_hz"])
-        n_over += int(np.any(b["overdamped"] & np.isfinite(b["freq_hz"])))
-        fwd = np.array([d == "forward" for d in b["direction"]])
-        for sel, ls in ((fwd, "-"), (~fwd, "--")):
-            ax.plot(rpm, np.where(sel, f, np.nan), ls, color="tab:blue", lw=1.2)
-            ax.plot(rpm, np.where(sel & (b["zeta"] < 0), f, np.nan), ls, color="tab:red", lw=2.0)
-    top = cb["rpm"].max()
-    for o in orders:
-        ax.plot([0, top / 1000], [0, o * top / 60], "k:" if o != 1 else "k-", lw=0.7)
-        ax.text(top / 1000, o * top / 60, f" {o:g}x", fontsize=8, va="center")
-    from matplotlib.lines import Line2D
-    ax.legend([Line2D([], [], color="tab:blue"), Line2D([], [], color="tab:blue", ls="--"),
-               Line2D([], [], color="tab:red", lw=2)], ["forward", "backward", "unstable (zeta < 0)"],
-              fontsize=8, loc="upper left")
-    ax.set_xlim(0, top / 1000)
-    ax.set_ylim(0, cb["f_max_hz"])
-    ax.set_xlabel("shaft speed (1000 RPM)")
-    ax.set_ylabel("damped natural frequency (Hz)")
-    ax.set_title(f"Campbell diagram, FRBs linearised at each speed\n({n_over} overdamped film branches, "
-                 f"zeta >= {OVERDAMPED_ZETA:g}, not drawn)", fontsize=9)
-    ax.grid(alpha=0.3)
-    return fig
-
-
-def mode_shapes(dof, z, freq, dirs, vec, n=4, ax=None):
-    """Mode shapes: x displacement along the shaft of the lowest n modes; ``dof`` the physical DOF
-    names ("n3.x", ...), ``z`` the node positions (m), ``vec`` the shapes over those DOF."""
-    fig, ax = _axes(ax)
-    idx = [(i, int(d.split(".")[0][1:])) for i, d in enumerate(dof) if d.endswith(".x") and d.startswith("n")]
-    for k in range(min(n, vec.shape[1])):
-        v = vec[:, k]
-        zz = [z[node] * 1000 for _, node in idx]
-        a = np.array([v[i] for i, _ in idx])
-        a = a * np.exp(-1j * np.angle(a[np.argmax(np.abs(a))]))
-        a = a.real / max(np.abs(a).max(), 1e-300)
-        ax.plot(zz, a, "o-", ms=3, label=f"{freq[k]:.1f} Hz {dirs[k]}")
-    ax.set_xlabel("axial position (mm)")
-    ax.set_ylabel("x displacement (normalised)")
-    ax.set_title("mode shapes")
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    return fig
-
-
-def tornado(panels, axes=None):
-    """Tornado plot of a one-at-a-time sweep (:func:`frbfast.sweep.tornado_panels`): each variant's
-    change of each output against the reference run, in percent; one panel per output, each with
-    its own variant labels, largest change on top; a variant without a value is listed as
-    "no value" with no bar."""
-    n_var = max((len(b) for _, _, b in panels), default=0)
-    fig, axes = _axes_row(axes, len(panels), (3.6 * len(panels), 0.45 * n_var + 1.6))
-    for ax, (o, base, bars) in zip(axes, panels):
-        ypos = np.arange(len(bars))[::-1]
-        vals = [0.0 if c is None else c for _, c in bars]
-        ax.barh(ypos, vals, color=["0.8" if c is None else "tab:red" if c < 0 else "tab:blue" for _, c in bars])
-        ax.set_yticks(ypos, [n + (" (no value)" if c is None else f" {c:+.1f} %") for n, c in bars], fontsize=7)
-        ax.axvline(0, color="k", lw=0.6)
-        ax.set_title(f"{o}\n(reference {base:.4g})" if base is not None else f"{o}\n(reference: no value)",
-                     fontsize=8)
-        ax.set_xlabel("change vs reference (%)", fontsize=8)
-    return fig
-
-
 def thermal_runup(r, axes=None):
     """A thermal run-up: the films' and the ring's mean temperatures (C) and the films' power loss (W)
     against shaft speed (at the output times; the temperatures are states)."""
-    fig, (a1, a2) = _axes_row(axes, 2, (12.0, 4.5))
+    fig, (a1, a2) = axes_row(axes, 2, (12.0, 4.5))
     rpm = r.shaft_speed_rpm
-    curves(rpm, [("inner film", lambda: r.thermal("inner", "temperature_c")),
-                 ("outer film", lambda: r.thermal("outer", "temperature_c")),
-                 ("ring", lambda: r.thermal("ring", "temperature_c"))],
-           "temperature (C)", "mean temperatures", a1)
+    curves(
+        rpm,
+        [
+            ("inner film", lambda: r.thermal("inner", "temperature_c")),
+            ("outer film", lambda: r.thermal("outer", "temperature_c")),
+            ("ring", lambda: r.thermal("ring", "temperature_c")),
+        ],
+        "temperature (C)",
+        "mean temperatures",
+        a1,
+    )
     a1.axhline(r.thermal_data.oil_supply_temperature_c, color="k", lw=0.8, ls=":")
-    curves(rpm, [("inner film", lambda: r.thermal("inner", "power_loss_w")),
-                 ("outer film", lambda: r.thermal("outer", "power_loss_w"))],
-           "power loss (W)", "viscous power loss", a2)
-    fig.tight_layout()
-    return fig
-
-
-def thermal_sweep(points, isothermal=None, axes=None):
-    """The steady thermal state against shaft speed (:func:`frbfast.thermal.sweep`): ring speed ratio
-    (with the isothermal one at the supply temperature's viscosity, if given: a list of
-    :class:`frbfast.equilibrium.Equilibrium`), film and ring temperatures (C), power loss per film (W)."""
-    fig, (a1, a2, a3) = _axes_row(axes, 3, (14.0, 4.5))
-    rpm = np.array([p.shaft_speed_rpm for p in points])
-    a1.plot(krpm(rpm), [p.ring_speed_ratio for p in points], "o-", label="thermal")
-    if isothermal:
-        a1.plot(krpm(np.array([e.shaft_speed_rpm for e in isothermal])),
-                [e.ring_speed_ratio for e in isothermal], "s--", color="0.4",
-                label="isothermal (supply temperature)")
-    a1.set(xlabel="shaft speed (kRPM)", ylabel="ring speed ratio w_r / w_s", title="Ring speed ratio", ylim=(0, None))
-    a1.legend()
-    for key, label in (("temperature_inner_c", "inner film"), ("temperature_outer_c", "outer film"),
-                       ("temperature_ring_c", "ring")):
-        a2.plot(krpm(rpm), [getattr(p, key) for p in points], "o-", label=label)
-    a2.axhline(points[0].thermal["oil_supply_temperature_c"], color="k", lw=0.8, ls=":", label="supply")
-    a2.set(xlabel="shaft speed (kRPM)", ylabel="temperature (C)", title="Mean temperatures")
-    a2.legend()
-    a3.plot(krpm(rpm), [p.power_loss_inner_w for p in points], "o-", label="inner film")
-    a3.plot(krpm(rpm), [p.power_loss_outer_w for p in points], "o-", label="outer film")
-    a3.set(xlabel="shaft speed (kRPM)", ylabel="power loss (W)", title="Power loss")
-    a3.legend()
-    for a in (a1, a2, a3):
-        a.grid(alpha=0.3)
+    curves(
+        rpm,
+        [("inner film", lambda: r.thermal("inner", "power_loss_w")), ("outer film", lambda: r.thermal("outer", "power_loss_w"))],
+        "power loss (W)",
+        "viscous power loss",
+        a2,
+    )
     fig.tight_layout()
     return fig

@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from . import plots, plots_compare
+from . import plots, plots_compare, plots_studies
 from .analysis import measured, summary
 
 DPI = 100
@@ -100,8 +100,8 @@ def write_campbell(cb, dof, z, freq, dirs, vec, out_dir):
     DOF ``dof`` at node positions ``z``, m)."""
     out = Path(out_dir)
     return [
-        save(plots.campbell(cb), out / "campbell.png"),
-        save(plots.mode_shapes(dof, z, freq, dirs, vec), out / "mode_shapes.png"),
+        save(plots_studies.campbell(cb), out / "campbell.png"),
+        save(plots_studies.mode_shapes(dof, z, freq, dirs, vec), out / "mode_shapes.png"),
     ]
 
 
@@ -109,7 +109,7 @@ def write_tornado(sweep_result, path, outputs=None):
     """The tornado plot of a one-at-a-time sweep as PNG."""
     from .sweep import tornado_panels
 
-    return save(plots.tornado(tornado_panels(sweep_result, outputs)), path)
+    return save(plots_studies.tornado(tornado_panels(sweep_result, outputs)), path)
 
 
 def write_comparison(runs, out_dir, figures=True):

@@ -26,11 +26,13 @@ from .models.contract import FRB_STATES
 from .store import RunStore, StoreError, fingerprint
 
 STATE_NAMES = FRB_STATES
-STATE_UNITS = {"x": "m", "y": "m", "v": "m/s", "w": "rad/s", "t": "rad", "d": "K"}   # dT_*: K above the supply
-PM_LAYOUT = tuple(range(len(FRB_STATES)))      # the point mass's: its states are FRB_STATES in order
-STAT_NAMES = ("steps", "accepted", "rejected", "rhs_evaluations", "jacobians", "factorisations",
-              "newton_failures", "rhs_jumps", "status", "margin_index", "jump_steps")
-FILM_QUANTITIES = {          # name -> (unit, meaning)
+STATE_UNITS = {"x": "m", "y": "m", "v": "m/s", "w": "rad/s", "t": "rad", "d": "K"}  # dT_*: K above the supply
+PM_LAYOUT = tuple(range(len(FRB_STATES)))  # the point mass's: its states are FRB_STATES in order
+STAT_NAMES = tuple(
+    "steps accepted rejected rhs_evaluations jacobians factorisations newton_failures rhs_jumps status margin_index "
+    "jump_steps".split()
+)
+FILM_QUANTITIES = {  # name -> (unit, meaning)
     "force_n": ("N", "pressure force on the inner body, magnitude"),
     "drag_n": ("N", "shear (drag) force on the inner body, magnitude"),
     "peak_pressure_pa": ("Pa", "highest absolute pressure in the film"),
@@ -42,7 +44,7 @@ FILM_QUANTITIES = {          # name -> (unit, meaning)
 }
 
 
-THERMAL_QUANTITIES = {       # name -> (unit, meaning, column of point_mass_thermal.thermal_along)
+THERMAL_QUANTITIES = {  # name -> (unit, meaning, column of point_mass_thermal.thermal_along)
     "temperature_c": ("degC", "mean temperature", 0),
     "mu_pa_s": ("Pa s", "oil viscosity at the film's temperature", 1),
     "power_loss_w": ("W", "viscous power dissipated in the film", 2),
@@ -71,6 +73,7 @@ def load_table(case, method, accept_inaccurate=False):
     placeholder for the exact and rectangle films; the short table with the films' finite sections
     for finite films: :func:`frbfast.film.packing.run_tables`)."""
     from .film import packing
+
     return packing.run_tables(frb_geometries(case), case.options, method, accept_inaccurate)
 
 
@@ -98,12 +101,12 @@ class RunupResult:
     bearing: int = 0
     _tab: np.ndarray = field(repr=False, default=None)
     _films: tuple = field(repr=False, default=None)
-    verification: object = field(repr=False, default=None)   # the same run at rtol / 10 (runup(verify=True))
+    verification: object = field(repr=False, default=None)  # the same run at rtol / 10 (runup(verify=True))
 
     # ---------------------------------------------------------------- plumbing
     def __getstate__(self):
         d = dict(self.__dict__)
-        d["_tab"] = None            # the film table (69 MB) is loaded again where the result is used
+        d["_tab"] = None  # the film table (69 MB) is loaded again where the result is used
         d["_films"] = None
         return d
 
@@ -115,7 +118,7 @@ class RunupResult:
     @property
     def tab(self):
         if self._tab is None:
-            self._tab = load_table(self.case, self.meta["settings"]["film"], accept_inaccurate=True)   # as the run did
+            self._tab = load_table(self.case, self.meta["settings"]["film"], accept_inaccurate=True)  # as the run did
         return self._tab
 
     def at_bearing(self, k):
@@ -141,6 +144,7 @@ class RunupResult:
     def unbalance_angle(self, t):
         """Angle beta (rad) of the unbalance at time t (s)."""
         from .models.point_mass import shaft_speed
+
         return float(shaft_speed(self.model.speed_profile(self._p), float(t))[2])
 
     @property
@@ -154,6 +158,7 @@ class RunupResult:
 
     def _speeds(self, t):
         from .models.point_mass import shaft_speeds
+
         return shaft_speeds(np.ascontiguousarray(self.model.speed_profile(self._p)), np.ascontiguousarray(t))
 
     @property
@@ -197,8 +202,10 @@ class RunupResult:
         reaction to the films' shear torques on it, T_pin = -(T_inner film on ring + T_outer film on
         ring), which keeps its spin at zero. ParameterError for a floating ring (no pin)."""
         if not self.ring_locked:
-            raise params.ParameterError(f"run {self.case.name!r}: the ring floats (ring_rotation = \"floating\"): "
-                                        "no pin, no pin torque; its spin is the state w_r")
+            raise params.ParameterError(
+                f'run {self.case.name!r}: the ring floats (ring_rotation = "floating"): '
+                "no pin, no pin torque; its spin is the state w_r"
+            )
         return -(self.film("inner", "torque_on_ring_nm") + self.film("outer", "torque_on_ring_nm"))
 
     @property
@@ -241,12 +248,14 @@ class RunupResult:
 
     # ---------------------------------------------------------------- films
     def _film_outputs(self, at="steps"):
-        if at == "outputs":             # not cached: the outputs are many (and not what the maxima use)
-            return self.model.film_outputs_along(np.ascontiguousarray(self.t), np.ascontiguousarray(self.y), self._p,
-                                            self.tab, self.bearing)
+        if at == "outputs":  # not cached: the outputs are many (and not what the maxima use)
+            return self.model.film_outputs_along(
+                np.ascontiguousarray(self.t), np.ascontiguousarray(self.y), self._p, self.tab, self.bearing
+            )
         if self._films is None:
-            self._films = self.model.film_outputs_along(np.ascontiguousarray(self.t_step),
-                                                   np.ascontiguousarray(self.y_step), self._p, self.tab, self.bearing)
+            self._films = self.model.film_outputs_along(
+                np.ascontiguousarray(self.t_step), np.ascontiguousarray(self.y_step), self._p, self.tab, self.bearing
+            )
         return self._films
 
     def keep_films_drop_table(self):
@@ -272,10 +281,14 @@ class RunupResult:
             return np.hypot(res[:, dispatch.O_FX], res[:, dispatch.O_FY])
         if quantity == "drag_n":
             return np.hypot(res[:, dispatch.O_DX], res[:, dispatch.O_DY])
-        cols = {"peak_pressure_pa": dispatch.O_PMAX, "min_pressure_pa": dispatch.O_PMIN, "eps": dispatch.O_EPS,
-                "lam": dispatch.O_LAM,
-                "alpha_rad": dispatch.O_ALPHA,
-                "torque_on_ring_nm": dispatch.O_TOUT if which == "inner" else dispatch.O_TIN}
+        cols = {
+            "peak_pressure_pa": dispatch.O_PMAX,
+            "min_pressure_pa": dispatch.O_PMIN,
+            "eps": dispatch.O_EPS,
+            "lam": dispatch.O_LAM,
+            "alpha_rad": dispatch.O_ALPHA,
+            "torque_on_ring_nm": dispatch.O_TOUT if which == "inner" else dispatch.O_TIN,
+        }
         return res[:, cols[quantity]]
 
     # ---------------------------------------------------------------- thermal films
@@ -292,11 +305,9 @@ class RunupResult:
 
     def _thermal_outputs(self, at):
         if not self.is_thermal:
-            raise params.ParameterError(f"run {self.case.name!r} is isothermal (its case has no oil): no thermal "
-                                        "outputs")
+            raise params.ParameterError(f"run {self.case.name!r} is isothermal (its case has no oil): no thermal outputs")
         t, y = (self.t, self.y) if at == "outputs" else (self.t_step, self.y_step)
-        return self.model.thermal_along(np.ascontiguousarray(t), np.ascontiguousarray(y), self._p, self.tab,
-                                        self.bearing)
+        return self.model.thermal_along(np.ascontiguousarray(t), np.ascontiguousarray(y), self._p, self.tab, self.bearing)
 
     def thermal(self, which, quantity, at="outputs"):
         """A thermal output along the run: which = "inner", "outer" or "ring" (temperature_c only);
@@ -321,41 +332,63 @@ class RunupResult:
         import json
 
         import xarray as xr
+
         names = self.meta["state_names"]
         data = {n: (("time",), self.y[:, i], {"units": state_unit(n)}) for i, n in enumerate(names)}
         data["shaft_speed"] = (("time",), self.shaft_speed, {"units": "rad/s", "long_name": "shaft speed"})
         data["ring_speed_ratio"] = (("time",), self.ring_speed_ratio, {"units": "1", "long_name": "w_r / w_s [4.6]"})
-        for nm, v, ln in (("eps_s", self.eps_s, "[4.3]"), ("eps_r", self.eps_r, "[4.4]"),
-                          ("eps_s_star", self.eps_s_star, "[4.5]")):
+        for nm, v, ln in (
+            ("eps_s", self.eps_s, "[4.3]"),
+            ("eps_r", self.eps_r, "[4.4]"),
+            ("eps_s_star", self.eps_s_star, "[4.5]"),
+        ):
             data[nm] = (("time",), v, {"units": "1", "long_name": f"eccentricity ratio {ln}"})
         coords = {"time": ("time", self.t, {"units": "s"})}
         if self.is_thermal:
             for which in ("inner", "outer"):
                 for q, (unit, meaning, _) in THERMAL_QUANTITIES.items():
-                    data[f"{which}_{q}"] = (("time",), self.thermal(which, q),
-                                            {"units": unit, "long_name": f"{which} film: {meaning}"})
-            data["ring_temperature_c"] = (("time",), self.thermal("ring", "temperature_c"),
-                                          {"units": "degC", "long_name": "ring: mean temperature"})
+                    data[f"{which}_{q}"] = (
+                        ("time",),
+                        self.thermal(which, q),
+                        {"units": unit, "long_name": f"{which} film: {meaning}"},
+                    )
+            data["ring_temperature_c"] = (
+                ("time",),
+                self.thermal("ring", "temperature_c"),
+                {"units": "degC", "long_name": "ring: mean temperature"},
+            )
         if films:
             coords["step_time"] = ("step", self.t_step, {"units": "s"})
             for which in ("inner", "outer"):
                 for q, (unit, meaning) in FILM_QUANTITIES.items():
-                    data[f"{which}_{q}"] = (("step",), self.film(which, q),
-                                            {"units": unit, "long_name": f"{which} film: {meaning}"})
-        attrs = {"Conventions": "CF-1.10", "frbfast_run": json.dumps(self.meta), "case": self.case.name,
-                 "store": self.store, "bearing": self.bearing}
+                    data[f"{which}_{q}"] = (
+                        ("step",),
+                        self.film(which, q),
+                        {"units": unit, "long_name": f"{which} film: {meaning}"},
+                    )
+        attrs = {
+            "Conventions": "CF-1.10",
+            "frbfast_run": json.dumps(self.meta),
+            "case": self.case.name,
+            "store": self.store,
+            "bearing": self.bearing,
+        }
         return xr.Dataset(data, coords=coords, attrs=attrs)
 
 
 # ------------------------------------------------------------------------------ loading
 
+
 def case_of_store(meta, path):
     """The case recorded in a store's record (rebuilt from its TOML), or StoreError."""
     from .cases import from_toml
+
     text = meta.get("case_toml")
     if text is None:
-        raise StoreError(f"store {str(path)!r}: the run's case ({meta.get('case')!r}, a rotor given as "
-                         "matrices) is not recorded as TOML; pass it: load(path, case)")
+        raise StoreError(
+            f"store {str(path)!r}: the run's case ({meta.get('case')!r}, a rotor given as "
+            "matrices) is not recorded as TOML; pass it: load(path, case)"
+        )
     try:
         return registry.case_from_record(meta.get("case_kind"), from_toml(meta["case"], text))
     except params.ParameterError as exc:
@@ -372,6 +405,7 @@ def load(path, case=None, *, _p=None, _tab=None):
     next record holds more).
     """
     import os
+
     if not isinstance(path, (str, os.PathLike)):
         raise StoreError(f"load({path!r}): expected the path of a run's store (run.zarr), not {type(path).__name__}")
     store = RunStore.open(path)
@@ -383,21 +417,25 @@ def load(path, case=None, *, _p=None, _tab=None):
     if _p is None:
         _p = model.pack_params(meta["settings"]["film"])
     if fingerprint(_p, meta["settings"]) != meta.get("fingerprint"):
-        raise StoreError(f"store {str(path)!r}: case {case.name!r} is not the case that made this run "
-                         "(its parameters do not match the store's fingerprint)")
+        raise StoreError(
+            f"store {str(path)!r}: case {case.name!r} is not the case that made this run "
+            "(its parameters do not match the store's fingerprint)"
+        )
     t, y = store.read()
     ts, ys = store.read_steps()
     if y.shape[1] != len(names):
         raise StoreError(f"store {str(path)!r} has {y.shape[1]} states, case {case.name!r} has {len(names)}")
     if list(meta.get("state_names", names)) != list(names):
-        raise StoreError(f"store {str(path)!r}: its states are ordered {meta['state_names'][:4]} ..., this frbfast "
-                         f"orders case {case.name!r}'s {list(names)[:4]} ... (a store written by another version: "
-                         "read it with that version, or run the case again)")
+        raise StoreError(
+            f"store {str(path)!r}: its states are ordered {meta['state_names'][:4]} ..., this frbfast "
+            f"orders case {case.name!r}'s {list(names)[:4]} ... (a store written by another version: "
+            "read it with that version, or run the case again)"
+        )
     return make_result(store, case, t, y, ts, ys, _p, _tab)
 
 
 def make_result(store, case, t, y, t_step, y_step, p, tab):
     """The :class:`RunupResult` of a store's run with its rows in memory."""
     model = registry.model_for(case)
-    return RunupResult(case=model.case, store=str(store.path), t=t, y=y, meta=store.meta, t_step=t_step,
-                       y_step=y_step, _p=p, _tab=tab, layout=model.layout, model_name=model.name)
+    rows = dict(case=model.case, store=str(store.path), t=t, y=y, meta=store.meta, t_step=t_step, y_step=y_step)
+    return RunupResult(**rows, _p=p, _tab=tab, layout=model.layout, model_name=model.name)

@@ -22,35 +22,51 @@ import tempfile
 import time
 import warnings
 from pathlib import Path
-from typing import NamedTuple
 
 import numpy as np
 
-from . import __version__
 from . import params
 from . import compiling
 from . import validity
 from .compiling import announced
 from .integrate import common
 from .integrate import radau
-from . import run_resume, run_stops, run_writer
+from . import run_stops, run_writer
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, IntegratorPlan, integrator_plan, newton_iteration  # noqa: F401
 from .models import registry
 from .run_stops import FILMS, RunupError  # noqa: F401  (re-exported: the run's error and its films' names)
-from .results import STAT_NAMES, STATE_NAMES, RunupResult, load, load_table, state_unit
+from .results import STAT_NAMES, STATE_NAMES, RunupResult, load, load_table
 from .results import make_result  # noqa: F401  (re-exported)
-from .store import RunStore, fingerprint
+from .run_settings import VERIFY_FACTOR, check_options, settings_of
+from .run_start import check_room, labelled, open_store, store_path
 
 __all__ = ["runup", "load", "RunupResult", "RunupError", "STATE_NAMES", "STAT_NAMES"]
-DEFAULT_CHUNK = 65536          # outputs per chunk (point mass: 4.7 MB, 0.66 s simulated at dt = 1e-5 s)
-KEEP_OUTPUTS_BYTES = 2 ** 30   # runs whose outputs fit keep them in memory as they are stored (see runup)
-DEFAULT_H_JUMP = 1e-6          # s: see runup(h_jump=...)
+DEFAULT_CHUNK = 65536  # outputs per chunk (point mass: 4.7 MB, 0.66 s simulated at dt = 1e-5 s)
+KEEP_OUTPUTS_BYTES = 2**30  # runs whose outputs fit keep them in memory as they are stored (see runup)
+DEFAULT_H_JUMP = 1e-6  # s: see runup(h_jump=...)
 
 
 @announced
-def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=False, chunk=DEFAULT_CHUNK,
-          h_max=None, h_min=1e-14, h_jump=DEFAULT_H_JUMP, newton="auto", accept_inaccurate_table=False,
-          verify=False, newton_tol=None, outside_validity="stop", rtol=None, atol=None):
+def runup(
+    case,
+    film=None,
+    out=None,
+    dt=None,
+    t_end=None,
+    progress=True,
+    resume=False,
+    chunk=DEFAULT_CHUNK,
+    h_max=None,
+    h_min=1e-14,
+    h_jump=DEFAULT_H_JUMP,
+    newton="auto",
+    accept_inaccurate_table=False,
+    verify=False,
+    newton_tol=None,
+    outside_validity="stop",
+    rtol=None,
+    atol=None,
+):
     """Integrate a run-up of ``case`` and return its :class:`RunupResult`.
 
     Parameters
@@ -110,128 +126,36 @@ def runup(case, film=None, out=None, dt=None, t_end=None, progress=True, resume=
         case = registry.built_case(case).with_options(**given)
     model = registry.model_for(case)
     case = model.case
-    s = _settings(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol)
-    model = registry.model_for(case, s.film)        # the compiled functions of the run's film method
-    _check_options(case, s, resume, out, accept_inaccurate_table, verify, outside_validity)
+    s = settings_of(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol)
+    model = registry.model_for(case, s.film)  # the compiled functions of the run's film method
+    check_options(case, s, resume, out, accept_inaccurate_table, verify, outside_validity)
     p = model.pack_params(s.film)
-    out = _store_path(out, case)              # the first side effect: every input is checked by now
-    _check_room(out, s.t_end, s.dt, len(model.state_names))
-    with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():   # one writer; kill -TERM as Ctrl-C
-        with compiling.stage("the film kernels and the table's accuracy check"):   # one line, on a first run only
+    out = store_path(out, case)  # the first side effect: every input is checked by now
+    check_room(out, s.t_end, s.dt, len(model.state_names))
+    with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():  # one writer; kill -TERM as Ctrl-C
+        with compiling.stage("the film kernels and the table's accuracy check"):  # one line, on a first run only
             tab = load_table(case, s.film, accept_inaccurate_table)
-        store, start = _open_store(out, model, p, s, resume)
+        store, start = open_store(out, model, p, s, resume)
         result = _integrate(model, p, tab, store, start, s, progress, outside_validity)
     if verify:
         tight = case.with_options(rtol=case.rtol / VERIFY_FACTOR, atol=case.atol / VERIFY_FACTOR)
         vpath = Path(out).parent / f"{Path(out).stem}_verify.zarr"
-        result.verification = runup(tight, film=s.film, out=vpath, dt=s.dt, t_end=s.t_end, progress=progress,
-                                    chunk=s.chunk, h_max=s.h_max, h_min=s.h_min, h_jump=s.h_jump, newton=newton,
-                                    accept_inaccurate_table=accept_inaccurate_table,
-                                    outside_validity=outside_validity)
+        result.verification = runup(
+            tight,
+            film=s.film,
+            out=vpath,
+            dt=s.dt,
+            t_end=s.t_end,
+            progress=progress,
+            chunk=s.chunk,
+            h_max=s.h_max,
+            h_min=s.h_min,
+            h_jump=s.h_jump,
+            newton=newton,
+            accept_inaccurate_table=accept_inaccurate_table,
+            outside_validity=outside_validity,
+        )
     return result
-
-
-class _Settings(NamedTuple):
-    """A run's checked settings (what its store records and its fingerprint hashes: :meth:`record`) and
-    the integrator's plan for its model."""
-
-    film: str
-    dt: float
-    t_end: float
-    rtol: float
-    atol: float
-    chunk: int
-    h_max: float
-    h_min: float
-    h_jump: float
-    newton: str
-    newton_tol: float
-    plan: IntegratorPlan
-
-    def record(self):
-        return dict(film=self.film, dt=self.dt, t_end=self.t_end, rtol=self.rtol, atol=self.atol, chunk=self.chunk,
-                    h_max=self.h_max, h_min=self.h_min, h_jump=self.h_jump, newton=self.newton,
-                    newton_tol=self.newton_tol)
-
-
-def _settings(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol):
-    """The run's :class:`_Settings` from runup's arguments and the case's defaults, each checked by name."""
-    case = model.case
-    method = params.check_choice("film", film or case.film_method, params.METHODS)
-    dt = params.positive("dt", dt if dt is not None else case.output_dt, "s")
-    t_end = params.positive("t_end", t_end if t_end is not None else case.duration, "s")
-    if t_end < 2 * dt:
-        raise params.ParameterError(f"dt = {dt!r} s: a run of t_end = {t_end!r} s needs outputs at least every "
-                                    f"t_end / 2 = {t_end / 2:g} s (at least 3 output times)")
-    chunk = params.check_int("chunk", chunk, lo=1)
-    h_max = params.positive("h_max", h_max, "s") if h_max is not None else t_end
-    h_min = params.positive("h_min", h_min, "s")
-    if h_max < h_min:
-        raise params.ParameterError(f"h_max = {h_max!r} s: must be at least h_min = {h_min!r} s")
-    h_jump = params.check_real("h_jump", h_jump, lo=0.0, lo_open=False, unit="s")
-    newton_choice = params.check_choice("newton", newton, NEWTON_CHOICES)
-    plan = integrator_plan(model, method, newton_choice, case.options.literal_thesis_rule)
-    newton_tol = (float(radau.newton_tolerance(case.rtol, plan.newton_code)) if newton_tol is None
-                  else params.check_real("newton_tol", newton_tol, lo=0.0, hi=1.0))
-    return _Settings(method, dt, t_end, case.rtol, case.atol, chunk, h_max, h_min, h_jump, plan.newton, newton_tol,
-                     plan)
-
-
-def _check_options(case, s, resume, out, accept_inaccurate_table, verify, outside_validity):
-    """The rest of runup's arguments checked by name, and the case's tolerance judged (AccuracyWarning)."""
-    if resume and out is None:
-        raise params.ParameterError("resume = True needs out = the store of the run to continue")
-    params.check_bool("accept_inaccurate_table", accept_inaccurate_table)
-    params.check_bool("verify", verify)
-    params.check_choice("outside_validity", outside_validity, validity.POLICIES)
-    if verify and case.rtol / VERIFY_FACTOR < 1e-13:
-        raise params.ParameterError(f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must "
-                                    "be >= 1e-13")
-    if s.t_end > params.MAX_PROFILE_S:
-        raise params.ParameterError(f"t_end = {s.t_end!r} s: allowed <= {params.MAX_PROFILE_S:g} s of simulated time "
-                                    "(a run-up takes seconds; split a longer run)")
-    if case.rtol > RTOL_CONVERGED:
-        warnings.warn(f"rtol = {case.rtol:g}: above {RTOL_CONVERGED:g} the run's maxima, jump speeds and whirl ratios "
-                      "are not converged (they move with the tolerance); use the "
-                      "default rtol, or --verify to see how far they move", params.AccuracyWarning, stacklevel=4)
-
-
-class _Start(NamedTuple):
-    """Where the integration starts: the integrator's state, the model's state y, the outputs and step
-    points already stored, the counters."""
-
-    state: np.ndarray
-    y: np.ndarray
-    k_out: int
-    k_step: int
-    stats: np.ndarray
-
-
-def _open_store(out, model, p, s, resume):
-    """The run's store and its :class:`_Start`: a new store at the start, or the store of the run to
-    continue (its fingerprint must be this run's; its rows beyond the last resume point cut off)."""
-    case, names = model.case, model.state_names
-    settings = s.record()
-    fp = fingerprint(p, settings)
-    if resume:
-        store = RunStore.open(out, mode="r+")
-        meta = store.meta
-        record = dict(resume=meta["resume"], stats=meta["stats"])
-        if meta.get("fingerprint") != fp:
-            record = run_resume.extension_start(out, meta, settings, case, p, fp)
-            store.update(settings=settings, fingerprint=fp, status="running", message="", **record)
-        rs, stats = record["resume"], record["stats"]
-        start = _Start(np.array(rs["state"], float), np.array(rs["y"], float), int(rs["k_out"]), int(rs["k_step"]),
-                       np.array([stats[k] for k in STAT_NAMES], dtype=np.int64))
-        store.truncate(start.k_out, start.k_step)
-        return store, start
-    start = _Start(radau.new_state(), np.zeros(len(names)), 0, 0, radau.new_stats())
-    store = RunStore.create(out, names, [state_unit(n) for n in names], dict(
-        kind="runup", case=case.name, **registry.case_record(case), formulation=case.describe(), settings=settings,
-        fingerprint=fp, frbfast_version=__version__, **_tables_record(s.film, case),
-        state_names=list(names), layout=list(model.layout), status="running", message="", t_reached=0.0,
-        resume=dict(state=start.state, y=start.y, k_out=0, k_step=0), stats=_labelled(start.stats)), s.chunk)
-    return store, start
 
 
 def _integrate(model, p, tab, store, start, s, progress, outside_validity):
@@ -241,17 +165,36 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
     state, y, k_out, k_step, stats = start
     plan = s.plan
     n_margin = model.n_margin(p)
-    n_pairs = n_margin if plan.literal_thesis else 0          # one direction pair per film
+    n_pairs = n_margin if plan.literal_thesis else 0  # one direction pair per film
     work = np.empty(model.n_work)
-    buffers = run_writer.OutputBuffers(store, s.chunk, s.t_end, s.dt, len(model.state_names), start,
-                                       resume=k_out > 0 or k_step > 0, keep_bytes=KEEP_OUTPUTS_BYTES)
+    buffers = run_writer.OutputBuffers(
+        store,
+        s.chunk,
+        s.t_end,
+        s.dt,
+        len(model.state_names),
+        start,
+        resume=k_out > 0 or k_step > 0,
+        keep_bytes=KEEP_OUTPUTS_BYTES,
+    )
     n_step_out = np.zeros(1, dtype=np.int64)
-    flags, opts = radau.settings(case.rtol, s.dt, h_min=s.h_min, h_max=s.h_max, h_jump=s.h_jump,
-                                 newton_tol=s.newton_tol, use_jac=plan.use_jac, newton=plan.newton_code,
-                                 n_kin=plan.n_kinematic, n_margin=n_margin, n_pairs=n_pairs, n_slow=plan.n_slow)
+    flags, opts = radau.settings(
+        case.rtol,
+        s.dt,
+        h_min=s.h_min,
+        h_max=s.h_max,
+        h_jump=s.h_jump,
+        newton_tol=s.newton_tol,
+        use_jac=plan.use_jac,
+        newton=plan.newton_code,
+        n_kin=plan.n_kinematic,
+        n_margin=n_margin,
+        n_pairs=n_pairs,
+        n_slow=plan.n_slow,
+    )
     _compile(model)
     guard = _guard(model, p, tab, case)
-    if k_step > 0:                   # a resumed run: what its stored steps found, and the near-contact time they carry
+    if k_step > 0:  # a resumed run: what its stored steps found, and the near-contact time they carry
         guard.check(*store.read_steps())
     writer = run_writer.ChunkWriter(store, guard)
     bar = _progress(progress, s.t_end, case.name, state[0])
@@ -262,22 +205,50 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
     try:
         i_buf = 0
         while state[0] < s.t_end:
-            chunk_start = dict(resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
-                               stats=_labelled(stats))      # where an extension to a later t_end starts
-            writer.wait_for(i_buf)             # the chunk before last is stored (or its error raised here)
+            chunk_start = dict(
+                resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step), stats=labelled(stats)
+            )  # where an extension to a later t_end starts
+            writer.wait_for(i_buf)  # the chunk before last is stored (or its error raised here)
             buf_t, buf_y = buffers.outputs(i_buf, k_out)
             sbuf_t, sbuf_y = buffers.step_bufs[i_buf]
             stats[common.S_STATUS] = common.ST_DONE
-            nw = radau.radau_chunk(model.rhs, model.jac, model.monitor, flags, opts, state, y, s.t_end, p, tab,
-                                   work, model.state_atol, k_out, buf_y, buf_t, sbuf_y, sbuf_t, n_step_out, stats)
+            nw = radau.radau_chunk(
+                model.rhs,
+                model.jac,
+                model.monitor,
+                flags,
+                opts,
+                state,
+                y,
+                s.t_end,
+                p,
+                tab,
+                work,
+                model.state_atol,
+                k_out,
+                buf_y,
+                buf_t,
+                sbuf_y,
+                sbuf_t,
+                n_step_out,
+                stats,
+            )
             ns = int(n_step_out[0])
             k_out += nw
             k_step += ns
             buffers.kept_steps(sbuf_t[:ns], sbuf_y[:ns])
-            writer.submit(i_buf, buf_t[:nw], buf_y[:nw], sbuf_t[:ns], sbuf_y[:ns],
-                          dict(t_reached=float(state[0]),
-                               resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
-                               stats=_labelled(stats)))
+            writer.submit(
+                i_buf,
+                buf_t[:nw],
+                buf_y[:nw],
+                sbuf_t[:ns],
+                sbuf_y[:ns],
+                dict(
+                    t_reached=float(state[0]),
+                    resume=dict(state=state.copy(), y=y.copy(), k_out=k_out, k_step=k_step),
+                    stats=labelled(stats),
+                ),
+            )
             i_buf = 1 - i_buf
             if bar is not None:
                 bar.update(float(state[0]) - bar.n)
@@ -294,30 +265,37 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
     except KeyboardInterrupt:
         writer.close(raise_errors=False)
         t_w = float(store.meta["t_reached"])
-        store.update(status="interrupted",
-                     message=f"interrupted at t = {t_w:.6g} s ({rpm_at(t_w):,.0f} RPM); "
-                             "resume with runup(case, out=..., resume=True) or frbfast runup --resume")
+        store.update(
+            status="interrupted",
+            message=f"interrupted at t = {t_w:.6g} s ({rpm_at(t_w):,.0f} RPM); "
+            "resume with runup(case, out=..., resume=True) or frbfast runup --resume",
+        )
         raise
     except RunupError as exc:
         store.update(status="failed", message=str(exc))
         raise
-    except Exception as exc:              # e.g. a write failed (disk full): say so if the store still can
+    except Exception as exc:  # e.g. a write failed (disk full): say so if the store still can
         writer.close(raise_errors=False)
         try:
             store.update(status="failed", message=f"{type(exc).__name__}: {exc}")
-        except Exception:                 # noqa: BLE001 - the original error is the one to report
+        except Exception:  # noqa: BLE001 - the original error is the one to report
             pass
         raise
     finally:
         writer.close(raise_errors=False)
         if bar is not None:
             bar.close()
-    if outside_validity == "stop" and guard.first() is not None:      # found in the last chunk
+    if outside_validity == "stop" and guard.first() is not None:  # found in the last chunk
         exc = run_stops.outside(guard.first(), state, case, store, model, p)
         store.update(status="failed", message=str(exc))
         raise exc
-    store.update(status="complete", message="", outside_validity=guard.findings, extend_from=chunk_start,
-                 wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0)
+    store.update(
+        status="complete",
+        message="",
+        outside_validity=guard.findings,
+        extend_from=chunk_start,
+        wall_time_s=store.meta.get("wall_time_s", 0.0) + time.perf_counter() - wall0,
+    )
     for f in guard.findings:
         warnings.warn(f"outside the model's validity: {f['message']}", params.AccuracyWarning, stacklevel=4)
     return buffers.result(store, case, k_out, p, tab)
@@ -333,26 +311,22 @@ def _guard(model, p, tab, case):
     return validity.Guard(model, p, tab, len(frbs), name, lambda t: run_stops.rpm_at(model, p, t))
 
 
-VERIFY_FACTOR = 10.0           # verify=True reruns at rtol / VERIFY_FACTOR and atol / VERIFY_FACTOR
-
-
-def _labelled(stats):
-    return {k: int(v) for k, v in zip(STAT_NAMES, stats)}
-
-
 def _compile(model):
     """Compile (or load from numba's cache) the model's functions and the integrator. Where the model has
     to be compiled (a first run), the integrator compiles meanwhile in a child process on the other core
     (:func:`frbfast.integrate.radau.compile_chunk_aside`) and is then loaded from the cache."""
     aside = []
-    start_aside = (compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside()))
-                   if not radau.radau_chunk_kernel.signatures else contextlib.nullcontext())
-    with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):   # on a first run only
+    start_aside = (
+        compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside()))
+        if not radau.radau_chunk_kernel.signatures
+        else contextlib.nullcontext()
+    )
+    with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):  # on a first run only
         with start_aside:
             radau.compile_model_functions(model.rhs, model.jac, model.monitor)
         if aside and aside[0] is not None:
             aside[0].wait()
-        radau.compiled_chunk()          # loaded from the cache the child filled, or compiled here
+        radau.compiled_chunk()  # loaded from the cache the child filled, or compiled here
 
 
 def compile_for(case, film=None, dt=None):
@@ -363,65 +337,16 @@ def compile_for(case, film=None, dt=None):
         runup(case, film=film, out=Path(d) / "run.zarr", dt=dt, t_end=max(0.01, 3.0 * dt), progress=False)
 
 
-def _tables_record(method, case=None):
-    """What the store records of the film tables a run used: the short table's checksum and accuracy
-    check and, for finite films, each finite table's path, checksum and L/D per film."""
-    if method != "table":
-        return dict(tables_checksum=None, tables_accuracy=None, finite_tables=None)
-    from .film import tables
-    ok, worst = tables.accuracy()
-    finite = None
-    if case is not None and case.options.film_model == "finite":
-        from .film import finite_tables, packing
-        from .results import frb_geometries
-        finite = []
-        for g in frb_geometries(case):
-            for side, ld in zip(("inner", "outer"), packing.length_ratios(g)):
-                t = finite_tables.table_for(ld)
-                finite.append({"film": side, "length_ratio": ld, "table": t.path,
-                               "checksum_sha256": t.attrs.get("checksum_sha256")})
-    return dict(tables_checksum=tables.load(accept_inaccurate=True).attrs.get("checksum_sha256"),
-                tables_accuracy={"passes": ok, "largest_relative_error": worst, "tolerance": tables.ACCURACY_TOL,
-                                 "samples": tables.LOAD_CHECK_SAMPLES}, finite_tables=finite)
-
-
-def _store_path(out, case):
-    """The store directory of a run: ``out`` (its parent created), or ``run.zarr`` in a new temporary
-    directory (which then also holds the store's writer lock)."""
-    if out is None:
-        return Path(tempfile.mkdtemp(prefix=params.safe_file_name(f"frbfast-runup-{case.name}-"))) / "run.zarr"
-    return params.make_directory("out", out, parent_only=True)
-
-
-RTOL_CONVERGED = 1e-2          # above it a run's headline numbers are not converged (runup warns)
-
-
-def output_bytes(t_end, dt, n_state):
-    """The bytes a run's outputs take in its store at least: (t_end / dt + 2) rows of its n_state states and
-    the time, 8 bytes each (a hard run's step points add up to as much again)."""
-    return (t_end / dt + 2.0) * (n_state + 1) * 8.0
-
-
-def _check_room(out, t_end, dt, n_state):
-    """Refuse a run whose outputs alone would not fit on the disk that holds ``out`` (:func:`output_bytes`,
-    the estimate, in the message)."""
-    import shutil
-    need = output_bytes(t_end, dt, n_state)
-    try:
-        free = shutil.disk_usage(Path(out).parent).free
-    except OSError:
-        return
-    if need > free:
-        raise params.ParameterError(f"t_end = {t_end:g} s at dt = {dt:g} s: the run's outputs need about "
-                                    f"{need / 2 ** 30:,.1f} GiB ({t_end / dt:,.0f} rows of {n_state} states), the disk "
-                                    f"of {str(Path(out).parent)!r} has {free / 2 ** 30:,.1f} GiB free; a larger dt or "
-                                    "a shorter run")
-
-
 def _progress(progress, total, name, start):
     if not progress:
         return None
     from tqdm import tqdm
-    bar = tqdm(total=total, unit="s", desc=f"run-up {name}", initial=start,
-               bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]")
+
+    bar = tqdm(
+        total=total,
+        unit="s",
+        desc=f"run-up {name}",
+        initial=start,
+        bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.3f}/{total:.3f} s [{elapsed}<{remaining}{postfix}]",
+    )
     return bar

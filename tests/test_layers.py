@@ -30,9 +30,11 @@ LAYERS = [
         "frbfast.run_writer",
         "frbfast.run_resume",  # the driver: model -> integrator -> store
         "frbfast.run_stops",
+        "frbfast.run_settings",
+        "frbfast.run_start",
     ],
     ["frbfast.analysis"],  # spectra, whirl lines, summaries
-    ["frbfast.plots", "frbfast.plots_compare"],  # Figures
+    ["frbfast.plots", "frbfast.plots_compare", "frbfast.plots_studies"],  # Figures
     ["frbfast.sweep"],  # many run-ups on Dask
     ["frbfast.report"],  # files for people
     ["frbfast.cli", "frbfast"],  # the command and the package's API

@@ -139,9 +139,9 @@ def test_tornado_labels_each_bar_with_its_own_variant():
     assert sw.tornado_bars(res, "jump_speed_rpm") == [("b", 50.0), ("a", -10.0), ("c", None), ("d", None)]
     bars = sw.tornado_bars(res, "frsr_min")
     assert [b[0] for b in bars] == ["c", "a", "b", "d"] and bars[0][1] == pytest.approx(-50.0)
-    from frbfast import plots
+    from frbfast import plots_studies
 
-    fig = plots.tornado(sw.tornado_panels(res, ["jump_speed_rpm", "frsr_min"]))
+    fig = plots_studies.tornado(sw.tornado_panels(res, ["jump_speed_rpm", "frsr_min"]))
     for ax, out in zip(fig.axes, ["jump_speed_rpm", "frsr_min"]):
         labels = [t.get_text() for t in ax.get_yticklabels()]
         want = sw.tornado_bars(res, out)

@@ -83,9 +83,9 @@ def _thermal(args, case, th):
     if args.out:
         out = params.make_directory("--out", args.out)
         (Path(out) / "thermal.json").write_text(json.dumps(doc, indent=2))
-        from .. import plots
+        from .. import plots_studies
 
-        fig = plots.thermal_sweep(pts, iso)
+        fig = plots_studies.thermal_sweep(pts, iso)
         fig.savefig(Path(out) / "thermal.png", dpi=110)
     if args.json:
         print(json.dumps(doc, indent=2))

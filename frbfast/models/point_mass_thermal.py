@@ -37,22 +37,20 @@ from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
 from . import point_mass as pm
-from .thermal_block import (TH_BETA, TH_CI_OFF, TH_CI_SLOPE, TH_CO_OFF, TH_CO_SLOPE, TH_CP, TH_CRING,
-                            TH_DPS, TH_GROWTH, TH_HAH, TH_HARI, TH_HARO, TH_HAS, TH_KAPPA, TH_RHO15, TH_THOUS,
-                            TH_TMAX, TH_TREF, TH_TSHAFT, TH_TSUP)
+from .thermal_films import N_H, films_at_core, heat_core, thermal_row, thermal_rows
+from .thermal_block import TH_BETA, TH_CP, TH_RHO15, TH_TMAX, TH_TSUP
 
 THERMAL_STATE_NAMES = ("dT_inner", "dT_outer", "dT_ring")
-X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = (pm.X_S, pm.Y_S, pm.X_R, pm.Y_R, pm.VX_S, pm.VY_S, pm.VX_R, pm.VY_R,
-                                                  pm.W_R)
-T_INNER, T_OUTER, T_RING = 9, 10, 11    # the films' and the ring's temperature rises (K), after the point mass's state
+X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = (pm.X_S, pm.Y_S, pm.X_R, pm.Y_R, pm.VX_S, pm.VY_S, pm.VX_R, pm.VY_R, pm.W_R)
+T_INNER, T_OUTER, T_RING = 9, 10, 11  # the films' and the ring's temperature rises (K), after the point mass's state
 STATE_NAMES = contract.FRB_STATES + THERMAL_STATE_NAMES
 N_STATE = 12
 N_KINEMATIC = 4
 JAC_WRITES_RHS = True
-N_MARGIN = 4            # 1 - eps of both films, then (t_max - T) / T_SCALE of both films
-T_SCALE = 100.0         # K: the temperature margins' scale
+N_MARGIN = 4  # 1 - eps of both films, then (t_max - T) / T_SCALE of both films
+T_SCALE = 100.0  # K: the temperature margins' scale
 NFP = dispatch.N_FILM_PARAMS
-_NFL = 2 * dispatch.N_FILM_PARAMS     # both films' parameters (a module constant: stack_empty needs a literal size)
+_NFL = 2 * dispatch.N_FILM_PARAMS  # both films' parameters (a module constant: stack_empty needs a literal size)
 N_WORK = pm.N_WORK
 
 
@@ -63,107 +61,22 @@ def thermal_offset(p):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def films_at_core(p, o_fi, o_fo, o, dti, dto, dtr, fl):
-    """The films' packed parameters (from p[o_fi:], p[o_fo:]) at the temperature rises dti, dto, dtr (K)
-    of the thermal block p[o:] into fl (2 N_FILM_PARAMS: inner, outer): (T_inner, T_outer, T_ring (C),
-    d ln mu_inner / dT, d ln mu_outer / dT). Any model with thermal films (one FRB's blocks)."""
-    for k in range(NFP):
-        fl[k] = p[o_fi + k]
-        fl[NFP + k] = p[o_fo + k]
-    ts = p[o + TH_TSUP]
-    ti, to, tr = ts + dti, ts + dto, ts + dtr
-    mu_i, dli = thermal_block.oil_viscosity(p, o, ti)
-    mu_o, dlo = thermal_block.oil_viscosity(p, o, to)
-    fl[dispatch.P_MU] = mu_i
-    fl[NFP + dispatch.P_MU] = mu_o
-    if p[o + TH_GROWTH] != 0.0:        # the clearances grow, and each film's mean radius R + C / 2 with them
-        d = tr - p[o + TH_TREF]
-        dci = p[o + TH_CI_SLOPE] * d + p[o + TH_CI_OFF]
-        dco = p[o + TH_CO_SLOPE] * d + p[o + TH_CO_OFF]
-        fl[dispatch.P_C] += dci
-        fl[dispatch.P_R] += 0.5 * dci
-        fl[NFP + dispatch.P_C] += dco
-        fl[NFP + dispatch.P_R] += 0.5 * dco
-    return ti, to, tr, dli, dlo
-
-
-@njit(cache=True, fastmath=False, inline="always")
 def films_at(p, y, fl):
     """:func:`films_at_core` of the point mass's films at its state's temperatures y[9:12]."""
     return films_at_core(p, pm.P_FI, pm.P_FO, thermal_offset(p), y[T_INNER], y[T_OUTER], y[T_RING], fl)
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _flow(fl, f, eps, V, dps):
-    """Film f's flow (m^3/s): side leakage 2 R L C V plus the supply-pressure flow (frbfast.thermal)."""
-    C, L, R, mu = fl[f + dispatch.P_C], fl[f + dispatch.P_L], fl[f + dispatch.P_R], fl[f + dispatch.P_MU]
-    return 2.0 * R * L * C * V + 2.0 * math.pi * R * C * C * C * dps * (1.0 + 1.5 * eps * eps) / (3.0 * mu * L)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def _film_speed(fl, f, dx, dy, vx, vy, w_in, w_out):
-    """(eps, V) of film f at a relative state (as the film evaluation forms them)."""
-    C = fl[f + dispatch.P_C]
-    wb = dispatch.wedge_speed(w_in, w_out, int(fl[f + dispatch.P_WEDGE]))
-    ux = (vx + dy * wb) / C
-    uy = (vy - dx * wb) / C
-    return math.hypot(dx, dy) / C, math.hypot(ux, uy)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def heat_core(p, o, fl, xs, ys, vxs, vys, xr, yr, vxr, vyr, wr, ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo,
-              tin_o):
-    """The heat balances of one FRB (thermal block p[o:], films fl, journal (xs, ys, vxs, vys), ring (xr,
-    yr, vxr, vyr, wr), shaft speed ws): (dT_inner/dt, dT_outer/dt, dT_ring/dt (K/s), P_inner, P_outer (W),
-    Q_inner, Q_outer (m^3/s), G_inner, G_outer (W/K), C_inner, C_outer (J/K)) from the films' forces on
-    their inner bodies (fx, fy: pressure + drag as the loads carry them) and torques (module docstring)."""
-    dvx, dvy = vxs - vxr, vys - vyr
-    p_in = -(tin_i * ws + tout_i * wr) - (fxi * dvx + fyi * dvy)
-    p_out = -tin_o * wr - (fxo * vxr + fyo * vyr)
-    eps_i, V_i = _film_speed(fl, 0, xs - xr, ys - yr, dvx, dvy, ws, wr)
-    eps_o, V_o = _film_speed(fl, NFP, xr, yr, vxr, vyr, wr, 0.0)
-    dps = p[o + TH_DPS]
-    q_i = _flow(fl, 0, eps_i, V_i, dps)
-    q_o = _flow(fl, NFP, eps_o, V_o, dps)
-    rcp_i = p[o + TH_RHO15] * (1.0 - p[o + TH_BETA] * (ti - 15.0)) * p[o + TH_CP]
-    rcp_o = p[o + TH_RHO15] * (1.0 - p[o + TH_BETA] * (to - 15.0)) * p[o + TH_CP]
-    k = p[o + TH_KAPPA]
-    mix = 2.0 * (1.0 - k) / (1.0 + k)
-    g_i, g_o = mix * rcp_i * q_i, mix * rcp_o * q_o
-    c_i = rcp_i * 2.0 * math.pi * fl[dispatch.P_R] * fl[dispatch.P_L] * fl[dispatch.P_C]
-    c_o = rcp_o * 2.0 * math.pi * fl[NFP + dispatch.P_R] * fl[NFP + dispatch.P_L] * fl[NFP + dispatch.P_C]
-    ts = p[o + TH_TSUP]
-    to_ring = p[o + TH_HARI] * (ti - tr)
-    from_ring = p[o + TH_HARO] * (tr - to)
-    d_i = (p_in - g_i * (ti - ts) - p[o + TH_HAS] * (ti - p[o + TH_TSHAFT]) - to_ring) / c_i
-    d_o = (p_out - g_o * (to - ts) - p[o + TH_HAH] * (to - p[o + TH_THOUS]) + from_ring) / c_o
-    d_r = (to_ring - from_ring) / p[o + TH_CRING]
-    return d_i, d_o, d_r, p_in, p_out, q_i, q_o, g_i, g_o, c_i, c_o
-
-
-@njit(cache=True, fastmath=False, inline="always")
 def heat(p, fl, y, ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o):
     """:func:`heat_core` of the point mass's FRB at its state y."""
-    return heat_core(p, thermal_offset(p), fl, y[X_S], y[Y_S], y[VX_S], y[VY_S], y[X_R], y[Y_R], y[VX_R], y[VY_R],
-                     y[W_R], ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o)
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def thermal_rows(J, p, o, fl, i_t, h, dli, dlo):
-    """The heat balances' own rows of one FRB into J: its temperatures at states i_t, i_t + 1, i_t + 2
-    (inner film, outer film, ring); h the :func:`heat_core` tuple at this state."""
-    hs, hri, hro, hh, cr = p[o + TH_HAS], p[o + TH_HARI], p[o + TH_HARO], p[o + TH_HAH], p[o + TH_CRING]
-    p_i, p_o, g_i, g_o, c_i, c_o = h[3], h[4], h[7], h[8], h[9], h[10]
-    J[i_t, i_t] = (p_i * dli - g_i - hs - hri) / c_i
-    J[i_t, i_t + 2] = hri / c_i
-    J[i_t + 1, i_t + 1] = (p_o * dlo - g_o - hro - hh) / c_o
-    J[i_t + 1, i_t + 2] = hro / c_o
-    J[i_t + 2, i_t] = hri / cr
-    J[i_t + 2, i_t + 1] = hro / cr
-    J[i_t + 2, i_t + 2] = -(hri + hro) / cr
+    o = thermal_offset(p)
+    xs, ys, vxs, vys = y[X_S], y[Y_S], y[VX_S], y[VY_S]
+    xr, yr, vxr, vyr, wr = y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R]
+    return heat_core(p, o, fl, xs, ys, vxs, vys, xr, yr, vxr, vyr, wr, ws, ti, to, tr, fxi, fyi, tin_i, tout_i, fxo, fyo, tin_o)
 
 
 # ------------------------------------------------------------------- integrator-facing functions
+
 
 @njit(cache=True, fastmath=False, inline="always")
 def _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, tin_i, tout_i, tin_o, f0):
@@ -175,12 +88,17 @@ def _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, tin_i, tout_i, tin_o, f
             J[i, j] = 0.0
     for i in range(4):
         J[i, i + 4] = 1.0
-    inv = (1.0 / p[pm.P_MP + pm.M_MS], 1.0 / p[pm.P_MP + pm.M_MS], 1.0 / p[pm.P_MP + pm.M_MR],
-           1.0 / p[pm.P_MP + pm.M_MR], 1.0 / p[pm.P_MP + pm.M_IR])
+    inv = (
+        1.0 / p[pm.P_MP + pm.M_MS],
+        1.0 / p[pm.P_MP + pm.M_MS],
+        1.0 / p[pm.P_MP + pm.M_MR],
+        1.0 / p[pm.P_MP + pm.M_MR],
+        1.0 / p[pm.P_MP + pm.M_IR],
+    )
     rows = (frb.L_FXS, frb.L_FYS, frb.L_FXR, frb.L_FYR, frb.L_TR)
     fxi, fyi = ld[rows[0]], ld[rows[1]]
     fxo, fyo = ld[rows[2]] + fxi, ld[rows[3]] + fyi
-    inner = (fxi, fyi, -fxi, -fyi, tout_i)       # each film's share of the loads (F_r = -F_inner + F_outer)
+    inner = (fxi, fyi, -fxi, -fyi, tout_i)  # each film's share of the loads (F_r = -F_inner + F_outer)
     outer = (0.0, 0.0, fxo, fyo, tin_o)
     for r in range(5):
         row = dL[rows[r]]
@@ -235,8 +153,7 @@ def _dpower(d, j, drag, w_a, w_b, vx, vy):
 
 
 @njit(cache=True, fastmath=False)
-def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag,
-                      method):
+def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method):
     """jac_packed through frb.frb_load_jacobian (exact values where the table's validity map asks for
     them, differences where the table does not apply); the loads and the films' torques from one
     evaluation, rhs_packed's own."""
@@ -244,12 +161,11 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     for k in range(frb.N_INPUTS):
         st[k] = steps[pm.FRB_INPUT_STATE[k]]
     dL = np.empty((frb.N_LOADS, frb.N_INPUTS))
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
-    fi, fo = fl[0:NFP], fl[NFP:2 * NFP]
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), st, dL, ld, bool(False),
-                          method)
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
+    fi, fo = fl[0:NFP], fl[NFP : 2 * NFP]
+    frb.frb_load_jacobian(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), st, dL, ld, bool(False), method)
+    oi = work[0 : dispatch.N_OUT]
+    oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
     frb.frb_loads(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), ld, oi, oo, bool(False), method)
     pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
@@ -301,8 +217,10 @@ def margin_failure(k, y, p):
     o = int(thermal_offset(p))
     film = ("inner film (shaft in ring)", "outer film (ring in housing)")[k - 2]
     t = p[o + TH_TSUP] + y[9 + k - 2]
-    return (f"the {film} reached {t:.1f} C, the oil's highest temperature (t_max_c = {p[o + TH_TMAX]:g} C): "
-            "more oil flow, heat transfer or a cooler supply would be needed")
+    return (
+        f"the {film} reached {t:.1f} C, the oil's highest temperature (t_max_c = {p[o + TH_TMAX]:g} C): "
+        "more oil flow, heat transfer or a cooler supply would be needed"
+    )
 
 
 def pack_params(case, film=None):
@@ -314,15 +232,6 @@ speed_profile = pm.speed_profile
 
 
 # ------------------------------------------------------------------------------ along a run
-
-# thermal outputs along a run: per film
-(H_T, H_MU, H_POWER, H_FLOW, H_TO_OIL, H_C) = range(6)
-N_H = 6
-
-
-@njit(cache=True, fastmath=False, inline="always")
-def thermal_row(r, t_c, mu, power, flow, to_oil, c):
-    r[H_T], r[H_MU], r[H_POWER], r[H_FLOW], r[H_TO_OIL], r[H_C] = t_c, mu, power, flow, to_oil, c
 
 
 @functools.cache
@@ -338,17 +247,27 @@ def compiled(method):
         ws, dws, beta = pm.shaft_speed_packed(p, t)
         fl = stack_empty(_NFL)
         ti, to, tr, dli, dlo = films_at(p, y, fl)
-        oi = work[0:dispatch.N_OUT]
-        oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-        ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
+        oi = work[0 : dispatch.N_OUT]
+        oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
+        ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
         drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-        frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), ld, oi,
-                      oo, bool(False), method)
+        frb.frb_loads(
+            fl[0:NFP],
+            fl[NFP : 2 * NFP],
+            tmeta,
+            tdata,
+            drag,
+            frb.state_at(y, pm.FRB_INPUT_STATE, ws),
+            ld,
+            oi,
+            oo,
+            bool(False),
+            method,
+        )
         pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
         fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
         fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
-        h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo,
-                 oo[dispatch.O_TIN])
+        h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo, oo[dispatch.O_TIN])
         dydt[T_INNER], dydt[T_OUTER], dydt[T_RING] = h[0], h[1], h[2]
 
     @njit(cache=True, fastmath=False)
@@ -363,20 +282,32 @@ def compiled(method):
         drag = p[pm.P_MP + pm.M_DRAG] != 0.0
         I = stack_empty(N_INTEGRALS)
         dI = stack_empty((N_INTEGRALS, 3))
-        ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, y[X_S] - y[X_R], y[Y_S] - y[Y_R],
-                                                 y[VX_S] - y[VX_R], y[VY_S] - y[VY_R], ws, y[W_R], I, dI, method)
-        co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], 0.0,
-                                                 I, dI, method)
+        ci, oi, di = dispatch.film_jacobian_core(
+            fl,
+            int(0),
+            tmeta,
+            tdata,
+            y[X_S] - y[X_R],
+            y[Y_S] - y[Y_R],
+            y[VX_S] - y[VX_R],
+            y[VY_S] - y[VY_R],
+            ws,
+            y[W_R],
+            I,
+            dI,
+            method,
+        )
+        co, oo, do = dispatch.film_jacobian_core(
+            fl, int(NFP), tmeta, tdata, y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], 0.0, I, dI, method
+        )
         if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
             ld = frb.loads_tuple(oi, oo, drag)
             dL = frb.load_rows(di, do, drag)
             pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
-            _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
-                  oo[dispatch.O_TIN], f0)
+            _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
             _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to)
             return
-        _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag,
-                          method)
+        _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method)
 
     @njit(cache=True, fastmath=False)
     def film_outputs_along(t, y, p, tab, k=0):
@@ -392,10 +323,28 @@ def compiled(method):
         for i in range(m):
             yi = y[i]
             films_at(p, yi, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(yi, pm.FRB_INPUT_STATE, ws[i]),
-                          ld, res[i, 0], res[i, 1], bool(True), method)
+            frb.frb_loads(
+                fl[0:NFP],
+                fl[NFP : 2 * NFP],
+                tmeta,
+                tdata,
+                drag,
+                frb.state_at(yi, pm.FRB_INPUT_STATE, ws[i]),
+                ld,
+                res[i, 0],
+                res[i, 1],
+                bool(True),
+                method,
+            )
         return res, ws
 
+    return rhs_packed, jac_packed, film_outputs_along, compiled_thermal_along(method)
+
+
+@functools.cache
+def compiled_thermal_along(method):
+    """:func:`compiled`'s thermal_along for the films' METHOD_* code ``method``: the thermal outputs along a
+    trajectory, compiled when a result first asks for them."""
 
     @njit(cache=True, fastmath=False)
     def thermal_along(t, y, p, tab, k=0):
@@ -419,26 +368,67 @@ def compiled(method):
             yi = y[i]
             ws = ws_all[i]
             ti, to, tr, dli, dlo = films_at(p, yi, fl)
-            frb.frb_loads(fl[0:NFP], fl[NFP:2 * NFP], tmeta, tdata, drag, frb.state_at(yi, pm.FRB_INPUT_STATE, ws), ld,
-                          oi, oo, bool(False), method)
+            frb.frb_loads(
+                fl[0:NFP],
+                fl[NFP : 2 * NFP],
+                tmeta,
+                tdata,
+                drag,
+                frb.state_at(yi, pm.FRB_INPUT_STATE, ws),
+                ld,
+                oi,
+                oo,
+                bool(False),
+                method,
+            )
             fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-            h = heat(p, fl, yi, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT],
-                     ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi, oo[dispatch.O_TIN])
+            h = heat(
+                p,
+                fl,
+                yi,
+                ws,
+                ti,
+                to,
+                tr,
+                fxi,
+                fyi,
+                oi[dispatch.O_TIN],
+                oi[dispatch.O_TOUT],
+                ld[frb.L_FXR] + fxi,
+                ld[frb.L_FYR] + fyi,
+                oo[dispatch.O_TIN],
+            )
             thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
             thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
             ring[i] = tr
         return res, ring
 
-    return rhs_packed, jac_packed, film_outputs_along, thermal_along
+    return thermal_along
 
 
 def build(case):
     """The :class:`frbfast.models.contract.Model` of a point-mass case with thermal films."""
     rhs_packed, jac_packed, film_outputs_along, thermal_along = compiled(contract.method_code(case))
     return contract.Model(
-        name="point_mass_thermal", case=case, state_names=STATE_NAMES, layout=tuple(range(9)),
-        rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,
-        n_work=N_WORK, state_atol=state_atol(case), jac_writes_rhs=JAC_WRITES_RHS,
-        kinematic_full=N_KINEMATIC, kinematic_simplified=0, slow_states=n_slow(case), n_frbs=1, thermal=True,
-        pack_params=lambda film=None: pack_params(case, film), n_margin=n_margin, speed_profile=speed_profile,
-        margin_failure=margin_failure, thermal_along=thermal_along)
+        name="point_mass_thermal",
+        case=case,
+        state_names=STATE_NAMES,
+        layout=tuple(range(9)),
+        rhs=rhs_packed,
+        jac=jac_packed,
+        monitor=monitor_packed,
+        film_outputs_along=film_outputs_along,
+        n_work=N_WORK,
+        state_atol=state_atol(case),
+        jac_writes_rhs=JAC_WRITES_RHS,
+        kinematic_full=N_KINEMATIC,
+        kinematic_simplified=0,
+        slow_states=n_slow(case),
+        n_frbs=1,
+        thermal=True,
+        pack_params=lambda film=None: pack_params(case, film),
+        n_margin=n_margin,
+        speed_profile=speed_profile,
+        margin_failure=margin_failure,
+        thermal_along=thermal_along,
+    )

@@ -28,8 +28,7 @@ import numpy as np
 from numba import njit
 
 from .. import params
-from ..film import dispatch
-from ..film import packing
+from ..film import dispatch, packing
 from ..film.table_kernel import N_META as tk_n_meta
 from . import beam, contract, frb
 from .point_mass import shaft_speed, shaft_speeds
@@ -45,15 +44,15 @@ N_FRB_PARAMS = F_FO + dispatch.N_FILM_PARAMS
 N_WORK = 2 * dispatch.N_OUT + frb.N_LOADS
 
 
-RUN_OPTIONS = ("speed", "options", "drag", "gravity", "unbalance_tangential", "t_end", "rtol", "atol",
-               "output_dt", "film_method", "rectangle_points")
+RUN_OPTIONS = tuple(
+    "speed options drag gravity unbalance_tangential t_end rtol atol output_dt film_method rectangle_points".split()
+)
 
 
 def run_options_of(pm_case):
     """{RUN_OPTIONS: value} of a :class:`frbfast.params.PointMassCase` (the run-up term's switch is
     its shaft's)."""
-    return {k: pm_case.shaft.unbalance_tangential if k == "unbalance_tangential" else getattr(pm_case, k)
-            for k in RUN_OPTIONS}
+    return {k: pm_case.shaft.unbalance_tangential if k == "unbalance_tangential" else getattr(pm_case, k) for k in RUN_OPTIONS}
 
 
 @dataclass(frozen=True)
@@ -69,9 +68,9 @@ class RotorCase:
     rotor: beam.Rotor
     frb: params.PointMassCase
     notes: tuple = ()
-    unbalance_scale: float = 1.0      # multiplies the rotor's unbalance vectors (kg m per unit)
+    unbalance_scale: float = 1.0  # multiplies the rotor's unbalance vectors (kg m per unit)
     more_frbs: tuple = ()
-    spec: object = None               # the BeamCaseSpec it was built from (from_spec), what run stores record
+    spec: object = None  # the BeamCaseSpec it was built from (from_spec), what run stores record
     speed: params.SpeedProfile = None
     options: params.FilmOptions = None
     drag: bool = None
@@ -108,17 +107,28 @@ class RotorCase:
             raise params.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(RUN_OPTIONS)}")
         frb_changes = {k: v for k, v in changes.items() if k != "unbalance_tangential"}
         spec = None if self.spec is None else replace(self.spec, bearing=self.spec.bearing.with_options(**frb_changes))
-        return replace(self, frb=self.frb.with_options(**frb_changes),
-                       more_frbs=tuple(c.with_options(**frb_changes) for c in self.more_frbs), spec=spec,
-                       **changes)
+        return replace(
+            self,
+            frb=self.frb.with_options(**frb_changes),
+            more_frbs=tuple(c.with_options(**frb_changes) for c in self.more_frbs),
+            spec=spec,
+            **changes,
+        )
 
     def describe(self):
         """The formulation recorded with every output (the run's options, the rotor)."""
         d = self.options.describe()
-        d.update(case=self.name, drag=self.drag, gravity_m_s2=self.gravity,
-                 unbalance_tangential=self.unbalance_tangential, film=self.film_method,
-                 rotor=self.rotor.description, rotor_dof=self.rotor.n, n_frb=len(self.frbs),
-                 ring_rotation=[c.ring.ring_rotation for c in self.frbs])
+        d.update(
+            case=self.name,
+            drag=self.drag,
+            gravity_m_s2=self.gravity,
+            unbalance_tangential=self.unbalance_tangential,
+            film=self.film_method,
+            rotor=self.rotor.description,
+            rotor_dof=self.rotor.n,
+            n_frb=len(self.frbs),
+            ring_rotation=[c.ring.ring_rotation for c in self.frbs],
+        )
         return d
 
     @property
@@ -142,7 +152,7 @@ class RotorCase:
         tag = lambda k: f"{k + 1}" if nf > 1 else ""
         pos = tuple(f"{r}{tag(k)}" for k in range(nf) for r in ("x_r", "y_r"))
         vel = tuple(f"{r}{tag(k)}" for k in range(nf) for r in ("vx_r", "vy_r"))
-        return (tuple(d) + pos + tuple(f"v.{x}" for x in d) + vel + tuple(f"w_r{tag(k)}" for k in range(nf)))
+        return tuple(d) + pos + tuple(f"v.{x}" for x in d) + vel + tuple(f"w_r{tag(k)}" for k in range(nf))
 
 
 def pack_params(case, film=None):
@@ -152,8 +162,10 @@ def pack_params(case, film=None):
     rot = case.rotor
     frbs = case.frbs
     if len(rot.bearings) != len(frbs) or not frbs:
-        raise params.ParameterError(f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
-                               f"{len(frbs)} FRB cases; give one FRB case per journal")
+        raise params.ParameterError(
+            f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
+            f"{len(frbs)} FRB cases; give one FRB case per journal"
+        )
     n = rot.n
     Mi = np.linalg.inv(rot.M)
     head = np.zeros(N_HEAD)
@@ -166,8 +178,13 @@ def pack_params(case, film=None):
     cols = []
     offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.film_method)
     for (ix, iy), c, off in zip(rot.bearings, frbs, offsets):
-        fi, fo = packing.frb_films(c.geometry, case.options, method=case.film_method,   # shared formulation
-                                   n_points=case.rectangle_points, finite_offsets=off)
+        fi, fo = packing.frb_films(
+            c.geometry,
+            case.options,
+            method=case.film_method,  # shared formulation
+            n_points=case.rectangle_points,
+            finite_offsets=off,
+        )
         blocks.append(np.concatenate([[ix, iy, c.ring.m_ring, c.ring.spin_inertia], fi, fo]))
         cols += [Mi[:, ix], Mi[:, iy]]
     scale_u = case.unbalance_scale
@@ -215,14 +232,14 @@ def block_offsets(p):
 
 @njit(cache=True, fastmath=False, inline="always")
 def frb_block(p, k):
-    return p[N_HEAD + k * N_FRB_PARAMS:N_HEAD + (k + 1) * N_FRB_PARAMS]
+    return p[N_HEAD + k * N_FRB_PARAMS : N_HEAD + (k + 1) * N_FRB_PARAMS]
 
 
 @njit(cache=True, fastmath=False)
 def profile_view(p):
     n, nf, op, oK, oD, oG, ov, oc = block_offsets(p)
     nk = int(p[H_NK])
-    return p[op:op + 3 * nk].reshape((3, nk))
+    return p[op : op + 3 * nk].reshape((3, nk))
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -274,9 +291,9 @@ def frb_rows(k, y, p, tmeta, tdata, fi, fo, ws, ld, oi, oo, dydt, method):
 @njit(cache=True, fastmath=False)
 def _accel(t, y, p, tmeta, tdata, work, dydt, method):
     """dy/dt of the rotor + FRBs; returns the shaft speed (rad/s)."""
-    oi = work[0:dispatch.N_OUT]
-    oo = work[dispatch.N_OUT:2 * dispatch.N_OUT]
-    ld = work[2 * dispatch.N_OUT:2 * dispatch.N_OUT + frb.N_LOADS]
+    oi = work[0 : dispatch.N_OUT]
+    oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
     ws = rotor_rows(t, y, p, dydt)
     for k in range(int(p[H_NF])):
         b = frb_block(p, k)
@@ -384,8 +401,9 @@ def compiled(method):
         ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
         ws = shaft_speeds(prof, t)
         idx = np.array([ix, iy, m + ix, m + iy, xr, yr, vxr, vyr, wr])
-        return frb.outputs_along(b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:],
-                                 p[H_DRAG] != 0.0, ws, y, idx, method), ws
+        return frb.outputs_along(
+            b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], tab[:tk_n_meta], tab[tk_n_meta:], p[H_DRAG] != 0.0, ws, y, idx, method
+        ), ws
 
     return rhs_packed, jac_packed, film_outputs_along
 
@@ -400,8 +418,23 @@ def build(case):
     n_kin = n_kinematic(case)
     rhs_packed, jac_packed, film_outputs_along = compiled(contract.method_code(case))
     return contract.Model(
-        name="rotor_frb", case=case, state_names=tuple(case.state_names()), layout=tuple(case.layout),
-        rhs=rhs_packed, jac=jac_packed, monitor=monitor_packed, film_outputs_along=film_outputs_along,
-        n_work=N_WORK, state_atol=np.full(len(case.state_names()), case.atol), jac_writes_rhs=False,
-        kinematic_full=n_kin, kinematic_simplified=n_kin, slow_states=0, n_frbs=len(case.frbs), thermal=False,
-        pack_params=lambda film=None: pack_params(case, film), n_margin=n_margin, speed_profile=speed_profile)
+        name="rotor_frb",
+        case=case,
+        state_names=tuple(case.state_names()),
+        layout=tuple(case.layout),
+        rhs=rhs_packed,
+        jac=jac_packed,
+        monitor=monitor_packed,
+        film_outputs_along=film_outputs_along,
+        n_work=N_WORK,
+        state_atol=np.full(len(case.state_names()), case.atol),
+        jac_writes_rhs=False,
+        kinematic_full=n_kin,
+        kinematic_simplified=n_kin,
+        slow_states=0,
+        n_frbs=len(case.frbs),
+        thermal=False,
+        pack_params=lambda film=None: pack_params(case, film),
+        n_margin=n_margin,
+        speed_profile=speed_profile,
+    )

@@ -3,7 +3,7 @@
 film and its ring as states (their rise above the oil supply temperature, K), appended after the rotor's
 (for FRB k at n_rotor_state + 3 k + 0, 1, 2). Each FRB's films take their viscosities (and, with thermal
 growth, clearances) from its own temperatures; its heat balances are the point mass's
-(:func:`frbfast.models.point_mass_thermal.heat_core`, one thermal block per FRB, its own ring's heat
+(:func:`frbfast.models.thermal_films.heat_core`, one thermal block per FRB, its own ring's heat
 capacity). The Jacobian is the rotor model's at the current viscosities, with the loads' temperature
 columns (their viscosity scaling) and each FRB's heat balances' own rows; the balances' dependence on the
 motion is left out (the rotors run the simplified Newton iteration, whose Jacobian steers only).
@@ -20,6 +20,7 @@ from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
 from . import point_mass_thermal as pmt
+from . import thermal_films
 from . import rotor_frb as rf
 from .rotor_frb import F_FI, F_FO, F_IR, F_MR, N_FRB_PARAMS, frb_block, frb_states, block_offsets
 
@@ -50,15 +51,15 @@ def _films(p, y, k, fl):
     """FRB k's films at its temperatures into fl; (T_inner, T_outer, T_ring, d ln mu_i/dT, d ln mu_o/dT)."""
     ob = rf.N_HEAD + k * N_FRB_PARAMS
     i_t = _n_rotor_state(p) + 3 * k
-    return pmt.films_at_core(p, ob + F_FI, ob + F_FO, _thermal_offset(p, k), y[i_t], y[i_t + 1], y[i_t + 2], fl)
+    return thermal_films.films_at_core(p, ob + F_FI, ob + F_FO, _thermal_offset(p, k), y[i_t], y[i_t + 1], y[i_t + 2], fl)
 
 
 @njit(cache=True, fastmath=False, inline="always")
 def _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo):
-    """FRB k's heat balances (pmt.heat_core's tuple) from its loads ld and film outputs oi, oo."""
+    """FRB k's heat balances (thermal_films.heat_core's tuple) from its loads ld and film outputs oi, oo."""
     ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
     fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-    return pmt.heat_core(
+    return thermal_films.heat_core(
         p,
         _thermal_offset(p, k),
         fl,
@@ -213,7 +214,7 @@ def compiled(method):
             J[vyr, it + 1] += fyo * dlo / mr
             J[wr, it + 1] += oo[dispatch.O_TIN] * dlo / ir
             h = _heat(p, y, k, fl, ws, ti, to, tr, ld, oi, oo)
-            pmt.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
+            thermal_films.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
 
     @njit(cache=True, fastmath=False)
     def film_outputs_along(t, y, p, tab, k=0):
@@ -240,7 +241,7 @@ def compiled(method):
         tdata = tab[tk_n_meta:]
         ws_all = rf.shaft_speeds(rf.profile_view(p), t)
         ix, iy, xr, yr, vxr, vyr, wr, m = frb_states(p, k)
-        res = np.empty((ws_all.size, 2, pmt.N_H))
+        res = np.empty((ws_all.size, 2, thermal_films.N_H))
         ring = np.empty(ws_all.size)
         ld = np.empty(frb.N_LOADS)
         oi = np.empty(dispatch.N_OUT)
@@ -255,8 +256,10 @@ def compiled(method):
             st = frb.BearingState(yi[ix], yi[iy], yi[m + ix], yi[m + iy], ws, yi[xr], yi[yr], yi[vxr], yi[vyr], yi[wr])
             frb.frb_loads(fl[0:NFP], fl[NFP:_NFL], tmeta, tdata, drag, st, ld, oi, oo, bool(False), method)
             h = _heat(p, yi, k, fl, ws, ti, to, tr, ld, oi, oo)
-            pmt.thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
-            pmt.thermal_row(res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C])
+            thermal_films.thermal_row(res[i, 0], ti, fl[dispatch.P_MU], h[3], h[5], h[7] * (ti - ts), fl[dispatch.P_C])
+            thermal_films.thermal_row(
+                res[i, 1], to, fl[NFP + dispatch.P_MU], h[4], h[6], h[8] * (to - ts), fl[NFP + dispatch.P_C]
+            )
             ring[i] = tr
         return res, ring
 

@@ -26,10 +26,10 @@ SchedulerError, check_scheduler_address = cluster.SchedulerError, cluster.check_
 
 
 def storage_bytes(runs):
-    """The bytes the stores of ``runs`` will hold at least: each run's :func:`frbfast.runup.output_bytes`. A
+    """The bytes the stores of ``runs`` will hold at least: each run's :func:`frbfast.run_start.output_bytes`. A
     run whose case does not build is left out (it fails as its own row)."""
     from ..models import registry
-    from ..runup import output_bytes
+    from ..run_start import output_bytes
 
     total = 0.0
     for run in runs:

@@ -1,5 +1,5 @@
 """The sweep table (sweep.csv, sweep.zarr), its text form, and the one-at-a-time study's tornado
-bars (the figure: :func:`frbfast.plots.tornado`)."""
+bars (the figure: :func:`frbfast.plots_studies.tornado`)."""
 
 from __future__ import annotations
 
