@@ -133,6 +133,8 @@ def _cost(quick):
     t_end = QUICK_T_END_S if quick else None
     walls = {"short": [], "finite": []}
     stats = {}
+    for label in ("short", "finite"):  # compiled (or loaded from the cache) before anything is timed
+        _run({"film_model": label}, 0.01, analyse=False)
     for _ in range(1 if quick else 3):
         for label in ("short", "finite"):
             w, _, st = _run({"film_model": label}, t_end, analyse=False)
