@@ -37,10 +37,9 @@ from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
 from . import point_mass as pm
-from .thermal_films import N_H, films_at_core, heat_core, thermal_row, thermal_rows
+from .thermal_films import N_H, T_SCALE, THERMAL_STATE_NAMES, films_at_core, heat_core, thermal_row, thermal_rows
 from .thermal_block import TH_BETA, TH_CP, TH_RHO15, TH_TMAX, TH_TSUP
 
-THERMAL_STATE_NAMES = ("dT_inner", "dT_outer", "dT_ring")
 X_S, Y_S, X_R, Y_R, VX_S, VY_S, VX_R, VY_R, W_R = (pm.X_S, pm.Y_S, pm.X_R, pm.Y_R, pm.VX_S, pm.VY_S, pm.VX_R, pm.VY_R, pm.W_R)
 T_INNER, T_OUTER, T_RING = 9, 10, 11  # the films' and the ring's temperature rises (K), after the point mass's state
 STATE_NAMES = contract.FRB_STATES + THERMAL_STATE_NAMES
@@ -48,7 +47,6 @@ N_STATE = 12
 N_KINEMATIC = 4
 JAC_WRITES_RHS = True
 N_MARGIN = 4  # 1 - eps of both films, then (t_max - T) / T_SCALE of both films
-T_SCALE = 100.0  # K: the temperature margins' scale
 NFP = dispatch.N_FILM_PARAMS
 _NFL = 2 * dispatch.N_FILM_PARAMS  # both films' parameters (a module constant: stack_empty needs a literal size)
 N_WORK = pm.N_WORK

@@ -19,7 +19,6 @@ from ..film import dispatch
 from ..film.table_kernel import N_META as tk_n_meta
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
-from . import point_mass_thermal as pmt
 from . import thermal_films
 from . import rotor_frb as rf
 from .rotor_frb import F_FI, F_FO, F_IR, F_MR, N_FRB_PARAMS, frb_block, frb_states, block_offsets
@@ -100,8 +99,8 @@ def monitor_packed(t, y, p, tab, work, out):
         out[2 * k] = 1.0 - math.hypot(y[ix] - y[xr], y[iy] - y[yr]) / fl[dispatch.P_C]
         out[2 * k + 1] = 1.0 - math.hypot(y[xr], y[yr]) / fl[NFP + dispatch.P_C]
         tmax = p[_thermal_offset(p, k) + thermal_block.TH_TMAX]
-        out[2 * nf + 2 * k] = (tmax - ti) / pmt.T_SCALE
-        out[2 * nf + 2 * k + 1] = (tmax - to) / pmt.T_SCALE
+        out[2 * nf + 2 * k] = (tmax - ti) / thermal_films.T_SCALE
+        out[2 * nf + 2 * k + 1] = (tmax - to) / thermal_films.T_SCALE
         if out.size >= 4 * nf + 4 * nf:
             o = 4 * nf + 4 * k
             wb = dispatch.wedge_speed(ws, y[wr], int(fl[dispatch.P_WEDGE]))
@@ -136,7 +135,7 @@ def state_names(case):
     """The rotor model's state names, then each FRB's dT_inner, dT_outer, dT_ring (K above the supply)."""
     nf = len(case.frbs)
     tag = (lambda k: f"{k + 1}") if nf > 1 else (lambda k: "")
-    return tuple(case.state_names()) + tuple(f"{s}{tag(k)}" for k in range(nf) for s in pmt.THERMAL_STATE_NAMES)
+    return tuple(case.state_names()) + tuple(f"{s}{tag(k)}" for k in range(nf) for s in thermal_films.THERMAL_STATE_NAMES)
 
 
 def state_atol(case):

@@ -34,6 +34,8 @@ from .thermal_block import (
 )
 
 NFP = dispatch.N_FILM_PARAMS
+THERMAL_STATE_NAMES = ("dT_inner", "dT_outer", "dT_ring")  # one FRB's temperature rises above the supply (K)
+T_SCALE = 100.0  # K: the scale of the temperature margins (t_max - T) / T_SCALE a model's monitor gives
 
 
 @njit(cache=True, fastmath=False, inline="always")
