@@ -138,16 +138,26 @@ def step_factor(fac, err_norm, err_old, h, h_old, predictive):
 
 
 @njit(cache=True, fastmath=False, inline="always")
+def error_scale_if_finite(f0, y, atol, rtol, scale):
+    """The error scale atol + rtol |y| into scale if every entry of the right-hand side f0 is finite (True);
+    False, scale untouched, if one is not."""
+    for i in range(y.size):
+        if not math.isfinite(f0[i]):
+            return False
+    for i in range(y.size):
+        scale[i] = atol[i] + rtol * abs(y[i])
+    return True
+
+
+@njit(cache=True, fastmath=False, inline="always")
 def start_check(fun, monitor, t, y, p, tab, work, f0, scale, atol, rtol, mon, mon_old, n_margin, n_pairs, stats):
     """The right-hand side f0 and the error scale at a chunk's first point, and its monitor: ST_DONE if the
     run may go on, ST_NONFINITE for a non-finite right-hand side, ST_MARGIN for a violated margin (its
     index in stats[S_MARGIN_INDEX])."""
     fun(t, y, p, tab, work, f0)
     stats[S_FEV] += 1
-    for i in range(y.size):
-        if not math.isfinite(f0[i]):
-            return ST_NONFINITE
-        scale[i] = atol[i] + rtol * abs(y[i])
+    if not error_scale_if_finite(f0, y, atol, rtol, scale):
+        return ST_NONFINITE
     bad, _ = monitor_check(monitor, t, y, p, tab, work, mon, mon_old, n_margin, n_pairs, False)
     if bad >= 0:
         stats[S_MARGIN_INDEX] = bad
@@ -175,15 +185,7 @@ def next_derivative(fun, linearised, t, y, p, tab, work, F, Js, Z, z_ev, f0, sca
     else:
         fun(t, y, p, tab, work, f0)
         stats[S_FEV] += 1
-    finite_f = True
-    for i in range(y.size):
-        if not math.isfinite(f0[i]):
-            finite_f = False
-    if not finite_f:
-        return False
-    for i in range(y.size):
-        scale[i] = atol[i] + rtol * abs(y[i])
-    return True
+    return error_scale_if_finite(f0, y, atol, rtol, scale)
 
 
 SHORTER = 1000  # plan_step's answer: a shorter step was set that fits the output buffer (not a status)
