@@ -72,7 +72,7 @@ def _full(quick):
     )
     for label, cav, newton, reps in runs:
         case = load_case("point_mass", {"cavitation_margin": 0.0 if cav == "literal_thesis" else 101325.0})
-        t_end = QUICK_T_END_S if quick else case.duration
+        t_end = QUICK_T_END_S if quick else case.run.duration
         stats = {}
 
         def one():
@@ -140,7 +140,7 @@ def _tolerance(quick):
                 }
     newton_ab = {k: dict(_spread(v), **peaks[k]) for k, v in ab.items()}
     newton_ab["ratio_default_to_0.03"] = newton_ab["default"]["wall_median_s"] / newton_ab["0.03"]["wall_median_s"]
-    return {"t_end_s": t_end or case.duration, "rows": rows, "newton_tol_ab": newton_ab}
+    return {"t_end_s": t_end or case.run.duration, "rows": rows, "newton_tol_ab": newton_ab}
 
 
 # ------------------------------------------------------------------------------ five ways
@@ -161,10 +161,10 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     """frbfast's integrator on a window, as runup() drives it (its Newton choice, the fused
     right-hand side and Jacobian), without the store."""
     _, newton, n_kin, use_jac, _, _ = ru.integrator_plan(
-        registry.model_for(case), case.film_method, newton, case.options.literal_thesis_rule
+        registry.model_for(case), case.run.film_method, newton, case.options.literal_thesis_rule
     )
     p = point_mass.pack_params(case)
-    tab = ru.load_table(case, case.film_method)
+    tab = ru.load_table(case, case.run.film_method)
     work = np.empty(point_mass.N_WORK)
     y = y0.copy()
     st, stats = R.new_state(), R.new_stats()
@@ -209,7 +209,7 @@ def _scipy(method, case, y0, T):
 
     t_eval = np.arange(int(round(T / DT_OUT)) + 1) * DT_OUT
     t_eval = t_eval[t_eval <= T]
-    sol = solve_ivp(f, (0.0, T), y0, method=method, rtol=case.rtol, atol=case.atol, t_eval=t_eval)
+    sol = solve_ivp(f, (0.0, T), y0, method=method, rtol=case.run.rtol, atol=case.run.atol, t_eval=t_eval)
     # solve_ivp does not report its internal steps (sol.t holds the t_eval samples): RHS calls only
     return sol.t, sol.y.T.copy(), {"steps": None, "rhs": int(nfev[0]), "jacobians": int(sol.njev), "status": int(sol.status)}
 
@@ -259,14 +259,14 @@ def _five_ways(quick):
                 ref = _analyse(case, t_r, y_r, "exact")
             rows = []
             ways = [
-                ("frbfast (tables)", lambda: _frbfast(case, y0, T, case.rtol, case.atol), 1 if quick else 3, "table"),
+                ("frbfast (tables)", lambda: _frbfast(case, y0, T, case.run.rtol, case.run.atol), 1 if quick else 3, "table"),
                 (
                     "frbfast (tables, simplified Newton)",
-                    lambda: _frbfast(case, y0, T, case.rtol, case.atol, "simplified"),
+                    lambda: _frbfast(case, y0, T, case.run.rtol, case.run.atol, "simplified"),
                     1 if quick else 3,
                     "table",
                 ),
-                ("frbfast (exact film)", lambda: _frbfast(ref_case, y0, T, case.rtol, case.atol), 1, "exact"),
+                ("frbfast (exact film)", lambda: _frbfast(ref_case, y0, T, case.run.rtol, case.run.atol), 1, "exact"),
                 ("scipy LSODA", lambda: _scipy("LSODA", case, y0, T), 1 if quick else 3, "table"),
                 ("scipy BDF", lambda: _scipy("BDF", case, y0, T), 1 if quick else 3, "table"),
                 ("scipy Radau", lambda: _scipy("Radau", case, y0, T), 1, "table"),

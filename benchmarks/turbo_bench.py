@@ -70,8 +70,8 @@ def run(quick=False):
                 "steps": stats["accepted"],
                 "n_state": getattr(case, "n_state", 9),
                 "read": _read(s),
-                "rtol": case.rtol,
-                "output_dt": case.output_dt,
+                "rtol": case.run.rtol,
+                "output_dt": case.run.output_dt,
             }
     for label, walls in rows.items():
         out[label]["wall_s"] = sorted(walls)[len(walls) // 2]
@@ -88,7 +88,7 @@ def run(quick=False):
             "wall_s": wall,
             "wall_per_simulated_s": wall / sim,
             "rtol": rtol,
-            "output_dt": full.output_dt,
+            "output_dt": full.run.output_dt,
         }
     out["cost_ratio_reduced_to_point_mass"] = (
         out["turbocharger reduced (8 modes)"]["wall_per_simulated_s"] / out["point mass"]["wall_per_simulated_s"]

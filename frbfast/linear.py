@@ -107,13 +107,13 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     pm_case = dc_replace(
         c,
         shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
-        film_method=case.film_method,
+        run=case.run,
         options=case.options,
         drag=case.drag,
         gravity=case.gravity,
     )  # the rotor's shared run options
-    if tables is None and case.film_method == "table":  # this FRB's films (finite: their sections)
-        tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.film_method))
+    if tables is None and case.run.film_method == "table":  # this FRB's films (finite: their sections)
+        tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film_method))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     geo = c.geometry
     if rpm > 0 and c.thermal is not None:  # thermal films: at their steady temperatures (frbfast.thermal)
@@ -126,8 +126,10 @@ def frb_jacobian(case, rpm, k=0, tables=None):
         eq = equilibrium.solve(pm_case, rpm, tables=tables) if rpm > 0 else None
     y = eq.state() if eq is not None else np.zeros(9)
     ws = rpm * params.RPM
-    offsets = packing.finite_offsets([geo], case.options, case.film_method)[0]
-    fi, fo = packing.frb_films(geo, case.options, method=case.film_method, n_points=case.rectangle_points, finite_offsets=offsets)
+    offsets = packing.finite_offsets([geo], case.options, case.run.film_method)[0]
+    fi, fo = packing.frb_films(
+        geo, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
+    )
     steps = np.empty(frb.N_INPUTS)
     C = c.geometry.C_inner
     steps[:] = 1e-7 * C

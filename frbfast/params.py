@@ -1,7 +1,7 @@
-"""Validated parameters (SI units): the film formulation, the bearing, the shaft, the speed profile and the
-point-mass case. Every value passes a check of :mod:`frbfast.checks` (re-exported here: ``params.check_real``
-...), which raises :class:`ParameterError` naming the parameter, the value and the allowed range, before any
-compiled code runs.
+"""Validated parameters (SI units): the film formulation, the bearing, the shaft, the speed profile, a run's
+settings and the point-mass case. Every value passes a check of :mod:`frbfast.checks` (re-exported here:
+``params.check_real`` ...), which raises :class:`ParameterError` naming the parameter, the value and the
+allowed range, before any compiled code runs.
 """
 
 from __future__ import annotations
@@ -316,42 +316,87 @@ class SpeedProfile:
 # -------------------------------------------------------------------------------- the case
 
 
-def check_run_options(case):
-    """Check the run options a point-mass case and a rotor case share (each names its own defaults once: the
-    point-mass case's fields; a rotor case takes its first FRB case's): gravity (m/s^2), t_end (s), the
-    tolerances, the output interval (s), the film method with the film model it evaluates, the rectangle
-    rule's samples, the drag switch."""
-    check_bool("drag", case.drag)
-    check_real("gravity", case.gravity, unit="m/s^2", lo=0.0, lo_open=False)
-    if case.t_end is not None:
-        positive("t_end", case.t_end, "s")
-    check_real("rtol", case.rtol, lo=1e-13, hi=0.1, lo_open=False)
-    positive("atol", case.atol, "m")
-    positive("output_dt", case.output_dt, "s")
-    check_choice("film", case.film_method, METHODS)
-    check_film_model(case.options, case.film_method)
-    check_int("rectangle_points", case.rectangle_points, lo=3, hi=100_000)  # more adds nothing but time
-
-
 @dataclass(frozen=True)
-class PointMassCase:
-    """A point-mass FRB simulation case (docs/frb-model.md section 5)."""
+class RunSettings:
+    """How a run-up is run, whatever its bearing and rotor: the speed profile, the simulated time, the
+    integrator's tolerances, the output interval and the film method. One record for every kind of case
+    (a point-mass case's, a rotor case's), its defaults written here once (the case keys' defaults).
 
-    name: str
-    geometry: FRBGeometry
-    ring: Ring
-    shaft: PointMassShaft
+    speed : SpeedProfile        the prescribed shaft speed
+    t_end : float or None       simulated time (s); None: the end of the speed profile
+    rtol : float                the integrator's relative tolerance (1e-13 .. 0.1)
+    atol : float                its absolute tolerance (m; a thermal model's temperatures have their own)
+    output_dt : float           output interval (s)
+    film_method : str           how the films are evaluated: "table", "exact" or "rectangle" (METHODS)
+    rectangle_points : int      samples of the rectangle rule around each film (film_method "rectangle")
+    """
+
     speed: SpeedProfile
-    options: FilmOptions = field(default_factory=FilmOptions)
-    drag: bool = True
-    gravity: float = G_THESIS
     t_end: float | None = None
     rtol: float = 1e-3
     atol: float = 1e-10
     output_dt: float = 1e-5
     film_method: str = "table"
+    rectangle_points: int = 100
+
+    def __post_init__(self):
+        if not isinstance(self.speed, SpeedProfile):
+            raise ParameterError(f"speed = {self.speed!r}: expected a frbfast.params.SpeedProfile")
+        if self.t_end is not None:
+            positive("t_end", self.t_end, "s")
+        check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
+        positive("atol", self.atol, "m")
+        positive("output_dt", self.output_dt, "s")
+        check_choice("film", self.film_method, METHODS)
+        check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)  # more adds nothing but time
+
+    @property
+    def duration(self):
+        """Simulated time (s): t_end if given, else the end of the speed profile."""
+        return self.t_end if self.t_end is not None else self.speed.t_end
+
+
+RUN_SETTINGS = tuple(f.name for f in fields(RunSettings))  # the run's knobs, as case.with_options takes them
+
+
+def split_changes(case, changes):
+    """(the case's run with the changes to it, the other changes): ``case.with_options``'s keyword
+    arguments sorted into the run's (:data:`RUN_SETTINGS`) and the case's own."""
+    run = {k: v for k, v in changes.items() if k in RUN_SETTINGS}
+    rest = {k: v for k, v in changes.items() if k not in RUN_SETTINGS}
+    base = rest.pop("run", case.run)  # a whole run given, then its fields changed
+    return (replace(base, **run) if run else base), rest
+
+
+def check_case_options(case):
+    """Check what a point-mass case and a rotor case share beside their run (each names its own defaults
+    once: the point-mass case's fields; a rotor case takes its first FRB case's): the drag switch, gravity
+    (m/s^2), and the film model against the run's film method, which must evaluate it."""
+    if not isinstance(case.run, RunSettings):
+        raise ParameterError(f"run = {case.run!r}: expected a frbfast.params.RunSettings")
+    check_bool("drag", case.drag)
+    check_real("gravity", case.gravity, unit="m/s^2", lo=0.0, lo_open=False)
+    check_film_model(case.options, case.run.film_method)
+
+
+@dataclass(frozen=True)
+class PointMassCase:
+    """A point-mass FRB simulation case (docs/frb-model.md section 5): the bearing (``geometry``, ``ring``,
+    the film formulation ``options``, the oil's ``thermal`` model or None for isothermal films), the shaft
+    (``shaft``: a point mass at the bearing), the physics switches ``drag`` (the films' traction forces)
+    and ``gravity`` (m/s^2), and how it is run (``run``: speed profile, tolerances, output interval, film
+    method).
+    """
+
+    name: str
+    geometry: FRBGeometry
+    ring: Ring
+    shaft: PointMassShaft
+    run: RunSettings
+    options: FilmOptions = field(default_factory=FilmOptions)
+    drag: bool = True
+    gravity: float = G_THESIS
     thermal: object = None  # a frbfast.thermal_params.ThermalModel: the films' temperatures as states
-    rectangle_points: int = 100  # samples of the rectangle rule around each film (film_method "rectangle")
 
     def __post_init__(self):
         if self.thermal is not None and not all(
@@ -360,7 +405,7 @@ class PointMassCase:
             raise ParameterError(
                 f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel or None (isothermal)"
             )
-        check_run_options(self)
+        check_case_options(self)
         if self.thermal is not None and self.options.outer_seal_leakage is not None:
             raise ParameterError(
                 f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
@@ -368,13 +413,11 @@ class PointMassCase:
                 "side flow only; drop the oil (an isothermal run) or the seal"
             )
 
-    @property
-    def duration(self):
-        """Simulated time (s): t_end if given, else the end of the speed profile."""
-        return self.t_end if self.t_end is not None else self.speed.t_end
-
     def with_options(self, **changes):
-        return replace(self, **changes)
+        """The case with fields changed: its own (``drag``, ``options``, ...) or its run's
+        (:data:`RUN_SETTINGS`: ``rtol``, ``film_method``, ...), each by its name."""
+        run, rest = split_changes(self, changes)
+        return replace(self, run=run, **rest)
 
     def describe(self):
         """The formulation recorded with every output."""
@@ -385,9 +428,9 @@ class PointMassCase:
             drag=self.drag,
             gravity_m_s2=self.gravity,
             unbalance_tangential=self.shaft.unbalance_tangential,
-            film=self.film_method,
+            film=self.run.film_method,
             thermal=None if self.thermal is None else self.thermal.describe(),
         )
-        if self.film_method == "rectangle":
-            d["rectangle_points"] = self.rectangle_points
+        if self.run.film_method == "rectangle":
+            d["rectangle_points"] = self.run.rectangle_points
         return d

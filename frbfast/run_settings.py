@@ -51,9 +51,9 @@ class Settings(NamedTuple):
 def settings_of(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol):
     """The run's :class:`Settings` from runup's arguments and the case's defaults, each checked by name."""
     case = model.case
-    method = params.check_choice("film", film or case.film_method, params.METHODS)
-    dt = params.positive("dt", dt if dt is not None else case.output_dt, "s")
-    t_end = params.positive("t_end", t_end if t_end is not None else case.duration, "s")
+    method = params.check_choice("film", film or case.run.film_method, params.METHODS)
+    dt = params.positive("dt", dt if dt is not None else case.run.output_dt, "s")
+    t_end = params.positive("t_end", t_end if t_end is not None else case.run.duration, "s")
     if t_end < 2 * dt:
         raise params.ParameterError(
             f"dt = {dt!r} s: a run of t_end = {t_end!r} s needs outputs at least every "
@@ -68,11 +68,11 @@ def settings_of(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, new
     newton_choice = params.check_choice("newton", newton, NEWTON_CHOICES)
     plan = integrator_plan(model, method, newton_choice, case.options.literal_thesis_rule)
     newton_tol = (
-        float(radau.newton_tolerance(case.rtol, plan.newton_code))
+        float(radau.newton_tolerance(case.run.rtol, plan.newton_code))
         if newton_tol is None
         else params.check_real("newton_tol", newton_tol, lo=0.0, hi=1.0)
     )
-    return Settings(method, dt, t_end, case.rtol, case.atol, chunk, h_max, h_min, h_jump, plan.newton, newton_tol, plan)
+    return Settings(method, dt, t_end, case.run.rtol, case.run.atol, chunk, h_max, h_min, h_jump, plan.newton, newton_tol, plan)
 
 
 def check_options(case, s, resume, out, accept_inaccurate_table, verify, outside_validity):
@@ -82,18 +82,18 @@ def check_options(case, s, resume, out, accept_inaccurate_table, verify, outside
     params.check_bool("accept_inaccurate_table", accept_inaccurate_table)
     params.check_bool("verify", verify)
     params.check_choice("outside_validity", outside_validity, validity.POLICIES)
-    if verify and case.rtol / VERIFY_FACTOR < 1e-13:
+    if verify and case.run.rtol / VERIFY_FACTOR < 1e-13:
         raise params.ParameterError(
-            f"rtol = {case.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must be >= 1e-13"
+            f"rtol = {case.run.rtol!r}: verify=True reruns at rtol / {VERIFY_FACTOR:g}, which must be >= 1e-13"
         )
     if s.t_end > params.MAX_PROFILE_S:
         raise params.ParameterError(
             f"t_end = {s.t_end!r} s: allowed <= {params.MAX_PROFILE_S:g} s of simulated time "
             "(a run-up takes seconds; split a longer run)"
         )
-    if case.rtol > RTOL_CONVERGED:
+    if case.run.rtol > RTOL_CONVERGED:
         warnings.warn(
-            f"rtol = {case.rtol:g}: above {RTOL_CONVERGED:g} the run's maxima, jump speeds and whirl ratios "
+            f"rtol = {case.run.rtol:g}: above {RTOL_CONVERGED:g} the run's maxima, jump speeds and whirl ratios "
             "are not converged (they move with the tolerance); use the "
             "default rtol, or --verify to see how far they move",
             params.AccuracyWarning,

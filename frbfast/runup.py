@@ -138,7 +138,7 @@ def runup(
         store, start = open_store(out, model, p, s, resume)
         result = _integrate(model, p, tab, store, start, s, progress, outside_validity)
     if verify:
-        tight = case.with_options(rtol=case.rtol / VERIFY_FACTOR, atol=case.atol / VERIFY_FACTOR)
+        tight = case.with_options(rtol=case.run.rtol / VERIFY_FACTOR, atol=case.run.atol / VERIFY_FACTOR)
         vpath = Path(out).parent / f"{Path(out).stem}_verify.zarr"
         result.verification = runup(
             tight,
@@ -179,7 +179,7 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
     )
     n_step_out = np.zeros(1, dtype=np.int64)
     flags, opts = radau.settings(
-        case.rtol,
+        case.run.rtol,
         s.dt,
         h_min=s.h_min,
         h_max=s.h_max,
@@ -332,7 +332,7 @@ def _compile(model):
 def compile_for(case, film=None, dt=None):
     """Compile (or load from numba's cache) every kernel a run of ``case`` needs, by a short run-up of it
     (0.01 s, or three output intervals ``dt``) into a temporary directory that is removed again."""
-    dt = dt if dt is not None else case.output_dt
+    dt = dt if dt is not None else case.run.output_dt
     with tempfile.TemporaryDirectory(prefix="frbfast-compile-") as d:
         runup(case, film=film, out=Path(d) / "run.zarr", dt=dt, t_end=max(0.01, 3.0 * dt), progress=False)
 

@@ -56,12 +56,12 @@ def turbo():
 def _frb_state(case, k, rpm):
     eq, dL = linear.frb_jacobian(case, rpm, k)
     c = case.frbs[k]
-    tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.film_method))
+    tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film_method))
     fi, fo = packing.frb_films(
         c.geometry,
         case.options,
-        method=case.film_method,
-        finite_offsets=packing.finite_offsets([c.geometry], case.options, case.film_method)[0],
+        method=case.run.film_method,
+        finite_offsets=packing.finite_offsets([c.geometry], case.options, case.run.film_method)[0],
     )
     return eq, dL, (fi, fo, tables)
 
@@ -129,7 +129,7 @@ def test_the_static_stiffness_matches_the_equilibrium_solver(turbo):
     co = linear.film_coefficients(dL)
     load = linear.bearing_static_loads(turbo.rotor, turbo.gravity)[1]
     c = turbo.frbs[1]
-    kw = dict(film_method=turbo.film_method, options=turbo.options, drag=turbo.drag, gravity=turbo.gravity)
+    kw = dict(run=turbo.run, options=turbo.options, drag=turbo.drag, gravity=turbo.gravity)
     dw = 1e-3 * load
     a = equilibrium.solve(replace(c, shaft=replace(c.shaft, m_shaft=load / turbo.gravity), **kw), rpm)
     b = equilibrium.solve(replace(c, shaft=replace(c.shaft, m_shaft=(load + dw) / turbo.gravity), **kw), rpm)

@@ -106,7 +106,7 @@ def test_flux_continuous_film_model_needs_the_rectangle_rule():
     assert fc.formulation["film_model"] == "short_flux_continuous"
     assert fc.torque_inner != clipped.torque_inner and fc.fy != clipped.fy
     case = load_case("point_mass", {"film_model": "short_flux_continuous", "film": "rectangle", "rectangle_points": 400})
-    assert case.rectangle_points == 400 and case.describe()["rectangle_points"] == 400
+    assert case.run.rectangle_points == 400 and case.describe()["rectangle_points"] == 400
     from frbfast.film import dispatch
     from frbfast.models import point_mass
 

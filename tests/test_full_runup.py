@@ -23,7 +23,7 @@ def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path, request):
     else:
         case = load_case("point_mass", {"cavitation_margin": 101325.0})
         r = ru.runup(case, dt=1e-4, out=tmp_path / "r", progress=False)
-    assert r.case.drag and r.case.duration == pytest.approx(9.0)
+    assert r.case.drag and r.case.run.duration == pytest.approx(9.0)
     assert r.status == "complete" and r.t[-1] == pytest.approx(9.0)
     assert r.shaft_speed_rpm[-1] == pytest.approx(225000.0, rel=1e-6)
     late = r.shaft_speed_rpm > 5000.0
@@ -42,7 +42,7 @@ def test_literal_thesis_jump_steps_keep_the_tolerance(tmp_path, literal_thesis_r
     jump step (the whole run-up's first 1.5 s) agrees with a tight run (rtol 1e-4, h_jump 1e-7 s) to
     within rtol of the ring speed ratio (measured: 3e-5; the same within 6e-5 for h_jump from 1e-4 to
     1e-6 s)."""
-    assert literal_thesis_run.case.rtol == pytest.approx(1e-3) and ru.DEFAULT_H_JUMP > 1e-7
+    assert literal_thesis_run.case.run.rtol == pytest.approx(1e-3) and ru.DEFAULT_H_JUMP > 1e-7
     assert literal_thesis_run.stats["rhs_jumps"] > 5000 and literal_thesis_run.stats["jump_steps"] > 0
     case = load_case("point_mass", {"cavitation_margin": 0.0, "rtol": 1e-4})
     tight = ru.runup(case, t_end=1.5, dt=1e-4, out=tmp_path / "tight", progress=False, h_jump=1e-7)

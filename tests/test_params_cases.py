@@ -6,7 +6,7 @@ import pytest
 
 from frbfast import film
 from frbfast.cases import BeamCaseSpec, SensitivityStudy, load_case, parse_override
-from frbfast.params import FRBGeometry, ParameterError, PointMassCase, SpeedProfile
+from frbfast.params import FRBGeometry, ParameterError, PointMassCase, RunSettings, SpeedProfile
 
 GEO = dict(
     R_shaft=3e-3, R_ring_outer=5.5e-3, C_inner=15e-6, C_outer=36e-6, L_inner=4e-3, L_outer=7e-3, mu_inner=12e-3, mu_outer=12e-3
@@ -14,14 +14,35 @@ GEO = dict(
 FILM = dict(clearance=15e-6, length=4e-3, radius=3e-3, viscosity=12e-3, dx=1e-6, dy=0.0)
 
 
+def test_a_case_carries_its_run_as_one_record():
+    """The run (speed, t_end, tolerances, output interval, film method) is one validated record with its
+    defaults written once: a case's keys fill it, with_options changes it by each field's name and leaves
+    the bearing alone, and a bad value is refused by the record, naming it."""
+    pm = load_case("point_mass")
+    assert isinstance(pm.run, RunSettings) and pm.run.rtol == 1e-3 and pm.run.film_method == "table"
+    bare = load_case("point_mass", {"rtol": 2e-4, "film": "exact", "t_end": 0.5})
+    assert (bare.run.rtol, bare.run.film_method, bare.run.duration) == (2e-4, "exact", 0.5)
+    assert bare.run.atol == RunSettings.atol and bare.run.output_dt == RunSettings.output_dt
+    tight = pm.with_options(rtol=1e-5, drag=False)
+    assert tight.run == RunSettings(**{**pm.run.__dict__, "rtol": 1e-5}) and not tight.drag
+    assert tight.geometry == pm.geometry and tight.ring == pm.ring and pm.run.rtol == 1e-3
+    for bad, words in (({"rtol": 0.5}, "rtol = 0.5"), ({"output_dt": 0.0}, "output_dt = 0"), ({"film_method": "fd"}, "film")):
+        with pytest.raises(ParameterError, match=words):
+            RunSettings(pm.run.speed, **bad)
+        with pytest.raises(ParameterError, match=words):
+            pm.with_options(**bad)
+    with pytest.raises(ParameterError, match="expected a frbfast.params.SpeedProfile"):
+        RunSettings((0.0, 1.0))
+
+
 def test_bundled_cases_load():
     pm = load_case("point_mass")
     assert isinstance(pm, PointMassCase)
     assert pm.options.wedge == "thesis" and pm.options.cavitation_margin == 101325.0
-    assert math.isclose(pm.speed.t_end, 9.0)  # 0..225,000 RPM at 25,000 RPM/s
-    assert math.isclose(pm.speed.w_rad_s[-1], 3750 * 2 * math.pi)
+    assert math.isclose(pm.run.speed.t_end, 9.0)  # 0..225,000 RPM at 25,000 RPM/s
+    assert math.isclose(pm.run.speed.w_rad_s[-1], 3750 * 2 * math.pi)
     v = load_case("verification")
-    assert v.speed.w_rad_s == (4 * math.pi,) and v.duration == 4.0
+    assert v.run.speed.w_rad_s == (4 * math.pi,) and v.run.duration == 4.0
     assert isinstance(load_case("demonstrator"), BeamCaseSpec)
     s = load_case("sensitivity")
     assert isinstance(s, SensitivityStudy) and len(s.variants) == 8

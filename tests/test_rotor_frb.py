@@ -2,6 +2,7 @@
 the linearised bearing and the demonstrator case."""
 
 import json
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -155,17 +156,23 @@ def test_a_rotor_case_has_its_own_run_options():
     taken from the first FRB only where not given, and with_options keeps the whole case one record."""
     spec = load_case("demonstrator")
     case = beam_case.from_spec(spec)
-    assert case.rtol == spec.bearing.rtol and case.options == spec.bearing.options and case.speed == spec.bearing.speed
+    assert (
+        case.run.rtol == spec.bearing.run.rtol
+        and case.options == spec.bearing.options
+        and case.run.speed == spec.bearing.run.speed
+    )
     with pytest.raises(AttributeError):
         _ = case.geometry  # an FRB's, not the rotor's: case.frbs[k].geometry
     tight = case.with_options(rtol=1e-5, drag=False)
-    assert tight.rtol == 1e-5 and not tight.drag
-    assert all(c.rtol == 1e-5 and not c.drag for c in tight.frbs) and tight.spec.bearing.rtol == 1e-5
+    assert tight.run.rtol == 1e-5 and not tight.drag
+    assert all(c.run.rtol == 1e-5 and not c.drag for c in tight.frbs) and tight.spec.bearing.run.rtol == 1e-5
     with pytest.raises(params.ParameterError, match="not a run option"):
         case.with_options(C_inner=1e-5)
-    own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, rtol=1e-4)
-    assert own.rtol == 1e-4 and own.atol == spec.bearing.atol
-    # one check for the run options of both kinds of case (params.check_run_options), the same limits
+    own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, run=replace(spec.bearing.run, rtol=1e-4))
+    assert own.run.rtol == 1e-4 and own.run.atol == spec.bearing.run.atol and own.frb.run.rtol == spec.bearing.run.rtol
+    assert case.with_options(run=own.run, atol=1e-9).run == replace(own.run, atol=1e-9)
+    # one check for the run settings of both kinds of case (params.RunSettings) and one for their options
+    # (params.check_case_options): the same limits
     for bad, words in (
         ({"rectangle_points": 10**6}, "rectangle_points = 1000000"),
         ({"rtol": 0.5}, "rtol = 0.5"),
@@ -173,7 +180,7 @@ def test_a_rotor_case_has_its_own_run_options():
         ({"output_dt": -1.0}, "output_dt = -1"),
     ):
         with pytest.raises(params.ParameterError, match=words):
-            rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, **bad)
+            case.with_options(**bad)
         with pytest.raises(params.ParameterError, match=words):
             spec.bearing.with_options(**bad)
 

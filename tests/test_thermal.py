@@ -336,7 +336,7 @@ def test_linear_coefficients_of_thermal_films_are_those_at_their_steady_temperat
     pm_case = dc_replace(
         c,
         shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
-        film_method=case.film_method,
+        run=case.run,
         options=case.options,
         drag=case.drag,
         gravity=case.gravity,

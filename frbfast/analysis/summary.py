@@ -240,7 +240,7 @@ def analyse(result, t_block=spectra.DEFAULT_T_BLOCK_S, d_rpm=spectra.DEFAULT_D_R
         from . import verify
 
         tight = analyse(result.verification, t_block=t_block, d_rpm=d_rpm, whirl_hz=whirl_hz)
-        summary["verification"] = verify.compare(summary, tight.summary, result.case.rtol, result.verification.case.rtol)
+        summary["verification"] = verify.compare(summary, tight.summary, result.case.run.rtol, result.verification.case.run.rtol)
     return RunupAnalysis(waterfalls=wfs, lines=lines, jumps=jl, whirl_ratios=ratios, summary=summary)
 
 

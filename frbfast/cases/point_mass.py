@@ -168,6 +168,7 @@ def flag(label, raw, key, default):
 
 
 PM = params.PointMassCase  # its fields' defaults are the case keys' (one place for each)
+RUN = params.RunSettings  # the run's defaults
 
 
 def from_keys(label, raw, m_shaft=None, rotor=False):
@@ -194,23 +195,31 @@ def from_keys(label, raw, m_shaft=None, rotor=False):
         geometry=geo,
         ring=ring,
         shaft=shaft,
-        speed=_speed(label, raw),
+        run=run_of(label, raw),
         options=_options(label, raw, rotor),
         drag=flag(label, raw, "drag", PM.drag),
         gravity=raw.get("gravity", PM.gravity),
-        t_end=raw.get("t_end"),
-        rtol=raw.get("rtol", PM.rtol),
-        atol=raw.get("atol", PM.atol),
-        output_dt=raw.get("output_dt", PM.output_dt),
-        film_method=raw.get("film", PM.film_method if raw.get("outer_seal_leakage") is None else "exact"),
         thermal=thermal,
-        rectangle_points=raw.get("rectangle_points", PM.rectangle_points),
+    )
+
+
+def run_of(label, raw):
+    """The :class:`frbfast.params.RunSettings` of checked keys (the film method defaults to "exact" for
+    sealed ends, which the tables do not carry)."""
+    return params.RunSettings(
+        speed=_speed(label, raw),
+        t_end=raw.get("t_end"),
+        rtol=raw.get("rtol", RUN.rtol),
+        atol=raw.get("atol", RUN.atol),
+        output_dt=raw.get("output_dt", RUN.output_dt),
+        film_method=raw.get("film", RUN.film_method if raw.get("outer_seal_leakage") is None else "exact"),
+        rectangle_points=raw.get("rectangle_points", RUN.rectangle_points),
     )
 
 
 def case_keys(case):
     """The flat case keys (SI values) that rebuild a point-mass case exactly (:func:`build`)."""
-    g, o = case.geometry, case.options
+    g, o, run = case.geometry, case.options, case.run
     d = {
         f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
     }
@@ -220,7 +229,7 @@ def case_keys(case):
         I_ring=case.ring.I_ring,
         unbalance_kgm=case.shaft.unbalance_kgm,
         unbalance_tangential=case.shaft.unbalance_tangential,
-        speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(case.speed.t_s, case.speed.w_rad_s)],
+        speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(run.speed.t_s, run.speed.w_rad_s)],
         wedge=o.wedge,
         shear=o.shear,
         edge_pressure=o.edge_pressure,
@@ -229,15 +238,15 @@ def case_keys(case):
         torque=o.torque,
         drag=case.drag,
         gravity=case.gravity,
-        rtol=case.rtol,
-        atol=case.atol,
-        output_dt=case.output_dt,
-        film=case.film_method,
+        rtol=run.rtol,
+        atol=run.atol,
+        output_dt=run.output_dt,
+        film=run.film_method,
     )
-    if case.rectangle_points != params.PointMassCase.rectangle_points:
-        d["rectangle_points"] = case.rectangle_points
-    if case.t_end is not None:
-        d["t_end"] = case.t_end
+    if run.rectangle_points != RUN.rectangle_points:
+        d["rectangle_points"] = run.rectangle_points
+    if run.t_end is not None:
+        d["t_end"] = run.t_end
     if o.outer_seal_leakage is not None:  # written only where it is not the default (open ends)
         d["outer_seal_leakage"] = o.outer_seal_leakage
     if case.ring.locked:  # written only where it is not the default (floating)

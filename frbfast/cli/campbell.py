@@ -46,7 +46,7 @@ def run(args):
     n_modes = None if args.n_modes is None else params.check_int("--n-modes", args.n_modes, lo=0)
     n = params.check_int("--points", args.points, lo=2)
     case = _rotor_case(spec, args.case, n_modes)
-    rpm_max = args.rpm_max if args.rpm_max is not None else float(np.max(case.speed.w_rad_s)) / params.RPM
+    rpm_max = args.rpm_max if args.rpm_max is not None else float(np.max(case.run.speed.w_rad_s)) / params.RPM
     params.positive("--rpm-max", rpm_max, "RPM")
     f_max = None if args.f_max_hz is None else params.positive("--f-max-hz", args.f_max_hz, "Hz")
     out = common.out_dir(args.out, f"frbfast-campbell-{case.name}-")

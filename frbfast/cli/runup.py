@@ -122,8 +122,8 @@ def _snapshot_args(args, case):
     from ..cases import BeamCaseSpec, RotorSpec
 
     c = case.bearing if isinstance(case, (BeamCaseSpec, RotorSpec)) else case  # its speed and duration, no rotor built
-    t_end = args.t_end if args.t_end is not None else c.duration
-    prof = c.speed
+    t_end = args.t_end if args.t_end is not None else c.run.duration
+    prof = c.run.speed
     t = np.concatenate([[0.0], [x for x in prof.t_s if x < t_end], [t_end]])
     rpm = np.interp(t, prof.t_s, prof.w_rad_s) / params.RPM
     lo, hi = float(rpm.min()), float(rpm.max())

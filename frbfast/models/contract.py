@@ -62,7 +62,7 @@ FRB_STATES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
 def method_code(case):
     """The films' METHOD_* code of a case (:func:`frbfast.film.packing.method_code`): its film model
     evaluated by its film method. Every film of a run shares it."""
-    return packing.method_code(case.options, case.film_method)
+    return packing.method_code(case.options, case.run.film_method)
 
 
 @dataclass(frozen=True)

@@ -133,11 +133,11 @@ def pack(case):
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
-    offsets = packing.finite_offsets([case.geometry], case.options, case.film_method)[0]
+    offsets = packing.finite_offsets([case.geometry], case.options, case.run.film_method)[0]
     fi, fo = packing.frb_films(
-        case.geometry, case.options, method=case.film_method, n_points=case.rectangle_points, finite_offsets=offsets
+        case.geometry, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
     )
-    return mp, fi, fo, case.speed.packed()
+    return mp, fi, fo, case.run.speed.packed()
 
 
 # ------------------------------------------------------------- integrator-facing functions
@@ -305,7 +305,7 @@ def build(case):
         monitor=monitor_packed,
         film_outputs_along=film_outputs_along,
         n_work=N_WORK,
-        state_atol=np.full(N_STATE, case.atol),
+        state_atol=np.full(N_STATE, case.run.atol),
         jac_writes_rhs=JAC_WRITES_RHS,
         kinematic_full=N_KINEMATIC,
         kinematic_simplified=0,

@@ -200,7 +200,7 @@ def n_slow(case):
 def state_atol(case):
     """Absolute tolerances per state: the case's atol for the point mass's nine, ATOL_TEMPERATURE_K for the
     temperatures (an atol in metres would ask the temperatures for 1e-10 K while they are near the supply's)."""
-    return np.array([case.atol] * 9 + [thermal_block.ATOL_TEMPERATURE_K] * 3)
+    return np.array([case.run.atol] * 9 + [thermal_block.ATOL_TEMPERATURE_K] * 3)
 
 
 def n_margin(p):

@@ -44,9 +44,8 @@ N_FRB_PARAMS = F_FO + dispatch.N_FILM_PARAMS
 N_WORK = 2 * dispatch.N_OUT + frb.N_LOADS
 
 
-RUN_OPTIONS = tuple(
-    "speed options drag gravity unbalance_tangential t_end rtol atol output_dt film_method rectangle_points".split()
-)
+CASE_OPTIONS = ("options", "drag", "gravity", "unbalance_tangential")  # a rotor case's own, beside its run
+RUN_OPTIONS = ("run",) + CASE_OPTIONS  # what a rotor case shares across its FRBs
 
 
 def run_options_of(pm_case):
@@ -59,10 +58,11 @@ def run_options_of(pm_case):
 class RotorCase:
     """A rotor case: the assembled rotor, one :class:`frbfast.params.PointMassCase` per FRB (one per
     ``rotor.bearings`` entry; ``frb`` the first, ``more_frbs`` the others) for its geometry, oils
-    and ring (their shaft masses unused), and the run's own options, shared by every FRB: the
-    speed profile, the film formulation ``options``, ``drag``, ``gravity`` (m/s^2), the unbalance's
-    run-up term, the tolerances, the output interval (s), the film method. An option not given
-    is the first FRB case's (so ``RotorCase(name, rotor, frb)`` runs as that FRB case would)."""
+    and ring (their shaft masses unused), and what every FRB shares: the run (``run``, a
+    :class:`frbfast.params.RunSettings`: speed profile, tolerances, output interval, film method),
+    the film formulation ``options``, ``drag``, ``gravity`` (m/s^2) and the unbalance's run-up
+    term. One not given is the first FRB case's (so ``RotorCase(name, rotor, frb)`` runs as that
+    FRB case would)."""
 
     name: str
     rotor: beam.Rotor
@@ -71,40 +71,33 @@ class RotorCase:
     unbalance_scale: float = 1.0  # multiplies the rotor's unbalance vectors (kg m per unit)
     more_frbs: tuple = ()
     spec: object = None  # the BeamCaseSpec it was built from (from_spec), what run stores record
-    speed: params.SpeedProfile = None
+    run: params.RunSettings = None
     options: params.FilmOptions = None
     drag: bool = None
     gravity: float = None
     unbalance_tangential: bool = None
-    t_end: float = None
-    rtol: float = None
-    atol: float = None
-    output_dt: float = None
-    film_method: str = None
-    rectangle_points: int = None
 
     def __post_init__(self):
         for k, v in run_options_of(self.frb).items():
             if getattr(self, k) is None:
                 object.__setattr__(self, k, v)
         params.check_bool("unbalance_tangential", self.unbalance_tangential)
-        params.check_run_options(self)
+        params.check_case_options(self)
 
     @property
     def frbs(self):
         return (self.frb,) + tuple(self.more_frbs)
 
-    @property
-    def duration(self):
-        """Simulated time (s): t_end if given, else the end of the speed profile."""
-        return self.t_end if self.t_end is not None else self.speed.t_end
-
     def with_options(self, **changes):
-        """The case with run options changed (any of RUN_OPTIONS; the FRB cases and the spec it
-        was built from follow, so the case stays one record)."""
-        bad = [k for k in changes if k not in RUN_OPTIONS]
+        """The case with shared options changed: its run (``run``, or its fields by name,
+        :data:`frbfast.params.RUN_SETTINGS`: ``rtol``, ``film_method``, ...) or its own
+        (CASE_OPTIONS); the FRB cases and the spec it was built from follow, so the case stays one
+        record."""
+        allowed = ("run",) + params.RUN_SETTINGS + CASE_OPTIONS
+        bad = [k for k in changes if k not in allowed]
         if bad:
-            raise params.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(RUN_OPTIONS)}")
+            raise params.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(allowed)}")
+        run, rest = params.split_changes(self, changes)
         frb_changes = {k: v for k, v in changes.items() if k != "unbalance_tangential"}
         spec = None if self.spec is None else replace(self.spec, bearing=self.spec.bearing.with_options(**frb_changes))
         return replace(
@@ -112,7 +105,8 @@ class RotorCase:
             frb=self.frb.with_options(**frb_changes),
             more_frbs=tuple(c.with_options(**frb_changes) for c in self.more_frbs),
             spec=spec,
-            **changes,
+            run=run,
+            **rest,
         )
 
     def describe(self):
@@ -123,7 +117,7 @@ class RotorCase:
             drag=self.drag,
             gravity_m_s2=self.gravity,
             unbalance_tangential=self.unbalance_tangential,
-            film=self.film_method,
+            film=self.run.film_method,
             rotor=self.rotor.description,
             rotor_dof=self.rotor.n,
             n_frb=len(self.frbs),
@@ -172,17 +166,17 @@ def pack_params(case, film=None):
     head[H_N], head[H_NF], head[H_G] = n, len(frbs), case.gravity
     head[H_UNBT] = 1.0 if case.unbalance_tangential else 0.0
     head[H_DRAG] = 1.0 if case.drag else 0.0
-    prof = case.speed.packed()
+    prof = case.run.speed.packed()
     head[H_NK] = prof.shape[1]
     blocks = []
     cols = []
-    offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.film_method)
+    offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.run.film_method)
     for (ix, iy), c, off in zip(rot.bearings, frbs, offsets):
         fi, fo = packing.frb_films(
             c.geometry,
             case.options,
-            method=case.film_method,  # shared formulation
-            n_points=case.rectangle_points,
+            method=case.run.film_method,  # shared formulation
+            n_points=case.run.rectangle_points,
             finite_offsets=off,
         )
         blocks.append(np.concatenate([[ix, iy, c.ring.m_ring, c.ring.spin_inertia], fi, fo]))
@@ -427,7 +421,7 @@ def build(case):
         monitor=monitor_packed,
         film_outputs_along=film_outputs_along,
         n_work=N_WORK,
-        state_atol=np.full(len(case.state_names()), case.atol),
+        state_atol=np.full(len(case.state_names()), case.run.atol),
         jac_writes_rhs=False,
         kinematic_full=n_kin,
         kinematic_simplified=n_kin,

@@ -141,7 +141,7 @@ def state_names(case):
 def state_atol(case):
     """The case's atol for the rotor's states, ATOL_TEMPERATURE_K for the temperatures."""
     n0 = 2 * (case.rotor.n + 2 * len(case.frbs)) + len(case.frbs)
-    return np.array([case.atol] * n0 + [thermal_block.ATOL_TEMPERATURE_K] * (3 * len(case.frbs)))
+    return np.array([case.run.atol] * n0 + [thermal_block.ATOL_TEMPERATURE_K] * (3 * len(case.frbs)))
 
 
 def pack_params(case, film=None):

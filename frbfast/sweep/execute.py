@@ -37,8 +37,8 @@ def storage_bytes(runs):
             model = registry.model_for(run.case())
         except (params.ParameterError, RuntimeError):
             continue
-        dt = run.dt if run.dt is not None else model.case.output_dt
-        t_end = run.t_end if run.t_end is not None else model.case.duration
+        dt = run.dt if run.dt is not None else model.case.run.output_dt
+        t_end = run.t_end if run.t_end is not None else model.case.run.duration
         total += output_bytes(t_end, dt, len(model.state_names))
     return total
 
@@ -118,7 +118,7 @@ def compile_first(runs, progress=True):
             case = run.case()
             model = registry.model_for(case)
             c = model.case
-            key = (model.name, run.film or c.film_method, c.options.film_model)
+            key = (model.name, run.film or c.run.film_method, c.options.film_model)
             if key in seen:
                 continue
             seen.add(key)
