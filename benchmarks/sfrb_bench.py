@@ -61,7 +61,7 @@ def run(quick=False):
 
 def _sealed(t_end):
     """The semi-floating point mass over its first t_end s: open ends (table, exact) and sealed ends (exact)."""
-    g = load_case("semi_floating_point_mass").geometry
+    g = load_case("semi_floating_point_mass").frb.geometry
     cs = g.C_outer**3 / (3.0 * g.mu_outer * g.L_outer * SEALED_KAPPA)
     rows = []
     for label, ov, film in SEALED_RUNS:

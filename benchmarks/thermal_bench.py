@@ -41,7 +41,7 @@ QUICK_T_END_S = 0.3  # --quick: the first 0.3 s of each run-up (the harness, not
 def run(quick=False):
     t_end = QUICK_T_END_S if quick else None
     thermal = load_case("point_mass", OIL)
-    g = thermal.geometry
+    g = thermal.frb.geometry
     iso = load_case("point_mass", [f"mu_inner={g.mu_inner!r}", f"mu_outer={g.mu_outer!r}"])
     real = point_mass_thermal.n_slow
     rows = {"isothermal": [], "thermal": [], "thermal, temperatures coupled (n_slow 0)": []}

@@ -98,8 +98,8 @@ def _unpack(x, Ci, Co):
 def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     Ci, Co = fi[dispatch.P_C], fo[dispatch.P_C]
     g = case.gravity
-    fscale = max((case.shaft.m_shaft + case.ring.m_ring) * g, 1e-12)
-    geo = case.geometry
+    fscale = max((case.shaft.m_shaft + case.frb.ring.m_ring) * g, 1e-12)
+    geo = case.frb.geometry
     tscale = 2 * math.pi * geo.mu_inner * geo.R_ring_inner**2 * geo.L_inner * w_s * geo.R_shaft / geo.C_inner
     tscale = max(tscale, 1e-30)
     ld = np.empty(frb.N_LOADS)
@@ -119,7 +119,7 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
             [
                 (ld[frb.L_FXS] + case.shaft.m_shaft * g) / fscale,
                 ld[frb.L_FYS] / fscale,
-                (ld[frb.L_FXR] + case.ring.m_ring * g) / fscale,
+                (ld[frb.L_FXR] + case.frb.ring.m_ring * g) / fscale,
                 ld[frb.L_FYR] / fscale,
                 ld[frb.L_TR] / tscale,
             ]
@@ -156,13 +156,13 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
 
 
 def _initial_guess(case, w_s, fi, fo, tmeta, tdata):
-    geo = case.geometry
+    geo = case.frb.geometry
     ki = geo.mu_inner * geo.R_ring_inner**2 * geo.L_inner / geo.C_inner
     ko = geo.mu_outer * geo.R_ring_outer**3 * geo.L_outer / geo.C_outer
     rho = ki * geo.R_shaft / (ki * geo.R_ring_inner + ko)
     g = case.gravity
     ei, pi_ = _guess_film(fi, tmeta, tdata, case.shaft.m_shaft * g, w_s, rho * w_s)
-    eo, po = _guess_film(fo, tmeta, tdata, (case.shaft.m_shaft + case.ring.m_ring) * g, rho * w_s, 0.0)
+    eo, po = _guess_film(fo, tmeta, tdata, (case.shaft.m_shaft + case.frb.ring.m_ring) * g, rho * w_s, 0.0)
     clip = lambda e: min(max(e, 1e-3), 0.995)
     return np.array([logit(clip(ei)), pi_, logit(clip(eo)), po, rho])
 
@@ -207,7 +207,7 @@ def solve(case, rpm, x0=None, tables=None):
             "for a rotor, `frbfast campbell CASE` solves each FRB's operating point and "
             "writes its coefficients"
         )
-    if case.thermal is not None:
+    if case.frb.thermal is not None:
         raise params.ParameterError(
             f"case {case.name!r} has an oil (thermal films): its steady state is "
             "frbfast.thermal.steady_state's (frbfast equilibrium solves it)"
@@ -215,11 +215,11 @@ def solve(case, rpm, x0=None, tables=None):
     w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
     if tables is None and case.run.film_method == "table":
-        tables = split_table(packing.run_tables([case.geometry], case.options, case.run.film_method))
+        tables = split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film_method))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)
-    if case.ring.locked:  # the ring centred and still: only the inner film's two unknowns
+    if case.frb.ring.locked:  # the ring centred and still: only the inner film's two unknowns
         full, res = _locked(res, x)
         x = full[:2]
     sol = optimize.root(res, x, method="hybr", options={"xtol": 1e-13, "maxfev": 4000})
@@ -247,7 +247,7 @@ def solve(case, rpm, x0=None, tables=None):
             f"(largest scaled residual {r:.3g}); the films may not carry the load "
             "at this speed"
         )
-    if case.ring.locked:
+    if case.frb.ring.locked:
         x = np.concatenate([x, full[2:]])
     return _report(case, rpm, w_s, x, loads, fi, fo, r)
 

@@ -82,6 +82,29 @@ def linearised(case, rpm, tables=None):
     return lin, tuple(eqs)
 
 
+def point_mass_case(case, k=0):
+    """FRB k of a rotor case as a :class:`frbfast.params.PointMassCase`: the point mass carrying journal
+    k's static load (:func:`bearing_static_loads`, m_shaft = load / g) on that FRB, with the rotor's run,
+    film formulation, drag and gravity and no unbalance (a steady state has none). The FRB's steady
+    operating point is this case's (:func:`frbfast.equilibrium.solve`, :func:`frbfast.thermal.steady_state`)."""
+    rot = case.rotor
+    load = bearing_static_loads(rot, case.gravity)[k]
+    if not load > 0:
+        raise params.ParameterError(
+            f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
+            "analysis needs a positive static load along +x (gravity)"
+        )
+    return params.PointMassCase(
+        name=f"{case.name}: FRB {k + 1}",
+        frb=case.frbs[k],
+        shaft=params.PointMassShaft(load / case.gravity, 0.0, case.unbalance_tangential),
+        run=case.run,
+        options=case.options,
+        drag=case.drag,
+        gravity=case.gravity,
+    )
+
+
 def frb_jacobian(case, rpm, k=0, tables=None):
     """(Equilibrium, dL) of FRB k of a rotor case at ``rpm``: its steady operating point (the
     point-mass FRB carrying journal k's static load, :func:`bearing_static_loads`) and the
@@ -93,25 +116,9 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     only (no stiffness; for a short full film c = pi mu R L^3 / C^3 on each axis). An FRB with thermal
     films is linearised at its steady thermal state (:func:`frbfast.thermal.steady_state`: the films'
     viscosities and clearances at their temperatures; the Equilibrium is that state's ``mechanics``)."""
-    from dataclasses import replace as dc_replace
-
     rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0, lo_open=False)
-    rot = case.rotor
-    load = bearing_static_loads(rot, case.gravity)[k]
-    c = case.frbs[k]
-    if not load > 0:
-        raise params.ParameterError(
-            f"rotor {rot.description!r}: FRB {k + 1} carries {load:g} N; the linear "
-            "analysis needs a positive static load along +x (gravity)"
-        )
-    pm_case = dc_replace(
-        c,
-        shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
-        run=case.run,
-        options=case.options,
-        drag=case.drag,
-        gravity=case.gravity,
-    )  # the rotor's shared run options
+    pm_case = point_mass_case(case, k)
+    c = pm_case.frb
     if tables is None and case.run.film_method == "table":  # this FRB's films (finite: their sections)
         tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film_method))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
@@ -121,7 +128,9 @@ def frb_jacobian(case, rpm, k=0, tables=None):
 
         ss = thermal.steady_state(pm_case, rpm, tables=tables)
         eq = ss.mechanics
-        geo = thermal.case_at(pm_case, c.thermal, ss.temperature_inner_c, ss.temperature_outer_c, ss.temperature_ring_c).geometry
+        geo = thermal.case_at(
+            pm_case, c.thermal, ss.temperature_inner_c, ss.temperature_outer_c, ss.temperature_ring_c
+        ).frb.geometry
     else:
         eq = equilibrium.solve(pm_case, rpm, tables=tables) if rpm > 0 else None
     y = eq.state() if eq is not None else np.zeros(9)

@@ -1,7 +1,8 @@
-"""Validated parameters (SI units): the film formulation, the bearing, the shaft, the speed profile, a run's
-settings and the point-mass case. Every value passes a check of :mod:`frbfast.checks` (re-exported here:
-``params.check_real`` ...), which raises :class:`ParameterError` naming the parameter, the value and the
-allowed range, before any compiled code runs.
+"""Validated parameters (SI units): the film formulation, the bearing (:class:`FRB`), the shaft and the
+point-mass case; a run's settings and speed profile are :mod:`frbfast.run_params`' (re-exported). Every
+value passes a check of :mod:`frbfast.checks` (re-exported here: ``params.check_real`` ...), which raises
+:class:`ParameterError` naming the parameter, the value and the allowed range, before any compiled code
+runs.
 """
 
 from __future__ import annotations
@@ -9,18 +10,16 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field, fields, replace
 
-import numpy as np
+from .checks import ParameterError, check_bool, check_choice, check_real, positive
+from .checks import AccuracyWarning, PaceWarning, check_int, is_number, make_directory, read_text, safe_file_name  # noqa: F401 (re-exported)
+from .run_params import MAX_PROFILE_S, MAX_SHAFT_SPEED_RPM, METHODS, RPM, SpeedProfile  # noqa: F401 (re-exported)
+from .run_params import RunSettings
 
-from .checks import ParameterError, check_bool, check_choice, check_int, check_real, positive
-from .checks import AccuracyWarning, PaceWarning, is_number, make_directory, read_text, safe_file_name  # noqa: F401 (re-exported)
-
-RPM = 2.0 * math.pi / 60.0  # rad/s per RPM
 ATM = 101325.0  # Pa
 G_THESIS = 9.81  # m/s^2, the thesis's gravity (its check uses 0.2 * 9.81 N)
 
 WEDGES = ("mean", "thesis")  # film formulation names (their kernel codes: film.packing)
 SHEARS = ("cavitated", "full_film")
-METHODS = ("exact", "table", "rectangle")
 TORQUES = ("full", "couette")  # film torques with the pressure-gradient shear, or the thesis's
 FILM_MODELS = ("short", "finite", "short_flux_continuous")  # short-bearing films, finite-length films (docs
 # section 9), or the short films' Swift-Stieber limit (section 8)
@@ -226,6 +225,31 @@ class Ring:
 
 
 @dataclass(frozen=True)
+class FRB:
+    """One floating ring bearing (a semi-floating one with its ring locked): its geometry with the films'
+    viscosities (Pa s), its ring, and its oil's thermal model (a
+    :class:`frbfast.thermal_params.ThermalModel`: the films' temperatures as states; None: isothermal
+    films at the geometry's viscosities). What a point-mass case has one of and a rotor case one per
+    journal; the film formulation, the shaft and the run are the case's."""
+
+    geometry: FRBGeometry
+    ring: Ring
+    thermal: object = None
+
+    def __post_init__(self):
+        if not isinstance(self.geometry, FRBGeometry):
+            raise ParameterError(f"geometry = {self.geometry!r}: expected a frbfast.params.FRBGeometry")
+        if not isinstance(self.ring, Ring):
+            raise ParameterError(f"ring = {self.ring!r}: expected a frbfast.params.Ring")
+        if self.thermal is not None and not all(
+            hasattr(self.thermal, k) for k in ("oil", "oil_supply_temperature_c", "case_keys")
+        ):
+            raise ParameterError(
+                f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel or None (isothermal)"
+            )
+
+
+@dataclass(frozen=True)
 class PointMassShaft:
     """The shaft as a point mass at the bearing (kg) with its unbalance m r (kg m).
 
@@ -241,121 +265,9 @@ class PointMassShaft:
         check_real("unbalance_kgm", self.unbalance_kgm, unit="kg m", lo=0.0, lo_open=False)
 
 
-# --------------------------------------------------------------------------- speed profile
-
-MAX_SHAFT_SPEED_RPM = 1.0e6  # a shaft speed above any bearing's (turbochargers: up to about 350,000 RPM)
-MAX_PROFILE_S = 3600.0  # simulated time a speed profile may last (s)
-
-
-@dataclass(frozen=True)
-class SpeedProfile:
-    """Prescribed shaft speed: piecewise linear in time through (t_s, w_rad_s) knots.
-
-    Held constant after the last knot. ``angle(t)`` is beta = integral of w dt, beta(0) = 0.
-    Build with :meth:`constant`, :meth:`linear` or :meth:`table`.
-    """
-
-    t_s: tuple
-    w_rad_s: tuple
-
-    def __post_init__(self):
-        t = np.asarray(self.t_s, float)
-        w = np.asarray(self.w_rad_s, float)
-        if t.ndim != 1 or t.size < 1 or t.size != w.size:
-            raise ParameterError(f"speed profile: need equal-length time and speed lists, got {t.size} and {w.size}")
-        if not (np.all(np.isfinite(t)) and np.all(np.isfinite(w))):
-            raise ParameterError("speed profile: times and speeds must be finite numbers")
-        if t[0] != 0.0:
-            raise ParameterError(f"speed profile: first time = {t[0]!r} s: must be 0")
-        if np.any(np.diff(t) <= 0):
-            raise ParameterError("speed profile: times must increase strictly")
-        if np.any(w < 0):
-            raise ParameterError(f"speed profile: speed = {w.min() / RPM:g} RPM ({w.min()!r} rad/s): allowed >= 0")
-        if np.any(w > MAX_SHAFT_SPEED_RPM * RPM):
-            raise ParameterError(
-                f"speed profile: speed = {w.max() / RPM:,.0f} RPM: allowed <= "
-                f"{MAX_SHAFT_SPEED_RPM:,.0f} RPM (the fastest turbochargers turn about 350,000 RPM)"
-            )
-        if t[-1] > MAX_PROFILE_S:
-            raise ParameterError(
-                f"speed profile: it lasts {t[-1]:,.6g} s (simulated); allowed <= {MAX_PROFILE_S:g} s "
-                "(a run-up takes seconds; a slower rate or a longer plateau: split the run)"
-            )
-
-    @classmethod
-    def constant(cls, w_rad_s):
-        return cls((0.0,), (check_real("shaft speed", w_rad_s, unit="rad/s", lo=0.0, lo_open=False),))
-
-    @classmethod
-    def linear(cls, w_start_rad_s, w_end_rad_s, accel_rad_s2):
-        """Run-up w = w_start + w' t until w_end [2.15]."""
-        w0 = check_real("start speed", w_start_rad_s, unit="rad/s", lo=0.0, lo_open=False)
-        w1 = check_real("end speed", w_end_rad_s, unit="rad/s", lo=w0)
-        a = check_real("run_up_rpm_per_s", accel_rad_s2, unit="rad/s^2", lo=0.0)
-        return cls((0.0, (w1 - w0) / a), (w0, w1))
-
-    @classmethod
-    def table(cls, t_s, rpm):
-        """User table of (t in s, shaft speed in RPM)."""
-        return cls(tuple(float(x) for x in t_s), tuple(float(x) * RPM for x in rpm))
-
-    @property
-    def t_end(self):
-        """Time of the last knot (s)."""
-        return float(self.t_s[-1])
-
-    def packed(self):
-        """(3, n) array: knot times, speeds, and the angle beta at each knot."""
-        t = np.asarray(self.t_s, float)
-        w = np.asarray(self.w_rad_s, float)
-        beta = np.zeros_like(t)
-        beta[1:] = np.cumsum(0.5 * (w[1:] + w[:-1]) * np.diff(t))
-        return np.vstack([t, w, beta])
-
-
 # -------------------------------------------------------------------------------- the case
 
-
-@dataclass(frozen=True)
-class RunSettings:
-    """How a run-up is run, whatever its bearing and rotor: the speed profile, the simulated time, the
-    integrator's tolerances, the output interval and the film method. One record for every kind of case
-    (a point-mass case's, a rotor case's), its defaults written here once (the case keys' defaults).
-
-    speed : SpeedProfile        the prescribed shaft speed
-    t_end : float or None       simulated time (s); None: the end of the speed profile
-    rtol : float                the integrator's relative tolerance (1e-13 .. 0.1)
-    atol : float                its absolute tolerance (m; a thermal model's temperatures have their own)
-    output_dt : float           output interval (s)
-    film_method : str           how the films are evaluated: "table", "exact" or "rectangle" (METHODS)
-    rectangle_points : int      samples of the rectangle rule around each film (film_method "rectangle")
-    """
-
-    speed: SpeedProfile
-    t_end: float | None = None
-    rtol: float = 1e-3
-    atol: float = 1e-10
-    output_dt: float = 1e-5
-    film_method: str = "table"
-    rectangle_points: int = 100
-
-    def __post_init__(self):
-        if not isinstance(self.speed, SpeedProfile):
-            raise ParameterError(f"speed = {self.speed!r}: expected a frbfast.params.SpeedProfile")
-        if self.t_end is not None:
-            positive("t_end", self.t_end, "s")
-        check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
-        positive("atol", self.atol, "m")
-        positive("output_dt", self.output_dt, "s")
-        check_choice("film", self.film_method, METHODS)
-        check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)  # more adds nothing but time
-
-    @property
-    def duration(self):
-        """Simulated time (s): t_end if given, else the end of the speed profile."""
-        return self.t_end if self.t_end is not None else self.speed.t_end
-
-
+FRB_FIELDS = tuple(f.name for f in fields(FRB))  # a bearing's, as a point-mass case's with_options takes them
 RUN_SETTINGS = tuple(f.name for f in fields(RunSettings))  # the run's knobs, as case.with_options takes them
 
 
@@ -369,54 +281,59 @@ def split_changes(case, changes):
 
 
 def check_case_options(case):
-    """Check what a point-mass case and a rotor case share beside their run (each names its own defaults
-    once: the point-mass case's fields; a rotor case takes its first FRB case's): the drag switch, gravity
-    (m/s^2), and the film model against the run's film method, which must evaluate it."""
+    """Check what a point-mass case and a rotor case share beside their bearings: the run, the drag
+    switch, gravity (m/s^2), the film model against the run's film method, which must evaluate it, and
+    the formulation against every FRB's oil (sealed ends carry no heat balance)."""
     if not isinstance(case.run, RunSettings):
         raise ParameterError(f"run = {case.run!r}: expected a frbfast.params.RunSettings")
+    if not isinstance(case.options, FilmOptions):
+        raise ParameterError(f"options = {case.options!r}: expected a frbfast.params.FilmOptions")
     check_bool("drag", case.drag)
     check_real("gravity", case.gravity, unit="m/s^2", lo=0.0, lo_open=False)
     check_film_model(case.options, case.run.film_method)
+    for frb in case.frbs:
+        if frb.thermal is not None and case.options.outer_seal_leakage is not None:
+            raise ParameterError(
+                f"outer_seal_leakage = {case.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
+                f"(oil = {frb.thermal.oil.name!r}): the films' heat balance carries the open ends' "
+                "side flow only; drop the oil (an isothermal run) or the seal"
+            )
 
 
 @dataclass(frozen=True)
 class PointMassCase:
-    """A point-mass FRB simulation case (docs/frb-model.md section 5): the bearing (``geometry``, ``ring``,
-    the film formulation ``options``, the oil's ``thermal`` model or None for isothermal films), the shaft
-    (``shaft``: a point mass at the bearing), the physics switches ``drag`` (the films' traction forces)
-    and ``gravity`` (m/s^2), and how it is run (``run``: speed profile, tolerances, output interval, film
-    method).
+    """A point-mass FRB simulation case (docs/frb-model.md section 5): the bearing (``frb``: its geometry,
+    ring and oil), the shaft (``shaft``: a point mass at the bearing), the film formulation
+    (``options``), the physics switches ``drag`` (the films' traction forces) and ``gravity`` (m/s^2),
+    and how it is run (``run``: speed profile, tolerances, output interval, film method).
     """
 
     name: str
-    geometry: FRBGeometry
-    ring: Ring
+    frb: FRB
     shaft: PointMassShaft
     run: RunSettings
     options: FilmOptions = field(default_factory=FilmOptions)
     drag: bool = True
     gravity: float = G_THESIS
-    thermal: object = None  # a frbfast.thermal_params.ThermalModel: the films' temperatures as states
 
     def __post_init__(self):
-        if self.thermal is not None and not all(
-            hasattr(self.thermal, k) for k in ("oil", "oil_supply_temperature_c", "case_keys")
-        ):
-            raise ParameterError(
-                f"thermal = {self.thermal!r}: expected a frbfast.thermal_params.ThermalModel or None (isothermal)"
-            )
+        if not isinstance(self.frb, FRB):
+            raise ParameterError(f"frb = {self.frb!r}: expected a frbfast.params.FRB")
         check_case_options(self)
-        if self.thermal is not None and self.options.outer_seal_leakage is not None:
-            raise ParameterError(
-                f"outer_seal_leakage = {self.options.outer_seal_leakage!r} m^2/(Pa s) with thermal films "
-                f"(oil = {self.thermal.oil.name!r}): the films' heat balance carries the open ends' "
-                "side flow only; drop the oil (an isothermal run) or the seal"
-            )
+
+    @property
+    def frbs(self):
+        """The case's FRBs, one (a rotor case's: one per journal)."""
+        return (self.frb,)
 
     def with_options(self, **changes):
-        """The case with fields changed: its own (``drag``, ``options``, ...) or its run's
-        (:data:`RUN_SETTINGS`: ``rtol``, ``film_method``, ...), each by its name."""
+        """The case with fields changed, each by its name: its own (``drag``, ``options``, ...), its
+        run's (:data:`RUN_SETTINGS`: ``rtol``, ``film_method``, ...) or its bearing's (:data:`FRB_FIELDS`:
+        ``geometry``, ``ring``, ``thermal``)."""
         run, rest = split_changes(self, changes)
+        frb = {k: rest.pop(k) for k in FRB_FIELDS if k in rest}
+        if frb:
+            rest["frb"] = replace(rest.get("frb", self.frb), **frb)
         return replace(self, run=run, **rest)
 
     def describe(self):
@@ -424,12 +341,12 @@ class PointMassCase:
         d = self.options.describe()
         d.update(
             case=self.name,
-            ring_rotation=self.ring.ring_rotation,
+            ring_rotation=self.frb.ring.ring_rotation,
             drag=self.drag,
             gravity_m_s2=self.gravity,
             unbalance_tangential=self.shaft.unbalance_tangential,
             film=self.run.film_method,
-            thermal=None if self.thermal is None else self.thermal.describe(),
+            thermal=None if self.frb.thermal is None else self.frb.thermal.describe(),
         )
         if self.run.film_method == "rectangle":
             d["rectangle_points"] = self.run.rectangle_points

@@ -38,7 +38,7 @@ def comparison(runs, axes=None):
             colour = COLOURS.get(ln.body, "tab:red") if not ln.mode else None
             low[0].plot(krpm(ln.rpm), ln.freq_hz, styles[k % 4], ms=3, lw=1.0, color=colour, label=f"{label}: {name}")
             low[1].plot(krpm(ln.rpm), ln.amplitude, styles[k % 4], ms=3, lw=1.0, color=colour, label=f"{label}: {name}")
-        n_frb = len(getattr(r.case, "frbs", ())) or 1
+        n_frb = len(r.case.frbs)
         frbs = [r.at_bearing(b) if n_frb > 1 else r for b in range(n_frb)]
         eps = np.max([rb.eps_s_star for rb in frbs], axis=0)
         xe, ve = envelope(r.shaft_speed_rpm, eps)

@@ -56,7 +56,7 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=
         return written
 
     tracked = "probe" if "probe" in analysis.waterfalls else "shaft"  # the lines were tracked on it
-    several = len(getattr(r.case, "frbs", ())) > 1
+    several = len(r.case.frbs) > 1
     for body, wf in analysis.waterfalls.items():  # none where the run is too short (summary's not_analysed)
         # one naming scheme for a rotor on several FRBs: every FRB's signals end in _frbK, the first's too
         name = f"{body}_frb{r.bearing + 1}" if several and body in ("shaft", "ring", "relative") else body
@@ -69,7 +69,7 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=
         if not r.ring_locked:  # a locked ring has no speed to take orders of
             paths.append(put(plots.order_map(wf, reference_hz=ring_hz, reference="ring", max_order=4.0), out / "orders_ring.png"))
     snaps = snapshot_rpm or plots.default_snapshots(analysis)
-    n = len(getattr(r.case, "frbs", ())) or 1
+    n = len(r.case.frbs)
     for k in range(n):  # a rotor on several FRBs: each FRB's figures, suffixed _frb1, _frb2, ...
         rk = r.at_bearing(k) if n > 1 else r
         tag = f"_frb{k + 1}" if n > 1 else ""

@@ -64,8 +64,7 @@ def state_unit(name):
 
 def frb_geometries(case):
     """The geometry of every FRB of a case (one for the point mass, one per journal for a rotor)."""
-    frbs = getattr(case, "frbs", None)
-    return [case.geometry] if frbs is None else [c.geometry for c in frbs]
+    return [f.geometry for f in case.frbs]
 
 
 def load_table(case, method, accept_inaccurate=False):
@@ -123,7 +122,7 @@ class RunupResult:
 
     def at_bearing(self, k):
         """The same run seen at FRB k of a rotor with several (its journal, ring and films)."""
-        n = len(getattr(self.case, "frbs", (None,)))
+        n = len(self.case.frbs)
         if not 0 <= k < n:
             raise params.ParameterError(f"bearing = {k!r}: the run has FRBs 0 .. {n - 1}")
         lay = self.case.layout_of(k) if n > 1 else self.layout
@@ -132,8 +131,7 @@ class RunupResult:
     @property
     def geometry(self):
         """The :class:`frbfast.params.FRBGeometry` of the FRB this result is seen at."""
-        frbs = getattr(self.case, "frbs", None)
-        return (frbs[self.bearing] if frbs else self.case).geometry
+        return self.case.frbs[self.bearing].geometry
 
     # ---------------------------------------------------------------- states
     def state(self, name, at="outputs"):
@@ -193,8 +191,7 @@ class RunupResult:
     def ring_locked(self):
         """True where the FRB this result is seen at has its ring held against rotation (a semi-floating
         ring bearing, ``ring_rotation = "locked"``)."""
-        frbs = getattr(self.case, "frbs", None)
-        return (frbs[self.bearing] if frbs else self.case).ring.locked
+        return self.case.frbs[self.bearing].ring.locked
 
     @property
     def pin_torque_nm(self):
@@ -300,8 +297,7 @@ class RunupResult:
     @property
     def thermal_data(self):
         """The :class:`frbfast.thermal_params.ThermalModel` of the FRB this result is seen at (None: isothermal)."""
-        frbs = getattr(self.case, "frbs", None)
-        return (frbs[self.bearing] if frbs else self.case).thermal
+        return self.case.frbs[self.bearing].thermal
 
     def _thermal_outputs(self, at):
         if not self.is_thermal:

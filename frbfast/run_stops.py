@@ -44,7 +44,7 @@ def failure(st, state, y, p, case, store, stats, model, layout):
             f"partial results in {str(store.path)!r}"
         )
         return RunupError(msg, t=t, rpm=rpm, film=None, eps=(float("nan"), float("nan")), store=str(store.path))
-    frbs = getattr(case, "frbs", (case,))
+    frbs = case.frbs
     eps_all = eccentricities(case, layout, y)
     t = float(state[0])
     rpm = rpm_at(model, p, t)
@@ -72,7 +72,7 @@ def failure(st, state, y, p, case, store, stats, model, layout):
 
 def eccentricities(case, layout, y):
     """[eps_inner, eps_outer] of each FRB in turn at the state y (by the cold clearances)."""
-    frbs = getattr(case, "frbs", (case,))
+    frbs = case.frbs
     eps = []
     for b, c in enumerate(frbs):
         L = case.layout_of(b) if len(frbs) > 1 else layout

@@ -303,7 +303,7 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
 
 def _guard(model, p, tab, case):
     """The run's :class:`frbfast.validity.Guard` (each FRB's inner and outer film, named as in messages)."""
-    frbs = getattr(case, "frbs", (case,))
+    frbs = case.frbs
 
     def name(k, j):
         return (f"FRB {k + 1} " if len(frbs) > 1 else "") + run_stops.FILMS[j]

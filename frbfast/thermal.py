@@ -96,7 +96,7 @@ class ThermalEquilibrium:
 
 def clearances(case, th, t_ring_c):
     """(C_inner, C_outer) (m) of the case's FRB at ring temperature t_ring_c (C) (module docstring)."""
-    g = case.geometry
+    g = case.frb.geometry
     if not th.thermal_growth:
         return g.C_inner, g.C_outer
     dt_r = t_ring_c - th.reference_temperature_c
@@ -123,8 +123,10 @@ def case_at(case, th, t_inner_c, t_outer_c, t_ring_c):
     """The case with the films' viscosities (and, with thermal growth, clearances) at these temperatures.
     The ring's outer radius stays; with growth the shaft, bore and ring move as the clearances say."""
     ci, co = clearances(case, th, t_ring_c)
-    g = replace(case.geometry, mu_inner=th.oil.viscosity(t_inner_c), mu_outer=th.oil.viscosity(t_outer_c), C_inner=ci, C_outer=co)
-    return replace(case, geometry=g, thermal=None)
+    g = replace(
+        case.frb.geometry, mu_inner=th.oil.viscosity(t_inner_c), mu_outer=th.oil.viscosity(t_outer_c), C_inner=ci, C_outer=co
+    )
+    return case.with_options(geometry=g, thermal=None)
 
 
 def film_flows(fp, eps, V, dp_supply):
@@ -138,7 +140,7 @@ def film_flows(fp, eps, V, dp_supply):
 
 def _areas(case):
     """Wetted areas (m^2): shaft, ring bore, ring outside, housing bore."""
-    g = case.geometry
+    g = case.frb.geometry
     return (
         2 * math.pi * g.R_shaft * g.L_inner,
         2 * math.pi * g.R_ring_inner * g.L_inner,
@@ -204,7 +206,7 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
     guess : ThermalEquilibrium, optional   a nearby solution to start from (a sweep's previous point)
     tables : optional            packed (tmeta, tdata) (default: the case's)
     xtol_c : float               the temperatures' tolerance (K)
-    thermal : ThermalModel, optional   the thermal data (default: the case's own, ``case.thermal``)
+    thermal : ThermalModel, optional   the thermal data (default: the case's own, ``case.frb.thermal``)
 
     Returns
     -------
@@ -212,7 +214,7 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
     """
     if not isinstance(case, params.PointMassCase):
         raise ParameterError(f"case {getattr(case, 'name', case)!r}: the steady thermal state needs a point-mass case (one FRB)")
-    th = case.thermal if thermal is None else thermal
+    th = case.frb.thermal if thermal is None else thermal
     if not isinstance(th, ThermalModel):
         raise ParameterError(
             f"case {case.name!r}: no thermal data (thermal = {th!r}); give the case an oil "
@@ -220,7 +222,7 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
         )
     rpm = check_real("rpm", rpm, unit="RPM", lo=0.0)
     if tables is None and case.run.film_method == "table":
-        tables = equilibrium.split_table(packing.run_tables([case.geometry], case.options, case.run.film_method))
+        tables = equilibrium.split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film_method))
     state = {"x0": None if guess is None else _x0_of(guess.mechanics, case)}
 
     lo, hi = th.oil.pour_point_c, th.oil.t_max_c
@@ -294,8 +296,8 @@ def _report(case, th, rpm, T, case_t, eq, parts):
         temperature_inner_outlet_c=tout_i,
         temperature_outer_outlet_c=tout_o,
         temperature_ring_c=t_r,
-        mu_inner_pa_s=case_t.geometry.mu_inner,
-        mu_outer_pa_s=case_t.geometry.mu_outer,
+        mu_inner_pa_s=case_t.frb.geometry.mu_inner,
+        mu_outer_pa_s=case_t.frb.geometry.mu_outer,
         power_loss_inner_w=eq.power_loss_inner_w,
         power_loss_outer_w=eq.power_loss_outer_w,
         flow_inner_m3_s=qi,
@@ -306,8 +308,8 @@ def _report(case, th, rpm, T, case_t, eq, parts):
         heat_to_shaft_w=to_shaft,
         heat_to_housing_w=to_housing,
         heat_inner_to_ring_w=inner_to_ring,
-        C_inner_m=case_t.geometry.C_inner,
-        C_outer_m=case_t.geometry.C_outer,
+        C_inner_m=case_t.frb.geometry.C_inner,
+        C_outer_m=case_t.frb.geometry.C_outer,
         energy_balance_residual_w=p - (to_oil + to_shaft + to_housing),
         ring_speed_ratio=eq.ring_speed_ratio,
         mechanics=eq,
@@ -321,7 +323,7 @@ def sweep(case, rpms, tables=None, thermal=None):
     if any(b <= a for a, b in zip(rpms, rpms[1:])):
         raise ParameterError("rpm sweep: the speeds must increase strictly")
     if tables is None and case.run.film_method == "table":
-        tables = equilibrium.split_table(packing.run_tables([case.geometry], case.options, case.run.film_method))
+        tables = equilibrium.split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film_method))
     out, guess = [], None
     for r in rpms:
         guess = steady_state(case, r, guess=guess, tables=tables, thermal=thermal)
@@ -333,16 +335,16 @@ def isothermal_points(case, points):
     """The isothermal operating points at the speeds of ``points`` (steady thermal states of ``case``):
     both films at the oil's viscosity at its supply temperature, no heating (the comparison that shows
     what the thermal films change)."""
-    th = case.thermal
+    th = case.frb.thermal
     mu_s = th.oil.viscosity(th.oil_supply_temperature_c)
-    iso_case = replace(case, geometry=replace(case.geometry, mu_inner=mu_s, mu_outer=mu_s), thermal=None)
+    iso_case = case.with_options(geometry=replace(case.frb.geometry, mu_inner=mu_s, mu_outer=mu_s), thermal=None)
     return [equilibrium.solve(iso_case, p.shaft_speed_rpm) for p in points]
 
 
 def sweep_record(case, points, isothermal):
     """A thermal sweep as plain JSON values: the case, its thermal data, each point with the isothermal
     ring speed ratio beside it (what ``frbfast equilibrium --rpm-max`` writes as thermal.json)."""
-    th = case.thermal
+    th = case.frb.thermal
     return {
         "case": case.name,
         "thermal": th.describe(),

@@ -59,4 +59,10 @@ def two_mass_rotor_case(pm1, pm2):
         unbalance_x=[1.0, 0, 1.0, 0],
         unbalance_y=[0, 1.0, 0, 1.0],
     )
-    return rotor_frb.RotorCase(name="two", rotor=rot, frb=pm1, more_frbs=(pm2,), unbalance_scale=pm1.shaft.unbalance_kgm)
+    return rotor_frb.RotorCase(
+        name="two",
+        rotor=rot,
+        frbs=(pm1.frb, pm2.frb),
+        unbalance_scale=pm1.shaft.unbalance_kgm,
+        **rotor_frb.run_options_of(pm1),
+    )

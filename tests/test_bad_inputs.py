@@ -206,7 +206,7 @@ def test_good_values_are_accepted_as_numbers(factors, unbalance, drag, wedge):
     over = {k: keys[k] * f for k, f in factors.items()}
     over.update(unbalance_kgm=unbalance, drag=drag, wedge=wedge)
     c = load_case("point_mass", over)
-    assert c.geometry.C_inner == pytest.approx(over["C_inner"]) and isinstance(c.geometry.C_inner, float)
+    assert c.frb.geometry.C_inner == pytest.approx(over["C_inner"]) and isinstance(c.frb.geometry.C_inner, float)
     assert c.drag is drag and c.options.wedge == wedge
 
 
@@ -278,7 +278,7 @@ def test_files_that_are_not_cases_or_not_text_are_refused_by_name(tmp_path, caps
     assert "gives oil = '5W-30' and mu_inner" in _cli(["runup", both], capsys)
     bom = tmp_path / "bom.toml"
     bom.write_bytes('\ufeffbase = "point_mass"\nC_inner = 2e-5\n'.encode())
-    assert load_case(str(bom)).geometry.C_inner == 2e-5  # a byte-order mark is read, not a key
+    assert load_case(str(bom)).frb.geometry.C_inner == 2e-5  # a byte-order mark is read, not a key
 
 
 def test_measured_signals_that_are_not_text_or_fall_are_refused_by_name(tmp_path, capsys):

@@ -1,7 +1,6 @@
 """The Campbell diagram's branch tracking, and the FRBs' exported stiffness and damping coefficients."""
 
 import math
-from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -129,10 +128,10 @@ def test_the_static_stiffness_matches_the_equilibrium_solver(turbo):
     co = linear.film_coefficients(dL)
     load = linear.bearing_static_loads(turbo.rotor, turbo.gravity)[1]
     c = turbo.frbs[1]
-    kw = dict(run=turbo.run, options=turbo.options, drag=turbo.drag, gravity=turbo.gravity)
+    kw = dict(name="FRB 2", frb=c, run=turbo.run, options=turbo.options, drag=turbo.drag, gravity=turbo.gravity)
     dw = 1e-3 * load
-    a = equilibrium.solve(replace(c, shaft=replace(c.shaft, m_shaft=load / turbo.gravity), **kw), rpm)
-    b = equilibrium.solve(replace(c, shaft=replace(c.shaft, m_shaft=(load + dw) / turbo.gravity), **kw), rpm)
+    a = equilibrium.solve(params.PointMassCase(shaft=params.PointMassShaft(load / turbo.gravity), **kw), rpm)
+    b = equilibrium.solve(params.PointMassCase(shaft=params.PointMassShaft((load + dw) / turbo.gravity), **kw), rpm)
     rel = lambda e: np.subtract(e.shaft_position_m, e.ring_position_m)
     for film, moved in (("inner", rel(b) - rel(a)), ("outer", np.subtract(b.ring_position_m, a.ring_position_m))):
         K = np.array([[co[film]["kxx"], co[film]["kxy"]], [co[film]["kyx"], co[film]["kyy"]]])
@@ -188,7 +187,7 @@ def test_at_0_rpm_the_films_are_squeeze_film_dampers_about_the_centre(turbo):
             c = damping(mu, R, L, C)
             assert co[film]["cxx"] == pytest.approx(c, rel=2e-3) and co[film]["cyy"] == pytest.approx(c, rel=2e-3)
             assert all(abs(co[film][k]) <= 1e-9 * c for k in ("kxx", "kxy", "kyx", "kyy", "cxy", "cyx"))
-    assert turbo.frbs[0].options.film_model == "finite" and short.frbs[0].options.film_model == "short"
+    assert turbo.options.film_model == "finite" and short.options.film_model == "short"
     # the rigid-body modes have no stiffness at rest; the squeeze dampers (c w ~ 1e7 N/m at 1 kHz, far
     # stiffer than the shaft) nearly pin the journals, so the 0 RPM point's lowest mode sits by the
     # rigid-bearing (pinned at the journals) first bending frequency

@@ -489,7 +489,7 @@ def test_runup_window_films_against_the_solver(tmp_path):
     case = load_case("point_mass", {"film_model": "finite", "torque": "full", "shaft_speed_rpm": 60000.0, "t_end": 0.02})
     r = ru.runup(case, out=tmp_path / "w", progress=False)
     assert r.status == "complete"
-    g = case.geometry
+    g = case.frb.geometry
     fi, fo = packing.frb_films(g, replace(case.options, film_model="short"), method="exact")
     names = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
     Y = {k: r.state(k, at="steps") for k in names}

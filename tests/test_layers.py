@@ -16,7 +16,8 @@ LAYERS = [
         "frbfast.compiling",
         "frbfast.checks",
     ],
-    ["frbfast.params", "frbfast.cluster", "frbfast.oils", "frbfast.thermal_params"],  # parameters; Dask clients; oils
+    # parameters (a run's settings among them); Dask clients; oils
+    ["frbfast.params", "frbfast.run_params", "frbfast.cluster", "frbfast.oils", "frbfast.thermal_params"],
     ["frbfast.cases"],  # TOML cases -> parameters
     ["frbfast.film"],  # one oil film
     ["frbfast.builders"],  # offline table builders (use the films)

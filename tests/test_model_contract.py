@@ -30,7 +30,7 @@ def _state(model):
     """A state off centre: each journal at 0.3 of its inner clearance, each ring at 0.2 of its outer one,
     moving, a floating ring spinning; temperatures 5 K above the supply."""
     case = model.case
-    frbs = getattr(case, "frbs", (case,))
+    frbs = case.frbs
     y = np.zeros(len(model.state_names))
     for k, c in enumerate(frbs):
         L = case.layout_of(k) if len(frbs) > 1 else model.layout
@@ -61,7 +61,7 @@ def test_the_record_names_and_sizes_every_state(built):
     assert len(set(m.state_names)) == n and m.state_atol.shape == (n,) and np.all(m.state_atol > 0)
     assert len(m.layout) == len(contract.FRB_STATES) and all(0 <= i < n for i in m.layout)
     assert m.kinematic_simplified <= m.kinematic_full < n and 0 <= m.slow_states < n
-    assert m.n_frbs == len(getattr(m.case, "frbs", (m.case,)))
+    assert m.n_frbs == len(m.case.frbs)
     assert m.thermal == (m.thermal_along is not None) == m.name.endswith("_thermal")
     prof = m.speed_profile(p)
     assert prof.shape[0] == 3 and np.all(np.diff(prof[0]) > 0)
@@ -109,7 +109,7 @@ def test_the_monitor_writes_each_films_margin_first(built):
     out = np.full(m.n_margin(p) + 4 * m.n_frbs, np.nan)
     m.monitor(T, y, p, tab, np.empty(m.n_work), out)
     case = m.case
-    frbs = getattr(case, "frbs", (case,))
+    frbs = case.frbs
     for k, c in enumerate(frbs):
         L = case.layout_of(k) if len(frbs) > 1 else m.layout
         eps_i = math.hypot(y[L[0]] - y[L[2]], y[L[1]] - y[L[3]]) / c.geometry.C_inner

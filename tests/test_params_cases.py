@@ -1,12 +1,13 @@
 """Cases load by name, overrides apply, bad input names the parameter and the allowed range."""
 
 import math
+from dataclasses import replace
 
 import pytest
 
 from frbfast import film
 from frbfast.cases import BeamCaseSpec, SensitivityStudy, load_case, parse_override
-from frbfast.params import FRBGeometry, ParameterError, PointMassCase, RunSettings, SpeedProfile
+from frbfast.params import FRB, FRBGeometry, ParameterError, PointMassCase, RunSettings, SpeedProfile
 
 GEO = dict(
     R_shaft=3e-3, R_ring_outer=5.5e-3, C_inner=15e-6, C_outer=36e-6, L_inner=4e-3, L_outer=7e-3, mu_inner=12e-3, mu_outer=12e-3
@@ -25,7 +26,7 @@ def test_a_case_carries_its_run_as_one_record():
     assert bare.run.atol == RunSettings.atol and bare.run.output_dt == RunSettings.output_dt
     tight = pm.with_options(rtol=1e-5, drag=False)
     assert tight.run == RunSettings(**{**pm.run.__dict__, "rtol": 1e-5}) and not tight.drag
-    assert tight.geometry == pm.geometry and tight.ring == pm.ring and pm.run.rtol == 1e-3
+    assert tight.frb.geometry == pm.frb.geometry and tight.frb.ring == pm.frb.ring and pm.run.rtol == 1e-3
     for bad, words in (({"rtol": 0.5}, "rtol = 0.5"), ({"output_dt": 0.0}, "output_dt = 0"), ({"film_method": "fd"}, "film")):
         with pytest.raises(ParameterError, match=words):
             RunSettings(pm.run.speed, **bad)
@@ -33,6 +34,23 @@ def test_a_case_carries_its_run_as_one_record():
             pm.with_options(**bad)
     with pytest.raises(ParameterError, match="expected a frbfast.params.SpeedProfile"):
         RunSettings((0.0, 1.0))
+
+
+def test_a_case_is_its_bearing_its_shaft_and_its_run():
+    """A point-mass case holds one FRB record (geometry, ring, oil), its shaft and its run; with_options
+    routes each field by its name to the record that has it, and each record refuses what is not its own."""
+    pm = load_case("point_mass")
+    assert isinstance(pm.frb, FRB) and pm.frbs == (pm.frb,) and pm.frb.thermal is None
+    wide = pm.with_options(geometry=replace(pm.frb.geometry, C_inner=20e-6), rtol=1e-4, drag=False)
+    assert wide.frb.geometry.C_inner == 20e-6 and wide.frb.ring == pm.frb.ring and wide.shaft == pm.shaft
+    assert wide.run.rtol == 1e-4 and wide.run.speed == pm.run.speed and not wide.drag
+    assert pm.frb.geometry.C_inner == 15e-6  # the records are frozen: a change is a new case
+    with pytest.raises(ParameterError, match="geometry = .*expected a frbfast.params.FRBGeometry"):
+        FRB(pm.frb.ring, pm.frb.ring)
+    with pytest.raises(ParameterError, match="frb = .*expected a frbfast.params.FRB"):
+        replace(pm, frb=pm.frb.geometry)
+    with pytest.raises(ParameterError, match="thermal = 'hot'"):
+        pm.with_options(thermal="hot")
 
 
 def test_bundled_cases_load():
@@ -47,13 +65,13 @@ def test_bundled_cases_load():
     s = load_case("sensitivity")
     assert isinstance(s, SensitivityStudy) and len(s.variants) == 8
     names = dict(s.variants)
-    assert names["larger L_inner"].geometry.L_inner == 7e-3
-    assert names["lower mu"].geometry.mu_outer == 3.8e-3
+    assert names["larger L_inner"].frb.geometry.L_inner == 7e-3
+    assert names["lower mu"].frb.geometry.mu_outer == 3.8e-3
 
 
 def test_overrides_and_literal_mode():
     c = load_case("point_mass", ["C_inner=20e-6", "cavitation_margin=0.0", "drag=false"])
-    assert c.geometry.C_inner == 20e-6 and c.options.cavitation_margin == 0.0 and c.drag is False
+    assert c.frb.geometry.C_inner == 20e-6 and c.options.cavitation_margin == 0.0 and c.drag is False
     assert parse_override("wedge=mean") == ("wedge", "mean")
 
 
@@ -61,7 +79,7 @@ def test_user_file_with_base(tmp_path):
     p = tmp_path / "mine.toml"
     p.write_text('base = "point_mass"\nC_outer = 40e-6\nwedge = "mean"\n')
     c = load_case(str(p))
-    assert c.geometry.C_outer == 40e-6 and c.options.wedge == "mean" and c.shaft.m_shaft == 35e-3
+    assert c.frb.geometry.C_outer == 40e-6 and c.options.wedge == "mean" and c.shaft.m_shaft == 35e-3
 
 
 @pytest.mark.parametrize(

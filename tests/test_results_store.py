@@ -45,7 +45,7 @@ def test_overrides_survive_a_fresh_process(run, tmp_path):
     code = (
         "import numpy as np, frbfast.runup as ru; r = ru.load(%r); "
         "np.savez(%r, eps=r.eps_s_star, f=r.film('inner', 'force_n'), pk=r.film('outer', 'peak_pressure_pa'), "
-        "c=r.case.geometry.C_inner)"
+        "c=r.case.frb.geometry.C_inner)"
     ) % (run.store, str(npz))
     subprocess.run([sys.executable, "-c", code], check=True)
     back = np.load(npz)
@@ -92,7 +92,7 @@ def test_xarray_opens_the_store_with_units_and_the_case(run):
         assert units["x_s"] == "m" and units["vy_r"] == "m/s" and units["w_r"] == "rad/s"
         rec = ds.attrs["frbfast_run"]
         assert rec["frbfast_version"] and rec["tables_checksum"] and rec["tables_accuracy"]["passes"]
-        assert from_toml("x", rec["case_toml"]).geometry.C_inner == OVERRIDES["C_inner"]
+        assert from_toml("x", rec["case_toml"]).frb.geometry.C_inner == OVERRIDES["C_inner"]
         assert rec["stats"]["accepted"] == run.stats["accepted"] > 0
         assert np.array_equal(ds.y.values, run.y) and ds.sizes["step"] == len(run.t_step)
 

@@ -29,7 +29,13 @@ def _jeffcott_as_matrices(pm_case):
         unbalance_x=[1.0, 0.0],
         unbalance_y=[0.0, 1.0],
     )
-    return rotor_frb.RotorCase(name=pm_case.name, rotor=rot, frb=pm_case, unbalance_scale=pm_case.shaft.unbalance_kgm)
+    return rotor_frb.RotorCase(
+        name=pm_case.name,
+        rotor=rot,
+        frbs=pm_case.frbs,
+        unbalance_scale=pm_case.shaft.unbalance_kgm,
+        **rotor_frb.run_options_of(pm_case),
+    )
 
 
 def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
@@ -76,7 +82,7 @@ def test_reduced_demonstrator_reproduces_the_full_one(tmp_path):
     assert np.all(np.abs(fr - ff) / ff < 5e-3)
     a = ru.runup(full, t_end=0.3, dt=1e-4, out=tmp_path / "f", progress=False)
     b = ru.runup(red, t_end=0.3, dt=1e-4, out=tmp_path / "r", progress=False)
-    C = spec.bearing.geometry.C_inner
+    C = spec.bearing.frb.geometry.C_inner
     for name in ("x_s", "y_s", "x_r", "y_r"):
         assert np.abs(a.state(name) - b.state(name)).max() < 0.01 * C, name
     assert np.nanmax(np.abs(a.ring_speed_ratio[100:] - b.ring_speed_ratio[100:])) < 1e-3
@@ -151,26 +157,29 @@ def test_two_frbs_on_two_independent_masses_are_two_point_mass_runs(tmp_path):
     assert len(eqs) == 2 and lin.n == 4 + 4 and lin.dof[-4:] == ["ring1.x", "ring1.y", "ring2.x", "ring2.y"]
 
 
-def test_a_rotor_case_has_its_own_run_options():
-    """No attribute is forwarded to the first FRB: the run options are the rotor case's fields,
-    taken from the first FRB only where not given, and with_options keeps the whole case one record."""
+def test_a_rotor_case_is_its_frbs_and_what_they_share():
+    """A rotor case is its rotor, one FRB record per journal (geometry, ring, oil) and what the FRBs
+    share as its own fields (the run, the formulation, drag, gravity, the run-up term); with_options
+    changes those and keeps the spec that run stores record in step, and nothing reaches an FRB."""
     spec = load_case("demonstrator")
     case = beam_case.from_spec(spec)
-    assert (
-        case.run.rtol == spec.bearing.run.rtol
-        and case.options == spec.bearing.options
-        and case.run.speed == spec.bearing.run.speed
-    )
+    assert case.run == spec.bearing.run and case.options == spec.bearing.options and case.frbs == (spec.bearing.frb,)
     with pytest.raises(AttributeError):
         _ = case.geometry  # an FRB's, not the rotor's: case.frbs[k].geometry
     tight = case.with_options(rtol=1e-5, drag=False)
-    assert tight.run.rtol == 1e-5 and not tight.drag
-    assert all(c.run.rtol == 1e-5 and not c.drag for c in tight.frbs) and tight.spec.bearing.run.rtol == 1e-5
+    assert tight.run.rtol == 1e-5 and not tight.drag and tight.frbs == case.frbs
+    assert tight.spec.bearing.run.rtol == 1e-5 and not tight.spec.bearing.drag
+    assert case.with_options(unbalance_tangential=False).spec.bearing.shaft.unbalance_tangential is False
     with pytest.raises(params.ParameterError, match="not a run option"):
         case.with_options(C_inner=1e-5)
-    own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frb=spec.bearing, run=replace(spec.bearing.run, rtol=1e-4))
-    assert own.run.rtol == 1e-4 and own.run.atol == spec.bearing.run.atol and own.frb.run.rtol == spec.bearing.run.rtol
+    shared = dict(rotor_frb.run_options_of(spec.bearing), run=replace(spec.bearing.run, rtol=1e-4))
+    own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=case.frbs, **shared)
+    assert own.run.rtol == 1e-4 and own.run.atol == spec.bearing.run.atol
     assert case.with_options(run=own.run, atol=1e-9).run == replace(own.run, atol=1e-9)
+    with pytest.raises(params.ParameterError, match="1 bearing journals but 2 FRBs"):
+        rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=case.frbs * 2, **shared)
+    with pytest.raises(params.ParameterError, match="expected one frbfast.params.FRB"):
+        rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=(spec.bearing,), **shared)
     # one check for the run settings of both kinds of case (params.RunSettings) and one for their options
     # (params.check_case_options): the same limits
     for bad, words in (

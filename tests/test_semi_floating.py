@@ -72,14 +72,14 @@ def test_a_locked_rings_spin_stays_exactly_zero(locked_run):
     assert r.status == "complete" and r.t[-1] == pytest.approx(0.6)
     assert np.all(r.state("w_r") == 0.0) and np.all(r.state("w_r", at="steps") == 0.0)
     assert np.all(r.ring_speed_ratio[r.shaft_speed > 0] == 0.0)
-    assert r.state("x_r").max() > 0.1 * r.case.geometry.C_outer  # while the ring moves in its plane
+    assert r.state("x_r").max() > 0.1 * r.case.frb.geometry.C_outer  # while the ring moves in its plane
 
 
 def test_the_pin_torque_equals_the_films_torque_on_the_ring(locked_run):
     """The pin torque the result reports against both films evaluated by the exact solver at the same
     steps (torque of the inner film on its outer body, the ring, and of the outer film on its inner body)."""
     r = locked_run
-    g, o = r.case.geometry, r.case.options
+    g, o = r.case.frb.geometry, r.case.options
     k = np.linspace(len(r.t_step) // 10, len(r.t_step) - 1, 7).astype(int)
     s = {n: r.state(n, at="steps")[k] for n in ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r")}
     ws = r.step_shaft_speed_rpm[k] * params.RPM
@@ -137,7 +137,7 @@ def test_the_locked_rings_operating_point_centres_the_ring_and_balances_the_shaf
     for rpm in (5000.0, 60000.0):
         eq = equilibrium.solve(case, rpm)
         assert eq.ring_speed_ratio == 0.0 and eq.eps_outer == 0.0 and eq.ring_position_m == (0.0, 0.0)
-        g, o = case.geometry, case.options
+        g, o = case.frb.geometry, case.options
         (xs, ys) = eq.shaft_position_m
         f = film.evaluate(
             clearance=g.C_inner,
@@ -184,14 +184,14 @@ def test_a_rotor_on_two_locked_rings_keeps_both_spins_at_zero(tmp_path):
 
 def test_ring_rotation_is_a_checked_case_key_that_round_trips():
     case = load_case("semi_floating_point_mass")
-    assert case.ring.locked and case.ring.spin_inertia == math.inf and case.describe()["ring_rotation"] == "locked"
+    assert case.frb.ring.locked and case.frb.ring.spin_inertia == math.inf and case.describe()["ring_rotation"] == "locked"
     back = from_toml(case.name, to_toml(case_keys(case)))
     assert back == case
     assert "ring_rotation" not in case_keys(load_case("point_mass"))  # the default is not written
     with pytest.raises(params.ParameterError, match="ring_rotation.*floating.*locked"):
         load_case("point_mass", ["ring_rotation=pinned"])
     spec = load_case("turbocharger", ['frbs=[{name = "a", z = 36e-3, ring_rotation = "locked"}, {name = "b", z = 64e-3}]'])
-    assert [c.ring.ring_rotation for c in spec.frb_cases()] == ["locked", "floating"]
+    assert [c.ring.ring_rotation for c in spec.frb_records()] == ["locked", "floating"]
 
 
 def test_compare_runs_both_cases_and_writes_their_headlines(tmp_path, capsys):

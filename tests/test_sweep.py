@@ -167,7 +167,7 @@ def test_a_relative_base_is_resolved_on_the_client(tmp_path, monkeypatch):
     monkeypatch.chdir(elsewhere)
     spec = load_spec(d / "s.toml")
     assert spec.base == str((d / "mine.toml").resolve())
-    assert spec.runs[0].case().geometry.C_inner == 2.5e-5
+    assert spec.runs[0].case().frb.geometry.C_inner == 2.5e-5
 
 
 def test_a_sweep_whose_stores_would_not_fit_is_refused_before_it_runs(tmp_path, monkeypatch):

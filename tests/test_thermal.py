@@ -6,7 +6,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from frbfast import equilibrium, oils, params, thermal
+from frbfast import equilibrium, linear, oils, params, thermal
 from frbfast.cases import load_case
 from frbfast.cli import main as cli_main
 
@@ -24,7 +24,7 @@ def th():
 
 
 def _isothermal(case, mu):
-    return replace(case, geometry=replace(case.geometry, mu_inner=mu, mu_outer=mu))
+    return case.with_options(geometry=replace(case.frb.geometry, mu_inner=mu, mu_outer=mu))
 
 
 # ------------------------------------------------------------------------------------ oils
@@ -159,7 +159,7 @@ def test_side_leakage_is_the_circumferential_flow_difference(case):
     = eps w R C L (the Couette flow entering at the widest gap minus that leaving at the narrowest)."""
     from frbfast.film import dispatch, packing
 
-    fi, _ = packing.frb_films(case.geometry, params.FilmOptions(), method="exact")
+    fi, _ = packing.frb_films(case.frb.geometry, params.FilmOptions(), method="exact")
     C, L, R = fi[dispatch.P_C], fi[dispatch.P_L], fi[dispatch.P_R]
     eps, w = 0.6, 2000.0
     V = eps * abs(dispatch.wedge_speed(w, 0.0, dispatch.WEDGE_MEAN))
@@ -183,8 +183,8 @@ def test_energy_balance_closes_at_a_steady_state(case, th):
     part recomputed here from the reported temperatures, flows, areas and coefficients; the powers
     are the film torques' at the reported viscosities (solved again independently)."""
     r = thermal.steady_state(case, 120000.0, thermal=th)
-    g = case.geometry
-    eq = equilibrium.solve(replace(case, geometry=replace(g, mu_inner=r.mu_inner_pa_s, mu_outer=r.mu_outer_pa_s)), 120000.0)
+    g = case.frb.geometry
+    eq = equilibrium.solve(case.with_options(geometry=replace(g, mu_inner=r.mu_inner_pa_s, mu_outer=r.mu_outer_pa_s)), 120000.0)
     assert eq.power_loss_inner_w == pytest.approx(r.power_loss_inner_w, rel=1e-8)
     assert eq.power_loss_outer_w == pytest.approx(r.power_loss_outer_w, rel=1e-8)
     o, ts = th.oil, th.oil_supply_temperature_c
@@ -249,7 +249,7 @@ def test_tolerance_and_determinism(case, th):
 
 def test_thermal_growth_moves_the_clearances_by_the_expansions(case):
     th = thermal.ThermalModel("5W-30", 90.0, thermal_growth=True)
-    g = case.geometry
+    g = case.frb.geometry
     ci, co = thermal.clearances(case, th, 110.0)
     assert ci == pytest.approx(g.C_inner + 18e-6 * g.R_ring_inner * 90.0 - 11.5e-6 * g.R_shaft * 70.0, rel=1e-14)
     assert co == pytest.approx(g.C_outer + 10.5e-6 * g.R_bore * 70.0 - 18e-6 * g.R_ring_outer * 90.0, rel=1e-14)
@@ -316,7 +316,7 @@ def test_case_keys_round_trip_with_an_oil():
     for oil in ('"5W-30"', "{kv40_mm2s=68.0,kv100_mm2s=10.5,density_15c_kg_m3=860.0}"):
         c = load_case("point_mass", [f"oil={oil}", "oil_supply_temperature_c=80", "thermal_growth=true"])
         assert build(c.name, case_keys(c)) == c
-        assert c.geometry.mu_inner == c.thermal.oil.viscosity(80.0)
+        assert c.frb.geometry.mu_inner == c.frb.thermal.oil.viscosity(80.0)
     with pytest.raises(params.ParameterError, match="thermal.steady_state"):
         equilibrium.solve(c, 50000.0)
 
@@ -332,19 +332,11 @@ def test_linear_coefficients_of_thermal_films_are_those_at_their_steady_temperat
     rpm = 150000.0
     eq, dL = linear.frb_jacobian(case, rpm, 0)
     c = case.frbs[0]
-    load = linear.bearing_static_loads(case.rotor, case.gravity)[0]
-    pm_case = dc_replace(
-        c,
-        shaft=dc_replace(c.shaft, m_shaft=load / case.gravity),
-        run=case.run,
-        options=case.options,
-        drag=case.drag,
-        gravity=case.gravity,
-    )
+    pm_case = linear.point_mass_case(case, 0)  # the FRB carrying its journal's static load
     ss = thermal.steady_state(pm_case, rpm)
     assert ss.temperature_inner_c > 100.0 and eq.ring_speed_ratio == ss.ring_speed_ratio
     twin_frb = dc_replace(c, geometry=dc_replace(c.geometry, mu_inner=ss.mu_inner_pa_s, mu_outer=ss.mu_outer_pa_s), thermal=None)
-    twin = dc_replace(case, frb=twin_frb, more_frbs=tuple(dc_replace(f, thermal=None) for f in case.more_frbs))
+    twin = dc_replace(case, frbs=(twin_frb,) + tuple(dc_replace(f, thermal=None) for f in case.frbs[1:]))
     eq2, dL2 = linear.frb_jacobian(twin, rpm, 0)
     assert eq2.ring_speed_ratio == pytest.approx(ss.ring_speed_ratio, rel=1e-8)
     assert np.allclose(dL, dL2, rtol=1e-6, atol=1e-9 * np.abs(dL).max())
@@ -361,7 +353,7 @@ def test_a_rotor_frb_entry_has_its_own_surroundings():
     spec = load_case("turbocharger", {"oil": "5W-30", "oil_supply_temperature_c": 90.0, "frbs": frbs})
     case = rotor_case.build(spec)
     assert case.frbs[0].thermal.t_shaft_c == 90.0 and case.frbs[1].thermal.t_shaft_c == 150.0
-    hot = [thermal.steady_state(c, 150000.0).temperature_inner_c for c in case.frbs]
+    hot = [thermal.steady_state(linear.point_mass_case(case, k), 150000.0).temperature_inner_c for k in range(2)]
     assert hot[1] > hot[0] + 1.0
     with pytest.raises(params.ParameterError, match="need the oil"):
         load_case("turbocharger", {"frbs": frbs})

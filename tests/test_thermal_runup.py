@@ -59,7 +59,7 @@ def test_a_settled_run_is_the_steady_thermal_state(tmp_path, extra):
     # to what the ring's 1e-4 K move: alpha_ring R_ring,inner 1e-4 K = 5e-12 m, 3e-7 of the clearance
     assert r.thermal("inner", "clearance_m")[-1] == pytest.approx(ss.C_inner_m, rel=1e-6)
     if extra == ["thermal_growth=true"]:
-        assert ss.C_inner_m > case.geometry.C_inner * 1.001
+        assert ss.C_inner_m > case.frb.geometry.C_inner * 1.001
 
 
 def test_isothermal_limit_of_a_run_up(hot, tmp_path):
@@ -71,8 +71,8 @@ def test_isothermal_limit_of_a_run_up(hot, tmp_path):
         [
             "shaft_speed_rpm=[0, 60000]",
             "output_dt=1e-4",
-            f"mu_inner={hot.geometry.mu_inner!r}",
-            f"mu_outer={hot.geometry.mu_outer!r}",
+            f"mu_inner={hot.frb.geometry.mu_inner!r}",
+            f"mu_outer={hot.frb.geometry.mu_outer!r}",
         ],
     )
     a = ru.runup(lim, t_end=1.0, out=tmp_path / "a", progress=False)

@@ -115,7 +115,7 @@ def test_the_case_round_trips_through_toml_and_its_overrides_reach_both_frbs():
     c = rotor_case.build(load_case("turbocharger", ["C_outer=40e-6"]))
     assert [f.geometry.C_outer for f in c.frbs] == [40e-6, 40e-6]
     own = load_case("turbocharger", {"frbs": [{"name": "a", "z": 36e-3}, {"name": "b", "z": 64e-3, "C_inner": 20e-6}]})
-    assert [f.geometry.C_inner for f in own.frb_cases()] == [15e-6, 20e-6]
+    assert [f.geometry.C_inner for f in own.frb_records()] == [15e-6, 20e-6]
 
 
 def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
@@ -125,7 +125,7 @@ def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
     keeps the model, so a run of an older default reads back as it ran."""
     spec = load_case("turbocharger")
     assert spec.bearing.options.film_model == "finite"
-    assert [c.options.film_model for c in spec.frb_cases()] == ["finite", "finite"]
+    assert rotor_case.build(spec).options.film_model == "finite"  # one formulation, every FRB's
     assert load_case("turbocharger_sfrb").bearing.options.film_model == "finite"
     assert load_case("point_mass").options.film_model == "short"
     assert load_case("demonstrator").bearing.options.film_model == "short"

@@ -114,7 +114,7 @@ def _label(result, body):
 
 
 def n_frbs(result):
-    return len(getattr(result.case, "frbs", ())) or 1
+    return len(result.case.frbs)
 
 
 def probe_x(result):

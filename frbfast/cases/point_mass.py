@@ -192,14 +192,12 @@ def from_keys(label, raw, m_shaft=None, rotor=False):
     )
     return params.PointMassCase(
         name=label,
-        geometry=geo,
-        ring=ring,
+        frb=params.FRB(geo, ring, thermal),
         shaft=shaft,
         run=run_of(label, raw),
         options=_options(label, raw, rotor),
         drag=flag(label, raw, "drag", PM.drag),
         gravity=raw.get("gravity", PM.gravity),
-        thermal=thermal,
     )
 
 
@@ -219,14 +217,14 @@ def run_of(label, raw):
 
 def case_keys(case):
     """The flat case keys (SI values) that rebuild a point-mass case exactly (:func:`build`)."""
-    g, o, run = case.geometry, case.options, case.run
+    g, o, run, ring = case.frb.geometry, case.options, case.run, case.frb.ring
     d = {
         f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
     }
     d.update(
         m_shaft=case.shaft.m_shaft,
-        m_ring=case.ring.m_ring,
-        I_ring=case.ring.I_ring,
+        m_ring=ring.m_ring,
+        I_ring=ring.I_ring,
         unbalance_kgm=case.shaft.unbalance_kgm,
         unbalance_tangential=case.shaft.unbalance_tangential,
         speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(run.speed.t_s, run.speed.w_rad_s)],
@@ -249,8 +247,8 @@ def case_keys(case):
         d["t_end"] = run.t_end
     if o.outer_seal_leakage is not None:  # written only where it is not the default (open ends)
         d["outer_seal_leakage"] = o.outer_seal_leakage
-    if case.ring.locked:  # written only where it is not the default (floating)
-        d["ring_rotation"] = case.ring.ring_rotation
-    if case.thermal is not None:
-        d.update(case.thermal.case_keys())
+    if ring.locked:  # written only where it is not the default (floating)
+        d["ring_rotation"] = ring.ring_rotation
+    if case.frb.thermal is not None:
+        d.update(case.frb.thermal.case_keys())
     return d

@@ -73,14 +73,15 @@ class RotorSpec:
         """Shaft length (m)."""
         return float(sum(s[0] for s in self.shaft))
 
-    def frb_cases(self):
-        """One :class:`frbfast.params.PointMassCase` per FRB: the shared keys with the entry's own."""
+    def frb_records(self):
+        """One :class:`frbfast.params.FRB` per entry: the shared keys with the entry's own (validated
+        as a point-mass case's keys; the case's run, formulation and shaft are the shared keys')."""
         base = point_mass.case_keys(self.bearing)
         out = []
         for f in self.frbs:
             keys = dict(base)
             keys.update({k: v for k, v in f.items() if k not in FRB_ENTRY_KEYS})
-            out.append(point_mass.build(f"{self.name}:{f['name']}", keys))
+            out.append(point_mass.build(f"{self.name}:{f['name']}", keys).frb)
         return tuple(out)
 
 
@@ -151,7 +152,7 @@ def parse(label, raw, point_mass):
         sources=check_texts(label, raw, "sources"),
         description=str(raw.get("description", "")),
     )
-    spec.frb_cases()  # every FRB's own keys validated now, not when the rotor is built
+    spec.frb_records()  # every FRB's own keys validated now, not when the rotor is built
     return spec
 
 

@@ -29,8 +29,8 @@ def run(args):
     from ..cases import load_case
 
     case = load_case(args.case, args.set)
-    if getattr(case, "thermal", None) is not None:
-        return _thermal(args, case, case.thermal)
+    if isinstance(case, params.PointMassCase) and case.frb.thermal is not None:
+        return _thermal(args, case, case.frb.thermal)
     if args.rpm_max is not None or args.out:
         raise params.ParameterError(
             "--rpm-max, --out: a sweep is of the thermal state; give the case an oil "

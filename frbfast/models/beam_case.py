@@ -9,7 +9,7 @@ from dataclasses import replace
 from .. import params
 from ..cases.demonstrator import BEAM_ELEMENT_MAX_M, DEMONSTRATOR_BEARING_NODE, DEMONSTRATOR_SEGMENT_LENGTHS, DEMONSTRATOR_SPLIT
 from . import beam
-from .rotor_frb import RotorCase
+from .rotor_frb import RotorCase, run_options_of
 
 
 def _is_demonstrator(segments):
@@ -74,5 +74,11 @@ def from_spec(spec, n_modes=None, timoshenko=None, bearing_node=None):
         bearing_node=spec.bearing_node if bearing_node is None else int(bearing_node),
     )
     return RotorCase(
-        name=spec.name, rotor=rot, frb=spec.bearing, notes=notes, unbalance_scale=spec.bearing.shaft.unbalance_kgm, spec=made_from
+        name=spec.name,
+        rotor=rot,
+        frbs=(spec.bearing.frb,),
+        notes=notes,
+        unbalance_scale=spec.bearing.shaft.unbalance_kgm,
+        spec=made_from,
+        **run_options_of(spec.bearing),
     )

@@ -127,15 +127,15 @@ def pack(case):
     """Packed arrays (mp, fi, fo, prof) of a :class:`frbfast.params.PointMassCase`."""
     mp = np.zeros(N_MODEL_PARAMS)
     mp[M_MS] = case.shaft.m_shaft
-    mp[M_MR] = case.ring.m_ring
-    mp[M_IR] = case.ring.spin_inertia  # infinite for a locked ring: w_r' = T_r / inf = 0 exactly
+    mp[M_MR] = case.frb.ring.m_ring
+    mp[M_IR] = case.frb.ring.spin_inertia  # infinite for a locked ring: w_r' = T_r / inf = 0 exactly
     mp[M_G] = case.gravity
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
-    offsets = packing.finite_offsets([case.geometry], case.options, case.run.film_method)[0]
+    offsets = packing.finite_offsets([case.frb.geometry], case.options, case.run.film_method)[0]
     fi, fo = packing.frb_films(
-        case.geometry, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
+        case.frb.geometry, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
     )
     return mp, fi, fo, case.run.speed.packed()
 

@@ -194,7 +194,7 @@ def n_slow(case):
     """The temperatures (3) are slow states for full Newton (frbfast.integrate.radau's n_slow: left out
     of its coupled system, a factorisation of 15 unknowns instead of 24, each corrected on its own
     diagonal) where :func:`frbfast.models.thermal_block.temperatures_are_slow`; else 0 (all coupled)."""
-    return 3 if thermal_block.temperatures_are_slow(case) else 0
+    return 3 if thermal_block.temperatures_are_slow(case.frb) else 0
 
 
 def state_atol(case):
@@ -223,7 +223,7 @@ def margin_failure(k, y, p):
 
 def pack_params(case, film=None):
     """The point mass's parameter vector with the thermal block appended (:func:`frbfast.models.thermal_block.pack`)."""
-    return np.concatenate([pm.pack_params(case, film), thermal_block.pack(case)])
+    return np.concatenate([pm.pack_params(case, film), thermal_block.pack(case.frb)])
 
 
 speed_profile = pm.speed_profile

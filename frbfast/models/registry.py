@@ -86,7 +86,7 @@ def _build_beam_spec(spec, n_modes=None):
 
 
 def _rotor_model(case):
-    return "rotor_frb_thermal" if case.frb.thermal is not None else "rotor_frb"
+    return "rotor_frb_thermal" if case.frbs[0].thermal is not None else "rotor_frb"
 
 
 def _identity(case, n_modes=None):
@@ -99,7 +99,7 @@ CASE_KINDS = (
         is_input=lambda c: isinstance(c, params.PointMassCase),
         is_built=lambda c: isinstance(c, params.PointMassCase),
         build=_identity,
-        model_name=lambda c: "point_mass_thermal" if c.thermal is not None else "point_mass",
+        model_name=lambda c: "point_mass_thermal" if c.frb.thermal is not None else "point_mass",
         record_spec=lambda c: c,
         restore=_identity,
     ),
@@ -115,7 +115,7 @@ CASE_KINDS = (
     CaseKind(
         "rotor_spec",
         is_input=lambda c: _beam_spec_input(c),
-        is_built=lambda c: _is_rotor_case(c) and _beam_spec_input(c.spec) and not c.more_frbs,
+        is_built=lambda c: _is_rotor_case(c) and _beam_spec_input(c.spec) and len(c.frbs) == 1,
         build=_build_beam_spec,
         model_name=_rotor_model,
         record_spec=lambda c: c.spec,

@@ -80,7 +80,7 @@ def build(spec, n_modes=None):
     n_el = len(rot.z) - 1
     if n_modes:
         rot = rot.reduce(n_modes)
-    frbs = spec.frb_cases()
+    frbs = spec.frb_records()
     notes = tuple(spec.assumptions) + (
         f"mesh: {n_el} elements (at most {spec.element_length_max * 1e3:g} mm), nodes at the section borders, "
         f"wheels, FRBs and the probe ({spec.probe['name']} at z = {spec.probe['z'] * 1e3:g} mm); free-free on the FRBs",
@@ -89,8 +89,7 @@ def build(spec, n_modes=None):
     return RotorCase(
         name=spec.name,
         rotor=rot,
-        frb=frbs[0],
-        more_frbs=frbs[1:],
+        frbs=frbs,
         notes=notes,
         unbalance_scale=1.0,
         spec=replace(spec, n_modes=int(n_modes)),

@@ -45,69 +45,66 @@ N_WORK = 2 * dispatch.N_OUT + frb.N_LOADS
 
 
 CASE_OPTIONS = ("options", "drag", "gravity", "unbalance_tangential")  # a rotor case's own, beside its run
-RUN_OPTIONS = ("run",) + CASE_OPTIONS  # what a rotor case shares across its FRBs
+RUN_OPTIONS = ("run",) + CASE_OPTIONS  # what every FRB of a rotor case shares
 
 
 def run_options_of(pm_case):
     """{RUN_OPTIONS: value} of a :class:`frbfast.params.PointMassCase` (the run-up term's switch is
-    its shaft's)."""
+    its shaft's): what a rotor case built from one FRB's keys shares."""
     return {k: pm_case.shaft.unbalance_tangential if k == "unbalance_tangential" else getattr(pm_case, k) for k in RUN_OPTIONS}
 
 
 @dataclass(frozen=True)
 class RotorCase:
-    """A rotor case: the assembled rotor, one :class:`frbfast.params.PointMassCase` per FRB (one per
-    ``rotor.bearings`` entry; ``frb`` the first, ``more_frbs`` the others) for its geometry, oils
-    and ring (their shaft masses unused), and what every FRB shares: the run (``run``, a
+    """A rotor case: the assembled rotor, one :class:`frbfast.params.FRB` per ``rotor.bearings``
+    entry (``frbs``: geometry, ring, oil), and what every FRB shares: the run (``run``, a
     :class:`frbfast.params.RunSettings`: speed profile, tolerances, output interval, film method),
     the film formulation ``options``, ``drag``, ``gravity`` (m/s^2) and the unbalance's run-up
-    term. One not given is the first FRB case's (so ``RotorCase(name, rotor, frb)`` runs as that
-    FRB case would)."""
+    term ``unbalance_tangential`` (:func:`run_options_of` gives them from a point-mass case)."""
 
     name: str
     rotor: beam.Rotor
-    frb: params.PointMassCase
+    frbs: tuple
+    run: params.RunSettings
+    options: params.FilmOptions
+    drag: bool
+    gravity: float
+    unbalance_tangential: bool
     notes: tuple = ()
     unbalance_scale: float = 1.0  # multiplies the rotor's unbalance vectors (kg m per unit)
-    more_frbs: tuple = ()
-    spec: object = None  # the BeamCaseSpec it was built from (from_spec), what run stores record
-    run: params.RunSettings = None
-    options: params.FilmOptions = None
-    drag: bool = None
-    gravity: float = None
-    unbalance_tangential: bool = None
+    spec: object = None  # the spec it was built from (rotor_case.build, beam_case.from_spec), what run stores record
 
     def __post_init__(self):
-        for k, v in run_options_of(self.frb).items():
-            if getattr(self, k) is None:
-                object.__setattr__(self, k, v)
+        object.__setattr__(self, "frbs", tuple(self.frbs))
+        if not self.frbs or not all(isinstance(f, params.FRB) for f in self.frbs):
+            raise params.ParameterError(f"frbs = {self.frbs!r}: expected one frbfast.params.FRB or more")
+        if len(self.frbs) != len(self.rotor.bearings):
+            raise params.ParameterError(
+                f"rotor {self.rotor.description!r}: {len(self.rotor.bearings)} bearing journals but "
+                f"{len(self.frbs)} FRBs; give one FRB per journal"
+            )
         params.check_bool("unbalance_tangential", self.unbalance_tangential)
         params.check_case_options(self)
-
-    @property
-    def frbs(self):
-        return (self.frb,) + tuple(self.more_frbs)
 
     def with_options(self, **changes):
         """The case with shared options changed: its run (``run``, or its fields by name,
         :data:`frbfast.params.RUN_SETTINGS`: ``rtol``, ``film_method``, ...) or its own
-        (CASE_OPTIONS); the FRB cases and the spec it was built from follow, so the case stays one
-        record."""
+        (CASE_OPTIONS); the spec it was built from follows, so the case stays one record."""
         allowed = ("run",) + params.RUN_SETTINGS + CASE_OPTIONS
         bad = [k for k in changes if k not in allowed]
         if bad:
             raise params.ParameterError(f"{bad[0]!r}: not a run option of a rotor case; allowed {', '.join(allowed)}")
         run, rest = params.split_changes(self, changes)
-        frb_changes = {k: v for k, v in changes.items() if k != "unbalance_tangential"}
-        spec = None if self.spec is None else replace(self.spec, bearing=self.spec.bearing.with_options(**frb_changes))
-        return replace(
-            self,
-            frb=self.frb.with_options(**frb_changes),
-            more_frbs=tuple(c.with_options(**frb_changes) for c in self.more_frbs),
-            spec=spec,
-            run=run,
-            **rest,
-        )
+        return replace(self, spec=self._spec_with(changes), run=run, **rest)
+
+    def _spec_with(self, changes):
+        """The spec with the same changes to its shared keys (the run-up term's switch is its shaft's)."""
+        if self.spec is None:
+            return None
+        bearing = self.spec.bearing.with_options(**{k: v for k, v in changes.items() if k != "unbalance_tangential"})
+        if "unbalance_tangential" in changes:
+            bearing = replace(bearing, shaft=replace(bearing.shaft, unbalance_tangential=changes["unbalance_tangential"]))
+        return replace(self.spec, bearing=bearing)
 
     def describe(self):
         """The formulation recorded with every output (the run's options, the rotor)."""
@@ -121,7 +118,7 @@ class RotorCase:
             rotor=self.rotor.description,
             rotor_dof=self.rotor.n,
             n_frb=len(self.frbs),
-            ring_rotation=[c.ring.ring_rotation for c in self.frbs],
+            ring_rotation=[f.ring.ring_rotation for f in self.frbs],
         )
         return d
 
@@ -154,12 +151,7 @@ def pack_params(case, film=None):
     if film is not None:
         case = case.with_options(film_method=film)
     rot = case.rotor
-    frbs = case.frbs
-    if len(rot.bearings) != len(frbs) or not frbs:
-        raise params.ParameterError(
-            f"rotor {rot.description!r}: {len(rot.bearings)} bearing journals but "
-            f"{len(frbs)} FRB cases; give one FRB case per journal"
-        )
+    frbs = case.frbs  # one per journal (RotorCase checks it)
     n = rot.n
     Mi = np.linalg.inv(rot.M)
     head = np.zeros(N_HEAD)

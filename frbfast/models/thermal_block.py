@@ -45,13 +45,13 @@ H_SLOW_S = 1e-4  # s: the longest steps the mechanics take (the point mass's run
 SLOW_LIMIT = 0.5  # the temperatures are slow states while H_SLOW_S times their couplings' rate stays below
 
 
-def thermal_coupling_rate(case):
+def thermal_coupling_rate(frb):
     """The largest rate (1/s) at which the temperatures drive each other: h A / C between each film and
     the ring, in both directions (their own rates, (G + sum h A) / C, are taken exactly by the
     integrator's diagonal correction of slow states, however stiff; the loads' dependence on them is
     weak: a few percent per kelvin of forces that change over the orbit's period)."""
-    th, g = case.thermal, case.geometry
-    tb = pack(case)  # the ring's conductances and heat capacity, as the run has them
+    th, g = frb.thermal, frb.geometry
+    tb = pack(frb)  # the ring's conductances and heat capacity, as the run has them
     h_ri, h_ro = tb[TH_HARI], tb[TH_HARO]
     rho_cp = th.oil.density_at(th.oil.t_max_c) * th.oil.cp_j_kgk  # the lightest oil: the smallest C
     c_i = rho_cp * 2 * math.pi * (g.R_shaft + 0.5 * g.C_inner) * g.L_inner * g.C_inner
@@ -59,17 +59,18 @@ def thermal_coupling_rate(case):
     return max(h_ri / c_i, h_ro / c_o, (h_ri + h_ro) / tb[TH_CRING])
 
 
-def temperatures_are_slow(case):
+def temperatures_are_slow(frb):
     """True where the temperatures may be left out of full Newton's coupled system: H_SLOW_S times
     :func:`thermal_coupling_rate` below SLOW_LIMIT."""
-    return H_SLOW_S * thermal_coupling_rate(case) < SLOW_LIMIT
+    return H_SLOW_S * thermal_coupling_rate(frb) < SLOW_LIMIT
 
 
-def pack(case):
-    """The thermal block (N_TH, :data:`TH_A` ...) of a point-mass case's FRB: its oil, temperatures, flows'
-    feed, conductances and heat capacities, thermal growth (one FRB's data, for any model with thermal films)."""
-    th = case.thermal
-    g = case.geometry
+def pack(frb):
+    """The thermal block (N_TH, :data:`TH_A` ...) of an FRB (a :class:`frbfast.params.FRB` with an oil): its
+    oil, temperatures, flows' feed, conductances and heat capacities, thermal growth (one FRB's data, for any
+    model with thermal films)."""
+    th = frb.thermal
+    g = frb.geometry
     oil = th.oil
     a, b = oil.walther_ab
     tb = np.zeros(N_TH)
@@ -80,7 +81,7 @@ def pack(case):
     tb[TH_HARI] = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_inner * g.L_inner
     tb[TH_HARO] = th.h_ring_w_m2k * 2 * math.pi * g.R_ring_outer * g.L_outer
     tb[TH_HAH] = th.h_housing_w_m2k * 2 * math.pi * g.R_bore * g.L_outer
-    tb[TH_CRING] = case.ring.m_ring * th.c_ring_j_kgk
+    tb[TH_CRING] = frb.ring.m_ring * th.c_ring_j_kgk
     tb[TH_GROWTH] = 1.0 if th.thermal_growth else 0.0
     tref = th.reference_temperature_c
     tb[TH_CI_SLOPE] = th.alpha_ring_per_k * g.R_ring_inner
