@@ -36,6 +36,20 @@ def test_a_case_carries_its_run_as_one_record():
         RunSettings((0.0, 1.0))
 
 
+def test_a_case_of_the_required_keys_only_has_every_records_defaults():
+    """Each default is written once, in its record's fields: a case given only the keys it needs has the
+    records' own defaults (film formulation, ring, shaft, run, drag, gravity), none written again by the
+    case reader."""
+    from frbfast.cases import point_mass as cpm
+    from frbfast.params import FilmOptions, PointMassShaft, Ring
+
+    keys = dict(GEO, m_ring=3.5e-3, I_ring=7e-8, m_shaft=0.02, shaft_speed_rpm=60000.0)
+    c = cpm.from_keys("bare", keys)
+    assert c.options == FilmOptions() and c.frb.ring == Ring(3.5e-3, 7e-8) and c.shaft == PointMassShaft(0.02)
+    assert c.run == RunSettings(c.run.speed) and c.frb.thermal is None
+    assert (c.drag, c.gravity) == (PointMassCase.drag, PointMassCase.gravity)
+
+
 def test_a_case_is_its_bearing_its_shaft_and_its_run():
     """A point-mass case holds one FRB record (geometry, ring, oil), its shaft and its run; with_options
     routes each field by its name to the record that has it, and each record refuses what is not its own."""

@@ -148,18 +148,19 @@ def film_model_of(raw, rotor=False):
     do sealed ends (``outer_seal_leakage``), which the short film alone carries."""
     if "film_model" in raw:
         return raw["film_model"]
-    return "finite" if rotor and raw.get("outer_seal_leakage") is None else "short"
+    return "finite" if rotor and raw.get("outer_seal_leakage") is None else params.FilmOptions.film_model
 
 
 def _options(label, raw, rotor=False):
+    FO = params.FilmOptions  # its fields' defaults are the keys' (the film model's: film_model_of)
     return params.FilmOptions(
-        wedge=raw.get("wedge", "mean"),
-        shear=raw.get("shear", "cavitated"),
-        edge_pressure=raw.get("edge_pressure", params.ATM),
-        cavitation_margin=raw.get("cavitation_margin", params.ATM),
+        wedge=raw.get("wedge", FO.wedge),
+        shear=raw.get("shear", FO.shear),
+        edge_pressure=raw.get("edge_pressure", FO.edge_pressure),
+        cavitation_margin=raw.get("cavitation_margin", FO.cavitation_margin),
         film_model=film_model_of(raw, rotor),
-        torque=raw.get("torque", "full"),
-        outer_seal_leakage=raw.get("outer_seal_leakage"),
+        torque=raw.get("torque", FO.torque),
+        outer_seal_leakage=raw.get("outer_seal_leakage", FO.outer_seal_leakage),
     )
 
 
@@ -184,11 +185,12 @@ def from_keys(label, raw, m_shaft=None, rotor=False):
             for k in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
         }
     )
-    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"), raw.get("ring_rotation", "floating"))
+    rotation = raw.get("ring_rotation", params.Ring.ring_rotation)
+    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"), rotation)
     shaft = params.PointMassShaft(
         m_shaft if m_shaft is not None else need(label, raw, "m_shaft"),
-        raw.get("unbalance_kgm", 0.0),
-        flag(label, raw, "unbalance_tangential", True),
+        raw.get("unbalance_kgm", params.PointMassShaft.unbalance_kgm),
+        flag(label, raw, "unbalance_tangential", params.PointMassShaft.unbalance_tangential),
     )
     return params.PointMassCase(
         name=label,
