@@ -161,10 +161,10 @@ def _frbfast(case, y0, T, rtol, atol, newton="auto"):
     """frbfast's integrator on a window, as runup() drives it (its Newton choice, the fused
     right-hand side and Jacobian), without the store."""
     _, newton, n_kin, use_jac, _, _ = ru.integrator_plan(
-        registry.model_for(case), case.run.film_method, newton, case.options.literal_thesis_rule
+        registry.model_for(case), case.run.film, newton, case.options.literal_thesis_rule
     )
     p = point_mass.pack_params(case)
-    tab = ru.load_table(case, case.run.film_method)
+    tab = ru.load_table(case, case.run.film)
     work = np.empty(point_mass.N_WORK)
     y = y0.copy()
     st, stats = R.new_state(), R.new_stats()
@@ -250,7 +250,7 @@ def _five_ways(quick):
                 rpm1 = rpm0 + 0.02 * RATE_RPM_S
             y0 = _start_state(rpm0, d)
             case, T = _window_case(rpm0, rpm1)
-            ref_case = case.with_options(film_method="exact")
+            ref_case = case.with_options(film="exact")
             if quick:
                 t_r, y_r, _ = _frbfast(case, y0, T, 1e-6, 1e-13)
                 ref = _analyse(case, t_r, y_r, "table")

@@ -214,8 +214,8 @@ def solve(case, rpm, x0=None, tables=None):
         )
     w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
-    if tables is None and case.run.film_method == "table":
-        tables = split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film_method))
+    if tables is None and case.run.film == "table":
+        tables = split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)

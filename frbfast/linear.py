@@ -119,8 +119,8 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0, lo_open=False)
     pm_case = point_mass_case(case, k)
     c = pm_case.frb
-    if tables is None and case.run.film_method == "table":  # this FRB's films (finite: their sections)
-        tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film_method))
+    if tables is None and case.run.film == "table":  # this FRB's films (finite: their sections)
+        tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film))
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     geo = c.geometry
     if rpm > 0 and c.thermal is not None:  # thermal films: at their steady temperatures (frbfast.thermal)
@@ -135,9 +135,9 @@ def frb_jacobian(case, rpm, k=0, tables=None):
         eq = equilibrium.solve(pm_case, rpm, tables=tables) if rpm > 0 else None
     y = eq.state() if eq is not None else np.zeros(9)
     ws = rpm * params.RPM
-    offsets = packing.finite_offsets([geo], case.options, case.run.film_method)[0]
+    offsets = packing.finite_offsets([geo], case.options, case.run.film)[0]
     fi, fo = packing.frb_films(
-        geo, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
+        geo, case.options, method=case.run.film, n_points=case.run.rectangle_points, finite_offsets=offsets
     )
     steps = np.empty(frb.N_INPUTS)
     C = c.geometry.C_inner

@@ -25,25 +25,25 @@ FILM_MODELS = ("short", "finite", "short_flux_continuous")  # short-bearing film
 # section 9), or the short films' Swift-Stieber limit (section 8)
 
 
-def check_film_model(options, film_method):
+def check_film_model(options, film):
     """The finite film is evaluated from its table only, the flux-continuous short film by the
     rectangle rule only: refuse either with another method."""
-    if options.film_model == "finite" and film_method != "table":
+    if options.film_model == "finite" and film != "table":
         raise ParameterError(
-            f"film = {film_method!r} with film_model = 'finite': the finite-length film is "
+            f"film = {film!r} with film_model = 'finite': the finite-length film is "
             'evaluated from its table; use film = "table" (its reference solver, '
             'frbfast.builders.reynolds, is for checks, not run-ups), or film_model = "short" for '
             "short-bearing films (a rotor case's default is the finite film)"
         )
-    if options.film_model == "short_flux_continuous" and film_method != "rectangle":
+    if options.film_model == "short_flux_continuous" and film != "rectangle":
         raise ParameterError(
-            f"film = {film_method!r} with film_model = 'short_flux_continuous': the "
+            f"film = {film!r} with film_model = 'short_flux_continuous': the "
             "flux-continuous short film is evaluated by the rectangle rule only; use film = "
             '"rectangle"'
         )
-    if options.outer_seal_leakage is not None and film_method not in ("exact", "rectangle"):
+    if options.outer_seal_leakage is not None and film not in ("exact", "rectangle"):
         raise ParameterError(
-            f"film = {film_method!r} with outer_seal_leakage = {options.outer_seal_leakage!r} m^2/(Pa s): "
+            f"film = {film!r} with outer_seal_leakage = {options.outer_seal_leakage!r} m^2/(Pa s): "
             "the film tables carry open ends only; a film with sealed ends is evaluated by film = "
             '"exact" (or "rectangle")'
         )
@@ -290,7 +290,7 @@ def check_case_options(case):
         raise ParameterError(f"options = {case.options!r}: expected a frbfast.params.FilmOptions")
     check_bool("drag", case.drag)
     check_real("gravity", case.gravity, unit="m/s^2", lo=0.0, lo_open=False)
-    check_film_model(case.options, case.run.film_method)
+    check_film_model(case.options, case.run.film)
     for frb in case.frbs:
         if frb.thermal is not None and case.options.outer_seal_leakage is not None:
             raise ParameterError(
@@ -328,7 +328,7 @@ class PointMassCase:
 
     def with_options(self, **changes):
         """The case with fields changed, each by its name: its own (``drag``, ``options``, ...), its
-        run's (:data:`RUN_SETTINGS`: ``rtol``, ``film_method``, ...) or its bearing's (:data:`FRB_FIELDS`:
+        run's (:data:`RUN_SETTINGS`: ``rtol``, ``film``, ...) or its bearing's (:data:`FRB_FIELDS`:
         ``geometry``, ``ring``, ``thermal``)."""
         run, rest = split_changes(self, changes)
         frb = {k: rest.pop(k) for k in FRB_FIELDS if k in rest}
@@ -345,9 +345,9 @@ class PointMassCase:
             drag=self.drag,
             gravity_m_s2=self.gravity,
             unbalance_tangential=self.shaft.unbalance_tangential,
-            film=self.run.film_method,
+            film=self.run.film,
             thermal=None if self.frb.thermal is None else self.frb.thermal.describe(),
         )
-        if self.run.film_method == "rectangle":
+        if self.run.film == "rectangle":
             d["rectangle_points"] = self.run.rectangle_points
         return d

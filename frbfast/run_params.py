@@ -97,8 +97,8 @@ class RunSettings:
     rtol : float                the integrator's relative tolerance (1e-13 .. 0.1)
     atol : float                its absolute tolerance (m; a thermal model's temperatures have their own)
     output_dt : float           output interval (s)
-    film_method : str           how the films are evaluated: "table", "exact" or "rectangle" (METHODS)
-    rectangle_points : int      samples of the rectangle rule around each film (film_method "rectangle")
+    film : str                  how the films are evaluated: "table", "exact" or "rectangle" (METHODS)
+    rectangle_points : int      samples of the rectangle rule around each film (film "rectangle")
     """
 
     speed: SpeedProfile
@@ -106,7 +106,7 @@ class RunSettings:
     rtol: float = 1e-3
     atol: float = 1e-10
     output_dt: float = 1e-5
-    film_method: str = "table"
+    film: str = "table"
     rectangle_points: int = 100
 
     def __post_init__(self):
@@ -117,7 +117,7 @@ class RunSettings:
         check_real("rtol", self.rtol, lo=1e-13, hi=0.1, lo_open=False)
         positive("atol", self.atol, "m")
         positive("output_dt", self.output_dt, "s")
-        check_choice("film", self.film_method, METHODS)
+        check_choice("film", self.film, METHODS)
         check_int("rectangle_points", self.rectangle_points, lo=3, hi=100_000)  # more adds nothing but time
 
     @property

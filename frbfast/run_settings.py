@@ -51,7 +51,7 @@ class Settings(NamedTuple):
 def settings_of(model, film, dt, t_end, chunk, h_max, h_min, h_jump, newton, newton_tol):
     """The run's :class:`Settings` from runup's arguments and the case's defaults, each checked by name."""
     case = model.case
-    method = params.check_choice("film", film or case.run.film_method, params.METHODS)
+    method = params.check_choice("film", film or case.run.film, params.METHODS)
     dt = params.positive("dt", dt if dt is not None else case.run.output_dt, "s")
     t_end = params.positive("t_end", t_end if t_end is not None else case.run.duration, "s")
     if t_end < 2 * dt:

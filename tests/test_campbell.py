@@ -55,12 +55,12 @@ def turbo():
 def _frb_state(case, k, rpm):
     eq, dL = linear.frb_jacobian(case, rpm, k)
     c = case.frbs[k]
-    tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film_method))
+    tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film))
     fi, fo = packing.frb_films(
         c.geometry,
         case.options,
-        method=case.run.film_method,
-        finite_offsets=packing.finite_offsets([c.geometry], case.options, case.run.film_method)[0],
+        method=case.run.film,
+        finite_offsets=packing.finite_offsets([c.geometry], case.options, case.run.film)[0],
     )
     return eq, dL, (fi, fo, tables)
 

@@ -50,7 +50,7 @@ def built(request):
     name, sets = CASES[request.param]
     model = registry.model_for(load_case(name, sets or None))
     p = model.pack_params()
-    tab = load_table(model.case, model.case.run.film_method)
+    tab = load_table(model.case, model.case.run.film)
     return request.param, model, p, tab
 
 

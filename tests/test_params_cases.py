@@ -20,14 +20,14 @@ def test_a_case_carries_its_run_as_one_record():
     defaults written once: a case's keys fill it, with_options changes it by each field's name and leaves
     the bearing alone, and a bad value is refused by the record, naming it."""
     pm = load_case("point_mass")
-    assert isinstance(pm.run, RunSettings) and pm.run.rtol == 1e-3 and pm.run.film_method == "table"
+    assert isinstance(pm.run, RunSettings) and pm.run.rtol == 1e-3 and pm.run.film == "table"
     bare = load_case("point_mass", {"rtol": 2e-4, "film": "exact", "t_end": 0.5})
-    assert (bare.run.rtol, bare.run.film_method, bare.run.duration) == (2e-4, "exact", 0.5)
+    assert (bare.run.rtol, bare.run.film, bare.run.duration) == (2e-4, "exact", 0.5)
     assert bare.run.atol == RunSettings.atol and bare.run.output_dt == RunSettings.output_dt
     tight = pm.with_options(rtol=1e-5, drag=False)
     assert tight.run == RunSettings(**{**pm.run.__dict__, "rtol": 1e-5}) and not tight.drag
     assert tight.frb.geometry == pm.frb.geometry and tight.frb.ring == pm.frb.ring and pm.run.rtol == 1e-3
-    for bad, words in (({"rtol": 0.5}, "rtol = 0.5"), ({"output_dt": 0.0}, "output_dt = 0"), ({"film_method": "fd"}, "film")):
+    for bad, words in (({"rtol": 0.5}, "rtol = 0.5"), ({"output_dt": 0.0}, "output_dt = 0"), ({"film": "fd"}, "film")):
         with pytest.raises(ParameterError, match=words):
             RunSettings(pm.run.speed, **bad)
         with pytest.raises(ParameterError, match=words):

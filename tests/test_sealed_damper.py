@@ -113,7 +113,7 @@ def test_what_a_sealed_case_refuses_is_named(keys, said):
 
 def test_a_sealed_damper_runs_up_and_its_record_names_it(tmp_path):
     case = load_case("semi_floating_point_mass", {"outer_seal_leakage": KAPPA_1, "shaft_speed_rpm": 30000.0})
-    assert case.run.film_method == "exact"  # the default where the tables cannot serve
+    assert case.run.film == "exact"  # the default where the tables cannot serve
     r = ru.runup(case, t_end=0.02, out=tmp_path / "s", progress=False)
     assert r.status == "complete" and np.all(r.state("w_r") == 0.0)
     assert r.meta["formulation"]["outer_ends"] == "sealed"

@@ -132,7 +132,7 @@ def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
     short = load_case("turbocharger", ["film_model=short"])
     assert short.bearing.options.film_model == "short"
     sealed = load_case("turbocharger", ["outer_seal_leakage=1e-10"]).bearing
-    assert (sealed.options.film_model, sealed.run.film_method) == ("short", "exact")
+    assert (sealed.options.film_model, sealed.run.film) == ("short", "exact")
     assert from_toml("turbocharger", to_toml(case_keys(short))).bearing.options.film_model == "short"
     import frbfast.runup as ru
 

@@ -212,7 +212,7 @@ def run_of(label, raw):
         rtol=raw.get("rtol", RUN.rtol),
         atol=raw.get("atol", RUN.atol),
         output_dt=raw.get("output_dt", RUN.output_dt),
-        film_method=raw.get("film", RUN.film_method if raw.get("outer_seal_leakage") is None else "exact"),
+        film=raw.get("film", RUN.film if raw.get("outer_seal_leakage") is None else "exact"),
         rectangle_points=raw.get("rectangle_points", RUN.rectangle_points),
     )
 
@@ -241,7 +241,7 @@ def case_keys(case):
         rtol=run.rtol,
         atol=run.atol,
         output_dt=run.output_dt,
-        film=run.film_method,
+        film=run.film,
     )
     if run.rectangle_points != RUN.rectangle_points:
         d["rectangle_points"] = run.rectangle_points

@@ -14,7 +14,7 @@ The rules (as scipy's ``OdeSolver`` documents its own):
   and monitors address a state by its name; a rotor's further FRBs by
   ``case.layout_of(k)``. Every run starts from the state 0 (centred, at rest).
 * **Compiled functions** (numba, ``cache=True``, nopython), with a flat float parameter vector ``p``
-  (``pack_params(film_method)``) and the packed film table ``tab``
+  (``pack_params(film)``) and the packed film table ``tab``
   (:func:`frbfast.results.load_table`):
 
   - ``rhs(t, y, p, tab, work, dydt)``: dy/dt into ``dydt``; ``work`` is scratch of ``n_work`` floats;
@@ -62,7 +62,7 @@ FRB_STATES = ("x_s", "y_s", "x_r", "y_r", "vx_s", "vy_s", "vx_r", "vy_r", "w_r")
 def method_code(case):
     """The films' METHOD_* code of a case (:func:`frbfast.film.packing.method_code`): its film model
     evaluated by its film method. Every film of a run shares it."""
-    return packing.method_code(case.options, case.run.film_method)
+    return packing.method_code(case.options, case.run.film)
 
 
 @dataclass(frozen=True)

@@ -133,9 +133,9 @@ def pack(case):
     mp[M_UNB] = case.shaft.unbalance_kgm
     mp[M_UNBT] = 1.0 if case.shaft.unbalance_tangential else 0.0
     mp[M_DRAG] = 1.0 if case.drag else 0.0
-    offsets = packing.finite_offsets([case.frb.geometry], case.options, case.run.film_method)[0]
+    offsets = packing.finite_offsets([case.frb.geometry], case.options, case.run.film)[0]
     fi, fo = packing.frb_films(
-        case.frb.geometry, case.options, method=case.run.film_method, n_points=case.run.rectangle_points, finite_offsets=offsets
+        case.frb.geometry, case.options, method=case.run.film, n_points=case.run.rectangle_points, finite_offsets=offsets
     )
     return mp, fi, fo, case.run.speed.packed()
 
@@ -155,7 +155,7 @@ N_MARGIN = 2  # 1 - eps_inner, 1 - eps_outer
 def pack_params(case, film=None):
     """One flat parameter vector for :func:`rhs_packed` (film: override the case's film method)."""
     if film is not None:
-        case = case.with_options(film_method=film)
+        case = case.with_options(film=film)
     mp, fi, fo, prof = pack(case)
     return np.concatenate([mp, fi, fo, [prof.shape[1]], prof.ravel()])
 

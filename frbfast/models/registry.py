@@ -163,9 +163,9 @@ def model_for(case, film=None):
     packed parameters are then that method's; its ``case`` stays the one given)."""
     case = built_case(case)
     build = model_module(kind_of(case).model_name(case)).build
-    if film is None or film == case.run.film_method:
+    if film is None or film == case.run.film:
         return build(case)
-    return replace(build(case.with_options(film_method=film)), case=case)
+    return replace(build(case.with_options(film=film)), case=case)
 
 
 def case_record(case):

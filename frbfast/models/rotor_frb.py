@@ -88,7 +88,7 @@ class RotorCase:
 
     def with_options(self, **changes):
         """The case with shared options changed: its run (``run``, or its fields by name,
-        :data:`frbfast.params.RUN_SETTINGS`: ``rtol``, ``film_method``, ...) or its own
+        :data:`frbfast.params.RUN_SETTINGS`: ``rtol``, ``film``, ...) or its own
         (CASE_OPTIONS); the spec it was built from follows, so the case stays one record."""
         allowed = ("run",) + params.RUN_SETTINGS + CASE_OPTIONS
         bad = [k for k in changes if k not in allowed]
@@ -114,7 +114,7 @@ class RotorCase:
             drag=self.drag,
             gravity_m_s2=self.gravity,
             unbalance_tangential=self.unbalance_tangential,
-            film=self.run.film_method,
+            film=self.run.film,
             rotor=self.rotor.description,
             rotor_dof=self.rotor.n,
             n_frb=len(self.frbs),
@@ -149,7 +149,7 @@ class RotorCase:
 def pack_params(case, film=None):
     """Flat parameter vector of :func:`rhs_packed` for a :class:`RotorCase`."""
     if film is not None:
-        case = case.with_options(film_method=film)
+        case = case.with_options(film=film)
     rot = case.rotor
     frbs = case.frbs  # one per journal (RotorCase checks it)
     n = rot.n
@@ -162,12 +162,12 @@ def pack_params(case, film=None):
     head[H_NK] = prof.shape[1]
     blocks = []
     cols = []
-    offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.run.film_method)
+    offsets = packing.finite_offsets([c.geometry for c in frbs], case.options, case.run.film)
     for (ix, iy), c, off in zip(rot.bearings, frbs, offsets):
         fi, fo = packing.frb_films(
             c.geometry,
             case.options,
-            method=case.run.film_method,  # shared formulation
+            method=case.run.film,  # shared formulation
             n_points=case.run.rectangle_points,
             finite_offsets=off,
         )

@@ -147,7 +147,7 @@ def state_atol(case):
 def pack_params(case, film=None):
     """The rotor model's parameter vector with each FRB's thermal block appended."""
     if film is not None:
-        case = case.with_options(film_method=film)
+        case = case.with_options(film=film)
     return np.concatenate([rf.pack_params(case)] + [thermal_block.pack(c) for c in case.frbs])
 
 

@@ -118,7 +118,7 @@ def compile_first(runs, progress=True):
             case = run.case()
             model = registry.model_for(case)
             c = model.case
-            key = (model.name, run.film or c.run.film_method, c.options.film_model)
+            key = (model.name, run.film or c.run.film, c.options.film_model)
             if key in seen:
                 continue
             seen.add(key)
