@@ -1,5 +1,6 @@
 """Point-mass cases: the keys of one FRB on a point-mass shaft, validated into a
-:class:`frbfast.params.PointMassCase`, and back (every FRB of a rotor case is one as well)."""
+:class:`frbfast.params.PointMassCase` (its FRB, shaft and run records), and back. A rotor case reads its
+shared keys and each FRB entry through here too (:mod:`frbfast.cases.rotor`)."""
 
 from __future__ import annotations
 
