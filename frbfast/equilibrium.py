@@ -185,6 +185,14 @@ def split_table(tab):
     return tab[:N_META], tab[N_META:]
 
 
+def tables_of(case, tables=None):
+    """The (tmeta, tdata) film tables a point-mass case's steady state reads: ``tables`` if given; else, for
+    the film method "table", its FRB's table (a finite film's: the sections of its films' L/D); else None."""
+    if tables is None and case.run.film == "table":
+        return split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film))
+    return tables
+
+
 def solve(case, rpm, x0=None, tables=None):
     """Steady operating point of ``case`` at ``rpm`` (see module docstring).
 
@@ -214,8 +222,7 @@ def solve(case, rpm, x0=None, tables=None):
         )
     w_s = rpm * params.RPM
     mp, fi, fo, _ = point_mass.pack(case)
-    if tables is None and case.run.film == "table":
-        tables = split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film))
+    tables = tables_of(case, tables)
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     res, loads = _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata)
     x = _initial_guess(case, w_s, fi, fo, tmeta, tdata) if x0 is None else np.asarray(x0, float)

@@ -119,8 +119,7 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     rpm = params.check_real("rpm", rpm, unit="RPM", lo=0.0, lo_open=False)
     pm_case = point_mass_case(case, k)
     c = pm_case.frb
-    if tables is None and case.run.film == "table":  # this FRB's films (finite: their sections)
-        tables = equilibrium.split_table(packing.run_tables([c.geometry], case.options, case.run.film))
+    tables = equilibrium.tables_of(pm_case, tables)
     tmeta, tdata = tables if tables is not None else (dispatch.NO_TABLE, dispatch.NO_TABLE)
     geo = c.geometry
     if rpm > 0 and c.thermal is not None:  # thermal films: at their steady temperatures (frbfast.thermal)

@@ -179,7 +179,7 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
     )
     n_step_out = np.zeros(1, dtype=np.int64)
     flags, opts = radau.settings(
-        case.run.rtol,
+        s.rtol,
         s.dt,
         h_min=s.h_min,
         h_max=s.h_max,

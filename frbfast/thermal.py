@@ -50,7 +50,7 @@ import numpy as np
 from scipy import optimize
 
 from . import equilibrium, params
-from .film import dispatch, packing
+from .film import dispatch
 from .params import ParameterError, check_real
 from .thermal_params import H_DEFAULT, ThermalModel  # noqa: F401  (the thermal data, re-exported)
 
@@ -221,8 +221,7 @@ def steady_state(case, rpm, guess=None, tables=None, xtol_c=1e-9, thermal=None):
             '(oil = "5W-30", oil_supply_temperature_c = 90) or pass a ThermalModel'
         )
     rpm = check_real("rpm", rpm, unit="RPM", lo=0.0)
-    if tables is None and case.run.film == "table":
-        tables = equilibrium.split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film))
+    tables = equilibrium.tables_of(case, tables)
     state = {"x0": None if guess is None else _x0_of(guess.mechanics, case)}
 
     lo, hi = th.oil.pour_point_c, th.oil.t_max_c
@@ -322,8 +321,7 @@ def sweep(case, rpms, tables=None, thermal=None):
     rpms = [check_real("rpm", r, unit="RPM", lo=0.0) for r in rpms]
     if any(b <= a for a, b in zip(rpms, rpms[1:])):
         raise ParameterError("rpm sweep: the speeds must increase strictly")
-    if tables is None and case.run.film == "table":
-        tables = equilibrium.split_table(packing.run_tables([case.frb.geometry], case.options, case.run.film))
+    tables = equilibrium.tables_of(case, tables)
     out, guess = [], None
     for r in rpms:
         guess = steady_state(case, r, guess=guess, tables=tables, thermal=thermal)
