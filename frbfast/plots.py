@@ -158,22 +158,34 @@ ENVELOPE_BINS = 2000  # a curve is drawn as the min and max of each of these spe
 
 def envelope(x, v, n_bins=ENVELOPE_BINS):
     """(x, v) reduced to the smallest and largest v of each of ``n_bins`` consecutive index
-    ranges, in order: what a plot of a few thousand pixels can show, every extreme kept."""
+    ranges, in order: what a plot of a few thousand pixels can show, every extreme kept.
+
+    In each range the first smallest and the first largest value that is not NaN (as numpy's
+    ``nanargmin`` and ``nanargmax`` pick them), the earlier of the two first; a range of NaN only
+    gives its first point twice."""
     x, v = np.asarray(x, float), np.asarray(v, float)
     if x.size <= 2 * n_bins:
         return x, v
-    edges = np.linspace(0, x.size, n_bins + 1).astype(int)
-    xs, vs = np.empty(2 * n_bins), np.empty(2 * n_bins)
-    for k in range(n_bins):
-        seg = v[edges[k] : edges[k + 1]]
-        if np.all(np.isnan(seg)):
-            i = j = 0
-        else:
-            i, j = int(np.nanargmin(seg)), int(np.nanargmax(seg))
-        a, b = sorted((i, j))
-        xs[2 * k], xs[2 * k + 1] = x[edges[k] + a], x[edges[k] + b]
-        vs[2 * k], vs[2 * k + 1] = seg[a], seg[b]
-    return xs, vs
+    starts = np.linspace(0, x.size, n_bins + 1).astype(int)[:-1]
+    first_min = _first_extreme(v, starts, np.minimum, np.inf)
+    first_max = _first_extreme(v, starts, np.maximum, -np.inf)
+    idx = np.empty(2 * n_bins, dtype=np.int64)
+    idx[0::2], idx[1::2] = np.minimum(first_min, first_max), np.maximum(first_min, first_max)
+    return x[idx], v[idx]
+
+
+def _first_extreme(v, starts, reduce, fill):
+    """Index into ``v`` of the first extreme (``reduce`` np.minimum or np.maximum, NaN skipped) of each
+    range ``starts[k] .. starts[k + 1]`` (the last to the end); a range of NaN only: its start."""
+    valid = ~np.isnan(v)
+    filled = np.where(valid, v, fill)
+    extreme = reduce.reduceat(filled, starts)
+    range_of = np.repeat(np.arange(starts.size), np.diff(np.append(starts, v.size)))
+    hits = np.flatnonzero(valid & (filled == extreme[range_of]))
+    found, first = np.unique(range_of[hits], return_index=True)
+    out = starts.copy()
+    out[found] = hits[first]
+    return out
 
 
 def curves(rpm, series, ylabel, title, ax=None):
