@@ -14,11 +14,17 @@ import sys
 import tempfile
 
 import pytest
+import threadpoolctl
 
 AHEAD = ("rotor", "thermal", "thermal_rotor")
 # Both cores are busy already (the tests and the background compile): a first run's integrator compiles in
 # its own process, not in a third one (tests/test_first_contact.py runs the child on its own).
 os.environ["FRBFAST_COMPILE_ASIDE"] = "0"
+# Two test workers on two cores: linear algebra on one thread each (numpy's BLAS would start a thread per core
+# in each worker, and the two would spin against each other), in the workers and in the processes they start.
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")
+threadpoolctl.threadpool_limits(1)
 
 
 def pytest_collection_modifyitems(session, config, items):

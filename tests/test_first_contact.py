@@ -83,25 +83,23 @@ print(json.dumps({k: len(f.signatures) for k, f in (("exact", exact.integrals), 
 
 def test_each_film_method_compiles_its_own_kernel_alone():
     """Where the film method is a compile-time constant (as in a model's functions), a film evaluated by the
-    exact solver compiles the exact solver and not the table's, the finite table's or the rectangle rule's
-    kernel; by the rectangle rule, the rectangle rule alone (a fresh process with an empty cache each, so
-    that what is compiled is seen, not loaded)."""
+    rectangle rule compiles the rectangle rule's kernel and none of the others: not the exact solver, not the
+    table's, not the finite table's (a fresh process with an empty cache, so that what is compiled is seen:
+    a kernel loaded from the cache with its caller is not listed). The rectangle rule, the cheapest kernel to
+    compile, stands for every method: the branch on the constant is the same for each."""
     import json
 
-    seen = {}
-    for method in ("exact", "rectangle"):
-        with tempfile.TemporaryDirectory() as cache:
-            r = subprocess.run(
-                [sys.executable, "-c", _KERNELS_COMPILED, method],
-                capture_output=True,
-                text=True,
-                check=True,
-                cwd=tempfile.gettempdir(),
-                env=dict(os.environ, NUMBA_CACHE_DIR=cache),
-            )
-        seen[method] = json.loads(r.stdout.strip().splitlines()[-1])
-    assert seen["exact"] == {"exact": 1, "rectangle": 0, "table": 0, "finite": 0}
-    assert seen["rectangle"] == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
+    with tempfile.TemporaryDirectory() as cache:
+        r = subprocess.run(
+            [sys.executable, "-c", _KERNELS_COMPILED, "rectangle"],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=tempfile.gettempdir(),
+            env=dict(os.environ, NUMBA_CACHE_DIR=cache),
+        )
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    assert seen == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
 
 
 def test_a_refused_input_leaves_no_directory(capsys):

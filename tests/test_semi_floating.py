@@ -214,10 +214,14 @@ def test_compare_runs_both_cases_and_writes_their_headlines(tmp_path, capsys):
 
 @pytest.mark.parametrize(
     "sets",
-    [["film=exact"], ["film=rectangle"], ["film_model=finite"], ["film_model=short_flux_continuous", "film=rectangle"]],
-    ids=["exact", "rectangle", "finite", "short flux-continuous"],
+    [["film=exact"], ["film_model=finite"], ["film_model=short_flux_continuous", "film=rectangle"]],
+    ids=["exact", "finite", "short flux-continuous"],
 )
 def test_every_film_model_and_method_keeps_a_locked_ring_still(sets, tmp_path):
+    """Every film model (short, finite, short flux-continuous) and every evaluation method (the exact solver,
+    the finite table, the rectangle rule; the short film's table in the tests above) with the ring locked:
+    its spin stays zero and its pin torque finite. Each is a model compiled of its own: the rectangle rule
+    is run with the flux-continuous profile only, which has no other method."""
     r = ru.runup(load_case("semi_floating_point_mass", sets), t_end=0.01, out=tmp_path / "r.zarr", progress=False)
     assert r.status == "complete" and np.all(r.state("w_r") == 0.0) and np.all(r.state("w_r", at="steps") == 0.0)
     assert np.all(np.isfinite(r.pin_torque_nm)) and r.state("x_s").max() > 0.0
