@@ -34,7 +34,7 @@ def _accuracy(quick):
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables
 
-    n = 12 if quick else 1000
+    n = 4 if quick else 1000
     t0 = time.perf_counter()
     rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026)
     wall = time.perf_counter() - t0
@@ -77,7 +77,7 @@ def _visited(quick):
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables, packing
 
-    n = 8 if quick else 300
+    n = 3 if quick else 300
     case = load_case("point_mass", {"film_model": "finite"})
     with tempfile.TemporaryDirectory() as d:
         r = ru.runup(case, t_end=QUICK_T_END_S if quick else None, out=os.path.join(d, "r"), progress=False)

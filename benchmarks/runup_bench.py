@@ -39,6 +39,7 @@ WINDOWS = {"whirl": (57500.0, 62500.0), "jump": (134000.0, 142000.0)}
 DT_OUT = 1e-5
 D_RPM = 500.0
 QUICK_T_END_S = 0.2  # --quick: the first 0.2 s of the whole run-ups (the harness, not the figures)
+QUICK_WINDOW_S = 0.005  # --quick: the length of the five ways' windows and of the state-count scaling runs
 
 
 def _reps(fn, n):
@@ -246,8 +247,8 @@ def _five_ways(quick):
     out = {}
     with tempfile.TemporaryDirectory() as d:
         for name, (rpm0, rpm1) in WINDOWS.items():
-            if quick:  # 0.02 s windows; reference with tables at rtol 1e-6
-                rpm1 = rpm0 + 0.02 * RATE_RPM_S
+            if quick:  # 5 ms windows; reference with tables at rtol 1e-6
+                rpm1 = rpm0 + QUICK_WINDOW_S * RATE_RPM_S
             y0 = _start_state(rpm0, d)
             case, T = _window_case(rpm0, rpm1)
             ref_case = case.with_options(film="exact")
@@ -317,7 +318,7 @@ def _scaling(quick):
             walls, _ = _reps(lambda: ru.runup(case, t_end=T, out=os.path.join(d, "r"), progress=False), 1)
         rows_t.append({"t_end_s": T, "rpm_end": RATE_RPM_S * T, "wall_s": walls[0], "wall_per_sim_s": walls[0] / T})
     # states: the same 0 -> 40,000 RPM run-up (1.6 s) for the point mass and the demonstrator
-    T = 0.5 * QUICK_T_END_S if quick else 1.6
+    T = QUICK_WINDOW_S if quick else 1.6
     spec = load_case("demonstrator")
     models = [
         ("point mass", case),
