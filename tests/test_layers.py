@@ -14,6 +14,7 @@ LAYERS = [
         "frbfast.store",
         "frbfast.integrate",  # tools that know no physics
         "frbfast.compiling",
+        "frbfast.numba_cache",
         "frbfast.checks",
     ],
     # parameters (a run's settings among them); Dask clients; oils

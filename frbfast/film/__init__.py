@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .. import numba_cache  # noqa: F401  (numba's cache keyed on all of the package's source)
 from .. import params as _params
 
 from . import dispatch

@@ -6,3 +6,5 @@ to any rotor's bearing DOF; ``point_mass`` is the thesis's point-mass shaft on o
 ``point_mass_thermal`` the same with the films' and the ring's temperatures as states; ``rotor_frb``
 a matrix rotor on FRBs, ``rotor_frb_thermal`` the same with every FRB's temperatures.
 """
+
+from .. import numba_cache  # noqa: F401  (numba's cache keyed on all of the package's source)
