@@ -26,14 +26,14 @@ from pathlib import Path
 import numpy as np
 
 from . import params
-from . import compiling
+from . import compile_lock, compiling
 from . import validity
 from .compiling import announced
 from .integrate import common
 from .integrate import radau
 from . import run_stops, run_writer
 from .integrate.policy import NEWTON_CHOICES, NEWTON_METHODS, IntegratorPlan, integrator_plan, newton_iteration  # noqa: F401
-from .models import registry
+from .models import contract, registry
 from .run_stops import FILMS, RunupError  # noqa: F401  (re-exported: the run's error and its films' names)
 from .results import STAT_NAMES, STATE_NAMES, RunupResult, load, load_table
 from .results import make_result  # noqa: F401  (re-exported)
@@ -322,7 +322,7 @@ def _compile(model):
         else contextlib.nullcontext()
     )
     with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):  # on a first run only
-        with start_aside:
+        with start_aside, compile_lock.compiling_alone(model.rhs, f"{model.name}-{contract.method_code(model.case)}"):
             radau.compile_model_functions(model.rhs, model.jac, model.monitor)
         if aside and aside[0] is not None:
             aside[0].wait()

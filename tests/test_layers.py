@@ -14,6 +14,7 @@ LAYERS = [
         "frbfast.store",
         "frbfast.integrate",  # tools that know no physics
         "frbfast.compiling",
+        "frbfast.compile_lock",
         "frbfast.numba_cache",
         "frbfast.checks",
     ],

@@ -47,6 +47,7 @@ import math
 from numba import njit, types
 from numba.core.dispatcher import Dispatcher
 
+from .. import compile_lock
 from .common import (
     JAC_SIG,
     JAC_TYPE,
@@ -171,7 +172,8 @@ def compiled_chunk():
     signature: one compiled integrator serves every model. Compiled when a run first needs it, not when
     this module is imported."""
     if not radau_chunk_kernel.signatures:
-        radau_chunk_kernel.compile(CHUNK_SIG)
+        with compile_lock.compiling_alone(radau_chunk_kernel, "integrator"):  # one process compiles, the rest load
+            radau_chunk_kernel.compile(CHUNK_SIG)
         radau_chunk_kernel.disable_compile()
     return radau_chunk_kernel
 
