@@ -12,6 +12,7 @@ import os
 import subprocess
 import sys
 import tempfile
+import warnings
 
 import pytest
 import threadpoolctl
@@ -36,13 +37,17 @@ def _compile_ahead():
     if os.environ.get("PYTEST_XDIST_WORKER", "gw0") != "gw0":  # one background compile, not one per worker
         yield
         return
+    err = tempfile.TemporaryFile(mode="w+")
     proc = subprocess.Popen(
-        [sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        [sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"], stdout=subprocess.DEVNULL, stderr=err
     )
     yield
     if proc.poll() is None:  # a short session ends before it: what it compiled so far stays cached
         proc.kill()
-    proc.wait()
+    if proc.wait() > 0:  # it failed: say why (the tests then compiled the models themselves)
+        err.seek(0)
+        warnings.warn(f"the background `frbfast compile {' '.join(AHEAD)}` failed: {err.read()[-2000:]}", stacklevel=1)
+    err.close()
 
 
 @pytest.fixture(autouse=True)

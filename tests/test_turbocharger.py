@@ -227,3 +227,13 @@ def test_a_rotor_summary_has_each_frbs_own_whirl_lines_and_waterfalls(tmp_path):
         )
     top = [ln for ln in s["lines"] if ln["kind"] == "subsynchronous"]
     assert top and all(ln["mode"] in ("cylindrical", "conical", "mixed") for ln in top)
+
+
+def test_the_compile_command_readies_the_rotor_models(capsys):
+    """``frbfast compile rotor thermal_rotor`` (a rotor case's kernels ahead of its first run: a rotor spec, not a
+    point-mass case, whose run settings it reads) compiles or loads them and says each is ready."""
+    from frbfast.cli import main
+
+    assert main(["compile", "rotor", "thermal_rotor"]) == 0
+    out = capsys.readouterr().out
+    assert "rotor: ready" in out and "thermal_rotor: ready" in out

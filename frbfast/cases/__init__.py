@@ -63,6 +63,11 @@ class BeamCaseSpec:
     timoshenko: bool = False
     bearing_node: int | None = None
 
+    @property
+    def run(self):
+        """The run's settings (:class:`frbfast.params.RunSettings`)."""
+        return self.bearing.run
+
 
 @dataclass(frozen=True)
 class SensitivityStudy:

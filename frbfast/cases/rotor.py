@@ -73,6 +73,11 @@ class RotorSpec:
         """Shaft length (m)."""
         return float(sum(s[0] for s in self.shaft))
 
+    @property
+    def run(self):
+        """The run's settings (:class:`frbfast.params.RunSettings`), shared by every FRB."""
+        return self.bearing.run
+
     def frb_records(self):
         """One :class:`frbfast.params.FRB` per entry: the shared keys with the entry's own (validated
         as a point-mass case's keys; the case's run, formulation and shaft are the shared keys')."""

@@ -119,11 +119,8 @@ def _snapshot_args(args, case):
     """--snapshot-rpm speeds must lie in the speeds the run reaches (refused, never clamped)."""
     if not args.snapshot_rpm:
         return
-    from ..cases import BeamCaseSpec, RotorSpec
-
-    c = case.bearing if isinstance(case, (BeamCaseSpec, RotorSpec)) else case  # its speed and duration, no rotor built
-    t_end = args.t_end if args.t_end is not None else c.run.duration
-    prof = c.run.speed
+    t_end = args.t_end if args.t_end is not None else case.run.duration  # a rotor case's: no rotor built
+    prof = case.run.speed
     t = np.concatenate([[0.0], [x for x in prof.t_s if x < t_end], [t_end]])
     rpm = np.interp(t, prof.t_s, prof.w_rad_s) / params.RPM
     lo, hi = float(rpm.min()), float(rpm.max())
