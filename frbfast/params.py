@@ -1,8 +1,8 @@
-"""Validated parameters (SI units): the film formulation, the bearing (:class:`FRB`), the shaft and the
-point-mass case; a run's settings and speed profile are :mod:`frbfast.run_params`' (re-exported). Every
-value passes a check of :mod:`frbfast.checks` (re-exported here: ``params.check_real`` ...), which raises
-:class:`ParameterError` naming the parameter, the value and the allowed range, before any compiled code
-runs.
+"""Validated parameters (SI units): the film formulation, the bearing (:class:`FRB`), the shaft, the
+point-mass case and what the FRBs of a rotor case share (:class:`Shared`); a run's settings and speed
+profile are :mod:`frbfast.run_params`' (re-exported). Every value passes a check of :mod:`frbfast.checks`
+(re-exported here: ``params.check_real`` ...), which raises :class:`ParameterError` naming the parameter,
+the value and the allowed range, before any compiled code runs.
 """
 
 from __future__ import annotations
@@ -300,6 +300,48 @@ def check_case_options(case):
             )
 
 
+def changed(case, changes):
+    """``case`` (a :class:`PointMassCase` or :class:`Shared`) with fields changed, each by its name: the
+    case's own, its run's (:data:`RUN_SETTINGS`) or its bearing's (:data:`FRB_FIELDS`)."""
+    run, rest = split_changes(case, changes)
+    frb = {k: rest.pop(k) for k in FRB_FIELDS if k in rest}
+    if frb:
+        rest["frb"] = replace(rest.get("frb", case.frb), **frb)
+    return replace(case, run=run, **rest)
+
+
+@dataclass(frozen=True)
+class Shared:
+    """What the FRBs of a rotor case share, as its case file gives them: the FRB keys at its top level
+    (``frb``: each FRB entry's own keys override them, :meth:`frbfast.cases.rotor.RotorSpec.frb_records`;
+    a finite-element case's one FRB), the run (``run``), the film formulation (``options``), the physics
+    switches ``drag`` and ``gravity`` (m/s^2) and the unbalance's run-up term ``unbalance_tangential``.
+    The rotor itself (shaft, wheels, unbalance) is the spec's."""
+
+    frb: FRB
+    run: RunSettings
+    options: FilmOptions = field(default_factory=FilmOptions)
+    drag: bool = True
+    gravity: float = G_THESIS
+    unbalance_tangential: bool = PointMassShaft.unbalance_tangential
+
+    def __post_init__(self):
+        if not isinstance(self.frb, FRB):
+            raise ParameterError(f"frb = {self.frb!r}: expected a frbfast.params.FRB")
+        check_bool("unbalance_tangential", self.unbalance_tangential)
+        check_case_options(self)
+
+    @property
+    def frbs(self):
+        """The FRB keys as the one FRB they describe (what :func:`check_case_options` checks)."""
+        return (self.frb,)
+
+    def with_options(self, **changes):
+        """The record with fields changed, each by its name: its own, its run's (:data:`RUN_SETTINGS`)
+        or its FRB's (:data:`FRB_FIELDS`)."""
+        return changed(self, changes)
+
+
 @dataclass(frozen=True)
 class PointMassCase:
     """A point-mass FRB simulation case (docs/frb-model.md section 5): the bearing (``frb``: its geometry,
@@ -313,8 +355,8 @@ class PointMassCase:
     shaft: PointMassShaft
     run: RunSettings
     options: FilmOptions = field(default_factory=FilmOptions)
-    drag: bool = True
-    gravity: float = G_THESIS
+    drag: bool = Shared.drag
+    gravity: float = Shared.gravity
 
     def __post_init__(self):
         if not isinstance(self.frb, FRB):
@@ -326,15 +368,16 @@ class PointMassCase:
         """The case's FRBs, one (a rotor case's: one per journal)."""
         return (self.frb,)
 
+    @property
+    def unbalance_tangential(self):
+        """The unbalance's run-up term switch (its shaft's, :class:`PointMassShaft`)."""
+        return self.shaft.unbalance_tangential
+
     def with_options(self, **changes):
         """The case with fields changed, each by its name: its own (``drag``, ``options``, ...), its
         run's (:data:`RUN_SETTINGS`: ``rtol``, ``film``, ...) or its bearing's (:data:`FRB_FIELDS`:
         ``geometry``, ``ring``, ``thermal``)."""
-        run, rest = split_changes(self, changes)
-        frb = {k: rest.pop(k) for k in FRB_FIELDS if k in rest}
-        if frb:
-            rest["frb"] = replace(rest.get("frb", self.frb), **frb)
-        return replace(self, run=run, **rest)
+        return changed(self, changes)
 
     def describe(self):
         """The formulation recorded with every output."""

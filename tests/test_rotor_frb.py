@@ -9,11 +9,11 @@ import pytest
 
 import frbfast.runup as ru
 from frbfast.models import registry
-from frbfast.cases import load_case
+from frbfast.cases import build, case_keys, from_toml, load_case, raw_case, to_toml
 from frbfast.models import beam as B
 from frbfast import linear
 from frbfast import params
-from frbfast.models import beam_case, rotor_frb
+from frbfast.models import beam_case, rotor_case, rotor_frb
 from runup_helpers import central_differences, two_mass_rotor_case
 
 
@@ -82,7 +82,7 @@ def test_reduced_demonstrator_reproduces_the_full_one(tmp_path):
     assert np.all(np.abs(fr - ff) / ff < 5e-3)
     a = ru.runup(full, t_end=0.3, dt=1e-4, out=tmp_path / "f", progress=False)
     b = ru.runup(red, t_end=0.3, dt=1e-4, out=tmp_path / "r", progress=False)
-    C = spec.bearing.frb.geometry.C_inner
+    C = spec.shared.frb.geometry.C_inner
     for name in ("x_s", "y_s", "x_r", "y_r"):
         assert np.abs(a.state(name) - b.state(name)).max() < 0.01 * C, name
     assert np.nanmax(np.abs(a.ring_speed_ratio[100:] - b.ring_speed_ratio[100:])) < 1e-3
@@ -163,23 +163,25 @@ def test_a_rotor_case_is_its_frbs_and_what_they_share():
     changes those and keeps the spec that run stores record in step, and nothing reaches an FRB."""
     spec = load_case("demonstrator")
     case = beam_case.from_spec(spec)
-    assert case.run == spec.bearing.run and case.options == spec.bearing.options and case.frbs == (spec.bearing.frb,)
+    assert case.run == spec.shared.run and case.options == spec.shared.options and case.frbs == (spec.shared.frb,)
+    assert case.unbalance_scale == spec.unbalance_kgm
     with pytest.raises(AttributeError):
         _ = case.geometry  # an FRB's, not the rotor's: case.frbs[k].geometry
     tight = case.with_options(rtol=1e-5, drag=False)
     assert tight.run.rtol == 1e-5 and not tight.drag and tight.frbs == case.frbs
-    assert tight.spec.bearing.run.rtol == 1e-5 and not tight.spec.bearing.drag
-    assert case.with_options(unbalance_tangential=False).spec.bearing.shaft.unbalance_tangential is False
+    assert tight.spec.shared.run.rtol == 1e-5 and not tight.spec.shared.drag
+    untangential = case.with_options(unbalance_tangential=False)
+    assert untangential.spec.shared.unbalance_tangential is False and untangential.unbalance_tangential is False
     with pytest.raises(params.ParameterError, match="not a run option"):
         case.with_options(C_inner=1e-5)
-    shared = dict(rotor_frb.run_options_of(spec.bearing), run=replace(spec.bearing.run, rtol=1e-4))
+    shared = dict(rotor_frb.run_options_of(spec.shared), run=replace(spec.shared.run, rtol=1e-4))
     own = rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=case.frbs, **shared)
-    assert own.run.rtol == 1e-4 and own.run.atol == spec.bearing.run.atol
+    assert own.run.rtol == 1e-4 and own.run.atol == spec.shared.run.atol
     assert case.with_options(run=own.run, atol=1e-9).run == replace(own.run, atol=1e-9)
     with pytest.raises(params.ParameterError, match="1 bearing journals but 2 FRBs"):
         rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=case.frbs * 2, **shared)
     with pytest.raises(params.ParameterError, match="expected one frbfast.params.FRB"):
-        rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=(spec.bearing,), **shared)
+        rotor_frb.RotorCase(name="x", rotor=case.rotor, frbs=(spec.shared,), **shared)
     # one check for the run settings of both kinds of case (params.RunSettings) and one for their options
     # (params.check_case_options): the same limits
     for bad, words in (
@@ -191,7 +193,32 @@ def test_a_rotor_case_is_its_frbs_and_what_they_share():
         with pytest.raises(params.ParameterError, match=words):
             case.with_options(**bad)
         with pytest.raises(params.ParameterError, match=words):
-            spec.bearing.with_options(**bad)
+            spec.shared.with_options(**bad)
+
+
+def test_a_rotor_spec_is_its_shared_keys_its_rotor_and_its_frb_entries():
+    """A rotor case file's spec holds the keys its FRBs share as one record (params.Shared: the FRB keys at
+    the top level, the run, the formulation) beside the rotor's data and the FRB entries: no point-mass shaft.
+    Each FRB is the shared FRB with its entry's own keys; the spec, a finite-element case's too, goes to its
+    case keys and back unchanged, and its changed run reaches the keys a store records."""
+    raw, label = raw_case("turbocharger")
+    raw = dict(raw, oil="5W-30", oil_supply_temperature_c=90.0)
+    raw["frbs"] = [raw["frbs"][0], dict(raw["frbs"][1], m_ring=4e-3, C_outer=6e-5, shaft_temperature_c=150.0)]
+    spec = build(label, raw)
+    assert isinstance(spec.shared, params.Shared) and not hasattr(spec, "bearing")
+    assert spec.run is spec.shared.run
+    first, second = spec.frb_records()
+    assert first == replace(spec.shared.frb, geometry=replace(spec.shared.frb.geometry, R_shaft=spec.frbs[0]["R_shaft"]))
+    assert second.ring == replace(spec.shared.frb.ring, m_ring=4e-3) and second.geometry.C_outer == 6e-5
+    assert second.thermal.oil == spec.shared.frb.thermal.oil and second.thermal != spec.shared.frb.thermal
+    for s in (spec, load_case("demonstrator")):
+        keys = case_keys(s)
+        assert "m_shaft" not in keys
+        assert from_toml(s.name, to_toml(keys)) == s
+    tight = rotor_case.build(spec).with_options(rtol=1e-5, unbalance_tangential=False).spec
+    assert case_keys(tight)["rtol"] == 1e-5 and case_keys(tight)["unbalance_tangential"] is False
+    demo = load_case("demonstrator", ["unbalance_kgm=2e-5"])
+    assert demo.unbalance_kgm == 2e-5 and beam_case.from_spec(demo).unbalance_scale == 2e-5
 
 
 def test_a_users_three_segment_shaft_is_not_given_the_demonstrators_split(tmp_path):

@@ -124,16 +124,16 @@ def test_a_rotor_case_runs_finite_films_unless_it_names_another_model(tmp_path):
     rotor case that names its model, or seals its dampers (the short film's only), runs that; the stored record
     keeps the model, so a run of an older default reads back as it ran."""
     spec = load_case("turbocharger")
-    assert spec.bearing.options.film_model == "finite"
+    assert spec.shared.options.film_model == "finite"
     assert rotor_case.build(spec).options.film_model == "finite"  # one formulation, every FRB's
-    assert load_case("turbocharger_sfrb").bearing.options.film_model == "finite"
+    assert load_case("turbocharger_sfrb").shared.options.film_model == "finite"
     assert load_case("point_mass").options.film_model == "short"
-    assert load_case("demonstrator").bearing.options.film_model == "short"
+    assert load_case("demonstrator").shared.options.film_model == "short"
     short = load_case("turbocharger", ["film_model=short"])
-    assert short.bearing.options.film_model == "short"
-    sealed = load_case("turbocharger", ["outer_seal_leakage=1e-10"]).bearing
+    assert short.shared.options.film_model == "short"
+    sealed = load_case("turbocharger", ["outer_seal_leakage=1e-10"]).shared
     assert (sealed.options.film_model, sealed.run.film) == ("short", "exact")
-    assert from_toml("turbocharger", to_toml(case_keys(short))).bearing.options.film_model == "short"
+    assert from_toml("turbocharger", to_toml(case_keys(short))).shared.options.film_model == "short"
     import frbfast.runup as ru
 
     with pytest.raises(params.ParameterError, match='film_model = "short" for short-bearing films'):

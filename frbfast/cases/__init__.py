@@ -48,13 +48,16 @@ SWEEP_KEYS = {
 
 @dataclass(frozen=True)
 class BeamCaseSpec:
-    """A finite-element shaft case (the demonstrator): the validated bearing and its raw rotor data.
+    """A finite-element shaft case (the demonstrator): its FRB, run and formulation (``shared``, a
+    :class:`frbfast.params.Shared`), the unbalance (kg m, distributed over the shaft by mass) and the
+    shaft's data.
 
     The finite-element rotor model itself is built by the beam model; point-mass tools refuse it.
     """
 
     name: str
-    bearing: params.PointMassCase  # the FRB, ring, speed and options (m_shaft unused)
+    shared: params.Shared
+    unbalance_kgm: float
     density: float
     youngs_modulus: float
     segments: tuple
@@ -66,7 +69,7 @@ class BeamCaseSpec:
     @property
     def run(self):
         """The run's settings (:class:`frbfast.params.RunSettings`)."""
-        return self.bearing.run
+        return self.shared.run
 
 
 @dataclass(frozen=True)
@@ -212,7 +215,7 @@ def build(label, raw):
         return _sensitivity(label, raw)
     if "frbs" in raw or "disks" in raw or "shaft" in raw:
         point_mass.check_keys(label, raw, ROTOR_KEYS)
-        return rotor.parse(label, raw, point_mass.from_keys)
+        return rotor.parse(label, raw)
     if "segments" in raw:
         return _beam(label, raw)
     return point_mass.build(label, raw)
@@ -233,10 +236,12 @@ def _beam(label, raw):
     if "R_shaft" not in raw:
         raw["R_shaft"] = float(segs[-1][1])
         assumptions.append(f"R_shaft = {raw['R_shaft']:g} m: the radius of the last segment, the journal the FRB rides on")
-    bearing = point_mass.from_keys(label, raw, m_shaft=1.0)  # unused: the elements carry the shaft's mass
     return BeamCaseSpec(
         name=label,
-        bearing=bearing,
+        shared=point_mass.shared_of(label, raw),
+        unbalance_kgm=params.check_real(
+            "unbalance_kgm", raw.get("unbalance_kgm", params.PointMassShaft.unbalance_kgm), unit="kg m", lo=0.0, lo_open=False
+        ),
         density=params.positive("density", point_mass.need(label, raw, "density"), "kg/m^3"),
         youngs_modulus=params.positive("youngs_modulus", point_mass.need(label, raw, "youngs_modulus"), "Pa"),
         segments=tuple(tuple(s) for s in segs),
@@ -272,11 +277,11 @@ def case_keys(case):
     gives an equal case. What a run store records, so that a run can be read back without the
     file or the overrides that made it. Takes a PointMassCase, a BeamCaseSpec or a RotorSpec."""
     if isinstance(case, RotorSpec):
-        return rotor.keys_of(case, case_keys(case.bearing))
+        return rotor.keys_of(case)
     if isinstance(case, BeamCaseSpec):
-        d = case_keys(case.bearing)
-        d.pop("m_shaft")
+        d = point_mass.shared_keys(case.shared)
         d.update(
+            unbalance_kgm=case.unbalance_kgm,
             density=case.density,
             youngs_modulus=case.youngs_modulus,
             segments=[list(s) for s in case.segments],

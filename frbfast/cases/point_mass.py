@@ -1,6 +1,6 @@
 """Point-mass cases: the keys of one FRB on a point-mass shaft, validated into a
 :class:`frbfast.params.PointMassCase` (its FRB, shaft and run records), and back. A rotor case reads its
-shared keys and each FRB entry through here too (:mod:`frbfast.cases.rotor`)."""
+shared keys (:class:`frbfast.params.Shared`) and each FRB entry through here too (:mod:`frbfast.cases.rotor`)."""
 
 from __future__ import annotations
 
@@ -169,39 +169,48 @@ def flag(label, raw, key, default):
     return params.check_bool(f"case {label!r}: {key}", raw.get(key, default))
 
 
-PM = params.PointMassCase  # its fields' defaults are the case keys' (one place for each)
+SH = params.Shared  # its fields' defaults are the case keys' (one place for each)
 RUN = params.RunSettings  # the run's defaults
 
 
-def from_keys(label, raw, m_shaft=None, rotor=False):
-    """The :class:`frbfast.params.PointMassCase` of checked keys (``m_shaft``: given by a rotor, else the key's;
-    ``rotor``: the keys are a rotor case's shared FRB keys, whose film model defaults to the finite film)."""
-    thermal = thermal_params.from_keys(label, raw)
-    if thermal is not None:  # the films start at the oil's viscosity at the supply temperature
-        mu = thermal.oil.viscosity(thermal.oil_supply_temperature_c)
-        raw = dict(raw, mu_inner=mu, mu_outer=mu)
-    geo = params.FRBGeometry(
-        **{
-            k: need(label, raw, k)
-            for k in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
-        }
-    )
-    rotation = raw.get("ring_rotation", params.Ring.ring_rotation)
-    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"), rotation)
+GEOMETRY_KEYS = ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
+
+
+def from_keys(label, raw):
+    """The :class:`frbfast.params.PointMassCase` of checked keys: the shared records (:func:`shared_of`) on
+    a point-mass shaft."""
+    s = shared_of(label, raw)
     shaft = params.PointMassShaft(
-        m_shaft if m_shaft is not None else need(label, raw, "m_shaft"),
-        raw.get("unbalance_kgm", params.PointMassShaft.unbalance_kgm),
-        flag(label, raw, "unbalance_tangential", params.PointMassShaft.unbalance_tangential),
+        need(label, raw, "m_shaft"), raw.get("unbalance_kgm", params.PointMassShaft.unbalance_kgm), s.unbalance_tangential
     )
-    return params.PointMassCase(
-        name=label,
-        frb=params.FRB(geo, ring, thermal),
-        shaft=shaft,
+    return params.PointMassCase(name=label, frb=s.frb, shaft=shaft, run=s.run, options=s.options, drag=s.drag, gravity=s.gravity)
+
+
+def shared_of(label, raw, rotor=False):
+    """The :class:`frbfast.params.Shared` of checked keys: the FRB, the run, the formulation, the physics
+    switches and the unbalance's run-up term (``rotor``: the keys are a rotor case's, whose film model
+    defaults to the finite film, :func:`film_model_of`)."""
+    return params.Shared(
+        frb=frb_of(label, raw),
         run=run_of(label, raw),
         options=_options(label, raw, rotor),
-        drag=flag(label, raw, "drag", PM.drag),
-        gravity=raw.get("gravity", PM.gravity),
+        drag=flag(label, raw, "drag", SH.drag),
+        gravity=raw.get("gravity", SH.gravity),
+        unbalance_tangential=flag(label, raw, "unbalance_tangential", SH.unbalance_tangential),
     )
+
+
+def frb_of(label, raw):
+    """The :class:`frbfast.params.FRB` of checked keys: geometry, films' viscosities, ring and the oil's
+    thermal model (with an oil the films start at its viscosity at the supply temperature)."""
+    thermal = thermal_params.from_keys(label, raw)
+    if thermal is not None:
+        mu = thermal.oil.viscosity(thermal.oil_supply_temperature_c)
+        raw = dict(raw, mu_inner=mu, mu_outer=mu)
+    geo = params.FRBGeometry(**{k: need(label, raw, k) for k in GEOMETRY_KEYS})
+    rotation = raw.get("ring_rotation", params.Ring.ring_rotation)
+    ring = params.Ring(need(label, raw, "m_ring"), need(label, raw, "I_ring"), rotation)
+    return params.FRB(geo, ring, thermal)
 
 
 def run_of(label, raw):
@@ -220,16 +229,18 @@ def run_of(label, raw):
 
 def case_keys(case):
     """The flat case keys (SI values) that rebuild a point-mass case exactly (:func:`build`)."""
-    g, o, run, ring = case.frb.geometry, case.options, case.run, case.frb.ring
-    d = {
-        f: getattr(g, f) for f in ("R_shaft", "R_ring_outer", "C_inner", "C_outer", "L_inner", "L_outer", "mu_inner", "mu_outer")
-    }
+    d = shared_keys(case)
+    d.update(m_shaft=case.shaft.m_shaft, unbalance_kgm=case.shaft.unbalance_kgm)
+    return d
+
+
+def shared_keys(shared):
+    """The flat case keys (SI values) of a :class:`frbfast.params.Shared` record, or of what a point-mass
+    case shares with it (:func:`shared_of` rebuilds it exactly)."""
+    o, run = shared.options, shared.run
+    d = frb_keys(shared.frb)
     d.update(
-        m_shaft=case.shaft.m_shaft,
-        m_ring=ring.m_ring,
-        I_ring=ring.I_ring,
-        unbalance_kgm=case.shaft.unbalance_kgm,
-        unbalance_tangential=case.shaft.unbalance_tangential,
+        unbalance_tangential=shared.unbalance_tangential,
         speed_profile_rad_s=[[float(t), float(w)] for t, w in zip(run.speed.t_s, run.speed.w_rad_s)],
         wedge=o.wedge,
         shear=o.shear,
@@ -237,8 +248,8 @@ def case_keys(case):
         cavitation_margin=o.cavitation_margin,
         film_model=o.film_model,
         torque=o.torque,
-        drag=case.drag,
-        gravity=case.gravity,
+        drag=shared.drag,
+        gravity=shared.gravity,
         rtol=run.rtol,
         atol=run.atol,
         output_dt=run.output_dt,
@@ -250,8 +261,15 @@ def case_keys(case):
         d["t_end"] = run.t_end
     if o.outer_seal_leakage is not None:  # written only where it is not the default (open ends)
         d["outer_seal_leakage"] = o.outer_seal_leakage
-    if ring.locked:  # written only where it is not the default (floating)
-        d["ring_rotation"] = ring.ring_rotation
-    if case.frb.thermal is not None:
-        d.update(case.frb.thermal.case_keys())
+    return d
+
+
+def frb_keys(frb):
+    """The flat case keys (SI values) of a :class:`frbfast.params.FRB` (:func:`frb_of` rebuilds it exactly)."""
+    d = {k: getattr(frb.geometry, k) for k in GEOMETRY_KEYS}
+    d.update(m_ring=frb.ring.m_ring, I_ring=frb.ring.I_ring)
+    if frb.ring.locked:  # written only where it is not the default (floating)
+        d["ring_rotation"] = frb.ring.ring_rotation
+    if frb.thermal is not None:
+        d.update(frb.thermal.case_keys())
     return d

@@ -50,11 +50,12 @@ DEFAULT_N_MODES = 8
 
 @dataclass(frozen=True)
 class RotorSpec:
-    """A validated rotor case (module doc). ``bearing`` holds the shared FRB keys and the run options
-    (its shaft mass unused); ``frbs`` the per-FRB entries {name, z, overrides}."""
+    """A validated rotor case (module doc). ``shared`` (a :class:`frbfast.params.Shared`) holds the FRB
+    keys at the case's top level, the run and the formulation; ``frbs`` the per-FRB entries {name, z,
+    overrides}."""
 
     name: str
-    bearing: params.PointMassCase
+    shared: params.Shared
     shaft: tuple
     density: float
     youngs_modulus: float
@@ -76,23 +77,21 @@ class RotorSpec:
     @property
     def run(self):
         """The run's settings (:class:`frbfast.params.RunSettings`), shared by every FRB."""
-        return self.bearing.run
+        return self.shared.run
 
     def frb_records(self):
-        """One :class:`frbfast.params.FRB` per entry: the shared keys with the entry's own (validated
-        as a point-mass case's keys; the case's run, formulation and shaft are the shared keys')."""
-        base = point_mass.case_keys(self.bearing)
+        """One :class:`frbfast.params.FRB` per entry: the shared FRB keys with the entry's own."""
+        base = point_mass.frb_keys(self.shared.frb)
         out = []
         for f in self.frbs:
             keys = dict(base)
             keys.update({k: v for k, v in f.items() if k not in FRB_ENTRY_KEYS})
-            out.append(point_mass.build(f"{self.name}:{f['name']}", keys).frb)
+            out.append(point_mass.frb_of(f"{self.name}:{f['name']}", keys))
         return tuple(out)
 
 
-def parse(label, raw, point_mass):
-    """A :class:`RotorSpec` from a flat dict of case keys; ``point_mass(label, raw, m_shaft)``
-    validates the shared FRB and run keys."""
+def parse(label, raw):
+    """A :class:`RotorSpec` from a flat dict of case keys (checked against the rotor case's keys)."""
     shaft = _shaft(label, raw.get("shaft"))
     length = sum(s[0] for s in shaft)
     disks = tuple(_disk(label, k, d, length) for k, d in enumerate(_list(label, raw, "disks")))
@@ -123,7 +122,7 @@ def parse(label, raw, point_mass):
         shared.pop(k, None)
     if "R_shaft" not in shared:
         shared["R_shaft"] = frbs[0]["R_shaft"]  # set above: its own or the shaft's radius at z
-    bearing = point_mass(label, shared, 1.0, rotor=True)
+    shared = point_mass.shared_of(label, shared, rotor=True)
     probe = raw.get("probe", {"name": "left end", "z": 0.0})
     if not isinstance(probe, dict) or set(probe) - {"name", "z"} or "z" not in probe:
         raise params.ParameterError(f"case {label!r}: probe = {probe!r}: expected {{name = ..., z = <m>}}")
@@ -143,7 +142,7 @@ def parse(label, raw, point_mass):
         )
     spec = RotorSpec(
         name=label,
-        bearing=bearing,
+        shared=shared,
         shaft=shaft,
         density=params.positive("density", raw.get("density"), "kg/m^3"),
         youngs_modulus=params.positive("youngs_modulus", raw.get("youngs_modulus"), "Pa"),
@@ -161,11 +160,9 @@ def parse(label, raw, point_mass):
     return spec
 
 
-def keys_of(spec, bearing_keys):
-    """The flat case keys that rebuild ``spec`` (``bearing_keys``: those of its shared FRB case)."""
-    d = dict(bearing_keys)
-    for k in ("m_shaft", "unbalance_kgm"):
-        d.pop(k, None)
+def keys_of(spec):
+    """The flat case keys that rebuild ``spec``."""
+    d = point_mass.shared_keys(spec.shared)
     d.update(
         shaft=[list(s) for s in spec.shaft],
         density=spec.density,

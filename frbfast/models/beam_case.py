@@ -76,9 +76,9 @@ def from_spec(spec, n_modes=None, timoshenko=None, bearing_node=None):
     return RotorCase(
         name=spec.name,
         rotor=rot,
-        frbs=(spec.bearing.frb,),
+        frbs=(spec.shared.frb,),
         notes=notes,
-        unbalance_scale=spec.bearing.shaft.unbalance_kgm,
+        unbalance_scale=spec.unbalance_kgm,
         spec=made_from,
-        **run_options_of(spec.bearing),
+        **run_options_of(spec.shared),
     )

@@ -93,7 +93,7 @@ def build(spec, n_modes=None):
         notes=notes,
         unbalance_scale=1.0,
         spec=replace(spec, n_modes=int(n_modes)),
-        **run_options_of(spec.bearing),
+        **run_options_of(spec.shared),
     )
 
 

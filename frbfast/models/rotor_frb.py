@@ -48,10 +48,10 @@ CASE_OPTIONS = ("options", "drag", "gravity", "unbalance_tangential")  # a rotor
 RUN_OPTIONS = ("run",) + CASE_OPTIONS  # what every FRB of a rotor case shares
 
 
-def run_options_of(pm_case):
-    """{RUN_OPTIONS: value} of a :class:`frbfast.params.PointMassCase` (the run-up term's switch is
-    its shaft's): what a rotor case built from one FRB's keys shares."""
-    return {k: pm_case.shaft.unbalance_tangential if k == "unbalance_tangential" else getattr(pm_case, k) for k in RUN_OPTIONS}
+def run_options_of(shared):
+    """{RUN_OPTIONS: value} of a :class:`frbfast.params.Shared` record or of a
+    :class:`frbfast.params.PointMassCase`: what the FRBs of a rotor case share."""
+    return {k: getattr(shared, k) for k in RUN_OPTIONS}
 
 
 @dataclass(frozen=True)
@@ -60,7 +60,7 @@ class RotorCase:
     entry (``frbs``: geometry, ring, oil), and what every FRB shares: the run (``run``, a
     :class:`frbfast.params.RunSettings`: speed profile, tolerances, output interval, film method),
     the film formulation ``options``, ``drag``, ``gravity`` (m/s^2) and the unbalance's run-up
-    term ``unbalance_tangential`` (:func:`run_options_of` gives them from a point-mass case)."""
+    term ``unbalance_tangential`` (:func:`run_options_of` gives them from a spec's shared keys)."""
 
     name: str
     rotor: beam.Rotor
@@ -98,13 +98,10 @@ class RotorCase:
         return replace(self, spec=self._spec_with(changes), run=run, **rest)
 
     def _spec_with(self, changes):
-        """The spec with the same changes to its shared keys (the run-up term's switch is its shaft's)."""
+        """The spec with the same changes to its shared keys."""
         if self.spec is None:
             return None
-        bearing = self.spec.bearing.with_options(**{k: v for k, v in changes.items() if k != "unbalance_tangential"})
-        if "unbalance_tangential" in changes:
-            bearing = replace(bearing, shaft=replace(bearing.shaft, unbalance_tangential=changes["unbalance_tangential"]))
-        return replace(self.spec, bearing=bearing)
+        return replace(self.spec, shared=self.spec.shared.with_options(**changes))
 
     def describe(self):
         """The formulation recorded with every output (the run's options, the rotor)."""
