@@ -1,14 +1,35 @@
 """The benchmark runner's --quick mode runs and writes well-formed output (no timing assertions)."""
 
 import json
+import os
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
+
+import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
+def installed_package():
+    """Where a Python started outside the repository imports frbfast from: the package the benchmarks measure."""
+    r = subprocess.run(
+        [sys.executable, "-c", "import frbfast; print(frbfast.__file__)"],
+        cwd=tempfile.gettempdir(),
+        env={k: v for k, v in os.environ.items() if k != "PYTHONPATH"},
+        capture_output=True,
+        text=True,
+    )
+    return Path(r.stdout.strip()).resolve() if r.returncode == 0 else None
+
+
 def test_quick_benchmarks_write_results(tmp_path):
+    """The harness writes every section's results. It measures the installed frbfast (benchmarks/__init__.py),
+    so it tests this tree only where this tree is what is installed (``pip install -e .``)."""
+    installed = installed_package()
+    if installed is None or ROOT not in installed.parents:
+        pytest.skip(f"the benchmarks measure the installed frbfast ({installed}), not this tree ({ROOT})")
     r = subprocess.run(
         [sys.executable, "-m", "benchmarks", "--quick", "--out", str(tmp_path)],
         cwd=ROOT,
