@@ -327,7 +327,9 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
         np.ascontiguousarray(a)
         for a in np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, float)) for a in (dx, dy, vx, vy, w_inner, w_outer)))
     ]
-    short = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, *state, dispatch.method_of(fp))
+    short = dispatch.film_outputs_batch(
+        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), dispatch.method_of(fp)
+    )
     res = np.empty_like(short)
     ld = packing.film_length_ratio(fp)
     for i in range(short.shape[0]):

@@ -135,7 +135,12 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
 
     def force(eps, phi):
         dispatch.film_outputs(
-            fp, tmeta, tdata, eps * C * math.cos(phi), eps * C * math.sin(phi), 0.0, 0.0, w_in, w_out, out, dispatch.method_of(fp)
+            fp,
+            tmeta,
+            tdata,
+            dispatch.FilmMotion(eps * C * math.cos(phi), eps * C * math.sin(phi), 0.0, 0.0, float(w_in), float(w_out)),
+            out,
+            dispatch.method_of(fp),
         )
         return out[dispatch.O_FX], out[dispatch.O_FY]
 

@@ -86,6 +86,30 @@ def loads_tuple(films, case, inputs, ws):
     return out
 
 
+def test_an_frbs_loads_are_its_films_at_the_motions_its_records_name(turbo):
+    """[B.21] with the films' inputs written out by hand: the inner film sees the journal relative to the ring
+    and the two speeds, the outer film the ring in the still housing (frb.inner_motion / outer_motion); the
+    journal carries the inner film's pressure and drag, the ring the outer film's less those, and the ring's
+    torque is the two films' torques on it. Exact: the same operations."""
+    _, _, films = _frb_state(turbo, 0, 90000.0)
+    fi, fo, _ = films
+    C = turbo.frbs[0].geometry.C_inner
+    ws, wr = 90000.0 * params.RPM, 30000.0 * params.RPM
+    inputs = np.array([0.3 * C, -0.2 * C, 0.4 * C * ws, 0.1 * C * ws, 0.1 * C, 0.15 * C, -0.05 * C * wr, 0.2 * C * wr, wr])
+    xs, ys, vxs, vys, xr, yr, vxr, vyr, _ = inputs
+    oi, oo = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
+    tmeta, tdata = films[2]
+    dispatch.film_outputs(
+        fi, tmeta, tdata, dispatch.FilmMotion(xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), oi, dispatch.method_of(fi)
+    )
+    dispatch.film_outputs(fo, tmeta, tdata, dispatch.FilmMotion(xr, yr, vxr, vyr, wr, 0.0), oo, dispatch.method_of(fo))
+    journal = (oi[dispatch.O_FX] + oi[dispatch.O_DX], oi[dispatch.O_FY] + oi[dispatch.O_DY])
+    ring = (oo[dispatch.O_FX] + oo[dispatch.O_DX] - journal[0], oo[dispatch.O_FY] + oo[dispatch.O_DY] - journal[1])
+    want = np.array([*journal, *ring, oi[dispatch.O_TOUT] + oo[dispatch.O_TIN]])
+    assert turbo.drag and np.all(np.abs(want) > 0)
+    np.testing.assert_array_equal(loads_tuple(films, turbo, inputs, ws), want)
+
+
 @pytest.mark.parametrize("rpm", [30000.0, 150000.0])
 def test_exported_coefficients_reproduce_the_film_forces_of_small_motions(turbo, rpm):
     """Central differences of the FRB's loads about its operating point (an independent evaluation)

@@ -73,7 +73,8 @@ method = dispatch.method_of(fp)            # a compile-time constant of film (as
 
 @njit
 def film(fp, out):
-    dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, 1e-5, 0.0, 0.0, 0.0, 1e3, 0.0, out, method)
+    motion = dispatch.FilmMotion(1e-5, 0.0, 0.0, 0.0, 1e3, 0.0)
+    dispatch.film_outputs(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motion, out, method)
 
 film(fp, np.empty(dispatch.N_OUT))
 print(json.dumps({k: len(f.signatures) for k, f in (("exact", exact.integrals), ("rectangle", rectangle.integrals),

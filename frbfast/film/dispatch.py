@@ -33,6 +33,7 @@ The outer body gets minus the inner body's pressure and drag forces.
 """
 
 import math
+from collections import namedtuple
 
 import numpy as np
 from numba import njit
@@ -52,6 +53,15 @@ from .kernels import integrals_of, table_integrals_of
 (O_FX, O_FY, O_DX, O_DY, O_TIN, O_TOUT, O_PMAX, O_PMIN, O_EPS, O_V, O_LAM, O_ALPHA) = range(12)
 N_OUT = 12
 NO_TABLE = np.zeros(1)  # tmeta / tdata placeholder for the exact and rectangle methods
+
+FilmMotion = namedtuple("FilmMotion", ("dx", "dy", "vx", "vy", "w_inner", "w_outer"))
+FilmMotion.__doc__ = """What one film's outputs depend on, its inputs q in this order: the inner body's centre relative to
+the outer body's (dx, dy, m) and its velocity relative to it (vx, vy, m/s), the inner and the outer surface's
+speeds (w_inner, w_outer, rad/s, +z). An FRB's inner film: the journal relative to the ring, the journal's and
+the ring's speeds; its outer film: the ring in the housing, the ring's speed and 0
+(:func:`frbfast.models.frb.inner_motion`, :func:`~frbfast.models.frb.outer_motion`). Compiled code takes it
+as one argument (numba passes its six floats as it would six arguments); calls from Python give floats (an int
+would compile another specialisation), or equal-length arrays for :func:`film_outputs_batch`."""
 
 
 def method_of(fp):
@@ -142,14 +152,22 @@ def assemble(fp, eps, cph, sph, V, alpha, lam, I, gmax, gmin, w_inner, w_outer, 
     out[O_ALPHA] = alpha
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def motion_of(q):
+    """The :class:`FilmMotion` of an array (or tuple) q = (dx, dy, vx, vy, w_inner, w_outer)."""
+    return FilmMotion(q[0], q[1], q[2], q[3], q[4], q[5])
+
+
 @njit(cache=True, fastmath=False)
-def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures, method):
-    """All outputs of one film into ``out`` (length N_OUT); the peak pressures only if asked.
+def film_core(fp, tmeta, tdata, motion, out, pressures, method):
+    """All outputs of one film in ``motion`` (a :class:`FilmMotion`) into ``out`` (length N_OUT); the
+    peak pressures only if asked.
 
     ``method`` is the film's METHOD_* code (fp[P_METHOD]). As a compile-time constant (a model's
     functions pass it so) numba compiles each method's chain on its own, with only that method's
     kernel (:func:`integrals_of`); as a run-time integer (a call from Python) one chain holds every
     kernel and chooses by its value."""
+    dx, dy, vx, vy, w_inner, w_outer = motion
     wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
     eps, cph, sph, V, alpha, ca, sa = film_state(fp[P_C], dx, dy, vx, vy, wbar)
     if not eps < 1.0:
@@ -166,29 +184,30 @@ def film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, pressures
 
 
 @njit(cache=True, fastmath=False)
-def film_outputs(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, method):
-    """All outputs of one film into ``out`` (length N_OUT); ``method`` its METHOD_* code
-    (:func:`film_core`).
+def film_outputs(fp, tmeta, tdata, motion, out, method):
+    """All outputs of one film in ``motion`` (a :class:`FilmMotion`) into ``out`` (length N_OUT);
+    ``method`` its METHOD_* code (:func:`film_core`).
 
     An eccentricity ratio >= 1 (contact) gives NaN outputs; callers check eps first.
     """
-    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(True), method)
+    film_core(fp, tmeta, tdata, motion, out, bool(True), method)
 
 
 @njit(cache=True, fastmath=False)
-def film_loads(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, method):
+def film_loads(fp, tmeta, tdata, motion, out, method):
     """:func:`film_outputs` without the peak pressures (NaN there): what a right-hand side needs,
     one table look-up (the bicubic min g) and its trigonometry cheaper."""
-    film_core(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, bool(False), method)
+    film_core(fp, tmeta, tdata, motion, out, bool(False), method)
 
 
 @njit(cache=True, fastmath=False)
-def film_outputs_batch(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, method):
-    """Vectorised :func:`film_outputs` over equal-length 1-D state arrays."""
+def film_outputs_batch(fp, tmeta, tdata, motions, method):
+    """Vectorised :func:`film_outputs`: ``motions`` a :class:`FilmMotion` of equal-length 1-D arrays."""
+    dx, dy, vx, vy, w_inner, w_outer = motions
     n = dx.size
     res = np.empty((n, N_OUT))
     for i in range(n):
-        film_outputs(fp, tmeta, tdata, dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i], res[i], method)
+        film_outputs(fp, tmeta, tdata, FilmMotion(dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i]), res[i], method)
     return res
 
 
@@ -201,10 +220,10 @@ JAC_NONE, JAC_TABLE, JAC_TABLE_SPLINE_VALUES = 0, 1, 2
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI, method):
-    """Load outputs O_FX..O_TOUT of one film and their derivatives, analytic from the table, as
-    tuples: (code, out, d) with out[k] the load output k < N_LOAD_OUT and d[k][j] = d out_k / d q_j
-    for q = (dx, dy, vx, vy, w_inner, w_outer).
+def film_jacobian_core(fp, o, tmeta, tdata, motion, I, dI, method):
+    """Load outputs O_FX..O_TOUT of one film in ``motion`` (a :class:`FilmMotion`) and their derivatives,
+    analytic from the table, as tuples: (code, out, d) with out[k] the load output k < N_LOAD_OUT and
+    d[k][j] = d out_k / d q_j for q = motion = (dx, dy, vx, vy, w_inner, w_outer).
 
     The film's parameters are fp[o:o + N_FILM_PARAMS] (an offset into a packed parameter vector,
     so that a model passes its own vector, not a view: every array argument and view costs numba
@@ -231,6 +250,7 @@ def film_jacobian_core(fp, o, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I,
     load values are then the spline's, and a caller that needs the right-hand side's values
     takes them from :func:`film_outputs`.
     """
+    dx, dy, vx, vy, w_inner, w_outer = motion
     C = fp[o + P_C]
     e = math.sqrt(dx * dx + dy * dy)
     eps = e / C
@@ -353,13 +373,13 @@ def _output_column(P, z, cu, su, iV):
 
 
 @njit(cache=True, fastmath=False)
-def film_jacobian(fp, tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, out, dout, method):
+def film_jacobian(fp, tmeta, tdata, motion, out, dout, method):
     """:func:`film_jacobian_core` into arrays: out[k] (k < N_LOAD_OUT) the load outputs O_FX..O_TOUT
-    and dout[k, j] = d out_k / d q_j for q = (dx, dy, vx, vy, w_inner, w_outer); returns the code
+    and dout[k, j] = d out_k / d q_j for q = motion (a :class:`FilmMotion`); returns the code
     (JAC_NONE: nothing written); ``method`` the film's METHOD_* code (:func:`film_core`)."""
     I = stack_empty(N_INTEGRALS)
     dI = stack_empty((N_INTEGRALS, 3))
-    code, o6, d = film_jacobian_core(fp, int(0), tmeta, tdata, dx, dy, vx, vy, w_inner, w_outer, I, dI, method)
+    code, o6, d = film_jacobian_core(fp, int(0), tmeta, tdata, motion, I, dI, method)
     if code == JAC_NONE:
         return code
     for k in range(N_LOAD_OUT):

@@ -17,6 +17,7 @@ import numpy as np
 from numba import njit
 
 from ..film import dispatch
+from ..film.dispatch import FilmMotion
 from ..stack import stack_empty
 
 # loads
@@ -46,22 +47,23 @@ def frb_loads(fi, fo, tmeta, tdata, drag, st, loads, oi, oo, pressures, method):
     (False). ``method``: the films' METHOD_* code (a model passes it as a compile-time constant:
     :func:`frbfast.film.dispatch.film_core`; both films of a run share it).
     """
-    dispatch.film_core(
-        fi,
-        tmeta,
-        tdata,
-        st.x_s - st.x_r,
-        st.y_s - st.y_r,
-        st.vx_s - st.vx_r,
-        st.vy_s - st.vy_r,
-        st.w_s,
-        st.w_r,
-        oi,
-        pressures,
-        method,
-    )
-    dispatch.film_core(fo, tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0, oo, pressures, method)
+    dispatch.film_core(fi, tmeta, tdata, inner_motion(st), oi, pressures, method)
+    dispatch.film_core(fo, tmeta, tdata, outer_motion(st), oo, pressures, method)
     loads_of_films(oi, oo, drag, loads)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def inner_motion(st):
+    """The inner film's :class:`frbfast.film.dispatch.FilmMotion` in the state ``st`` (a :class:`BearingState`):
+    the journal relative to the ring, the journal's and the ring's speeds."""
+    return FilmMotion(st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r, st.w_s, st.w_r)
+
+
+@njit(cache=True, fastmath=False, inline="always")
+def outer_motion(st):
+    """The outer film's :class:`frbfast.film.dispatch.FilmMotion` in the state ``st``: the ring in the housing,
+    the ring's speed and the housing's (0)."""
+    return FilmMotion(st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0)
 
 
 @njit(cache=True, fastmath=False, inline="always")
@@ -127,7 +129,7 @@ def _film_columns(fp, tmeta, tdata, q, steps, base, dout, method):
             continue
         qq[j] = q[j] + h
         h = qq[j] - q[j]
-        dispatch.film_loads(fp, tmeta, tdata, qq[0], qq[1], qq[2], qq[3], qq[4], qq[5], pert, method)
+        dispatch.film_loads(fp, tmeta, tdata, dispatch.motion_of(qq), pert, method)
         for k in range(dispatch.N_OUT):
             dout[k, j] = (pert[k] - base[k]) / h
         qq[j] = q[j]
@@ -138,12 +140,12 @@ def _film_derivatives(fp, tmeta, tdata, q, steps, base, dout, rhs_values, method
     """One film's d out / d q: analytic from the table where it applies, else forward differences.
     base gets the film's load outputs; rhs_values: exactly those of :func:`film_loads` (the
     exact solver's in the cells the table's validity map flags), else the spline's may do."""
-    code = dispatch.film_jacobian(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, dout, method)
+    code = dispatch.film_jacobian(fp, tmeta, tdata, dispatch.motion_of(q), base, dout, method)
     if code != dispatch.JAC_NONE:
         if rhs_values and code == dispatch.JAC_TABLE_SPLINE_VALUES:
-            dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, method)
+            dispatch.film_loads(fp, tmeta, tdata, dispatch.motion_of(q), base, method)
         return
-    dispatch.film_loads(fp, tmeta, tdata, q[0], q[1], q[2], q[3], q[4], q[5], base, method)
+    dispatch.film_loads(fp, tmeta, tdata, dispatch.motion_of(q), base, method)
     _film_columns(fp, tmeta, tdata, q, steps, base, dout, method)
 
 
@@ -211,24 +213,8 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, st, I, dI, meth
     wr, 0): a relative input enters the shaft's inputs with +, the ring's with -. ``method``: the films'
     METHOD_* code (:func:`frb_loads`).
     """
-    ci, oi, di = dispatch.film_jacobian_core(
-        fi,
-        int(o_i),
-        tmeta,
-        tdata,
-        st.x_s - st.x_r,
-        st.y_s - st.y_r,
-        st.vx_s - st.vx_r,
-        st.vy_s - st.vy_r,
-        st.w_s,
-        st.w_r,
-        I,
-        dI,
-        method,
-    )
-    co, oo, do = dispatch.film_jacobian_core(
-        fo, int(o_o), tmeta, tdata, st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0, I, dI, method
-    )
+    ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, inner_motion(st), I, dI, method)
+    co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, outer_motion(st), I, dI, method)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
         return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
@@ -265,9 +251,8 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, loads, want_loa
     oo = sc[dispatch.N_OUT : 2 * dispatch.N_OUT]
     v = sc[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + 24]
     qi, qo, hi, ho = v[0:6], v[6:12], v[12:18], v[18:24]
-    qi[0], qi[1], qi[2], qi[3] = st.x_s - st.x_r, st.y_s - st.y_r, st.vx_s - st.vx_r, st.vy_s - st.vy_r
-    qi[4], qi[5] = st.w_s, st.w_r
-    qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = st.x_r, st.y_r, st.vx_r, st.vy_r, st.w_r, 0.0
+    qi[0], qi[1], qi[2], qi[3], qi[4], qi[5] = inner_motion(st)
+    qo[0], qo[1], qo[2], qo[3], qo[4], qo[5] = outer_motion(st)
     hi[0], hi[1] = max(steps[I_XS], steps[I_XR]), max(steps[I_YS], steps[I_YR])
     hi[2], hi[3] = max(steps[I_VXS], steps[I_VXR]), max(steps[I_VYS], steps[I_VYR])
     hi[4], hi[5] = 0.0, steps[I_WR]

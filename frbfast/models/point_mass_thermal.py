@@ -280,24 +280,9 @@ def compiled(method):
         drag = p[pm.P_MP + pm.M_DRAG] != 0.0
         I = stack_empty(N_INTEGRALS)
         dI = stack_empty((N_INTEGRALS, 3))
-        ci, oi, di = dispatch.film_jacobian_core(
-            fl,
-            int(0),
-            tmeta,
-            tdata,
-            y[X_S] - y[X_R],
-            y[Y_S] - y[Y_R],
-            y[VX_S] - y[VX_R],
-            y[VY_S] - y[VY_R],
-            ws,
-            y[W_R],
-            I,
-            dI,
-            method,
-        )
-        co, oo, do = dispatch.film_jacobian_core(
-            fl, int(NFP), tmeta, tdata, y[X_R], y[Y_R], y[VX_R], y[VY_R], y[W_R], 0.0, I, dI, method
-        )
+        st = frb.state_at(y, pm.FRB_INPUT_STATE, ws)
+        ci, oi, di = dispatch.film_jacobian_core(fl, int(0), tmeta, tdata, frb.inner_motion(st), I, dI, method)
+        co, oo, do = dispatch.film_jacobian_core(fl, int(NFP), tmeta, tdata, frb.outer_motion(st), I, dI, method)
         if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE:
             ld = frb.loads_tuple(oi, oo, drag)
             dL = frb.load_rows(di, do, drag)
