@@ -60,8 +60,9 @@ the outer body's (dx, dy, m) and its velocity relative to it (vx, vy, m/s), the 
 speeds (w_inner, w_outer, rad/s, +z). An FRB's inner film: the journal relative to the ring, the journal's and
 the ring's speeds; its outer film: the ring in the housing, the ring's speed and 0
 (:func:`frbfast.models.frb.inner_motion`, :func:`~frbfast.models.frb.outer_motion`). Compiled code takes it
-as one argument (numba passes its six floats as it would six arguments); calls from Python give floats (an int
-would compile another specialisation), or equal-length arrays for :func:`film_outputs_batch`."""
+as one argument (where the call is inlined, as in the models' right-hand sides, the machine code is that of six
+floats); calls from Python give floats (an int would compile another specialisation), or equal-length arrays
+for :func:`film_outputs_batch`."""
 
 
 def method_of(fp):
