@@ -228,6 +228,7 @@ def evaluate(
     state = _state(fp[dispatch.P_C], dx, dy, vx, vy, w_inner, w_outer)
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
+    motions = dispatch.FilmMotion(*flat)
     if finite_table:
         from . import finite_tables, tables
 
@@ -235,7 +236,7 @@ def evaluate(
         tab, offsets = finite_tables.pack(short, [packing.film_length_ratio(fp)], ["film"])
         fp[dispatch.P_FOFF] = offsets[0]
         res = dispatch.film_outputs_batch(
-            fp, tab[: table_kernel.N_META], tab[table_kernel.N_META :], dispatch.FilmMotion(*flat), dispatch.method_of(fp)
+            fp, tab[: table_kernel.N_META], tab[table_kernel.N_META :], motions, dispatch.method_of(fp)
         )
     elif method == "quadrature":
         from . import quadrature
@@ -243,17 +244,15 @@ def evaluate(
         res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
         res = res.reshape(-1, dispatch.N_OUT)
         res[:, dispatch.O_V :] = dispatch.film_outputs_batch(
-            fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*flat), dispatch.method_of(fp)
+            fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions, dispatch.method_of(fp)
         )[:, dispatch.O_V :]
     elif method == "table":
         from . import tables
 
         tab = table if table is not None else tables.load()
-        res = dispatch.film_outputs_batch(fp, tab.meta, tab.data, dispatch.FilmMotion(*flat), dispatch.method_of(fp))
+        res = dispatch.film_outputs_batch(fp, tab.meta, tab.data, motions, dispatch.method_of(fp))
     else:
-        res = dispatch.film_outputs_batch(
-            fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*flat), dispatch.method_of(fp)
-        )
+        res = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions, dispatch.method_of(fp))
     cols = [res[:, k].reshape(shape) for k in range(dispatch.N_OUT)]
     if shape == ():
         cols = [float(c) for c in cols]
