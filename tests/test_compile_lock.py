@@ -40,10 +40,12 @@ def _start(mode, cache):
     )
 
 
-def _held_while(mode, cache):
-    """(time the child entered, its cache hits, time the lock was released) with the lock held for
-    HOLD_S after the child started."""
-    path = subprocess.run(  # the lock file as a process with this cache directory sees it
+CHILD_S = 300.0  # far longer than a child takes to import and compile; one waiting for the lock never ends
+
+
+def _lock_path(cache):
+    """The lock file of the test's key as a process with this cache directory sees it (created empty)."""
+    path = subprocess.run(
         [
             sys.executable,
             "-c",
@@ -58,11 +60,17 @@ def _held_while(mode, cache):
     ).stdout.strip()
     assert path.startswith(cache)
     os.makedirs(os.path.dirname(path), exist_ok=True)
-    with FileLock(path, thread_local=False):
+    return path
+
+
+def _held_while(mode, cache):
+    """(time the child entered, its cache hits, time the lock was released) with the lock held for
+    HOLD_S after the child started."""
+    with FileLock(_lock_path(cache), thread_local=False):
         child = _start(mode, cache)
         time.sleep(HOLD_S)
         released = time.time()
-    out, _ = child.communicate(timeout=300)
+    out, _ = child.communicate(timeout=CHILD_S)
     assert child.returncode == 0
     entered, hits = out.split()
     return float(entered), int(hits), released
@@ -81,9 +89,19 @@ def test_a_process_needing_a_kernel_another_compiles_waits_and_then_loads_it():
 
 
 def test_a_process_that_has_the_kernel_takes_no_lock():
+    """The child compiles the kernel itself first, then enters compiling_alone: it finishes while this
+    process holds the lock (however long its import and compile take), which a child waiting for the lock
+    could not."""
     with tempfile.TemporaryDirectory() as cache:
-        entered, _, released = _held_while("compiled", cache)
-        assert entered < released
+        with FileLock(_lock_path(cache), thread_local=False):
+            child = _start("compiled", cache)
+            try:
+                child.communicate(timeout=CHILD_S)
+            except subprocess.TimeoutExpired:
+                child.kill()
+                child.communicate()
+                raise AssertionError(f"the child did not finish in {CHILD_S:.0f} s while the lock was held") from None
+        assert child.returncode == 0
 
 
 def test_a_function_without_a_cache_has_no_lock():
