@@ -106,4 +106,24 @@ class PackageStampLocator:
         return getattr(self._inner, name)
 
 
+def own_name(tag):
+    """A decorator, under ``njit``, for a function a factory defines once per value of a constant it closes
+    over (a model's functions per film method): the function gets a name of its own, its name with ``_tag``.
+
+    numba names a compiled function's machine code by its qualified name and a counter of the process that
+    compiled it, and finds the code by that name where it hands out the function's address (a first-class
+    function: the integrator takes a model's so). Two closures of one factory, loaded from the cache after
+    separate processes compiled them, can carry the same name (the counters equal), and the second one loaded
+    then gives the first one's address: a run by the film table, after one by the exact solver in the same
+    process, ran the exact solver's right-hand side. With the tag in their names they cannot collide, and
+    each has cache files of its own."""
+
+    def rename(fn):
+        fn.__name__ = f"{fn.__name__}_{tag}"
+        fn.__qualname__ = f"{fn.__qualname__}_{tag}"
+        return fn
+
+    return rename
+
+
 install()

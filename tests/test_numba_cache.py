@@ -62,3 +62,19 @@ def test_the_locator_goes_first_once_and_keeps_numbas_own_behind_it():
     names = config.CACHE_LOCATOR_CLASSES.split(",")
     assert names[0] == numba_cache.LOCATOR and names.count(numba_cache.LOCATOR) == 1
     assert tuple(names[1:]) == numba_cache.NUMBA_LOCATORS
+
+
+def test_every_models_functions_have_a_name_per_film_method():
+    """The models' per-method functions carry the method in their names (numba_cache.own_name). numba names a
+    function's machine code by its qualified name and a counter of the process that compiled it, and finds a
+    first-class function's address by that name: two methods' closures of one factory, compiled by separate
+    processes into one cache with equal counters, shared one name, and in a process that loaded the exact
+    solver's right-hand side first a later run by the film table ran the exact solver's (13 times slower, and
+    other numbers: 4,795 steps instead of 4,865 on a 0.2 s window of the point mass)."""
+    from frbfast.film import dispatch
+    from frbfast.models import point_mass, point_mass_thermal, rotor_frb, rotor_frb_thermal
+
+    methods = (dispatch.METHOD_EXACT, dispatch.METHOD_TABLE, dispatch.METHOD_FINITE)
+    for module in (point_mass, point_mass_thermal, rotor_frb, rotor_frb_thermal):
+        names = [tuple(f.py_func.__qualname__ for f in module.compiled(m)) for m in methods]
+        assert len({n for per in names for n in per}) == len(methods) * len(names[0]), (module.__name__, names)

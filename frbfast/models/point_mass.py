@@ -26,6 +26,7 @@ from ..film import dispatch
 from ..film import packing
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
+from ..numba_cache import own_name
 from ..stack import stack_empty
 from . import contract, frb
 
@@ -245,12 +246,14 @@ def compiled(method):
     first needs it, with only that method's film kernel in it."""
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
         mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
         rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def jac_packed(t, y, f0, steps, p, tab, work, J):
         """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
         table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
@@ -275,6 +278,7 @@ def compiled(method):
         _jacobian_rows(p, dL, J)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def film_outputs_along(t, y, p, tab, k=0):
         """Film outputs along a trajectory: (n, 2, N_OUT) for the inner and outer film, and w_s (n)
         (k: the FRB, always 0 here)."""

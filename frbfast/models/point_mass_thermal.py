@@ -34,6 +34,7 @@ from numba import njit
 from ..film import dispatch
 from ..film.exact import N_INTEGRALS
 from ..film.table_kernel import N_META as tk_n_meta
+from ..numba_cache import own_name
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
 from . import point_mass as pm
@@ -238,6 +239,7 @@ def compiled(method):
     :mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
         tmeta = tab[:tk_n_meta]
@@ -269,6 +271,7 @@ def compiled(method):
         dydt[T_INNER], dydt[T_OUTER], dydt[T_RING] = h[0], h[1], h[2]
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def jac_packed(t, y, f0, steps, p, tab, work, J):
         """d(dy/dt)/dy into J and dy/dt into f0 (a fused evaluation, module docstring): the table's analytic
         derivatives where both films are on the table's spline, else the point mass's film-by-film path."""
@@ -293,6 +296,7 @@ def compiled(method):
         _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def film_outputs_along(t, y, p, tab, k=0):
         """Film outputs along a trajectory at each sample's temperatures: (n, 2, N_OUT) and w_s (n)."""
         tmeta = tab[:tk_n_meta]
@@ -330,6 +334,7 @@ def compiled_thermal_along(method):
     trajectory, compiled when a result first asks for them."""
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def thermal_along(t, y, p, tab, k=0):
         """Per sample and film (inner, outer): temperature (C), viscosity (Pa s), power (W), oil flow
         (m^3/s), heat carried off by the supply oil (W) and clearance (m): (n, 2, N_H); and the ring's

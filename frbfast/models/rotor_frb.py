@@ -30,6 +30,7 @@ from numba import njit
 from .. import params
 from ..film import dispatch, packing
 from ..film.table_kernel import N_META as tk_n_meta
+from ..numba_cache import own_name
 from . import beam, contract, frb
 from .point_mass import shaft_speed, shaft_speeds
 
@@ -357,11 +358,13 @@ def compiled(method):
     ``method`` (:mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """dy/dt in the integrator's signature (see frbfast.integrate.common)."""
         _accel(t, y, p, tab[:tk_n_meta], tab[tk_n_meta:], work, dydt, method)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def jac_packed(t, y, f0, steps, p, tab, work, J):
         """Exact rotor rows (-M^-1 K, -M^-1 (D + w_s G)), FRB rows and columns from
         :func:`frbfast.models.frb.frb_load_jacobian` (film-by-film differences)."""
@@ -377,6 +380,7 @@ def compiled(method):
             jac_frb_rows(k, y, p, tmeta, tdata, b[F_FI:F_FO], b[F_FO:N_FRB_PARAMS], ws, steps, st, dL, ld_unused, idx, J, method)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def film_outputs_along(t, y, p, tab, k=0):
         """Film outputs of FRB k along a trajectory: (n, 2, N_OUT) inner and outer film, and w_s (n)."""
         prof = profile_view(p)

@@ -17,6 +17,7 @@ from numba import njit
 
 from ..film import dispatch
 from ..film.table_kernel import N_META as tk_n_meta
+from ..numba_cache import own_name
 from ..stack import stack_empty
 from . import contract, frb, thermal_block
 from . import thermal_films
@@ -157,6 +158,7 @@ def compiled(method):
     :mod:`frbfast.models.contract`), each method's own, compiled when a run first needs it."""
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
         tmeta = tab[:tk_n_meta]
@@ -174,6 +176,7 @@ def compiled(method):
             dydt[n0 + 3 * k], dydt[n0 + 3 * k + 1], dydt[n0 + 3 * k + 2] = h[0], h[1], h[2]
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def jac_packed(t, y, f0, steps, p, tab, work, J):
         """The rotor model's Jacobian at the films' current viscosities, the loads' temperature columns and
         each FRB's heat balances' own rows (module docstring)."""
@@ -216,6 +219,7 @@ def compiled(method):
             thermal_films.thermal_rows(J, p, _thermal_offset(p, k), fl, it, h, dli, dlo)
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def film_outputs_along(t, y, p, tab, k=0):
         """Film outputs of FRB k along a trajectory at its temperatures: (n, 2, N_OUT), and w_s (n)."""
         tmeta = tab[:tk_n_meta]
@@ -234,6 +238,7 @@ def compiled(method):
         return res, ws
 
     @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
     def thermal_along(t, y, p, tab, k=0):
         """FRB k's thermal outputs along a trajectory, as :func:`frbfast.models.point_mass_thermal.thermal_along`."""
         tmeta = tab[:tk_n_meta]
