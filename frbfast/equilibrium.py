@@ -106,11 +106,12 @@ def _residual_fn(case, w_s, mp, fi, fo, tmeta, tdata):
     oi = np.empty(dispatch.N_OUT)
     oo = np.empty(dispatch.N_OUT)
     drag = bool(case.drag)
+    frb_loads = frb.calls_for(dispatch.method_of(fi)).loads
 
     def loads(x):
         xs, ys, xr, yr, rho = _unpack(x, Ci, Co)
         st = frb.BearingState(float(xs), float(ys), 0.0, 0.0, float(w_s), float(xr), float(yr), 0.0, 0.0, float(rho * w_s))
-        frb.frb_loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, bool(True), dispatch.method_of(fi))
+        frb_loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, True)
         return ld, oi, oo
 
     def res(x):
@@ -132,16 +133,11 @@ def _guess_film(fp, tmeta, tdata, load, w_in, w_out):
     """Eccentricity and attitude of one film carrying ``load`` (N, along +x) alone."""
     out = np.empty(dispatch.N_OUT)
     C = fp[dispatch.P_C]
+    film_outputs = dispatch.calls_for(dispatch.method_of(fp)).outputs
 
     def force(eps, phi):
-        dispatch.film_outputs(
-            fp,
-            tmeta,
-            tdata,
-            dispatch.FilmMotion(eps * C * math.cos(phi), eps * C * math.sin(phi), 0.0, 0.0, float(w_in), float(w_out)),
-            out,
-            dispatch.method_of(fp),
-        )
+        motion = dispatch.FilmMotion(eps * C * math.cos(phi), eps * C * math.sin(phi), 0.0, 0.0, float(w_in), float(w_out))
+        film_outputs(fp, tmeta, tdata, motion, out)
         return out[dispatch.O_FX], out[dispatch.O_FY]
 
     def mag(eps):

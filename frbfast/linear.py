@@ -147,7 +147,8 @@ def frb_jacobian(case, rpm, k=0, tables=None):
     st = frb.BearingState(
         float(y[pm.X_S]), float(y[pm.Y_S]), 0.0, 0.0, float(ws), float(y[pm.X_R]), float(y[pm.Y_R]), 0.0, 0.0, float(y[pm.W_R])
     )
-    frb.frb_load_jacobian(fi, fo, tmeta, tdata, case.drag, st, steps, dL, np.empty(frb.N_LOADS), False, dispatch.method_of(fi))
+    load_jacobian = frb.calls_for(dispatch.method_of(fi)).load_jacobian
+    load_jacobian(fi, fo, tmeta, tdata, case.drag, st, steps, dL, np.empty(frb.N_LOADS), False)
     return eq, dL
 
 

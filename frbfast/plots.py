@@ -329,8 +329,8 @@ def _finite_mid_plane(fp, state, theta):
     from .film import dispatch, packing
 
     out = np.empty(dispatch.N_OUT)
-    dispatch.film_outputs(
-        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*map(float, state)), out, dispatch.method_of(fp)
+    dispatch.calls_for(dispatch.method_of(fp)).outputs(
+        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*map(float, state)), out
     )
     eps, V, lam, alpha = (out[k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
     C, L, mu = (fp[k] for k in (dispatch.P_C, dispatch.P_L, dispatch.P_MU))

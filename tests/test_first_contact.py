@@ -103,6 +103,42 @@ def test_each_film_method_compiles_its_own_kernel_alone():
     assert seen == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
 
 
+_PYTHON_CALLS_COMPILED = r"""
+import json, sys
+from frbfast import equilibrium, film, linear
+from frbfast.cases import load_case
+from frbfast.film import exact, finite_kernel, rectangle, table_kernel
+from frbfast.models import registry
+film.evaluate(clearance=30e-6, length=5e-3, radius=4e-3, viscosity=0.01, dx=1e-5, dy=0.0, w_inner=1e3, method="rectangle")
+rectangle_films = {"film": "rectangle", "rectangle_points": 100}
+equilibrium.solve(load_case("point_mass", rectangle_films), 50000.0)
+linear.linearised(registry.built_case(load_case("turbocharger", dict(rectangle_films, film_model="short"))), 50000.0)
+print(json.dumps({k: len(f.signatures) for k, f in (("exact", exact.integrals), ("rectangle", rectangle.integrals),
+                  ("table", table_kernel.integrals_core), ("finite", finite_kernel.integrals))}))
+"""
+
+
+def test_calls_from_python_compile_their_film_methods_kernel_alone():
+    """A film evaluated from Python (``frbfast.film.evaluate``), the steady operating point and the linearised
+    bearings of the Campbell diagram hand their film method to the film functions as a compile-time constant
+    too (``dispatch.calls_for``, ``frb.calls_for``): by the rectangle rule they compile its kernel and none of
+    the others (a method passed from Python as a value would compile every kernel). A fresh process with an
+    empty cache, as above."""
+    import json
+
+    with tempfile.TemporaryDirectory() as cache:
+        r = subprocess.run(
+            [sys.executable, "-c", _PYTHON_CALLS_COMPILED],
+            capture_output=True,
+            text=True,
+            check=True,
+            cwd=tempfile.gettempdir(),
+            env=dict(os.environ, NUMBA_CACHE_DIR=cache),
+        )
+    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    assert seen["rectangle"] >= 1 and {k: seen[k] for k in ("exact", "table", "finite")} == {"exact": 0, "table": 0, "finite": 0}
+
+
 def test_a_refused_input_leaves_no_directory(capsys):
     before = set(os.listdir(tempfile.gettempdir()))
     assert main(["runup", "point_mass", "--dt", "1", "--t-end", "0.5"]) == 2

@@ -72,9 +72,12 @@ def test_every_models_functions_have_a_name_per_film_method():
     solver's right-hand side first a later run by the film table ran the exact solver's (13 times slower, and
     other numbers: 4,795 steps instead of 4,865 on a 0.2 s window of the point mass)."""
     from frbfast.film import dispatch
-    from frbfast.models import point_mass, point_mass_thermal, rotor_frb, rotor_frb_thermal
+    from frbfast.models import frb, point_mass, point_mass_thermal, rotor_frb, rotor_frb_thermal
 
     methods = (dispatch.METHOD_EXACT, dispatch.METHOD_TABLE, dispatch.METHOD_FINITE)
     for module in (point_mass, point_mass_thermal, rotor_frb, rotor_frb_thermal):
         names = [tuple(f.py_func.__qualname__ for f in module.compiled(m)) for m in methods]
+        assert len({n for per in names for n in per}) == len(methods) * len(names[0]), (module.__name__, names)
+    for module in (dispatch, frb):  # what Python calls (film.evaluate, the operating point, the linearised films)
+        names = [tuple(f.py_func.__qualname__ for f in module.calls_for(m)) for m in methods]
         assert len({n for per in names for n in per}) == len(methods) * len(names[0]), (module.__name__, names)

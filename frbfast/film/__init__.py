@@ -229,30 +229,27 @@ def evaluate(
     shape = state[0].shape
     flat = [np.ascontiguousarray(a.ravel()) for a in state]
     motions = dispatch.FilmMotion(*flat)
+    batch = dispatch.calls_for(dispatch.method_of(fp)).outputs_batch
     if finite_table:
         from . import finite_tables, tables
 
         short = (table if table is not None else tables.load()).packed
         tab, offsets = finite_tables.pack(short, [packing.film_length_ratio(fp)], ["film"])
         fp[dispatch.P_FOFF] = offsets[0]
-        res = dispatch.film_outputs_batch(
-            fp, tab[: table_kernel.N_META], tab[table_kernel.N_META :], motions, dispatch.method_of(fp)
-        )
+        res = batch(fp, tab[: table_kernel.N_META], tab[table_kernel.N_META :], motions)
     elif method == "quadrature":
         from . import quadrature
 
         res = np.array([quadrature.film_outputs(fp, *[a[i] for a in flat]) for i in range(flat[0].size)])
         res = res.reshape(-1, dispatch.N_OUT)
-        res[:, dispatch.O_V :] = dispatch.film_outputs_batch(
-            fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions, dispatch.method_of(fp)
-        )[:, dispatch.O_V :]
+        res[:, dispatch.O_V :] = batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions)[:, dispatch.O_V :]
     elif method == "table":
         from . import tables
 
         tab = table if table is not None else tables.load()
-        res = dispatch.film_outputs_batch(fp, tab.meta, tab.data, motions, dispatch.method_of(fp))
+        res = batch(fp, tab.meta, tab.data, motions)
     else:
-        res = dispatch.film_outputs_batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions, dispatch.method_of(fp))
+        res = batch(fp, dispatch.NO_TABLE, dispatch.NO_TABLE, motions)
     cols = [res[:, k].reshape(shape) for k in range(dispatch.N_OUT)]
     if shape == ():
         cols = [float(c) for c in cols]

@@ -32,12 +32,14 @@ the radial and tangential unit vectors of phi. The drag is the traction integral
 The outer body gets minus the inner body's pressure and drag forces.
 """
 
+import functools
 import math
 from collections import namedtuple
 
 import numpy as np
 from numba import njit
 
+from ..numba_cache import own_name
 from ..stack import stack_empty
 from . import exact, shape, table_kernel
 from .exact import IDX_GN, IDX_GT, IDX_J, IDX_KN, IDX_KT, N_INTEGRALS
@@ -167,7 +169,7 @@ def film_core(fp, tmeta, tdata, motion, out, pressures, method):
     ``method`` is the film's METHOD_* code (fp[P_METHOD]). As a compile-time constant (a model's
     functions pass it so) numba compiles each method's chain on its own, with only that method's
     kernel (:func:`integrals_of`); as a run-time integer (a call from Python) one chain holds every
-    kernel and chooses by its value."""
+    kernel and chooses by its value (Python calls :func:`calls_for`'s functions instead)."""
     dx, dy, vx, vy, w_inner, w_outer = motion
     wbar = wedge_speed(w_inner, w_outer, int(fp[P_WEDGE]))
     eps, cph, sph, V, alpha, ca, sa = film_state(fp[P_C], dx, dy, vx, vy, wbar)
@@ -210,6 +212,35 @@ def film_outputs_batch(fp, tmeta, tdata, motions, method):
     for i in range(n):
         film_outputs(fp, tmeta, tdata, FilmMotion(dx[i], dy[i], vx[i], vy[i], w_inner[i], w_outer[i]), res[i], method)
     return res
+
+
+FilmCalls = namedtuple("FilmCalls", ("outputs", "outputs_batch"))
+FilmCalls.__doc__ = """:func:`film_outputs` and :func:`film_outputs_batch` for calls from Python, without their ``method``
+argument: the film method of :func:`calls_for` is a compile-time constant in them."""
+
+
+@functools.cache
+def calls_for(method):
+    """The :class:`FilmCalls` of the films' METHOD_* code ``method`` (:func:`method_of` of a packed film):
+    what Python calls, so that a call compiles that method's film kernel alone. (A method passed from Python
+    is a run-time value, for which numba compiles every film kernel: the exact solver with its sealed ends,
+    the short and the finite table's kernels and the rectangle rule, :mod:`frbfast.film.kernels`.) Compiled
+    once per method and cached by numba as a model's functions are."""
+    method = int(method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def outputs(fp, tmeta, tdata, motion, out):
+        """:func:`film_outputs` of this method."""
+        film_outputs(fp, tmeta, tdata, motion, out, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def outputs_batch(fp, tmeta, tdata, motions):
+        """:func:`film_outputs_batch` of this method."""
+        return film_outputs_batch(fp, tmeta, tdata, motions, method)
+
+    return FilmCalls(outputs, outputs_batch)
 
 
 # outputs that carry loads (the Jacobian's rows) and the inputs q = (dx, dy, vx, vy, w_inner, w_outer)

@@ -11,6 +11,7 @@ The inner film lies between the shaft (inner body) and the ring; the outer film 
 ring (inner body) and the fixed housing. Gravity and unbalance belong to the rotor model.
 """
 
+import functools
 from collections import namedtuple
 
 import numpy as np
@@ -18,6 +19,7 @@ from numba import njit
 
 from ..film import dispatch
 from ..film.dispatch import FilmMotion
+from ..numba_cache import own_name
 from ..stack import stack_empty
 
 # loads
@@ -269,3 +271,30 @@ def frb_load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, loads, want_loa
         dr = dL[r]
         for k in range(N_INPUTS):
             dr[k] = row[k]
+
+
+FRBCalls = namedtuple("FRBCalls", ("loads", "load_jacobian"))
+FRBCalls.__doc__ = """:func:`frb_loads` and :func:`frb_load_jacobian` for calls from Python, without their ``method``
+argument: the film method of :func:`calls_for` is a compile-time constant in them."""
+
+
+@functools.cache
+def calls_for(method):
+    """The :class:`FRBCalls` of the films' METHOD_* code ``method``: what Python calls (the steady
+    operating point, the linearised bearings), so that a call compiles that method's film kernel alone, as a
+    model's functions do (:func:`frbfast.film.dispatch.calls_for`)."""
+    method = int(method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, pressures):
+        """:func:`frb_loads` of this method."""
+        frb_loads(fi, fo, tmeta, tdata, drag, st, ld, oi, oo, pressures, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, ld, want_loads):
+        """:func:`frb_load_jacobian` of this method."""
+        frb_load_jacobian(fi, fo, tmeta, tdata, drag, st, steps, dL, ld, want_loads, method)
+
+    return FRBCalls(loads, load_jacobian)
