@@ -70,18 +70,8 @@ def loads_tuple(films, case, inputs, ws):
     out = np.empty(frb.N_LOADS)
     xs, ys, vxs, vys, xr, yr, vxr, vyr, wr = inputs
     st = frb.BearingState(*(float(v) for v in (xs, ys, vxs, vys, ws, xr, yr, vxr, vyr, wr)))
-    frb.frb_loads(
-        fi,
-        fo,
-        tmeta,
-        tdata,
-        case.drag,
-        st,
-        out,
-        np.empty(dispatch.N_OUT),
-        np.empty(dispatch.N_OUT),
-        False,
-        dispatch.method_of(fi),
+    frb.calls_for(dispatch.method_of(fi)).loads(
+        fi, fo, tmeta, tdata, case.drag, st, out, np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT), False
     )
     return out
 
@@ -99,10 +89,10 @@ def test_an_frbs_loads_are_its_films_at_the_motions_its_records_name(turbo):
     xs, ys, vxs, vys, xr, yr, vxr, vyr, _ = inputs
     oi, oo = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
     tmeta, tdata = films[2]
-    dispatch.film_outputs(
-        fi, tmeta, tdata, dispatch.FilmMotion(xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), oi, dispatch.method_of(fi)
+    dispatch.calls_for(dispatch.method_of(fi)).outputs(
+        fi, tmeta, tdata, dispatch.FilmMotion(xs - xr, ys - yr, vxs - vxr, vys - vyr, ws, wr), oi
     )
-    dispatch.film_outputs(fo, tmeta, tdata, dispatch.FilmMotion(xr, yr, vxr, vyr, wr, 0.0), oo, dispatch.method_of(fo))
+    dispatch.calls_for(dispatch.method_of(fo)).outputs(fo, tmeta, tdata, dispatch.FilmMotion(xr, yr, vxr, vyr, wr, 0.0), oo)
     journal = (oi[dispatch.O_FX] + oi[dispatch.O_DX], oi[dispatch.O_FY] + oi[dispatch.O_DY])
     ring = (oo[dispatch.O_FX] + oo[dispatch.O_DX] - journal[0], oo[dispatch.O_FY] + oo[dispatch.O_DY] - journal[1])
     want = np.array([*journal, *ring, oi[dispatch.O_TOUT] + oo[dispatch.O_TIN]])

@@ -42,12 +42,12 @@ def test_pressure_gradient_torque_against_the_field(state, dpc):
     over the field, and the two surfaces' sum against the load couple -e F_t (to (C/R)^2)."""
     fp_full, fp_couette = _pack("full", dpc), _pack("couette", dpc)
     out = np.empty(dispatch.N_OUT)
-    dispatch.film_outputs(
-        fp_full, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), out, dispatch.method_of(fp_full)
+    dispatch.calls_for(dispatch.method_of(fp_full)).outputs(
+        fp_full, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), out
     )
     cou = np.empty(dispatch.N_OUT)
-    dispatch.film_outputs(
-        fp_couette, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), cou, dispatch.method_of(fp_couette)
+    dispatch.calls_for(dispatch.method_of(fp_couette)).outputs(
+        fp_couette, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), cou
     )
     q = quadrature.film_outputs(fp_full, *state)
     qc = quadrature.film_outputs(fp_couette, *state)
@@ -63,8 +63,8 @@ def test_pressure_gradient_torque_against_the_field(state, dpc):
 def test_couette_option_is_the_thesis_torque():
     """torque = "couette": the two torques differ by (r_out / r_in)^2 only (the thesis's eqs. 2.13-2.14)."""
     out = np.empty(dispatch.N_OUT)
-    dispatch.film_outputs(
-        _pack("couette"), dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*STATES[0]), out, dispatch.METHOD_EXACT
+    dispatch.calls_for(dispatch.METHOD_EXACT).outputs(
+        _pack("couette"), dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*STATES[0]), out
     )
     r_in = GEOM["radius"] - 0.5 * GEOM["clearance"]
     r_out = GEOM["radius"] + 0.5 * GEOM["clearance"]
