@@ -82,24 +82,30 @@ print(json.dumps({k: len(f.signatures) for k, f in (("exact", exact.integrals), 
 """
 
 
-def test_each_film_method_compiles_its_own_kernel_alone():
-    """Where the film method is a compile-time constant (as in a model's functions), a film evaluated by the
-    rectangle rule compiles the rectangle rule's kernel and none of the others: not the exact solver, not the
-    table's, not the finite table's (a fresh process with an empty cache, so that what is compiled is seen:
-    a kernel loaded from the cache with its caller is not listed). The rectangle rule, the cheapest kernel to
-    compile, stands for every method: the branch on the constant is the same for each."""
+def _kernels_compiled_by(code, *args):
+    """{kernel: signatures compiled} that a fresh process with an empty numba cache reports after running
+    ``code`` (its last line of output, JSON)."""
     import json
 
     with tempfile.TemporaryDirectory() as cache:
         r = subprocess.run(
-            [sys.executable, "-c", _KERNELS_COMPILED, "rectangle"],
+            [sys.executable, "-c", code, *args],
             capture_output=True,
             text=True,
             check=True,
             cwd=tempfile.gettempdir(),
             env=dict(os.environ, NUMBA_CACHE_DIR=cache),
         )
-    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def test_each_film_method_compiles_its_own_kernel_alone():
+    """Where the film method is a compile-time constant (as in a model's functions), a film evaluated by the
+    rectangle rule compiles the rectangle rule's kernel and none of the others: not the exact solver, not the
+    table's, not the finite table's (a fresh process with an empty cache, so that what is compiled is seen:
+    a kernel loaded from the cache with its caller is not listed). The rectangle rule, the cheapest kernel to
+    compile, stands for every method: the branch on the constant is the same for each."""
+    seen = _kernels_compiled_by(_KERNELS_COMPILED, "rectangle")
     assert seen == {"exact": 0, "rectangle": 1, "table": 0, "finite": 0}
 
 
@@ -124,18 +130,7 @@ def test_calls_from_python_compile_their_film_methods_kernel_alone():
     too (``dispatch.calls_for``, ``frb.calls_for``): by the rectangle rule they compile its kernel and none of
     the others (a method passed from Python as a value would compile every kernel). A fresh process with an
     empty cache, as above."""
-    import json
-
-    with tempfile.TemporaryDirectory() as cache:
-        r = subprocess.run(
-            [sys.executable, "-c", _PYTHON_CALLS_COMPILED],
-            capture_output=True,
-            text=True,
-            check=True,
-            cwd=tempfile.gettempdir(),
-            env=dict(os.environ, NUMBA_CACHE_DIR=cache),
-        )
-    seen = json.loads(r.stdout.strip().splitlines()[-1])
+    seen = _kernels_compiled_by(_PYTHON_CALLS_COMPILED)
     assert seen["rectangle"] >= 1 and {k: seen[k] for k in ("exact", "table", "finite")} == {"exact": 0, "table": 0, "finite": 0}
 
 
