@@ -83,8 +83,7 @@ def _full(quick):
                 rsr = r.ring_speed_ratio  # what a user looks at first: part of the timing
                 return float(r.shaft_speed_rpm[-1]), len(rsr)
 
-        with tempfile.TemporaryDirectory() as d:  # compiled (or loaded) before the timing: no compile in the walls
-            ru.runup(case, t_end=0.01, out=os.path.join(d, "w"), progress=False, newton=newton)
+        ru.compile_for(case)  # compiled (or loaded) before the timing: no compile in the walls
         walls, (rpm_end, n_out) = _reps(one, reps)
         res[label] = dict(_spread(walls), t_end_s=t_end, rpm_end=rpm_end, outputs=n_out, stats=dict(stats))
     return res
