@@ -133,10 +133,11 @@ def runup(
     out = store_path(out, case)  # the first side effect: every input is checked by now
     check_room(out, s.t_end, s.dt, len(model.state_names))
     with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():  # one writer; kill -TERM as Ctrl-C
-        with compiling.stage("the film kernels and the table's accuracy check"):  # one line, on a first run only
-            tab = load_table(case, s.film, accept_inaccurate_table)
-        store, start = open_store(out, model, p, s, resume)
-        result = _integrate(model, p, tab, store, start, s, progress, outside_validity)
+        with _integrator_aside() as aside:  # a first run compiles the integrator beside all the rest
+            with compiling.stage("the film kernels and the table's accuracy check"):  # one line, on a first run only
+                tab = load_table(case, s.film, accept_inaccurate_table)
+            store, start = open_store(out, model, p, s, resume)
+            result = _integrate(model, p, tab, store, start, s, progress, outside_validity, aside)
     if verify:
         tight = case.with_options(rtol=case.run.rtol / VERIFY_FACTOR, atol=case.run.atol / VERIFY_FACTOR)
         vpath = Path(out).parent / f"{Path(out).stem}_verify.zarr"
@@ -158,9 +159,10 @@ def runup(
     return result
 
 
-def _integrate(model, p, tab, store, start, s, progress, outside_validity):
+def _integrate(model, p, tab, store, start, s, progress, outside_validity, aside):
     """Integrate chunk after chunk into the store (the writer thread stores each while the next is
-    integrated) and mark the store complete, failed or interrupted; the run's :class:`RunupResult`."""
+    integrated) and mark the store complete, failed or interrupted; the run's :class:`RunupResult`.
+    ``aside``: the integrator's compiling child process, if one was started (:func:`_integrator_aside`)."""
     case, layout = model.case, model.layout
     state, y, k_out, k_step, stats = start
     plan = s.plan
@@ -192,7 +194,7 @@ def _integrate(model, p, tab, store, start, s, progress, outside_validity):
         n_pairs=n_pairs,
         n_slow=plan.n_slow,
     )
-    _compile(model)
+    _compile(model, p, tab, y, aside)
     guard = _guard(model, p, tab, case)
     if k_step > 0:  # a resumed run: what its stored steps found, and the near-contact time they carry
         guard.check(*store.read_steps())
@@ -311,19 +313,30 @@ def _guard(model, p, tab, case):
     return validity.Guard(model, p, tab, len(frbs), name, lambda t: run_stops.rpm_at(model, p, t))
 
 
-def _compile(model):
-    """Compile (or load from numba's cache) the model's functions and the integrator. Where the model has
-    to be compiled (a first run), the integrator compiles meanwhile in a child process on the other core
-    (:func:`frbfast.integrate.radau.compile_chunk_aside`) and is then loaded from the cache."""
+@contextlib.contextmanager
+def _integrator_aside():
+    """Where the integrator is not compiled yet, start compiling it in a child process on the other core
+    (:func:`frbfast.integrate.radau.compile_chunk_aside`) as soon as numba first compiles anything inside
+    this block (the film table's load-time check is a first run's first compilation); yields a list that
+    then holds the child (or None where none could be started), else stays empty. Numba compiles on one
+    core: the model's kernels and the integrator's then compile side by side."""
     aside = []
-    start_aside = (
-        compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside()))
-        if not radau.radau_chunk_kernel.signatures
-        else contextlib.nullcontext()
-    )
+    if radau.radau_chunk_kernel.signatures:
+        yield aside
+        return
+    with compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside())):
+        yield aside
+
+
+def _compile(model, p, tab, y, aside):
+    """Compile (or load from numba's cache) the model's functions, its film outputs along a trajectory
+    (what the validity checks and the analysis call) and the integrator. Where the integrator compiles in
+    a child process (``aside``, :func:`_integrator_aside`), the model's functions compile meanwhile here,
+    and the integrator is then loaded from the cache the child filled."""
     with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):  # on a first run only
-        with start_aside, compile_lock.compiling_alone(model.rhs, f"{model.name}-{contract.method_code(model.case)}"):
+        with compile_lock.compiling_alone(model.rhs, f"{model.name}-{contract.method_code(model.case)}"):
             radau.compile_model_functions(model.rhs, model.jac, model.monitor)
+            model.film_outputs_along(np.zeros(1), np.ascontiguousarray(y[None, :]), p, tab, 0)  # its compile
         if aside and aside[0] is not None:
             aside[0].wait()
         radau.compiled_chunk()  # loaded from the cache the child filled, or compiled here

@@ -231,3 +231,29 @@ def test_the_integrator_compiles_aside_into_the_shared_cache(monkeypatch):
     child = radau.compile_chunk_aside()
     assert child is not None and child.wait(timeout=600) == 0
     assert radau.compiled_chunk().signatures  # and this process has it, compiled or from the cache
+
+
+def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monkeypatch):
+    """Where the integrator is not compiled yet, the run's first compilation (the film table's load-time
+    check on a first run) starts its child, so that the two compile side by side from the start; where it
+    is compiled already, no child is started."""
+    import types
+
+    from frbfast import runup as ru
+
+    @njit(cache=False, fastmath=False)
+    def first(x):
+        return 2.0 * x
+
+    started = []
+    monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("child") or "child")
+    monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=[]))
+    with ru._integrator_aside() as aside:
+        assert aside == [] and started == []
+        first(1.0)  # the first compilation inside the block
+        assert aside == ["child"] and started == ["child"]
+    monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=["compiled"]))
+    with ru._integrator_aside() as aside:
+        first(2.5)
+        first(np.ones(2))  # a new signature: compiled, yet no child
+    assert aside == [] and started == ["child"]
