@@ -46,6 +46,7 @@ def _step(d_rpm):
     return "-: no waterfall in so short a run" if d_rpm is None else f"{d_rpm:g} RPM"
 
 
+REPEATS = 3  # interleaved rounds of the three run-ups; each wall is the median
 QUICK_T_END_S = 0.1  # --quick: the first 0.1 s of each run-up (the harness, not the figures)
 
 
@@ -57,7 +58,9 @@ def run(quick=False):
     short = rotor_case.build(load_case("turbocharger", {"film_model": "short"}))
     rows = {"turbocharger reduced (8 modes)": [], "turbocharger reduced, short films": [], "point mass": []}
     out = {}
-    for _ in range(1 if quick else 2):  # interleaved: the three share the machine's noise
+    for case in (reduced, short, pm):  # compiled (or loaded from numba's cache) before anything is timed
+        ru.compile_for(case)
+    for _ in range(1 if quick else REPEATS):  # interleaved: the three share the machine's noise
         for label, case in (
             ("turbocharger reduced (8 modes)", reduced),
             ("turbocharger reduced, short films", short),
@@ -120,7 +123,7 @@ def markdown(res):
         "The bundled `turbocharger` case (two thesis FRBs under an assumed 67 g rotor; finite-length films by "
         "table, its default; thesis tolerances unless stated), 0 to 225,000 RPM at 25,000 RPM/s, against the "
         "same reduced rotor on short films and the full `point_mass` run-up (the three interleaved in one "
-        "process, median of two) and against the full (unreduced) rotor (one run each):",
+        "process, median of three after a compiling run of each) and against the full (unreduced) rotor (one run each):",
         "",
         "| model | states | rtol | output interval (s) | simulated (s) | wall (s) | wall per simulated s | steps |",
         "|---|---:|---:|---:|---:|---:|---:|---:|",
