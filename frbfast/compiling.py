@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import gc
 import sys
 import threading
 import time
@@ -59,6 +60,7 @@ class _Announcer(event.Listener):
         self.line = None  # the open line: [label, start s, functions, dots written, shown]
         self.thread = None
         self.hooks = []  # [callback, called] of the open when_compiling blocks
+        self.collect = 0  # open collecting() blocks
 
     # ---- numba's events (on the compiling thread)
     def on_start(self, ev):
@@ -92,8 +94,12 @@ class _Announcer(event.Listener):
     def on_end(self, ev):
         with self.lock:
             self.depth = max(self.depth - 1, 0)
-            if self.depth == 0 and not self.stages and self.line is not None:
+            outermost = self.depth == 0
+            if outermost and not self.stages and self.line is not None:
                 self._close()
+            collect = outermost and self.collect > 0
+        if collect:
+            gc.collect()
 
     # ---- the ticker (its own thread: numba's LLVM work releases the GIL)
     def _ensure_thread(self):
@@ -213,6 +219,23 @@ def when_compiling(callback):
     finally:
         with _ANNOUNCER.lock:
             _ANNOUNCER.hooks.remove(hook)
+
+
+@contextlib.contextmanager
+def collecting():
+    """Inside this block, collect Python's garbage as soon as each outermost compilation ends.
+
+    A compilation leaves its intermediate representation (numba's IR, type maps, LLVM modules) in
+    reference cycles, which Python's cyclic collector frees only now and then; collected at once, the
+    memory is reused by the next compilation instead of adding to a first run's peak. Costs about
+    0.15 s per compiled function and nothing where everything comes from the cache."""
+    with _ANNOUNCER.lock:
+        _ANNOUNCER.collect += 1
+    try:
+        yield
+    finally:
+        with _ANNOUNCER.lock:
+            _ANNOUNCER.collect -= 1
 
 
 def announced(fn):

@@ -133,7 +133,7 @@ def runup(
     out = store_path(out, case)  # the first side effect: every input is checked by now
     check_room(out, s.t_end, s.dt, len(model.state_names))
     with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():  # one writer; kill -TERM as Ctrl-C
-        with _integrator_aside() as aside:  # a first run compiles the integrator beside all the rest
+        with _integrator_aside() as aside, compiling.collecting():  # a first run compiles the integrator beside all the rest
             with compiling.stage("the film kernels and the table's accuracy check"):  # one line, on a first run only
                 tab = load_table(case, s.film, accept_inaccurate_table)
             store, start = open_store(out, model, p, s, resume)

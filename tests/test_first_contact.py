@@ -257,3 +257,30 @@ def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monke
         first(2.5)
         first(np.ones(2))  # a new signature: compiled, yet no child
     assert aside == [] and started == ["child"]
+
+
+def test_garbage_is_collected_as_each_outermost_compilation_ends(monkeypatch):
+    """Inside compiling.collecting() a full collection follows each outermost compilation numba
+    performs (a callee compiled inside it is not one), none a call that compiles nothing, none after the
+    block."""
+    import types
+
+    @njit(cache=False, fastmath=False)
+    def inner(x):
+        return x * 3.0
+
+    @njit(cache=False, fastmath=False)
+    def outer(x):
+        return inner(x) + 1.0
+
+    calls = []
+    monkeypatch.setattr(compiling, "gc", types.SimpleNamespace(collect=lambda: calls.append(1)))
+    with compiling.collecting():
+        outer(1.0)  # one outermost compilation (inner compiles inside it)
+        assert calls == [1]
+        outer(2.0)  # compiled already
+        assert calls == [1]
+        inner(np.ones(2))  # a new signature: compiled
+        assert calls == [1, 1]
+    outer(np.ones(2))
+    assert calls == [1, 1]
