@@ -106,6 +106,27 @@ class PackageStampLocator:
         return getattr(self._inner, name)
 
 
+def in_cache(dispatcher, sig):
+    """Whether ``dispatcher`` compiled to ``sig`` is in this process already or in numba's on-disk cache
+    for this machine and code (True / False), or None where that cannot be told (not a cached numba
+    function, or numba's cache not laid out as numba 0.6x lays it out). ``sig`` as the compiling call
+    passes it to ``dispatcher.compile`` (numba keys its cache on that: a signature such as the
+    integrator's JAC_SIG). Reads the cache's index only: nothing is loaded or compiled.
+
+    It asks numba's cache the question numba asks when it compiles (:meth:`numba.core.caching.Cache.load_overload`:
+    the index entry of the signature, this machine's code generator and the function's code)."""
+    try:
+        if tuple(sig.args) in dispatcher.overloads:
+            return True
+        cache = dispatcher._cache
+        if not getattr(cache, "_enabled", False):
+            return None
+        key = cache._index_key(sig, dispatcher.targetctx.codegen())
+        return key in cache._cache_file._load_index()
+    except Exception:  # noqa: BLE001 - numba's internals as another numba has them: say "unknown"
+        return None
+
+
 def own_name(tag):
     """A decorator, under ``njit``, for a function a factory defines once per value of a constant it closes
     over (a model's functions per film method): the function gets a name of its own, its name with ``_tag``.

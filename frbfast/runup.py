@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from . import params
-from . import compile_lock, compiling
+from . import compile_aside, compile_lock, compiling, numba_cache
 from . import validity
 from .compiling import announced
 from .integrate import common
@@ -133,7 +133,7 @@ def runup(
     out = store_path(out, case)  # the first side effect: every input is checked by now
     check_room(out, s.t_end, s.dt, len(model.state_names))
     with run_writer.one_writer(out), run_writer.sigterm_as_interrupt():  # one writer; kill -TERM as Ctrl-C
-        with _integrator_aside() as aside, compiling.collecting():  # a first run compiles the integrator beside all the rest
+        with _compile_aside(model) as aside, compiling.collecting():  # a first run compiles on both cores
             with compiling.stage("the film kernels and the table's accuracy check"):  # one line, on a first run only
                 tab = load_table(case, s.film, accept_inaccurate_table)
             store, start = open_store(out, model, p, s, resume)
@@ -162,7 +162,7 @@ def runup(
 def _integrate(model, p, tab, store, start, s, progress, outside_validity, aside):
     """Integrate chunk after chunk into the store (the writer thread stores each while the next is
     integrated) and mark the store complete, failed or interrupted; the run's :class:`RunupResult`.
-    ``aside``: the integrator's compiling child process, if one was started (:func:`_integrator_aside`)."""
+    ``aside``: what a first run compiles in a child process (:func:`_compile_aside`)."""
     case, layout = model.case, model.layout
     state, y, k_out, k_step, stats = start
     plan = s.plan
@@ -313,32 +313,45 @@ def _guard(model, p, tab, case):
     return validity.Guard(model, p, tab, len(frbs), name, lambda t: run_stops.rpm_at(model, p, t))
 
 
+INTEGRATOR, JACOBIAN = "integrator", "jacobian"  # what a first run's child compiles (frbfast.compile_aside)
+
+
 @contextlib.contextmanager
-def _integrator_aside():
-    """Where the integrator is not compiled yet, start compiling it in a child process on the other core
-    (:func:`frbfast.integrate.radau.compile_chunk_aside`) as soon as numba first compiles anything inside
-    this block (the film table's load-time check is a first run's first compilation); yields a list that
-    then holds the child (or None where none could be started), else stays empty. Numba compiles on one
-    core: the model's kernels and the integrator's then compile side by side."""
+def _compile_aside(model):
+    """A first run's compiling on the other core (:mod:`frbfast.compile_aside`). Where the integrator is
+    neither compiled nor in numba's cache, its child starts as soon as numba first compiles anything
+    inside this block (the film table's load-time check is a first run's first compilation); where the
+    integrator is there but the model's Jacobian is not, the Jacobian's child starts at once. Yields a
+    list that then holds (INTEGRATOR or JACOBIAN, the child or None where none could be started), else
+    stays empty."""
     aside = []
-    if radau.radau_chunk_kernel.signatures:
-        yield aside
+    kernel = radau.radau_chunk_kernel
+    if not kernel.signatures and numba_cache.in_cache(kernel, radau.CHUNK_SIG) is not True:
+        with compiling.when_compiling(lambda: aside.append((INTEGRATOR, radau.compile_chunk_aside()))):
+            yield aside
         return
-    with compiling.when_compiling(lambda: aside.append(radau.compile_chunk_aside())):
-        yield aside
+    if numba_cache.in_cache(model.jac, radau.JAC_SIG) is False:
+        aside.append((JACOBIAN, compile_aside.jacobian(model.name, contract.method_code(model.case))))
+    yield aside
 
 
 def _compile(model, p, tab, y, aside):
     """Compile (or load from numba's cache) the model's functions, its film outputs along a trajectory
-    (what the validity checks and the analysis call) and the integrator. Where the integrator compiles in
-    a child process (``aside``, :func:`_integrator_aside`), the model's functions compile meanwhile here,
-    and the integrator is then loaded from the cache the child filled."""
+    (what the validity checks and the analysis call) and the integrator. Where a child compiles the
+    integrator or the model's Jacobian (``aside``, :func:`_compile_aside`), the rest compiles meanwhile
+    here, and what the child compiled is then loaded from the cache it filled (or compiled here, where
+    the child failed)."""
+    kind, child = aside[0] if aside else (None, None)
     with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):  # on a first run only
         with compile_lock.compiling_alone(model.rhs, f"{model.name}-{contract.method_code(model.case)}"):
-            radau.compile_model_functions(model.rhs, model.jac, model.monitor)
+            jac_aside = kind == JACOBIAN and child is not None
+            radau.compile_model_functions(model.rhs, None if jac_aside else model.jac, model.monitor)
             model.film_outputs_along(np.zeros(1), np.ascontiguousarray(y[None, :]), p, tab, 0)  # its compile
-        if aside and aside[0] is not None:
-            aside[0].wait()
+            if jac_aside:
+                child.wait()
+                radau.compile_model_functions(None, model.jac, None)
+        if kind == INTEGRATOR and child is not None:
+            child.wait()
         radau.compiled_chunk()  # loaded from the cache the child filled, or compiled here
 
 

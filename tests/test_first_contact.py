@@ -2,6 +2,7 @@
 model, leaves no empty directory behind a refused input, and names what it prints."""
 
 import io
+import json
 import os
 import subprocess
 import sys
@@ -233,10 +234,17 @@ def test_the_integrator_compiles_aside_into_the_shared_cache(monkeypatch):
     assert radau.compiled_chunk().signatures  # and this process has it, compiled or from the cache
 
 
+def _aside_model():
+    from frbfast.cases import load_case
+    from frbfast.models import registry
+
+    return registry.model_for(load_case("point_mass"))
+
+
 def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monkeypatch):
-    """Where the integrator is not compiled yet, the run's first compilation (the film table's load-time
-    check on a first run) starts its child, so that the two compile side by side from the start; where it
-    is compiled already, no child is started."""
+    """Where the integrator is neither compiled nor cached, the run's first compilation (the film table's
+    load-time check on a first run) starts its child, so that the two compile side by side from the
+    start; where it is compiled already, the integrator's child is not started."""
     import types
 
     from frbfast import runup as ru
@@ -245,18 +253,89 @@ def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monke
     def first(x):
         return 2.0 * x
 
+    model = _aside_model()
     started = []
     monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("child") or "child")
+    monkeypatch.setattr(ru.compile_aside, "jacobian", lambda name, method: started.append("jacobian") or "jacobian")
+    monkeypatch.setattr(ru.numba_cache, "in_cache", lambda d, sig: d is not ru.radau.radau_chunk_kernel)
     monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=[]))
-    with ru._integrator_aside() as aside:
+    with ru._compile_aside(model) as aside:
         assert aside == [] and started == []
         first(1.0)  # the first compilation inside the block
-        assert aside == ["child"] and started == ["child"]
+        assert aside == [(ru.INTEGRATOR, "child")] and started == ["child"]
     monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=["compiled"]))
-    with ru._integrator_aside() as aside:
+    with ru._compile_aside(model) as aside:
         first(2.5)
         first(np.ones(2))  # a new signature: compiled, yet no child
     assert aside == [] and started == ["child"]
+
+
+def test_a_first_run_of_a_further_model_compiles_its_jacobian_aside(monkeypatch):
+    """Where numba's cache holds the integrator but not the model's Jacobian (a first run of a further
+    model), the Jacobian's child starts at once, named by the model and its film method; where the cache
+    holds both, or cannot tell, no Jacobian child starts."""
+    from frbfast import runup as ru
+    from frbfast.models import contract
+
+    model = _aside_model()
+    started = []
+    monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("integrator") or "integrator")
+    monkeypatch.setattr(ru.compile_aside, "jacobian", lambda name, method: started.append((name, method)) or "child")
+    cached = {ru.radau.radau_chunk_kernel: True, model.jac: False}
+    monkeypatch.setattr(ru.numba_cache, "in_cache", lambda d, sig: cached[d])
+    with ru._compile_aside(model) as aside:
+        assert aside == [(ru.JACOBIAN, "child")]
+    assert started == [("point_mass", contract.method_code(model.case))]
+    for jac_cached in (True, None):
+        cached[model.jac] = jac_cached
+        with ru._compile_aside(model) as aside:
+            assert aside == []
+    assert len(started) == 1
+
+
+_PROBE = r"""
+import importlib, json, os, subprocess, sys
+sys.path.insert(0, sys.argv[1])
+from frbfast import numba_cache
+from numba import types
+mod = importlib.import_module("probe_mod")
+sig = types.float64(types.float64)
+before = numba_cache.in_cache(mod.twice, sig)
+code = (
+    f"import sys; sys.path.insert(0, {sys.argv[1]!r}); import probe_mod; from numba import types; "
+    "probe_mod.twice.compile(types.float64(types.float64))"
+)
+subprocess.run([sys.executable, "-c", code], check=True)
+after = numba_cache.in_cache(mod.twice, sig)
+other = numba_cache.in_cache(mod.twice, types.float32(types.float32))
+print(json.dumps([before, after, other, len(mod.twice.signatures), numba_cache.in_cache(len, sig)]))
+"""
+
+
+def test_the_cache_probe_sees_what_another_process_compiled(tmp_path):
+    """numba_cache.in_cache: False before another process compiles a cached function, True after it (for
+    that signature only), without loading it; None for what is not a numba function."""
+    (tmp_path / "probe_mod.py").write_text("from numba import njit\n\n\n@njit(cache=True)\ndef twice(x):\n    return 2.0 * x\n")
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    out = subprocess.run([sys.executable, "-c", _PROBE, str(tmp_path)], env=env, capture_output=True, text=True, check=True)
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == [False, True, False, 0, None]
+
+
+def test_the_jacobians_child_fills_the_shared_cache(monkeypatch):
+    """The child that compiles a model's Jacobian on a first run fills (or finds) numba's cache and
+    exits 0; FRBFAST_COMPILE_ASIDE=0 starts none."""
+    from frbfast import compile_aside, numba_cache
+    from frbfast.integrate import radau
+    from frbfast.models import contract
+
+    model = _aside_model()
+    method = contract.method_code(model.case)
+    monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "0")
+    assert compile_aside.jacobian(model.name, method) is None
+    monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "1")
+    child = compile_aside.jacobian(model.name, method)
+    assert child is not None and child.wait(timeout=600) == 0
+    assert numba_cache.in_cache(model.jac, radau.JAC_SIG) is True
 
 
 def test_garbage_is_collected_as_each_outermost_compilation_ends(monkeypatch):

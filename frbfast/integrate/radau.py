@@ -180,27 +180,12 @@ def compiled_chunk():
 
 def compile_chunk_aside():
     """Start compiling :func:`radau_chunk_kernel` into numba's cache in a child process, or None if one
-    cannot be started. numba compiles on one core: a first run starts this when its model has to be
-    compiled, compiles the model meanwhile, waits for the child and then loads the integrator from the
-    cache (same machine, same code: what it loads is what it would have compiled).
+    cannot be started or compiling aside is turned off (:mod:`frbfast.compile_aside`). numba compiles
+    on one core: a first run starts this when it first compiles, compiles its model meanwhile, waits for
+    the child and then loads the integrator from the cache."""
+    from .. import compile_aside
 
-    ``FRBFAST_COMPILE_ASIDE=0`` in the environment turns this off (a machine whose other cores are busy:
-    the integrator then compiles in the run's own process)."""
-    import os
-    import subprocess
-    import sys
-
-    if os.environ.get("FRBFAST_COMPILE_ASIDE", "1").strip() == "0":
-        return None
-    try:
-        return subprocess.Popen(
-            [sys.executable, "-c", "from frbfast.integrate import radau; radau.compiled_chunk()"],
-            stdin=subprocess.DEVNULL,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.DEVNULL,
-        )
-    except OSError:
-        return None
+    return compile_aside.child("from frbfast.integrate import radau; radau.compiled_chunk()")
 
 
 def compile_model_functions(fun, jac, monitor):
