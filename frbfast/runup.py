@@ -319,18 +319,21 @@ INTEGRATOR, JACOBIAN = "integrator", "jacobian"  # what a first run's child comp
 @contextlib.contextmanager
 def _compile_aside(model):
     """A first run's compiling on the other core (:mod:`frbfast.compile_aside`). Where the integrator is
-    neither compiled nor in numba's cache, its child starts as soon as numba first compiles anything
-    inside this block (the film table's load-time check is a first run's first compilation); where the
-    integrator is there but the model's Jacobian is not, the Jacobian's child starts at once. Yields a
-    list that then holds (INTEGRATOR or JACOBIAN, the child or None where none could be started), else
-    stays empty."""
+    neither compiled nor in numba's cache, its child starts at once (where the cache cannot tell, as soon
+    as numba first compiles anything inside this block: the film table's load-time check is a first
+    run's first compilation); where the integrator is there but the model's Jacobian is not, the
+    Jacobian's child starts at once. Yields a list that then holds (INTEGRATOR or JACOBIAN, the child or
+    None where none could be started), else stays empty."""
     aside = []
     kernel = radau.radau_chunk_kernel
-    if not kernel.signatures and numba_cache.in_cache(kernel, radau.CHUNK_SIG) is not True:
+    integrator = True if kernel.signatures else numba_cache.in_cache(kernel, radau.CHUNK_SIG)
+    if integrator is False:
+        aside.append((INTEGRATOR, radau.compile_chunk_aside()))
+    if integrator is None:
         with compiling.when_compiling(lambda: aside.append((INTEGRATOR, radau.compile_chunk_aside()))):
             yield aside
         return
-    if numba_cache.in_cache(model.jac, radau.JAC_SIG) is False:
+    if integrator and numba_cache.in_cache(model.jac, radau.JAC_SIG) is False:
         aside.append((JACOBIAN, compile_aside.jacobian(model.name, contract.method_code(model.case))))
     yield aside
 

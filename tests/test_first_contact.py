@@ -242,9 +242,10 @@ def _aside_model():
 
 
 def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monkeypatch):
-    """Where the integrator is neither compiled nor cached, the run's first compilation (the film table's
-    load-time check on a first run) starts its child, so that the two compile side by side from the
-    start; where it is compiled already, the integrator's child is not started."""
+    """Where the integrator is not compiled and numba's cache cannot tell whether it holds it, the run's
+    first compilation (the film table's load-time check on a first run) starts the integrator's child;
+    where the cache says it does not, the child starts at once; where it is compiled already, none
+    starts."""
     import types
 
     from frbfast import runup as ru
@@ -257,17 +258,24 @@ def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monke
     started = []
     monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("child") or "child")
     monkeypatch.setattr(ru.compile_aside, "jacobian", lambda name, method: started.append("jacobian") or "jacobian")
-    monkeypatch.setattr(ru.numba_cache, "in_cache", lambda d, sig: d is not ru.radau.radau_chunk_kernel)
+    cache_says = {}  # the integrator's answer (the stand-in below is not hashable); every other: cached
+    answer = lambda d, sig: cache_says["integrator"] if d is ru.radau.radau_chunk_kernel else True
+    monkeypatch.setattr(ru.numba_cache, "in_cache", answer)
     monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=[]))
+    cache_says["integrator"] = None
     with ru._compile_aside(model) as aside:
         assert aside == [] and started == []
         first(1.0)  # the first compilation inside the block
         assert aside == [(ru.INTEGRATOR, "child")] and started == ["child"]
+    cache_says["integrator"] = False
+    with ru._compile_aside(model) as aside:
+        assert aside == [(ru.INTEGRATOR, "child")] and started == ["child"] * 2
+    started.clear()
     monkeypatch.setattr(ru.radau, "radau_chunk_kernel", types.SimpleNamespace(signatures=["compiled"]))
     with ru._compile_aside(model) as aside:
         first(2.5)
         first(np.ones(2))  # a new signature: compiled, yet no child
-    assert aside == [] and started == ["child"]
+    assert aside == [] and started == []
 
 
 def test_a_first_run_of_a_further_model_compiles_its_jacobian_aside(monkeypatch):
