@@ -114,6 +114,9 @@ def markdown(res):
         f"{max(res['point_mass_peak_rss_mb']):.0f} MB (the run's own process; the integrator compiles meanwhile in "
         "a child process of its own on the second core, about 320 MB more while it lasts).",
         "",
+        "A further model's first run finds the integrator in the cache and compiles the model's Jacobian in "
+        "the child instead, while its right-hand side, monitor and film outputs compile in the run's own process.",
+        "",
     ]
     if res["further"]:
         out += [
