@@ -4,8 +4,9 @@ cache (same machine, same code: what it loads is what it would have compiled).
 
 numba compiles on one core. A first run whose integrator is not compiled yet has the integrator
 compiled aside (:func:`frbfast.integrate.radau.compile_chunk_aside`); a first run of a further model,
-whose integrator the cache holds already, has the model's Jacobian compiled aside (:func:`jacobian`),
-the largest of a model's functions, while its right-hand side, monitor and film outputs compile here.
+whose integrator the cache holds already, has the model's Jacobian compiled aside
+(:func:`frbfast.runup.compile_jacobian`), the largest of a model's functions, while its right-hand
+side, monitor and film outputs compile in the run's own process.
 
 ``FRBFAST_COMPILE_ASIDE=0`` in the environment turns this off (a machine whose other cores are busy:
 everything then compiles in the run's own process).
@@ -32,22 +33,3 @@ def child(code):
         )
     except OSError:
         return None
-
-
-def jacobian(model_name, method):
-    """Start compiling the Jacobian of model ``model_name`` (one of
-    :data:`frbfast.models.registry.MODELS`) for the film method code ``method`` into numba's cache in a
-    child process (:func:`compile_jacobian`); the child, or None (see :func:`child`)."""
-    return child(f"from frbfast import compile_aside; compile_aside.compile_jacobian({model_name!r}, {int(method)})")
-
-
-def compile_jacobian(model_name, method):
-    """Compile (or load from numba's cache) the Jacobian ``jac_packed`` of a model's film method to the
-    integrator's signature: what :func:`jacobian`'s child runs."""
-    from . import compile_lock
-    from .integrate import radau
-    from .models import registry
-
-    jac = registry.model_module(model_name).compiled(method)[1]
-    with compile_lock.compiling_alone(jac, f"{model_name}-jacobian-{int(method)}"):  # one child compiles, the rest load
-        radau.compile_model_functions(None, jac, None)

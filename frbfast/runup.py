@@ -334,8 +334,23 @@ def _compile_aside(model):
             yield aside
         return
     if integrator and numba_cache.in_cache(model.jac, radau.JAC_SIG) is False:
-        aside.append((JACOBIAN, compile_aside.jacobian(model.name, contract.method_code(model.case))))
+        aside.append((JACOBIAN, jacobian_aside(model.name, contract.method_code(model.case))))
     yield aside
+
+
+def jacobian_aside(model_name, method):
+    """Start compiling the Jacobian of model ``model_name`` (one of
+    :data:`frbfast.models.registry.MODELS`) for the film method code ``method`` into numba's cache in a
+    child process (:func:`compile_jacobian`); the child, or None (:func:`frbfast.compile_aside.child`)."""
+    return compile_aside.child(f"from frbfast import runup; runup.compile_jacobian({model_name!r}, {int(method)})")
+
+
+def compile_jacobian(model_name, method):
+    """Compile (or load from numba's cache) the Jacobian ``jac_packed`` of a model's film method to the
+    integrator's signature: what :func:`jacobian_aside`'s child runs."""
+    jac = registry.model_module(model_name).compiled(method)[1]
+    with compile_lock.compiling_alone(jac, f"{model_name}-jacobian-{int(method)}"):  # one child compiles, the rest load
+        radau.compile_model_functions(None, jac, None)
 
 
 def _compile(model, p, tab, y, aside):

@@ -257,7 +257,7 @@ def test_a_first_run_starts_the_integrators_child_at_its_first_compilation(monke
     model = _aside_model()
     started = []
     monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("child") or "child")
-    monkeypatch.setattr(ru.compile_aside, "jacobian", lambda name, method: started.append("jacobian") or "jacobian")
+    monkeypatch.setattr(ru, "jacobian_aside", lambda name, method: started.append("jacobian") or "jacobian")
     cache_says = {}  # the integrator's answer (the stand-in below is not hashable); every other: cached
     answer = lambda d, sig: cache_says["integrator"] if d is ru.radau.radau_chunk_kernel else True
     monkeypatch.setattr(ru.numba_cache, "in_cache", answer)
@@ -288,7 +288,7 @@ def test_a_first_run_of_a_further_model_compiles_its_jacobian_aside(monkeypatch)
     model = _aside_model()
     started = []
     monkeypatch.setattr(ru.radau, "compile_chunk_aside", lambda: started.append("integrator") or "integrator")
-    monkeypatch.setattr(ru.compile_aside, "jacobian", lambda name, method: started.append((name, method)) or "child")
+    monkeypatch.setattr(ru, "jacobian_aside", lambda name, method: started.append((name, method)) or "child")
     cached = {ru.radau.radau_chunk_kernel: True, model.jac: False}
     monkeypatch.setattr(ru.numba_cache, "in_cache", lambda d, sig: cached[d])
     with ru._compile_aside(model) as aside:
@@ -332,16 +332,17 @@ def test_the_cache_probe_sees_what_another_process_compiled(tmp_path):
 def test_the_jacobians_child_fills_the_shared_cache(monkeypatch):
     """The child that compiles a model's Jacobian on a first run fills (or finds) numba's cache and
     exits 0; FRBFAST_COMPILE_ASIDE=0 starts none."""
-    from frbfast import compile_aside, numba_cache
+    from frbfast import numba_cache
+    from frbfast import runup as ru
     from frbfast.integrate import radau
     from frbfast.models import contract
 
     model = _aside_model()
     method = contract.method_code(model.case)
     monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "0")
-    assert compile_aside.jacobian(model.name, method) is None
+    assert ru.jacobian_aside(model.name, method) is None
     monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "1")
-    child = compile_aside.jacobian(model.name, method)
+    child = ru.jacobian_aside(model.name, method)
     assert child is not None and child.wait(timeout=600) == 0
     assert numba_cache.in_cache(model.jac, radau.JAC_SIG) is True
 

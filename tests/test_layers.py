@@ -15,6 +15,7 @@ LAYERS = [
         "frbfast.integrate",  # tools that know no physics
         "frbfast.compiling",
         "frbfast.compile_lock",
+        "frbfast.compile_aside",
         "frbfast.numba_cache",
         "frbfast.checks",
     ],
