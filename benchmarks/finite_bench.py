@@ -85,10 +85,14 @@ def _visited(quick):
         lds = packing.length_ratios(r.geometry)
     rng = np.random.default_rng(5)
     out = {"samples_per_film": n}
+    per_film = []  # the inner film's states, then the outer's: checked in one call (one Dask cluster)
     for f, name in ((0, "inner"), (1, "outer")):
         rows = films[name][rng.choice(films[name].shape[0], n, replace=False)]
-        states = np.column_stack([np.full(n, lds[f]), rows])
-        rep = builder.check_states(finite_tables.shipped_path(), states)
+        per_film.append(np.column_stack([np.full(n, lds[f]), rows]))
+    both = builder.check_states(finite_tables.shipped_path(), np.vstack(per_film))
+    for f, name in ((0, "inner"), (1, "outer")):
+        states = per_film[f]
+        rep = {k: np.asarray(v)[f * n : (f + 1) * n] for k, v in both.items()}
         out[name] = {
             "length_ratio": float(lds[f]),
             "eps_range": [float(states[:, 1].min()), float(states[:, 1].max())],
