@@ -360,7 +360,7 @@ def _compile(model, p, tab, y, aside):
     here, and what the child compiled is then loaded from the cache it filled (or compiled here, where
     the child failed)."""
     kind, child = aside[0] if aside else (None, None)
-    with compiling.stage(f"{compiling.label_of(registry.MODELS[model.name])} and the integrator"):  # on a first run only
+    with compiling.stage(_stage_label(model, kind)):  # said on a first run only
         with compile_lock.compiling_alone(model.rhs, f"{model.name}-{contract.method_code(model.case)}"):
             jac_aside = kind == JACOBIAN and child is not None
             radau.compile_model_functions(model.rhs, None if jac_aside else model.jac, model.monitor)
@@ -371,6 +371,15 @@ def _compile(model, p, tab, y, aside):
         if kind == INTEGRATOR and child is not None:
             child.wait()
         radau.compiled_chunk()  # loaded from the cache the child filled, or compiled here
+
+
+def _stage_label(model, kind):
+    """What a first run says it compiles: the model, and the integrator where that is not compiled yet."""
+    label = compiling.label_of(registry.MODELS[model.name])
+    kernel = radau.radau_chunk_kernel
+    if kind == INTEGRATOR or not (kernel.signatures or numba_cache.in_cache(kernel, radau.CHUNK_SIG)):
+        label += " and the integrator"
+    return label
 
 
 def compile_for(case, film=None, dt=None):
