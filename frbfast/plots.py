@@ -13,6 +13,8 @@ extreme stays visible. Film outputs are plotted at the integrator's accepted ste
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from .analysis.modes import describe
@@ -323,19 +325,15 @@ def orbits(r, rpms, axes=None):
     return fig
 
 
-def _finite_mid_plane(fp, state, theta):
-    """Mid-plane pressure (Pa abs) of a finite film at one state, from its reference solver."""
+def _finite_mid_plane(fp, film, theta):
+    """Mid-plane pressure (Pa abs) of a finite film, from its reference solver, at the film state
+    ``film`` = (eps, V (1/s), lambda, alpha (rad)) the run's own film outputs give at a step."""
     from .builders import reynolds
     from .film import dispatch, packing
 
-    out = np.empty(dispatch.N_OUT)
-    dispatch.calls_for(dispatch.method_of(fp)).outputs(
-        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*map(float, state)), out
-    )
-    eps, V, lam, alpha = (out[k] for k in (dispatch.O_EPS, dispatch.O_V, dispatch.O_LAM, dispatch.O_ALPHA))
+    eps, V, lam, alpha, phi = film
     C, L, mu = (fp[k] for k in (dispatch.P_C, dispatch.P_L, dispatch.P_MU))
     sol = reynolds.solve(eps, alpha, lam, packing.film_length_ratio(fp), reynolds.Grid(256, 32))
-    phi = np.arctan2(state[1], state[0])
     psi = np.append(sol.psi, sol.psi[0] + 2.0 * np.pi)
     mid = np.append(sol.pressure[:, 0], sol.pressure[0, 0])
     return fp[dispatch.P_PA] + 1.5 * mu * L * L * V / (C * C) * np.interp((theta - phi) % (2.0 * np.pi), psi, mid)
@@ -362,7 +360,11 @@ def pressure_profiles(r, rpms, axes=None):
         for name, fp, st in (("inner", fi, inner), ("outer", fo, outer)):
             th = np.linspace(0.0, 2 * np.pi, 361)
             st = [float(v) for v in st]
-            p = _finite_mid_plane(fp, st, th) if finite else quadrature.pressure_field(fp, *st, th, 0.0)
+            if finite:  # the film's state from the run's own film outputs (no film kernel compiled here)
+                film = [float(r.film(name, q)[i]) for q in ("eps", "squeeze_wedge_speed_1_s", "lam", "alpha_rad")]
+                p = _finite_mid_plane(fp, (*film, math.atan2(st[1], st[0])), th)
+            else:
+                p = quadrature.pressure_field(fp, *st, th, 0.0)
             ax.plot(np.degrees(th), p / 1e6, label=f"{name} film")
         ax.set_xlabel("angle from x (deg)")
         ax.set_ylabel("pressure at mid-plane (MPa abs)")

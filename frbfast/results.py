@@ -41,6 +41,7 @@ FILM_QUANTITIES = {  # name -> (unit, meaning)
     "eps": ("1", "eccentricity ratio of the film"),
     "lam": ("1", "dimensionless cavitation margin lambda of the film"),
     "alpha_rad": ("rad", "direction alpha of the film's squeeze-and-wedge velocity against its displacement"),
+    "squeeze_wedge_speed_1_s": ("1/s", "speed V of the film's squeeze-and-wedge velocity over its clearance"),
 }
 
 
@@ -284,6 +285,7 @@ class RunupResult:
             "eps": dispatch.O_EPS,
             "lam": dispatch.O_LAM,
             "alpha_rad": dispatch.O_ALPHA,
+            "squeeze_wedge_speed_1_s": dispatch.O_V,
             "torque_on_ring_nm": dispatch.O_TOUT if which == "inner" else dispatch.O_TIN,
         }
         return res[:, cols[quantity]]

@@ -526,6 +526,20 @@ def test_runup_window_films_against_the_solver(tmp_path):
         assert np.allclose(r.film(which, "force_n")[idx], f_ref, rtol=SHIPPED_FORCE_TOL), which
         t_ref = ref[:, dispatch.O_TOUT if which == "inner" else dispatch.O_TIN]
         assert np.allclose(r.film(which, "torque_on_ring_nm")[idx], t_ref, rtol=SHIPPED_J_TOL), which
+        # the film's state the run recorded (what the pressure-profile plot solves the field at) is the
+        # state's own kinematics, as the short exact film's outputs give them
+        for q, col in (("eps", dispatch.O_EPS), ("squeeze_wedge_speed_1_s", dispatch.O_V), ("lam", dispatch.O_LAM)):
+            assert np.allclose(r.film(which, q)[idx], ref[:, col], rtol=1e-12, atol=0.0), (which, q)
+        assert np.allclose(r.film(which, "alpha_rad")[idx], ref[:, dispatch.O_ALPHA], rtol=0.0, atol=1e-12), which
+    # the pressure-profile figure solves each film's field at the step nearest its speed: its highest
+    # mid-plane pressure is the film's peak pressure the run recorded there (a finite film peaks at mid-plane;
+    # 7e-7 and 5e-8 apart here: the table's peak against the solver's, the profile sampled every degree)
+    from frbfast import plots
+
+    fig = plots.pressure_profiles(r, [60000.0])
+    i = min(int(np.searchsorted(r.step_shaft_speed_rpm, 60000.0)), len(ws) - 1)
+    for line, which in zip(fig.axes[0].get_lines(), ("inner", "outer")):
+        assert np.isclose(line.get_ydata().max() * 1e6, r.film(which, "peak_pressure_pa")[i], rtol=1e-3), which
 
 
 @pytest.mark.slow
