@@ -39,6 +39,8 @@ def _accuracy(quick):
     rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026)
     wall = time.perf_counter() - t0
     out = {"samples": n, "wall_s": wall}
+    worst = np.argsort(-np.asarray(rep["drag"]))[: 1 if quick else N_WORST_DRAG]
+    out["worst_drag_states"] = [{c: float(rep[c][i]) for c in ("length_ratio", "eps", "alpha", "v", "drag")} for i in worst]
     for k in ("force", "J", "drag", "peak"):
         e = np.asarray(rep[k])
         out[k] = {
@@ -233,9 +235,52 @@ def _shear_convergence(quick):
     return {"rows": rows}
 
 
+N_WORST_DRAG = 8  # the check's worst drag states, solved again on finer grids
+
+
+def _worst_drag_convergence(states, quick):
+    """At the check's worst drag states: the finite solver's drag K = K_n + i K_t and J at three grids
+    (each twice the last in both directions), the first-order extrapolation from the two finest, and the
+    table's drag against the check's own reference grid (256 x 32) and against the extrapolation: whether
+    the check's error there is the table's or its reference grid's."""
+    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import reynolds
+    from frbfast.film import exact, finite_kernel, finite_tables
+
+    ns = (64, 128, 256) if quick else (256, 512, 1024)
+    table = finite_tables.load(finite_tables.shipped_path())
+    rows = []
+    for st in states:
+        ld, eps, alpha, v = st["length_ratio"], st["eps"], st["alpha"], st["v"]
+        sec = table.section(ld)
+        lam = v * v * builder._onset(sec, eps, alpha) if v < 1.0 else math.inf
+        tab = np.empty(5)
+        _, gmin = exact.integrals(eps, alpha, lam, tab)
+        finite_kernel.integrals(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, tab, np.zeros((5, 3)), False, gmin)
+        vals = np.array([reynolds.solve(eps, alpha, lam, ld, reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
+        ext = vals[2] + (vals[2] - vals[1])  # first order, as the grid study observes for the shear
+        k = lambda a: complex(a[1], a[2])
+        k_tab, k_ref, k_ext = complex(tab[3], tab[4]), k(vals[-1] if quick else vals[0]), k(ext)
+        rows.append(
+            {
+                "state": st,
+                "grids": [f"{n} x {n // 8}" for n in ns],
+                "K_over_J": abs(k_ext) / ext[0],
+                "table_vs_check_grid": abs(k_tab - k_ref) / abs(k_ref),
+                "check_grid_vs_extrapolation": abs(k_ref - k_ext) / abs(k_ext),
+                "table_vs_extrapolation": abs(k_tab - k_ext) / abs(k_ext),
+                "table_vs_extrapolation_of_J": abs(k_tab - k_ext) / ext[0],
+                "check_grid_vs_extrapolation_of_J": abs(k_ref - k_ext) / ext[0],
+            }
+        )
+    return {"rows": rows}
+
+
 def run(quick=False):
+    acc = _accuracy(quick)
     return {
-        "accuracy": _accuracy(quick),
+        "accuracy": acc,
+        "worst_drag": _worst_drag_convergence(acc["worst_drag_states"], quick),
         "visited": _visited(quick),
         "cost": _cost(quick),
         "results": _results(quick),
@@ -296,6 +341,29 @@ def markdown(res):
                 f"| {e['length_ratio'][0]:.2f} .. {e['length_ratio'][1]:.2f} | {e['samples']} | "
                 f"{cell('force')} | {cell('J')} | {cell('drag')} |"
             )
+    if "worst_drag" in res:
+        lines += [
+            "",
+            "The check's worst drag states, solved again on finer grids: the drag vector K there is small against "
+            "the shear torque J (it turns through zero near the centre and where alpha nears pi), and the "
+            "check's reference grid (256 x 32) is itself that far from converged. The table's drag against "
+            "that grid (the check's error), the grid against the first-order extrapolation from the two "
+            "finest of three grids, and the table against the extrapolation (relative to abs(K), and to J):",
+            "",
+            "| L/D, eps, alpha, v | abs(K) / J | table vs 256 x 32 | 256 x 32 vs extrapolation | table vs "
+            "extrapolation | the same, of J | 256 x 32 vs extrapolation, of J |",
+            "|---|---:|---:|---:|---:|---:|---:|",
+        ]
+        for r in res["worst_drag"]["rows"]:
+            st = r["state"]
+            lines.append(
+                f"| {st['length_ratio']:.3f}, {st['eps']:.3f}, {st['alpha']:.2f}, {st['v']:.2f} | {r['K_over_J']:.3f} | "
+                f"{r['table_vs_check_grid']:.1e} | {r['check_grid_vs_extrapolation']:.1e} | "
+                f"{r['table_vs_extrapolation']:.1e} | {r['table_vs_extrapolation_of_J']:.1e} | "
+                f"{r['check_grid_vs_extrapolation_of_J']:.1e} |"
+            )
+        g = res["worst_drag"]["rows"][0]["grids"] if res["worst_drag"]["rows"] else []
+        lines += ["", f"(grids {' / '.join(g)})"]
     if "visited" in res:
         v = res["visited"]
         lines += [
