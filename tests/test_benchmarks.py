@@ -30,20 +30,15 @@ def test_quick_benchmarks_write_results(tmp_path):
     installed = installed_package()
     if installed is None or ROOT not in installed.parents:
         pytest.skip(f"the benchmarks measure the installed frbfast ({installed}), not this tree ({ROOT})")
-    # the sections in two halves of about equal cost, run side by side (the suite's last test: the other
-    # worker has finished by then, and one harness run would leave its core idle)
-    halves = (("film", "runup", "finite", "coldstart"), ("turbocharger", "sfrb", "thermal", "memory", "sweep"))
-    procs = []
-    for k, sections in enumerate(halves):
-        out = tmp_path / f"half{k}"
-        cmd = [sys.executable, "-m", "benchmarks", "--quick", "--out", str(out), *sections]
-        procs.append((out, subprocess.Popen(cmd, cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)))
-    res, md = {}, ""
-    for out, proc in procs:
-        _, err = proc.communicate(timeout=600)
-        assert proc.returncode == 0, err[-2000:]
-        res.update(json.loads((out / "results.json").read_text()))
-        md += (out / "RESULTS.md").read_text()
+    r = subprocess.run(
+        [sys.executable, "-m", "benchmarks", "--quick", "--out", str(tmp_path)],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert r.returncode == 0, r.stderr[-2000:]
+    res = json.loads((tmp_path / "results.json").read_text())
     assert res["quick"] is True and {"film", "runup", "memory", "sweep", "coldstart", "environment"} <= set(res)
     for row in res["film"]["film_eval"]:
         assert row["ns_median"] > 0
@@ -69,6 +64,7 @@ def test_quick_benchmarks_write_results(tmp_path):
         ("point_mass", "semi_floating_point_mass"),
     ]
     assert all(p["ratio_sfrb_to_frb"] > 0 for p in res["sfrb"]["pairs"])
+    md = (tmp_path / "RESULTS.md").read_text()
     for head in (
         "# Benchmark results",
         "## Film evaluation",
