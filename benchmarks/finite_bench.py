@@ -205,20 +205,33 @@ SHEAR_STATES = (
 )
 
 
+def _grids(quick):
+    """n_psi of the three grids of the shear studies (n_zeta = n_psi / 8), each twice the last."""
+    return (64, 128, 256) if quick else (256, 512, 1024)
+
+
+def _shear_at_grids(eps, alpha, lam, length_ratio, ns):
+    """(J, K_n, K_t) of the finite solver at the grids n x n/8 for n in ns (rows), and their first-order
+    extrapolation from the two finest: fine + (fine - coarse)."""
+    from frbfast.builders import reynolds
+
+    vals = np.array([reynolds.solve(eps, alpha, lam, length_ratio, grid=reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
+    return vals, vals[2] + (vals[2] - vals[1])
+
+
 def _shear_convergence(quick):
     """J, K_n and K_t of the finite solver at three grids (each twice the last in both directions), the
     observed order, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest
     (conservative where the order observed is higher)."""
     from frbfast.builders import reynolds
 
-    ns = (64, 128, 256) if quick else (256, 512, 1024)
+    ns = _grids(quick)
     rows = []
     for st in SHEAR_STATES[:1] if quick else SHEAR_STATES:
-        vals = np.array([reynolds.solve(*st, grid=reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
+        vals, ref = _shear_at_grids(*st, ns)
         d1, d2 = vals[1] - vals[0], vals[2] - vals[1]
         with np.errstate(divide="ignore", invalid="ignore"):
             order = np.log2(np.abs(d1 / d2))
-        ref = vals[2] + d2  # first order: fine + (fine - coarse)
         at_table = reynolds.solve(*st, grid=reynolds.Grid(256, 32)).integrals[2:5]
         rows.append(
             {
@@ -244,21 +257,15 @@ def _worst_drag_convergence(states, quick):
     table's drag against the check's own reference grid (256 x 32) and against the extrapolation: whether
     the check's error there is the table's or its reference grid's."""
     from frbfast.builders import finite_tables as builder
-    from frbfast.builders import reynolds
-    from frbfast.film import exact, finite_kernel, finite_tables
+    from frbfast.film import finite_tables
 
-    ns = (64, 128, 256) if quick else (256, 512, 1024)
+    ns = _grids(quick)
     table = finite_tables.load(finite_tables.shipped_path())
     rows = []
     for st in states:
         ld, eps, alpha, v = st["length_ratio"], st["eps"], st["alpha"], st["v"]
-        sec = table.section(ld)
-        lam = v * v * builder._onset(sec, eps, alpha) if v < 1.0 else math.inf
-        tab = np.empty(5)
-        _, gmin = exact.integrals(eps, alpha, lam, tab)
-        finite_kernel.integrals(sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, tab, np.zeros((5, 3)), False, gmin)
-        vals = np.array([reynolds.solve(eps, alpha, lam, ld, reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
-        ext = vals[2] + (vals[2] - vals[1])  # first order, as the grid study observes for the shear
+        lam, tab, _ = builder.table_at(table, ld, eps, alpha, v, True)
+        vals, ext = _shear_at_grids(eps, alpha, lam, ld, ns)  # first order, as the grid study observes
         k = lambda a: complex(a[1], a[2])
         k_tab, k_ref, k_ext = complex(tab[3], tab[4]), k(vals[-1] if quick else vals[0]), k(ext)
         rows.append(

@@ -363,9 +363,24 @@ def _check_one(args):
     lambda*_f the table's onset; v >= 1 a full film) or by lambda itself: relative errors of force
     vector, J, drag vector and peak."""
     path, ld, eps, alpha, x, by_v = args
-    from frbfast.film import exact, finite_kernel, finite_tables
+    from frbfast.film import finite_tables
 
     table = finite_tables.load(path)
+    lam, I, gmin_f = table_at(table, ld, eps, alpha, x, by_v)
+    ref = reference(eps, alpha, lam, ld, table.grid)
+    e_force = math.hypot(I[0] - ref[0], I[1] - ref[1]) / math.hypot(ref[0], ref[1])
+    e_j = abs(I[2] - ref[2]) / abs(ref[2])
+    e_drag = math.hypot(I[3] - ref[3], I[4] - ref[4]) / math.hypot(ref[3], ref[4])
+    e_peak = abs(-gmin_f - ref[5]) / abs(ref[5])
+    return e_force, e_j, e_drag, e_peak
+
+
+def table_at(table, ld, eps, alpha, x, by_v):
+    """The table's integrals at one state, given by v = sqrt(lambda / lambda*_f) (``by_v``, lambda*_f the
+    table's onset; v >= 1 a full film) or by lambda itself: (lambda, the five integrals as the exact
+    solver orders them, the table's lowest g)."""
+    from frbfast.film import exact, finite_kernel
+
     sec = table.section(ld)
     if by_v:
         lam = x * x * _onset(sec, eps, alpha) if x < 1.0 else math.inf
@@ -376,12 +391,7 @@ def _check_one(args):
     _, gmin_f = finite_kernel.integrals(
         sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I, np.zeros((5, 3)), False, gmin
     )
-    ref = reference(eps, alpha, lam, ld, table.grid)
-    e_force = math.hypot(I[0] - ref[0], I[1] - ref[1]) / math.hypot(ref[0], ref[1])
-    e_j = abs(I[2] - ref[2]) / abs(ref[2])
-    e_drag = math.hypot(I[3] - ref[3], I[4] - ref[4]) / math.hypot(ref[3], ref[4])
-    e_peak = abs(-gmin_f - ref[5]) / abs(ref[5])
-    return e_force, e_j, e_drag, e_peak
+    return lam, I, gmin_f
 
 
 def _onset(sec, eps, alpha):
