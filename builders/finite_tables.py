@@ -359,9 +359,8 @@ def reference(eps, alpha, lam, length_ratio, grid: FiniteGrid):
 
 
 def _check_one(args):
-    """Table and reference at one state (worker), given by v = sqrt(lambda / lambda*_f) (``by_v``,
-    lambda*_f the table's onset; v >= 1 a full film) or by lambda itself: relative errors of force
-    vector, J, drag vector and peak."""
+    """Table (at a state as :func:`table_at` takes it) and reference at one state (worker): relative
+    errors of force vector, J, drag vector and peak."""
     path, ld, eps, alpha, x, by_v = args
     from frbfast.film import finite_tables
 
@@ -376,22 +375,13 @@ def _check_one(args):
 
 
 def table_at(table, ld, eps, alpha, x, by_v):
-    """The table's integrals at one state, given by v = sqrt(lambda / lambda*_f) (``by_v``, lambda*_f the
-    table's onset; v >= 1 a full film) or by lambda itself: (lambda, the five integrals as the exact
-    solver orders them, the table's lowest g)."""
-    from frbfast.film import exact, finite_kernel
+    """(lambda, the integrals, the lowest g) of the table at one state, given by v = sqrt(lambda / lambda*_f)
+    (``by_v``, lambda*_f the table's onset; v >= 1 a full film) or by lambda itself."""
+    from frbfast.film import finite_tables
 
     sec = table.section(ld)
-    if by_v:
-        lam = x * x * _onset(sec, eps, alpha) if x < 1.0 else math.inf
-    else:
-        lam = x
-    I = np.empty(5)
-    _, gmin = exact.integrals(eps, alpha, lam, I)
-    _, gmin_f = finite_kernel.integrals(
-        sec, 0, eps, alpha, math.cos(alpha), math.sin(alpha), lam, I, np.zeros((5, 3)), False, gmin
-    )
-    return lam, I, gmin_f
+    lam = (x * x * _onset(sec, eps, alpha) if x < 1.0 else math.inf) if by_v else x
+    return (lam, *finite_tables.integrals_at(sec, eps, alpha, lam))
 
 
 def _onset(sec, eps, alpha):

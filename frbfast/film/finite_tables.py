@@ -75,6 +75,19 @@ class FiniteTable:
         return finite_kernel.section_size(g.n_theta, g.n_a, g.n_v)
 
 
+def integrals_at(section, eps, alpha, lam):
+    """The five integrals of a table section (:meth:`FiniteTable.section`) at one film state, in the exact
+    solver's order (G_n, G_t, J, K_n, K_t), and its lowest g (minus the peak pressure over P0): what a
+    run's compiled kernel computes there, called from Python (table checks, studies)."""
+    from . import exact
+
+    out = np.empty(5)
+    _, gmin = exact.integrals(eps, alpha, lam, out)  # the short film's min g, the kernel's fallback
+    ca, sa = math.cos(alpha), math.sin(alpha)
+    _, gmin_f = finite_kernel.integrals(section, 0, eps, alpha, ca, sa, lam, out, np.zeros((5, 3)), False, gmin)
+    return out, gmin_f
+
+
 _CACHE = {}
 
 
