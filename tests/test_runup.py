@@ -185,6 +185,86 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
 
 
+def _point_mass_state(rng, p, ws, eps_inner, eps_outer):
+    """A point-mass state (9) with the films at these eccentricity ratios in random directions, random
+    velocities of the order of C w_s and the ring at 0.3 w_s."""
+    from frbfast.film import dispatch
+    from frbfast.models import point_mass as pmm
+
+    ci, co = p[pmm.P_FI + dispatch.P_C], p[pmm.P_FO + dispatch.P_C]
+    ai, ao = rng.uniform(0.0, 2.0 * np.pi, 2)
+    xr, yr = eps_outer * co * np.cos(ao), eps_outer * co * np.sin(ao)
+    xs, ys = xr + eps_inner * ci * np.cos(ai), yr + eps_inner * ci * np.sin(ai)
+    return np.array([xs, ys, xr, yr, *(0.3 * ci * ws * rng.normal(size=4)), 0.3 * ws])
+
+
+def test_point_mass_jacobian_where_the_table_does_not_serve_both_films(point_mass):
+    """jac_packed's two other paths. A film in a cell that the table's validity map sends to the exact
+    solver: dy/dt the right-hand side's own, bit for bit, and the load rows the film-by-film Jacobian's
+    (:func:`frbfast.models.frb.frb_load_jacobian`, the table's derivatives by another chain of calls) to
+    rounding. A centred film (eps < 1e-6, where the table's derivatives do not apply): the forward
+    differences of the right-hand side with the integrator's suggested steps, bit for bit."""
+    from frbfast.film import dispatch
+    from frbfast.film.table_kernel import N_META
+    from frbfast.models import frb
+    from frbfast.models import point_mass as pmm
+
+    model = registry.model_for(point_mass)
+    p = pmm.pack_params(point_mass)
+    tab = ru.load_table(point_mass, "table")
+    tmeta, tdata = tab[:N_META], tab[N_META:]
+    fi, fo = p[pmm.P_FI : pmm.P_FO], p[pmm.P_FO : pmm.P_NK]
+    work = np.empty(pmm.N_WORK)
+    t = 0.5
+    ws = pmm.shaft_speed(pmm.speed_profile(p), t)[0]
+    rng = np.random.default_rng(7)
+
+    def bearing_state(y):
+        return frb.BearingState(*(float(v) for v in (y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8])))
+
+    def film_codes(y):
+        out, d = np.empty(6), np.empty((6, 6))
+        st = bearing_state(y)
+        return tuple(
+            dispatch.film_jacobian(fp, tmeta, tdata, motion(st), out, d, dispatch.METHOD_TABLE)
+            for fp, motion in ((fi, frb.inner_motion), (fo, frb.outer_motion))
+        )
+
+    def jacobian(y, steps):
+        f0, f_fused, J = np.empty(9), np.full(9, np.nan), np.empty((9, 9))
+        model.rhs(t, y, p, tab, work, f0)
+        model.jac(t, y, f_fused, steps, p, tab, work, J)
+        assert np.array_equal(f_fused, f0)
+        assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
+        return J
+
+    states = (_point_mass_state(rng, p, ws, *rng.uniform(0.1, 0.9, 2)) for _ in range(500))
+    flagged = next(y for y in states if sorted(film_codes(y)) == [dispatch.JAC_TABLE, dispatch.JAC_TABLE_SPLINE_VALUES])
+    steps = 1.49e-8 * np.maximum(np.abs(flagged), 1e-10)
+    J = jacobian(flagged, steps)
+    dL, ld = np.empty((frb.N_LOADS, frb.N_INPUTS)), np.empty(frb.N_LOADS)
+    frb.calls_for(dispatch.METHOD_TABLE).load_jacobian(
+        fi, fo, tmeta, tdata, bool(p[pmm.M_DRAG] != 0.0), bearing_state(flagged), steps[list(pmm.FRB_INPUT_STATE)], dL, ld, False
+    )
+    masses = p[pmm.M_MS], p[pmm.M_MS], p[pmm.M_MR], p[pmm.M_MR], p[pmm.M_IR]
+    for r, m in enumerate(masses):
+        row = np.zeros(9)
+        row[list(pmm.FRB_INPUT_STATE)] = dL[r] / m
+        assert np.allclose(J[4 + r], row, rtol=1e-9, atol=1e-12 * np.abs(row).max()), r
+
+    centred = _point_mass_state(rng, p, ws, 0.4, 5e-7)  # below the table's eps of 1e-6
+    assert dispatch.JAC_NONE in film_codes(centred)
+    steps = 1.49e-8 * np.maximum(np.abs(centred), 1e-10)
+    J = jacobian(centred, steps)
+    f0, fd = np.empty(9), np.empty(9)
+    model.rhs(t, centred, p, tab, work, f0)
+    for j in range(9):  # forward differences, step steps[j] as the floats make it
+        yp = centred.copy()
+        yp[j] += steps[j]
+        model.rhs(t, yp, p, tab, work, fd)
+        assert np.array_equal(J[4:, j], (fd[4:] - f0[4:]) / (yp[j] - centred[j])), j
+
+
 def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monkeypatch):
     """A run whose outputs fit KEEP_OUTPUTS_BYTES returns the arrays it filled; a longer one reads
     its result back from the store. Both give the same result, bit for bit, and the same store."""

@@ -203,11 +203,14 @@ def _derivative_rows(d):
 
 @njit(cache=True, fastmath=False, inline="always")
 def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, st, I, dI, method):
-    """The loads [B.21] and d loads / d inputs of one FRB where both films are served by the
-    table's spline: (ok, loads, dL) as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in
-    N_INPUTS order (:func:`frb_load_jacobian`'s layout), with ok False (and zeros) where either
-    film needs more (the table does not apply, or its validity map asks for the exact solver's
-    values): the caller then takes :func:`frb_load_jacobian`'s film-by-film path.
+    """The loads [B.21] and d loads / d inputs of one FRB from the table's spline: (code, loads, dL)
+    as tuples, loads[l] in L_FXS..L_TR order and dL[l][k] in N_INPUTS order
+    (:func:`frb_load_jacobian`'s layout). code (:func:`frbfast.film.dispatch.film_jacobian_core`'s):
+    JAC_TABLE where the spline serves both films; JAC_TABLE_SPLINE_VALUES where the validity map sends
+    a film's state to the exact solver (dL holds the spline's derivatives, the loads the spline's values:
+    a caller takes the right-hand side's values from :func:`frb_loads`); JAC_NONE (zeros) where the
+    table does not apply to a film (a centred film, one beyond the table's eccentricity, V = 0, a method
+    without a table): the caller differences.
 
     The films' parameters are fi[o_i:], fo[o_o:] (offsets into a packed vector, see
     :func:`frbfast.film.dispatch.film_jacobian_core`), st the :class:`BearingState`; I, dI are scratch for the table. The inner
@@ -218,11 +221,10 @@ def frb_load_jacobian_core(fi, o_i, fo, o_o, tmeta, tdata, drag, st, I, dI, meth
     ci, oi, di = dispatch.film_jacobian_core(fi, int(o_i), tmeta, tdata, inner_motion(st), I, dI, method)
     co, oo, do = dispatch.film_jacobian_core(fo, int(o_o), tmeta, tdata, outer_motion(st), I, dI, method)
     z9 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
-    if ci != dispatch.JAC_TABLE or co != dispatch.JAC_TABLE:
-        return False, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
-    loads = loads_tuple(oi, oo, drag)
-    dL = load_rows(di, do, drag)
-    return True, loads, dL
+    if ci == dispatch.JAC_NONE or co == dispatch.JAC_NONE:
+        return dispatch.JAC_NONE, (0.0, 0.0, 0.0, 0.0, 0.0), (z9, z9, z9, z9, z9)
+    code = dispatch.JAC_TABLE if ci == dispatch.JAC_TABLE and co == dispatch.JAC_TABLE else dispatch.JAC_TABLE_SPLINE_VALUES
+    return code, loads_tuple(oi, oo, drag), load_rows(di, do, drag)
 
 
 @njit(cache=True, fastmath=False)

@@ -200,9 +200,9 @@ def _jacobian_rows(p, dL, J):
 
 @njit(cache=True, fastmath=False)
 def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
-    """:func:`jac_packed` through :func:`frbfast.models.frb.frb_load_jacobian` (film by film:
-    the exact solver's values where the validity map asks for them, differences where the table
-    does not apply)."""
+    """The Jacobian and dy/dt through :func:`frbfast.models.frb.frb_load_jacobian`, film by film (forward
+    differences of each film in its own inputs): the Jacobian of the films without a table (the exact
+    solver, the rectangle rule)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     ws, dws, beta = shaft_speed(prof, t)
     st = np.empty(frb.N_INPUTS)
@@ -215,6 +215,38 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
     )
     equations_of_motion(y, mp, ws, dws, beta, ld, f0)
     _jacobian_rows(p, dL, J)
+
+
+@njit(cache=True, fastmath=False)
+def _rhs_into(t, y, p, tab, work, dydt, method):
+    """:func:`rhs` of a packed parameter vector and table (the Jacobian's calls: its fast path creates
+    no views, which cost reference-count operations on every call)."""
+    mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
+    rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method)
+
+
+@njit(cache=True, fastmath=False)
+def _jac_differences(t, y, f0, steps, p, tab, work, J, method):
+    """The Jacobian by forward differences of :func:`rhs`: dy/dt at (t, y) into f0, the load rows
+    4..8 of J by differences in each state with the integrator's suggested steps (``steps``), the
+    kinematic rows exact. Where the table's derivatives do not serve: a model's function of its own,
+    so that what it adds to a first run's compiling is the right-hand side it calls, compiled already."""
+    _rhs_into(t, y, p, tab, work, f0, method)
+    yt = stack_empty(N_STATE)
+    ft = stack_empty(N_STATE)
+    for j in range(N_STATE):
+        yt[j] = y[j]
+    for j in range(N_STATE):
+        yt[j] = y[j] + steps[j]
+        h = yt[j] - y[j]
+        _rhs_into(t, yt, p, tab, work, ft, method)
+        for i in range(N_KINEMATIC, N_STATE):
+            J[i, j] = (ft[i] - f0[i]) / h
+        yt[j] = y[j]
+    for i in range(N_KINEMATIC):
+        for j in range(N_STATE):
+            J[i, j] = 0.0
+        J[i, i + N_KINEMATIC] = 1.0
 
 
 @njit(cache=True, fastmath=False)
@@ -254,28 +286,40 @@ def compiled(method):
 
     @njit(cache=True, fastmath=False)
     @own_name(f"method{method}")
-    def jac_packed(t, y, f0, steps, p, tab, work, J):
+    def jac_table(t, y, f0, steps, p, tab, work, J):
         """d(dy/dt)/dy of :func:`rhs` into J, and dy/dt itself into f0 (a fused evaluation: the
-        table's derivatives come with its values; equal to :func:`rhs` to rounding, the exact solver's
-        values where the table's validity map asks for them). Kinematic rows exact, load rows from
+        table's derivatives come with its values). Kinematic rows exact, load rows from
         :func:`frbfast.models.frb.frb_load_jacobian_core` where the table's spline serves both films
         (the films' parameters read from p by offset, the results kept in registers, the table's
-        scratch on the stack: no allocation per call), else from
-        :func:`frbfast.models.frb.frb_load_jacobian` (analytic from the table, else forward
-        differences film by film)."""
+        scratch on the stack: no allocation per call), dy/dt from :func:`rhs` where the validity map
+        asks for the exact solver's values; where the table does not apply (a film centred, beyond
+        the table's eccentricity or without squeeze-wedge speed) forward differences of the
+        right-hand side (:func:`_jac_differences`)."""
         tmeta = tab[:tk_n_meta]
         tdata = tab[tk_n_meta:]
         ws, dws, beta = shaft_speed_packed(p, t)
         I = stack_empty(N_INTEGRALS)  # the table's values and derivatives: stack scratch
         dI = stack_empty((N_INTEGRALS, 3))
-        ok, ld, dL = frb.frb_load_jacobian_core(
+        code, ld, dL = frb.frb_load_jacobian_core(
             p, int(P_FI), p, int(P_FO), tmeta, tdata, p[P_MP + M_DRAG] != 0.0, frb.state_at(y, FRB_INPUT_STATE, ws), I, dI, method
         )
-        if not ok:
-            _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method)
+        if code == dispatch.JAC_NONE:
+            _jac_differences(t, y, f0, steps, p, tab, work, J, method)
             return
-        equations_of_motion(y, p, ws, dws, beta, ld, f0)  # the model parameters lead p (P_MP = 0)
+        if code == dispatch.JAC_TABLE:
+            equations_of_motion(y, p, ws, dws, beta, ld, f0)  # the model parameters lead p (P_MP = 0)
+        else:  # the exact solver's values where the validity map asks for them
+            _rhs_into(t, y, p, tab, work, f0, method)
         _jacobian_rows(p, dL, J)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def jac_films(t, y, f0, steps, p, tab, work, J):
+        """d(dy/dt)/dy of :func:`rhs` into J and dy/dt into f0, film by film (:func:`_jac_film_by_film`):
+        the exact solver's and the rectangle rule's films, which have no table derivatives."""
+        _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method)
+
+    jac_packed = jac_table if method in (dispatch.METHOD_TABLE, dispatch.METHOD_FINITE) else jac_films
 
     @njit(cache=True, fastmath=False)
     @own_name(f"method{method}")
