@@ -27,6 +27,39 @@ def interrupted_run(monkeypatch, case, after=2, **runup_kw):
         monkeypatch.setattr(RunStore, "append", real)
 
 
+def point_mass_state(rng, p, ws, eps_inner, eps_outer):
+    """A point-mass state (9) with the films at these eccentricity ratios in random directions, random
+    velocities of the order of C w_s and the ring at 0.3 w_s."""
+    from frbfast.film import dispatch
+    from frbfast.models import point_mass as pmm
+
+    ci, co = p[pmm.P_FI + dispatch.P_C], p[pmm.P_FO + dispatch.P_C]
+    ai, ao = rng.uniform(0.0, 2.0 * np.pi, 2)
+    xr, yr = eps_outer * co * np.cos(ao), eps_outer * co * np.sin(ao)
+    xs, ys = xr + eps_inner * ci * np.cos(ai), yr + eps_inner * ci * np.sin(ai)
+    return np.array([xs, ys, xr, yr, *(0.3 * ci * ws * rng.normal(size=4)), 0.3 * ws])
+
+
+def assert_jacobian_is_forward_differences(model, t, y, p, tab, steps, n_kinematic=4):
+    """The model's Jacobian at (t, y) is the forward differences of its right-hand side with these steps
+    (each as the floats make it), bit for bit, with exact kinematic rows; the right-hand side it writes
+    (a fused evaluation) the right-hand side's own."""
+    n = y.size
+    work = np.empty(model.n_work)
+    f0, f_fused, fd, J = np.empty(n), np.full(n, np.nan), np.empty(n), np.empty((n, n))
+    model.rhs(t, y, p, tab, work, f0)
+    model.jac(t, y, f_fused, steps, p, tab, work, J)
+    assert np.array_equal(f_fused, f0)
+    kinematic = np.zeros((n_kinematic, n))
+    kinematic[np.arange(n_kinematic), np.arange(n_kinematic) + n_kinematic] = 1.0
+    assert np.array_equal(J[:n_kinematic], kinematic)
+    for j in range(n):
+        yp = y.copy()
+        yp[j] += steps[j]
+        model.rhs(t, yp, p, tab, work, fd)
+        assert np.array_equal(J[n_kinematic:, j], (fd[n_kinematic:] - f0[n_kinematic:]) / (yp[j] - y[j])), j
+
+
 def central_differences(rhs, t, y, p, tab, work, step):
     """d rhs / d y by central differences, column j with step ``step(j)``."""
     n = y.size

@@ -10,7 +10,7 @@ from frbfast import equilibrium
 from frbfast.cases import load_case
 from frbfast.models import registry
 from frbfast.store import RunStore, StoreError
-from runup_helpers import central_differences, interrupted_run
+from runup_helpers import assert_jacobian_is_forward_differences, central_differences, interrupted_run, point_mass_state
 
 
 @pytest.fixture(scope="module")
@@ -185,19 +185,6 @@ def test_point_mass_jacobian_matches_central_differences_of_the_rhs(point_mass, 
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
 
 
-def _point_mass_state(rng, p, ws, eps_inner, eps_outer):
-    """A point-mass state (9) with the films at these eccentricity ratios in random directions, random
-    velocities of the order of C w_s and the ring at 0.3 w_s."""
-    from frbfast.film import dispatch
-    from frbfast.models import point_mass as pmm
-
-    ci, co = p[pmm.P_FI + dispatch.P_C], p[pmm.P_FO + dispatch.P_C]
-    ai, ao = rng.uniform(0.0, 2.0 * np.pi, 2)
-    xr, yr = eps_outer * co * np.cos(ao), eps_outer * co * np.sin(ao)
-    xs, ys = xr + eps_inner * ci * np.cos(ai), yr + eps_inner * ci * np.sin(ai)
-    return np.array([xs, ys, xr, yr, *(0.3 * ci * ws * rng.normal(size=4)), 0.3 * ws])
-
-
 def test_point_mass_jacobian_where_the_table_does_not_serve_both_films(point_mass):
     """jac_packed's two other paths. A film in a cell that the table's validity map sends to the exact
     solver: dy/dt the right-hand side's own, bit for bit, and the load rows the film-by-film Jacobian's
@@ -238,7 +225,7 @@ def test_point_mass_jacobian_where_the_table_does_not_serve_both_films(point_mas
         assert np.array_equal(J[:4], np.hstack([np.zeros((4, 4)), np.eye(4), np.zeros((4, 1))]))
         return J
 
-    states = (_point_mass_state(rng, p, ws, *rng.uniform(0.1, 0.9, 2)) for _ in range(500))
+    states = (point_mass_state(rng, p, ws, *rng.uniform(0.1, 0.9, 2)) for _ in range(500))
     flagged = next(y for y in states if sorted(film_codes(y)) == [dispatch.JAC_TABLE, dispatch.JAC_TABLE_SPLINE_VALUES])
     steps = 1.49e-8 * np.maximum(np.abs(flagged), 1e-10)
     J = jacobian(flagged, steps)
@@ -252,17 +239,9 @@ def test_point_mass_jacobian_where_the_table_does_not_serve_both_films(point_mas
         row[list(pmm.FRB_INPUT_STATE)] = dL[r] / m
         assert np.allclose(J[4 + r], row, rtol=1e-9, atol=1e-12 * np.abs(row).max()), r
 
-    centred = _point_mass_state(rng, p, ws, 0.4, 5e-7)  # below the table's eps of 1e-6
+    centred = point_mass_state(rng, p, ws, 0.4, 5e-7)  # below the table's eps of 1e-6
     assert dispatch.JAC_NONE in film_codes(centred)
-    steps = 1.49e-8 * np.maximum(np.abs(centred), 1e-10)
-    J = jacobian(centred, steps)
-    f0, fd = np.empty(9), np.empty(9)
-    model.rhs(t, centred, p, tab, work, f0)
-    for j in range(9):  # forward differences, step steps[j] as the floats make it
-        yp = centred.copy()
-        yp[j] += steps[j]
-        model.rhs(t, yp, p, tab, work, fd)
-        assert np.array_equal(J[4:, j], (fd[4:] - f0[4:]) / (yp[j] - centred[j])), j
+    assert_jacobian_is_forward_differences(model, t, centred, p, tab, 1.49e-8 * np.maximum(np.abs(centred), 1e-10))
 
 
 def test_outputs_kept_in_memory_equal_the_stored_ones(point_mass, tmp_path, monkeypatch):

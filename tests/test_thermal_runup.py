@@ -11,7 +11,8 @@ import frbfast.runup as ru
 from frbfast.models import registry
 from frbfast import params, thermal
 from frbfast.cases import load_case
-from runup_helpers import central_differences, interrupted_run, two_mass_rotor_case
+from runup_helpers import assert_jacobian_is_forward_differences, central_differences, interrupted_run, point_mass_state
+from runup_helpers import two_mass_rotor_case
 
 OIL = ["oil=5W-30", "oil_supply_temperature_c=90"]
 
@@ -162,6 +163,40 @@ def test_thermal_jacobian(hot, tmp_path):
         for i in (9, 10, 11):
             assert J[i, i] == pytest.approx(Jc[i, i], rel=0.1), (k, i)
         assert J[11, 9] == pytest.approx(Jc[11, 9], rel=1e-6) and J[11, 10] == pytest.approx(Jc[11, 10], rel=1e-6)
+
+
+def test_thermal_jacobian_where_the_table_does_not_serve_both_films(hot):
+    """Where a film is centred (eps < 1e-6) or in a cell that the table's validity map sends to the exact
+    solver, the Jacobian is the forward differences of the right-hand side, every row (the heat balances'
+    too) bit for bit, and its fused right-hand side the right-hand side's own."""
+    from frbfast.film import dispatch
+    from frbfast.film.table_kernel import N_META
+    from frbfast.models import frb
+    from frbfast.models import point_mass as pmm
+    from frbfast.models import point_mass_thermal as pmt
+
+    model = registry.model_for(hot)
+    p, tab = pmt.pack_params(hot), ru.load_table(hot, "table")
+    t = 0.5
+    ws = pmm.shaft_speed(pmm.speed_profile(p), t)[0]
+    rng = np.random.default_rng(11)
+    fl, out, d = np.empty(2 * pmt.NFP), np.empty(6), np.empty((6, 6))
+
+    def state(eps_inner, eps_outer):
+        return np.concatenate([point_mass_state(rng, p, ws, eps_inner, eps_outer), [25.0, 8.0, 12.0]])
+
+    def film_codes(y):
+        pmt.films_at(p, y, fl)  # the films at the state's temperatures
+        st = frb.BearingState(*(float(v) for v in (y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8])))
+        films = ((fl[: pmt.NFP], frb.inner_motion), (fl[pmt.NFP :], frb.outer_motion))
+        return {dispatch.film_jacobian(f, tab[:N_META], tab[N_META:], m(st), out, d, dispatch.METHOD_TABLE) for f, m in films}
+
+    one_flagged = {dispatch.JAC_TABLE, dispatch.JAC_TABLE_SPLINE_VALUES}
+    flagged = next(y for y in (state(*rng.uniform(0.1, 0.9, 2)) for _ in range(500)) if film_codes(y) == one_flagged)
+    centred = state(0.4, 5e-7)
+    assert dispatch.JAC_NONE in film_codes(centred)
+    for y in (flagged, centred):
+        assert_jacobian_is_forward_differences(model, t, y, p, tab, 1.49e-8 * np.maximum(np.abs(y), 1e-10))
 
 
 def test_cli_thermal_runup_writes_its_figure(tmp_path, capsys):

@@ -18,10 +18,12 @@ with the film's power from the same film evaluation, now with the bodies' transl
 (1 - kappa) / (1 + kappa) from the film's flow Q_f = 2 R L C V + 2 pi R C^3 dp_s (1 + 1.5 eps^2) / (3 mu L),
 V its squeeze-and-wedge speed. At a steady state this is :func:`frbfast.thermal.steady_state`'s balance.
 
-The Jacobian is the point mass's (the fused table path or film by film) at the films' current
-viscosities, with the loads' temperature columns as their viscosity scaling (a film's forces and torques
-are proportional to mu at a fixed lambda) and the heat balances' own rows; the heat balances' dependence
-on the motion is left out (it steers Newton's iteration only, never the right-hand side). The oil must
+Where the table's spline serves both films, the Jacobian is the point mass's fused table path at the
+films' current viscosities, with the loads' temperature columns as their viscosity scaling (a film's forces
+and torques are proportional to mu at a fixed lambda), the heat balances' own rows and their powers'
+dependence on the motion (their flows' is left out: it steers Newton's iteration only, never the
+right-hand side); elsewhere forward differences of the right-hand side, and film by film for the films
+without a table (their heat balances' dependence on the motion left out). The oil must
 stay inside its range: the monitor stops a run whose film would pass the oil's t_max_c.
 """
 
@@ -153,8 +155,8 @@ def _dpower(d, j, drag, w_a, w_b, vx, vy):
 
 @njit(cache=True, fastmath=False)
 def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method):
-    """jac_packed through frb.frb_load_jacobian (exact values where the table's validity map asks for
-    them, differences where the table does not apply); the loads and the films' torques from one
+    """The Jacobian and dy/dt through frb.frb_load_jacobian, film by film (forward differences of each film
+    in its own inputs): the films without a table; the loads and the films' torques from one
     evaluation, rhs_packed's own."""
     st = np.empty(frb.N_INPUTS)
     for k in range(frb.N_INPUTS):
@@ -168,6 +170,63 @@ def _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, be
     frb.frb_loads(fi, fo, tmeta, tdata, drag, frb.state_at(y, pm.FRB_INPUT_STATE, ws), ld, oi, oo, bool(False), method)
     pm.equations_of_motion(y, p, ws, dws, beta, ld, f0)
     _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
+
+
+@njit(cache=True, fastmath=False)
+def _rhs(t, y, p, tab, work, dydt, method):
+    """dy/dt (module docstring) into dydt; ``method`` the films' METHOD_* code (a compile-time constant in
+    :func:`compiled`'s functions)."""
+    tmeta = tab[:tk_n_meta]
+    tdata = tab[tk_n_meta:]
+    ws, dws, beta = pm.shaft_speed_packed(p, t)
+    fl = stack_empty(_NFL)
+    ti, to, tr, dli, dlo = films_at(p, y, fl)
+    oi = work[0 : dispatch.N_OUT]
+    oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
+    ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
+    drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+    frb.frb_loads(
+        fl[0:NFP],
+        fl[NFP : 2 * NFP],
+        tmeta,
+        tdata,
+        drag,
+        frb.state_at(y, pm.FRB_INPUT_STATE, ws),
+        ld,
+        oi,
+        oo,
+        bool(False),
+        method,
+    )
+    pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
+    fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
+    fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
+    h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo, oo[dispatch.O_TIN])
+    dydt[T_INNER], dydt[T_OUTER], dydt[T_RING] = h[0], h[1], h[2]
+
+
+@njit(cache=True, fastmath=False)
+def _jac_differences(t, y, f0, steps, p, tab, work, J, method):
+    """The Jacobian by forward differences of :func:`_rhs` (dy/dt at (t, y) into f0; every row but the
+    kinematic ones, which are exact, by differences in each state with the integrator's suggested steps):
+    where the table's derivatives do not serve both films (a film centred, beyond the table's
+    eccentricity, without squeeze-wedge speed, or in a cell whose values the exact solver gives)."""
+    _rhs(t, y, p, tab, work, f0, method)
+    yt = stack_empty(N_STATE)
+    ft = stack_empty(N_STATE)
+    for j in range(N_STATE):
+        yt[j] = y[j]
+    for j in range(N_STATE):
+        yt[j] = y[j] + steps[j]
+        h = yt[j] - y[j]
+        _rhs(t, yt, p, tab, work, ft, method)
+        for i in range(N_KINEMATIC, N_STATE):
+            J[i, j] = (ft[i] - f0[i]) / h
+        yt[j] = y[j]
+    for i in range(N_KINEMATIC):
+        for j in range(N_STATE):
+            J[i, j] = 0.0
+        J[i, i + N_KINEMATIC] = 1.0
 
 
 @njit(cache=True, fastmath=False)
@@ -242,39 +301,14 @@ def compiled(method):
     @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """dy/dt (module docstring) in the integrator's signature (frbfast.integrate.common)."""
-        tmeta = tab[:tk_n_meta]
-        tdata = tab[tk_n_meta:]
-        ws, dws, beta = pm.shaft_speed_packed(p, t)
-        fl = stack_empty(_NFL)
-        ti, to, tr, dli, dlo = films_at(p, y, fl)
-        oi = work[0 : dispatch.N_OUT]
-        oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
-        ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
-        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-        frb.frb_loads(
-            fl[0:NFP],
-            fl[NFP : 2 * NFP],
-            tmeta,
-            tdata,
-            drag,
-            frb.state_at(y, pm.FRB_INPUT_STATE, ws),
-            ld,
-            oi,
-            oo,
-            bool(False),
-            method,
-        )
-        pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
-        fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
-        fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
-        h = heat(p, fl, y, ws, ti, to, tr, fxi, fyi, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], fxo, fyo, oo[dispatch.O_TIN])
-        dydt[T_INNER], dydt[T_OUTER], dydt[T_RING] = h[0], h[1], h[2]
+        _rhs(t, y, p, tab, work, dydt, method)
 
     @njit(cache=True, fastmath=False)
     @own_name(f"method{method}")
-    def jac_packed(t, y, f0, steps, p, tab, work, J):
+    def jac_table(t, y, f0, steps, p, tab, work, J):
         """d(dy/dt)/dy into J and dy/dt into f0 (a fused evaluation, module docstring): the table's analytic
-        derivatives where both films are on the table's spline, else the point mass's film-by-film path."""
+        derivatives where both films are on the table's spline, else forward differences of the right-hand
+        side (:func:`_jac_differences`)."""
         tmeta = tab[:tk_n_meta]
         tdata = tab[tk_n_meta:]
         ws, dws, beta = pm.shaft_speed_packed(p, t)
@@ -293,7 +327,22 @@ def compiled(method):
             _fill(J, p, y, ws, ti, to, tr, dli, dlo, fl, ld, dL, oi[dispatch.O_TIN], oi[dispatch.O_TOUT], oo[dispatch.O_TIN], f0)
             _power_rows(J, p, y, ws, fl, oi, di, oo, do, drag, ti, to)
             return
-        _jac_film_by_film(t, y, f0, steps, p, tmeta, tdata, work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method)
+        _jac_differences(t, y, f0, steps, p, tab, work, J, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def jac_films(t, y, f0, steps, p, tab, work, J):
+        """d(dy/dt)/dy into J and dy/dt into f0 film by film (:func:`_jac_film_by_film`): the films
+        without a table (the exact solver, the rectangle rule)."""
+        ws, dws, beta = pm.shaft_speed_packed(p, t)
+        fl = stack_empty(_NFL)
+        ti, to, tr, dli, dlo = films_at(p, y, fl)
+        drag = p[pm.P_MP + pm.M_DRAG] != 0.0
+        _jac_film_by_film(
+            t, y, f0, steps, p, tab[:tk_n_meta], tab[tk_n_meta:], work, J, fl, ws, dws, beta, ti, to, tr, dli, dlo, drag, method
+        )
+
+    jac_packed = jac_table if method in (dispatch.METHOD_TABLE, dispatch.METHOD_FINITE) else jac_films
 
     @njit(cache=True, fastmath=False)
     @own_name(f"method{method}")
