@@ -3,7 +3,10 @@ compile time goes (per function and per signature, from numba's own compile even
 
 Each measurement is a fresh interpreter outside the repository with its own NUMBA_CACHE_DIR: the point
 mass from an empty cache (median of 3, a new directory each), then each further model's first run in the
-cache the point mass left (what a user meets when they try that model next).
+cache the point mass left (what a user meets when they try that model next). Then the warm full run-up
+against the tree before the compile-time work (:data:`BASELINE`, from git): processes of the two trees
+alternating, each timing the run-up in one process once it has compiled (what the compile-time work must
+not slow down).
 """
 
 import json
@@ -12,6 +15,7 @@ import statistics
 import subprocess
 import sys
 import tempfile
+from pathlib import Path
 
 from frbfast.cli import COMPILE_MODELS as MODELS  # model -> (case, overrides), as `frbfast compile` runs them
 
@@ -59,6 +63,59 @@ def _child(case, overrides, cache):
     return json.loads(r.stdout.strip().splitlines()[-1])
 
 
+# the tree before the compile-time work (its cold start 86 s): the warm run-up must stay as fast
+BASELINE = "dd22c6fd5a301f4e0fdf7a41a4ae8418d89b08e3"
+AB_ROUNDS = 3
+
+_WARM = r"""
+import os, sys, tempfile, time
+from frbfast.runup import runup
+from frbfast.cases import load_case
+d = tempfile.mkdtemp()
+runup(load_case("point_mass"), t_end=0.01, out=os.path.join(d, "c"), progress=False)  # compiled or loaded
+t0 = time.perf_counter()
+r = runup(load_case("point_mass"), out=os.path.join(d, "r"), progress=False)
+print(time.perf_counter() - t0, len(r.t_step))
+"""
+
+
+def _warm(tree, cache):
+    """(wall s, accepted steps) of the full point-mass run-up in a fresh process of the tree ``tree``
+    (its package first on the path), once compiled, with numba's cache in ``cache``."""
+    env = dict(os.environ, NUMBA_CACHE_DIR=cache, PYTHONPATH=str(tree))
+    r = subprocess.run(
+        [sys.executable, "-c", _WARM], env=env, capture_output=True, text=True, check=True, cwd=tempfile.gettempdir()
+    )
+    wall, steps = r.stdout.split()[-2:]
+    return float(wall), int(steps)
+
+
+def warm_ab(root, rounds=AB_ROUNDS):
+    """The warm full run-up, the baseline tree's processes and this tree's alternating (``rounds`` each);
+    None where git cannot give the baseline (a copy outside the repository)."""
+    here = Path(__file__).resolve().parents[1]
+    base = Path(root) / "baseline"
+    base.mkdir()
+    try:
+        archive = subprocess.run(["git", "-C", str(here), "archive", BASELINE], capture_output=True, check=True).stdout
+        subprocess.run(["tar", "-x", "-C", str(base)], input=archive, check=True)
+    except (OSError, subprocess.CalledProcessError):
+        return None
+    runs = {"baseline": [], "this": []}
+    caches = {k: os.path.join(root, f"ab-{k}") for k in runs}
+    for _ in range(rounds):
+        for k, tree in (("baseline", base), ("this", here)):
+            runs[k].append(_warm(tree, caches[k]))
+    med = {k: statistics.median(w for w, _ in v) for k, v in runs.items()}
+    return {
+        "baseline": BASELINE,
+        "walls_s": {k: [w for w, _ in v] for k, v in runs.items()},
+        "steps": {k: v[0][1] for k, v in runs.items()},
+        "median_s": med,
+        "ratio": med["this"] / med["baseline"],
+    }
+
+
 def breakdown(events, top=15):
     """Per function: exclusive compile seconds, the number of signatures compiled and the literal ones."""
     per = {}
@@ -89,6 +146,7 @@ def run(quick=False):
         for label, (case, over) in models.items():
             if label != "point_mass":
                 further[label] = _child(case, over, os.path.join(root, "cache0"))
+        ab = None if quick else warm_ab(root)
     walls = [r["wall_s"] for r in pm]
     med = sorted(range(len(pm)), key=lambda i: walls[i])[len(pm) // 2]
     return {
@@ -97,6 +155,7 @@ def run(quick=False):
         "point_mass_cold_median_s": statistics.median(walls),
         "point_mass_peak_rss_mb": [r["peak_rss_mb"] for r in pm],
         "breakdown": breakdown(pm[med]["events"]),
+        "warm_ab": ab,
         "further": {
             k: {"first_run_s": v["wall_s"], "peak_rss_mb": v["peak_rss_mb"], "breakdown": breakdown(v["events"], top=6)}
             for k, v in further.items()
@@ -129,6 +188,18 @@ def markdown(res):
         for k, v in res["further"].items():
             out.append(f"| {k} | {v['first_run_s']:.1f} | {v['peak_rss_mb']:.0f} | {v['breakdown']['functions']} |")
         out.append("")
+    ab = res.get("warm_ab")
+    if ab:
+        w = ab["walls_s"]
+        out += [
+            f"The warm full `point_mass` run-up (9 s simulated, timed in its process once compiled), this tree's "
+            f"processes alternating with those of the tree before the compile-time work (`{ab['baseline'][:10]}`), "
+            f"{len(w['this'])} each: {ab['median_s']['this']:.2f} s median ({', '.join(f'{x:.2f}' for x in w['this'])}; "
+            f"{ab['steps']['this']:,} steps) against {ab['median_s']['baseline']:.2f} s "
+            f"({', '.join(f'{x:.2f}' for x in w['baseline'])}; {ab['steps']['baseline']:,} steps): "
+            f"**ratio {ab['ratio']:.2f}**.",
+            "",
+        ]
     b = res["breakdown"]
     out += [
         f"Where the point mass's compile time goes ({b['compiles']} compilations of {b['functions']} functions, "

@@ -39,16 +39,30 @@ def _jeffcott_as_matrices(pm_case):
 
 
 def test_a_matrix_rotor_reproduces_the_point_mass_model(tmp_path):
-    """The same equations through two models, integrated the same way (the simplified Newton
-    iteration, the rotor's default): the same trajectory to 1e-6."""
-    pm_case = load_case("point_mass")
+    """The same equations through two models: the same right-hand side on the point mass's trajectory, to
+    rounding; integrated the same way (the simplified Newton iteration, the rotor's default), the same
+    trajectory to 1e-5 of each state's largest value (measured: 2e-6) and the inner film's force, a steeper
+    function of the state, to 3e-5 (measured: 7e-6). Not to rounding: where a film is
+    centred, as at the start, the point mass's Jacobian differences its whole right-hand side and the
+    rotor's differences film by film, so their Newton matrices and step sequences differ there."""
+    pm_case, rot_case = load_case("point_mass"), _jeffcott_as_matrices(load_case("point_mass"))
     a = ru.runup(pm_case, t_end=0.3, dt=1e-4, out=tmp_path / "pm", progress=False, newton="simplified")
-    b = ru.runup(_jeffcott_as_matrices(pm_case), t_end=0.3, dt=1e-4, out=tmp_path / "rot", progress=False)
+    b = ru.runup(rot_case, t_end=0.3, dt=1e-4, out=tmp_path / "rot", progress=False)
     assert b.y.shape[1] == 9 and b.meta["state_names"][:2] == ["x", "y"]
+    ma, mb = registry.model_for(pm_case), registry.model_for(rot_case)
+    pa, pb = ma.pack_params(), mb.pack_params()
+    tab = ru.load_table(pm_case, "table")
+    la, lb = list(ma.layout), list(mb.layout)
+    fa, fb, yb = np.empty(9), np.empty(9), np.empty(9)
+    for k in range(100, 3001, 100):
+        yb[lb] = a.y[k, la]
+        ma.rhs(float(a.t[k]), np.ascontiguousarray(a.y[k]), pa, tab, np.empty(ma.n_work), fa)
+        mb.rhs(float(a.t[k]), yb, pb, tab, np.empty(mb.n_work), fb)
+        assert np.allclose(fb[lb], fa[la], rtol=1e-12, atol=1e-12 * np.abs(fa).max()), k
     for name in ru.STATE_NAMES:
         u, v = a.state(name), b.state(name)
-        assert np.abs(u - v).max() <= 1e-6 * np.abs(u).max() + 1e-15, name
-    assert np.allclose(a.film("inner", "force_n", at="outputs"), b.film("inner", "force_n", at="outputs"), rtol=1e-6, atol=1e-9)
+        assert np.abs(u - v).max() <= 1e-5 * np.abs(u).max() + 1e-15, name
+    assert np.allclose(a.film("inner", "force_n", at="outputs"), b.film("inner", "force_n", at="outputs"), rtol=3e-5, atol=1e-9)
 
 
 def test_rotor_jacobian_matches_central_differences(tmp_path):

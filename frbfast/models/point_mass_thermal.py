@@ -185,19 +185,8 @@ def _rhs(t, y, p, tab, work, dydt, method):
     oo = work[dispatch.N_OUT : 2 * dispatch.N_OUT]
     ld = work[2 * dispatch.N_OUT : 2 * dispatch.N_OUT + frb.N_LOADS]
     drag = p[pm.P_MP + pm.M_DRAG] != 0.0
-    frb.frb_loads(
-        fl[0:NFP],
-        fl[NFP : 2 * NFP],
-        tmeta,
-        tdata,
-        drag,
-        frb.state_at(y, pm.FRB_INPUT_STATE, ws),
-        ld,
-        oi,
-        oo,
-        bool(False),
-        method,
-    )
+    st = frb.state_at(y, pm.FRB_INPUT_STATE, ws)
+    frb.frb_loads(fl[0:NFP], fl[NFP : 2 * NFP], tmeta, tdata, drag, st, ld, oi, oo, bool(False), method)
     pm.equations_of_motion(y, p, ws, dws, beta, ld, dydt)
     fxi, fyi = ld[frb.L_FXS], ld[frb.L_FYS]
     fxo, fyo = ld[frb.L_FXR] + fxi, ld[frb.L_FYR] + fyi
@@ -359,19 +348,8 @@ def compiled(method):
         for i in range(m):
             yi = y[i]
             films_at(p, yi, fl)
-            frb.frb_loads(
-                fl[0:NFP],
-                fl[NFP : 2 * NFP],
-                tmeta,
-                tdata,
-                drag,
-                frb.state_at(yi, pm.FRB_INPUT_STATE, ws[i]),
-                ld,
-                res[i, 0],
-                res[i, 1],
-                bool(True),
-                method,
-            )
+            st = frb.state_at(yi, pm.FRB_INPUT_STATE, ws[i])
+            frb.frb_loads(fl[0:NFP], fl[NFP : 2 * NFP], tmeta, tdata, drag, st, ld, res[i, 0], res[i, 1], bool(True), method)
         return res, ws
 
     return rhs_packed, jac_packed, film_outputs_along, compiled_thermal_along(method)
