@@ -90,9 +90,10 @@ def _warm(tree, cache):
     return float(wall), int(steps)
 
 
-def warm_ab(root, rounds=AB_ROUNDS):
-    """The warm full run-up, the baseline tree's processes and this tree's alternating (``rounds`` each);
-    None where git cannot give the baseline (a copy outside the repository)."""
+def warm_ab(root, cache, rounds=AB_ROUNDS):
+    """The warm full run-up, the baseline tree's processes and this tree's alternating (``rounds`` each;
+    this tree's with numba's cache ``cache``, the baseline's with one of its own); None where git cannot
+    give the baseline (a copy outside the repository)."""
     here = Path(__file__).resolve().parents[1]
     base = Path(root) / "baseline"
     base.mkdir()
@@ -102,7 +103,7 @@ def warm_ab(root, rounds=AB_ROUNDS):
     except (OSError, subprocess.CalledProcessError):
         return None
     runs = {"baseline": [], "this": []}
-    caches = {k: os.path.join(root, f"ab-{k}") for k in runs}
+    caches = {"baseline": os.path.join(root, "ab-baseline"), "this": cache}
     for _ in range(rounds):
         for k, tree in (("baseline", base), ("this", here)):
             runs[k].append(_warm(tree, caches[k]))
@@ -146,7 +147,7 @@ def run(quick=False):
         for label, (case, over) in models.items():
             if label != "point_mass":
                 further[label] = _child(case, over, os.path.join(root, "cache0"))
-        ab = None if quick else warm_ab(root)
+        ab = None if quick else warm_ab(root, os.path.join(root, "cache0"))
     walls = [r["wall_s"] for r in pm]
     med = sorted(range(len(pm)), key=lambda i: walls[i])[len(pm) // 2]
     return {
