@@ -228,7 +228,8 @@ def test_tricubic_contraction_matches_a_tensor_contraction(table):
         want = np.concatenate(
             [np.einsum("p,r,m,prmq->q", *w, block) for w in ((wx, wy, wz), (dx, wy, wz), (wx, dy, wz), (wx, wy, dz))]
         )
-        got = np.array(table_kernel._tricubic_grad(meta, data, *x))
+        bases = (table_kernel.spline_basis(x[0], nth), table_kernel.spline_basis(x[1], na), x[2])
+        got = np.array(table_kernel._tricubic_grad(meta, data, *bases))
         scale = np.abs(block).reshape(-1, 5).max(axis=0)
         assert np.all(np.abs(got - want) <= 1e-13 * np.tile(scale, 4))
-        assert np.array_equal(np.array(table_kernel._tricubic_values(meta, data, *x)), got[:5])
+        assert np.array_equal(np.array(table_kernel._tricubic_values(meta, data, *bases)), got[:5])

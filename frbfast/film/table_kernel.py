@@ -113,8 +113,10 @@ def _u(i):
 
 @njit(cache=True, fastmath=False)
 def spline_basis(x, n):
-    """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1]."""
-    i = int(math.floor(x))
+    """Cell index and cubic B-spline weights (value, d/dx) at computational coordinate x in [0, n-1].
+    The index is x truncated, then clamped to the cells: the same index as floor(x) clamped (they
+    differ only for x < 0, which both clamp to 0), without the call to a floor function."""
+    i = int(x)
     if i < 0:
         i = 0
     elif i > n - 2:
@@ -134,12 +136,12 @@ def spline_basis(x, n):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _gamma_max(tmeta, tdata, xth, xa):
-    """Bicubic gamma_max (rad) at computational coordinates (xth, xa) of (theta, a)."""
-    nth = int(tmeta[M_NTH])
+def _gamma_max(tmeta, tdata, bth, ba):
+    """Bicubic gamma_max (rad) from the spline bases (:func:`spline_basis`) of the computational
+    coordinates of theta and a (which the main table's cell shares: computed once)."""
     na = int(tmeta[M_NA])
-    i, a0, a1, a2, a3, _, _, _, _ = spline_basis(xth, nth)
-    j, b0, b1, b2, b3, _, _, _, _ = spline_basis(xa, na)
+    i, a0, a1, a2, a3, _, _, _, _ = bth
+    j, b0, b1, b2, b3, _, _, _, _ = ba
     off = int(tmeta[M_OFFAUX])
     stride = na + 2
     wa = (a0, a1, a2, a3)
@@ -170,13 +172,14 @@ def _H_and_partials(gam, eps, s, ca, sa):
 
 
 @njit(cache=True, fastmath=False)
-def _main_cell(tmeta, xth, xa, xw):
-    """Where the main table's 4 x 4 x 4 coefficient block at (xth, xa, xw) starts, its strides
-    in theta and a, and the B-spline weights (value and d/dx) along each axis."""
+def _main_cell(tmeta, bth, ba, xw):
+    """Where the main table's 4 x 4 x 4 coefficient block at (bth, ba, xw) starts, its strides
+    in theta and a, and the B-spline weights (value and d/dx) along each axis (bth, ba: the
+    spline bases of theta's and a's computational coordinates; xw: w's coordinate)."""
     na = int(tmeta[M_NA])
     nt = int(tmeta[M_NT])
-    i, x0, x1, x2, x3, dx0, dx1, dx2, dx3 = spline_basis(xth, int(tmeta[M_NTH]))
-    j, y0, y1, y2, y3, dy0, dy1, dy2, dy3 = spline_basis(xa, na)
+    i, x0, x1, x2, x3, dx0, dx1, dx2, dx3 = bth
+    j, y0, y1, y2, y3, dy0, dy1, dy2, dy3 = ba
     k, z0, z1, z2, z3, dz0, dz1, dz2, dz3 = spline_basis(xw, nt)
     sa = (nt + 2) * N_INTEGRALS
     sth = (na + 2) * sa
@@ -247,15 +250,15 @@ def _w_contract(acc, o, wz):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _tricubic_grad(tmeta, tdata, xth, xa, xw):
-    """Main table at computational coordinates (xth, xa, xw).
+def _tricubic_grad(tmeta, tdata, bth, ba, xw):
+    """Main table at the spline bases bth, ba of theta and a and at w's computational coordinate xw.
 
     Returns a 20-tuple: the 5 values, then their derivatives in xth, in xa and in xw (5 each).
     The (theta, a) axes are contracted first (:func:`pair_sums_grad`, vectorised, into 60
     accumulators on the stack: no allocation), then the w axis, so the values are bit-identical
     to :func:`_tricubic_values` (faster than contracting w first in scalar registers: see
     benchmarks/RESULTS.md, "History of measurements")."""
-    first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, xth, xa, xw)
+    first, sth, sa, wx, wy, wz, dwx, dwy, dwz = _main_cell(tmeta, bth, ba, xw)
     acc = stack_empty(N_PAIR_SUMS_GRAD)
     pair_sums_grad(tdata, first, sth, sa, wx, wy, dwx, dwy, acc, N_PAIR_COEFFS)
     return (
@@ -267,11 +270,11 @@ def _tricubic_grad(tmeta, tdata, xth, xa, xw):
 
 
 @njit(cache=True, fastmath=False, inline="always")
-def _tricubic_values(tmeta, tdata, xth, xa, xw):
-    """The 5 values of the main table at (xth, xa, xw), as :func:`_tricubic_grad` without
+def _tricubic_values(tmeta, tdata, bth, ba, xw):
+    """The 5 values of the main table at (bth, ba, xw), as :func:`_tricubic_grad` without
     gradients: the 20 contiguous coefficients (4 w nodes x 5 quantities) of each (theta, a) node
     pair summed with weight wx wy first (:func:`pair_sums`), then the w weights applied."""
-    first, sth, sa, wx, wy, wz, _, _, _ = _main_cell(tmeta, xth, xa, xw)
+    first, sth, sa, wx, wy, wz, _, _, _ = _main_cell(tmeta, bth, ba, xw)
     acc = stack_empty(N_PAIR_COEFFS)
     pair_sums(tdata, first, sth, sa, wx, wy, acc, N_PAIR_COEFFS)
     return _w_contract(acc, int(0), wz)
@@ -345,11 +348,13 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     xa, dxa = a_coord(tmeta, a)
     ca = cos_alpha  # cos |alpha| = cos alpha, sin |alpha| = |sin alpha|
     sa = abs(sin_alpha)
-    gm = _gamma_max(tmeta, tdata, xth, xa)
+    bth = spline_basis(xth, int(tmeta[M_NTH]))
+    ba = spline_basis(xa, int(tmeta[M_NA]))
+    gm = _gamma_max(tmeta, tdata, bth, ba)
     hmax, dh_de, dh_da = _H_and_partials(gm, eps, s, ca, sa)
     gmin = np.nan
     if want_gmin:
-        gmx = -_gamma_max(tmeta, tdata, xth, a_coord(tmeta, math.pi - a)[0])
+        gmx = -_gamma_max(tmeta, tdata, bth, spline_basis(a_coord(tmeta, math.pi - a)[0], int(tmeta[M_NA])))
         gmin = _H_and_partials(gmx, eps, s, ca, sa)[0] / s6
     lam_star = hmax / s6
     if lam >= lam_star:
@@ -374,11 +379,11 @@ def integrals_core(tmeta, tdata, eps, alpha, cos_alpha, sin_alpha, lam, out, dou
     small = u < umin
     scale = (-1.0 / s**5, -sgn / s**4, 1.0 / s, sgn, -1.0 / s)
     if not small and not want_grad:
-        v = _tricubic_values(tmeta, tdata, xth, xa, xw)
+        v = _tricubic_values(tmeta, tdata, bth, ba, xw)
         for q in range(N_INTEGRALS):
             out[q] = scale[q] * v[q]
         return lam_star, gmin, exact_cell
-    r = _tricubic_grad(tmeta, tdata, xth, xa, xw)
+    r = _tricubic_grad(tmeta, tdata, bth, ba, xw)
     big_l = lu = 0.0
     if small:
         exact.half_film(eps, alpha, out)  # Q0: read below, quantity by quantity, before out[q] is set
