@@ -207,7 +207,9 @@ class RunStore:
     def _append(self, names, t, y):
         if len(t) == 0:
             return
-        zt, zy = self._g[names[0]], self._g[names[1]]
+        # every chunk written as it is: zarr's default compares each chunk with the fill value
+        # first, to leave chunks of zeros out (a run-up's chunks never are)
+        zt, zy = (self._g[k].with_config({"write_empty_chunks": True}) for k in names)
         n = zt.shape[0]
         zt.resize((n + len(t),))
         zy.resize((n + len(t), zy.shape[1]))
