@@ -219,8 +219,9 @@ def _jac_film_by_film(t, y, f0, steps, p, tab, work, J, method):
 
 @njit(cache=True, fastmath=False)
 def _rhs_into(t, y, p, tab, work, dydt, method):
-    """:func:`rhs` of a packed parameter vector and table (the Jacobian's calls: its fast path creates
-    no views, which cost reference-count operations on every call)."""
+    """:func:`rhs` of a packed parameter vector and table: the right-hand side, and the Jacobian's calls of
+    it (a function of its own, so that the Jacobian's fast path creates no views, which cost
+    reference-count operations on every call)."""
     mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
     rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method)
 
@@ -281,8 +282,7 @@ def compiled(method):
     @own_name(f"method{method}")
     def rhs_packed(t, y, p, tab, work, dydt):
         """:func:`rhs` in the integrator's signature (see frbfast.integrate.common)."""
-        mp, fi, fo, prof, tmeta, tdata = _unpack(p, tab)
-        rhs(t, y, mp, fi, fo, prof, tmeta, tdata, dydt, work, method)
+        _rhs_into(t, y, p, tab, work, dydt, method)
 
     @njit(cache=True, fastmath=False)
     @own_name(f"method{method}")
