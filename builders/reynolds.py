@@ -327,8 +327,8 @@ def film_outputs(fp, dx, dy, vx, vy, w_inner, w_outer, grid=Grid()):
         np.ascontiguousarray(a)
         for a in np.broadcast_arrays(*(np.atleast_1d(np.asarray(a, float)) for a in (dx, dy, vx, vy, w_inner, w_outer)))
     ]
-    short = dispatch.film_outputs_batch(
-        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state), dispatch.method_of(fp)
+    short = dispatch.calls_for(dispatch.method_of(fp)).outputs_batch(
+        fp, dispatch.NO_TABLE, dispatch.NO_TABLE, dispatch.FilmMotion(*state)
     )
     res = np.empty_like(short)
     ld = packing.film_length_ratio(fp)

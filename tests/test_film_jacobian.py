@@ -49,8 +49,8 @@ def _central(fp, table, q, j, h):
     qp[j] += h
     qm[j] -= h
     op, om = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
-    dispatch.film_outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qp), op, dispatch.method_of(fp))
-    dispatch.film_outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qm), om, dispatch.method_of(fp))
+    dispatch.calls_for(dispatch.method_of(fp)).outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qp), op)
+    dispatch.calls_for(dispatch.method_of(fp)).outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qm), om)
     return (op - om) / (2 * h)
 
 
@@ -72,8 +72,8 @@ def test_film_jacobian_matches_central_differences(table, options):
     bad = []
     n_spline = 0
     for q in Q:
-        assert dispatch.film_jacobian(fp, table.meta, table.data, dispatch.FilmMotion(*q), out, d, dispatch.method_of(fp))
-        dispatch.film_outputs(fp, table.meta, table.data, dispatch.FilmMotion(*q), base, dispatch.method_of(fp))
+        assert dispatch.calls_for(dispatch.method_of(fp)).jacobian(fp, table.meta, table.data, dispatch.FilmMotion(*q), out, d)
+        dispatch.calls_for(dispatch.method_of(fp)).outputs(fp, table.meta, table.data, dispatch.FilmMotion(*q), base)
         # its values are the film's own (to 1e-9), or the spline's where the validity map sends the
         # film to the exact solver
         if not np.allclose(out[:6], base[:6], rtol=1e-9, atol=0.0):
@@ -100,7 +100,7 @@ def test_film_jacobian_declines_where_it_does_not_apply(table):
     fe = pack_film(30e-6, 5e-3, 4e-3, 0.01, FilmOptions(), method="exact")
 
     def declines(f, *q):
-        return not dispatch.film_jacobian(f, table.meta, table.data, dispatch.FilmMotion(*q), out, d, dispatch.method_of(f))
+        return not dispatch.calls_for(dispatch.method_of(f)).jacobian(f, table.meta, table.data, dispatch.FilmMotion(*q), out, d)
 
     assert declines(fp, 0.0, 0.0, 0.0, 0.0, 1000.0, 0.0)  # centred
     assert declines(fp, 1e-5, 0.0, 0.0, 0.0, 0.0, 0.0)  # V = 0
@@ -142,7 +142,7 @@ def test_film_loads_are_film_outputs_without_the_pressures(table, options):
     q, _ = _states(300, 11)
     full, loads = np.empty(dispatch.N_OUT), np.empty(dispatch.N_OUT)
     for qi in q:
-        dispatch.film_outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qi), full, dispatch.method_of(fp))
-        dispatch.film_loads(fp, table.meta, table.data, dispatch.FilmMotion(*qi), loads, dispatch.method_of(fp))
+        dispatch.calls_for(dispatch.method_of(fp)).outputs(fp, table.meta, table.data, dispatch.FilmMotion(*qi), full)
+        dispatch.calls_for(dispatch.method_of(fp)).loads(fp, table.meta, table.data, dispatch.FilmMotion(*qi), loads)
         assert np.array_equal(full[list(LOAD_ROWS)], loads[list(LOAD_ROWS)])
         assert np.isfinite(full[dispatch.O_PMAX]) and np.isnan(loads[dispatch.O_PMAX]) and np.isnan(loads[dispatch.O_PMIN])

@@ -213,7 +213,7 @@ def test_point_mass_jacobian_where_the_table_does_not_serve_both_films(point_mas
         out, d = np.empty(6), np.empty((6, 6))
         st = bearing_state(y)
         return tuple(
-            dispatch.film_jacobian(fp, tmeta, tdata, motion(st), out, d, dispatch.METHOD_TABLE)
+            dispatch.calls_for(dispatch.METHOD_TABLE).jacobian(fp, tmeta, tdata, motion(st), out, d)
             for fp, motion in ((fi, frb.inner_motion), (fo, frb.outer_motion))
         )
 

@@ -189,7 +189,9 @@ def test_thermal_jacobian_where_the_table_does_not_serve_both_films(hot):
         pmt.films_at(p, y, fl)  # the films at the state's temperatures
         st = frb.BearingState(*(float(v) for v in (y[0], y[1], y[4], y[5], ws, y[2], y[3], y[6], y[7], y[8])))
         films = ((fl[: pmt.NFP], frb.inner_motion), (fl[pmt.NFP :], frb.outer_motion))
-        return {dispatch.film_jacobian(f, tab[:N_META], tab[N_META:], m(st), out, d, dispatch.METHOD_TABLE) for f, m in films}
+        return {
+            dispatch.calls_for(dispatch.METHOD_TABLE).jacobian(f, tab[:N_META], tab[N_META:], m(st), out, d) for f, m in films
+        }
 
     one_flagged = {dispatch.JAC_TABLE, dispatch.JAC_TABLE_SPLINE_VALUES}
     flagged = next(y for y in (state(*rng.uniform(0.1, 0.9, 2)) for _ in range(500)) if film_codes(y) == one_flagged)

@@ -214,35 +214,6 @@ def film_outputs_batch(fp, tmeta, tdata, motions, method):
     return res
 
 
-FilmCalls = namedtuple("FilmCalls", ("outputs", "outputs_batch"))
-FilmCalls.__doc__ = """:func:`film_outputs` and :func:`film_outputs_batch` for calls from Python, without their ``method``
-argument: the film method of :func:`calls_for` is a compile-time constant in them."""
-
-
-@functools.cache
-def calls_for(method):
-    """The :class:`FilmCalls` of the films' METHOD_* code ``method`` (:func:`method_of` of a packed film):
-    what Python calls, so that a call compiles that method's film kernel alone. (A method passed from Python
-    is a run-time value, for which numba compiles every film kernel: the exact solver with its sealed ends,
-    the short and the finite table's kernels and the rectangle rule, :mod:`frbfast.film.kernels`.) Compiled
-    once per method and cached by numba as a model's functions are."""
-    method = int(method)
-
-    @njit(cache=True, fastmath=False)
-    @own_name(f"method{method}")
-    def outputs(fp, tmeta, tdata, motion, out):
-        """:func:`film_outputs` of this method."""
-        film_outputs(fp, tmeta, tdata, motion, out, method)
-
-    @njit(cache=True, fastmath=False)
-    @own_name(f"method{method}")
-    def outputs_batch(fp, tmeta, tdata, motions):
-        """:func:`film_outputs_batch` of this method."""
-        return film_outputs_batch(fp, tmeta, tdata, motions, method)
-
-    return FilmCalls(outputs, outputs_batch)
-
-
 # outputs that carry loads (the Jacobian's rows) and the inputs q = (dx, dy, vx, vy, w_inner, w_outer)
 N_LOAD_OUT = 6
 N_FILM_INPUTS = 6
@@ -420,3 +391,45 @@ def film_jacobian(fp, tmeta, tdata, motion, out, dout, method):
         for j in range(N_FILM_INPUTS):
             dout[k, j] = dk[j]
     return code
+
+
+FilmCalls = namedtuple("FilmCalls", ("outputs", "outputs_batch", "loads", "jacobian"))
+FilmCalls.__doc__ = """:func:`film_outputs`, :func:`film_outputs_batch`, :func:`film_loads` and :func:`film_jacobian` for
+calls from Python, without their ``method`` argument: the film method of :func:`calls_for` is a compile-time
+constant in them."""
+
+
+@functools.cache
+def calls_for(method):
+    """The :class:`FilmCalls` of the films' METHOD_* code ``method`` (:func:`method_of` of a packed film):
+    what Python calls, so that a call compiles that method's film kernel alone. (A method passed from Python
+    is a run-time value, for which numba compiles every film kernel: the exact solver with its sealed ends,
+    the short and the finite table's kernels and the rectangle rule, :mod:`frbfast.film.kernels`.) Each
+    function compiles on its first call, once per method, and is cached by numba as a model's functions are."""
+    method = int(method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def outputs(fp, tmeta, tdata, motion, out):
+        """:func:`film_outputs` of this method."""
+        film_outputs(fp, tmeta, tdata, motion, out, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def outputs_batch(fp, tmeta, tdata, motions):
+        """:func:`film_outputs_batch` of this method."""
+        return film_outputs_batch(fp, tmeta, tdata, motions, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def loads(fp, tmeta, tdata, motion, out):
+        """:func:`film_loads` of this method."""
+        film_loads(fp, tmeta, tdata, motion, out, method)
+
+    @njit(cache=True, fastmath=False)
+    @own_name(f"method{method}")
+    def jacobian(fp, tmeta, tdata, motion, out, dout):
+        """:func:`film_jacobian` of this method; returns its code."""
+        return film_jacobian(fp, tmeta, tdata, motion, out, dout, method)
+
+    return FilmCalls(outputs, outputs_batch, loads, jacobian)
