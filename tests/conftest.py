@@ -2,24 +2,19 @@
 directory, a child process's) lands in the test's own temporary directory, which pytest removes: the
 suite leaves nothing in the system's temporary directory.
 
-The suite's time is mostly numba compiling each model once into its cache. While the tests compile the
-point mass, ``frbfast compile`` (started once, by the first test worker) compiles the models that
-later tests need (the cache is shared and written atomically: a kernel both compile is simply written twice); the
-benchmark harness test, which runs every model in child processes, goes last, when the cache is warm.
+The suite's time is mostly numba compiling each model once into its cache, which the two test workers share
+(each test file runs on one worker). The files that take longest start first, so that the two workers end
+together; the benchmark harness's, which run every model in child processes, go last, when the cache is warm.
 """
 
 import os
-import subprocess
-import sys
 import tempfile
-import warnings
 
 import pytest
 import threadpoolctl
 
-AHEAD = ("rotor", "thermal", "thermal_rotor")
-# Both cores are busy already (the tests and the background compile): a first run's integrator compiles in
-# its own process, not in a third one (tests/test_first_contact.py runs the child on its own).
+# Both cores are busy already (two test workers): a first run's integrator compiles in its own process, not in
+# a third one (tests/test_first_contact.py runs the child on its own).
 os.environ["FRBFAST_COMPILE_ASIDE"] = "0"
 # Two test workers on two cores: linear algebra on one thread each (numpy's BLAS would start a thread per core
 # in each worker, and the two would spin against each other), in the workers and in the processes they start.
@@ -27,27 +22,31 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
     os.environ.setdefault(_var, "1")
 threadpoolctl.threadpool_limits(1)
 
+# the files that take longest from an empty cache, longest first (measured on 2 cores); the others follow in
+# their own order, then the benchmark harness's
+FIRST = (
+    "test_bad_inputs.py",  # its first run-up compiles the point mass and the integrator
+    "test_finite_films.py",
+    "test_thermal_runup.py",
+    "test_full_runup.py",
+    "test_model_contract.py",
+    "test_full_runup_models.py",
+    "test_sealed_damper.py",
+    "test_first_contact.py",
+    "test_integrator.py",
+    "test_thermal.py",
+    "test_turbocharger.py",
+)
+LAST = ("test_benchmarks.py", "test_benchmarks_costs.py")
+
+
+def _rank(item):
+    name = item.path.name
+    return (name in LAST, FIRST.index(name) if name in FIRST else len(FIRST))
+
 
 def pytest_collection_modifyitems(session, config, items):
-    items.sort(key=lambda item: item.nodeid.startswith("tests/test_benchmarks.py"))  # stable: order kept
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _compile_ahead():
-    if os.environ.get("PYTEST_XDIST_WORKER", "gw0") != "gw0":  # one background compile, not one per worker
-        yield
-        return
-    err = tempfile.TemporaryFile(mode="w+")
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "frbfast.cli", "compile", *AHEAD, "--quiet"], stdout=subprocess.DEVNULL, stderr=err
-    )
-    yield
-    if proc.poll() is None:  # a short session ends before it: what it compiled so far stays cached
-        proc.kill()
-    if proc.wait() > 0:  # it failed: say why (the tests then compiled the models themselves)
-        err.seek(0)
-        warnings.warn(f"the background `frbfast compile {' '.join(AHEAD)}` failed: {err.read()[-2000:]}", stacklevel=1)
-    err.close()
+    items.sort(key=_rank)  # stable: the order within a file, and among the others, is kept
 
 
 @pytest.fixture(autouse=True)
