@@ -4,6 +4,8 @@ the numbers from :mod:`frbfast.analysis`)."""
 
 from __future__ import annotations
 
+import contextlib
+import gc
 import json
 from pathlib import Path
 
@@ -17,9 +19,8 @@ DPI = 100
 
 def save(fig, path):
     """Write a figure as PNG and free it (a figure is a web of reference cycles: collect it now,
-    not at the next garbage-collection pass, so a long series of plots keeps a flat memory)."""
-    import gc
-
+    not at the next garbage-collection pass, so a long series of plots keeps a flat memory; inside
+    :func:`figure_series` the collection looks only at what was made since the series began)."""
     import matplotlib.pyplot as plt
 
     fig.tight_layout()
@@ -27,6 +28,23 @@ def save(fig, path):
     plt.close(fig)
     gc.collect()
     return str(path)
+
+
+@contextlib.contextmanager
+def figure_series():
+    """A block that writes figures one after another: what was alive at its start (the run, its analysis,
+    numba's and matplotlib's own objects) is moved out of the garbage collector's sight (``gc.freeze``), so
+    that collecting each figure as it is freed traverses only the objects made since, not the whole heap
+    (which took longer than drawing many a figure). Nested blocks freeze once."""
+    if gc.get_freeze_count():
+        yield
+        return
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
 
 
 def write_runup(result, analysis, out_dir, snapshot_rpm=None, figures=True, on_figure=None):
@@ -45,6 +63,11 @@ def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=
     the run has a waterfall; eccentricities, ring speed ratio, velocities, peak pressures, film
     forces, orbits and pressure profiles always, per FRB for a rotor on several, a locked ring's pin torque
     in place of its ring speed ratio; the temperatures and power losses of a thermal run)."""
+    with figure_series():
+        return _write_runup_figures(result, analysis, out_dir, snapshot_rpm, on_figure)
+
+
+def _write_runup_figures(result, analysis, out_dir, snapshot_rpm, on_figure):
     out = Path(out_dir)
     r = result
     paths = []
@@ -89,9 +112,10 @@ def write_measured(res, out_dir, figures=True):
     paths = [str(measured.write(res, out))]
     if figures:
         wf = res["waterfall"]
-        paths.append(save(plots.waterfall_map(wf, res["lines"]), out / "waterfall.png"))
-        paths.append(save(plots.waterfall_3d(wf), out / "waterfall3d.png"))
-        paths.append(save(plots.order_map(wf), out / "orders_shaft.png"))
+        with figure_series():
+            paths.append(save(plots.waterfall_map(wf, res["lines"]), out / "waterfall.png"))
+            paths.append(save(plots.waterfall_3d(wf), out / "waterfall3d.png"))
+            paths.append(save(plots.order_map(wf), out / "orders_shaft.png"))
     return paths
 
 

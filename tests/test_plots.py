@@ -49,3 +49,38 @@ def test_a_short_curve_is_drawn_whole_and_a_long_one_keeps_its_peaks():
     xe, ve = plots.envelope(x, v)
     assert xe.size == 2 * plots.ENVELOPE_BINS and np.all(np.diff(xe) >= 0.0)
     assert ve.max() == 5.0 and xe[np.argmax(ve)] == x[123_456] and ve.min() == v.min()
+
+
+def test_a_figure_series_frees_each_figure_as_it_is_written_and_restores_the_collector(tmp_path):
+    """Inside report.figure_series the objects alive before it are frozen out of the garbage collector,
+    yet the figures written are freed as the series goes on (the one before is collected as the next is
+    written: a flat memory), and the collector sees everything again after the block, also after an error
+    inside it."""
+    import gc
+    import weakref
+
+    from matplotlib.figure import Figure
+
+    from frbfast import report
+
+    assert gc.get_freeze_count() == 0
+    alive = []
+    with report.figure_series():
+        assert gc.get_freeze_count() > 0
+        with report.figure_series():  # nested: frozen once
+            for k in range(3):
+                fig = Figure()
+                fig.add_subplot().plot([0.0, 1.0], [k, 2.0 * k])
+                alive.append(weakref.ref(fig))
+                report.save(fig, tmp_path / f"f{k}.png")
+                del fig
+                assert all(ref() is None for ref in alive[:-1])
+        assert gc.get_freeze_count() > 0
+    assert gc.get_freeze_count() == 0
+    try:
+        with report.figure_series():
+            raise KeyError("inside")
+    except KeyError:
+        pass
+    assert gc.get_freeze_count() == 0
+    assert all((tmp_path / f"f{k}.png").stat().st_size > 1000 for k in range(3))
