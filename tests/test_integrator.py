@@ -84,17 +84,47 @@ def test_method_constants():
     assert np.allclose(RC.E, np.array([-13 - 7 * math.sqrt(6), -13 + 7 * math.sqrt(6), -1]) / 3)
 
 
-@functools.lru_cache(maxsize=None)
-def _scipy_radau(problem, rtol, atol, dense=False):
-    """scipy's Radau on a named problem: the tight reference (dense) and the step count at the test's
-    tolerance, each solved once for every parametrisation that uses it (a tight van der Pol costs seconds)."""
-    if problem == "van der Pol":
+def _problem(name):
+    """(f, its Jacobian, t_end, y0) of a named stiff problem, as scipy takes them."""
+    if name == "heated oscillator":  # stiff_problems.heated_oscillator with the parameters HEATED
+        w, z, b, k, c = HEATED
+        f = lambda t, y: [y[1], -w * w * y[0] - 2 * z * (1 + b * y[2]) * w * y[1], -k * y[2] + c * y[1] ** 2]
+        jac = lambda t, y: [
+            [0.0, 1.0, 0.0],
+            [-w * w, -2 * z * (1 + b * y[2]) * w, -2 * z * b * w * y[1]],
+            [0.0, 2 * c * y[1], -k],
+        ]
+        return f, jac, 5.0, [1.0, 0.0, 0.0]
+    if name == "van der Pol":
         mu = 1000.0
-        f, t_end, y0 = (lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]), 3000.0, [2.0, 0.0]
-    else:
-        f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2, 3e7 * y[1] ** 2]
-        t_end, y0 = 1e5, [1, 0, 0]
-    return solve_ivp(f, (0, t_end), y0, method="Radau", rtol=rtol, atol=atol, dense_output=dense)
+        f = lambda t, y: [y[1], mu * (1 - y[0] ** 2) * y[1] - y[0]]
+        jac = lambda t, y: [[0.0, 1.0], [-2.0 * mu * y[0] * y[1] - 1.0, mu * (1 - y[0] ** 2)]]
+        return f, jac, 3000.0, [2.0, 0.0]
+    f = lambda t, y: [-0.04 * y[0] + 1e4 * y[1] * y[2], 0.04 * y[0] - 1e4 * y[1] * y[2] - 3e7 * y[1] ** 2, 3e7 * y[1] ** 2]
+    jac = lambda t, y: [
+        [-0.04, 1e4 * y[2], 1e4 * y[1]],
+        [0.04, -1e4 * y[2] - 6e7 * y[1], -1e4 * y[1]],
+        [0.0, 6e7 * y[1], 0.0],
+    ]
+    return f, jac, 1e5, [1.0, 0.0, 0.0]
+
+
+@functools.lru_cache(maxsize=None)
+def _reference(name, atol):
+    """The tight reference of a named problem by another method than ours: scipy's LSODA (ODEPACK's
+    Adams/BDF) at rtol 1e-12 with the exact Jacobian, dense. At the tests' output times it agrees with
+    scipy's Radau at the same tolerances to 2.5e-9 (van der Pol, |y0| up to 2), 1.4e-11 (Robertson) and
+    1.9e-10 (the heated oscillator, |y2| up to 8.6), far inside the 1e-7 the tightest test resolves."""
+    f, jac, t_end, y0 = _problem(name)
+    return solve_ivp(f, (0, t_end), y0, method="LSODA", rtol=1e-12, atol=atol, jac=jac, dense_output=True)
+
+
+@functools.lru_cache(maxsize=None)
+def _scipy_radau(name, rtol, atol):
+    """scipy's Radau on a named problem at the test's tolerance: its step count, solved once for every
+    parametrisation that uses it."""
+    f, _, t_end, y0 = _problem(name)
+    return solve_ivp(f, (0, t_end), y0, method="Radau", rtol=rtol, atol=atol)
 
 
 # (Newton iteration, kinematic rows eliminated): van der Pol's y0' = y1 is one kinematic row
@@ -105,7 +135,7 @@ NEWTONS = [(R.NEWTON_SIMPLIFIED, 0), (R.NEWTON_SIMPLIFIED, 1), (R.NEWTON_FULL, 0
 @pytest.mark.parametrize("rtol", [1e-5, 1e-7])
 def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
     mu = 1000.0
-    ref = _scipy_radau("van der Pol", 1e-12, 1e-12, dense=True)
+    ref = _reference("van der Pol", 1e-12)
     y, stats, ot, oy = _run(van_der_pol, [2.0, 0.0], 3000.0, [mu], rtol, rtol, 30.0, newton=newton, n_kin=n_kin)
     yr = ref.sol(ot).T
     err = np.abs(oy - yr) / (rtol + rtol * np.abs(yr))
@@ -117,7 +147,7 @@ def test_van_der_pol_mu_1000_against_scipy(rtol, newton, n_kin):
 @pytest.mark.parametrize("newton", [R.NEWTON_SIMPLIFIED, R.NEWTON_FULL])
 @pytest.mark.parametrize("rtol", [1e-4, 1e-7])
 def test_robertson_against_scipy(rtol, newton):
-    ref = _scipy_radau("Robertson", 1e-12, 1e-16, dense=True)
+    ref = _reference("Robertson", 1e-16)
     atol = 1e-6 * rtol
     y, stats, ot, oy = _run(robertson, [1, 0, 0], 1e5, [0.0], rtol, atol, 1e3, newton=newton)
     yr = ref.sol(ot).T
@@ -146,11 +176,9 @@ def test_slow_tail_states_against_scipy(n_kin):
     """Full Newton with the last state left out of its coupled system (n_slow = 1: corrected on its own
     diagonal, the others' corrections carried in) solves the same problem to the same accuracy as the
     coupled iteration, in about as many steps, though that state's own rate (1e5 /s) is far beyond 1 / h:
-    the diagonal takes it. Errors against scipy's Radau at rtol 1e-12, scaled by atol = rtol = 1e-6
+    the diagonal takes it. Errors against the tight reference (:func:`_reference`), scaled by atol = rtol = 1e-6
     (the quasi-steady tail state is the least accurate for both: measured 2.06 and 2.02)."""
-    w, z, b, k, c = HEATED
-    f = lambda t, y: [y[1], -w * w * y[0] - 2 * z * (1 + b * y[2]) * w * y[1], -k * y[2] + c * y[1] ** 2]
-    ref = solve_ivp(f, (0, 5.0), [1.0, 0.0, 0.0], method="Radau", rtol=1e-12, atol=1e-14, dense_output=True)
+    ref = _reference("heated oscillator", 1e-14)
     rtol = 1e-6
     errs, steps = [], []
     for n_slow in (0, 1):
