@@ -30,13 +30,13 @@ from frbfast.cases import load_case
 QUICK_T_END_S = 0.1  # --quick: the first 0.1 s of each run-up, few states (the harness, not the figures)
 
 
-def _accuracy(quick):
+def _accuracy(quick, scheduler):
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables
 
     n = 4 if quick else 1000
     t0 = time.perf_counter()
-    rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026)
+    rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026, scheduler=scheduler)
     wall = time.perf_counter() - t0
     out = {"samples": n, "wall_s": wall}
     worst = np.argsort(-np.asarray(rep["drag"]))[: 1 if quick else N_WORST_DRAG]
@@ -73,7 +73,7 @@ def _accuracy(quick):
     return out
 
 
-def _visited(quick):
+def _visited(quick, scheduler):
     """The table against the finite solver at states the finite `point_mass` run-up's films pass
     through: n accepted steps per film drawn at random (seed 5), each film at its own L/D."""
     from frbfast.builders import finite_tables as builder
@@ -87,11 +87,11 @@ def _visited(quick):
         lds = packing.length_ratios(r.geometry)
     rng = np.random.default_rng(5)
     out = {"samples_per_film": n}
-    per_film = []  # the inner film's states, then the outer's: checked in one call (one Dask cluster)
+    per_film = []  # the inner film's states, then the outer's: checked in one call
     for f, name in ((0, "inner"), (1, "outer")):
         rows = films[name][rng.choice(films[name].shape[0], n, replace=False)]
         per_film.append(np.column_stack([np.full(n, lds[f]), rows]))
-    both = builder.check_states(finite_tables.shipped_path(), np.vstack(per_film))
+    both = builder.check_states(finite_tables.shipped_path(), np.vstack(per_film), scheduler=scheduler)
     for f, name in ((0, "inner"), (1, "outer")):
         states = per_film[f]
         rep = {k: np.asarray(v)[f * n : (f + 1) * n] for k, v in both.items()}
@@ -284,11 +284,15 @@ def _worst_drag_convergence(states, quick):
 
 
 def run(quick=False):
-    acc = _accuracy(quick)
+    from frbfast import cluster
+
+    with cluster.client() as c:  # one local Dask cluster for the section's reference solves
+        acc = _accuracy(quick, c.scheduler.address)
+        visited = _visited(quick, c.scheduler.address)
     return {
         "accuracy": acc,
         "worst_drag": _worst_drag_convergence(acc["worst_drag_states"], quick),
-        "visited": _visited(quick),
+        "visited": visited,
         "cost": _cost(quick),
         "results": _results(quick),
         "sensitivity": _sensitivity(quick),
