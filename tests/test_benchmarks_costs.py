@@ -30,12 +30,18 @@ def test_quick_coldstart_section(tmp_path):
 
 
 def test_quick_benchmarks_never_overwrite_the_full_results(tmp_path):
-    """Without --out, --quick writes to a temporary directory, not benchmarks/RESULTS.md."""
+    """Without --out, --quick writes to a temporary directory, not benchmarks/RESULTS.md (shown with --report,
+    which only writes RESULTS.md: the output directory is chosen before any section runs)."""
     md = ROOT / "benchmarks" / "RESULTS.md"
     before = md.read_bytes()
     env = dict(os.environ, TMPDIR=str(tmp_path))  # the temporary directory stays inside the test's own
     r = subprocess.run(
-        [sys.executable, "-m", "benchmarks", "--quick", "film"], cwd=ROOT, capture_output=True, text=True, timeout=600, env=env
+        [sys.executable, "-m", "benchmarks", "--quick", "--report"],
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
     )
     assert r.returncode == 0, r.stderr[-2000:]
     assert md.read_bytes() == before
