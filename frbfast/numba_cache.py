@@ -110,13 +110,16 @@ def in_cache(dispatcher, sig):
     """Whether ``dispatcher`` compiled to ``sig`` is in this process already or in numba's on-disk cache
     for this machine and code (True / False), or None where that cannot be told (not a cached numba
     function, or numba's cache not laid out as numba 0.6x lays it out). ``sig`` as the compiling call
-    passes it to ``dispatcher.compile`` (numba keys its cache on that: a signature such as the
-    integrator's JAC_SIG). Reads the cache's index only: nothing is loaded or compiled.
+    passes it to ``dispatcher.compile`` (numba keys its cache on that: a whole signature such as the
+    integrator's CHUNK_SIG, or a tuple of argument types as a call from Python gives, and as a model's
+    functions are compiled, :func:`frbfast.integrate.radau.model_signature`). Reads the cache's index only:
+    nothing is loaded or compiled.
 
     It asks numba's cache the question numba asks when it compiles (:meth:`numba.core.caching.Cache.load_overload`:
     the index entry of the signature, this machine's code generator and the function's code)."""
     try:
-        if tuple(sig.args) in dispatcher.overloads:
+        args = tuple(sig) if isinstance(sig, tuple) else tuple(sig.args)
+        if args in dispatcher.overloads:
             return True
         cache = dispatcher._cache
         if not getattr(cache, "_enabled", False):

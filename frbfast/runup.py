@@ -333,7 +333,7 @@ def _compile_aside(model):
         with compiling.when_compiling(lambda: aside.append((INTEGRATOR, radau.compile_chunk_aside()))):
             yield aside
         return
-    if integrator and numba_cache.in_cache(model.jac, radau.JAC_SIG) is False:
+    if integrator and numba_cache.in_cache(model.jac, radau.model_signature(radau.JAC_SIG)) is False:
         aside.append((JACOBIAN, jacobian_aside(model.name, contract.method_code(model.case))))
     yield aside
 

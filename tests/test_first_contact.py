@@ -10,6 +10,7 @@ import tempfile
 import time
 
 import numpy as np
+import pytest
 from numba import njit
 
 from frbfast import compiling
@@ -344,7 +345,42 @@ def test_the_jacobians_child_fills_the_shared_cache(monkeypatch):
     monkeypatch.setenv("FRBFAST_COMPILE_ASIDE", "1")
     child = ru.jacobian_aside(model.name, method)
     assert child is not None and child.wait(timeout=600) == 0
-    assert numba_cache.in_cache(model.jac, radau.JAC_SIG) is True
+    assert numba_cache.in_cache(model.jac, radau.model_signature(radau.JAC_SIG)) is True
+
+
+_RUN_THEN_CALL = r"""
+import json, sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+import probe_rhs
+from frbfast.integrate import radau
+f = probe_rhs.rhs
+a = [np.ones(2) for _ in range(5)]
+if sys.argv[2] == "run":  # as a run compiles a model's functions (radau.radau_chunk)
+    radau.compile_model_functions(f, None, None)
+else:  # as a call from Python compiles it
+    f(0.5, *a)
+print(json.dumps([sum(f.stats.cache_hits.values()), sum(f.stats.cache_misses.values())]))
+"""
+
+
+@pytest.mark.parametrize("first, then", [("run", "call"), ("call", "run")])
+def test_a_model_function_a_run_compiled_is_what_a_call_from_python_loads(tmp_path, first, then):
+    """A model function compiled for the integrator (radau.compile_model_functions) is cached under the key
+    a call from Python with the same arrays looks up, and the other way round: the process that comes second
+    loads it from numba's cache and compiles nothing (numba keys its cache on what ``compile`` is given; a
+    whole signature with its return type was another key, under which every model function compiled twice)."""
+    (tmp_path / "probe_rhs.py").write_text(
+        "from numba import njit\n\n\n@njit(cache=True)\ndef rhs(t, y, p, tab, work, dydt):\n    dydt[0] = t * y[0] + p[0]\n"
+    )
+    env = dict(os.environ, NUMBA_CACHE_DIR=str(tmp_path / "cache"))
+    seen = []
+    for how in (first, then):
+        out = subprocess.run(
+            [sys.executable, "-c", _RUN_THEN_CALL, str(tmp_path), how], env=env, capture_output=True, text=True, check=True
+        )
+        seen.append(json.loads(out.stdout.strip().splitlines()[-1]))
+    assert seen == [[0, 1], [1, 0]]  # hits, misses: the first compiles, the second loads
 
 
 def test_garbage_is_collected_as_each_outermost_compilation_ends(monkeypatch):

@@ -190,10 +190,22 @@ def compile_chunk_aside():
 
 def compile_model_functions(fun, jac, monitor):
     """Compile a model's right-hand side, Jacobian and monitor to the integrator's signatures (or load
-    them from numba's cache); a function compiled already costs nothing here."""
+    them from numba's cache); a function compiled already costs nothing here.
+
+    Each compiles to its signature's argument types alone (:func:`model_signature`), as a call from Python with
+    those arrays compiles it: numba keys its cache on what ``compile`` is given, so a function compiled to the
+    whole signature (with its return type) would be compiled again, under a second key, by the first call
+    from Python in another process, and the other way round."""
     for f, sig in ((fun, RHS_SIG), (jac, JAC_SIG), (monitor, MONITOR_SIG)):
         if isinstance(f, Dispatcher) and sig.args not in f.overloads:
-            f.compile(sig)
+            f.compile(model_signature(sig))
+
+
+def model_signature(sig):
+    """What :func:`compile_model_functions` hands ``compile`` for a model function of the integrator's
+    signature ``sig`` (RHS_SIG, JAC_SIG or MONITOR_SIG): its argument types (numba infers the return type,
+    none for all three), the key of numba's cache entry (:func:`frbfast.numba_cache.in_cache`)."""
+    return tuple(sig.args)
 
 
 @njit(cache=True, fastmath=False, nogil=True)
