@@ -35,7 +35,8 @@ def figure_series():
     """A block that writes figures one after another: what was alive at its start (the run, its analysis,
     numba's and matplotlib's own objects) is moved out of the garbage collector's sight (``gc.freeze``), so
     that collecting each figure as it is freed traverses only the objects made since, not the whole heap
-    (which took longer than drawing many a figure). Nested blocks freeze once."""
+    (which took longer than drawing many a figure). Nested blocks freeze once; as a decorator
+    (``@figure_series()``), the whole function is the block."""
     if gc.get_freeze_count():
         yield
         return
@@ -58,16 +59,12 @@ def write_runup(result, analysis, out_dir, snapshot_rpm=None, figures=True, on_f
     return paths
 
 
+@figure_series()
 def write_runup_figures(result, analysis, out_dir, snapshot_rpm=None, on_figure=None):
     """The standard PNG figures of a run-up (waterfall maps, 3-D waterfalls and order maps when
     the run has a waterfall; eccentricities, ring speed ratio, velocities, peak pressures, film
     forces, orbits and pressure profiles always, per FRB for a rotor on several, a locked ring's pin torque
     in place of its ring speed ratio; the temperatures and power losses of a thermal run)."""
-    with figure_series():
-        return _write_runup_figures(result, analysis, out_dir, snapshot_rpm, on_figure)
-
-
-def _write_runup_figures(result, analysis, out_dir, snapshot_rpm, on_figure):
     out = Path(out_dir)
     r = result
     paths = []
