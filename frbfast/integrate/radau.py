@@ -197,8 +197,9 @@ def compile_model_functions(fun, jac, monitor):
     whole signature (with its return type) would be compiled again, under a second key, by the first call
     from Python in another process, and the other way round."""
     for f, sig in ((fun, RHS_SIG), (jac, JAC_SIG), (monitor, MONITOR_SIG)):
-        if isinstance(f, Dispatcher) and sig.args not in f.overloads:
-            f.compile(model_signature(sig))
+        args = model_signature(sig)
+        if isinstance(f, Dispatcher) and args not in f.overloads:
+            f.compile(args)
 
 
 def model_signature(sig):
