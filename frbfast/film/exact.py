@@ -298,7 +298,8 @@ def _arcs(eps, alpha, lam, gam, gs):
     # monotone pieces between consecutive stationary points, over the turn [gs, gs + 2 pi]
     knots = np.empty(m + 2)
     knots[0] = gs
-    knots[1 : m + 1] = gam
+    for i in range(m):  # a loop, not a slice assignment: would compile numba's shape-mismatch message
+        knots[1 + i] = gam[i]
     knots[m + 1] = gs + TWO_PI
     arcs = np.empty((MAX_STATIONARY, 2))
     na = 0

@@ -207,6 +207,13 @@ def _panel(t0, t1, a, b, eps, alpha, lam, sigma, res, ares):
         ares[4] += abs(jac * v4)
 
 
+@njit(cache=True, fastmath=False, inline="always")
+def _set_row(m, i, v):
+    """m[i, :] = v by a loop (a row assignment would compile numba's shape-mismatch message)."""
+    for k in range(v.size):
+        m[i, k] = v[k]
+
+
 @njit(cache=True, fastmath=False)
 def _arc(a, b, eps, alpha, lam, sigma, out):
     """Adaptive quadrature of the five integrands over the psi arc [a, b]: panels halved until the halves
@@ -224,7 +231,7 @@ def _arc(a, b, eps, alpha, lam, sigma, out):
     _panel(0.0, 1.0, a, b, eps, alpha, lam, sigma, whole, aw)
     scale = aw + 1e-300
     st0[0], st1[0] = 0.0, 1.0
-    stw[0] = whole
+    _set_row(stw, 0, whole)
     n = 1
     while n > 0:
         n -= 1
@@ -243,8 +250,8 @@ def _arc(a, b, eps, alpha, lam, sigma, out):
         else:
             st0[n], st1[n] = tm, t1
             st0[n + 1], st1[n + 1] = t0, tm
-            stw[n] = right
-            stw[n + 1] = left
+            _set_row(stw, n, right)
+            _set_row(stw, n + 1, left)
             n += 2
 
 
