@@ -234,8 +234,9 @@ def test_a_thermal_rotor_of_two_masses_is_two_thermal_point_masses(tmp_path):
     """A 4-DOF matrix rotor of two uncoupled masses, each on its own thermal FRB (the second with a larger
     inner clearance), through the thermal rotor model (simplified Newton, kinematic rows eliminated, the
     temperatures in its systems) against the thermal point mass (full Newton, the temperatures as slow
-    states) for each: the same motions and temperatures (rtol 1e-6, so that the two step sequences agree)."""
-    keys = OIL + ["rtol=1e-6", "shaft_speed_rpm=[0, 60000]"]
+    states) for each: the same motions and temperatures (rtol 1e-6, so that the two step sequences agree).
+    On finite-length films, the turbocharger's, whose thermal models the other tests here compile too."""
+    keys = OIL + ["rtol=1e-6", "shaft_speed_rpm=[0, 60000]", "film_model=finite"]
     pm1 = load_case("point_mass", keys)
     pm2 = load_case("point_mass", keys + ["C_inner=20e-6"])
     case = two_mass_rotor_case(pm1, pm2)
