@@ -198,15 +198,64 @@ def _alive(pid):
     return True
 
 
-def compute(grid: FiniteGrid, work_path, scheduler=None, n_workers=2, progress=True):
-    """Every row not yet in the work store, on Dask (the store locked meanwhile: :func:`_locked`);
+# the grid fields that place a row's (a, v) nodes and its solver grids: a row is another table's row
+# only where these are the same and its (L/D, theta) node is the same number
+ROW_FIELDS = ("n_a", "n_v", "v_map", "v_end0", "v_end1", "v_slope0", "n_psi", "n_zeta")
+
+
+def shared_rows(grid: FiniteGrid, src_attrs):
+    """{(i, k): (i_src, k_src)}: the rows (L/D node i, theta node k) of ``grid`` that a table of the same
+    builder version with the metadata ``src_attrs`` holds already, solved at the very same node (the
+    same floating-point L/D and theta, the same a and v nodes and solver grids: its values are what
+    :func:`row` would compute, bit for bit). Empty for another builder version. A grid that halves a
+    table's L/D or theta spacing over the same range shares every second row with it."""
+    if src_attrs.get("builder_version") != BUILDER_VERSION:
+        return {}
+    src = grid_of(src_attrs)
+    if any(getattr(src, f) != getattr(grid, f) for f in ROW_FIELDS):
+        return {}
+    ld_s, th_s, a_s, v_s = src.axes()
+    ld_n, th_n, a_n, v_n = grid.axes()
+    if not (np.array_equal(a_s, a_n) and np.array_equal(v_s, v_n)):
+        return {}
+    at_ld = {float(x): i for i, x in enumerate(ld_s)}
+    at_th = {float(x): k for k, x in enumerate(th_s)}
+    return {
+        (i, k): (at_ld[float(x)], at_th[float(y)])
+        for i, x in enumerate(ld_n)
+        for k, y in enumerate(th_n)
+        if float(x) in at_ld and float(y) in at_th
+    }
+
+
+def reuse(work, grid: FiniteGrid, src):
+    """Copy into the work store every row not yet done that the table store ``src`` holds at the same
+    node (:func:`shared_rows`): those rows are not solved again. Returns how many were copied."""
+    import zarr
+
+    g = zarr.open_group(str(src), mode="r")
+    pairs = shared_rows(grid, dict(g.attrs))
+    done = work["done"][...]
+    todo = {ik: s for ik, s in pairs.items() if not done[ik]}
+    if todo:
+        main, aux, rich = (np.asarray(g[k][...]) for k in ("main_nodes", "aux_nodes", "richardson_force"))
+        for (i, k), (i_s, k_s) in todo.items():
+            _store_row(work, i, k, (main[i_s, k_s], aux[i_s, k_s], rich[i_s, k_s]))
+    return len(todo)
+
+
+def compute(grid: FiniteGrid, work_path, scheduler=None, n_workers=2, progress=True, reuse_from=None):
+    """Every row not yet in the work store, on Dask (the store locked meanwhile: :func:`_locked`), after
+    copying those that the table store ``reuse_from`` (if given) holds at the same nodes (:func:`reuse`);
     returns the work group."""
     with _locked(work_path):
-        return _compute(grid, work_path, scheduler, n_workers, progress)
+        return _compute(grid, work_path, scheduler, n_workers, progress, reuse_from)
 
 
-def _compute(grid, work_path, scheduler, n_workers, progress):
+def _compute(grid, work_path, scheduler, n_workers, progress, reuse_from=None):
     work = _open_work(Path(work_path), grid)
+    if reuse_from is not None:
+        reuse(work, grid, reuse_from)
     done = work["done"][...]
     pending = [(i, k) for i in range(grid.n_ld) for k in range(grid.n_theta) if not done[i, k]]
     if pending:
@@ -320,13 +369,14 @@ def write(path, grid, arrays):
     return write_store(path, arrays, STORE_DTYPE, metadata(grid, arrays))
 
 
-def build(out_dir, grid: FiniteGrid | None = None, scheduler=None, n_workers=2, progress=True):
-    """Build (or resume) the finite table into ``out_dir/finite_film_tables.zarr``; returns its path."""
+def build(out_dir, grid: FiniteGrid | None = None, scheduler=None, n_workers=2, progress=True, reuse_from=None):
+    """Build (or resume) the finite table into ``out_dir/finite_film_tables.zarr``, copying the rows that
+    the table store ``reuse_from`` holds at the same nodes (:func:`reuse`); returns its path."""
     grid = grid or FiniteGrid()
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     work_path = out / (DEFAULT_NAME + WORK_SUFFIX)
-    work = compute(grid, work_path, scheduler=scheduler, n_workers=n_workers, progress=progress)
+    work = compute(grid, work_path, scheduler=scheduler, n_workers=n_workers, progress=progress, reuse_from=reuse_from)
     path = write(out / DEFAULT_NAME, grid, arrays_from(work, grid))
     shutil.rmtree(work_path)
     return path

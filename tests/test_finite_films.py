@@ -273,6 +273,41 @@ def test_build_resumes_to_the_same_bytes(tiny, tmp_path):
     assert not (tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX)).exists()
 
 
+def test_a_refined_grid_reuses_the_rows_a_table_holds_at_its_nodes(tiny, tmp_path):
+    """Halving the tiny table's L/D spacing over its range: every second L/D row is the table's own,
+    copied as stored, and what a solve at that node gives bit for bit; the new rows are left to solve.
+    Another solver grid, or another builder version, shares no row."""
+    import zarr
+
+    from frbfast.cli import main as frbfast_command
+
+    coarse = finite_format.FiniteGrid.parse(TINY)
+    fine = finite_format.FiniteGrid.parse(TINY.replace("n_ld=4", "n_ld=7"))
+    attrs = dict(zarr.open_group(str(tiny), mode="r").attrs)
+    pairs = builder.shared_rows(fine, attrs)
+    assert pairs == {(2 * i, k): (i, k) for i in range(coarse.n_ld) for k in range(coarse.n_theta)}
+    assert "480 of them copied from the reused table, the other 360 solved" in finite_format.build_estimate(fine, 1, len(pairs))
+    work = builder._open_work(tmp_path / "w.zarr", fine)
+    assert builder.reuse(work, fine, tiny) == coarse.n_ld * coarse.n_theta
+    assert builder.reuse(work, fine, tiny) == 0  # done already
+    done = work["done"][...]
+    assert done[::2].all() and not done[1::2].any()
+    src = zarr.open_group(str(tiny), mode="r")
+    assert np.array_equal(work["main_nodes"][4], src["main_nodes"][2], equal_nan=False)
+    main, aux, rich = builder.row(fine, 4, 3)  # the copied row, solved at its node again
+    assert np.array_equal(main, work["main_nodes"][4, 3]) and np.array_equal(aux, work["aux_nodes"][4, 3])
+    assert np.array_equal(rich, work["richardson_force"][4, 3])
+    assert builder.shared_rows(finite_format.FiniteGrid.parse(TINY.replace("n_psi=64", "n_psi=96")), attrs) == {}
+    assert builder.shared_rows(fine, dict(attrs, builder_version="4")) == {}
+    # a build that reuses every row solves none and writes the table's own bytes
+    path = builder.build(tmp_path / "again", coarse, n_workers=1, progress=False, reuse_from=tiny)
+    assert finite_tables.load(path).attrs["checksum_sha256"] == finite_tables.load(tiny).attrs["checksum_sha256"]
+    # the command refuses a store that is no table by name, before building anything
+    command = ["build-tables", "--film-model", "finite", "--reuse", str(tmp_path), "--out", str(tmp_path / "x")]
+    assert frbfast_command(command) == 2
+    assert not (tmp_path / "x").exists()
+
+
 def test_repack_from_nodes_gives_the_built_bytes(tiny, tmp_path):
     """A table re-packed from a built table's node values (no finite solves) is the built table,
     byte for byte: the way the shipped table moved to builder version 2 from its version-1 nodes."""

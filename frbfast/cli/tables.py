@@ -43,6 +43,12 @@ def register(sub):
         "ld_min=0.4,ld_max=1.2,n_ld=5,n_theta=16,n_a=33,n_v=21,v_map=asinh,v_end0=0.001,"
         "v_end1=0.015,eps_top=0.99,n_psi=256,n_zeta=32",
     )
+    p.add_argument(
+        "--reuse",
+        metavar="TABLE",
+        help="--film-model finite: a finite table store whose rows at this grid's very nodes are copied, not "
+        "solved again (a grid that halves its L/D or theta spacing over its range shares every second row)",
+    )
     p.add_argument("--check", action="store_true", help="verify the tables against the exact solver")
     p.add_argument("--samples", type=int, default=100_000, help="random states for --check")
     p.add_argument("--seed", type=int, default=0, help="random seed for --check")
@@ -58,9 +64,9 @@ def run(args):
 
     if args.film_model == "finite":
         return _finite(args)
-    if args.length_ratio is not None or args.scheduler:
+    if args.length_ratio is not None or args.scheduler or args.reuse:
         raise params.ParameterError(
-            "--length-ratio and --scheduler are options of --film-model finite (the short-film "
+            "--length-ratio, --scheduler and --reuse are options of --film-model finite (the short-film "
             "table has no L/D and builds in worker processes)"
         )
     if args.check:
@@ -128,6 +134,7 @@ def _finite(args):
         summary = {
             k: {
                 "p50": float(np.percentile(rep[k], 50)),
+                "p99": float(np.percentile(rep[k], 99)),
                 "p99.9": float(np.percentile(rep[k], 99.9)),
                 "max": float(np.max(rep[k])),
             }
@@ -138,11 +145,34 @@ def _finite(args):
         else:
             print(f"checking {path} against the finite solver ({n} random states)")
             for k, v in summary.items():
-                print(f"  {k:<6s} median {v['p50']:.2e}   99.9th percentile {v['p99.9']:.2e}   worst {v['max']:.2e}")
+                print(
+                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {v['p99']:.2e}   "
+                    f"99.9th percentile {v['p99.9']:.2e}   worst {v['max']:.2e}"
+                )
         return 0
+    reused = 0
+    if args.reuse:
+        reused = len(builder.shared_rows(grid, _finite_attrs(args.reuse, finite_tables)))
+        if reused == 0 and not args.quiet:
+            print(
+                f"--reuse {args.reuse}: none of its rows lies at this grid's nodes (it needs the same builder "
+                f"version, a and v nodes and solver grids as well): every row is solved",
+                flush=True,
+            )
     out = str(common.out_dir(args.out, None)) if args.out else str(finite_tables.user_dir())
     if not args.quiet:
-        print(finite_format.build_estimate(grid, workers), flush=True)
-    path = builder.build(out, grid, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
+        print(finite_format.build_estimate(grid, workers, reused), flush=True)
+    path = builder.build(out, grid, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet, reuse_from=args.reuse)
     print(f"wrote {path}")
     return 0
+
+
+def _finite_attrs(path, finite_tables):
+    """The metadata of the finite table store at ``path`` (loaded and checked: a damaged or foreign store
+    is refused by name before anything is built)."""
+    from ..film.tables import TableError
+
+    try:
+        return finite_tables.load(path).attrs
+    except TableError as exc:
+        raise params.ParameterError(f"--reuse {path!r}: {exc}") from None

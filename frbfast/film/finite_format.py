@@ -53,19 +53,22 @@ V_MAPS = ("asinh", "quadratic")  # the v axis's node maps: finite_kernel.V_ASINH
 SHIPPED_BUILD = (88704, 70.6, 2)
 
 
-def build_estimate(grid, workers):
+def build_estimate(grid, workers, reused_rows=0):
     """What a build of ``grid`` costs, in words: its film states and the time the shipped table's build
-    scales to (in proportion to the states, inversely to the workers up to the machine's cores)."""
+    scales to (in proportion to the states left to solve, inversely to the workers up to the machine's
+    cores); ``reused_rows`` (L/D, theta) rows copied from another table are not solved."""
     import os
 
     n = grid.n_ld * grid.n_theta * grid.n_a * grid.n_v
+    todo = n - reused_rows * grid.n_a * grid.n_v
     n0, minutes0, workers0 = SHIPPED_BUILD
     cores = min(workers, os.cpu_count() or 1)
-    est = minutes0 * n / n0 * workers0 / max(cores, 1)
+    est = minutes0 * todo / n0 * workers0 / max(cores, 1)
+    solved = f"{n - todo:,} of them copied from the reused table, the other {todo:,}" if reused_rows else "each"
     return (
-        f"finite table: {n:,} film states (L/D {grid.ld_min:g} .. {grid.ld_max:g}, {grid.n_ld} nodes), each solved "
-        f"on two grids; the shipped table's {n0:,} took {minutes0:.0f} minutes on {workers0} workers of 2 cores, so "
-        f"about {est:.0f} minutes with {workers} worker{'s' if workers > 1 else ''} here (resumable: an "
+        f"finite table: {n:,} film states (L/D {grid.ld_min:g} .. {grid.ld_max:g}, {grid.n_ld} nodes), {solved} "
+        f"solved on two grids; the shipped table's {n0:,} took {minutes0:.0f} minutes on {workers0} workers of 2 cores, "
+        f"so about {est:.0f} minutes with {workers} worker{'s' if workers > 1 else ''} here (resumable: an "
         "interrupted build goes on where it stopped)"
     )
 
