@@ -44,10 +44,7 @@ def _accuracy(quick, scheduler):
     for k in ("force", "J", "drag", "peak"):
         e = np.asarray(rep[k])
         out[k] = {
-            "p50": float(np.percentile(e, 50)),
-            "p99": float(np.percentile(e, 99)),
-            "p99.9": float(np.percentile(e, 99.9)),
-            "max": float(e.max()),
+            **builder.percentiles(e),
             "worst_state": {c: float(rep[c][int(np.argmax(e))]) for c in ("length_ratio", "eps", "alpha", "v")},
         }
     # the L/D range's ends: the states in its lowest and highest fifth
@@ -320,13 +317,17 @@ def _rsr(s):
 
 
 def markdown(res):
+    from frbfast.builders import finite_tables as builder
+
     a = res["accuracy"]
     lines = [
         "## Finite-length films",
         "",
         f"Table accuracy against the finite solver (as the nodes hold it: forces Richardson-extrapolated "
         f"from 256 x 32 and 128 x 16, shear from 256 x 32), {a['samples']} random states "
-        f"(`frbfast build-tables --film-model finite --check --samples {a['samples']}`), relative errors:",
+        f"(`frbfast build-tables --film-model finite --check --samples {a['samples']}`), relative errors; in "
+        "brackets the interval that holds the percentile with 95 % probability, from the sample's order "
+        "statistics ('-': an end this sample cannot bound):",
         "",
         "| quantity | median | 99th pct | 99.9th pct | worst | worst at (L/D, eps, alpha, v) |",
         "|---|---:|---:|---:|---:|---|",
@@ -334,8 +335,9 @@ def markdown(res):
     for k in ("force", "J", "drag", "peak"):
         e = a[k]
         ws = e["worst_state"]
+        p99, p999 = builder.with_interval(e, "p99"), builder.with_interval(e, "p99.9")
         lines.append(
-            f"| {k} | {e['p50']:.1e} | {e['p99']:.1e} | {e['p99.9']:.1e} | {e['max']:.1e} | "
+            f"| {k} | {e['p50']:.1e} | {p99} | {p999} | {e['max']:.1e} | "
             f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |"
         )
     if "ends" in a:

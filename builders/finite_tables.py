@@ -475,6 +475,37 @@ def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, 
     }
 
 
+def percentiles(errors, confidence=0.95):
+    """The median, 99th and 99.9th percentiles and the largest of a sample of relative errors, and for
+    each percentile the interval that holds the population's with probability >= ``confidence``, free of
+    any assumption on the errors' distribution: the number of sample errors below the population's
+    q-quantile is binomial (n, q), so [x_(r), x_(s)] (order statistics, 1-based) with r and s - 1 the
+    binomial's (1 -+ confidence) / 2 quantiles holds it. ``None`` for an end the sample cannot bound
+    (s > n: a thousand samples cannot bound the 99.9th percentile from above). Keys p50, p99, p99.9,
+    max, and p50_interval, p99_interval, p99.9_interval as [low, high]."""
+    from scipy.stats import binom
+
+    e = np.sort(np.asarray(errors, dtype=float))
+    n = e.size
+    out = {}
+    for name, q in (("p50", 0.5), ("p99", 0.99), ("p99.9", 0.999)):
+        out[name] = float(np.percentile(e, 100.0 * q))
+        r = int(binom.ppf(0.5 * (1.0 - confidence), n, q))
+        s = int(binom.ppf(0.5 * (1.0 + confidence), n, q)) + 1
+        out[name + "_interval"] = [float(e[r - 1]) if r >= 1 else None, float(e[s - 1]) if s <= n else None]
+    out["max"] = float(e[-1])
+    return out
+
+
+def with_interval(summary, key, digits=1):
+    """A percentile of :func:`percentiles` with its interval, '1.1e-03 [9.3e-04, 1.5e-03]' ('-' for an end
+    the sample cannot bound; the figure alone for a summary without intervals)."""
+    if key + "_interval" not in summary:
+        return f"{summary[key]:.{digits}e}"
+    ends = ["-" if x is None else f"{x:.1e}" for x in summary[key + "_interval"]]
+    return f"{summary[key]:.{digits}e} [{ends[0]}, {ends[1]}]"
+
+
 def check_states(path, states, scheduler=None, n_workers=2, progress=False):
     """The table at ``path`` against the finite solver at given states, rows (L/D, eps, alpha (rad),
     lambda) (e.g. the films' states along a run-up). Returns a dict of arrays: the four relative

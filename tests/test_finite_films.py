@@ -445,6 +445,29 @@ def test_loader_refuses_damaged_tables_and_uncovered_lengths(tiny, tmp_path, mon
         finite_tables.table_for(3.5, "inner film")
 
 
+def test_percentile_intervals_hold_the_population_percentile_as_often_as_they_say():
+    """The check's percentile intervals (order statistics bounded by the binomial): their coverage,
+    P(r <= B <= s - 1) for B ~ binomial(n, q), is at least the confidence asked for; on samples of a known
+    distribution (exponential: q-quantile -log(1 - q)) they hold it that often; an end the sample cannot
+    bound is None."""
+    from scipy.stats import binom
+
+    for n, q in ((200, 0.5), (1000, 0.99), (10000, 0.99), (10000, 0.999)):
+        r = int(binom.ppf(0.025, n, q))
+        s = int(binom.ppf(0.975, n, q)) + 1
+        assert binom.cdf(s - 1, n, q) - binom.cdf(r - 1, n, q) >= 0.95
+    rng = np.random.default_rng(17)
+    held = {"p50": 0, "p99": 0}
+    trials = 400
+    for _ in range(trials):
+        p = builder.percentiles(rng.exponential(size=1000))
+        for key, q in (("p50", 0.5), ("p99", 0.99)):
+            lo, hi = p[key + "_interval"]
+            held[key] += lo <= -math.log(1.0 - q) <= hi
+        assert p["p99.9_interval"][1] is None and p["p99.9_interval"][0] <= p["p99.9"] <= p["max"]
+    assert all(0.93 <= h / trials <= 0.995 for h in held.values()), held
+
+
 # ------------------------------------------------------------------ the shipped table
 # The shipped table's measured accuracy against the solver (benchmarks/RESULTS.md, "Finite-length films",
 # builder version 5, 1,000 random states): forces median 6.4e-5, 99th percentile 1.1e-3, 99.9th 3.1e-3, worst

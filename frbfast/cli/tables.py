@@ -4,8 +4,6 @@ from __future__ import annotations
 
 import json
 
-import numpy as np
-
 from .. import params
 from . import common
 
@@ -131,23 +129,15 @@ def _finite(args):
         n = params.check_int("--samples", args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
         rep = builder.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
-        summary = {
-            k: {
-                "p50": float(np.percentile(rep[k], 50)),
-                "p99": float(np.percentile(rep[k], 99)),
-                "p99.9": float(np.percentile(rep[k], 99.9)),
-                "max": float(np.max(rep[k])),
-            }
-            for k in ("force", "J", "drag", "peak")
-        }
+        summary = {k: builder.percentiles(rep[k]) for k in ("force", "J", "drag", "peak")}
         if args.json:
             print(json.dumps({"table": path, "samples": n, "relative_errors": summary}, indent=2))
         else:
-            print(f"checking {path} against the finite solver ({n} random states)")
+            print(f"checking {path} against the finite solver ({n} random states; in brackets each percentile's 95 % interval)")
             for k, v in summary.items():
                 print(
-                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {v['p99']:.2e}   "
-                    f"99.9th percentile {v['p99.9']:.2e}   worst {v['max']:.2e}"
+                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {builder.with_interval(v, 'p99', 2)}   "
+                    f"99.9th percentile {builder.with_interval(v, 'p99.9', 2)}   worst {v['max']:.2e}"
                 )
         return 0
     reused = 0
