@@ -1,6 +1,7 @@
 """The command line: each command runs, prints what it says, and refuses bad input clearly."""
 
 import json
+import numpy as np
 
 from frbfast.cli import main
 
@@ -110,6 +111,29 @@ def test_build_tables_check(capsys):
     assert main(["build-tables", "--check", "--samples", "300", "--json"]) == 0
     d = json.loads(capsys.readouterr().out)
     assert d["pass"] is True and d["worst"] <= d["tolerance"]
+
+
+def test_finite_table_check_defaults_to_a_thousand_states_and_prints_each_percentiles_interval(capsys, monkeypatch):
+    """--check of the finite table solves each state on Dask: its default sample is a thousand states (the
+    short table's hundred thousand would take hours), and each percentile comes with its 95 % interval."""
+    from frbfast.builders import finite_tables as builder
+    from frbfast.cli import tables
+
+    seen = {}
+
+    def check(path, n, seed, **kw):  # the solves stand-in: errors 1 .. n / 1e6, a known order
+        seen["n"] = n
+        e = np.arange(1, n + 1) * 1e-6
+        return {"force": e, "J": e, "drag": e, "peak": e}
+
+    monkeypatch.setattr(builder, "check", check)
+    assert main(["build-tables", "--film-model", "finite", "--check"]) == 0
+    out = capsys.readouterr().out
+    assert seen["n"] == tables.FINITE_SAMPLES == 1000
+    # the 99th percentile of 1 .. 1000 (x 1e-6) is 990.01e-6; its interval the 983rd to the 997th
+    assert "99th percentile 9.90e-04 [9.8e-04, 1.0e-03]" in out and "99.9th percentile 9.99e-04 [1.0e-03, -]" in out
+    assert main(["build-tables", "--film-model", "finite", "--check", "--samples", "20000", "--json"]) == 0
+    assert seen["n"] == 20000 and json.loads(capsys.readouterr().out)["relative_errors"]["force"]["p99_interval"][1] is not None
 
 
 def test_cases_listing(capsys):

@@ -8,6 +8,10 @@ from .. import params
 from . import common
 
 
+SHORT_SAMPLES = 100_000  # --check's default random states: the short table's (exact solver: seconds)
+FINITE_SAMPLES = 1_000  # and the finite table's (finite-film solves on Dask)
+
+
 def register(sub):
     """Add the command's parser to the subparsers ``sub``."""
     p = sub.add_parser("build-tables", help="build (or --check) the film look-up tables")
@@ -48,7 +52,13 @@ def register(sub):
         "solved again (a grid that halves its L/D or theta spacing over its range shares every second row)",
     )
     p.add_argument("--check", action="store_true", help="verify the tables against the exact solver")
-    p.add_argument("--samples", type=int, default=100_000, help="random states for --check")
+    p.add_argument(
+        "--samples",
+        type=int,
+        default=None,
+        help=f"random states for --check (default {SHORT_SAMPLES:,} for the short-film table, {FINITE_SAMPLES:,} for the "
+        "finite one, whose every state is a finite-film solve: about a minute per thousand on 2 cores)",
+    )
     p.add_argument("--seed", type=int, default=0, help="random seed for --check")
     common.add_json(p)
     p.add_argument("--workers", type=int, default=None, help="worker processes (default: 2)")
@@ -68,7 +78,7 @@ def run(args):
             "table has no L/D and builds in worker processes)"
         )
     if args.check:
-        n = params.check_int("--samples", args.samples, lo=1)
+        n = params.check_int("--samples", SHORT_SAMPLES if args.samples is None else args.samples, lo=1)
         path = None if args.out is None else f"{args.out}/{film_tables.DEFAULT_NAME}"
         t = tables.load(path, accept_inaccurate=True)
         report = tables.check(t, n=n, seed=args.seed)
@@ -126,7 +136,7 @@ def _finite(args):
         check_scheduler_address(args.scheduler)
     workers = params.check_int("--workers", args.workers, lo=1) if args.workers is not None else 2
     if args.check:
-        n = params.check_int("--samples", args.samples, lo=1)
+        n = params.check_int("--samples", FINITE_SAMPLES if args.samples is None else args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
         rep = builder.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
         summary = {k: builder.percentiles(rep[k]) for k in ("force", "J", "drag", "peak")}
