@@ -27,6 +27,10 @@ from frbfast.analysis import summary
 from frbfast.cases import load_case
 
 
+# the accuracy study's random states: ten thousand, so that the 99th percentile's 95 % interval is about
+# +-10 % (a thousand states left it -20 .. +35 %: too wide to say on which side of 1e-3 it lies)
+ACCURACY_SAMPLES = 10_000
+EPS_BANDS = ((0.0, 0.8), (0.8, 0.9), (0.9, 0.95), (0.95, 1.0))  # the accuracy by eccentricity ratio
 QUICK_T_END_S = 0.1  # --quick: the first 0.1 s of each run-up, few states (the harness, not the figures)
 
 
@@ -34,7 +38,7 @@ def _accuracy(quick, scheduler):
     from frbfast.builders import finite_tables as builder
     from frbfast.film import finite_tables
 
-    n = 4 if quick else 1000
+    n = 4 if quick else ACCURACY_SAMPLES
     t0 = time.perf_counter()
     rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026, scheduler=scheduler)
     wall = time.perf_counter() - t0
@@ -67,6 +71,14 @@ def _accuracy(quick, scheduler):
                 },
             }
         )
+    # by eccentricity: where the errors above the median sit
+    eps = np.asarray(rep["eps"])
+    out["eps_bands"] = []
+    for a, b in EPS_BANDS:
+        sel = (eps >= a) & (eps < b)
+        if sel.any():
+            band = {k: builder.percentiles(np.asarray(rep[k])[sel]) for k in ("force", "J")}
+            out["eps_bands"].append({"eps": [a, b], "samples": int(sel.sum()), **band})
     return out
 
 
@@ -354,6 +366,17 @@ def markdown(res):
                 f"| {e['length_ratio'][0]:.2f} .. {e['length_ratio'][1]:.2f} | {e['samples']} | "
                 f"{cell('force')} | {cell('J')} | {cell('drag')} |"
             )
+    if a.get("eps_bands"):
+        lines += [
+            "",
+            "By eccentricity ratio (in brackets the 99th percentile's 95 % interval):",
+            "",
+            "| eps | samples | force median / 99th pct / worst | J median / 99th pct / worst |",
+            "|---|---:|---|---|",
+        ]
+        for e in a["eps_bands"]:
+            cell = lambda k: f"{e[k]['p50']:.1e} / {builder.with_interval(e[k], 'p99')} / {e[k]['max']:.1e}"
+            lines.append(f"| {e['eps'][0]:.2f} .. {e['eps'][1]:.2f} | {e['samples']} | {cell('force')} | {cell('J')} |")
     if "worst_drag" in res:
         lines += [
             "",
