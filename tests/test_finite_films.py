@@ -470,11 +470,11 @@ def test_percentile_intervals_hold_the_population_percentile_as_often_as_they_sa
 
 # ------------------------------------------------------------------ the shipped table
 # The shipped table's measured accuracy against the solver (benchmarks/RESULTS.md, "Finite-length films",
-# builder version 5, 1,000 random states): forces median 6.4e-5, 99th percentile 1.1e-3, 99.9th 3.1e-3, worst
-# 1.2e-2 (eps 0.988, lambda near 0, a separating film); J 99.9th 3.9e-3, worst 4.5e-3; the peak 99.9th 4.1e-2,
-# worst 4.4e-2. The force bound is above the 99.9th percentile, the J (torque) bound above J's worst (version
-# 4's band shear: 99.9th 1.6e-2, its bound 4e-2), the peak's kept at version 4's (the seeded sample's worst
-# is far below it).
+# builder version 5, 10,000 random states): forces median 6.3e-5, 99th percentile 1.2e-3, 99.9th 3.3e-3, worst
+# 7.1e-3 (eps 0.990, lambda near 0, a separating film; 1.3e-2 in a second sample of 10,000); J 99.9th 6.3e-3,
+# worst 2.5e-2; the peak 99.9th 3.1e-2, worst 4.3e-2. The force bound is above the 99.9th percentile, the J
+# (torque) bound above J's 99.9th (version 4's band shear: 99.9th 1.6e-2, its bound 4e-2), the peak's kept at
+# version 4's (the seeded sample's worst is far below it).
 SHIPPED_FORCE_TOL = 5e-3
 SHIPPED_J_TOL = 1e-2
 SHIPPED_SHEAR_TOL = 4e-2
