@@ -1,6 +1,6 @@
 """Finite-length films: the table's accuracy, the run-up's cost, and what the short film costs in results.
 
-- table accuracy: `frbfast.builders.finite_tables.check` on random states (L/D over the table's range,
+- table accuracy: `frbfast.builders.finite_check.check` on random states (L/D over the table's range,
   eps <= 0.99 uniform in arccos, alpha uniform, v = sqrt(lambda / lambda*_f) uniform on [0, 1.1]) against
   the finite solver as the nodes hold it;
 - the same on the states the finite `point_mass` run-up's films pass through (accepted steps drawn at
@@ -35,12 +35,12 @@ QUICK_T_END_S = 0.1  # --quick: the first 0.1 s of each run-up, few states (the 
 
 
 def _accuracy(quick, scheduler):
-    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import finite_check as checker
     from frbfast.film import finite_tables
 
     n = 4 if quick else ACCURACY_SAMPLES
     t0 = time.perf_counter()
-    rep = builder.check(finite_tables.shipped_path(), n=n, seed=2026, scheduler=scheduler)
+    rep = checker.check(finite_tables.shipped_path(), n=n, seed=2026, scheduler=scheduler)
     wall = time.perf_counter() - t0
     out = {"samples": n, "wall_s": wall}
     worst = np.argsort(-np.asarray(rep["drag"]))[: 1 if quick else N_WORST_DRAG]
@@ -48,7 +48,7 @@ def _accuracy(quick, scheduler):
     for k in ("force", "J", "drag", "peak"):
         e = np.asarray(rep[k])
         out[k] = {
-            **builder.percentiles(e),
+            **checker.percentiles(e),
             "worst_state": {c: float(rep[c][int(np.argmax(e))]) for c in ("length_ratio", "eps", "alpha", "v")},
         }
     # the L/D range's ends: the states in its lowest and highest fifth
@@ -77,7 +77,7 @@ def _accuracy(quick, scheduler):
     for a, b in EPS_BANDS:
         sel = (eps >= a) & (eps < b)
         if sel.any():
-            band = {k: builder.percentiles(np.asarray(rep[k])[sel]) for k in ("force", "J")}
+            band = {k: checker.percentiles(np.asarray(rep[k])[sel]) for k in ("force", "J")}
             out["eps_bands"].append({"eps": [a, b], "samples": int(sel.sum()), **band})
     return out
 
@@ -85,7 +85,7 @@ def _accuracy(quick, scheduler):
 def _visited(quick, scheduler):
     """The table against the finite solver at states the finite `point_mass` run-up's films pass
     through: n accepted steps per film drawn at random (seed 5), each film at its own L/D."""
-    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import finite_check as checker
     from frbfast.film import finite_tables, packing
 
     n = 3 if quick else 300
@@ -100,7 +100,7 @@ def _visited(quick, scheduler):
     for f, name in ((0, "inner"), (1, "outer")):
         rows = films[name][rng.choice(films[name].shape[0], n, replace=False)]
         per_film.append(np.column_stack([np.full(n, lds[f]), rows]))
-    both = builder.check_states(finite_tables.shipped_path(), np.vstack(per_film), scheduler=scheduler)
+    both = checker.check_states(finite_tables.shipped_path(), np.vstack(per_film), scheduler=scheduler)
     for f, name in ((0, "inner"), (1, "outer")):
         states = per_film[f]
         rep = {k: np.asarray(v)[f * n : (f + 1) * n] for k, v in both.items()}
@@ -265,7 +265,7 @@ def _worst_drag_convergence(states, quick):
     (each twice the last in both directions), the first-order extrapolation from the two finest, and the
     table's drag against the check's own reference grid (256 x 32) and against the extrapolation: whether
     the check's error there is the table's or its reference grid's."""
-    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import finite_check as checker
     from frbfast.film import finite_tables
 
     ns = _grids(quick)
@@ -273,7 +273,7 @@ def _worst_drag_convergence(states, quick):
     rows = []
     for st in states:
         ld, eps, alpha, v = st["length_ratio"], st["eps"], st["alpha"], st["v"]
-        lam, tab, _ = builder.table_at(table, ld, eps, alpha, v, True)
+        lam, tab, _ = checker.table_at(table, ld, eps, alpha, v, True)
         vals, ext = _shear_at_grids(eps, alpha, lam, ld, ns)  # first order, as the grid study observes
         k = lambda a: complex(a[1], a[2])
         k_tab, k_ref, k_ext = complex(tab[3], tab[4]), k(vals[-1] if quick else vals[0]), k(ext)
@@ -329,7 +329,7 @@ def _rsr(s):
 
 
 def markdown(res):
-    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import finite_check as checker
 
     a = res["accuracy"]
     lines = [
@@ -347,7 +347,7 @@ def markdown(res):
     for k in ("force", "J", "drag", "peak"):
         e = a[k]
         ws = e["worst_state"]
-        p99, p999 = builder.with_interval(e, "p99"), builder.with_interval(e, "p99.9")
+        p99, p999 = checker.with_interval(e, "p99"), checker.with_interval(e, "p99.9")
         lines.append(
             f"| {k} | {e['p50']:.1e} | {p99} | {p999} | {e['max']:.1e} | "
             f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |"
@@ -375,7 +375,7 @@ def markdown(res):
             "|---|---:|---|---|",
         ]
         for e in a["eps_bands"]:
-            cell = lambda k: f"{e[k]['p50']:.1e} / {builder.with_interval(e[k], 'p99')} / {e[k]['max']:.1e}"
+            cell = lambda k: f"{e[k]['p50']:.1e} / {checker.with_interval(e[k], 'p99')} / {e[k]['max']:.1e}"
             lines.append(f"| {e['eps'][0]:.2f} .. {e['eps'][1]:.2f} | {e['samples']} | {cell('force')} | {cell('J')} |")
     if "worst_drag" in res:
         lines += [

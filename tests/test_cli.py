@@ -116,7 +116,7 @@ def test_build_tables_check(capsys):
 def test_finite_table_check_defaults_to_a_thousand_states_and_prints_each_percentiles_interval(capsys, monkeypatch):
     """--check of the finite table solves each state on Dask: its default sample is a thousand states (the
     short table's hundred thousand would take hours), and each percentile comes with its 95 % interval."""
-    from frbfast.builders import finite_tables as builder
+    from frbfast.builders import finite_check
     from frbfast.cli import tables
 
     seen = {}
@@ -126,7 +126,7 @@ def test_finite_table_check_defaults_to_a_thousand_states_and_prints_each_percen
         e = np.arange(1, n + 1) * 1e-6
         return {"force": e, "J": e, "drag": e, "peak": e}
 
-    monkeypatch.setattr(builder, "check", check)
+    monkeypatch.setattr(finite_check, "check", check)
     assert main(["build-tables", "--film-model", "finite", "--check"]) == 0
     out = capsys.readouterr().out
     assert seen["n"] == tables.FINITE_SAMPLES == 1000

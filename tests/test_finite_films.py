@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from frbfast import film, params
+from frbfast.builders import finite_check
 from frbfast.builders import finite_tables as builder
 from frbfast.builders import reynolds
 from frbfast.cases import load_case
@@ -162,7 +163,7 @@ def test_tiny_table_full_film_branch_and_continuity_at_the_onset(tiny):
 
 
 def _across_onset(sec, eps, al):
-    lam_f = builder._onset(sec, eps, al)
+    lam_f = finite_check.onset(sec, eps, al)
     below, above = np.empty(5), np.empty(5)
     for lam, I in ((lam_f * (1 - 1e-9), below), (lam_f * (1 + 1e-9), above)):
         _, gmin = exact.integrals(eps, al, lam, I)
@@ -185,7 +186,7 @@ def test_tiny_table_derivatives_against_differences(tiny):
 
     for n in range(12):
         eps, al = rng.uniform(0.1, 0.95), rng.uniform(-3.0, 3.0)
-        lam = (rng.uniform(0.05, 0.9) if n < 8 else 10 ** rng.uniform(-4.0, -1.3)) * builder._onset(sec, eps, al)
+        lam = (rng.uniform(0.05, 0.9) if n < 8 else 10 ** rng.uniform(-4.0, -1.3)) * finite_check.onset(sec, eps, al)
         I, dI = np.empty(5), np.empty((5, 3))
         exact.integrals(eps, al, lam, I)
         exact.integrals_grad_fd(eps, al, lam, dI)
@@ -207,7 +208,7 @@ def test_tiny_table_continuous_across_cell_borders(tiny):
     _, th, a, v = t.grid.axes()
 
     def val(eps, al, u):
-        lam = u * u * builder._onset(sec, eps, al)
+        lam = u * u * finite_check.onset(sec, eps, al)
         I, dI = np.empty(5), np.empty((5, 3))
         _, gmin = exact.integrals(eps, al, lam, I)
         exact.integrals_grad_fd(eps, al, lam, dI)
@@ -460,7 +461,7 @@ def test_percentile_intervals_hold_the_population_percentile_as_often_as_they_sa
     held = {"p50": 0, "p99": 0}
     trials = 400
     for _ in range(trials):
-        p = builder.percentiles(rng.exponential(size=1000))
+        p = finite_check.percentiles(rng.exponential(size=1000))
         for key, q in (("p50", 0.5), ("p99", 0.99)):
             lo, hi = p[key + "_interval"]
             held[key] += lo <= -math.log(1.0 - q) <= hi
@@ -482,7 +483,7 @@ SHIPPED_SHEAR_TOL = 4e-2
 
 def test_shipped_table_against_the_solver_on_random_states():
     """A sample of random states (the full study: `frbfast build-tables --film-model finite --check`)."""
-    rep = builder.check(finite_tables.shipped_path(), n=8, seed=11, n_workers=1)
+    rep = finite_check.check(finite_tables.shipped_path(), n=8, seed=11, n_workers=1)
     assert np.median(rep["force"]) < 1e-3, rep
     assert np.max(rep["force"]) < SHIPPED_FORCE_TOL, rep
     assert np.max(rep["J"]) < SHIPPED_J_TOL and np.max(rep["peak"]) < SHIPPED_SHEAR_TOL, rep
@@ -505,10 +506,10 @@ def test_shipped_table_near_both_ends_of_v():
     force is not smooth in v: near the onset within 2e-4, at v = 0.0017 in the steepest film the table
     covers (eps 0.988, a separating film) within 2e-2, where the nodes of version 3 gave 2e-3 .. 4e-3 and 0.17."""
     rows = [
-        (ld, eps, al, v * v * builder._onset(finite_tables.table_for(ld).section(ld), eps, al))
+        (ld, eps, al, v * v * finite_check.onset(finite_tables.table_for(ld).section(ld), eps, al))
         for ld, eps, al, v in NEAR_ONSET + NEAR_ZERO
     ]
-    rep = builder.check_states(finite_tables.shipped_path(), np.array(rows), n_workers=1)
+    rep = finite_check.check_states(finite_tables.shipped_path(), np.array(rows), n_workers=1)
     n = len(NEAR_ONSET)
     assert np.max(rep["force"][:n]) < 2e-4, rep
     assert np.max(rep["force"][n:]) < 2e-2, rep

@@ -117,6 +117,7 @@ def run(args):
 
 
 def _finite(args):
+    from ..builders import finite_check as checker
     from ..builders import finite_tables as builder
     from ..film import finite_format, finite_tables
 
@@ -138,16 +139,16 @@ def _finite(args):
     if args.check:
         n = params.check_int("--samples", FINITE_SAMPLES if args.samples is None else args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
-        rep = builder.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
-        summary = {k: builder.percentiles(rep[k]) for k in ("force", "J", "drag", "peak")}
+        rep = checker.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
+        summary = {k: checker.percentiles(rep[k]) for k in ("force", "J", "drag", "peak")}
         if args.json:
             print(json.dumps({"table": path, "samples": n, "relative_errors": summary}, indent=2))
         else:
             print(f"checking {path} against the finite solver ({n} random states; in brackets each percentile's 95 % interval)")
             for k, v in summary.items():
                 print(
-                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {builder.with_interval(v, 'p99', 2)}   "
-                    f"99.9th percentile {builder.with_interval(v, 'p99.9', 2)}   worst {v['max']:.2e}"
+                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {checker.with_interval(v, 'p99', 2)}   "
+                    f"99.9th percentile {checker.with_interval(v, 'p99.9', 2)}   worst {v['max']:.2e}"
                 )
         return 0
     reused = 0
