@@ -61,14 +61,7 @@ def _accuracy(quick, scheduler):
             {
                 "length_ratio": [a, b],
                 "samples": int(sel.sum()),
-                **{
-                    k: {
-                        "p50": float(np.median(np.asarray(rep[k])[sel])),
-                        "p99": float(np.percentile(np.asarray(rep[k])[sel], 99)),
-                        "max": float(np.max(np.asarray(rep[k])[sel])),
-                    }
-                    for k in ("force", "J", "drag")
-                },
+                **{k: checker.percentiles(np.asarray(rep[k])[sel]) for k in ("force", "J", "drag")},
             }
         )
     # by eccentricity: where the errors above the median sit

@@ -120,9 +120,7 @@ def percentiles(errors, confidence=0.95):
 
 def with_interval(summary, key, digits=1):
     """A percentile of :func:`percentiles` with its interval, '1.1e-03 [9.3e-04, 1.5e-03]' ('-' for an end
-    the sample cannot bound; the figure alone for a summary without intervals)."""
-    if key + "_interval" not in summary:
-        return f"{summary[key]:.{digits}e}"
+    the sample cannot bound)."""
     ends = ["-" if x is None else f"{x:.1e}" for x in summary[key + "_interval"]]
     return f"{summary[key]:.{digits}e} [{ends[0]}, {ends[1]}]"
 

@@ -212,12 +212,10 @@ def shared_rows(grid: FiniteGrid, src_attrs):
     if src_attrs.get("builder_version") != BUILDER_VERSION:
         return {}
     src = grid_of(src_attrs)
-    if any(getattr(src, f) != getattr(grid, f) for f in ROW_FIELDS):
+    if any(getattr(src, f) != getattr(grid, f) for f in ROW_FIELDS):  # these place the a and v nodes
         return {}
-    ld_s, th_s, a_s, v_s = src.axes()
-    ld_n, th_n, a_n, v_n = grid.axes()
-    if not (np.array_equal(a_s, a_n) and np.array_equal(v_s, v_n)):
-        return {}
+    ld_s, th_s, _, _ = src.axes()
+    ld_n, th_n, _, _ = grid.axes()
     at_ld = {float(x): i for i, x in enumerate(ld_s)}
     at_th = {float(x): k for k, x in enumerate(th_s)}
     return {

@@ -153,7 +153,7 @@ def _finite(args):
         return 0
     reused = 0
     if args.reuse:
-        reused = len(builder.shared_rows(grid, _finite_attrs(args.reuse, finite_tables)))
+        reused = len(builder.shared_rows(grid, _finite_attrs(args.reuse)))
         if reused == 0 and not args.quiet:
             print(
                 f"--reuse {args.reuse}: none of its rows lies at this grid's nodes (it needs the same builder "
@@ -168,9 +168,10 @@ def _finite(args):
     return 0
 
 
-def _finite_attrs(path, finite_tables):
+def _finite_attrs(path):
     """The metadata of the finite table store at ``path`` (loaded and checked: a damaged or foreign store
     is refused by name before anything is built)."""
+    from ..film import finite_tables
     from ..film.tables import TableError
 
     try:
