@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import contextlib
 import re
+import warnings
 
 from . import params
 
@@ -52,9 +53,14 @@ def client(scheduler=None, n_workers=2):
     if scheduler:
         c = connect(scheduler)
     else:
-        cluster = LocalCluster(
-            n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-        )
+        with warnings.catch_warnings():
+            # without a dashboard the scheduler still serves its health and metrics routes over HTTP, on
+            # port 8787 if free, else on any: a second local cluster (two sweeps at once) takes another
+            # port, which is nothing for a user to act on
+            warnings.filterwarnings("ignore", message="Port 8787 is already in use", category=UserWarning)
+            cluster = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
+            )
         c = Client(cluster)
     try:
         yield c

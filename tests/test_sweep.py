@@ -185,3 +185,17 @@ def test_a_sweep_whose_stores_would_not_fit_is_refused_before_it_runs(tmp_path, 
     with pytest.raises(ParameterError, match="stores need about"):
         execute.sweep(spec, tmp_path / "s", progress=False)
     assert not (tmp_path / "s" / "runs").exists()
+
+
+def test_two_local_clusters_at_once_say_nothing_of_their_ports():
+    """Two embedded clusters at once (two sweeps, or a sweep beside a table build): the second scheduler's
+    HTTP routes take another port than the first's, and neither warns of it (frbfast serves no dashboard)."""
+    import warnings
+
+    from frbfast import cluster
+
+    with warnings.catch_warnings(record=True) as seen:
+        warnings.simplefilter("always")
+        with cluster.client(n_workers=0) as a, cluster.client(n_workers=0) as b:
+            assert a.scheduler.address != b.scheduler.address
+    assert not [w for w in seen if "is already in use" in str(w.message)], [str(w.message) for w in seen]
