@@ -37,7 +37,8 @@ SECTIONS = {
 }
 
 
-def environment():
+def environment(argv):
+    """The machine, the versions, the date and the command (``argv``: the runner's arguments)."""
     import numba
     import numpy
     import scipy
@@ -51,7 +52,7 @@ def environment():
         pass
     return {
         "date": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%d %H:%M UTC"),
-        "command": "python -m benchmarks " + " ".join(sys.argv[1:]),
+        "command": "python -m benchmarks " + " ".join(argv),
         "machine": f"{platform.machine()}, {os.cpu_count()} cores, {cpu}",
         "python": platform.python_version(),
         "numpy": numpy.__version__,
@@ -71,6 +72,7 @@ def main(argv=None):
         "temporary one, so that a quick run never overwrites the full results)",
     )
     ap.add_argument("--report", action="store_true", help="only rewrite RESULTS.md from results.json")
+    argv = sys.argv[1:] if argv is None else list(argv)
     args = ap.parse_args(argv)
     if args.out is None:
         import tempfile
@@ -84,7 +86,7 @@ def main(argv=None):
     for s in args.sections:
         if s not in SECTIONS:
             ap.error(f"unknown section {s!r}; allowed: {', '.join(SECTIONS)}")
-    env = environment()
+    env = environment(argv)
     # a run of some sections keeps the others' figures from the last run (each section says when)
     path = os.path.join(args.out, "results.json")
     results = {}

@@ -27,22 +27,22 @@ def installed_package():
 
 
 def run_quick(tmp_path, sections):
-    """``python -m benchmarks --quick --out tmp_path SECTIONS``: its results.json and RESULTS.md. It measures
-    the installed frbfast (benchmarks/__init__.py), so it tests this tree only where this tree is what is
-    installed (``pip install -e .``): skipped elsewhere."""
+    """``python -m benchmarks --quick --out tmp_path SECTIONS`` in this process (its kernels are this
+    worker's, loaded once): its results.json and RESULTS.md, and the command they record. The runner
+    measures the installed frbfast (benchmarks/__init__.py), so it tests this tree only where this tree
+    is what is installed (``pip install -e .``): skipped elsewhere."""
     installed = installed_package()
     if installed is None or ROOT not in installed.parents:
         pytest.skip(f"the benchmarks measure the installed frbfast ({installed}), not this tree ({ROOT})")
-    r = subprocess.run(
-        [sys.executable, "-m", "benchmarks", "--quick", "--out", str(tmp_path), *sections],
-        cwd=ROOT,
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert r.returncode == 0, r.stderr[-2000:]
+    if str(ROOT) not in sys.path:  # importable however pytest was started (benchmarks/ sits beside tests/)
+        sys.path.append(str(ROOT))
+    from benchmarks.__main__ import main
+
+    argv = ["--quick", "--out", str(tmp_path), *sections]
+    assert main(argv) == 0
     res = json.loads((tmp_path / "results.json").read_text())
     assert res["quick"] is True and set(res) == {*sections, "environment", "quick"}
+    assert res["environment"]["command"] == "python -m benchmarks " + " ".join(argv)
     md = (tmp_path / "RESULTS.md").read_text()
     assert md.startswith("# Benchmark results")
     return res, md

@@ -1,7 +1,8 @@
 """The benchmark runner's --quick mode runs each section that measures the models and their films and writes
 well-formed output (no timing assertions); the sections that measure what runs cost (memory, a sweep, the
-cold start) are in tests/test_benchmarks_costs.py. One test per section, each in its own process, so that
-the two test workers share them at the suite's end."""
+cold start) are in tests/test_benchmarks_costs.py. One test per section, each in its test worker's process
+(the kernels the suite compiled are loaded there already), spread test by test over the two workers at the
+suite's end (tests/conftest.py)."""
 
 from benchmark_helpers import run_quick
 
