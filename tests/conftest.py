@@ -3,8 +3,9 @@ directory, a child process's) lands in the test's own temporary directory, which
 suite leaves nothing in the system's temporary directory.
 
 The suite's time is mostly numba compiling each model once into its cache, which the two test workers share
-(each test file runs on one worker). The files that take longest start first, so that the two workers end
-together; the benchmark harness's, which run every model in child processes, go last, when the cache is warm.
+(each test file runs on one worker, its tests grouped by file: pytest-xdist's loadgroup). The files that take
+longest start first; the benchmark harness's go last, when the cache is warm, test by test, so that the two
+workers end together.
 """
 
 import os
@@ -47,6 +48,9 @@ def _rank(item):
 
 def pytest_collection_modifyitems(session, config, items):
     items.sort(key=_rank)  # stable: the order within a file, and among the others, is kept
+    for item in items:
+        if item.path.name not in LAST:  # a file's tests on one worker: they share its kernels and fixtures
+            item.add_marker(pytest.mark.xdist_group(item.path.name))
 
 
 @pytest.fixture(autouse=True)
