@@ -95,10 +95,20 @@ def test_finite_films_need_the_table_method():
 
 # --------------------------------------------------------------------- a tiny table
 @pytest.fixture(scope="module")
-def tiny(tmp_path_factory):
+def dask_scheduler():
+    """The address of one local Dask worker for this file's builds and checks: its process starts, and
+    loads the solver's kernels, once."""
+    from frbfast import cluster
+
+    with cluster.client(n_workers=1) as client:
+        yield client.scheduler.address
+
+
+@pytest.fixture(scope="module")
+def tiny(tmp_path_factory, dask_scheduler):
     """A tiny finite table built here on Dask (one local worker, a coarse solver grid: seconds)."""
     out = tmp_path_factory.mktemp("tiny")
-    path = builder.build(out, finite_format.FiniteGrid.parse(TINY), n_workers=1, progress=False)
+    path = builder.build(out, finite_format.FiniteGrid.parse(TINY), scheduler=dask_scheduler, progress=False)
     return path
 
 
@@ -262,13 +272,13 @@ def test_length_interpolant_is_exact_for_the_inverse_force_law():
         assert v[1, 2] == pytest.approx(cubic(x), rel=1e-13)
 
 
-def test_build_resumes_to_the_same_bytes(tiny, tmp_path):
+def test_build_resumes_to_the_same_bytes(tiny, tmp_path, dask_scheduler):
     """An interrupted build (some rows in its work store) resumes to a table identical to a whole one."""
     grid = finite_format.FiniteGrid.parse(TINY)
     work = builder._open_work(tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX), grid)
     for i, k in ((0, 0), (2, 3), (3, 1)):
         builder._store_row(work, i, k, builder.row(grid, i, k))
-    path = builder.build(tmp_path, grid, n_workers=1, progress=False)
+    path = builder.build(tmp_path, grid, scheduler=dask_scheduler, progress=False)
     a, b = finite_tables.load(path), finite_tables.load(tiny)
     assert a.attrs["checksum_sha256"] == b.attrs["checksum_sha256"]
     assert not (tmp_path / (finite_format.DEFAULT_NAME + builder.WORK_SUFFIX)).exists()
@@ -481,9 +491,9 @@ SHIPPED_J_TOL = 1e-2
 SHIPPED_SHEAR_TOL = 4e-2
 
 
-def test_shipped_table_against_the_solver_on_random_states():
+def test_shipped_table_against_the_solver_on_random_states(dask_scheduler):
     """A sample of random states (the full study: `frbfast build-tables --film-model finite --check`)."""
-    rep = finite_check.check(finite_tables.shipped_path(), n=8, seed=11, n_workers=1)
+    rep = finite_check.check(finite_tables.shipped_path(), n=8, seed=11, scheduler=dask_scheduler)
     assert np.median(rep["force"]) < 1e-3, rep
     assert np.max(rep["force"]) < SHIPPED_FORCE_TOL, rep
     assert np.max(rep["J"]) < SHIPPED_J_TOL and np.max(rep["peak"]) < SHIPPED_SHEAR_TOL, rep
@@ -501,7 +511,7 @@ NEAR_ONSET = [
 NEAR_ZERO = [(0.72, 0.9881, 2.83, 0.0017)]
 
 
-def test_shipped_table_near_both_ends_of_v():
+def test_shipped_table_near_both_ends_of_v(dask_scheduler):
     """The v nodes crowd toward both ends (builder version 4, docs/frb-model.md section 9), where the
     force is not smooth in v: near the onset within 2e-4, at v = 0.0017 in the steepest film the table
     covers (eps 0.988, a separating film) within 2e-2, where the nodes of version 3 gave 2e-3 .. 4e-3 and 0.17."""
@@ -509,7 +519,7 @@ def test_shipped_table_near_both_ends_of_v():
         (ld, eps, al, v * v * finite_check.onset(finite_tables.table_for(ld).section(ld), eps, al))
         for ld, eps, al, v in NEAR_ONSET + NEAR_ZERO
     ]
-    rep = finite_check.check_states(finite_tables.shipped_path(), np.array(rows), n_workers=1)
+    rep = finite_check.check_states(finite_tables.shipped_path(), np.array(rows), scheduler=dask_scheduler)
     n = len(NEAR_ONSET)
     assert np.max(rep["force"][:n]) < 2e-4, rep
     assert np.max(rep["force"][n:]) < 2e-2, rep
