@@ -5,7 +5,6 @@ from __future__ import annotations
 
 import contextlib
 import re
-import warnings
 
 from . import params
 
@@ -53,14 +52,17 @@ def client(scheduler=None, n_workers=2):
     if scheduler:
         c = connect(scheduler)
     else:
-        with warnings.catch_warnings():
-            # without a dashboard the scheduler still serves its health and metrics routes over HTTP, on
-            # port 8787 if free, else on any: a second local cluster (two sweeps at once) takes another
-            # port, which is nothing for a user to act on
-            warnings.filterwarnings("ignore", message="Port 8787 is already in use", category=UserWarning)
-            cluster = LocalCluster(
-                n_workers=n_workers, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None
-            )
+        # no dashboard; the scheduler still serves its health and metrics routes over HTTP, here on a free
+        # port of this host (by default it would take 8787, a dashboard's, and warn when two clusters or a
+        # user's own dashboard want it)
+        cluster = LocalCluster(
+            n_workers=n_workers,
+            threads_per_worker=1,
+            processes=True,
+            host="127.0.0.1",
+            dashboard_address=None,
+            scheduler_kwargs={"dashboard_address": "127.0.0.1:0"},
+        )
         c = Client(cluster)
     try:
         yield c

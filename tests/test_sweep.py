@@ -188,8 +188,9 @@ def test_a_sweep_whose_stores_would_not_fit_is_refused_before_it_runs(tmp_path, 
 
 
 def test_two_local_clusters_at_once_say_nothing_of_their_ports():
-    """Two embedded clusters at once (two sweeps, or a sweep beside a table build): the second scheduler's
-    HTTP routes take another port than the first's, and neither warns of it (frbfast serves no dashboard)."""
+    """Two embedded clusters at once (two sweeps, or a sweep beside a table build): each scheduler serves its
+    HTTP routes on a free port of its own (frbfast serves no dashboard), so neither wants 8787 and neither
+    warns that it is in use."""
     import warnings
 
     from frbfast import cluster
