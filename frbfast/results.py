@@ -101,6 +101,7 @@ class RunupResult:
     bearing: int = 0
     _tab: np.ndarray = field(repr=False, default=None)
     _films: tuple = field(repr=False, default=None)
+    _thermal: dict = field(repr=False, default=None)  # at -> thermal_along's outputs (computed once each)
     verification: object = field(repr=False, default=None)  # the same run at rtol / 10 (runup(verify=True))
 
     # ---------------------------------------------------------------- plumbing
@@ -108,6 +109,7 @@ class RunupResult:
         d = dict(self.__dict__)
         d["_tab"] = None  # the film table (69 MB) is loaded again where the result is used
         d["_films"] = None
+        d["_thermal"] = None
         return d
 
     @property
@@ -127,7 +129,7 @@ class RunupResult:
         if not 0 <= k < n:
             raise params.ParameterError(f"bearing = {k!r}: the run has FRBs 0 .. {n - 1}")
         lay = self.case.layout_of(k) if n > 1 else self.layout
-        return replace(self, layout=lay, bearing=k, _films=None)
+        return replace(self, layout=lay, bearing=k, _films=None, _thermal=None)
 
     @property
     def geometry(self):
@@ -302,10 +304,19 @@ class RunupResult:
         return self.case.frbs[self.bearing].thermal
 
     def _thermal_outputs(self, at):
+        """The model's thermal outputs along the run (films (n, 2, n_quantities), ring (n)) at the outputs or
+        the steps, computed once for each and kept: a summary, a figure and an export read a dozen columns
+        of them."""
         if not self.is_thermal:
             raise params.ParameterError(f"run {self.case.name!r} is isothermal (its case has no oil): no thermal outputs")
-        t, y = (self.t, self.y) if at == "outputs" else (self.t_step, self.y_step)
-        return self.model.thermal_along(np.ascontiguousarray(t), np.ascontiguousarray(y), self._p, self.tab, self.bearing)
+        if self._thermal is None:
+            self._thermal = {}
+        if at not in self._thermal:
+            t, y = (self.t, self.y) if at == "outputs" else (self.t_step, self.y_step)
+            self._thermal[at] = self.model.thermal_along(
+                np.ascontiguousarray(t), np.ascontiguousarray(y), self._p, self.tab, self.bearing
+            )
+        return self._thermal[at]
 
     def thermal(self, which, quantity, at="outputs"):
         """A thermal output along the run: which = "inner", "outer" or "ring" (temperature_c only);

@@ -103,6 +103,39 @@ def test_temperatures_rise_with_speed_and_the_ring_lags(hot, tmp_path):
     assert th["oil"]["name"] == "5W-30"
 
 
+def test_thermal_outputs_are_computed_once_for_all_their_readers(hot, tmp_path, monkeypatch):
+    """A summary, a figure and an export read a dozen thermal columns: the model's thermal_along runs once for
+    the outputs and once for the steps, each column what a fresh computation gives; a result seen at another
+    FRB, or unpickled, computes its own."""
+    import dataclasses
+    import pickle
+
+    from frbfast.analysis.summary import analyse
+
+    r = ru.runup(hot, t_end=0.2, out=tmp_path / "h", progress=False)
+    model = r.model
+    calls = []
+
+    def counted(*args):
+        calls.append(args[0].size)
+        return model.thermal_along(*args)
+
+    counting = dataclasses.replace(model, thermal_along=counted)
+    monkeypatch.setattr(type(r), "model", property(lambda self: counting))
+    analyse(r)
+    r.to_xarray(films=False)
+    for which in ("inner", "outer"):
+        for q in ("temperature_c", "power_loss_w"):
+            r.thermal(which, q, at="steps")
+    assert calls == [r.t.size, r.t_step.size]
+    fresh = model.thermal_along(np.ascontiguousarray(r.t), np.ascontiguousarray(r.y), r._p, r.tab, 0)
+    assert np.array_equal(r.thermal("outer", "oil_flow_m3_s"), fresh[0][:, 1, 3])
+    assert np.array_equal(r.thermal("ring", "temperature_c"), fresh[1])
+    pickle.loads(pickle.dumps(r)).thermal("inner", "mu_pa_s")
+    r.at_bearing(0).thermal("inner", "mu_pa_s")
+    assert len(calls) == 4
+
+
 def test_identical_input_gives_identical_output_and_resume(hot, tmp_path, monkeypatch):
     full = ru.runup(hot, t_end=0.4, out=tmp_path / "full", progress=False, chunk=1000)
     again = ru.runup(hot, t_end=0.4, out=tmp_path / "again", progress=False, chunk=1000)
