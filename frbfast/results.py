@@ -129,6 +129,8 @@ class RunupResult:
         if not 0 <= k < n:
             raise params.ParameterError(f"bearing = {k!r}: the run has FRBs 0 .. {n - 1}")
         lay = self.case.layout_of(k) if n > 1 else self.layout
+        if k == self.bearing and lay == self.layout:
+            return self  # already seen there: its film and thermal outputs, once computed, serve both
         return replace(self, layout=lay, bearing=k, _films=None, _thermal=None)
 
     @property

@@ -167,6 +167,8 @@ def test_two_frbs_on_two_independent_masses_are_two_point_mass_runs(tmp_path):
             rk.film("inner", "force_n", at="outputs"), ref.film("inner", "force_n", at="outputs"), rtol=1e-4, atol=1e-9
         )
     assert np.abs(r.at_bearing(0).eps_s_star - r.at_bearing(1).eps_s_star).max() > 0.01  # different FRBs
+    # the run is seen at FRB 1 already: that view is the run itself (its film outputs computed once), FRB 2's its own
+    assert r.at_bearing(0) is r and r.at_bearing(1) is not r and r.at_bearing(1).at_bearing(1).bearing == 1
     lin, eqs = linear.linearised(case, 30000.0)
     assert len(eqs) == 2 and lin.n == 4 + 4 and lin.dof[-4:] == ["ring1.x", "ring1.y", "ring2.x", "ring2.y"]
 

@@ -105,8 +105,8 @@ def test_temperatures_rise_with_speed_and_the_ring_lags(hot, tmp_path):
 
 def test_thermal_outputs_are_computed_once_for_all_their_readers(hot, tmp_path, monkeypatch):
     """A summary, a figure and an export read a dozen thermal columns: the model's thermal_along runs once for
-    the outputs and once for the steps, each column what a fresh computation gives; a result seen at another
-    FRB, or unpickled, computes its own."""
+    the outputs and once for the steps, each column what a fresh computation gives; an unpickled result computes
+    its own."""
     import dataclasses
     import pickle
 
@@ -132,8 +132,8 @@ def test_thermal_outputs_are_computed_once_for_all_their_readers(hot, tmp_path, 
     assert np.array_equal(r.thermal("outer", "oil_flow_m3_s"), fresh[0][:, 1, 3])
     assert np.array_equal(r.thermal("ring", "temperature_c"), fresh[1])
     pickle.loads(pickle.dumps(r)).thermal("inner", "mu_pa_s")
-    r.at_bearing(0).thermal("inner", "mu_pa_s")
-    assert len(calls) == 4
+    assert len(calls) == 3
+    assert r.at_bearing(0) is r  # one FRB: the run is seen there already, its outputs shared
 
 
 def test_identical_input_gives_identical_output_and_resume(hot, tmp_path, monkeypatch):
