@@ -17,13 +17,18 @@ def literal_thesis_run(tmp_path_factory):
     return ru.runup(case, dt=1e-4, out=tmp_path_factory.mktemp("literal") / "r", progress=False)
 
 
+@pytest.fixture(scope="module")
+def default_run(tmp_path_factory):
+    """The default run-up (a cavitation margin of 1 atm, output every 1e-5 s): solved once for the two
+    tests that read it."""
+    case = load_case("point_mass")
+    assert case.options.cavitation_margin == 101325.0
+    return ru.runup(case, out=tmp_path_factory.mktemp("default") / "r", progress=False)
+
+
 @pytest.mark.parametrize("cavitation", ["margin", "literal_thesis"])
-def test_full_point_mass_runup_reaches_the_end(cavitation, tmp_path, request):
-    if cavitation == "literal_thesis":
-        r = request.getfixturevalue("literal_thesis_run")
-    else:
-        case = load_case("point_mass", {"cavitation_margin": 101325.0})
-        r = ru.runup(case, dt=1e-4, out=tmp_path / "r", progress=False)
+def test_full_point_mass_runup_reaches_the_end(cavitation, request):
+    r = request.getfixturevalue("literal_thesis_run" if cavitation == "literal_thesis" else "default_run")
     assert r.case.drag and r.case.run.duration == pytest.approx(9.0)
     assert r.status == "complete" and r.t[-1] == pytest.approx(9.0)
     assert r.shaft_speed_rpm[-1] == pytest.approx(225000.0, rel=1e-6)
@@ -65,12 +70,12 @@ GOLDEN_MAX_FORCE_INNER_N = 34.10
 
 
 @pytest.mark.slow
-def test_default_runup_maxima_are_converged_and_pinned(tmp_path):
+def test_default_runup_maxima_are_converged_and_pinned(tmp_path, default_run):
     """The maximum inner peak pressure and pressure force of the default run-up agree with the
     same run at rtol 1e-5 within 1 %, and with their golden values."""
     from frbfast.analysis.summary import film_maxima
 
-    default = film_maxima(ru.runup(load_case("point_mass"), out=tmp_path / "d", progress=False))
+    default = film_maxima(default_run)
     tight_case = load_case("point_mass", {"rtol": 1e-5, "atol": 1e-12})
     tight = film_maxima(ru.runup(tight_case, out=tmp_path / "t", progress=False))
     for key in ("peak_pressure_inner_pa", "force_inner_n", "peak_pressure_outer_pa", "force_outer_n"):
