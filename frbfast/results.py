@@ -306,13 +306,11 @@ class RunupResult:
         return self.case.frbs[self.bearing].thermal
 
     def _thermal_outputs(self, at):
-        """The model's thermal outputs along the run (films (n, 2, n_quantities), ring (n)) at the outputs or
-        the steps, computed once for each and kept: a summary, a figure and an export read a dozen columns
-        of them."""
+        """The model's thermal outputs (films (n, 2, n_quantities), ring (n)) at the outputs or the steps, computed
+        once for each and kept: a summary, a figure and an export read a dozen columns of them."""
         if not self.is_thermal:
             raise params.ParameterError(f"run {self.case.name!r} is isothermal (its case has no oil): no thermal outputs")
-        if self._thermal is None:
-            self._thermal = {}
+        self._thermal = self._thermal or {}
         if at not in self._thermal:
             t, y = (self.t, self.y) if at == "outputs" else (self.t_step, self.y_step)
             self._thermal[at] = self.model.thermal_along(
