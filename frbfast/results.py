@@ -321,7 +321,7 @@ class RunupResult:
     def thermal(self, which, quantity, at="outputs"):
         """A thermal output along the run: which = "inner", "outer" or "ring" (temperature_c only);
         quantity one of THERMAL_QUANTITIES; at the outputs (default: the temperatures are states,
-        error-controlled there too) or at="steps"."""
+        error-controlled there too) or at="steps" (each computed once, then kept)."""
         params.check_choice("which", which, ("inner", "outer", "ring"))
         params.check_choice("quantity", quantity, tuple(THERMAL_QUANTITIES))
         params.check_choice("at", at, ("steps", "outputs"))
