@@ -4,6 +4,7 @@ cold start) are in tests/test_benchmarks_costs.py. One test per section, each in
 (the kernels the suite compiled are loaded there already), spread test by test over the two workers at the
 suite's end (tests/conftest.py)."""
 
+import pytest
 from benchmark_helpers import run_quick
 
 
@@ -58,3 +59,24 @@ def test_quick_thermal_section(tmp_path):
     assert set(res["thermal"]["rows"]) == {"isothermal", "thermal", "thermal, temperatures coupled (n_slow 0)"}
     assert all(r["wall_s"] > 0 for r in res["thermal"]["rows"].values())
     assert "## Thermal run-up" in md
+
+
+def test_quick_shear_section(tmp_path):
+    res, md = run_quick(tmp_path, ["shear"])
+    rows = res["shear"]["rows"]
+    assert len(rows) == 2 and all(len(r["J"]) == 3 and r["grid_vs_extrapolation"] >= 0 for r in rows)
+    assert "## Finite films' shear against finer grids" in md
+
+
+def test_shear_errors_recover_a_first_order_sequence():
+    """Integrals converging at exactly first order (J* + c h, h halved twice): the extrapolation is J* itself,
+    the order 1, and the errors what c h gives."""
+    from benchmarks.shear_bench import _errors
+
+    star = (5.0, -1.0, 0.5)
+    c = (0.4, 0.1, -0.2)
+    vals = [[s + ci * h for s, ci in zip(star, c)] for h in (1.0, 0.5, 0.25)]
+    e = _errors(list(star), vals)
+    assert e["order_J"] == pytest.approx(1.0)
+    assert e["grid_vs_extrapolation"] == pytest.approx(0.4 / 5.0) and e["J_grid_vs_extrapolation"] == pytest.approx(0.08)
+    assert e["grid_vs_finest"] == pytest.approx(0.75 * 0.4 / 5.0) and e["table_vs_extrapolation"] == pytest.approx(0.0, abs=1e-15)
