@@ -45,7 +45,7 @@ def _accuracy(quick, scheduler):
     out = {"samples": n, "wall_s": wall}
     worst = np.argsort(-np.asarray(rep["drag"]))[: 1 if quick else N_WORST_DRAG]
     out["worst_drag_states"] = [{c: float(rep[c][i]) for c in ("length_ratio", "eps", "alpha", "v", "drag")} for i in worst]
-    for k in ("force", "J", "drag", "peak"):
+    for k in ("force", "J", "drag", "drag_of_J", "peak"):
         e = np.asarray(rep[k])
         out[k] = {
             **checker.percentiles(e),
@@ -337,12 +337,14 @@ def markdown(res):
         "| quantity | median | 99th pct | 99.9th pct | worst | worst at (L/D, eps, alpha, v) |",
         "|---|---:|---:|---:|---:|---|",
     ]
-    for k in ("force", "J", "drag", "peak"):
+    for k in ("force", "J", "drag", "drag_of_J", "peak"):
+        if k not in a:  # (results measured before the drag was also stated relative to J)
+            continue
         e = a[k]
         ws = e["worst_state"]
         p99, p999 = checker.with_interval(e, "p99"), checker.with_interval(e, "p99.9")
         lines.append(
-            f"| {k} | {e['p50']:.1e} | {p99} | {p999} | {e['max']:.1e} | "
+            f"| {'drag, of J' if k == 'drag_of_J' else k} | {e['p50']:.1e} | {p99} | {p999} | {e['max']:.1e} | "
             f"{ws['length_ratio']:.3f}, {ws['eps']:.3f}, {ws['alpha']:.2f}, {ws['v']:.2f} |"
         )
     if "ends" in a:

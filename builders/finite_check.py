@@ -31,7 +31,8 @@ def reference(eps, alpha, lam, length_ratio, grid: FiniteGrid):
 
 def _check_one(args):
     """Table (at a state as :func:`table_at` takes it) and reference at one state (worker): relative
-    errors of force vector, J, drag vector and peak."""
+    errors of force vector, J, drag vector and peak, and the drag vector's error relative to J (the scale
+    of the film's shear: abs(K) <= J, and K passes through zero where J does not)."""
     path, ld, eps, alpha, x, by_v = args
     from frbfast.film import finite_tables
 
@@ -42,7 +43,7 @@ def _check_one(args):
     e_j = abs(I[2] - ref[2]) / abs(ref[2])
     e_drag = math.hypot(I[3] - ref[3], I[4] - ref[4]) / math.hypot(ref[3], ref[4])
     e_peak = abs(-gmin_f - ref[5]) / abs(ref[5])
-    return e_force, e_j, e_drag, e_peak
+    return e_force, e_j, e_drag, e_peak, math.hypot(I[3] - ref[3], I[4] - ref[4]) / abs(ref[2])
 
 
 def table_at(table, ld, eps, alpha, x, by_v):
@@ -68,7 +69,8 @@ def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, 
     """The table at ``path`` against the finite solver at n random states: eps = cos(theta) with theta
     uniform (eps <= the table's eps_top), alpha uniform in (-pi, pi], v = sqrt(lambda / lambda*_f)
     uniform on [0, 1.1] (a tenth of them full films), L/D uniform over the table's range (or drawn
-    from ``length_ratios``). Returns a dict of arrays: the states and the four relative errors."""
+    from ``length_ratios``). Returns a dict of arrays: the states, the four relative errors and the drag's
+    error relative to J (``drag_of_J``)."""
     from frbfast.film import finite_tables
 
     table = finite_tables.load(path)
@@ -93,6 +95,7 @@ def check(path, n=200, seed=0, length_ratios=None, scheduler=None, n_workers=2, 
         "J": e[:, 1],
         "drag": e[:, 2],
         "peak": e[:, 3],
+        "drag_of_J": e[:, 4],
     }
 
 
@@ -128,9 +131,9 @@ def with_interval(summary, key, digits=1):
 def check_states(path, states, scheduler=None, n_workers=2, progress=False):
     """The table at ``path`` against the finite solver at given states, rows (L/D, eps, alpha (rad),
     lambda) (e.g. the films' states along a run-up). Returns a dict of arrays: the four relative
-    errors (force vector, J, drag vector, peak), in the order of the rows."""
+    errors (force vector, J, drag vector, peak) and the drag's relative to J, in the order of the rows."""
     e = _errors(path, np.asarray(states, dtype=float), False, scheduler, n_workers, progress)
-    return {"force": e[:, 0], "J": e[:, 1], "drag": e[:, 2], "peak": e[:, 3]}
+    return {"force": e[:, 0], "J": e[:, 1], "drag": e[:, 2], "peak": e[:, 3], "drag_of_J": e[:, 4]}
 
 
 def _errors(path, states, by_v, scheduler, n_workers, progress):

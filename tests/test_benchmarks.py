@@ -34,8 +34,8 @@ def test_quick_finite_section(tmp_path):
     res, md = run_quick(tmp_path, ["finite"])
     fin = res["finite"]
     assert {"accuracy", "visited", "cost", "results", "sensitivity", "shear_convergence"} <= set(fin)
-    assert fin["accuracy"]["samples"] > 0 and all(fin["accuracy"][k]["max"] >= 0 for k in ("force", "J", "drag"))
-    assert "## Finite-length films" in md
+    assert fin["accuracy"]["samples"] > 0 and all(fin["accuracy"][k]["max"] >= 0 for k in ("force", "J", "drag", "drag_of_J"))
+    assert "## Finite-length films" in md and "| drag, of J |" in md
 
 
 def test_quick_turbocharger_section(tmp_path):

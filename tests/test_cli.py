@@ -124,7 +124,7 @@ def test_finite_table_check_defaults_to_a_thousand_states_and_prints_each_percen
     def check(path, n, seed, **kw):  # the solves stand-in: errors 1 .. n / 1e6, a known order
         seen["n"] = n
         e = np.arange(1, n + 1) * 1e-6
-        return {"force": e, "J": e, "drag": e, "peak": e}
+        return {"force": e, "J": e, "drag": e, "drag_of_J": e, "peak": e}
 
     monkeypatch.setattr(finite_check, "check", check)
     assert main(["build-tables", "--film-model", "finite", "--check"]) == 0
@@ -132,6 +132,7 @@ def test_finite_table_check_defaults_to_a_thousand_states_and_prints_each_percen
     assert seen["n"] == tables.FINITE_SAMPLES == 1000
     # the 99th percentile of 1 .. 1000 (x 1e-6) is 990.01e-6; its interval the 983rd to the 997th
     assert "99th percentile 9.90e-04 [9.8e-04, 1.0e-03]" in out and "99.9th percentile 9.99e-04 [1.0e-03, -]" in out
+    assert "  drag/J median" in out and "drag/J: the drag's relative to J" in out
     assert main(["build-tables", "--film-model", "finite", "--check", "--samples", "20000", "--json"]) == 0
     assert seen["n"] == 20000 and json.loads(capsys.readouterr().out)["relative_errors"]["force"]["p99_interval"][1] is not None
 

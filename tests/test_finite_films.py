@@ -497,6 +497,9 @@ def test_shipped_table_against_the_solver_on_random_states(dask_scheduler):
     assert np.median(rep["force"]) < 1e-3, rep
     assert np.max(rep["force"]) < SHIPPED_FORCE_TOL, rep
     assert np.max(rep["J"]) < SHIPPED_J_TOL and np.max(rep["peak"]) < SHIPPED_SHEAR_TOL, rep
+    # the drag's error relative to J is at most that relative to abs(K): abs(K) <= J, the full-film weight
+    # times e^(i psi) / H integrated against the same weight times 1 / H
+    assert np.all(rep["drag_of_J"] <= rep["drag"] * (1.0 + 1e-12)) and np.max(rep["drag_of_J"]) < SHIPPED_J_TOL, rep
 
 
 # States where the version-3 table (v nodes at 0.1 y + 0.9 y^2, 15 of them) was worst, (L/D, eps, alpha (rad),

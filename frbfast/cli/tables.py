@@ -140,15 +140,19 @@ def _finite(args):
         n = params.check_int("--samples", FINITE_SAMPLES if args.samples is None else args.samples, lo=1)
         path = f"{args.out}/{finite_format.DEFAULT_NAME}" if args.out else str(finite_tables.shipped_path())
         rep = checker.check(path, n=n, seed=args.seed, scheduler=args.scheduler, n_workers=workers, progress=not args.quiet)
-        summary = {k: checker.percentiles(rep[k]) for k in ("force", "J", "drag", "peak")}
+        summary = {k: checker.percentiles(rep[k]) for k in ("force", "J", "drag", "drag_of_J", "peak")}
         if args.json:
             print(json.dumps({"table": path, "samples": n, "relative_errors": summary}, indent=2))
         else:
-            print(f"checking {path} against the finite solver ({n} random states; in brackets each percentile's 95 % interval)")
+            print(
+                f"checking {path} against the finite solver ({n} random states, relative errors; drag/J: the drag's "
+                "relative to J; in brackets each percentile's 95 % interval)"
+            )
             for k, v in summary.items():
+                p99, p999 = checker.with_interval(v, "p99", 2), checker.with_interval(v, "p99.9", 2)
                 print(
-                    f"  {k:<6s} median {v['p50']:.2e}   99th percentile {checker.with_interval(v, 'p99', 2)}   "
-                    f"99.9th percentile {checker.with_interval(v, 'p99.9', 2)}   worst {v['max']:.2e}"
+                    f"  {k.replace('_of_', '/'):<6s} median {v['p50']:.2e}   99th percentile {p99}   "
+                    f"99.9th percentile {p999}   worst {v['max']:.2e}"
                 )
         return 0
     reused = 0
