@@ -76,6 +76,14 @@ def run(quick=False):
     return {"grids": [f"{n} x {n // 8}" for n in ns], "seed": SEED, "rows": rows}
 
 
+def _is_builders(grid):
+    """Whether ``grid`` ("n_psi x n_zeta") is the finite tables' solver grid (the full study's coarsest)."""
+    from frbfast.film.finite_format import FiniteGrid
+
+    g = FiniteGrid()
+    return grid == f"{g.n_psi} x {g.n_zeta}"
+
+
 def _dist(x):
     x = np.asarray(x, dtype=float)
     return f"{np.median(x):.1e} | {np.percentile(x, 90):.1e} | {x.max():.1e} | {np.mean(x > 1e-3):.0%} | {np.mean(x > 5e-3):.0%}"
@@ -84,27 +92,31 @@ def _dist(x):
 def markdown(res):
     rows = res["rows"]
     g = res["grids"]
+    builders = _is_builders(g[0])
+    coarse = "the builder's grid" if builders else f"the {g[0]} grid"
+    tag = " (the builder's grid)" if builders else ""
+    subject = "The builder's J" if builders else f"The {g[0]} grid's J"
     low = [r["J_grid_vs_extrapolation"] for r in rows]
     orders = [r["order_J"] for r in rows if r["order_J"] is not None]
     lines = [
         "## Finite films' shear against finer grids",
         "",
         f"The finite table's shear integrals (J, K_n, K_t) at {len(rows)} random states (drawn as the table's "
-        f"check draws them, seed {res['seed']}) against its own solver at {g[0]} (the builder's grid), {g[1]} and "
+        f"check draws them, seed {res['seed']}) against its own solver at {g[0]}{tag}, {g[1]} and "
         f"{g[2]}: the largest of the three integrals' errors, relative to J (K passes through zero), and the "
         "share of states above 1e-3 and 5e-3. The extrapolation is first order from the two finest grids (fine + "
         "(fine - middle)), conservative where the order observed is higher:",
         "",
         "| against | median | 90th pct | worst | > 1e-3 | > 5e-3 |",
         "|---|---:|---:|---:|---:|---:|",
-        f"| the builder's grid against {g[2]} | {_dist([r['grid_vs_finest'] for r in rows])} |",
-        f"| the builder's grid against the extrapolation | {_dist([r['grid_vs_extrapolation'] for r in rows])} |",
+        f"| {coarse} against {g[2]} | {_dist([r['grid_vs_finest'] for r in rows])} |",
+        f"| {coarse} against the extrapolation | {_dist([r['grid_vs_extrapolation'] for r in rows])} |",
         f"| the table against the extrapolation | {_dist([r['table_vs_extrapolation'] for r in rows])} |",
         "",
-        f"The builder's J lies below the extrapolation at {sum(x < 0 for x in low)} of {len(rows)} states (median "
+        f"{subject} lies below the extrapolation at {sum(x < 0 for x in low)} of {len(rows)} states (median "
         f"{np.median(low):+.1e} of J); the order J converges at, from the three grids: median "
         f"{np.median(orders):.2f}, from {min(orders):.2f} to {max(orders):.2f}. The five states where the "
-        "builder's grid is furthest from the extrapolation:",
+        f"{coarse[4:]} is furthest from the extrapolation:",
         "",
         f"| L/D, eps, alpha, v | lambda | J at {g[0]} / {g[1]} / {g[2]} | grid vs extrapolation | table vs extrapolation |",
         "|---|---:|---|---:|---:|",

@@ -66,6 +66,7 @@ def test_quick_shear_section(tmp_path):
     rows = res["shear"]["rows"]
     assert len(rows) == 2 and all(len(r["J"]) == 3 and r["grid_vs_extrapolation"] >= 0 for r in rows)
     assert "## Finite films' shear against finer grids" in md
+    assert "| the 32 x 4 grid against 128 x 16 |" in md and "builder" not in md  # the quick grids are not the builder's
 
 
 def test_shear_errors_recover_a_first_order_sequence():
