@@ -450,10 +450,11 @@ def markdown(res):
     if "shear_convergence" in res:
         lines += [
             "",
-            "The shear integrals' grid study (the finite solver, each grid twice the last; the full-film "
-            "region of each psi line measured whatever its shape): J, K_n, K_t at three grids, the order "
-            "observed, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest "
-            "(relative to J):",
+            "The shear integrals' grid study at four chosen states, all at alpha = pi/2 (the finite solver, each "
+            "grid twice the last; the full-film region of each psi line measured whatever its shape): J, K_n, K_t "
+            "at three grids, the order observed, and the tables' 256 x 32 grid against the first-order "
+            "extrapolation from the two finest (relative to J). At random states the same comparison is larger "
+            '(the next section, "Finite films\' shear against finer grids"):',
             "",
             "| eps, alpha, lambda, L/D | grids | J | K_n | K_t | order (J, K_n, K_t) | 256 x 32 against the "
             "extrapolation (J, K_n, K_t) |",
