@@ -41,9 +41,9 @@ def _check_one(args):
     ref = reference(eps, alpha, lam, ld, table.grid)
     e_force = math.hypot(I[0] - ref[0], I[1] - ref[1]) / math.hypot(ref[0], ref[1])
     e_j = abs(I[2] - ref[2]) / abs(ref[2])
-    e_drag = math.hypot(I[3] - ref[3], I[4] - ref[4]) / math.hypot(ref[3], ref[4])
+    d_drag = math.hypot(I[3] - ref[3], I[4] - ref[4])
     e_peak = abs(-gmin_f - ref[5]) / abs(ref[5])
-    return e_force, e_j, e_drag, e_peak, math.hypot(I[3] - ref[3], I[4] - ref[4]) / abs(ref[2])
+    return e_force, e_j, d_drag / math.hypot(ref[3], ref[4]), e_peak, d_drag / abs(ref[2])
 
 
 def table_at(table, ld, eps, alpha, x, by_v):
