@@ -25,6 +25,7 @@ import numpy as np
 import frbfast.runup as ru
 from frbfast.analysis import summary
 from frbfast.cases import load_case
+from .shear_bench import shear_at_grids
 
 
 # the accuracy study's random states: ten thousand, so that the 99th percentile's 95 % interval is about
@@ -212,15 +213,6 @@ def _grids(quick):
     return (64, 128, 256) if quick else (256, 512, 1024)
 
 
-def _shear_at_grids(eps, alpha, lam, length_ratio, ns):
-    """(J, K_n, K_t) of the finite solver at the grids n x n/8 for n in ns (rows), and their first-order
-    extrapolation from the two finest: fine + (fine - coarse)."""
-    from frbfast.builders import reynolds
-
-    vals = np.array([reynolds.solve(eps, alpha, lam, length_ratio, grid=reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
-    return vals, vals[2] + (vals[2] - vals[1])
-
-
 def _shear_convergence(quick):
     """J, K_n and K_t of the finite solver at three grids (each twice the last in both directions), the
     observed order, and the tables' 256 x 32 grid against the first-order extrapolation from the two finest
@@ -230,7 +222,7 @@ def _shear_convergence(quick):
     ns = _grids(quick)
     rows = []
     for st in SHEAR_STATES[:1] if quick else SHEAR_STATES:
-        vals, ref = _shear_at_grids(*st, ns)
+        vals, ref = shear_at_grids(*st, ns)
         d1, d2 = vals[1] - vals[0], vals[2] - vals[1]
         with np.errstate(divide="ignore", invalid="ignore"):
             order = np.log2(np.abs(d1 / d2))
@@ -267,7 +259,7 @@ def _worst_drag_convergence(states, quick):
     for st in states:
         ld, eps, alpha, v = st["length_ratio"], st["eps"], st["alpha"], st["v"]
         lam, tab, _ = checker.table_at(table, ld, eps, alpha, v, True)
-        vals, ext = _shear_at_grids(eps, alpha, lam, ld, ns)  # first order, as the grid study observes
+        vals, ext = shear_at_grids(eps, alpha, lam, ld, ns)  # first order, as the grid study observes
         k = lambda a: complex(a[1], a[2])
         k_tab, k_ref, k_ext = complex(tab[3], tab[4]), k(vals[-1] if quick else vals[0]), k(ext)
         rows.append(

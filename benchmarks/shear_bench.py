@@ -34,22 +34,37 @@ def _states(n, seed):
     return np.column_stack([ld, np.cos(th), alpha, v])
 
 
+def extrapolated(vals):
+    """The first-order extrapolation of rows at three grids, each twice the last, from the two finest:
+    fine + (fine - middle)."""
+    v = np.asarray(vals)
+    return v[2] + (v[2] - v[1])
+
+
+def shear_at_grids(eps, alpha, lam, length_ratio, ns):
+    """(J, K_n, K_t) of the finite solver at the grids n x n/8 for n in ns (rows), and their
+    :func:`extrapolated` value."""
+    from frbfast.builders import reynolds
+
+    vals = np.array([reynolds.solve(eps, alpha, lam, length_ratio, grid=reynolds.Grid(n, n // 8)).integrals[2:5] for n in ns])
+    return vals, extrapolated(vals)
+
+
 def _one(args):
     """The table's (J, K_n, K_t) and the solver's at the grids ns, at one state (a Dask task)."""
     ld, eps, alpha, v, ns = args
-    from frbfast.builders import finite_check, reynolds
+    from frbfast.builders import finite_check
     from frbfast.film import finite_tables
 
     lam, I, _ = finite_check.table_at(finite_tables.load(finite_tables.shipped_path()), ld, eps, alpha, v, True)
-    vals = [reynolds.solve(eps, alpha, lam, ld, grid=reynolds.Grid(n, n // 8)).integrals[2:5].tolist() for n in ns]
-    return lam, list(map(float, I[2:5])), vals
+    return lam, list(map(float, I[2:5])), shear_at_grids(eps, alpha, lam, ld, ns)[0].tolist()
 
 
 def _errors(table, vals):
     """Relative to J: the builder's grid against the finest and against the extrapolation, the table against
     the extrapolation (each the largest over J, K_n, K_t), and the observed order of J."""
     v = np.asarray(vals)
-    ext = v[2] + (v[2] - v[1])
+    ext = extrapolated(v)
     scale = abs(ext[0])
     with np.errstate(divide="ignore", invalid="ignore"):
         order = float(np.log2(abs((v[1, 0] - v[0, 0]) / (v[2, 0] - v[1, 0]))))
@@ -93,7 +108,8 @@ def markdown(res):
     rows = res["rows"]
     g = res["grids"]
     builders = _is_builders(g[0])
-    coarse = "the builder's grid" if builders else f"the {g[0]} grid"
+    coarse_grid = "builder's grid" if builders else f"{g[0]} grid"
+    coarse = "the " + coarse_grid
     tag = " (the builder's grid)" if builders else ""
     subject = "The builder's J" if builders else f"The {g[0]} grid's J"
     low = [r["J_grid_vs_extrapolation"] for r in rows]
@@ -116,7 +132,7 @@ def markdown(res):
         f"{subject} lies below the extrapolation at {sum(x < 0 for x in low)} of {len(rows)} states (median "
         f"{np.median(low):+.1e} of J); the order J converges at, from the three grids: median "
         f"{np.median(orders):.2f}, from {min(orders):.2f} to {max(orders):.2f}. The five states where the "
-        f"{coarse[4:]} is furthest from the extrapolation:",
+        f"{coarse_grid} is furthest from the extrapolation:",
         "",
         f"| L/D, eps, alpha, v | lambda | J at {g[0]} / {g[1]} / {g[2]} | grid vs extrapolation | table vs extrapolation |",
         "|---|---:|---|---:|---:|",
